@@ -1,0 +1,173 @@
+"""Exact deciders for a claimed equality or inequality: each either proves it or says it could not."""
+
+import itertools
+from dataclasses import dataclass
+
+import sympy as sp
+
+X = sp.Symbol("X")
+
+
+@dataclass(frozen=True)
+class Decision:
+    """The outcome of deciding one claim: proved or not, and which decider said so (or why not)."""
+
+    verified: bool
+    method: str
+
+    def __bool__(self):
+        return self.verified
+
+
+def explicit(expr, bindings=None):
+    """The claim in components: names bound to their definitions, ⟨·,·⟩ and ‖·‖ expanded."""
+    expr = sp.sympify(expr)
+    for _ in range(len(bindings or ())):
+        bound = expr.subs(bindings)
+        if bound == expr:
+            break
+        expr = bound
+    expr = expr.doit()
+    if isinstance(expr, sp.MatrixExpr) and not expr.atoms(sp.MatrixSymbol):
+        expr = expr.as_explicit()
+    return expr
+
+
+def decide_equal(lhs, rhs, assumptions=(), bindings=None):
+    """Decide lhs = rhs exactly: entrywise for matrices, else by evaluation, minimal polynomial or ideal membership."""
+    lhs, rhs = explicit(lhs, bindings), explicit(rhs, bindings)
+    lhs, rhs, relations = _apply_assumptions((lhs, rhs), assumptions, bindings)
+    if lhs.atoms(sp.Float) or rhs.atoms(sp.Float):
+        return Decision(False, "undecided: decimals are not exact")
+    if isinstance(lhs, sp.MatrixBase) or isinstance(rhs, sp.MatrixBase):
+        return _decide_entrywise(lhs, rhs, relations)
+    return _decide_scalar(lhs - rhs, relations)
+
+
+def decide_positive(expr, assumptions=(), bindings=None):
+    """Decide expr > 0 from SymPy's assumptions on the symbols, after substituting assumed values."""
+    expr, _ = _apply_assumptions((explicit(expr, bindings),), assumptions, bindings)
+    if isinstance(expr, sp.MatrixBase):
+        return Decision(False, "refuted: a vector has no sign")
+    for form in (expr, sp.expand(expr), sp.factor(expr)):
+        if form.is_positive:
+            return Decision(True, "sign analysis")
+    if _squares_plus_positive(expr):
+        return Decision(True, "sign analysis: squares plus a positive rest")
+    return Decision(False, "undecided: sign not determined by the assumptions")
+
+
+def _squares_plus_positive(expr):
+    """expr is (real)² + … + rest with rest > 0 for some choice of the squares kept whole."""
+    terms = sp.Add.make_args(expr)
+    squares = [a for a in terms if a.is_Pow and a.exp.is_even and a.base.is_real]
+    for count in range(len(squares), 0, -1):
+        for kept in itertools.combinations(squares, count):
+            rest = sp.expand(sp.Add(*(a for a in terms if a not in kept)))
+            if rest.is_positive:
+                return True
+    return False
+
+
+def _apply_assumptions(exprs, assumptions, bindings):
+    """Substitute each assumption v = e or v^k = e (in order); keep the others as relations for the ideal."""
+    exprs, relations = list(exprs), []
+    rules = [(eq.lhs, explicit(eq.rhs, bindings)) for eq in assumptions]
+    for index, (lhs, rhs) in enumerate(rules):
+        if lhs.is_Symbol or (lhs.is_Pow and lhs.base.is_Symbol and lhs.exp.is_Integer):
+            exprs = [e.subs(lhs, rhs) for e in exprs]
+            rules[index + 1:] = [(l.subs(lhs, rhs), r.subs(lhs, rhs)) for l, r in rules[index + 1:]]
+        else:
+            relations.append(explicit(lhs, bindings) - rhs)
+    return (*exprs, relations)
+
+
+def _decide_entrywise(lhs, rhs, relations):
+    """Matrices are equal when their shapes agree and every entry is proved equal."""
+    if not (isinstance(lhs, sp.MatrixBase) and isinstance(rhs, sp.MatrixBase)):
+        return Decision(False, "refuted: a matrix is compared with a scalar")
+    if lhs.shape != rhs.shape:
+        return Decision(False, f"refuted: shapes {lhs.shape} and {rhs.shape} differ")
+    decisions = [_decide_scalar(a - b, relations) for a, b in zip(lhs, rhs)]
+    failed = [d for d in decisions if not d.verified]
+    if failed:
+        return Decision(False, "entrywise: " + failed[0].method)
+    methods = sorted({d.method for d in decisions})
+    return Decision(True, "entrywise: " + ", ".join(methods))
+
+
+def _decide_scalar(difference, relations):
+    """Prove difference = 0, trying the cheapest exact decider that applies."""
+    if difference == 0:
+        return Decision(True, "exact evaluation")
+    if difference.atoms(sp.MatrixSymbol):
+        return Decision(False, "undecided: a vector is not bound to components")
+    if not difference.free_symbols:
+        return _decide_constant(difference)
+    return _decide_ideal(difference, relations)
+
+
+def _decide_constant(difference):
+    """An algebraic number is zero exactly when its minimal polynomial is X."""
+    try:
+        polynomial = sp.minimal_polynomial(difference, X)
+    except (sp.polys.polyerrors.NotAlgebraic, NotImplementedError):
+        return Decision(False, "undecided: not an algebraic number")
+    if polynomial == X:
+        return Decision(True, "minimal polynomial")
+    return Decision(False, f"refuted: minimal polynomial {polynomial}")
+
+
+def _decide_ideal(difference, relations):
+    """Radicals become fresh symbols s with s^q = radicand; then the numerator must lie in the ideal."""
+    expr, radical_relations, radicals = _eliminate_radicals(difference)
+    expr, frozen = _freeze_atoms(expr)
+    relations = [sp.expand(r) for r in relations] + radical_relations
+    numerator = sp.expand(sp.fraction(sp.together(expr))[0])
+    if numerator == 0:
+        return Decision(True, "radical elimination" if radical_relations else "polynomial expansion")
+    if not relations:
+        if frozen:
+            return Decision(False, "undecided: the difference involves functions the deciders do not expand")
+        return Decision(False, "refuted: the expanded difference is a nonzero polynomial")
+    symbols = set().union(*(r.free_symbols for r in relations), numerator.free_symbols) - set(radicals)
+    generators = radicals + sorted(symbols, key=str)  # lex, radicals first: s² leads each s² − radicand
+    try:
+        basis = sp.groebner(relations, *generators, order="lex")
+        remainder = basis.reduce(numerator)[1]
+    except sp.polys.polyerrors.PolynomialError:
+        return Decision(False, "undecided: not a polynomial identity")
+    if remainder == 0:
+        return Decision(True, "Gröbner basis reduction")
+    return Decision(False, "undecided: not in the ideal generated by the assumptions")
+
+
+def _eliminate_radicals(expr):
+    """Replace each base**(p/q) by s**p, s fresh, innermost first; return the expression, the s**q − base, the s."""
+    fresh, relations = {}, []
+    while True:
+        radicals = [p for p in expr.atoms(sp.Pow) if _is_radical(p)]
+        if not radicals:
+            return expr, relations, list(fresh.values())
+        power = next(p for p in radicals if not any(_is_radical(q) for q in p.base.atoms(sp.Pow)))
+        content, base = sp.expand(power.base).as_content_primitive()
+        if content.is_positive and content != 1 and base != 1:
+            expr = expr.xreplace({power: content**power.exp * base**power.exp})
+            continue
+        key = (base, power.exp.q)
+        if key not in fresh:
+            fresh[key] = sp.Dummy("s")
+            relations.append(fresh[key] ** power.exp.q - base)
+        expr = expr.xreplace({power: fresh[key] ** power.exp.p})
+
+
+def _is_radical(power):
+    """A power with a non-integer rational exponent, such as √v or v^(-1/2)."""
+    return power.exp.is_Rational and not power.exp.is_Integer
+
+
+def _freeze_atoms(expr):
+    """Treat every non-polynomial piece (cos(v), 2**v, π) as an independent symbol: sound, if incomplete."""
+    pieces = expr.atoms(sp.Function, sp.NumberSymbol)
+    pieces |= {p for p in expr.atoms(sp.Pow) if not p.exp.is_Integer}
+    return expr.xreplace({f: sp.Dummy("f") for f in pieces}), bool(pieces)

@@ -1,0 +1,90 @@
+"""A derivation as a terminal report, JSON, a Markdown handout or a LaTeX document."""
+
+import sympy as sp
+
+from .notation import latex, text
+
+MARK = {True: "✓", False: "✗"}
+
+
+def _link(step):
+    return " > " if step.relation == ">" else " = "
+
+
+def report(derivations):
+    """Plain text: each step with its verdict, claim, reason and decider, then results and notes."""
+    lines = []
+    for d in derivations:
+        lines.append(d.title)
+        for step, decision in zip(d.steps, d.decisions):
+            lines.append(f"  {MARK[decision.verified]} {step.id}: {step.title}")
+            lines.append("      " + _link(step).join(text(e) for e in step.chain))
+            lines.append(f"      because {step.reason}; decided by {decision.method}")
+        lines.append("  results:")
+        lines.extend(f"    {name} = {text(r.value)}" for name, r in d.results.items())
+        if d.notes:
+            lines.append("  where the sheet is loose:")
+            lines.extend(f"    - {note}" for note in d.notes)
+        lines.append("")
+    verified = sum(dec.verified for d in derivations for dec in d.decisions)
+    total = sum(len(d.steps) for d in derivations)
+    verdict = "every step verified" if verified == total else f"{total - verified} step(s) NOT verified"
+    lines.append(f"{verified}/{total} steps verified: {verdict}.")
+    return "\n".join(lines)
+
+
+def as_json(derivations):
+    """The contract of ``derivations verify --json`` (see DESIGN.md), as a dict."""
+    return {
+        "all_verified": all(d.all_verified for d in derivations),
+        "exercises": [
+            {
+                "name": d.name,
+                "title": d.title,
+                "steps": [
+                    {"id": s.id, "title": s.title, "latex": s.latex(), "reason": s.reason,
+                     "verified": dec.verified, "method": dec.method}
+                    for s, dec in zip(d.steps, d.decisions)
+                ],
+                "results": {name: {"expr": sp.sstr(r.value), "latex": r.latex()} for name, r in d.results.items()},
+                "notes": list(d.notes),
+            }
+            for d in derivations
+        ],
+    }
+
+
+def markdown(d):
+    """A Markdown handout: the steps in the sheet's notation, each with its reason and verdict."""
+    lines = [f"## {d.title}", ""]
+    for number, (step, decision) in enumerate(zip(d.steps, d.decisions), 1):
+        lines += [f"**{number}. {step.title}** — {step.reason} {MARK[decision.verified]} *({decision.method})*", "",
+                  f"$${step.latex()}$$", ""]
+    lines += ["**Results**", ""]
+    lines += [f"- `{name}`: ${r.latex()}$" for name, r in d.results.items()]
+    if d.notes:
+        lines += ["", "**Where the sheet is loose**", ""] + [f"- {note}" for note in d.notes]
+    return "\n".join(lines) + "\n"
+
+
+LATEX_PREAMBLE = r"""% Compile with lualatex or xelatex (the reasons are Unicode text).
+\documentclass{article}
+\usepackage{amsmath,amssymb}
+\usepackage{unicode-math}
+\begin{document}
+"""
+
+
+def latex_document(derivations):
+    """A LaTeX handout of the given derivations."""
+    body = []
+    for d in derivations:
+        body.append(r"\section*{%s}" % d.title)
+        for step, decision in zip(d.steps, d.decisions):
+            status = "verified" if decision.verified else "NOT verified"
+            body.append(r"\paragraph{%s} %s (%s: %s)" % (step.title, step.reason, status, decision.method))
+            body.append(r"\[ %s \]" % step.latex())
+        if d.notes:
+            body.append(r"\subsection*{Where the sheet is loose}")
+            body.append(r"\begin{itemize}" + "".join(r"\item %s " % n for n in d.notes) + r"\end{itemize}")
+    return LATEX_PREAMBLE + "\n".join(body) + "\n\\end{document}\n"

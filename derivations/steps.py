@@ -1,0 +1,102 @@
+"""Steps of a derivation (claims written as the sheet writes them) and the Derivation that decides them."""
+
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import sympy as sp
+
+from .deciders import Decision, decide_equal, decide_positive, explicit
+from .notation import latex
+
+
+@dataclass(frozen=True)
+class Step:
+    """One claim e0 = e1 = … (or e0 > e1), with the reason it holds and the assumptions in force."""
+
+    id: str
+    title: str
+    chain: tuple
+    reason: str
+    assumptions: tuple = ()
+    relation: str = "="
+
+    def __post_init__(self):
+        if len(self.chain) < 2:
+            raise ValueError(f"step {self.id}: chain needs at least two expressions, got {len(self.chain)}")
+        if self.relation not in ("=", ">"):
+            raise ValueError(f"step {self.id}: relation must be '=' or '>', got {self.relation!r}")
+        if self.relation == ">" and len(self.chain) != 2:
+            raise ValueError(f"step {self.id}: an inequality compares exactly two expressions")
+
+    def decide(self, bindings=None):
+        """Decide every link of the chain; the step holds only when all do."""
+        if self.relation == ">":
+            return decide_positive(self.chain[0] - self.chain[1], self.assumptions, bindings)
+        decisions = [decide_equal(a, b, self.assumptions, bindings) for a, b in zip(self.chain, self.chain[1:])]
+        failed = [d for d in decisions if not d.verified]
+        if failed:
+            return failed[0]
+        return Decision(True, ", ".join(dict.fromkeys(d.method for d in decisions)))
+
+    def latex(self):
+        """The claim in the sheet's notation, with its assumptions."""
+        joiner = " = " if self.relation == "=" else " > "
+        claim = joiner.join(latex(e) for e in self.chain)
+        if self.assumptions:
+            claim += r" \quad \text{where } " + r",\ ".join(latex(a) for a in self.assumptions)
+        return claim
+
+    def _repr_latex_(self):
+        return "$$%s$$" % self.latex()
+
+
+@dataclass(frozen=True)
+class Result:
+    """A named result: its value in components and the form the sheet writes it in."""
+
+    value: object
+    display: object
+
+    def latex(self):
+        return latex(self.display)
+
+
+@dataclass
+class Derivation:
+    """An ordered list of steps, the named results they establish, and notes on where the sheet is loose."""
+
+    name: str
+    title: str
+    steps: list
+    results: dict
+    bindings: dict = field(default_factory=dict)
+    notes: list = field(default_factory=list)
+
+    def decide(self, step):
+        """Decide one step (possibly a changed copy) with this derivation's vectors bound to components."""
+        return step.decide(self.bindings)
+
+    @cached_property
+    def decisions(self):
+        """Each step's decision, in order, decided once."""
+        return [self.decide(step) for step in self.steps]
+
+    @property
+    def all_verified(self):
+        return all(d.verified for d in self.decisions)
+
+    def result(self, name):
+        """The value of a named result, in components."""
+        try:
+            return self.results[name].value
+        except KeyError:
+            raise KeyError(f"{self.name} has no result {name!r}; it has {', '.join(self.results)}") from None
+
+    def explicit(self, expr):
+        """An expression in this derivation's notation, in components."""
+        return explicit(expr, self.bindings)
+
+    def _repr_markdown_(self):
+        from .render import markdown
+
+        return markdown(self)

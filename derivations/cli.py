@@ -35,18 +35,29 @@ def _exercise_option(parser):
                         help="only this exercise (repeatable); default: all")
 
 
-def parser():
-    """The argument parser, one sub-command per job."""
-    top = argparse.ArgumentParser(prog="derivations", description="Exact, decided derivations of the worked sheet.")
-    commands = top.add_subparsers(dest="command")
+def _add_verify(commands):
     verify = commands.add_parser("verify", help="decide every step and print the verdicts (default)")
     verify.add_argument("--json", action="store_true", help="machine-readable report")
     _exercise_option(verify)
     verify.set_defaults(run=_verify)
+
+
+def _add_render(commands):
     render = commands.add_parser("render", help="print the derivation as a handout")
     render.add_argument("--format", choices=("markdown", "latex"), default="markdown")
     _exercise_option(render)
     render.set_defaults(run=_render)
+
+
+COMMANDS = (_add_verify, _add_render)
+
+
+def parser():
+    """The argument parser, one sub-command per job."""
+    top = argparse.ArgumentParser(prog="derivations", description="Exact, decided derivations of the worked sheet.")
+    commands = top.add_subparsers(dest="command")
+    for add in COMMANDS:
+        add(commands)
     return top
 
 

@@ -75,18 +75,18 @@ def _sheet_steps():
         (2 * a - sp.sqrt(4 * a**2 - 4 * Norm(c) ** 2 + 4 * r**2)) / 2,
     ])
     return [
-        Step("implicit_as_product", "F as a product of p − c with itself", (F, (p_minus_c.T * p_minus_c)[0] - r**2),
+        Step("implicit_as_product", "F as a product of p − c with itself", (F, plus((p_minus_c.T * p_minus_c)[0], -(r**2))),
              "a sum of squares is a row times a column"),
-        Step("inner_form", "F as an inner product", ((p_minus_c.T * p_minus_c)[0] - r**2, Inner(p - c, p - c) - r**2),
+        Step("inner_form", "F as an inner product", (plus((p_minus_c.T * p_minus_c)[0], -(r**2)), plus(Inner(plus(p, -c), plus(p, -c)), -(r**2))),
              "p = [x y z]ᵀ, so p − c = [x − c_x, y − c_y, z − c_z]ᵀ"),
         Step("norm_squared", "‖v‖² = ⟨v, v⟩", (Norm(v) ** 2, sp.Pow(sp.sqrt(Inner(v, v)), 2, evaluate=False), Inner(v, v)),
              "‖v‖ = √⟨v, v⟩ and (√s)² = s for s ≥ 0"),
-        Step("vector_form", "the sphere in vector form", (Inner(p - c, p - c) - r**2, Norm(p - c) ** 2 - r**2),
+        Step("vector_form", "the sphere in vector form", (plus(Inner(plus(p, -c), plus(p, -c)), -(r**2)), Norm(plus(p, -c)) ** 2 - r**2),
              "‖p − c‖² = ⟨p − c, p − c⟩ (previous step with v = p − c)"),
-        Step("ray_substituted", "the ray γ(t) = t d substituted", (implicit_sphere(t * d1, t * d2, t * d3), Norm(t * d - c) ** 2 - r**2),
+        Step("ray_substituted", "the ray γ(t) = t d substituted", (implicit_sphere(t * d1, t * d2, t * d3), Norm(plus(t * d, -c)) ** 2 - r**2),
              "F(γ(t)) with p = γ(t) = t d"),
         Step("expand", "‖t d − c‖² expanded by bilinearity",
-             (Norm(t * d - c) ** 2 - r**2, Inner(t * d - c, t * d - c) - r**2,
+             (Norm(plus(t * d, -c)) ** 2 - r**2, Inner(plus(t * d, -c), plus(t * d, -c)) - r**2,
               plus(t**2 * Inner(d, d), -2 * t * Inner(d, c), Inner(c, c), -(r**2)),
               plus(t**2 * Norm(d) ** 2, -2 * t * Inner(d, c), Norm(c) ** 2, -(r**2))),
              "⟨td − c, td − c⟩ = t²⟨d, d⟩ − 2t⟨d, c⟩ + ⟨c, c⟩ (bilinear and symmetric)"),
@@ -112,7 +112,7 @@ def _sheet_steps():
                                                    sp.Eq(t2, a - sp.sqrt(r**2 + a**2 - Norm(c) ** 2)), D_DEFINED)),
         Step("discriminant", "the discriminant is 4(r² − D²)", ((2 * a) ** 2 - 4 * (Norm(c) ** 2 - r**2), 4 * (r**2 - D**2)),
              "(2a)² − 4(‖c‖² − r²) with D² = ‖c‖² − a²", assumptions=(D_DEFINED,)),
-        Step("D_is_distance", "D is the distance from c to the line", (D**2, Norm(c - a * d) ** 2),
+        Step("D_is_distance", "D is the distance from c to the line", (D**2, Norm(plus(c, -a * d)) ** 2),
              "‖c − a d‖² = ‖c‖² − 2a⟨c, d⟩ + a²‖d‖² = ‖c‖² − a² for unit d; so D is real and D ≥ 0",
              assumptions=(UNIT_D, D_DEFINED)),
         Step("complete_square", "completing the square", (quadratic_in(t), (t - a) ** 2 - (r**2 - D**2)),
@@ -126,30 +126,30 @@ def _sheet_steps():
         Step("miss", "D > r: (t − a)² + D² − r² > 0 for every t, no roots", ((t - a) ** 2 + D**2 - r**2, 0),
              "write D = r + δ with δ > 0: D² − r² = 2rδ + δ² > 0", assumptions=(sp.Eq(D, r + delta),), relation=">"),
         Step("points_on_sphere", "the points t₁,₂ d lie on the sphere",
-             (sp.ImmutableMatrix([Norm((a + b) * d - c) ** 2 - r**2, Norm((a - b) * d - c) ** 2 - r**2]), sp.ImmutableMatrix([0, 0])),
+             (sp.ImmutableMatrix([Norm(plus((a + b) * d, -c)) ** 2 - r**2, Norm(plus((a - b) * d, -c)) ** 2 - r**2]), sp.ImmutableMatrix([0, 0])),
              "‖(a ± b)d − c‖² − r² = 0 for unit d", assumptions=(D_DEFINED, UNIT_D)),
     ]
 
 
 def _general_steps():
     """The same derivation for a ray o + t d from any origin o; o = 0 gives back the sheet."""
-    f = o - c
+    f = plus(o, -c)
     beta = Inner(d, f)
     root = sp.sqrt(beta**2 - Norm(f) ** 2 + r**2)
     near, far = -beta - root, -beta + root
     quadratic = plus(t**2, 2 * beta * t, Norm(f) ** 2, -(r**2))
     return [
         Step("general_ray_substituted", "the ray γ(t) = o + t d substituted",
-             (implicit_sphere(o1 + t * d1, o2 + t * d2, o3 + t * d3), Norm(o + t * d - c) ** 2 - r**2),
+             (implicit_sphere(o1 + t * d1, o2 + t * d2, o3 + t * d3), Norm(plus(o, t * d, -c)) ** 2 - r**2),
              "F(γ(t)) with p = o + t d"),
         Step("general_expand", "expanded, unit d",
-             (Norm(o + t * d - c) ** 2 - r**2, plus(t**2 * Norm(d) ** 2, 2 * t * beta, Norm(f) ** 2, -(r**2)), quadratic),
+             (Norm(plus(o, t * d, -c)) ** 2 - r**2, plus(t**2 * Norm(d) ** 2, 2 * t * beta, Norm(f) ** 2, -(r**2)), quadratic),
              "⟨td + f, td + f⟩ with f = o − c, and ‖d‖ = 1", assumptions=(UNIT_D,)),
         Step("general_roots", "the roots −⟨d, f⟩ ± √(⟨d, f⟩² − ‖f‖² + r²) solve it",
              (sp.ImmutableMatrix([quadratic.subs(t, near), quadratic.subs(t, far)]), sp.ImmutableMatrix([0, 0])),
              "the quadratic formula with half the linear coefficient"),
         Step("general_points_on_sphere", "the points o + t₁,₂ d lie on the sphere",
-             (sp.ImmutableMatrix([Norm(o + near * d - c) ** 2 - r**2, Norm(o + far * d - c) ** 2 - r**2]), sp.ImmutableMatrix([0, 0])),
+             (sp.ImmutableMatrix([Norm(plus(o, near * d, -c)) ** 2 - r**2, Norm(plus(o, far * d, -c)) ** 2 - r**2]), sp.ImmutableMatrix([0, 0])),
              "the sheet's p = o + t d, for unit d", assumptions=(UNIT_D,)),
         Step("general_at_sheet_origin", "o = 0 gives the sheet's quadratic and roots a ∓ b",
              (sp.ImmutableMatrix([quadratic, near, far]), sp.ImmutableMatrix([quadratic_in(t), a - b, a + b])),
@@ -159,18 +159,18 @@ def _general_steps():
 
 def _results():
     """The named results, in components; those that involve the ray keep the general origin o."""
-    f = o - c
+    f = plus(o, -c)
     beta = Inner(d, f)
-    discriminant = 4 * (beta**2 - Norm(f) ** 2 + r**2)
-    root = sp.sqrt(beta**2 - Norm(f) ** 2 + r**2)
+    discriminant = sp.Mul(4, plus(beta**2, -Norm(f) ** 2, r**2), evaluate=False)
+    root = sp.sqrt(plus(beta**2, -Norm(f) ** 2, r**2))
     forms = {
-        "sphere_vector_form": Norm(p - c) ** 2 - r**2,
-        "ray_substituted": Norm(o + t * d - c) ** 2 - r**2,
+        "sphere_vector_form": Norm(plus(p, -c)) ** 2 - r**2,
+        "ray_substituted": Norm(plus(o, t * d, -c)) ** 2 - r**2,
         "quadratic": plus(t**2, 2 * beta * t, Norm(f) ** 2, -(r**2)),
         "discriminant": discriminant,
-        "D_squared": Norm(f) ** 2 - beta**2,
-        "t_near": -beta - root,
-        "t_far": -beta + root,
+        "D_squared": plus(Norm(f) ** 2, -beta**2),
+        "t_near": plus(-beta, -root),
+        "t_far": plus(-beta, root),
     }
     bindings = _bindings()
     polynomial = {"sphere_vector_form", "ray_substituted", "quadratic", "discriminant", "D_squared"}

@@ -92,7 +92,9 @@ class Cross(sp.Function):
 
 
 def sheet_sum(*terms):
-    """A sum kept exactly as the sheet writes it (order and all), e.g. 2 + 1 + 0."""
+    """A sum kept exactly as the sheet writes it (order and all), e.g. 2 + 1 + 0 or p − c."""
+    if any(isinstance(term, sp.MatrixExpr) for term in terms):
+        return sp.MatAdd(*terms, evaluate=False)
     return sp.Add(*terms, evaluate=False)
 
 
@@ -106,6 +108,9 @@ def sheet_product(*factors):
     return sp.Mul(*factors, evaluate=False)
 
 
+SUPERSCRIPTS = {2: "²", 3: "³", 4: "⁴"}
+
+
 class _TextPrinter(sp.printing.str.StrPrinter):
     """Plain text close to the sheet: √ for square roots, ⟨·,·⟩, ‖·‖, det|…|, column vectors as [a, b, c]ᵀ."""
 
@@ -114,7 +119,18 @@ class _TextPrinter(sp.printing.str.StrPrinter):
             base = self._print(expr.base)
             root = "√" + base if expr.base.is_Atom else "√(%s)" % base
             return root if expr.exp > 0 else "1/" + root
+        if expr.exp in SUPERSCRIPTS:
+            return self.parenthesize(expr.base, sp.printing.precedence.PRECEDENCE["Pow"]) + SUPERSCRIPTS[expr.exp]
         return super()._print_Pow(expr, rational)
+
+    def _print_Mul(self, expr):
+        denominators = [f.base for f in expr.args if f.is_Pow and f.exp == -1]
+        if len(denominators) != 1:
+            return super()._print_Mul(expr)
+        numerator = sp.Mul(*(f for f in expr.args if not (f.is_Pow and f.exp == -1)), evaluate=False)
+        below = denominators[0]
+        below = self._print(below) if below.is_Atom or isinstance(below, sp.Function) else "(%s)" % self._print(below)
+        return "%s/%s" % (self.parenthesize(numerator, sp.printing.precedence.PRECEDENCE["Mul"]), below)
 
     def _print_Determinant(self, expr):
         rows = "; ".join(", ".join(self._print(e) for e in expr.arg.row(i)) for i in range(expr.arg.rows))

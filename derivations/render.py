@@ -11,6 +11,13 @@ def _link(step):
     return " > " if step.relation == ">" else " = "
 
 
+def _result_text(result, width=100):
+    """The sheet's form of a result, followed by its value when the form names vectors and the value is short."""
+    shown, value = text(result.display), text(result.value)
+    names_vectors = bool(sp.sympify(result.display).atoms(sp.MatrixSymbol))
+    return f"{shown} = {value}" if names_vectors and len(value) <= width else shown
+
+
 def report(derivations):
     """Plain text: each step with its verdict, claim, reason and decider, then results and notes."""
     lines = []
@@ -21,7 +28,7 @@ def report(derivations):
             lines.append("      " + _link(step).join(text(e) for e in step.chain))
             lines.append(f"      because {step.reason}; decided by {decision.method}")
         lines.append("  results:")
-        lines.extend(f"    {name} = {text(r.value)}" for name, r in d.results.items())
+        lines.extend(f"    {name} = {_result_text(r)}" for name, r in d.results.items())
         if d.notes:
             lines.append("  where the sheet is loose:")
             lines.extend(f"    - {note}" for note in d.notes)

@@ -2,7 +2,7 @@
 
 from importlib import import_module
 
-NAMES = ("exercise1", "exercise2")
+NAMES = ("exercise1", "exercise2", "formulations")
 
 
 def exercises(names=NAMES):

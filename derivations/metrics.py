@@ -1,0 +1,56 @@
+"""How wrong computed roots are against the exact ones: ULP statistics, hit/miss, signs, NaN/inf."""
+
+import numpy as np
+
+from .ulp import is_normal
+
+ROBUST_BOUND_ULPS = 2.0
+
+
+def _summary(errors):
+    """Median, p99 and max of the finite ULP errors (None when there are none)."""
+    errors = errors[np.isfinite(errors)]
+    if errors.size == 0:
+        return {"median": None, "p99": None, "max": None}
+    return {"median": float(np.median(errors)), "p99": float(np.percentile(errors, 99)),
+            "max": float(errors.max())}
+
+
+def compare(exact, t_near, t_far):
+    """Error of computed (t_near, t_far) against ``exact`` (an ExactRoots), as a JSON-ready dict.
+
+    ULP statistics cover rays whose exact root is a normal float of the dtype and that the method also hits.
+    A computed hit is a ray with at least one root that is not NaN.
+    """
+    t_near = np.asarray(t_near, dtype=np.float64).ravel()
+    t_far = np.asarray(t_far, dtype=np.float64).ravel()
+    hit = exact.hit.ravel()
+    computed_hit = ~(np.isnan(t_near) & np.isnan(t_far))
+    errors = exact.ulp_error(t_near.reshape(exact.t_near.shape), t_far.reshape(exact.t_far.shape))
+    result = {"rays": int(hit.size), "hits": int(hit.sum()),
+              "disagreements": int(np.count_nonzero(computed_hit != hit))}
+    sign_errors = nonfinite = not_normal = 0
+    for which, computed, truth, residual, error in (
+            ("near", t_near, exact.t_near.ravel(), exact.near_residual.ravel(), errors[0].ravel()),
+            ("far", t_far, exact.t_far.ravel(), exact.far_residual.ravel(), errors[1].ravel())):
+        normal = hit & is_normal(truth, exact.dtype)
+        result[f"t_{which}"] = _summary(np.where(normal, error, np.nan))
+        truth_sign = np.where(truth != 0, np.sign(truth), np.sign(residual))
+        both = hit & computed_hit & np.isfinite(computed)
+        sign_errors += int(np.count_nonzero(both & (truth_sign * np.sign(computed) < 0)))
+        nonfinite += int(np.count_nonzero(hit & np.isfinite(truth) & ~np.isfinite(computed)))
+        not_normal += int(np.count_nonzero(hit & ~is_normal(truth, exact.dtype)))
+    result.update(sign_errors=sign_errors, nonfinite=nonfinite, roots_not_normal=not_normal)
+    return result
+
+
+def max_ulp(metrics):
+    """The larger of the t_near and t_far max ULP errors (0 when nothing was comparable)."""
+    values = [metrics[k]["max"] for k in ("t_near", "t_far") if metrics[k]["max"] is not None]
+    return max(values, default=0.0)
+
+
+def within_bound(metrics, ulps=ROBUST_BOUND_ULPS):
+    """Whether metrics meet robust's promise: ≤ ulps on both roots, no hit/miss, sign or NaN/inf errors."""
+    return (max_ulp(metrics) <= ulps and metrics["disagreements"] == 0 and metrics["sign_errors"] == 0
+            and metrics["nonfinite"] == 0)

@@ -1,0 +1,87 @@
+"""Stress regimes: reproducible, of the requested dtype, and really the geometry they are named after."""
+
+from fractions import Fraction
+
+import numpy as np
+import pytest
+
+from derivations.exact import exact_roots
+from derivations.stress import REGIMES, generate
+
+N = 400
+
+
+@pytest.mark.parametrize("name", REGIMES)
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+def test_regimes_are_seeded_valid_and_tilted(name, dtype):
+    rays = generate(name, N, dtype)
+    again = generate(name, N, dtype)
+    other = generate(name, N, dtype, seed=1)
+    for a, b, c in zip(rays, again, other):
+        assert a.dtype == dtype and np.all(np.isfinite(a))
+        np.testing.assert_array_equal(a, b)
+        assert not np.array_equal(a, c)
+    assert rays.origins.shape == rays.directions.shape == rays.centers.shape == (N, 3)
+    assert rays.radii.shape == (N,) and np.all(rays.radii > 0)
+    assert np.count_nonzero(rays.directions == 0) == 0  # tilted: no axis-aligned component
+    exact = exact_roots(*rays)
+    assert 0 < np.count_nonzero(exact.hit)
+
+
+def _distance_ratio(rays):
+    return np.linalg.norm(rays.centers.astype(float) - rays.origins, axis=1) / rays.radii
+
+
+def _line_gap(rays):
+    """Centre-to-line distance over r − 1, in float64 (the rays are float32 or float64)."""
+    o, d, c, r = (a.astype(np.float64) for a in rays)
+    f = c - o
+    along = np.sum(f * d, axis=1) / np.sum(d * d, axis=1)
+    return np.linalg.norm(f - along[:, None] * d, axis=1) / r - 1
+
+
+def test_far_small_distances_depend_on_dtype():
+    assert 1e2 * 0.99 < _distance_ratio(generate("far_small", N, np.float32)).min()
+    assert _distance_ratio(generate("far_small", N, np.float32)).max() < 1e5 * 1.01
+    assert 1e6 * 0.99 < _distance_ratio(generate("far_small", N, np.float64)).min()
+
+
+def test_grazing_gaps_span_the_stated_range():
+    gap = np.abs(_line_gap(generate("grazing", N, np.float64)))
+    assert gap.max() < 0.11 and gap.min() < 1e-6
+
+
+def test_ground_plane_origin_is_just_above_a_huge_sphere():
+    rays = generate("ground_plane", N, np.float64)
+    height = np.linalg.norm(rays.origins - rays.centers, axis=1) - rays.radii
+    assert rays.radii.min() >= 1e3 * 0.99 and rays.radii.max() <= 6.4e6 * 1.01
+    assert height.min() > 1e-2 * 0.9 and height.max() < 1.1
+
+
+def test_inside_secondary_tiny_large_unnormalised():
+    assert np.all(_distance_ratio(generate("inside", N, np.float64)) < 1)
+    secondary = generate("secondary", N, np.float64)
+    assert np.all(np.abs(_distance_ratio(secondary) - 1) < 1e-12)
+    assert np.all(generate("tiny_spheres", N, np.float32).radii <= 1e-2 * 1.001)
+    assert np.all(np.abs(generate("large_coordinates", N, np.float64).centers).max(axis=1) > 1e5)
+    norms = np.linalg.norm(generate("unnormalised", N, np.float64).directions, axis=1)
+    assert norms.min() < 1e-2 and norms.max() > 1e2
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+def test_b_zero_is_exactly_zero(dtype):
+    rays = generate("b_zero", N, dtype)
+    for o, d, c in zip(rays.origins[:50], rays.directions[:50], rays.centers[:50]):
+        assert sum((Fraction(float(oi)) - Fraction(float(ci))) * Fraction(float(di))
+                   for oi, ci, di in zip(o, c, d)) == 0
+    hit = exact_roots(*rays).hit
+    assert 0 < hit.mean() < 1
+
+
+def test_bad_arguments_are_named():
+    with pytest.raises(ValueError, match="name: expected one of"):
+        generate("nowhere", 10)
+    with pytest.raises(TypeError, match="dtype: expected float32 or float64"):
+        generate("ordinary", 10, np.float16)
+    with pytest.raises(ValueError, match="n: expected a positive integer"):
+        generate("ordinary", 0)

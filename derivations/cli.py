@@ -49,7 +49,60 @@ def _add_render(commands):
     render.set_defaults(run=_render)
 
 
-COMMANDS = (_add_verify, _add_render)
+def _stress(args):
+    from .accuracy import failures, format_matrix, format_table, measure
+    from .contenders import ours
+    from .metrics import ROBUST_BOUND_ULPS
+
+    rows = measure(ours(), rays=args.rays, seed=args.seed, quiet=args.json)
+    broken = failures(rows)
+    if args.json:
+        print(json.dumps({"bound_ulps": ROBUST_BOUND_ULPS, "robust_within_bound": not broken, "rays": args.rays,
+                          "seed": args.seed, "rows": rows}, indent=2))
+        return 1 if broken else 0
+    print(format_table(rows), end="\n\n")
+    print("max ULP over both roots (h: hit/miss disagreements, s: sign errors, n: NaN/inf where a root exists)")
+    print(format_matrix(rows), end="\n\n")
+    if broken:
+        where = ", ".join(f"{row['regime']} {row['dtype']}" for row in broken)
+        print(f"robust breaks its bound (≤ {ROBUST_BOUND_ULPS:g} ULP, no hit/miss, sign or NaN/inf errors) in: {where}")
+        return 1
+    print(f"robust is within its bound (≤ {ROBUST_BOUND_ULPS:g} ULP, no hit/miss, sign or NaN/inf errors) "
+          "in every regime and dtype")
+    return 0
+
+
+def _positive_int(text):
+    value = int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text}")
+    return value
+
+
+def _add_stress(commands):
+    stress = commands.add_parser("stress", help="error of every method in every stress regime, against exact roots")
+    stress.add_argument("--json", action="store_true", help="machine-readable rows")
+    stress.add_argument("--rays", type=_positive_int, default=10_000, help="rays per regime and dtype (10000)")
+    stress.add_argument("--seed", type=int, default=0, help="seed of the regimes (0)")
+    stress.set_defaults(run=_stress)
+
+
+def _bench(args):
+    from .bench import run
+
+    return run(quick=args.quick, as_json=args.json, plot=args.plot, markdown=args.markdown)
+
+
+def _add_bench(commands):
+    bench = commands.add_parser("bench", help="run time against error for every method, backend and dtype")
+    bench.add_argument("--quick", action="store_true", help="fewer rays and repeats: under a minute")
+    bench.add_argument("--json", action="store_true", help="machine-readable results")
+    bench.add_argument("--plot", metavar="FILE", help="write the time-against-error plot (PNG) to FILE")
+    bench.add_argument("--markdown", metavar="FILE", help="write the published report (docs/benchmarks.md) to FILE")
+    bench.set_defaults(run=_bench)
+
+
+COMMANDS = (_add_verify, _add_render, _add_stress, _add_bench)
 
 
 def parser():

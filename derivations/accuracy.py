@@ -1,0 +1,90 @@
+"""The stress table: every method's error in every regime and dtype, against the exact roots of the same rays."""
+
+import sys
+import time
+
+import numpy as np
+
+from .exact import exact_roots
+from .metrics import ROBUST_BOUND_ULPS, compare, max_ulp, within_bound
+from .stress import REGIMES, generate
+
+DTYPES = ("float32", "float64")
+
+
+class Progress:
+    """Progress lines on stderr for work that takes more than a few seconds (silent when ``quiet``)."""
+
+    def __init__(self, label, total, quiet=False, stream=None):
+        self.label, self.total, self.done, self.quiet = label, total, 0, quiet
+        self.stream = sys.stderr if stream is None else stream
+        self.start = time.perf_counter()
+
+    def step(self, what):
+        """Report that one more unit of work, named ``what``, is starting."""
+        self.done += 1
+        if not self.quiet:
+            elapsed = time.perf_counter() - self.start
+            print(f"[{self.label} {self.done}/{self.total} {elapsed:5.1f}s] {what}", file=self.stream, flush=True)
+
+
+def measure(methods, *, regimes=tuple(REGIMES), dtypes=DTYPES, rays=10_000, seed=0, quiet=False):
+    """Rows {regime, dtype, method, **metrics} for each regime × dtype × method (methods: name → callable).
+
+    Each callable takes (origins, directions, centers, radii) and returns (t_near, t_far). The exact roots
+    are computed once per regime and dtype and shared by every method.
+    """
+    progress = Progress("stress", len(regimes) * len(dtypes), quiet)
+    rows = []
+    for dtype in dtypes:
+        for regime in regimes:
+            progress.step(f"{regime} {dtype}: exact roots of {rays} rays, then {len(methods)} methods")
+            sample = generate(regime, rays, np.dtype(dtype), seed)
+            exact = exact_roots(*sample)
+            for name, method in methods.items():
+                t_near, t_far = method(*sample)
+                rows.append({"regime": regime, "dtype": dtype, "method": name, **compare(exact, t_near, t_far)})
+    return rows
+
+
+def failures(rows, method="robust", ulps=ROBUST_BOUND_ULPS):
+    """The rows of ``method`` that break its bound (≤ ulps, no hit/miss, sign or NaN/inf errors)."""
+    return [row for row in rows if row["method"] == method and not within_bound(row, ulps)]
+
+
+def _number(value):
+    """A ULP figure in a short fixed width: 0.49, 12.3, 4.1e+09; '-' when nothing was comparable."""
+    if value is None:
+        return "-"
+    return f"{value:.3g}" if value < 1e4 else f"{value:.2g}"
+
+
+def format_table(rows):
+    """The long table: one line per regime × dtype × method, median/p99/max ULP of both roots and the counts."""
+    header = ("regime", "dtype", "method", "near med", "p99", "max", "far med", "p99", "max",
+              "hit/miss", "sign", "nan/inf")
+    lines = [header]
+    for row in rows:
+        near, far = row["t_near"], row["t_far"]
+        lines.append((row["regime"], row["dtype"], row["method"],
+                      *(_number(s[k]) for s in (near, far) for k in ("median", "p99", "max")),
+                      str(row["disagreements"]), str(row["sign_errors"]), str(row["nonfinite"])))
+    widths = [max(len(line[i]) for line in lines) for i in range(len(header))]
+    return "\n".join("  ".join(cell.ljust(w) if i < 3 else cell.rjust(w) for i, (cell, w) in
+                               enumerate(zip(line, widths))).rstrip() for line in lines)
+
+
+def format_matrix(rows):
+    """The summary: regime × dtype down, methods across; each cell the max ULP over both roots and flags."""
+    methods = list(dict.fromkeys(row["method"] for row in rows))
+    cells = {}
+    for row in rows:
+        flags = "".join(f" {tag}{row[key]}" for tag, key in (("h", "disagreements"), ("s", "sign_errors"),
+                                                           ("n", "nonfinite")) if row[key])
+        cells[(row["regime"], row["dtype"]), row["method"]] = _number(max_ulp(row)) + flags
+    keys = list(dict.fromkeys((row["regime"], row["dtype"]) for row in rows))
+    lines = [("regime", "dtype", *methods)]
+    lines += [(regime, dtype, *(cells.get(((regime, dtype), m), "") for m in methods)) for regime, dtype in keys]
+    widths = [max(len(line[i]) for line in lines) for i in range(len(lines[0]))]
+    return "\n".join("  ".join(cell.ljust(w) if i < 2 else cell.rjust(w) for i, (cell, w) in
+                               enumerate(zip(line, widths))).rstrip() for line in lines)

@@ -1,0 +1,24 @@
+"""Everything the stress table and the benchmark measure, by name: our methods, the baselines, the peers.
+
+Each contender is a callable (origins, directions, centers, radii) -> (t_near, t_far) on (N, 3) and (N,) arrays.
+"""
+
+from functools import partial
+
+METHODS = ("textbook", "half_b", "seed", "stable", "robust")
+
+
+def ours(methods=METHODS):
+    """Our generated kernels through the public ``roots()``, one per method, by method name."""
+    from .scene import roots
+
+    return {method: partial(roots, method=method) for method in methods}
+
+
+def baselines():
+    """The hand-written baselines, by name."""
+    from . import baselines as b
+
+    return {"numpy textbook (hand-written)": b.numpy_textbook,
+            "sympy.lambdify textbook": b.lambdify_textbook,
+            "numba stable (hand-written)": b.numba_stable}

@@ -1,0 +1,70 @@
+"""Mitsuba 3's sphere as an optional peer: its first-hit distance on our rays, and its closest-hit throughput.
+
+Mitsuba reports one distance per ray, the first root ≥ 0, so it is compared on that: ``first_hit`` turns any
+(t_near, t_far) into the same quantity. The pip wheel carries float32 variants only: ``scalar_rgb`` (one ray at a
+time, used for accuracy, one sphere per ray) and ``llvm_ad_rgb`` (JIT-vectorised, used for throughput).
+"""
+
+import numpy as np
+
+ACCURACY_VARIANT = "scalar_rgb"
+SPEED_VARIANT = "llvm_ad_rgb"
+
+
+def unavailable():
+    """None when Mitsuba 3 can be imported with both variants, else the reason it is skipped."""
+    try:
+        import mitsuba
+    except ImportError:
+        return "mitsuba is not installed (pip install mitsuba): Mitsuba 3 peer skipped"
+    missing = [v for v in (ACCURACY_VARIANT, SPEED_VARIANT) if v not in mitsuba.variants()]
+    if missing:
+        return f"mitsuba {mitsuba.__version__} lacks the variants {', '.join(missing)}: Mitsuba 3 peer skipped"
+    return None
+
+
+def version():
+    """The installed Mitsuba version string."""
+    import mitsuba
+
+    return mitsuba.__version__
+
+
+def first_hit(t_near, t_far):
+    """The first root ≥ 0 of each ray, inf where there is none (what a renderer's ray query returns)."""
+    t_near, t_far = np.asarray(t_near), np.asarray(t_far)
+    with np.errstate(invalid="ignore"):
+        return np.where(t_near >= 0, t_near, np.where(t_far >= 0, t_far, np.inf))
+
+
+def first_hit_distances(origins, directions, centers, radii):
+    """Mitsuba's first-hit distance for each ray against its own sphere (float32, ``scalar_rgb``); inf on a miss."""
+    import mitsuba as mi
+
+    mi.set_variant(ACCURACY_VARIANT)
+    out = np.empty(len(radii), dtype=np.float32)
+    for i, (o, d, c, r) in enumerate(zip(origins.tolist(), directions.tolist(), centers.tolist(), radii.tolist())):
+        sphere = mi.load_dict({"type": "sphere", "center": c, "radius": r})
+        out[i] = sphere.ray_intersect_preliminary(mi.Ray3f(o, d)).t
+    return out
+
+
+def closest_hit_timer(origin, directions, centers, radii):
+    """A function that runs one closest-hit query of all rays from ``origin`` on a Mitsuba scene of the spheres."""
+    import drjit as dr
+    import mitsuba as mi
+
+    mi.set_variant(SPEED_VARIANT)
+    scene = mi.load_dict({"type": "scene", **{f"s{j}": {"type": "sphere", "center": c, "radius": r}
+                                             for j, (c, r) in enumerate(zip(centers.tolist(), radii.tolist()))}})
+    d = directions.astype(np.float32)
+    o = np.broadcast_to(np.asarray(origin, dtype=np.float32), d.shape)
+    ray = mi.Ray3f(mi.Point3f(*(np.ascontiguousarray(o[:, k]) for k in range(3))),
+                   mi.Vector3f(*(np.ascontiguousarray(d[:, k]) for k in range(3))))
+
+    def query():
+        t = scene.ray_intersect_preliminary(ray).t
+        dr.eval(t)
+        return np.asarray(t)
+
+    return query

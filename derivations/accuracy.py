@@ -15,7 +15,7 @@ DTYPES = ("float32", "float64")
 class Progress:
     """Progress lines on stderr for work that takes more than a few seconds (silent when ``quiet``)."""
 
-    def __init__(self, label, total, quiet=False, stream=None):
+    def __init__(self, label, total=None, quiet=False, stream=None):
         self.label, self.total, self.done, self.quiet = label, total, 0, quiet
         self.stream = sys.stderr if stream is None else stream
         self.start = time.perf_counter()
@@ -25,7 +25,8 @@ class Progress:
         self.done += 1
         if not self.quiet:
             elapsed = time.perf_counter() - self.start
-            print(f"[{self.label} {self.done}/{self.total} {elapsed:5.1f}s] {what}", file=self.stream, flush=True)
+            count = f" {self.done}/{self.total}" if self.total else ""
+            print(f"[{self.label}{count} {elapsed:5.1f}s] {what}", file=self.stream, flush=True)
 
 
 def measure(methods, *, regimes=tuple(REGIMES), dtypes=DTYPES, rays=10_000, seed=0, quiet=False):

@@ -6,13 +6,15 @@ Each contender is a callable (origins, directions, centers, radii) -> (t_near, t
 from functools import partial
 
 METHODS = ("textbook", "half_b", "seed", "stable", "robust")
+BACKENDS = ("numpy", "numba")
 
 
-def ours(methods=METHODS):
-    """Our generated kernels through the public ``roots()``, one per method, by method name."""
+def ours(methods=METHODS, backend=None):
+    """Our generated kernels through the public ``roots()``, one per method, by method name (default backend)."""
     from .scene import roots
 
-    return {method: partial(roots, method=method) for method in methods}
+    options = {} if backend is None else {"backend": backend}
+    return {method: partial(roots, method=method, **options) for method in methods}
 
 
 def baselines():

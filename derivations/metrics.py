@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from .ulp import is_normal
+from .ulp import is_normal, ulp_error
 
 ROBUST_BOUND_ULPS = 2.0
 
@@ -54,3 +54,23 @@ def within_bound(metrics, ulps=ROBUST_BOUND_ULPS):
     """Whether metrics meet robust's promise: ≤ ulps on both roots, no hit/miss, sign or NaN/inf errors."""
     return (max_ulp(metrics) <= ulps and metrics["disagreements"] == 0 and metrics["sign_errors"] == 0
             and metrics["nonfinite"] == 0)
+
+
+def first_hit(t_near, t_far):
+    """The first root ≥ 0 of each ray, inf where there is none (what a renderer's ray query returns)."""
+    t_near, t_far = np.asarray(t_near, dtype=np.float64), np.asarray(t_far, dtype=np.float64)
+    with np.errstate(invalid="ignore"):
+        return np.where(t_near >= 0, t_near, np.where(t_far >= 0, t_far, np.inf))
+
+
+def compare_first_hit(exact, t):
+    """Error of computed first-hit distances ``t`` (inf: no hit) against the exact first root ≥ 0."""
+    t = np.asarray(t, dtype=np.float64).ravel()
+    near, far = exact.t_near.ravel(), exact.t_far.ravel()
+    truth = first_hit(near, far)
+    residual = np.where(near >= 0, exact.near_residual.ravel(), exact.far_residual.ravel())
+    errors = ulp_error(t, truth, residual, exact.dtype)
+    normal = is_normal(truth, exact.dtype)
+    return {"rays": int(t.size), "hits": int(np.count_nonzero(np.isfinite(truth))),
+            "disagreements": int(np.count_nonzero(np.isfinite(t) != np.isfinite(truth))),
+            "t_first": _summary(np.where(normal, errors, np.nan))}

@@ -1,8 +1,8 @@
 """Mitsuba 3's sphere as an optional peer: its first-hit distance on our rays, and its closest-hit throughput.
 
-Mitsuba reports one distance per ray, the first root ≥ 0, so it is compared on that: ``first_hit`` turns any
-(t_near, t_far) into the same quantity. The pip wheel carries float32 variants only: ``scalar_rgb`` (one ray at a
-time, used for accuracy, one sphere per ray) and ``llvm_ad_rgb`` (JIT-vectorised, used for throughput).
+Mitsuba reports one distance per ray, the first root ≥ 0, so it is compared on that (``metrics.first_hit``).
+The pip wheel carries float32 variants only: ``scalar_rgb`` (one ray at a time, used for accuracy, one sphere
+per ray) and ``llvm_ad_rgb`` (JIT-vectorised, used for throughput).
 """
 
 import numpy as np
@@ -28,13 +28,6 @@ def version():
     import mitsuba
 
     return mitsuba.__version__
-
-
-def first_hit(t_near, t_far):
-    """The first root ≥ 0 of each ray, inf where there is none (what a renderer's ray query returns)."""
-    t_near, t_far = np.asarray(t_near), np.asarray(t_far)
-    with np.errstate(invalid="ignore"):
-        return np.where(t_near >= 0, t_near, np.where(t_far >= 0, t_far, np.inf))
 
 
 def first_hit_distances(origins, directions, centers, radii):

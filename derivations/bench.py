@@ -1,0 +1,211 @@
+"""Run time against error: every method × backend × dtype beside hand-written baselines and Mitsuba 3.
+
+Speed is the median of interleaved repeats on the same rays, reported as ns/ray and as ratios to the
+baselines measured in the same run; error is the max ULP over every stress regime against exact roots.
+"""
+
+import json
+from dataclasses import dataclass
+from functools import partial
+
+import numpy as np
+
+from . import baselines, contenders, machine, mitsuba_peer
+from .accuracy import DTYPES, Progress, measure
+from .exact import exact_roots
+from .metrics import compare_first_hit, first_hit, max_ulp
+from .stress import REGIMES, generate
+from .timing import medians
+
+
+@dataclass(frozen=True)
+class Config:
+    """Sizes of one benchmark run."""
+
+    rays: int  # rays (one sphere each) for the roots throughput
+    repeats: int
+    stress_rays: int  # rays per regime and dtype for the error
+    camera_rays: int  # rays for the closest-hit query
+    spheres: tuple = (1, 16, 256)
+
+
+FULL = Config(rays=2_000_000, repeats=7, stress_rays=5_000, camera_rays=1_000_000)
+QUICK = Config(rays=200_000, repeats=3, stress_rays=500, camera_rays=100_000)
+BASELINE_NUMPY = "numpy textbook (hand-written)"
+BASELINE_LAMBDIFY = "sympy.lambdify textbook"
+BASELINE_NUMBA = "numba stable (hand-written)"
+
+
+@dataclass(frozen=True)
+class Entry:
+    """One contender on one dtype: a method on a backend, or a baseline (backend says which)."""
+
+    method: str
+    backend: str
+    dtype: str
+    function: object
+
+    @property
+    def name(self):
+        return f"{self.method} [{self.backend}] {self.dtype}"
+
+
+def entries():
+    """Every contender × dtype: our methods on each backend, then the baselines."""
+    out = []
+    for dtype in DTYPES:
+        for backend in contenders.BACKENDS:
+            out += [Entry(method, backend, dtype, f) for method, f in contenders.ours(backend=backend).items()]
+        out += [Entry(name, "baseline", dtype, f) for name, f in contenders.baselines().items()]
+    return out
+
+
+def pareto(points):
+    """Names of the points (name → (seconds, error)) that no other point beats on both without losing on either."""
+    front = set()
+    for name, (time_, error) in points.items():
+        if not any(t <= time_ and e <= error and (t < time_ or e < error)
+                   for other, (t, e) in points.items() if other != name):
+            front.add(name)
+    return front
+
+
+def _throughput(all_entries, config, progress):
+    """Median seconds per call of each entry on the same ordinary rays (one sphere per ray), by name."""
+    samples = {dtype: generate("ordinary", config.rays, dtype) for dtype in DTYPES}
+    functions = {e.name: partial(e.function, *samples[e.dtype]) for e in all_entries}
+    return medians(functions, config.repeats, progress)
+
+
+def _errors(all_entries, config):
+    """Max ULP (both roots, every regime) and the worst rows' counts of each entry, by name."""
+    out = {}
+    for dtype in DTYPES:
+        chosen = {e.name: e.function for e in all_entries if e.dtype == dtype}
+        for row in measure(chosen, dtypes=(dtype,), rays=config.stress_rays):
+            mine = out.setdefault(row["method"], {"max_ulp": 0.0, "worst_regime": None, "disagreements": 0,
+                                                  "sign_errors": 0, "nonfinite": 0})
+            if max_ulp(row) >= mine["max_ulp"]:
+                mine["max_ulp"], mine["worst_regime"] = max_ulp(row), row["regime"]
+            for key in ("disagreements", "sign_errors", "nonfinite"):
+                mine[key] += row[key]
+    return out
+
+
+def _camera(rays, spheres, dtype, seed=0):
+    """A pinhole camera at a tilted origin looking at a cloud of spheres: (origin (3,), directions, centers, radii)."""
+    rng = np.random.default_rng([seed, spheres])
+    side = int(np.ceil(np.sqrt(rays)))
+    u, v = np.meshgrid(np.linspace(-0.5, 0.5, side), np.linspace(-0.5, 0.5, side))
+    local = np.column_stack([u.ravel(), v.ravel(), np.ones(side * side)])[:rays]
+    rotation, _ = np.linalg.qr(rng.normal(size=(3, 3)))  # tilt the whole camera: nothing axis-aligned
+    directions = local @ rotation.T
+    directions /= np.linalg.norm(directions, axis=1, keepdims=True)
+    origin = rng.uniform(-1, 1, 3)
+    depth = rng.uniform(5, 50, spheres)
+    spread = np.column_stack([rng.uniform(-0.45, 0.45, (spheres, 2)) * depth[:, None], depth])
+    centers = origin + spread @ rotation.T
+    radii = depth * rng.uniform(0.5, 1.0, spheres) * 0.3 / np.sqrt(spheres)  # a fair share of the view each
+    return tuple(np.ascontiguousarray(a, dtype=dtype) for a in (origin, directions, centers, radii))
+
+
+def _closest_hit(config, progress, mitsuba_missing):
+    """Rows for M spheres: ours (t+index, hit only), the Numba brute force and Mitsuba, seconds per query."""
+    from .scene import Scene
+
+    rows = []
+    for spheres in config.spheres:
+        origin, directions, centers, radii = _camera(config.camera_rays, spheres, np.float32)
+        scene = Scene(centers, radii)
+        functions = {
+            "ours t+index": partial(scene.intersect, origin, directions, need=("t", "index")),
+            "ours hit only": partial(scene.intersect, origin, directions, need=("hit",)),
+            "numba brute force (hand-written)": partial(baselines.numba_closest_hit, origin, directions,
+                                                        centers, radii),
+        }
+        if mitsuba_missing is None:
+            functions["mitsuba 3 llvm"] = mitsuba_peer.closest_hit_timer(origin, directions, centers, radii)
+        times = medians(functions, config.repeats, lambda what: progress(f"closest hit M={spheres}: {what}"))
+        ours = scene.intersect(origin, directions, need=("t", "index"))
+        t_ref, index_ref = baselines.numba_closest_hit(origin, directions, centers, radii)
+        rows.append({"spheres": spheres, "rays": config.camera_rays,
+                     "seconds": times, "ns_per_ray": {k: v / config.camera_rays * 1e9 for k, v in times.items()},
+                     "index_agreement": float(np.mean(ours.index == index_ref)),
+                     "hit_fraction": float(np.mean(index_ref >= 0))})
+    return rows
+
+
+def _mitsuba_accuracy(config, robust):
+    """First-hit error of Mitsuba and of our robust per regime (float32), on the same rays."""
+    rows = []
+    for regime in REGIMES:
+        sample = generate(regime, config.stress_rays, np.float32)
+        exact = exact_roots(*sample)
+        theirs = compare_first_hit(exact, mitsuba_peer.first_hit_distances(*sample))
+        ours = compare_first_hit(exact, first_hit(*robust(*sample)))
+        rows.append({"regime": regime, "mitsuba": theirs, "robust": ours})
+    return rows
+
+
+def _ratios(seconds, closest):
+    """The ratios issue 3 asks for, from this run: throughput ratios (>1: ours faster) and cost ratios."""
+    def at(method, backend, dtype):
+        return seconds[f"{method} [{backend}] {dtype}"]
+
+    robust32 = at("robust", "numba", "float32")
+    out = {"robust numba / hand-written numba stable, float32 (throughput)":
+               at(BASELINE_NUMBA, "baseline", "float32") / robust32,
+           "robust numba / sympy.lambdify textbook, float32 (throughput)":
+               at(BASELINE_LAMBDIFY, "baseline", "float32") / robust32}
+    for backend in contenders.BACKENDS:
+        for dtype in DTYPES:
+            out[f"robust / textbook cost, {backend} {dtype}"] = at("robust", backend, dtype) / at("textbook", backend,
+                                                                                                  dtype)
+    for row in closest:
+        s = row["seconds"]
+        out[f"closest hit M={row['spheres']}: ours / numba brute force (throughput)"] = (
+            s["numba brute force (hand-written)"] / s["ours t+index"])
+        out[f"closest hit M={row['spheres']}: hit-only / t query (cost)"] = s["ours hit only"] / s["ours t+index"]
+    return out
+
+
+def measure_all(config, quiet=False):
+    """The whole benchmark as a JSON-ready dict."""
+    missing = mitsuba_peer.unavailable()
+    all_entries = entries()
+    progress = Progress("bench", quiet=quiet).step
+    seconds = _throughput(all_entries, config, progress)
+    progress("error of every entry in every regime")
+    errors = _errors(all_entries, config)
+    points = {}
+    for e in all_entries:
+        points.setdefault(e.dtype, {})[e.name] = (seconds[e.name], errors[e.name]["max_ulp"])
+    front = set().union(*(pareto(p) for p in points.values()))
+    table = [{"name": e.name, "method": e.method, "backend": e.backend, "dtype": e.dtype,
+              "ns_per_ray": seconds[e.name] / config.rays * 1e9, "rays_per_s": config.rays / seconds[e.name],
+              "vs_numpy_textbook": seconds[f"{BASELINE_NUMPY} [baseline] {e.dtype}"] / seconds[e.name],
+              "pareto": e.name in front, **errors[e.name]} for e in all_entries]
+    closest = _closest_hit(config, progress, missing)
+    result = {"machine": machine.describe(), "config": config.__dict__, "throughput": table,
+              "ratios": _ratios(seconds, closest), "closest_hit": closest}
+    if missing is None:
+        progress("Mitsuba 3 first-hit accuracy, one sphere per ray")
+        robust = contenders.ours(("robust",), backend="numba")["robust"]
+        result["mitsuba"] = {"version": mitsuba_peer.version(), "accuracy": _mitsuba_accuracy(config, robust)}
+    else:
+        result["mitsuba"] = {"skipped": missing}
+    return result
+
+
+def run(*, quick=False, as_json=False, plot=None, markdown=None):
+    """The ``derivations bench`` command: measure, print (text or JSON), optionally write plot and report."""
+    from . import bench_report
+
+    result = measure_all(QUICK if quick else FULL, quiet=as_json)
+    if plot:
+        bench_report.plot(result, plot)
+    if markdown:
+        with open(markdown, "w", encoding="utf-8") as out:
+            out.write(bench_report.markdown(result, plot))
+    print(json.dumps(result, indent=2) if as_json else bench_report.text(result))
+    return 0

@@ -1,11 +1,13 @@
 """Stress regimes: reproducible, of the requested dtype, and really the geometry they are named after."""
 
+import json
 from fractions import Fraction
 
 import numpy as np
 import pytest
 
 from derivations.exact import exact_roots
+from derivations.accuracy import failures, format_matrix, format_table, measure
 from derivations.stress import REGIMES, generate
 
 N = 400
@@ -85,3 +87,41 @@ def test_bad_arguments_are_named():
         generate("ordinary", 10, np.float16)
     with pytest.raises(ValueError, match="n: expected a positive integer"):
         generate("ordinary", 0)
+
+
+def _exact_method(*rays):
+    exact = exact_roots(*rays)
+    return exact.t_near, exact.t_far
+
+
+def _textbook_method(o, d, c, r):
+    from derivations.baselines import numpy_textbook
+
+    return numpy_textbook(o, d, c, r)
+
+
+def test_measure_rows_and_failures_single_out_a_broken_robust():
+    rows = measure({"robust": _textbook_method, "exact": _exact_method}, regimes=("ordinary", "far_small"),
+                   dtypes=("float32",), rays=300, quiet=True)
+    assert [(r["regime"], r["method"]) for r in rows] == [("ordinary", "robust"), ("ordinary", "exact"),
+                                                          ("far_small", "robust"), ("far_small", "exact")]
+    exact_rows = [r for r in rows if r["method"] == "exact"]
+    assert all(r["t_near"]["max"] <= 0.5 and r["t_far"]["max"] <= 0.5 for r in exact_rows)
+    assert failures(rows, method="exact") == []
+    assert [r["regime"] for r in failures(rows)] == ["ordinary", "far_small"]  # textbook is ≫ 2 ULP there
+    assert "far_small" in format_table(rows) and "h" in format_matrix(rows).splitlines()[2]
+
+
+@pytest.mark.parametrize("robust, status", [(_exact_method, 0), (_textbook_method, 1)])
+def test_stress_command_exit_status_follows_robust(monkeypatch, capsys, robust, status):
+    from derivations import contenders
+    from derivations.cli import main
+
+    monkeypatch.setattr(contenders, "ours", lambda: {"robust": robust})
+    assert main(["stress", "--rays", "200", "--json"]) == status
+    data = json.loads(capsys.readouterr().out)
+    assert data["robust_within_bound"] is (status == 0)
+    assert {row["regime"] for row in data["rows"]} == set(REGIMES)
+    assert main(["stress", "--rays", "200"]) == status
+    out = capsys.readouterr().out
+    assert ("within its bound" if status == 0 else "breaks its bound") in out

@@ -9,6 +9,7 @@ c/q, with √Δ bracketed by ``math.isqrt`` to enough bits that both ends of the
 """
 
 import math
+from fractions import Fraction
 from dataclasses import dataclass
 
 import numpy as np
@@ -157,3 +158,15 @@ def exact_roots(origins, directions, centers, radii, *, dtype=None):
     near, near_res, far, far_res = (row.reshape(shape) for row in out)
     return ExactRoots(dtype, sign.reshape(shape), near, far,
                       np.where(np.isnan(near), np.nan, near_res), np.where(np.isnan(far), np.nan, far_res))
+
+
+def surface_distance(points, centers, radii):
+    """|‖p − c‖ − r| for float points, computed from the exact ‖p − c‖² − r² (float64 result, rows broadcast)."""
+    points, centers = np.broadcast_arrays(np.asarray(points, dtype=np.float64), np.asarray(centers, dtype=np.float64))
+    radii = np.broadcast_to(np.asarray(radii, dtype=np.float64), points.shape[:-1])
+    flat_p, flat_c, flat_r = points.reshape(-1, 3), centers.reshape(-1, 3), radii.ravel()
+    out = np.empty(len(flat_r))
+    for i, (p, c, r) in enumerate(zip(flat_p.tolist(), flat_c.tolist(), flat_r.tolist())):
+        excess = sum((Fraction(pi) - Fraction(ci)) ** 2 for pi, ci in zip(p, c)) - Fraction(r) ** 2
+        out[i] = abs(excess) / (math.sqrt(sum((pi - ci) ** 2 for pi, ci in zip(p, c))) + r)
+    return out.reshape(radii.shape)

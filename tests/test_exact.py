@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from derivations.exact import exact_roots
+from derivations.exact import exact_roots, surface_distance
 
 coordinate = st.floats(-1e3, 1e3, allow_nan=False, allow_infinity=False)
 vector = st.tuples(coordinate, coordinate, coordinate)
@@ -16,8 +16,9 @@ radius = st.floats(1e-3, 1e3)
 
 
 def _oracle(o, d, c, r, precision):
-    """The roots by 600-bit mpmath arithmetic, rounded to ``precision`` bits (None on a miss)."""
-    with mpmath.workprec(600):
+    """The roots by 6000-bit mpmath arithmetic (enough for subnormal and 1e3 in one ray), rounded to ``precision``
+    bits; None on a miss."""
+    with mpmath.workprec(6000):
         o, d, c = ([mpmath.mpf(float(x)) for x in v] for v in (o, d, c))
         r = mpmath.mpf(float(r))
         f = [o[i] - c[i] for i in range(3)]
@@ -122,3 +123,11 @@ def test_non_numeric_input_is_a_type_error():
         exact_roots([0, 0, 0], [1, 0, 0], [5, 0, 0], "one")
     with pytest.raises(TypeError, match="dtype: expected float32 or float64"):
         exact_roots([0, 0, 0], [1, 0, 0], [5, 0, 0], 1.0, dtype=np.float16)
+
+
+def test_surface_distance_is_exact_where_floats_cancel():
+    # p = (1 + 2**-40, 0, 0) on the unit sphere at the origin: distance 2**-40 (floats would give 0 or noise).
+    p = [1.0 + 2.0**-40, 0.0, 0.0]
+    assert surface_distance(p, [0.0, 0, 0], 1.0) == pytest.approx(2.0**-40, rel=1e-12)
+    far = surface_distance([[3.0, 4, 0], [0, 0, 1]], [0.0, 0, 0], [4.0, 1.0])
+    np.testing.assert_allclose(far, [1.0, 0.0])

@@ -131,3 +131,17 @@ def test_surface_distance_is_exact_where_floats_cancel():
     assert surface_distance(p, [0.0, 0, 0], 1.0) == pytest.approx(2.0**-40, rel=1e-12)
     far = surface_distance([[3.0, 4, 0], [0, 0, 1]], [0.0, 0, 0], [4.0, 1.0])
     np.testing.assert_allclose(far, [1.0, 0.0])
+
+
+@pytest.mark.parametrize("dtype, precision", [(np.float64, 53), (np.float32, 24)])
+def test_exact_matches_the_oracle_on_every_stress_regime(dtype, precision):
+    from derivations.stress import REGIMES, generate
+
+    for name in REGIMES:
+        rays = generate(name, 20, dtype, seed=7)
+        exact = exact_roots(*rays)
+        for i in range(20):
+            expected = _oracle(*(a[i] for a in rays), precision)
+            assert bool(exact.hit[i]) == (expected is not None), (name, i)
+            if expected is not None:
+                assert (float(exact.t_near[i]), float(exact.t_far[i])) == expected, (name, i)

@@ -206,11 +206,15 @@ class Kernel:
     unit: bool
     ops: int
     source: str
-    run: object
+    module: object
 
     def __call__(self, o, d, c, r):
         with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-            return self.run(o, d, c, r)
+            return self.module.loop(o, d, c, r)
+
+    def closest(self, o, d, centers, radii, t_min, t_max, hit_only):
+        """Closest hit of each ray over all spheres (Numba, need t_near and t_far): (t, index)."""
+        return self.module.closest(o, d, centers, radii, t_min, t_max, hit_only)
 
 
 def _loop_source(need, dtype, robust):
@@ -232,6 +236,62 @@ def _loop_source(need, dtype, robust):
         "    for i in range(o.shape[0]):",
         *body, *stores,
         f"    return ({outs},)",
+    ])
+
+
+def _closest_source(robust, unit):
+    """Closest hit over spheres: per-sphere f = o − c and c = ‖f‖² − r² hoisted when all rays share one origin;
+    a sphere whose nearest root cannot beat the best t (or whose far root is behind t_min) costs no square root."""
+    loads = ("W(o[k, 0]), W(o[k, 1]), W(o[k, 2]), dx, dy, dz, "
+             "W(centers[j, 0]), W(centers[j, 1]), W(centers[j, 2]), W(radii[j])")
+    pair = ([f"            res = fast({loads})", "            if not res[2]:",
+             f"                res = precise({loads})"] if robust else [f"            res = scalar({loads})"])
+    return "\n".join([
+        "@numba.njit(cache=True, error_model='numpy')",
+        "def closest(o, d, centers, radii, t_min, t_max, hit_only):",
+        "    n, m = d.shape[0], centers.shape[0]",
+        "    shared = o.shape[0] == 1",
+        "    best_t = np.full(n, np.inf, T)",
+        "    index = np.full(n, -1, np.int64)",
+        "    F = np.empty((m, 4), W)",
+        "    if shared:",
+        "        for j in range(m):",
+        "            for q in range(3):",
+        "                F[j, q] = W(o[0, q]) - W(centers[j, q])",
+        "            F[j, 3] = F[j, 0] * F[j, 0] + F[j, 1] * F[j, 1] + F[j, 2] * F[j, 2] - W(radii[j]) * W(radii[j])",
+        "    lo, hi = W(t_min), W(t_max)",
+        "    for i in range(n):",
+        "        k = 0 if shared else i",
+        "        dx, dy, dz = W(d[i, 0]), W(d[i, 1]), W(d[i, 2])",
+        "        a = W(1.0)" if unit else "        a = dx * dx + dy * dy + dz * dz",
+        "        best = hi",
+        "        for j in range(m):",
+        "            if shared:",
+        "                fx, fy, fz, C = F[j, 0], F[j, 1], F[j, 2], F[j, 3]",
+        "            else:",
+        "                fx, fy, fz = W(o[k, 0]) - W(centers[j, 0]), W(o[k, 1]) - W(centers[j, 1]), W(o[k, 2]) - W(centers[j, 2])",
+        "                C = fx * fx + fy * fy + fz * fz - W(radii[j]) * W(radii[j])",
+        "            h = dx * fx + dy * fy + dz * fz",
+        "            disc = h * h - a * C",
+        "            if disc < 0:",
+        "                continue",
+        "            g = -h - a * best",
+        "            if g > 0 and g * g > disc:",
+        "                continue",
+        "            g = a * lo + h",
+        "            if g > 0 and g * g > disc:",
+        "                continue",
+        "            if hit_only:",
+        "                index[i] = j",
+        "                break",
+        *pair,
+        "            t = res[0] if res[0] >= lo else res[1]",
+        "            if t >= lo and t <= best and (index[i] < 0 or t < best):",
+        "                best = t",
+        "                index[i] = j",
+        "        if index[i] >= 0 and not hit_only:",
+        "            best_t[i] = best",
+        "    return best_t, index",
     ])
 
 
@@ -266,8 +326,18 @@ def _numba_kernel(method, need, unit, dtype):
                  "@jit\n" + _precise_source("precise", need, unit)]
     else:
         parts = ["@jit\n" + _scalar_source("scalar", specialised(method, need, unit).values())]
-    source = "\n".join(header) + "\n\n" + "\n\n\n".join(parts) + "\n\n\n" + _loop_source(need, dtype, method == "robust") + "\n"
-    return source, _module(source).loop
+    loops = [_loop_source(need, dtype, method == "robust")]
+    if need == ("t_near", "t_far"):
+        loops.append(_closest_source(method == "robust", unit))
+    source = "\n".join(header) + "\n\n" + "\n\n\n".join(parts + loops) + "\n"
+    return source, _module(source)
+
+
+@dataclass(frozen=True)
+class _Loop:
+    """The NumPy backend's stand-in for a generated module: ``loop`` is the whole-array function."""
+
+    loop: object
 
 
 def _numpy_kernel(method, need, unit, dtype):
@@ -281,7 +351,7 @@ def _numpy_kernel(method, need, unit, dtype):
         def run(o, d, c, r):
             return tuple(np.asarray(x, np.bool_ if n == "hit" else dtype) for x, n in zip(function(*o.T, *d.T, *c.T, r), need))
 
-        return "lambdify(cse=True)", run
+        return "lambdify(cse=True)", _Loop(run)
     fast_source = _fast_source("fast", need, unit, dtype).replace("math.sqrt", "np.sqrt")
     namespace = {"np": np, "W": np.float64, "T": np.dtype(dtype).type, "pick": pick, **eft.NUMPY}
     fast_source = _vectorise(fast_source)
@@ -299,7 +369,7 @@ def _numpy_kernel(method, need, unit, dtype):
                 out[redo] = value
         return tuple(np.asarray(x, np.bool_ if n == "hit" else dtype) for x, n in zip(result, need))
 
-    return fast_source + "\n\n" + precise_source, run
+    return fast_source + "\n\n" + precise_source, _Loop(run)
 
 
 def pick(condition, x, y):
@@ -345,5 +415,5 @@ def kernel(method="robust", backend="numba", dtype="float64", need=("t_near", "t
         raise TypeError(f"dtype: expected float32 or float64, got {dtype}")
     need = _need(need)
     build = _numba_kernel if backend == "numba" else _numpy_kernel
-    source, run = build(method, need, bool(unit), dtype)
-    return Kernel(method, backend, dtype, need, bool(unit), count_ops(method, need, unit), source, run)
+    source, module = build(method, need, bool(unit), dtype)
+    return Kernel(method, backend, dtype, need, bool(unit), count_ops(method, need, unit), source, module)

@@ -1,0 +1,131 @@
+"""The public numeric API: ``roots()`` of rays against spheres, and ``Scene(...).intersect()`` for closest hits.
+
+Inputs are validated (shape, length, finiteness, zero directions, radii, dtype) with errors that name the
+argument; float32 stays float32, float64 stays float64, integers become float64. The work is done by the
+generated kernels (kernels.py).
+"""
+
+from math import inf
+from typing import NamedTuple
+
+import numpy as np
+
+from .formulations import METHODS
+
+FIELDS = ("hit", "t", "index", "point", "normal")
+
+
+class Hits(NamedTuple):
+    """Closest hit per ray; a field not asked for in ``need`` is None."""
+
+    hit: object
+    t: object
+    index: object
+    point: object
+    normal: object
+
+
+def _float(name, value):
+    """value as a float array: float32/float64 kept, integers and bools to float64, anything else a TypeError."""
+    array = np.asarray(value)
+    if array.dtype.kind in "iub":
+        return array.astype(np.float64)
+    if array.dtype not in (np.float32, np.float64):
+        raise TypeError(f"{name}: expected a float32, float64 or integer array, got dtype {array.dtype}")
+    if not np.all(np.isfinite(array)):
+        raise ValueError(f"{name}: expected finite values, got NaN or infinity")
+    return array
+
+
+def _vectors(name, value):
+    """An (..., 3) array of vectors."""
+    array = _float(name, value)
+    if array.ndim == 0 or array.shape[-1] != 3:
+        raise ValueError(f"{name}: expected shape (..., 3) (3-vectors), got shape {array.shape}")
+    return array
+
+
+def _radii(value, name="radii"):
+    array = _float(name, value)
+    if np.any(array <= 0):
+        raise ValueError(f"{name}: expected radii > 0, got {array[array <= 0].ravel()[0]!r}")
+    return array
+
+
+def _directions(value):
+    array = _vectors("directions", value)
+    if np.any(np.all(array == 0, axis=-1)):
+        raise ValueError("directions: expected nonzero vectors, got a zero-length direction")
+    return array
+
+
+def _method(method):
+    if method not in METHODS:
+        raise ValueError(f"method: expected one of {', '.join(METHODS)}, got {method!r}")
+    return method
+
+
+def _dtype(*arrays):
+    """The common float type: float64 if any input is float64, else float32."""
+    return np.result_type(*(a.dtype for a in arrays)).name
+
+
+def roots(origins, directions, centers, radii, *, method="robust"):
+    """(t_near, t_far) of the rays o + t d on the spheres ‖p − c‖ = r, broadcast; NaN where the line misses."""
+    from .kernels import kernel
+
+    o, d, c, r = _vectors("origins", origins), _directions(directions), _vectors("centers", centers), _radii(radii)
+    dtype = _dtype(o, d, c, r)
+    try:
+        shape = np.broadcast_shapes(o.shape[:-1], d.shape[:-1], c.shape[:-1], r.shape)
+    except ValueError:
+        raise ValueError(f"origins, directions, centers, radii: shapes {o.shape}, {d.shape}, {c.shape}, {r.shape} "
+                         "do not broadcast (vectors (..., 3), radii (...))") from None
+    flat = [np.broadcast_to(x.astype(dtype, copy=False), (*shape, 3)).reshape(-1, 3) for x in (o, d, c)]
+    radius = np.broadcast_to(r.astype(dtype, copy=False), shape).reshape(-1)
+    t_near, t_far = kernel(_method(method), "numba", dtype, ("t_near", "t_far"))(*flat, radius)
+    return t_near.reshape(shape), t_far.reshape(shape)
+
+
+class Scene:
+    """Spheres (centers (M, 3), radii (M,)) to intersect rays with, closest hit first."""
+
+    def __init__(self, centers, radii):
+        centers, radii = _vectors("centers", centers), _radii(radii)
+        if centers.ndim != 2 or radii.ndim != 1 or len(centers) != len(radii) or not len(radii):
+            raise ValueError(f"centers, radii: expected shapes (M, 3) and (M,) with M ≥ 1, got {centers.shape} and {radii.shape}")
+        self.centers, self.radii = centers, radii
+
+    def intersect(self, origins, directions, *, need=("t", "index"), t_min=0.0, t_max=inf, method="robust"):
+        """The closest hit in [t_min, t_max] per ray; origins (3,) shared by all rays or (N, 3)."""
+        from .kernels import kernel
+
+        need = (need,) if isinstance(need, str) else tuple(need)
+        if not need or any(n not in FIELDS for n in need):
+            raise ValueError(f"need: expected a non-empty subset of {', '.join(FIELDS)}, got {need!r}")
+        o, d = _vectors("origins", origins), _directions(directions)
+        if d.ndim != 2:
+            raise ValueError(f"directions: expected shape (N, 3), got {d.shape}")
+        if o.ndim == 1:
+            o = o[None, :]
+        if o.ndim != 2 or len(o) not in (1, len(d)):
+            raise ValueError(f"origins: expected shape (3,) or ({len(d)}, 3) to match directions, got {np.shape(origins)}")
+        if not (np.isfinite(t_min) and t_max >= t_min and not np.isnan(t_max)):
+            raise ValueError(f"t_min, t_max: expected finite t_min ≤ t_max, got {t_min!r}, {t_max!r}")
+        dtype = _dtype(o, d, self.centers, self.radii)
+        o, d = o.astype(dtype, copy=False), d.astype(dtype, copy=False)
+        centers, radii = self.centers.astype(dtype, copy=False), self.radii.astype(dtype, copy=False)
+        hit_only = set(need) <= {"hit"}
+        run = kernel(_method(method), "numba", dtype, ("t_near", "t_far"))
+        with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+            t, index = run.closest(o, d, centers, radii, float(t_min), float(t_max), hit_only)
+        hit = index >= 0
+        fields = {"hit": hit, "t": t, "index": index}
+        if {"point", "normal"} & set(need):
+            with np.errstate(invalid="ignore", over="ignore"):
+                point = np.where(hit[:, None], o + np.where(hit, t, 0)[:, None] * d, np.nan)
+            fields["point"] = point.astype(dtype)
+            if "normal" in need:
+                safe = np.maximum(index, 0)
+                fields["normal"] = np.where(hit[:, None], (point - centers[safe]) / radii[safe, None], np.nan).astype(dtype)
+        return Hits(*(fields[name] if name in need else None for name in FIELDS))

@@ -5,16 +5,24 @@ Each contender is a callable (origins, directions, centers, radii) -> (t_near, t
 
 from functools import partial
 
-METHODS = ("textbook", "half_b", "seed", "stable", "robust")
-BACKENDS = ("numpy", "numba")
+from .formulations import METHODS
+from .kernels import BACKENDS
+
+
+def _kernel_call(method, backend, origins, directions, centers, radii):
+    """One generated kernel on (N, 3)/(N,) arrays of one dtype, without roots()'s validation and broadcasting."""
+    from .kernels import kernel
+
+    return kernel(method, backend, origins.dtype.name)(origins, directions, centers, radii)
 
 
 def ours(methods=METHODS, backend=None):
-    """Our generated kernels through the public ``roots()``, one per method, by method name (default backend)."""
-    from .scene import roots
+    """Our methods by name: through the public ``roots()`` (backend None), or one backend's kernels directly."""
+    if backend is None:
+        from .scene import roots
 
-    options = {} if backend is None else {"backend": backend}
-    return {method: partial(roots, method=method, **options) for method in methods}
+        return {method: partial(roots, method=method) for method in methods}
+    return {method: partial(_kernel_call, method, backend) for method in methods}
 
 
 def baselines():

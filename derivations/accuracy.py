@@ -6,7 +6,7 @@ import time
 import numpy as np
 
 from .exact import exact_roots
-from .metrics import ROBUST_BOUND_ULPS, compare, max_ulp, within_bound
+from .metrics import ROBUST_BOUND_ULPS, compare, compare_first_hit, max_ulp, within_bound
 from .stress import REGIMES, generate
 
 DTYPES = ("float32", "float64")
@@ -48,9 +48,30 @@ def measure(methods, *, regimes=tuple(REGIMES), dtypes=DTYPES, rays=10_000, seed
     return rows
 
 
-def failures(rows, method="robust", ulps=ROBUST_BOUND_ULPS):
-    """The rows of ``method`` that break its bound (≤ ulps, no hit/miss, sign or NaN/inf errors)."""
-    return [row for row in rows if row["method"] == method and not within_bound(row, ulps)]
+def measure_closest(*, method="robust", regimes=tuple(REGIMES), dtypes=DTYPES, rays=1_000, seed=0, quiet=False):
+    """Rows {regime, dtype, method: "<method> closest hit", **first-hit metrics} from ``Scene.intersect``.
+
+    Each ray is intersected with its own one-sphere Scene (t_min = 0), so the rays are the stress regimes' own and
+    the answer is compared with the exact first root ≥ 0.
+    """
+    from .scene import Scene
+
+    progress = Progress("closest hit", len(regimes) * len(dtypes), quiet)
+    rows = []
+    for dtype in dtypes:
+        for regime in regimes:
+            progress.step(f"{regime} {dtype}: Scene.intersect of {rays} rays, one sphere each")
+            o, d, c, r = generate(regime, rays, np.dtype(dtype), seed)
+            t = np.array([Scene(c[i:i + 1], r[i:i + 1]).intersect(o[i], d[i:i + 1], need=("t",), method=method).t[0]
+                          for i in range(rays)])
+            rows.append({"regime": regime, "dtype": dtype, "method": f"{method} closest hit",
+                         **compare_first_hit(exact_roots(o, d, c, r), t)})
+    return rows
+
+
+def failures(rows, methods=("robust", "robust closest hit"), ulps=ROBUST_BOUND_ULPS):
+    """The rows of ``methods`` that break robust's bound (≤ ulps, no hit/miss, sign or NaN/inf errors)."""
+    return [row for row in rows if row["method"] in methods and not within_bound(row, ulps)]
 
 
 def _number(value):
@@ -61,14 +82,17 @@ def _number(value):
 
 
 def format_table(rows):
-    """The long table: one line per regime × dtype × method, median/p99/max ULP of both roots and the counts."""
+    """The long table: one line per regime × dtype × method, median/p99/max ULP of both roots and the counts.
+
+    A closest-hit row has one root, the first ≥ 0: its figures stand in the near columns.
+    """
     header = ("regime", "dtype", "method", "near med", "p99", "max", "far med", "p99", "max",
               "hit/miss", "sign", "nan/inf")
     lines = [header]
     for row in rows:
-        near, far = row["t_near"], row["t_far"]
+        near, far = (row["t_near"], row["t_far"]) if "t_near" in row else (row["t_first"], {})
         lines.append((row["regime"], row["dtype"], row["method"],
-                      *(_number(s[k]) for s in (near, far) for k in ("median", "p99", "max")),
+                      *(_number(s.get(k)) for s in (near, far) for k in ("median", "p99", "max")),
                       str(row["disagreements"]), str(row["sign_errors"]), str(row["nonfinite"])))
     widths = [max(len(line[i]) for line in lines) for i in range(len(header))]
     return "\n".join("  ".join(cell.ljust(w) if i < 3 else cell.rjust(w) for i, (cell, w) in

@@ -50,21 +50,22 @@ def _add_render(commands):
 
 
 def _stress(args):
-    from .accuracy import failures, format_matrix, format_table, measure
-    from .contenders import ours
+    from . import contenders
+    from .accuracy import failures, format_matrix, format_table, measure, measure_closest
     from .metrics import ROBUST_BOUND_ULPS
 
-    rows = measure(ours(), rays=args.rays, seed=args.seed, quiet=args.json)
-    broken = failures(rows)
+    rows = measure(contenders.ours(), rays=args.rays, seed=args.seed)
+    closest = measure_closest(rays=args.closest_rays, seed=args.seed) if args.closest_rays else []
+    broken = failures(rows + closest)
     if args.json:
         print(json.dumps({"bound_ulps": ROBUST_BOUND_ULPS, "robust_within_bound": not broken, "rays": args.rays,
-                          "seed": args.seed, "rows": rows}, indent=2))
+                          "closest_rays": args.closest_rays, "seed": args.seed, "rows": rows + closest}, indent=2))
         return 1 if broken else 0
-    print(format_table(rows), end="\n\n")
+    print(format_table(rows + closest), end="\n\n")
     print("max ULP over both roots (h: hit/miss disagreements, s: sign errors, n: NaN/inf where a root exists)")
-    print(format_matrix(rows), end="\n\n")
+    print(format_matrix(rows + closest), end="\n\n")
     if broken:
-        where = ", ".join(f"{row['regime']} {row['dtype']}" for row in broken)
+        where = ", ".join(f"{row['method']} {row['regime']} {row['dtype']}" for row in broken)
         print(f"robust breaks its bound (≤ {ROBUST_BOUND_ULPS:g} ULP, no hit/miss, sign or NaN/inf errors) in: {where}")
         return 1
     print(f"robust is within its bound (≤ {ROBUST_BOUND_ULPS:g} ULP, no hit/miss, sign or NaN/inf errors) "
@@ -83,6 +84,8 @@ def _add_stress(commands):
     stress = commands.add_parser("stress", help="error of every method in every stress regime, against exact roots")
     stress.add_argument("--json", action="store_true", help="machine-readable rows")
     stress.add_argument("--rays", type=_positive_int, default=10_000, help="rays per regime and dtype (10000)")
+    stress.add_argument("--closest-rays", type=int, default=1_000, metavar="N",
+                        help="rays per regime and dtype for robust's Scene.intersect closest hit (1000; 0: skip)")
     stress.add_argument("--seed", type=int, default=0, help="seed of the regimes (0)")
     stress.set_defaults(run=_stress)
 

@@ -45,8 +45,9 @@ def compare(exact, t_near, t_far):
 
 
 def max_ulp(metrics):
-    """The larger of the t_near and t_far max ULP errors (0 when nothing was comparable)."""
-    values = [metrics[k]["max"] for k in ("t_near", "t_far") if metrics[k]["max"] is not None]
+    """The largest max ULP error over the roots in metrics (t_near, t_far or t_first; 0 if none comparable)."""
+    values = [metrics[k]["max"] for k in ("t_near", "t_far", "t_first")
+              if k in metrics and metrics[k]["max"] is not None]
     return max(values, default=0.0)
 
 
@@ -72,5 +73,6 @@ def compare_first_hit(exact, t):
     errors = ulp_error(t, truth, residual, exact.dtype)
     normal = is_normal(truth, exact.dtype)
     return {"rays": int(t.size), "hits": int(np.count_nonzero(np.isfinite(truth))),
-            "disagreements": int(np.count_nonzero(np.isfinite(t) != np.isfinite(truth))),
-            "t_first": _summary(np.where(normal, errors, np.nan))}
+            "disagreements": int(np.count_nonzero(np.isinf(t) != np.isinf(truth))),
+            "t_first": _summary(np.where(normal, errors, np.nan)),
+            "sign_errors": int(np.count_nonzero(t < 0)), "nonfinite": int(np.count_nonzero(np.isnan(t)))}

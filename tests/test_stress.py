@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from derivations.exact import exact_roots
-from derivations.accuracy import failures, format_matrix, format_table, measure
+from derivations.accuracy import failures, format_matrix, format_table, measure, measure_closest
 from derivations.stress import REGIMES, generate
 
 N = 400
@@ -118,10 +118,20 @@ def test_stress_command_exit_status_follows_robust(monkeypatch, capsys, robust, 
     from derivations.cli import main
 
     monkeypatch.setattr(contenders, "ours", lambda: {"robust": robust})
-    assert main(["stress", "--rays", "200", "--json"]) == status
+    assert main(["stress", "--rays", "200", "--closest-rays", "0", "--json"]) == status
     data = json.loads(capsys.readouterr().out)
     assert data["robust_within_bound"] is (status == 0)
     assert {row["regime"] for row in data["rows"]} == set(REGIMES)
-    assert main(["stress", "--rays", "200"]) == status
+    assert main(["stress", "--rays", "200", "--closest-rays", "0"]) == status
     out = capsys.readouterr().out
     assert ("within its bound" if status == 0 else "breaks its bound") in out
+
+
+def test_closest_hit_rows_compare_scene_intersect_with_the_exact_first_root():
+    rows = measure_closest(regimes=("ordinary", "inside"), dtypes=("float64",), rays=100, quiet=True)
+    assert [(r["regime"], r["method"]) for r in rows] == [("ordinary", "robust closest hit"),
+                                                          ("inside", "robust closest hit")]
+    inside = rows[1]
+    assert inside["hits"] == inside["rays"] == 100  # from inside, the far root is always ahead
+    assert inside["t_first"]["max"] is not None and "t_near" not in inside
+    assert "robust closest hit" in format_table(rows)

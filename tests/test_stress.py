@@ -107,7 +107,7 @@ def test_measure_rows_and_failures_single_out_a_broken_robust():
                                                           ("far_small", "robust"), ("far_small", "exact")]
     exact_rows = [r for r in rows if r["method"] == "exact"]
     assert all(r["t_near"]["max"] <= 0.5 and r["t_far"]["max"] <= 0.5 for r in exact_rows)
-    assert failures(rows, method="exact") == []
+    assert failures(rows, methods=("exact",)) == []
     assert [r["regime"] for r in failures(rows)] == ["ordinary", "far_small"]  # textbook is ≫ 2 ULP there
     assert "far_small" in format_table(rows) and "h" in format_matrix(rows).splitlines()[2]
 

@@ -11,7 +11,7 @@ from functools import partial
 import numpy as np
 
 from . import baselines, contenders, machine, mitsuba_peer
-from .accuracy import DTYPES, Progress, measure
+from .accuracy import DTYPES, Progress, measure, measure_closest
 from .exact import exact_roots
 from .metrics import compare_first_hit, first_hit, max_ulp
 from .stress import REGIMES, generate
@@ -78,18 +78,20 @@ def _throughput(all_entries, config, progress):
 
 
 def _errors(all_entries, config):
-    """Max ULP (both roots, every regime) and the worst rows' counts of each entry, by name."""
-    out = {}
+    """Max ULP (both roots, every regime) and the summed counts of each entry by name, and all the stress rows."""
+    rows = []
     for dtype in DTYPES:
         chosen = {e.name: e.function for e in all_entries if e.dtype == dtype}
-        for row in measure(chosen, dtypes=(dtype,), rays=config.stress_rays):
-            mine = out.setdefault(row["method"], {"max_ulp": 0.0, "worst_regime": None, "disagreements": 0,
-                                                  "sign_errors": 0, "nonfinite": 0})
-            if max_ulp(row) >= mine["max_ulp"]:
-                mine["max_ulp"], mine["worst_regime"] = max_ulp(row), row["regime"]
-            for key in ("disagreements", "sign_errors", "nonfinite"):
-                mine[key] += row[key]
-    return out
+        rows += measure(chosen, dtypes=(dtype,), rays=config.stress_rays)
+    out = {}
+    for row in rows:
+        mine = out.setdefault(row["method"], {"max_ulp": 0.0, "worst_regime": None, "disagreements": 0,
+                                              "sign_errors": 0, "nonfinite": 0})
+        if max_ulp(row) >= mine["max_ulp"]:
+            mine["max_ulp"], mine["worst_regime"] = max_ulp(row), row["regime"]
+        for key in ("disagreements", "sign_errors", "nonfinite"):
+            mine[key] += row[key]
+    return out, rows
 
 
 def _camera(rays, spheres, dtype, seed=0):
@@ -176,7 +178,7 @@ def measure_all(config, quiet=False):
     progress = Progress("bench", quiet=quiet).step
     seconds = _throughput(all_entries, config, progress)
     progress("error of every entry in every regime")
-    errors = _errors(all_entries, config)
+    errors, stress_rows = _errors(all_entries, config)
     points = {}
     for e in all_entries:
         points.setdefault(e.dtype, {})[e.name] = (seconds[e.name], errors[e.name]["max_ulp"])
@@ -186,8 +188,12 @@ def measure_all(config, quiet=False):
               "vs_numpy_textbook": seconds[f"{BASELINE_NUMPY} [baseline] {e.dtype}"] / seconds[e.name],
               "pareto": e.name in front, **errors[e.name]} for e in all_entries]
     closest = _closest_hit(config, progress, missing)
+    shown = {e.name: e.method for e in all_entries if e.backend in ("numba", "baseline")}
+    stress = [{**row, "method": shown[row["method"]]} for row in stress_rows if row["method"] in shown]
+    progress("robust's closest hit (Scene.intersect) in every regime")
+    stress += measure_closest(rays=config.stress_rays)
     result = {"machine": machine.describe(), "config": config.__dict__, "throughput": table,
-              "ratios": _ratios(seconds, closest), "closest_hit": closest}
+              "ratios": _ratios(seconds, closest), "closest_hit": closest, "stress": stress}
     if missing is None:
         progress("Mitsuba 3 first-hit accuracy, one sphere per ray")
         robust = contenders.ours(("robust",), backend="numba")["robust"]

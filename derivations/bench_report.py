@@ -2,6 +2,8 @@
 
 import os
 
+from .accuracy import format_matrix
+
 REGENERATE = "derivations bench --markdown docs/benchmarks.md --plot docs/benchmarks.png"
 
 
@@ -71,7 +73,8 @@ def text(result):
              f"roots of {result['config']['rays']} rays (one sphere each), median of {result['config']['repeats']} "
              f"interleaved repeats; max ULP over every stress regime ({result['config']['stress_rays']} rays each)",
              _plain(_rows(result)), "", "ratios from this run:", *("  " + line for line in _ratio_lines(result)),
-             "", "closest hit from one camera origin (float32):", _plain(_closest_rows(result)), ""]
+             "", "closest hit from one camera origin (float32):", _plain(_closest_rows(result)), "",
+             "max ULP per regime (Numba backend, baselines, robust closest hit):", format_matrix(result["stress"]), ""]
     if "skipped" in result["mitsuba"]:
         parts.append(result["mitsuba"]["skipped"])
     else:
@@ -97,6 +100,12 @@ def markdown(result, plot_path=None):
            "", _markdown_table(_rows(result)), ""]
     if plot_path:
         out += [f"![ns per ray against max ULP error]({os.path.basename(plot_path)})", ""]
+    out += ["## Where each method fails", "",
+            "Max ULP over both roots per regime and dtype (our methods on the Numba backend, the hand-written "
+            "baselines, and robust's `Scene.intersect` closest hit against the exact first root ≥ 0). "
+            "Flags count rays: h hit/miss disagreements with the exact discriminant sign, s sign errors, "
+            "n NaN/inf where a finite root exists. `derivations stress` prints the full table (median, p99, max of "
+            "each root).", "", "```", format_matrix(result["stress"]), "```", ""]
     out += ["## Ratios asked for by issue 3 (this run)", "", *(f"- {line}" for line in _ratio_lines(result)), "",
             "## Closest hit from one camera origin (float32)", "", _markdown_table(_closest_rows(result)), ""]
     if "skipped" in result["mitsuba"]:
@@ -114,6 +123,13 @@ def plot(result, path):
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.lines import Line2D
+
+    legend = [Line2D([], [], color="tab:green", label="Pareto front"),
+              *(Line2D([], [], color=colour, marker=marker, linestyle="", label=label) for colour, marker, label in (
+                  ("tab:red", "o", "robust (numba)"), ("tab:red", "s", "robust (numpy)"),
+                  ("tab:blue", "o", "other methods (numba)"), ("tab:blue", "s", "other methods (numpy)"),
+                  ("tab:gray", "o", "hand-written baselines")))]
 
     dtypes = list(dict.fromkeys(row["dtype"] for row in result["throughput"]))
     figure, axes = plt.subplots(1, len(dtypes), figsize=(7 * len(dtypes), 5.5), squeeze=False)
@@ -136,7 +152,7 @@ def plot(result, path):
         ax.set_ylabel("time per ray (ns, log)")
         ax.set_title(f"{dtype}: lower left is better")
         ax.grid(True, which="both", alpha=0.3)
-        ax.legend(loc="upper right")
+        ax.legend(handles=legend, loc="upper right", fontsize=8)
     figure.tight_layout()
     figure.savefig(path, dpi=110)
     plt.close(figure)

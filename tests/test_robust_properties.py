@@ -53,7 +53,7 @@ def rays(draw):
         o = c + (r + draw(st.floats(1e-2, 1))) * n
         d = _unit(-draw(st.floats(0, 1)) * n + side)
     else:
-        distance = r * (draw(st.floats(1e2, 1e7)) if kind == "far" else draw(st.floats(1.5, 50)))
+        distance = r * (10.0 ** draw(st.floats(2, 8)) if kind == "far" else draw(st.floats(1.5, 50)))
         o = c + distance * n
         gap = 1 + draw(st.sampled_from((-1, 1))) * draw(st.floats(-7, -1).map(lambda e: 10.0**e)) \
             if kind == "grazing" else draw(st.floats(0, 1.3))

@@ -149,7 +149,10 @@ def _precise_source(name, need, unit):
     fixed = {fm.a: sp.S.One} if unit else {}
     printer = _DDPrinter(s for s, _ in form.assignments)
     lines = [f"def {name}({', '.join(map(str, ARGS))}):"]
-    for symbol, value in form.assignments:
+    assignments = list(form.assignments)
+    if need == ("hit",):  # the sign of the discriminant: nothing after it, no square root
+        assignments = assignments[:[s for s, _ in assignments].index(fm.discriminant) + 1]
+    for symbol, value in assignments:
         lines.append(f"    {symbol} = {printer(fixed.get(symbol, value))}")
     outputs = []
     for n in need:

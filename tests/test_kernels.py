@@ -1,0 +1,98 @@
+"""Generated kernels agree with exact roots; specialised kernels agree with the general one; op counts shrink."""
+
+from fractions import Fraction
+
+import numpy as np
+import pytest
+
+from derivations import kernels
+from derivations.exact import exact_roots
+from derivations.formulations import METHODS
+
+
+def _rays(n, dtype, seed=0):
+    """Ordinary rays at spheres a few radii away, about half of them hitting."""
+    rng = np.random.default_rng(seed)
+    c = rng.uniform(-5, 5, (n, 3))
+    r = rng.uniform(0.5, 2, n)
+    o = c + rng.uniform(2, 6, n)[:, None] * r[:, None] * _unit(rng, n)
+    d = (c + 1.5 * r[:, None] * _unit(rng, n)) - o
+    return [x.astype(dtype) for x in (o, d, c, r)]
+
+
+def _unit(rng, n):
+    v = rng.normal(size=(n, 3))
+    return v / np.linalg.norm(v, axis=1, keepdims=True)
+
+
+@pytest.mark.parametrize("backend", kernels.BACKENDS)
+@pytest.mark.parametrize("dtype", ["float32", "float64"])
+@pytest.mark.parametrize("method", METHODS)
+def test_every_method_agrees_with_exact_roots(method, backend, dtype):
+    o, d, c, r = _rays(200, dtype)
+    exact = exact_roots(o, d, c, r)
+    hit, t_near, t_far = kernels.kernel(method, backend, dtype, ("hit", "t_near", "t_far"))(o, d, c, r)
+    assert t_near.dtype == dtype and hit.dtype == bool
+    assert np.array_equal(hit, exact.hit)
+    near, far = exact.ulp_error(t_near, t_far)
+    limit = 2.0 if method == "robust" else (1e4 if dtype == "float32" else 1e6)
+    assert np.nanmax(near) <= limit and np.nanmax(far) <= limit
+    assert np.array_equal(np.isnan(t_near), ~exact.hit)
+
+
+def test_robust_on_an_origin_on_the_surface_against_fractions():
+    # c = 0, r = 1, origin (1, 0, 0) + tiny: one root is tiny, fixed only by exact arithmetic.
+    o = np.array([[1.0 + 2.0**-40, 0.0, 0.0]])
+    d = np.array([[-1.0, 1e-3, 0.0]])
+    c, r = np.zeros((1, 3)), np.ones(1)
+    t_near, t_far = kernels.kernel("robust", "numba", "float64")(o, d, c, r)
+    f = [Fraction(x) for x in o[0]]
+    dd = [Fraction(x) for x in d[0]]
+    a = sum(x * x for x in dd)
+    h = sum(x * y for x, y in zip(dd, f))
+    C = sum(x * x for x in f) - 1
+    # the small root is C / q with q = −(h + √Δ) (h < 0 here: the root near 0 is c/q's partner);
+    # check the residual of the quadratic at the computed root instead of a square root of a Fraction
+    for t in (t_near[0], t_far[0]):
+        T = Fraction(t)
+        residual = a * T * T + 2 * h * T + C
+        slope = abs(2 * a * T + 2 * h)
+        assert abs(residual) / slope <= 2 * Fraction(np.spacing(abs(t)))
+
+
+def test_specialised_kernels_match_the_general_one():
+    o, d, c, r = _rays(300, "float64", seed=3)
+    d = d / np.linalg.norm(d, axis=1, keepdims=True)
+    for method in METHODS:
+        hit, t_near, t_far = kernels.kernel(method, "numba", "float64", ("hit", "t_near", "t_far"))(o, d, c, r)
+        (hit_only,) = kernels.kernel(method, "numba", "float64", ("hit",))(o, d, c, r)
+        (near_only,) = kernels.kernel(method, "numba", "float64", ("t_near",))(o, d, c, r)
+        unit_near, unit_far = kernels.kernel(method, "numba", "float64", ("t_near", "t_far"), unit=True)(o, d, c, r)
+        assert np.array_equal(hit_only, hit)
+        np.testing.assert_allclose(near_only, t_near, rtol=1e-12)  # cse may order the roundings differently
+        np.testing.assert_allclose(unit_near, t_near, rtol=1e-12)
+        np.testing.assert_allclose(unit_far, t_far, rtol=1e-12)
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_op_counts_shrink_with_what_is_skipped(method):
+    full = kernels.count_ops(method, ("t_near", "t_far"))
+    assert kernels.count_ops(method, ("hit",)) < full
+    assert kernels.count_ops(method, ("t_near", "t_far"), unit=True) < full
+    assert kernels.count_ops(method, ("t_near",)) <= full
+
+
+@pytest.mark.parametrize("method", ["textbook", "half_b", "stable", "robust"])
+def test_hit_only_code_has_no_square_root(method):
+    source = kernels.kernel(method, "numba", "float32", ("hit",)).source
+    scalar = source[source.index("@jit"):source.index("def loop")]
+    assert "sqrt" not in scalar
+
+
+def test_bad_requests_are_clear_errors():
+    with pytest.raises(ValueError, match="need: expected"):
+        kernels.kernel("stable", "numba", "float64", ("normal",))
+    with pytest.raises(ValueError, match="backend: expected"):
+        kernels.kernel("stable", "cuda", "float64")
+    with pytest.raises(TypeError, match="dtype: expected"):
+        kernels.kernel("stable", "numba", "int32")

@@ -32,3 +32,65 @@ def test_camera_rays_are_tilted_unit_and_see_the_spheres():
 
     _, index = numba_closest_hit(origin, directions, centers, radii)
     assert 0.05 < np.mean(index >= 0) < 0.95 and len(set(index[index >= 0])) > 8
+
+
+TINY = bench.Config(rays=2_000, repeats=1, stress_rays=30, camera_rays=2_000, spheres=(1, 4))
+
+
+@pytest.fixture(scope="module")
+def tiny_result():
+    return bench.measure_all(TINY, quiet=True)
+
+
+def test_tiny_run_measures_every_entry_on_every_dtype(tiny_result):
+    table = tiny_result["throughput"]
+    names = {(row["method"], row["backend"], row["dtype"]) for row in table}
+    for dtype in ("float32", "float64"):
+        for method in ("textbook", "half_b", "seed", "stable", "robust"):
+            assert {(method, "numpy", dtype), (method, "numba", dtype)} <= names
+        assert (bench.BASELINE_NUMBA, "baseline", dtype) in names
+        assert any(row["pareto"] for row in table if row["dtype"] == dtype)
+    for row in table:
+        assert row["ns_per_ray"] > 0 and row["max_ulp"] >= 0 and row["worst_regime"] is not None
+    textbook = next(r for r in table if r["method"] == bench.BASELINE_NUMPY and r["dtype"] == "float64")
+    assert textbook["vs_numpy_textbook"] == 1.0 and textbook["max_ulp"] > 100  # it fails somewhere: the point
+
+
+def test_tiny_run_reports_the_issue_ratios_and_closest_hits(tiny_result):
+    ratios = tiny_result["ratios"]
+    assert "robust numba / hand-written numba stable, float32 (throughput)" in ratios
+    assert "closest hit M=4: hit-only / t query (cost)" in ratios
+    assert all(value > 0 for value in ratios.values())
+    for row in tiny_result["closest_hit"]:
+        assert row["index_agreement"] > 0.99 and set(row["ns_per_ray"]) >= {"ours t+index", "ours hit only"}
+    regimes = {(row["regime"], row["method"]) for row in tiny_result["stress"]}
+    assert ("secondary", "robust closest hit") in regimes and ("grazing", "textbook") in regimes
+    mitsuba = tiny_result["mitsuba"]
+    assert "skipped" in mitsuba or len(mitsuba["accuracy"]) == 10
+
+
+def test_report_json_markdown_and_plot(tiny_result, tmp_path):
+    import json
+
+    from derivations import bench_report
+
+    json.dumps(tiny_result)  # the --json output is plain JSON
+    plot = tmp_path / "bench.png"
+    bench_report.plot(tiny_result, plot)
+    assert plot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    text = bench_report.markdown(tiny_result, str(plot))
+    for heading in ("## Roots: time per ray", "## Where each method fails", "## Ratios asked for by issue 3",
+                    "## Closest hit", "![ns per ray against max ULP error](bench.png)", bench_report.REGENERATE):
+        assert heading in text
+    assert tiny_result["machine"]["cpu"] in text and "| robust | numba | float32 |" in text
+
+
+def test_bench_command_writes_what_it_is_asked(monkeypatch, tmp_path, capsys):
+    from derivations.cli import main
+
+    monkeypatch.setattr(bench, "QUICK", TINY)
+    monkeypatch.setattr(bench.mitsuba_peer, "unavailable", lambda: "mitsuba is not installed: peer skipped")
+    assert main(["bench", "--quick", "--plot", str(tmp_path / "p.png"), "--markdown", str(tmp_path / "b.md")]) == 0
+    out = capsys.readouterr().out
+    assert "ratios from this run" in out and "peer skipped" in out
+    assert (tmp_path / "p.png").exists() and "peer skipped" in (tmp_path / "b.md").read_text()

@@ -34,6 +34,15 @@ QUICK = Config(rays=200_000, repeats=3, stress_rays=500, camera_rays=100_000)
 BASELINE_NUMPY = "numpy textbook (hand-written)"
 BASELINE_LAMBDIFY = "sympy.lambdify textbook"
 BASELINE_NUMBA = "numba stable (hand-written)"
+# Issue 3's targets for the ratios of _ratios(): (name, comparison, bound).
+TARGETS = (
+    ("robust numba / hand-written numba stable, float32 (throughput)", ">=", 0.8),
+    ("robust numba / sympy.lambdify textbook, float32 (throughput)", ">=", 5.0),
+    *((f"robust / textbook cost, {backend} {dtype}", "<=", 1.5) for backend in contenders.BACKENDS
+      for dtype in DTYPES),
+    ("closest hit M=16: ours / numba brute force (throughput)", ">=", 0.8),
+    ("closest hit M=16: hit-only / t query (cost)", "<", 1.0),
+)
 
 
 @dataclass(frozen=True)
@@ -47,6 +56,7 @@ class Entry:
 
     @property
     def name(self):
+        """The entry's label in tables and JSON: method [backend] dtype."""
         return f"{self.method} [{self.backend}] {self.dtype}"
 
 

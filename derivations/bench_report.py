@@ -2,7 +2,12 @@
 
 import os
 
-from .accuracy import format_matrix
+import operator
+
+from .accuracy import failures, format_matrix
+from .metrics import ROBUST_BOUND_ULPS, max_ulp
+
+_COMPARE = {">=": operator.ge, "<=": operator.le, "<": operator.lt}
 
 REGENERATE = "derivations bench --markdown docs/benchmarks.md --plot docs/benchmarks.png"
 
@@ -51,6 +56,31 @@ def _ours_no_worse(row):
             and ours["disagreements"] <= theirs["disagreements"])
 
 
+def verdicts(result):
+    """What the run shows, one line each: robust's bound, the Pareto front, issue 3's targets, Mitsuba."""
+    from .bench import TARGETS
+
+    broken = failures(result["stress"])
+    where = ", ".join(f"{r['method']} {r['regime']} {r['dtype']} (max {_ulp(max_ulp(r))} ULP, "
+                      f"{r['disagreements']} hit/miss)" for r in broken)
+    lines = [f"robust within {ROBUST_BOUND_ULPS:g} ULP with no hit/miss, sign or NaN/inf errors in every regime: "
+             + (f"NO, fails in {where}" if broken else "yes")]
+    for dtype in dict.fromkeys(row["dtype"] for row in result["throughput"]):
+        on = [row["backend"] for row in result["throughput"]
+              if row["dtype"] == dtype and row["method"] == "robust" and row["pareto"]]
+        lines.append(f"robust on the Pareto front, {dtype}: " + (", ".join(on) if on else "NO"))
+    for name, comparison, bound in TARGETS:
+        if name in result["ratios"]:
+            value = result["ratios"][name]
+            met = _COMPARE[comparison](value, bound)
+            lines.append(f"{name}: {value:.2f} (target {comparison} {bound:g}: {'met' if met else 'NOT met'})")
+    if "accuracy" in result["mitsuba"]:
+        worse = [row["regime"] for row in result["mitsuba"]["accuracy"] if not _ours_no_worse(row)]
+        lines.append("robust's first-hit error ≤ Mitsuba 3's in every regime (float32): "
+                     + ("yes" if not worse else "NO, worse in " + ", ".join(worse)))
+    return lines
+
+
 def _plain(lines):
     widths = [max(len(line[i]) for line in lines) for i in range(len(lines[0]))]
     return "\n".join("  ".join(c.rjust(w) if i >= 3 else c.ljust(w) for i, (c, w) in enumerate(zip(line, widths)))
@@ -72,7 +102,8 @@ def text(result):
     parts = [f"machine: {m['cpu']}, {m['cores']} cores, {m['os']}, Python {m['python']}; {m['date']}",
              f"roots of {result['config']['rays']} rays (one sphere each), median of {result['config']['repeats']} "
              f"interleaved repeats; max ULP over every stress regime ({result['config']['stress_rays']} rays each)",
-             _plain(_rows(result)), "", "ratios from this run:", *("  " + line for line in _ratio_lines(result)),
+             _plain(_rows(result)), "", "verdicts:", *("  " + line for line in verdicts(result)), "",
+             "ratios from this run:", *("  " + line for line in _ratio_lines(result)),
              "", "closest hit from one camera origin (float32):", _plain(_closest_rows(result)), "",
              "max ULP per regime (Numba backend, baselines, robust closest hit):", format_matrix(result["stress"]), ""]
     if "skipped" in result["mitsuba"]:
@@ -91,7 +122,8 @@ def markdown(result, plot_path=None):
            f"Regenerate with `{REGENERATE}` (about ten minutes; `--quick` for a smoke run).", "",
            f"Machine: {m['cpu']}, {m['cores']} cores, {m['os']}; Python {m['python']}, {packages}. "
            f"Run {m['date']}. The machine is shared and noisy: compare ratios within this run, not absolute times.",
-           "", "## Roots: time per ray against max error", "",
+           "", "## Verdicts of this run", "", *(f"- {line}" for line in verdicts(result)), "",
+           "## Roots: time per ray against max error", "",
            f"{result['config']['rays']} rays, one sphere per ray (the `ordinary` regime), median of "
            f"{result['config']['repeats']} interleaved repeats. Max ULP: the larger of t_near and t_far over every "
            f"stress regime ({result['config']['stress_rays']} rays per regime and dtype), against exact roots of "

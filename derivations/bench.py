@@ -87,6 +87,23 @@ def _throughput(all_entries, config, progress):
     return medians(functions, config.repeats, progress)
 
 
+def _regime_costs(config, progress):
+    """ns/ray of robust, stable and textbook (Numba) in every regime: what the adaptive precise path costs where."""
+    chosen = {"textbook": contenders.ours(("textbook",), backend="numba")["textbook"],
+              "stable": contenders.ours(("stable",), backend="numba")["stable"],
+              "robust": contenders.ours(("robust",), backend="numba")["robust"]}
+    rays = max(config.rays // 10, 1)
+    rows = []
+    for dtype in DTYPES:
+        for regime in REGIMES:
+            sample = generate(regime, rays, dtype)
+            times = medians({name: partial(f, *sample) for name, f in chosen.items()}, config.repeats)
+            rows.append({"regime": regime, "dtype": dtype, "rays": rays,
+                         "ns_per_ray": {name: t / rays * 1e9 for name, t in times.items()}})
+        progress(f"cost of each regime, {dtype}")
+    return rows
+
+
 def _errors(all_entries, config):
     """Max ULP (both roots, every regime) and the summed counts of each entry by name, and all the stress rows."""
     rows = []
@@ -197,13 +214,15 @@ def measure_all(config, quiet=False):
               "ns_per_ray": seconds[e.name] / config.rays * 1e9, "rays_per_s": config.rays / seconds[e.name],
               "vs_numpy_textbook": seconds[f"{BASELINE_NUMPY} [baseline] {e.dtype}"] / seconds[e.name],
               "pareto": e.name in front, **errors[e.name]} for e in all_entries]
+    regime_costs = _regime_costs(config, progress)
     closest = _closest_hit(config, progress, missing)
     shown = {e.name: e.method for e in all_entries if e.backend in ("numba", "baseline")}
     stress = [{**row, "method": shown[row["method"]]} for row in stress_rows if row["method"] in shown]
     progress("robust's closest hit (Scene.intersect) in every regime")
     stress += measure_closest(rays=config.stress_rays)
     result = {"machine": machine.describe(), "config": config.__dict__, "throughput": table,
-              "ratios": _ratios(seconds, closest), "closest_hit": closest, "stress": stress}
+              "ratios": _ratios(seconds, closest), "closest_hit": closest, "stress": stress,
+              "regime_costs": regime_costs}
     if missing is None:
         progress("Mitsuba 3 first-hit accuracy, one sphere per ray")
         robust = contenders.ours(("robust",), backend="numba")["robust"]

@@ -37,6 +37,15 @@ def _closest_rows(result):
     return lines
 
 
+def _regime_cost_rows(result):
+    names = list(result["regime_costs"][0]["ns_per_ray"])
+    lines = [("regime", "dtype", *(f"{n} ns/ray" for n in names), "robust / stable")]
+    for row in result["regime_costs"]:
+        ns = row["ns_per_ray"]
+        lines.append((row["regime"], row["dtype"], *(f"{ns[n]:.2f}" for n in names), f"{ns['robust'] / ns['stable']:.2f}"))
+    return lines
+
+
 def _mitsuba_rows(result):
     lines = [("regime", "mitsuba max ULP", "mitsuba median", "mitsuba hit/miss", "robust max ULP", "robust median",
               "robust hit/miss", "ours ≤ theirs")]
@@ -104,7 +113,8 @@ def text(result):
              f"interleaved repeats; max ULP over every stress regime ({result['config']['stress_rays']} rays each)",
              _plain(_rows(result)), "", "verdicts:", *("  " + line for line in verdicts(result)), "",
              "ratios from this run:", *("  " + line for line in _ratio_lines(result)),
-             "", "closest hit from one camera origin (float32):", _plain(_closest_rows(result)), "",
+             "", "cost by regime (Numba):", _plain(_regime_cost_rows(result)), "",
+             "closest hit from one camera origin (float32):", _plain(_closest_rows(result)), "",
              "max ULP per regime (Numba backend, baselines, robust closest hit):", format_matrix(result["stress"]), ""]
     if "skipped" in result["mitsuba"]:
         parts.append(result["mitsuba"]["skipped"])
@@ -139,7 +149,14 @@ def markdown(result, plot_path=None):
             "n NaN/inf where a finite root exists. `derivations stress` prints the full table (median, p99, max of "
             "each root).", "", "```", format_matrix(result["stress"]), "```", ""]
     out += ["## Ratios asked for by issue 3 (this run)", "", *(f"- {line}" for line in _ratio_lines(result)), "",
-            "## Closest hit from one camera origin (float32)", "", _markdown_table(_closest_rows(result)), ""]
+            "## Cost by regime (Numba backend)", "",
+            f"Median ns/ray on {result['regime_costs'][0]['rays']} rays of each regime: robust's precise path runs "
+            "only on the lanes its error bound flags, so its cost depends on the regime.", "",
+            _markdown_table(_regime_cost_rows(result)), "",
+            "## Closest hit from one camera origin (float32)", "",
+            "Ours is `Scene.intersect` (method robust); the brute force tests every sphere for every ray; Mitsuba "
+            "traverses its acceleration structure (`llvm_ad_rgb`), so at large M it is not a like-for-like loop.",
+            "", _markdown_table(_closest_rows(result)), ""]
     if "skipped" in result["mitsuba"]:
         out += ["## Mitsuba 3", "", result["mitsuba"]["skipped"], ""]
     else:

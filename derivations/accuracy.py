@@ -8,6 +8,7 @@ import numpy as np
 from .exact import exact_roots
 from .metrics import ROBUST_BOUND_ULPS, compare, compare_first_hit, max_ulp, within_bound
 from .stress import REGIMES, generate
+from .tables import plain
 
 DTYPES = ("float32", "float64")
 
@@ -94,9 +95,7 @@ def format_table(rows):
         lines.append((row["regime"], row["dtype"], row["method"],
                       *(_number(s.get(k)) for s in (near, far) for k in ("median", "p99", "max")),
                       str(row["disagreements"]), str(row["sign_errors"]), str(row["nonfinite"])))
-    widths = [max(len(line[i]) for line in lines) for i in range(len(header))]
-    return "\n".join("  ".join(cell.ljust(w) if i < 3 else cell.rjust(w) for i, (cell, w) in
-                               enumerate(zip(line, widths))).rstrip() for line in lines)
+    return plain(lines, left=3)
 
 
 def format_matrix(rows):
@@ -110,6 +109,4 @@ def format_matrix(rows):
     keys = list(dict.fromkeys((row["regime"], row["dtype"]) for row in rows))
     lines = [("regime", "dtype", *methods)]
     lines += [(regime, dtype, *(cells.get(((regime, dtype), m), "") for m in methods)) for regime, dtype in keys]
-    widths = [max(len(line[i]) for line in lines) for i in range(len(lines[0]))]
-    return "\n".join("  ".join(cell.ljust(w) if i < 2 else cell.rjust(w) for i, (cell, w) in
-                               enumerate(zip(line, widths))).rstrip() for line in lines)
+    return plain(lines, left=2)

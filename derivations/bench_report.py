@@ -6,6 +6,7 @@ import operator
 
 from .accuracy import failures, format_matrix
 from .metrics import ROBUST_BOUND_ULPS, max_ulp
+from .tables import markdown as markdown_table, plain
 
 _COMPARE = {">=": operator.ge, "<=": operator.le, "<": operator.lt}
 
@@ -90,17 +91,6 @@ def verdicts(result):
     return lines
 
 
-def _plain(lines):
-    widths = [max(len(line[i]) for line in lines) for i in range(len(lines[0]))]
-    return "\n".join("  ".join(c.rjust(w) if i >= 3 else c.ljust(w) for i, (c, w) in enumerate(zip(line, widths)))
-                     .rstrip() for line in lines)
-
-
-def _markdown_table(lines):
-    return "\n".join(["| " + " | ".join(lines[0]) + " |", "|" + " --- |" * len(lines[0])]
-                     + ["| " + " | ".join(line) + " |" for line in lines[1:]])
-
-
 def _ratio_lines(result):
     return [f"{name}: {value:.2f}" for name, value in result["ratios"].items()]
 
@@ -111,16 +101,16 @@ def text(result):
     parts = [f"machine: {m['cpu']}, {m['cores']} cores, {m['os']}, Python {m['python']}; {m['date']}",
              f"roots of {result['config']['rays']} rays (one sphere each), median of {result['config']['repeats']} "
              f"interleaved repeats; max ULP over every stress regime ({result['config']['stress_rays']} rays each)",
-             _plain(_rows(result)), "", "verdicts:", *("  " + line for line in verdicts(result)), "",
+             plain(_rows(result), left=3), "", "verdicts:", *("  " + line for line in verdicts(result)), "",
              "ratios from this run:", *("  " + line for line in _ratio_lines(result)),
-             "", "cost by regime (Numba):", _plain(_regime_cost_rows(result)), "",
-             "closest hit from one camera origin (float32):", _plain(_closest_rows(result)), "",
+             "", "cost by regime (Numba):", plain(_regime_cost_rows(result), left=2), "",
+             "closest hit from one camera origin (float32):", plain(_closest_rows(result)), "",
              "max ULP per regime (Numba backend, baselines, robust closest hit):", format_matrix(result["stress"]), ""]
     if "skipped" in result["mitsuba"]:
         parts.append(result["mitsuba"]["skipped"])
     else:
         parts += [f"Mitsuba {result['mitsuba']['version']}: first-hit error on the same rays (float32)",
-                  _plain(_mitsuba_rows(result))]
+                  plain(_mitsuba_rows(result))]
     return "\n".join(parts)
 
 
@@ -139,7 +129,7 @@ def markdown(result, plot_path=None):
            f"stress regime ({result['config']['stress_rays']} rays per regime and dtype), against exact roots of "
            "the same floats, counted where the exact root is a normal float. Hit/miss, sign and NaN/inf columns "
            "count rays over all regimes. Pareto: no entry of the same dtype is both faster and at most as wrong.",
-           "", _markdown_table(_rows(result)), ""]
+           "", markdown_table(_rows(result)), ""]
     if plot_path:
         out += [f"![ns per ray against max ULP error]({os.path.basename(plot_path)})", ""]
     out += ["## Where each method fails", "",
@@ -152,17 +142,17 @@ def markdown(result, plot_path=None):
             "## Cost by regime (Numba backend)", "",
             f"Median ns/ray on {result['regime_costs'][0]['rays']} rays of each regime: robust's precise path runs "
             "only on the lanes its error bound flags, so its cost depends on the regime.", "",
-            _markdown_table(_regime_cost_rows(result)), "",
+            markdown_table(_regime_cost_rows(result)), "",
             "## Closest hit from one camera origin (float32)", "",
             "Ours is `Scene.intersect` (method robust); the brute force tests every sphere for every ray; Mitsuba "
             "traverses its acceleration structure (`llvm_ad_rgb`), so at large M it is not a like-for-like loop.",
-            "", _markdown_table(_closest_rows(result)), ""]
+            "", markdown_table(_closest_rows(result)), ""]
     if "skipped" in result["mitsuba"]:
         out += ["## Mitsuba 3", "", result["mitsuba"]["skipped"], ""]
     else:
         out += [f"## Mitsuba {result['mitsuba']['version']}: first-hit error on the same rays (float32)", "",
                 "Mitsuba returns the first root ≥ 0; ours is reduced to the same quantity. One sphere per ray "
-                "(`scalar_rgb` variant).", "", _markdown_table(_mitsuba_rows(result)), ""]
+                "(`scalar_rgb` variant).", "", markdown_table(_mitsuba_rows(result)), ""]
     return "\n".join(out)
 
 

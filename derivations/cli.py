@@ -73,18 +73,21 @@ def _stress(args):
     return 0
 
 
-def _positive_int(text):
-    value = int(text)
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text}")
-    return value
+def _count(least):
+    """An argparse type: an integer ≥ least."""
+    def parse(text):
+        value = int(text)
+        if value < least:
+            raise argparse.ArgumentTypeError(f"expected an integer ≥ {least}, got {text}")
+        return value
+    return parse
 
 
 def _add_stress(commands):
     stress = commands.add_parser("stress", help="error of every method in every stress regime, against exact roots")
     stress.add_argument("--json", action="store_true", help="machine-readable rows")
-    stress.add_argument("--rays", type=_positive_int, default=10_000, help="rays per regime and dtype (10000)")
-    stress.add_argument("--closest-rays", type=int, default=1_000, metavar="N",
+    stress.add_argument("--rays", type=_count(1), default=10_000, help="rays per regime and dtype (10000)")
+    stress.add_argument("--closest-rays", type=_count(0), default=1_000, metavar="N",
                         help="rays per regime and dtype for robust's Scene.intersect closest hit (1000; 0: skip)")
     stress.add_argument("--seed", type=int, default=0, help="seed of the regimes (0)")
     stress.set_defaults(run=_stress)

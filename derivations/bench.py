@@ -5,6 +5,7 @@ baselines measured in the same run; error is the max ULP over every stress regim
 """
 
 import json
+import operator
 from dataclasses import dataclass
 from functools import partial
 
@@ -34,6 +35,7 @@ QUICK = Config(rays=200_000, repeats=3, stress_rays=500, camera_rays=100_000)
 BASELINE_NUMPY = "numpy textbook (hand-written)"
 BASELINE_LAMBDIFY = "sympy.lambdify textbook"
 BASELINE_NUMBA = "numba stable (hand-written)"
+_COMPARE = {">=": operator.ge, "<=": operator.le, "<": operator.lt}
 # Issue 3's targets for the ratios of _ratios(): (name, comparison, bound).
 TARGETS = (
     ("robust numba / hand-written numba stable, float32 (throughput)", ">=", 0.8),
@@ -104,12 +106,12 @@ def _regime_costs(config, progress):
     return rows
 
 
-def _errors(all_entries, config):
+def _errors(all_entries, config, quiet):
     """Max ULP (both roots, every regime) and the summed counts of each entry by name, and all the stress rows."""
     rows = []
     for dtype in DTYPES:
         chosen = {e.name: e.function for e in all_entries if e.dtype == dtype}
-        rows += measure(chosen, dtypes=(dtype,), rays=config.stress_rays)
+        rows += measure(chosen, dtypes=(dtype,), rays=config.stress_rays, quiet=quiet)
     out = {}
     for row in rows:
         mine = out.setdefault(row["method"], {"max_ulp": 0.0, "worst_regime": None, "disagreements": 0,
@@ -156,7 +158,7 @@ def _closest_hit(config, progress, mitsuba_missing):
             functions["mitsuba 3 llvm"] = mitsuba_peer.closest_hit_timer(origin, directions, centers, radii)
         times = medians(functions, config.repeats, lambda what: progress(f"closest hit M={spheres}: {what}"))
         ours = scene.intersect(origin, directions, need=("t", "index"))
-        t_ref, index_ref = baselines.numba_closest_hit(origin, directions, centers, radii)
+        _, index_ref = baselines.numba_closest_hit(origin, directions, centers, radii)
         rows.append({"spheres": spheres, "rays": config.camera_rays,
                      "seconds": times, "ns_per_ray": {k: v / config.camera_rays * 1e9 for k, v in times.items()},
                      "index_agreement": float(np.mean(ours.index == index_ref)),
@@ -198,14 +200,21 @@ def _ratios(seconds, closest):
     return out
 
 
+def _targets(ratios):
+    """Each of issue 3's targets with this run's value and whether it is met."""
+    return [{"name": name, "value": ratios[name], "comparison": comparison, "bound": bound,
+             "met": bool(_COMPARE[comparison](ratios[name], bound))}
+            for name, comparison, bound in TARGETS if name in ratios]
+
+
 def measure_all(config, quiet=False):
-    """The whole benchmark as a JSON-ready dict."""
+    """The whole benchmark as a JSON-ready dict; progress lines go to stderr unless ``quiet``."""
     missing = mitsuba_peer.unavailable()
     all_entries = entries()
     progress = Progress("bench", quiet=quiet).step
     seconds = _throughput(all_entries, config, progress)
     progress("error of every entry in every regime")
-    errors, stress_rows = _errors(all_entries, config)
+    errors, stress_rows = _errors(all_entries, config, quiet)
     points = {}
     for e in all_entries:
         points.setdefault(e.dtype, {})[e.name] = (seconds[e.name], errors[e.name]["max_ulp"])
@@ -219,9 +228,10 @@ def measure_all(config, quiet=False):
     shown = {e.name: e.method for e in all_entries if e.backend in ("numba", "baseline")}
     stress = [{**row, "method": shown[row["method"]]} for row in stress_rows if row["method"] in shown]
     progress("robust's closest hit (Scene.intersect) in every regime")
-    stress += measure_closest(rays=config.stress_rays)
+    stress += measure_closest(rays=config.stress_rays, quiet=quiet)
+    ratios = _ratios(seconds, closest)
     result = {"machine": machine.describe(), "config": config.__dict__, "throughput": table,
-              "ratios": _ratios(seconds, closest), "closest_hit": closest, "stress": stress,
+              "ratios": ratios, "targets": _targets(ratios), "closest_hit": closest, "stress": stress,
               "regime_costs": regime_costs}
     if missing is None:
         progress("Mitsuba 3 first-hit accuracy, one sphere per ray")
@@ -236,7 +246,7 @@ def run(*, quick=False, as_json=False, plot=None, markdown=None):
     """The ``derivations bench`` command: measure, print (text or JSON), optionally write plot and report."""
     from . import bench_report
 
-    result = measure_all(QUICK if quick else FULL, quiet=as_json)
+    result = measure_all(QUICK if quick else FULL)
     if plot:
         bench_report.plot(result, plot)
     if markdown:

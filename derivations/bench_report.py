@@ -2,18 +2,15 @@
 
 import os
 
-import operator
-
 from .accuracy import failures, format_matrix
 from .metrics import ROBUST_BOUND_ULPS, max_ulp
 from .tables import markdown as markdown_table, plain
-
-_COMPARE = {">=": operator.ge, "<=": operator.le, "<": operator.lt}
 
 REGENERATE = "derivations bench --markdown docs/benchmarks.md --plot docs/benchmarks.png"
 
 
 def _ulp(value):
+    """A ULP figure, short."""
     return f"{value:.3g}" if value < 1e4 else f"{value:.2g}"
 
 
@@ -30,6 +27,7 @@ def _rows(result):
 
 
 def _closest_rows(result):
+    """The closest-hit table: ns/ray of each contender per sphere count."""
     names = list(dict.fromkeys(k for row in result["closest_hit"] for k in row["ns_per_ray"]))
     lines = [("spheres", "rays", *(f"{n} ns/ray" for n in names), "index agreement", "hit fraction")]
     for row in result["closest_hit"]:
@@ -39,20 +37,23 @@ def _closest_rows(result):
 
 
 def _regime_cost_rows(result):
+    """The cost-by-regime table: ns/ray of textbook, stable and robust (Numba) per regime and dtype."""
     names = list(result["regime_costs"][0]["ns_per_ray"])
     lines = [("regime", "dtype", *(f"{n} ns/ray" for n in names), "robust / stable")]
     for row in result["regime_costs"]:
         ns = row["ns_per_ray"]
-        lines.append((row["regime"], row["dtype"], *(f"{ns[n]:.2f}" for n in names), f"{ns['robust'] / ns['stable']:.2f}"))
+        lines.append((row["regime"], row["dtype"], *(f"{ns[n]:.2f}" for n in names),
+                      f"{ns['robust'] / ns['stable']:.2f}"))
     return lines
 
 
 def _mitsuba_rows(result):
+    """Mitsuba's and robust's first-hit error per regime, side by side."""
     lines = [("regime", "mitsuba max ULP", "mitsuba median", "mitsuba hit/miss", "robust max ULP", "robust median",
               "robust hit/miss", "ours ≤ theirs")]
     for row in result["mitsuba"].get("accuracy", []):
         theirs, ours = row["mitsuba"], row["robust"]
-        lines.append((row["regime"], *(_ulp(x["t_first"]["max"] or 0) for x in (theirs,)),
+        lines.append((row["regime"], _ulp(theirs["t_first"]["max"] or 0),
                       _ulp(theirs["t_first"]["median"] or 0), str(theirs["disagreements"]),
                       _ulp(ours["t_first"]["max"] or 0), _ulp(ours["t_first"]["median"] or 0),
                       str(ours["disagreements"]), "yes" if _ours_no_worse(row) else "NO"))
@@ -68,8 +69,6 @@ def _ours_no_worse(row):
 
 def verdicts(result):
     """What the run shows, one line each: robust's bound, the Pareto front, issue 3's targets, Mitsuba."""
-    from .bench import TARGETS
-
     broken = failures(result["stress"])
     where = ", ".join(f"{r['method']} {r['regime']} {r['dtype']} (max {_ulp(max_ulp(r))} ULP, "
                       f"{r['disagreements']} hit/miss)" for r in broken)
@@ -79,11 +78,9 @@ def verdicts(result):
         on = [row["backend"] for row in result["throughput"]
               if row["dtype"] == dtype and row["method"] == "robust" and row["pareto"]]
         lines.append(f"robust on the Pareto front, {dtype}: " + (", ".join(on) if on else "NO"))
-    for name, comparison, bound in TARGETS:
-        if name in result["ratios"]:
-            value = result["ratios"][name]
-            met = _COMPARE[comparison](value, bound)
-            lines.append(f"{name}: {value:.2f} (target {comparison} {bound:g}: {'met' if met else 'NOT met'})")
+    for t in result["targets"]:
+        lines.append(f"{t['name']}: {t['value']:.2f} (target {t['comparison']} {t['bound']:g}: "
+                     f"{'met' if t['met'] else 'NOT met'})")
     if "accuracy" in result["mitsuba"]:
         worse = [row["regime"] for row in result["mitsuba"]["accuracy"] if not _ours_no_worse(row)]
         lines.append("robust's first-hit error ≤ Mitsuba 3's in every regime (float32): "
@@ -92,6 +89,7 @@ def verdicts(result):
 
 
 def _ratio_lines(result):
+    """Every ratio of the run, one line each."""
     return [f"{name}: {value:.2f}" for name, value in result["ratios"].items()]
 
 

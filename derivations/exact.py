@@ -9,8 +9,8 @@ c/q, with √Δ bracketed by ``math.isqrt`` to enough bits that both ends of the
 """
 
 import math
-from fractions import Fraction
 from dataclasses import dataclass
+from fractions import Fraction
 
 import numpy as np
 
@@ -47,8 +47,8 @@ def _rays(origins, directions, centers, radii):
     for name, value, trailing in (("origins", origins, 3), ("directions", directions, 3),
                                   ("centers", centers, 3), ("radii", radii, 0)):
         array = np.asarray(value)
-        if array.dtype.kind not in "biuf":
-            raise TypeError(f"{name}: expected real numbers, got dtype {array.dtype}")
+        if array.dtype.kind not in "biuf" or (array.dtype.kind == "f" and array.dtype.itemsize > 8):
+            raise TypeError(f"{name}: expected real numbers of at most 64 bits, got dtype {array.dtype}")
         if trailing and (array.ndim == 0 or array.shape[-1] != trailing):
             raise ValueError(f"{name}: expected shape (..., 3), got {array.shape}")
         if not np.all(np.isfinite(array)):

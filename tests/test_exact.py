@@ -121,6 +121,8 @@ def test_bad_input_is_named(args, match):
 def test_non_numeric_input_is_a_type_error():
     with pytest.raises(TypeError, match="radii: expected real numbers"):
         exact_roots([0, 0, 0], [1, 0, 0], [5, 0, 0], "one")
+    with pytest.raises(TypeError, match="origins: expected real numbers of at most 64 bits"):
+        exact_roots(np.zeros(3, dtype=np.longdouble), [1, 0, 0], [5, 0, 0], 1.0)
     with pytest.raises(TypeError, match="dtype: expected float32 or float64"):
         exact_roots([0, 0, 0], [1, 0, 0], [5, 0, 0], 1.0, dtype=np.float16)
 

@@ -120,7 +120,11 @@ def markdown(result, plot_path=None):
            f"Regenerate with `{REGENERATE}` (about ten minutes; `--quick` for a smoke run).", "",
            f"Machine: {m['cpu']}, {m['cores']} cores, {m['os']}; Python {m['python']}, {packages}. "
            f"Run {m['date']}. The machine is shared and noisy: compare ratios within this run, not absolute times.",
-           "", "## Verdicts of this run", "", *(f"- {line}" for line in verdicts(result)), "",
+           "", "Ground truth (`derivations/exact.py`): for the given floats, a = d·d, b = (o−c)·d, c = ‖o−c‖² − r² "
+           "and Δ = b² − ac are computed exactly in integer arithmetic, so hit or miss is the exact sign of Δ; the "
+           "roots are then bracketed with `math.isqrt` until both ends round to the same float (correct rounding). "
+           "Errors are in ULPs of the output dtype. The regimes (`derivations/stress.py`) are named and seeded, "
+           "with tilted random directions.", "", "## Verdicts of this run", "", *(f"- {line}" for line in verdicts(result)), "",
            "## Roots: time per ray against max error", "",
            f"{result['config']['rays']} rays, one sphere per ray (the `ordinary` regime), median of "
            f"{result['config']['repeats']} interleaved repeats. Max ULP: the larger of t_near and t_far over every "

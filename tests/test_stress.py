@@ -135,3 +135,15 @@ def test_closest_hit_rows_compare_scene_intersect_with_the_exact_first_root():
     assert inside["hits"] == inside["rays"] == 100  # from inside, the far root is always ahead
     assert inside["t_first"]["max"] is not None and "t_near" not in inside
     assert "robust closest hit" in format_table(rows)
+
+
+@pytest.mark.slow
+def test_full_stress_command_reports_consistently(capsys):
+    from derivations.cli import main
+
+    status = main(["stress", "--json"])
+    data = json.loads(capsys.readouterr().out)
+    assert status == (0 if data["robust_within_bound"] else 1)
+    assert len(data["rows"]) == len(REGIMES) * 2 * (5 + 1)  # five methods and robust's closest hit
+    textbook = [row for row in data["rows"] if row["method"] == "textbook"]
+    assert max(max(row["t_near"]["max"], row["t_far"]["max"]) for row in textbook) > 1e6  # it does fail

@@ -50,10 +50,10 @@ def measure(methods, *, regimes=tuple(REGIMES), dtypes=DTYPES, rays=10_000, seed
 
 
 def measure_closest(*, method="robust", regimes=tuple(REGIMES), dtypes=DTYPES, rays=1_000, seed=0, quiet=False):
-    """Rows {regime, dtype, method: "<method> closest hit", **first-hit metrics} from ``Scene.intersect``.
+    """Rows for ``Scene.intersect``: "<method> closest hit" (t against the exact first root ≥ 0) and
+    "<method> hit only" (need=("hit",) against whether that root exists), per regime and dtype.
 
-    Each ray is intersected with its own one-sphere Scene (t_min = 0), so the rays are the stress regimes' own and
-    the answer is compared with the exact first root ≥ 0.
+    Each ray is intersected with its own one-sphere Scene (t_min = 0), so the rays are the stress regimes' own.
     """
     from .scene import Scene
 
@@ -61,16 +61,23 @@ def measure_closest(*, method="robust", regimes=tuple(REGIMES), dtypes=DTYPES, r
     rows = []
     for dtype in dtypes:
         for regime in regimes:
-            progress.step(f"{regime} {dtype}: Scene.intersect of {rays} rays, one sphere each")
+            progress.step(f"{regime} {dtype}: Scene.intersect of {rays} rays, one sphere each, t and hit only")
             o, d, c, r = generate(regime, rays, np.dtype(dtype), seed)
-            t = np.array([Scene(c[i:i + 1], r[i:i + 1]).intersect(o[i], d[i:i + 1], need=("t",), method=method).t[0]
-                          for i in range(rays)])
+            scenes = [Scene(c[i:i + 1], r[i:i + 1]) for i in range(rays)]
+            t = np.array([s.intersect(o[i], d[i:i + 1], need=("t",), method=method).t[0]
+                          for i, s in enumerate(scenes)])
+            hit = np.array([s.intersect(o[i], d[i:i + 1], need=("hit",), method=method).hit[0]
+                            for i, s in enumerate(scenes)])
+            exact = exact_roots(o, d, c, r)
             rows.append({"regime": regime, "dtype": dtype, "method": f"{method} closest hit",
-                         **compare_first_hit(exact_roots(o, d, c, r), t)})
+                         **compare_first_hit(exact, t)})
+            hit_only = compare_first_hit(exact, np.where(hit, 0.0, np.inf))  # only hit or not is compared
+            rows.append({"regime": regime, "dtype": dtype, "method": f"{method} hit only",
+                         **hit_only, "t_first": {"median": None, "p99": None, "max": None}})
     return rows
 
 
-def failures(rows, methods=("robust", "robust closest hit"), ulps=ROBUST_BOUND_ULPS):
+def failures(rows, methods=("robust", "robust closest hit", "robust hit only"), ulps=ROBUST_BOUND_ULPS):
     """The rows of ``methods`` that break robust's bound (≤ ulps, no hit/miss, sign or NaN/inf errors)."""
     return [row for row in rows if row["method"] in methods and not within_bound(row, ulps)]
 
@@ -105,7 +112,8 @@ def format_matrix(rows):
     for row in rows:
         flags = "".join(f" {tag}{row[key]}" for tag, key in (("h", "disagreements"), ("s", "sign_errors"),
                                                            ("n", "nonfinite")) if row[key])
-        cells[(row["regime"], row["dtype"]), row["method"]] = _number(max_ulp(row)) + flags
+        compared = any(row[k]["max"] is not None for k in ("t_near", "t_far", "t_first") if k in row)
+        cells[(row["regime"], row["dtype"]), row["method"]] = (_number(max_ulp(row)) if compared else "-") + flags
     keys = list(dict.fromkeys((row["regime"], row["dtype"]) for row in rows))
     lines = [("regime", "dtype", *methods)]
     lines += [(regime, dtype, *(cells.get(((regime, dtype), m), "") for m in methods)) for regime, dtype in keys]

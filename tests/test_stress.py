@@ -129,12 +129,14 @@ def test_stress_command_exit_status_follows_robust(monkeypatch, capsys, robust, 
 
 def test_closest_hit_rows_compare_scene_intersect_with_the_exact_first_root():
     rows = measure_closest(regimes=("ordinary", "inside"), dtypes=("float64",), rays=100, quiet=True)
-    assert [(r["regime"], r["method"]) for r in rows] == [("ordinary", "robust closest hit"),
-                                                          ("inside", "robust closest hit")]
-    inside = rows[1]
+    assert [(r["regime"], r["method"]) for r in rows] == [
+        ("ordinary", "robust closest hit"), ("ordinary", "robust hit only"),
+        ("inside", "robust closest hit"), ("inside", "robust hit only")]
+    inside = rows[2]
     assert inside["hits"] == inside["rays"] == 100  # from inside, the far root is always ahead
     assert inside["t_first"]["max"] is not None and "t_near" not in inside
-    assert "robust closest hit" in format_table(rows)
+    assert rows[3]["hits"] == 100 and rows[3]["disagreements"] == 0 and rows[3]["t_first"]["max"] is None
+    assert "robust closest hit" in format_table(rows) and "robust hit only" in format_matrix(rows)
 
 
 @pytest.mark.slow
@@ -144,6 +146,6 @@ def test_full_stress_command_reports_consistently(capsys):
     status = main(["stress", "--json"])
     data = json.loads(capsys.readouterr().out)
     assert status == (0 if data["robust_within_bound"] else 1)
-    assert len(data["rows"]) == len(REGIMES) * 2 * (5 + 1)  # five methods and robust's closest hit
+    assert len(data["rows"]) == len(REGIMES) * 2 * (5 + 2)  # five methods, robust's closest hit and hit only
     textbook = [row for row in data["rows"] if row["method"] == "textbook"]
     assert max(max(row["t_near"]["max"], row["t_far"]["max"]) for row in textbook) > 1e6  # it does fail

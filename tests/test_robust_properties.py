@@ -98,3 +98,14 @@ def test_closest_hit_points_lie_on_the_sphere_within_the_stated_bound(dtype, ray
         u = UNIT_ROUNDOFF[dtype]
         bound = 5 * u * abs(t) * np.linalg.norm(d.astype(np.float64)) + 2 * u * np.linalg.norm(p)
         assert surface_distance(p, c, r) <= bound
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+@SETTINGS
+@given(ray=rays())
+def test_hit_only_query_agrees_with_the_exact_first_root(dtype, ray):
+    o, d, c, r = (np.asarray(x, dtype=dtype) for x in ray)
+    note(f"o, d, c, r = {o.tolist()!r}, {d.tolist()!r}, {c.tolist()!r}, {r.tolist()!r}")
+    hit = Scene(c[None], r[None]).intersect(o, d[None], need=("hit",)).hit[0]
+    exact = exact_roots(o, d, c, r)
+    assert bool(hit) == bool(exact.hit and (exact.t_near >= 0 or exact.t_far >= 0))

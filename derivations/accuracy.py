@@ -105,15 +105,18 @@ def format_table(rows):
     return plain(lines, left=3)
 
 
+def cell(row):
+    """One row in short: max ULP over its roots ('-' if none compared), then h/s/n counts where non-zero."""
+    flags = "".join(f" {tag}{row[key]}" for tag, key in (("h", "disagreements"), ("s", "sign_errors"),
+                                                       ("n", "nonfinite")) if row[key])
+    compared = any(row[k]["max"] is not None for k in ("t_near", "t_far", "t_first") if k in row)
+    return (_number(max_ulp(row)) if compared else "-") + flags
+
+
 def format_matrix(rows):
     """The summary: regime × dtype down, methods across; each cell the max ULP over both roots and flags."""
     methods = list(dict.fromkeys(row["method"] for row in rows))
-    cells = {}
-    for row in rows:
-        flags = "".join(f" {tag}{row[key]}" for tag, key in (("h", "disagreements"), ("s", "sign_errors"),
-                                                           ("n", "nonfinite")) if row[key])
-        compared = any(row[k]["max"] is not None for k in ("t_near", "t_far", "t_first") if k in row)
-        cells[(row["regime"], row["dtype"]), row["method"]] = (_number(max_ulp(row)) if compared else "-") + flags
+    cells = {((row["regime"], row["dtype"]), row["method"]): cell(row) for row in rows}
     keys = list(dict.fromkeys((row["regime"], row["dtype"]) for row in rows))
     lines = [("regime", "dtype", *methods)]
     lines += [(regime, dtype, *(cells.get(((regime, dtype), m), "") for m in methods)) for regime, dtype in keys]

@@ -2,8 +2,8 @@
 
 import os
 
-from .accuracy import failures, format_matrix
-from .metrics import ROBUST_BOUND_ULPS, max_ulp
+from .accuracy import cell, failures, format_matrix
+from .metrics import ROBUST_BOUND_ULPS
 from .tables import markdown as markdown_table, plain
 
 REGENERATE = "derivations bench --markdown docs/benchmarks.md --plot docs/benchmarks.png"
@@ -70,10 +70,9 @@ def _ours_no_worse(row):
 def verdicts(result):
     """What the run shows, one line each: robust's bound, the Pareto front, issue 3's targets, Mitsuba."""
     broken = failures(result["stress"])
-    where = ", ".join(f"{r['method']} {r['regime']} {r['dtype']} (max {_ulp(max_ulp(r))} ULP, "
-                      f"{r['disagreements']} hit/miss)" for r in broken)
+    where = "; ".join(f"{r['method']} {r['regime']} {r['dtype']}: {cell(r)}" for r in broken)
     lines = [f"robust within {ROBUST_BOUND_ULPS:g} ULP with no hit/miss, sign or NaN/inf errors in every regime: "
-             + (f"NO, fails in {where}" if broken else "yes")]
+             + (f"NO (max ULP, h hit/miss, s sign, n NaN/inf): {where}" if broken else "yes")]
     for dtype in dict.fromkeys(row["dtype"] for row in result["throughput"]):
         on = [row["backend"] for row in result["throughput"]
               if row["dtype"] == dtype and row["method"] == "robust" and row["pareto"]]

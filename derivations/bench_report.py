@@ -116,14 +116,15 @@ def markdown(result, plot_path=None):
     m = result["machine"]
     packages = ", ".join(f"{k} {v}" for k, v in m["packages"].items() if v)
     out = ["# Benchmarks: run time against error", "",
-           f"Regenerate with `{REGENERATE}` (about ten minutes; `--quick` for a smoke run).", "",
+           f"Regenerate with `{REGENERATE}` (a few minutes; `--quick` for a smoke run under a minute).", "",
            f"Machine: {m['cpu']}, {m['cores']} cores, {m['os']}; Python {m['python']}, {packages}. "
            f"Run {m['date']}. The machine is shared and noisy: compare ratios within this run, not absolute times.",
            "", "Ground truth (`derivations/exact.py`): for the given floats, a = d·d, b = (o−c)·d, c = ‖o−c‖² − r² "
            "and Δ = b² − ac are computed exactly in integer arithmetic, so hit or miss is the exact sign of Δ; the "
            "roots are then bracketed with `math.isqrt` until both ends round to the same float (correct rounding). "
            "Errors are in ULPs of the output dtype. The regimes (`derivations/stress.py`) are named and seeded, "
-           "with tilted random directions.", "", "## Verdicts of this run", "", *(f"- {line}" for line in verdicts(result)), "",
+           "with tilted random directions.", "",
+           "## Verdicts of this run", "", *(f"- {line}" for line in verdicts(result)), "",
            "## Roots: time per ray against max error", "",
            f"{result['config']['rays']} rays, one sphere per ray (the `ordinary` regime), median of "
            f"{result['config']['repeats']} interleaved repeats. Max ULP: the larger of t_near and t_far over every "
@@ -135,7 +136,8 @@ def markdown(result, plot_path=None):
         out += [f"![ns per ray against max ULP error]({os.path.basename(plot_path)})", ""]
     out += ["## Where each method fails", "",
             "Max ULP over both roots per regime and dtype (our methods on the Numba backend, the hand-written "
-            "baselines, and robust's `Scene.intersect` closest hit against the exact first root ≥ 0). "
+            "baselines, and robust's `Scene.intersect`: closest hit against the exact first root ≥ 0, and the "
+            "hit-only query against whether that root exists). "
             "Flags count rays: h hit/miss disagreements with the exact discriminant sign, s sign errors, "
             "n NaN/inf where a finite root exists. `derivations stress` prints the full table (median, p99, max of "
             "each root).", "", "```", format_matrix(result["stress"]), "```", ""]

@@ -79,7 +79,8 @@ def test_report_json_markdown_and_plot(tiny_result, tmp_path):
     bench_report.plot(tiny_result, plot)
     assert plot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     text = bench_report.markdown(tiny_result, str(plot))
-    for heading in ("## Verdicts of this run", "## Cost by regime", "- robust within 2 ULP", "robust on the Pareto front, float32",
+    for heading in ("## Verdicts of this run", "## Cost by regime", "- robust within 2 ULP",
+                    "robust on the Pareto front, float32",
                     "## Roots: time per ray", "## Where each method fails", "## Ratios asked for by issue 3",
                     "## Closest hit", "![ns per ray against max ULP error](bench.png)", bench_report.REGENERATE):
         assert heading in text

@@ -1,0 +1,80 @@
+"""Notebook displays: a few steps with their verdicts, and results exact beside their floating-point values."""
+
+import sympy as sp
+
+from .notation import latex, text
+from .render import MARK
+
+
+class Shown:
+    """Markdown for Jupyter (LaTeX inside $$…$$) with a plain-text twin for terminals and nbval's text/plain."""
+
+    def __init__(self, markdown, plain):
+        self.markdown = markdown
+        self.plain = plain
+
+    def _repr_markdown_(self):
+        return self.markdown
+
+    def __repr__(self):
+        return self.plain
+
+
+def _find(derivation, step_id):
+    for number, (step, decision) in enumerate(zip(derivation.steps, derivation.decisions), 1):
+        if step.id == step_id:
+            return number, step, decision
+    raise ValueError(f"step_id: {derivation.name} has no step {step_id!r}; it has "
+                     f"{', '.join(s.id for s in derivation.steps)}")
+
+
+def steps(derivation, *step_ids):
+    """The named steps in the sheet's notation, each with its number, reason, verdict and decider."""
+    if not step_ids:
+        raise ValueError("step_ids: name at least one step, e.g. steps(ex1, 'norm_x')")
+    markdown, plain = [], []
+    for number, step, decision in (_find(derivation, i) for i in step_ids):
+        link = " > " if step.relation == ">" else " = "
+        markdown += [f"**{number}. {step.title}** — {step.reason} {MARK[decision.verified]} *({decision.method})*",
+                     "", f"$${step.latex()}$$", ""]
+        plain += [f"{MARK[decision.verified]} {number}. {step.id}: {link.join(text(e) for e in step.chain)}",
+                  f"    because {step.reason}; decided by {decision.method}"]
+    return Shown("\n".join(markdown), "\n".join(plain))
+
+
+def _floats(value):
+    """A SymPy number or vector as Python floats, correctly rounded from 30 digits."""
+    if isinstance(value, sp.MatrixBase):
+        return [float(sp.N(e, 30)) for e in value]
+    return float(sp.N(value, 30))
+
+
+def _cell(tex):
+    """LaTeX that survives a Markdown table: a bare | would end the cell."""
+    return "$%s$" % tex.replace(r"\|", r"\Vert ").replace("|", r"\vert ")
+
+
+def results(derivation, numeric=None):
+    """The named results as a table: the sheet's form; for numbers also the exact value, its float, ``numeric[name]``."""
+    numbers = all(not sp.sympify(r.value).free_symbols for r in derivation.results.values())
+    columns = ["result", "as the sheet writes it"] + (["exact", "float"] if numbers else [])
+    columns += ["lambdified"] if numeric is not None else []
+    markdown = ["| " + " | ".join(columns) + " |", "|" + " --- |" * len(columns)]
+    plain = []
+    for name, result in derivation.results.items():
+        row, line = [f"`{name}`", _cell(result.latex())], [f"{name}: {text(result.display)}"]
+        if numbers:
+            row += [_cell(latex(result.value)), f"`{_floats(result.value)}`"]
+            line += [f"= {text(result.value)} ≈ {_floats(result.value)}"]
+        if numeric is not None:
+            row.append(f"`{numeric[name]}`" if name in numeric else "")
+            line += [f"(lambdified: {numeric[name]})"] if name in numeric else []
+        markdown.append("| " + " | ".join(row) + " |")
+        plain.append(" ".join(line))
+    return Shown("\n".join(markdown), "\n".join(plain))
+
+
+def notes(derivation):
+    """Where the sheet is loose, as a bulleted list."""
+    return Shown("\n".join(f"- {note}" for note in derivation.notes),
+                 "\n".join(f"- {note}" for note in derivation.notes))

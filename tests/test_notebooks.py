@@ -1,0 +1,40 @@
+"""The teaching notebooks keep their rules: no logic in code cells, every code cell with stored output, no errors."""
+
+import ast
+from pathlib import Path
+
+import nbformat
+import pytest
+
+NOTEBOOKS = sorted((Path(__file__).resolve().parent.parent / "notebooks").glob("*.ipynb"))
+EXPECTED = ["01_vectors.ipynb", "02_ray_sphere.ipynb", "03_precision_and_speed.ipynb", "04_check_your_answers.ipynb"]
+
+
+def _code_cells(path):
+    return [cell for cell in nbformat.read(path, as_version=4).cells if cell.cell_type == "code"]
+
+
+def test_the_four_notebooks_exist():
+    assert [p.name for p in NOTEBOOKS] == EXPECTED
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
+def test_code_cells_define_nothing(path):
+    defined = [(n, type(node).__name__) for n, cell in enumerate(_code_cells(path))
+               for node in ast.walk(ast.parse(cell.source))
+               if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef, ast.Lambda))]
+    assert defined == []
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
+def test_every_code_cell_has_stored_output_and_none_is_an_error(path):
+    cells = _code_cells(path)
+    assert cells
+    assert [n for n, cell in enumerate(cells) if not cell.outputs] == []
+    assert [n for n, cell in enumerate(cells) for out in cell.outputs if out.output_type == "error"] == []
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
+def test_cells_ran_in_order_from_a_fresh_kernel(path):
+    counts = [cell.execution_count for cell in _code_cells(path)]
+    assert counts == list(range(1, len(counts) + 1))

@@ -1,0 +1,51 @@
+"""Notebook displays show the derivation's own steps, verdicts and results, in Markdown and in plain text."""
+
+import pytest
+
+from derivations import display, exercises
+
+
+@pytest.fixture(scope="module")
+def ex1():
+    return exercises()["exercise1"]
+
+
+def test_steps_show_number_claim_reason_and_verdict(ex1):
+    shown = display.steps(ex1, "norm_x", "u")
+    step = next(s for s in ex1.steps if s.id == "norm_x")
+    assert step.latex() in shown._repr_markdown_()
+    assert shown._repr_markdown_().startswith(f"**2. {step.title}** — {step.reason} ✓")
+    assert repr(shown).splitlines()[0] == "✓ 2. norm_x: ‖x‖ = √(⟨x, x⟩) = √(2 + 1 + 0) = √3"
+    assert "18. u:" in repr(shown)
+
+
+def test_a_failed_step_shows_a_cross(ex1, monkeypatch):
+    from derivations.deciders import Decision
+
+    decisions = list(ex1.decisions)
+    decisions[1] = Decision(False, "not verified: test")
+    monkeypatch.setitem(ex1.__dict__, "decisions", decisions)
+    assert repr(display.steps(ex1, "norm_x")).startswith("✗ 2. norm_x")
+
+
+def test_unknown_step_is_named(ex1):
+    with pytest.raises(ValueError, match="step_id: exercise1 has no step 'norm_w'"):
+        display.steps(ex1, "norm_w")
+    with pytest.raises(ValueError, match="step_ids"):
+        display.steps(ex1)
+
+
+def test_results_table_has_exact_and_float_columns(ex1):
+    table = display.results(ex1)._repr_markdown_().splitlines()
+    assert table[0] == "| result | as the sheet writes it | exact | float |"
+    assert len(table) == 2 + len(ex1.results)
+    cos_row = next(row for row in table if row.startswith("| `cos_angle`"))
+    assert "`0.804737854124365`" in cos_row
+    assert all(row.count(" | ") == 3 for row in table[2:])  # no | inside LaTeX splits a cell
+
+
+def test_results_of_a_symbolic_derivation_show_forms_only():
+    ex2 = exercises()["exercise2"]
+    table = display.results(ex2, numeric={"t_near": 1.0})._repr_markdown_().splitlines()
+    assert table[0] == "| result | as the sheet writes it | lambdified |"
+    assert next(row for row in table if row.startswith("| `t_near`")).endswith("| `1.0` |")

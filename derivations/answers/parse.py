@@ -1,0 +1,314 @@
+"""A safe parser of plain-text answers: its own tokenizer and grammar, pure Python, producing a small tuple tree.
+
+Nothing here evaluates text. Names must come from the whitelists below or the question's symbols; every
+limit (length, nesting, nodes, literal size) is checked while reading, before any SymPy object exists.
+
+The tree's nodes are tuples: ``("int", n)``, ``("dec", text)``, ``("const", "pi" | "e")``, ``("name", s)``,
+``("neg", a)``, ``("add" | "sub" | "mul" | "div" | "pow", a, b)``, ``("call", f, [args])``,
+``("vec", [entries])``, ``("mat", [[row], …])``, ``("T", a)`` (transpose) and ``("eq", lhs, rhs)``.
+"""
+
+import re
+from dataclasses import dataclass, field
+
+from .limits import DEFAULT, LimitError, measure
+
+FUNCTIONS = {  # name: (fewest, most) arguments
+    "sqrt": (1, 1), "cbrt": (1, 1), "root": (2, 2), "abs": (1, 1), "exp": (1, 1), "log": (1, 2), "ln": (1, 1),
+    "sin": (1, 1), "cos": (1, 1), "tan": (1, 1), "sec": (1, 1), "csc": (1, 1), "cot": (1, 1),
+    "asin": (1, 1), "acos": (1, 1), "atan": (1, 1), "arcsin": (1, 1), "arccos": (1, 1), "arctan": (1, 1),
+}
+CONSTANTS = ("pi", "e")
+UNICODE = str.maketrans({"−": "-", "–": "-", "·": "*", "⋅": "*", "×": "*", "÷": "/", "π": " pi ", "²": "^2",
+                         "³": "^3", "\u00a0": " "})
+TOKEN = re.compile(r"""
+    (?P<space>\s+)
+  | (?P<number>(?:\d+\.\d*|\.\d+|\d+)(?:[eE][+-]?\d+)?)
+  | (?P<name>[A-Za-z]+\d*)
+  | (?P<op>\*\*|[-+*/^()\[\],=√])
+""", re.VERBOSE)
+OPENING, CLOSING = "([{", ")]}"
+
+
+class ParseError(ValueError):
+    """The answer is not in the answer language; the message says where and what was expected."""
+
+
+@dataclass(frozen=True)
+class Parsed:
+    """A parsed answer: the tree, the notes on how it was read (implicit products), the names it uses."""
+
+    tree: tuple
+    notes: tuple = ()
+    names: frozenset = field(default_factory=frozenset)
+
+
+@dataclass(frozen=True)
+class Vocabulary:
+    """The names an answer may use: the question's symbols; ``open`` lets any other name be a symbol (teachers)."""
+
+    symbols: frozenset = frozenset()
+    open: bool = False
+
+    def known(self, name):
+        return name in self.symbols or name in CONSTANTS or (self.open and name not in FUNCTIONS)
+
+
+def parse(text, vocabulary=Vocabulary(), limits=DEFAULT, *, length=None):
+    """Parse plain text into a tree within the limits; raise ParseError or LimitError naming the problem."""
+    if not isinstance(text, str):
+        raise ParseError(f"answer: expected text, got {type(text).__name__}")
+    length = limits.length if length is None else length
+    if len(text) > length:
+        raise LimitError("length", f"the answer has {len(text)} characters, beyond the limit {length}")
+    text = text.translate(UNICODE)
+    check_nesting(text, limits)
+    tokens = list(_tokens(text, limits))
+    if not tokens:
+        raise ParseError("the answer is empty")
+    reader = _Reader(tokens, vocabulary, limits)
+    tree = reader.equation()
+    if reader.peek() is not None:
+        kind, value, position = reader.peek()
+        raise ParseError(f"unexpected {value!r} at position {position}")
+    measure(tree, limits)
+    return Parsed(tree, tuple(dict.fromkeys(reader.notes)), frozenset(reader.names))
+
+
+def check_nesting(text, limits=DEFAULT):
+    """Brackets must balance and nest at most ``limits.depth`` deep; one pass, no recursion."""
+    stack = []
+    for position, char in enumerate(text):
+        if char in OPENING:
+            stack.append(char)
+            if len(stack) > limits.depth:
+                raise LimitError("depth", f"brackets nest deeper than the limit {limits.depth}")
+        elif char in CLOSING:
+            if not stack or OPENING.index(stack.pop()) != CLOSING.index(char):
+                raise ParseError(f"unbalanced {char!r} at position {position}")
+    if stack:
+        raise ParseError(f"unclosed {stack[-1]!r}")
+
+
+def _tokens(text, limits):
+    """(kind, value, position) for each token; anything outside the language is an error at its position."""
+    position = 0
+    while position < len(text):
+        match = TOKEN.match(text, position)
+        if match is None:
+            raise ParseError(f"unexpected character {text[position]!r} at position {position}")
+        kind, value = match.lastgroup, match.group()
+        if kind == "number":
+            _check_number(value, limits)
+        if kind != "space":
+            yield kind, value, position
+        position = match.end()
+
+
+def _check_number(value, limits):
+    """A literal has at most ``limits.digits`` digits and a decimal exponent within ``limits.exponent``."""
+    mantissa, _, exponent = value.lower().partition("e")
+    if sum(ch.isdigit() for ch in mantissa) > limits.digits:
+        raise LimitError("digits", f"the number {value[:12]}… has more than {limits.digits} digits")
+    if exponent and abs(int(exponent)) > limits.exponent:
+        raise LimitError("exponent", f"the exponent of {value} is beyond the limit ±{limits.exponent}")
+
+
+class _Reader:
+    """Recursive descent over the tokens; its depth and node count are bounded by the limits."""
+
+    def __init__(self, tokens, vocabulary, limits):
+        self.tokens, self.index = tokens, 0
+        self.vocabulary, self.limits = vocabulary, limits
+        self.depth, self.count = 0, 0
+        self.notes, self.names = [], set()
+
+    # tokens
+    def peek(self, offset=0):
+        index = self.index + offset
+        return self.tokens[index] if index < len(self.tokens) else None
+
+    def at(self, *values):
+        token = self.peek()
+        return token is not None and token[0] == "op" and token[1] in values
+
+    def take(self):
+        token = self.peek()
+        if token is None:
+            raise ParseError("the answer ends too early")
+        self.index += 1
+        return token
+
+    def expect(self, value):
+        token = self.peek()
+        if token is None:
+            raise ParseError(f"expected {value!r} at the end")
+        if token[1] != value:
+            raise ParseError(f"expected {value!r} at position {token[2]}, found {token[1]!r}")
+        self.index += 1
+
+    def node(self, *parts):
+        self.count += 1
+        if self.count > self.limits.nodes:
+            raise LimitError("nodes", f"the answer has more than {self.limits.nodes} parts")
+        return parts
+
+    def enter(self):
+        self.depth += 1
+        if self.depth > 6 * self.limits.depth:
+            raise LimitError("depth", f"the answer nests deeper than the limit {self.limits.depth}")
+
+    # grammar
+    def equation(self):
+        left = self.expr()
+        if self.at("="):
+            self.take()
+            right = self.expr()
+            if self.at("="):
+                raise ParseError(f"only one '=' is allowed (position {self.peek()[2]})")
+            return self.node("eq", left, right)
+        return left
+
+    def expr(self):
+        self.enter()
+        node = self.term()
+        while self.at("+", "-"):
+            op = self.take()[1]
+            node = self.node("add" if op == "+" else "sub", node, self.term())
+        self.depth -= 1
+        return node
+
+    def term(self):
+        node = self.unary()
+        while True:
+            if self.at("*", "/"):
+                op = self.take()[1]
+                node = self.node("mul" if op == "*" else "div", node, self.unary())
+            elif self.starts_operand():
+                before, after = self.peek(-1), self.peek()
+                self.notes.append(f"'{before[1]} {after[1]}' read as '{before[1]}*{after[1]}'")
+                node = self.node("mul", node, self.power())
+            else:
+                return node
+
+    def starts_operand(self):
+        token = self.peek()
+        if token is None:
+            return False
+        return token[0] in ("number", "name") or (token[0] == "op" and token[1] in "([√")
+
+    def unary(self):
+        self.enter()
+        if self.at("-"):
+            self.take()
+            node = self.node("neg", self.unary())
+        elif self.at("+"):
+            self.take()
+            node = self.unary()
+        else:
+            node = self.power()
+        self.depth -= 1
+        return node
+
+    def power(self):
+        self.enter()
+        node = self.primary()
+        while self.at("^", "**"):
+            following = self.peek(1)
+            if following is not None and following[:2] == ("name", "T") and not self.vocabulary.known("T"):
+                self.index += 2
+                node = self.node("T", node)
+                continue
+            self.take()
+            node = self.node("pow", node, self.unary())
+            break
+        self.depth -= 1
+        return node
+
+    def primary(self):
+        self.enter()
+        kind, value, position = self.take()
+        if kind == "number":
+            node = self.node("int", int(value)) if value.isdigit() else self.node("dec", value)
+        elif kind == "name":
+            node = self.name(value, position)
+        elif value == "(":
+            node = self.expr()
+            self.expect(")")
+        elif value == "[":
+            node = self.bracket(position)
+        elif value == "√":
+            node = self.node("call", "sqrt", [self.primary()])
+        else:
+            raise ParseError(f"unexpected {value!r} at position {position}")
+        self.depth -= 1
+        return node
+
+    def name(self, value, position):
+        if value in FUNCTIONS:
+            return self.call(value, position)
+        if self.vocabulary.known(value):
+            return self.atom(value)
+        parts = _split(value, self.vocabulary)
+        if parts is None:
+            if self.at("("):
+                raise ParseError(f"unknown function {value!r} at position {position}; "
+                                 f"allowed: {', '.join(sorted(FUNCTIONS))}")
+            allowed = sorted(self.vocabulary.symbols) + list(CONSTANTS)
+            raise ParseError(f"unknown name {value!r} at position {position}; allowed names: {', '.join(allowed)}")
+        self.notes.append(f"'{value}' read as '{'*'.join(parts)}'")
+        node = self.atom(parts[0])
+        for part in parts[1:]:
+            node = self.node("mul", node, self.atom(part))
+        return node
+
+    def atom(self, name):
+        if name in CONSTANTS:
+            return self.node("const", name)
+        self.names.add(name)
+        return self.node("name", name)
+
+    def call(self, name, position):
+        if not self.at("("):
+            raise ParseError(f"{name} needs parentheses, as in {name}(x), at position {position}")
+        self.take()
+        args = [self.expr()]
+        while self.at(","):
+            self.take()
+            args.append(self.expr())
+        self.expect(")")
+        fewest, most = FUNCTIONS[name]
+        if not fewest <= len(args) <= most:
+            expected = str(fewest) if fewest == most else f"{fewest} or {most}"
+            raise ParseError(f"{name} takes {expected} argument(s), got {len(args)} at position {position}")
+        return self.node("call", name, args)
+
+    def bracket(self, position):
+        entries = [self.expr()]
+        while self.at(","):
+            self.take()
+            entries.append(self.expr())
+        self.expect("]")
+        rows = [e for e in entries if e[0] == "vec"]
+        if not rows:
+            return self.node("vec", entries)
+        if len(rows) != len(entries):
+            raise ParseError(f"the list at position {position} mixes rows and entries")
+        if len({len(r[1]) for r in rows}) != 1:
+            raise ParseError(f"the rows of the matrix at position {position} have different lengths")
+        return self.node("mat", [r[1] for r in rows])
+
+
+def _split(name, vocabulary):
+    """A run of letters such as ``rt`` as known names ``r*t`` (longest first), or None; never into functions."""
+    if vocabulary.open:
+        return None
+    known = sorted(vocabulary.symbols | set(CONSTANTS), key=len, reverse=True)
+    parts, rest = [], name
+    while rest:
+        match = next((k for k in known if rest.startswith(k)), None)
+        if match is None:
+            return None
+        parts.append(match)
+        rest = rest[len(match):]
+    return parts

@@ -49,7 +49,70 @@ def _add_render(commands):
     render.set_defaults(run=_render)
 
 
-COMMANDS = (_add_verify, _add_render)
+def _print_verdict(verdict, as_json):
+    """One verdict, as the JSON contract or a line of text; exit status 0 exactly when it is correct."""
+    if as_json:
+        print(json.dumps(verdict.to_json(), ensure_ascii=False))
+    else:
+        print(verdict)
+    return 0 if verdict.correct else 1
+
+
+def _check(args):
+    from .answers import check, names
+    from .answers.context import context
+
+    if args.list:
+        for name in names():
+            print(context(name).describe())
+        return 0
+    if args.quantity is None or args.answer is None:
+        print("derivations check: expected QUANTITY ANSWER (or --list)", file=sys.stderr)
+        return 2
+    try:
+        verdict = check(args.quantity, args.answer)
+    except ValueError as error:
+        print(f"derivations check: {error}", file=sys.stderr)
+        return 2
+    return _print_verdict(verdict, args.json)
+
+
+def _equiv(args):
+    from .answers import equivalent
+
+    try:
+        verdict = equivalent(args.student, args.teacher, assumptions=args.assume)
+    except ValueError as error:
+        print(f"derivations equiv: {error}", file=sys.stderr)
+        return 2
+    return _print_verdict(verdict, args.json)
+
+
+def _add_check(commands):
+    check = commands.add_parser(
+        "check", help="check an answer to a named result exactly",
+        description="Check ANSWER (plain text or LaTeX) against QUANTITY, e.g. exercise1.cos_angle '(1+sqrt(2))/3'. "
+                    "Exit status 0 when correct, 1 when not. Put -- before an answer that starts with '-'.")
+    check.add_argument("quantity", nargs="?", help="a result such as exercise1.cos_angle (see --list)")
+    check.add_argument("answer", nargs="?", help="the answer, e.g. '(1+sqrt(2))/3' or '\\frac{1+\\sqrt{2}}{3}'")
+    check.add_argument("--list", action="store_true", help="list the quantities that can be checked")
+    check.add_argument("--json", action="store_true", help='{"verdict", "code", "feedback", "exact"}')
+    check.set_defaults(run=_check)
+
+
+def _add_equiv(commands):
+    equiv = commands.add_parser(
+        "equiv", help="decide whether a student's answer equals a teacher's",
+        description="Exit status 0 when STUDENT is proved equal to TEACHER, 1 when not.")
+    equiv.add_argument("student", help="the student's answer (plain text or LaTeX)")
+    equiv.add_argument("teacher", help="the expected answer; its names are the question's symbols")
+    equiv.add_argument("--assume", action="append", metavar="EQUATION",
+                       help="an assumption such as 'd1^2+d2^2+d3^2 = 1' (repeatable)")
+    equiv.add_argument("--json", action="store_true", help='{"verdict", "code", "feedback", "exact"}')
+    equiv.set_defaults(run=_equiv)
+
+
+COMMANDS = (_add_verify, _add_render, _add_check, _add_equiv)
 
 
 def parser():

@@ -27,11 +27,12 @@ def test_code_cells_define_nothing(path):
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
-def test_every_code_cell_has_stored_output_and_none_is_an_error(path):
+def test_every_code_cell_has_stored_output_and_only_marked_cells_raise(path):
     cells = _code_cells(path)
     assert cells
     assert [n for n, cell in enumerate(cells) if not cell.outputs] == []
-    assert [n for n, cell in enumerate(cells) for out in cell.outputs if out.output_type == "error"] == []
+    raised = [n for n, cell in enumerate(cells) if any(out.output_type == "error" for out in cell.outputs)]
+    assert raised == [n for n, cell in enumerate(cells) if "# NBVAL_RAISES_EXCEPTION" in cell.source]
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)

@@ -42,7 +42,7 @@ def judge(parsed, context):
     if value.has(sp.Float):
         yield {**_approximate(value, expected, context), "latex": shown}
         return
-    decision = prove_equal(value, expected, context.assumptions)
+    decision = prove_equal(value, expected, context.assumptions, rewrite=_plausible(value, expected, context))
     if decision.verified:
         hints = list(built.hints)
         if built.radical_denominator and not _radical_denominator(expected):

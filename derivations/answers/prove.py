@@ -6,16 +6,29 @@ are identities, so a zero they reach is a proof.
 """
 
 import sympy as sp
+from sympy.polys.polyerrors import BasePolynomialError
 
-from ..deciders import Decision, decide_equal
+from ..deciders import Decision
+from ..deciders import decide_equal as _decide_equal
 
 
-def prove_equal(a, b, assumptions=()):
-    """Decide a = b exactly (matrices entry by entry, stopping at the first entry refuted or left open)."""
+def decide_equal(a, b, assumptions=()):
+    """The package's decider, with the polynomial errors it does not expect (e.g. I among coefficients) as undecided."""
+    try:
+        return _decide_equal(a, b, assumptions)
+    except (BasePolynomialError, NotImplementedError) as error:
+        return Decision(False, f"undecided: {type(error).__name__}")
+
+
+def prove_equal(a, b, assumptions=(), *, rewrite=True):
+    """Decide a = b exactly (matrices entry by entry, stopping at the first entry refuted or left open).
+
+    ``rewrite=False`` skips the slower rewrites, for when numbers already show that a ≠ b somewhere.
+    """
     if isinstance(a, sp.MatrixBase) or isinstance(b, sp.MatrixBase):
-        return _entrywise(a, b, assumptions)
+        return _entrywise(a, b, assumptions, rewrite)
     decision = decide_equal(a, b, assumptions)
-    if decision.verified or refuted(decision):
+    if decision.verified or refuted(decision) or not rewrite:
         return decision
     for decider in (_equal_arguments, _rewritten, _simplified):
         found = decider(a, b, assumptions)
@@ -24,14 +37,14 @@ def prove_equal(a, b, assumptions=()):
     return decision
 
 
-def _entrywise(a, b, assumptions):
+def _entrywise(a, b, assumptions, rewrite):
     if not (isinstance(a, sp.MatrixBase) and isinstance(b, sp.MatrixBase)):
         return Decision(False, "refuted: a matrix is compared with a scalar")
     if a.shape != b.shape:
         return Decision(False, f"refuted: shapes {a.shape} and {b.shape} differ")
     methods = set()
     for x, y in zip(a, b):
-        decision = prove_equal(x, y, assumptions)
+        decision = prove_equal(x, y, assumptions, rewrite=rewrite)
         if not decision.verified:
             return Decision(False, "entrywise: " + decision.method)
         methods.add(decision.method)

@@ -8,6 +8,7 @@ answers is a constant: when that constant is exactly nonzero, the answers differ
 import random
 
 import sympy as sp
+from sympy.polys.polyerrors import BasePolynomialError
 
 from ..deciders import X
 
@@ -46,7 +47,7 @@ def exactly_nonzero(constant):
         return False
     try:
         return sp.minimal_polynomial(constant, X) != X
-    except (sp.polys.polyerrors.NotAlgebraic, NotImplementedError, ValueError):
+    except (BasePolynomialError, NotImplementedError, ValueError):
         return False
 
 

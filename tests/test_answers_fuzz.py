@@ -1,0 +1,75 @@
+"""Fuzzing: random strings and random expression trees never raise out of check and stay within the bound."""
+
+import time
+
+from hypothesis import HealthCheck, given, settings, strategies as st
+
+from derivations.answers import Verdict, check, equivalent
+from derivations.answers.limits import DEFAULT
+
+BOUND = DEFAULT.seconds + 4.0  # generous: this catches a missing guard, it does not benchmark (see answers.bounds)
+ALPHABET = "0123456789 .+-*/^()[],=tdcr123xyzeπ√sqrtcoinaplgbm\\{}&_"
+QUANTITIES = ["exercise1.cos_angle", "exercise1.u", "exercise2.t_near", "exercise2.quadratic"]
+
+CONSTANTS = ["pi", "e", "2", "3", "0", "1.5", "sqrt(2)", "-1", "1/3"]
+SYMBOLS = {"exercise1": [], "exercise2": ["t", "r", "d1", "d2", "c1", "c3", "o2"]}
+UNARY = ["sqrt", "cbrt", "abs", "exp", "log", "sin", "cos", "acos", "atan", "-"]
+BINARY = ["+", "-", "*", "/", "^", " "]
+
+
+def _combine(children):
+    unary = st.tuples(st.sampled_from(UNARY), children).map(lambda p: f"{p[0]}({p[1]})")
+    binary = st.tuples(children, st.sampled_from(BINARY), children).map(lambda p: f"({p[0]}){p[1]}({p[2]})")
+    vector = st.lists(children, min_size=1, max_size=3).map(lambda xs: "[" + ", ".join(xs) + "]")
+    return unary | binary | vector
+
+
+def trees(exercise):
+    """Random answers built from the grammar, with the symbols of the exercise."""
+    return st.recursive(st.sampled_from(CONSTANTS + SYMBOLS[exercise]), _combine, max_leaves=12)
+
+
+TREES = trees("exercise2")
+FUZZ = settings(max_examples=60, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
+
+
+def _checked(quantity, answer):
+    started = time.monotonic()
+    verdict = check(quantity, answer)
+    elapsed = time.monotonic() - started
+    assert isinstance(verdict, Verdict)
+    assert verdict.verdict in ("correct", "incorrect", "invalid")
+    assert not verdict.method.startswith("internal error"), (answer, verdict.method)
+    assert elapsed < BOUND, (answer, elapsed)
+    return verdict
+
+
+@FUZZ
+@given(st.sampled_from(QUANTITIES), st.text(ALPHABET, max_size=40))
+def test_random_strings_never_raise(quantity, answer):
+    _checked(quantity, answer)
+
+
+@FUZZ
+@given(st.sampled_from(QUANTITIES), st.text(max_size=30))
+def test_random_unicode_never_raises(quantity, answer):
+    _checked(quantity, answer)
+
+
+@FUZZ
+@given(st.sampled_from(QUANTITIES).flatmap(lambda q: st.tuples(st.just(q), trees(q.partition(".")[0]))))
+def test_random_expression_trees_never_raise(case):
+    verdict = _checked(*case)
+    if verdict.correct:  # a random tree is only accepted when the deciders proved it
+        assert verdict.exact
+
+
+@settings(max_examples=30, deadline=None, derandomize=True)
+@given(TREES, TREES)
+def test_random_pairs_in_equivalent_never_raise(student, teacher):
+    try:
+        verdict = equivalent(student, teacher)
+    except ValueError:  # the teacher's text may itself be meaningless (e.g. a vector inside sqrt): the teacher's error
+        return
+    assert verdict.verdict in ("correct", "incorrect", "invalid")
+    assert not verdict.method.startswith("internal error"), (student, teacher, verdict.method)

@@ -78,3 +78,23 @@ def notes(derivation):
     """Where the sheet is loose, as a bulleted list."""
     return Shown("\n".join(f"- {note}" for note in derivation.notes),
                  "\n".join(f"- {note}" for note in derivation.notes))
+
+
+NEEDS = (("t_near", "t_far"), ("t_near",), ("hit",))
+
+
+def kernel_costs(methods=("textbook", "stable", "robust"), needs=NEEDS):
+    """Operations in each generated kernel after cse, for what a scene needs: both roots, the near one, hit only;
+    any direction or a unit one (‖d‖ = 1 makes a = d·d = 1)."""
+    from .kernels import count_ops
+
+    columns = ["method", "needs", "any d", "unit d"]
+    markdown = ["| " + " | ".join(columns) + " |", "|" + " --- |" * len(columns)]
+    plain = ["  ".join(columns)]
+    for method in methods:
+        for need in needs:
+            counts = [count_ops(method, need, unit) for unit in (False, True)]
+            row = [method, " + ".join(need), *map(str, counts)]
+            markdown.append("| " + " | ".join(row) + " |")
+            plain.append("  ".join(row))
+    return Shown("\n".join(markdown), "\n".join(plain))

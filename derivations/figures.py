@@ -3,6 +3,8 @@
 Each function returns a closed matplotlib Figure: Jupyter shows it once, and no pyplot state is left behind.
 """
 
+from dataclasses import dataclass
+
 import matplotlib.pyplot as plt
 import numpy as np
 
@@ -88,8 +90,8 @@ def shaded(method, distance, pixels=96, dtype=np.float32):
     return np.where(hits.hit, 0.1 + 0.9 * lambert, np.nan).reshape(pixels, pixels)
 
 
-def ulp_errors(method, distance, pixels=64, dtype=np.float32):
-    """Per pixel, the ULP error of ``roots(...)``'s t_near against the exact root of the same float rays.
+def _errors(methods, distance, pixels, dtype):
+    """Per method, per pixel: the ULP error of ``roots(...)``'s t_near against the exact root of the same float rays.
 
     NaN where the exact line misses and the method agrees; inf where the method gets hit or miss wrong.
     """
@@ -97,11 +99,57 @@ def ulp_errors(method, distance, pixels=64, dtype=np.float32):
     from .scene import roots
 
     origin, directions, centers, radii = camera_rays(distance, pixels, dtype)
-    t_near, t_far = roots(origin, directions, centers[0], radii[0], method=method)
     exact = exact_roots(origin, directions, centers[0], radii[0])
-    error, _ = exact.ulp_error(t_near, t_far)
-    wrong = exact.hit != ~np.isnan(t_near)
-    return np.where(wrong, np.inf, error).reshape(pixels, pixels)
+    out = {}
+    for method in methods:
+        t_near, t_far = roots(origin, directions, centers[0], radii[0], method=method)
+        error, _ = exact.ulp_error(t_near, t_far)
+        wrong = exact.hit != ~np.isnan(t_near)
+        out[method] = np.where(wrong, np.inf, error).reshape(pixels, pixels)
+    return out
+
+
+@dataclass(frozen=True)
+class PixelErrors:
+    """The ULP error of t_near per pixel for each method and distance; shows as a summary table in notebooks."""
+
+    methods: tuple
+    distances: tuple
+    dtype: str
+    errors: dict  # (method, distance) -> (pixels, pixels) array
+
+    def rows(self):
+        """(method, distance, median ULP, max ULP, hit/miss wrong) over the pixels where the sphere is."""
+        out = []
+        for method in self.methods:
+            for distance in self.distances:
+                e = self.errors[method, distance]
+                finite = e[np.isfinite(e)]
+                out.append((method, distance, float(np.median(finite)), float(finite.max()), int(np.isinf(e).sum())))
+        return out
+
+    def _lines(self):
+        header = ("method", "distance", "median ULP", "max ULP", "hit/miss wrong")
+        return [header] + [(m, str(d), f"{med:.3g}", f"{mx:.3g}", str(w)) for m, d, med, mx, w in self.rows()]
+
+    def _repr_markdown_(self):
+        lines = self._lines()
+        return "\n".join(["| " + " | ".join(lines[0]) + " |", "|" + " --- |" * len(lines[0])]
+                         + ["| " + " | ".join(row) + " |" for row in lines[1:]])
+
+    def __repr__(self):
+        lines = self._lines()
+        widths = [max(len(row[i]) for row in lines) for i in range(len(lines[0]))]
+        return "\n".join("  ".join(cell.rjust(w) for cell, w in zip(row, widths)) for row in lines)
+
+
+def pixel_errors(methods=("textbook", "robust"), distances=DISTANCES, pixels=64, dtype=np.float32):
+    """The per-pixel ULP errors of each method on each distant sphere, against exact roots of the same rays."""
+    errors = {}
+    for distance in distances:
+        for method, e in _errors(methods, distance, pixels, dtype).items():
+            errors[method, distance] = e
+    return PixelErrors(tuple(methods), tuple(distances), np.dtype(dtype).name, errors)
 
 
 def distant_spheres(methods=("textbook", "robust"), distances=DISTANCES, pixels=96, dtype=np.float32):
@@ -121,21 +169,60 @@ def distant_spheres(methods=("textbook", "robust"), distances=DISTANCES, pixels=
     return _closed(fig)
 
 
-def error_heatmap(methods=("textbook", "robust"), distances=DISTANCES, pixels=64, dtype=np.float32):
-    """The ULP error of t_near per pixel (log colour scale); red where the method gets hit or miss wrong."""
+def error_heatmap(errors):
+    """``pixel_errors(...)`` as images: the ULP error of t_near per pixel (log colours); red where hit/miss is wrong."""
     from matplotlib.colors import LogNorm
 
-    fig, axes = plt.subplots(len(methods), len(distances), figsize=(2.4 * len(distances) + 1, 2.5 * len(methods)),
-                             squeeze=False)
+    methods, distances = errors.methods, errors.distances
+    fig, axes = plt.subplots(len(methods), len(distances), figsize=(2.2 * len(distances) + 1.2, 2.3 * len(methods)),
+                             squeeze=False, layout="constrained")
     cmap = plt.get_cmap("viridis").with_extremes(bad="white", over="red")
-    norm = LogNorm(vmin=0.5, vmax=1e6, clip=False)
-    for row, method in zip(axes, methods):
-        for ax, distance in zip(row, distances):
-            errors = ulp_errors(method, distance, pixels, dtype)
-            image = ax.imshow(np.where(errors == 0, 0.5, errors), cmap=cmap, norm=norm, interpolation="nearest")
+    norm = LogNorm(vmin=0.5, vmax=1e5)
+    for column, distance in enumerate(distances):
+        for row, method in enumerate(methods):
+            ax = axes[row][column]
+            shown = np.clip(errors.errors[method, distance], 0.5, 1e9)  # inf (hit/miss wrong) -> over: red
+            image = ax.imshow(shown, cmap=cmap, norm=norm, interpolation="nearest")
             ax.set_xticks([])
             ax.set_yticks([])
             ax.set_title(f"{method}, distance {distance}", fontsize=9)
-    fig.colorbar(image, ax=axes, label=f"ULP error of t_near ({np.dtype(dtype).name}); red: hit/miss wrong",
-                 extend="max")
+    fig.colorbar(image, ax=axes, extend="max", shrink=0.9,
+                 label=f"ULP error of t_near ({errors.dtype})\nred: hit or miss wrong")
+    return _closed(fig)
+
+
+def time_against_error(result):
+    """Run time per ray against the max ULP error over every stress regime, one panel per dtype, from ``bench``.
+
+    Colour is the method (grey for the hand-written baselines), the marker the backend; the green steps are
+    the Pareto front (nothing else is both faster and more accurate).
+    """
+    rows = result["throughput"]
+    dtypes = list(dict.fromkeys(row["dtype"] for row in rows))
+    names = list(dict.fromkeys(row["method"] for row in rows if row["backend"] != "baseline"))
+    colours = {name: plt.get_cmap("tab10")(i) for i, name in enumerate(names)}
+    markers = {"numpy": "s", "numba": "o"}
+    baselines = list(dict.fromkeys(row["method"] for row in rows if row["backend"] == "baseline"))
+    markers.update({name: "^vDP"[i % 4] for i, name in enumerate(baselines)})
+    fig, axes = plt.subplots(1, len(dtypes), figsize=(5.2 * len(dtypes) + 2.8, 4.4), squeeze=False,
+                             layout="constrained")
+    for ax, dtype in zip(axes[0], dtypes):
+        mine = [row for row in rows if row["dtype"] == dtype]
+        for row in mine:
+            baseline = row["backend"] == "baseline"
+            ax.scatter(max(row["max_ulp"], 0.1), row["ns_per_ray"], s=45, zorder=3,
+                       color="0.5" if baseline else colours[row["method"]], marker=markers[row["method"] if baseline else row["backend"]],
+                       edgecolors="black" if baseline else "none",
+                       label=row["method"] if baseline else f"{row['method']} [{row['backend']}]")
+        front = sorted((max(row["max_ulp"], 0.1), row["ns_per_ray"]) for row in mine if row["pareto"])
+        if front:
+            ax.step(*zip(*front), where="post", color="tab:green", lw=1.5, zorder=2, label="Pareto front")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel(f"max error over all stress regimes (ULP of {dtype})")
+        ax.set_ylabel("time per ray (ns)")
+        ax.set_title(f"{dtype}: lower left is better", fontsize=10)
+        ax.grid(True, which="both", alpha=0.3)
+    handles, labels = axes[0][0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="outside right center", fontsize=8)
     return _closed(fig)

@@ -49,3 +49,10 @@ def test_results_of_a_symbolic_derivation_show_forms_only():
     table = display.results(ex2, numeric={"t_near": 1.0})._repr_markdown_().splitlines()
     assert table[0] == "| result | as the sheet writes it | lambdified |"
     assert next(row for row in table if row.startswith("| `t_near`")).endswith("| `1.0` |")
+
+
+def test_kernel_costs_shrink_when_the_scene_needs_less():
+    table = repr(display.kernel_costs(("textbook",))).splitlines()
+    counts = {line.rsplit("  ", 2)[0]: tuple(map(int, line.split("  ")[-2:])) for line in table[1:]}
+    both, near, hit = counts["textbook  t_near + t_far"], counts["textbook  t_near"], counts["textbook  hit"]
+    assert both[0] >= near[0] > hit[0] and all(unit < anyd for anyd, unit in (both, near, hit))

@@ -148,13 +148,16 @@ def _normal_form(relations):
     if not relations:
         return sp.expand
     symbols = sorted(set().union(*(r.free_symbols for r in relations)), key=str)
+    try:
+        basis = sp.groebner(relations, *symbols, order="lex").exprs
+    except sp.polys.polyerrors.PolynomialError:
+        return sp.expand
 
     def reduce(polynomial):
         polynomial = sp.expand(polynomial)
         others = sorted(polynomial.free_symbols - set(symbols), key=str)
-        try:  # lex with the assumptions' symbols first: the same normal form whatever else the radicand holds
-            basis = sp.groebner(relations, *symbols, *others, order="lex")
-            return sp.expand(basis.reduce(polynomial)[1])
+        try:  # lex, the assumptions' symbols first: the basis stays a Gröbner basis with the others appended
+            return sp.expand(sp.reduced(polynomial, basis, *symbols, *others, order="lex")[1])
         except sp.polys.polyerrors.PolynomialError:
             return polynomial
 
@@ -175,7 +178,8 @@ def _eliminate_radicals(expr, normal_form=sp.expand):
         numerator, denominator = (normal_form(part) for part in sp.fraction(sp.cancel(sp.together(power.base))))
         if denominator.is_Number:
             numerator, denominator = sp.expand(numerator / denominator), sp.S.One
-        if numerator.is_Number:  # e.g. √(d·d) with d·d = 1: the radical's value is fixed, not just its square
+        if numerator.is_Number and denominator == 1 and numerator != power.base:
+            # e.g. √(d·d) with d·d = 1: the radical's value is fixed, not just its square
             expr = expr.xreplace({power: numerator**power.exp})
             continue
         content, base = numerator.as_content_primitive()

@@ -77,3 +77,21 @@ def test_constant_claims_agree_with_integer_arithmetic(p, q, n):
     truth = p**2 + n * q**2 + 2 * p * q * sp.sqrt(n)
     assert decide_equal(lhs, truth).verified
     assert not decide_equal(lhs, truth + 1).verified
+
+
+def test_radical_of_a_quotient_keeps_its_denominator():
+    # regression: a radicand N/D with constant N was once replaced by N's root, dropping D
+    assert not decide_equal(sp.sqrt(1 / a), 1).verified
+    assert decide_equal(sp.sqrt(1 / a) ** 2 * a, 1).verified
+
+
+def test_numeric_radical_beside_a_symbolic_one_terminates():
+    # regression: √2 next to √(2/(a² + 1)) once looped for ever
+    decision = decide_equal(sp.sqrt(2 / (a**2 + 1)) * sp.sqrt(a**2 + 1), sp.sqrt(2), (sp.Eq(b, 1),))
+    assert decision.verified or decision.method.startswith("undecided")
+
+
+def test_radicand_constant_modulo_the_assumptions():
+    unit = (sp.Eq(a**2 + b**2, 1),)
+    assert decide_equal(u * sp.sqrt(a**2 + b**2), u, unit).verified
+    assert not decide_equal(u * sp.sqrt(a**2 + b**2), -u, unit).verified

@@ -13,7 +13,7 @@ from functools import cache
 import sympy as sp
 
 from . import exercise2 as e2
-from .steps import Derivation, Result, Step
+from .steps import Derivation, Step
 
 o, d, c = (tuple(e2.o_components), tuple(e2.d_components), tuple(e2.c_components))
 r = e2.r
@@ -278,8 +278,8 @@ NOTES = [
 
 @cache
 def derivation():
-    """The formulations as a Derivation: one pair of steps per formulation and sign case, decided like the sheet's."""
-    results = {f"{name}_{out}": Result(expr, expr) for name, form in formulations().items()
-               for out, expr in form.expressions(("t_near", "t_far")).items()}
+    """The formulations as a Derivation: one pair of steps per formulation and sign case, decided like the sheet's.
+
+    Its results are the formulations themselves (``formulations()``), which kernels.py turns into code."""
     return Derivation("formulations", "Formulations of the roots, each proved equal to exercise 2's",
-                      steps(), results, {}, NOTES)
+                      steps(), {}, {}, NOTES)

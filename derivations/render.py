@@ -27,10 +27,11 @@ def report(derivations):
             lines.append(f"  {MARK[decision.verified]} {step.id}: {step.title}")
             lines.append("      " + _link(step).join(text(e) for e in step.chain))
             lines.append(f"      because {step.reason}; decided by {decision.method}")
-        lines.append("  results:")
-        lines.extend(f"    {name} = {_result_text(r)}" for name, r in d.results.items())
+        if d.results:
+            lines.append("  results:")
+            lines.extend(f"    {name} = {_result_text(r)}" for name, r in d.results.items())
         if d.notes:
-            lines.append("  where the sheet is loose:")
+            lines.append("  notes:")
             lines.extend(f"    - {note}" for note in d.notes)
         lines.append("")
     verified = sum(dec.verified for d in derivations for dec in d.decisions)
@@ -67,10 +68,10 @@ def markdown(d):
     for number, (step, decision) in enumerate(zip(d.steps, d.decisions), 1):
         lines += [f"**{number}. {step.title}** — {step.reason} {MARK[decision.verified]} *({decision.method})*", "",
                   f"$${step.latex()}$$", ""]
-    lines += ["**Results**", ""]
-    lines += [f"- `{name}`: ${r.latex()}$" for name, r in d.results.items()]
+    if d.results:
+        lines += ["**Results**", ""] + [f"- `{name}`: ${r.latex()}$" for name, r in d.results.items()] + [""]
     if d.notes:
-        lines += ["", "**Where the sheet is loose**", ""] + [f"- {note}" for note in d.notes]
+        lines += ["**Notes**", ""] + [f"- {note}" for note in d.notes]
     return "\n".join(lines) + "\n"
 
 
@@ -92,6 +93,6 @@ def latex_document(derivations):
             body.append(r"\paragraph{%s} %s (%s: %s)" % (step.title, step.reason, status, decision.method))
             body.append(r"\[ %s \]" % step.latex())
         if d.notes:
-            body.append(r"\subsection*{Where the sheet is loose}")
+            body.append(r"\subsection*{Notes}")
             body.append(r"\begin{itemize}" + "".join(r"\item %s " % n for n in d.notes) + r"\end{itemize}")
     return LATEX_PREAMBLE + "\n".join(body) + "\n\\end{document}\n"

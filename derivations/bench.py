@@ -11,7 +11,7 @@ from functools import partial
 import numpy as np
 
 from . import baselines, contenders, machine, mitsuba_peer
-from .accuracy import DTYPES, Progress, measure
+from .accuracy import DTYPES, Progress, measure, measure_closest
 from .exact import exact_roots
 from .metrics import compare_first_hit, first_hit, max_ulp
 from .stress import REGIMES, generate
@@ -34,6 +34,15 @@ QUICK = Config(rays=200_000, repeats=3, stress_rays=500, camera_rays=100_000)
 BASELINE_NUMPY = "numpy textbook (hand-written)"
 BASELINE_LAMBDIFY = "sympy.lambdify textbook"
 BASELINE_NUMBA = "numba stable (hand-written)"
+# Issue 3's targets for the ratios of _ratios(): (name, comparison, bound).
+TARGETS = (
+    ("robust numba / hand-written numba stable, float32 (throughput)", ">=", 0.8),
+    ("robust numba / sympy.lambdify textbook, float32 (throughput)", ">=", 5.0),
+    *((f"robust / textbook cost, {backend} {dtype}", "<=", 1.5) for backend in contenders.BACKENDS
+      for dtype in DTYPES),
+    ("closest hit M=16: ours / numba brute force (throughput)", ">=", 0.8),
+    ("closest hit M=16: hit-only / t query (cost)", "<", 1.0),
+)
 
 
 @dataclass(frozen=True)
@@ -47,6 +56,7 @@ class Entry:
 
     @property
     def name(self):
+        """The entry's label in tables and JSON: method [backend] dtype."""
         return f"{self.method} [{self.backend}] {self.dtype}"
 
 
@@ -78,18 +88,20 @@ def _throughput(all_entries, config, progress):
 
 
 def _errors(all_entries, config):
-    """Max ULP (both roots, every regime) and the worst rows' counts of each entry, by name."""
-    out = {}
+    """Max ULP (both roots, every regime) and the summed counts of each entry by name, and all the stress rows."""
+    rows = []
     for dtype in DTYPES:
         chosen = {e.name: e.function for e in all_entries if e.dtype == dtype}
-        for row in measure(chosen, dtypes=(dtype,), rays=config.stress_rays):
-            mine = out.setdefault(row["method"], {"max_ulp": 0.0, "worst_regime": None, "disagreements": 0,
-                                                  "sign_errors": 0, "nonfinite": 0})
-            if max_ulp(row) >= mine["max_ulp"]:
-                mine["max_ulp"], mine["worst_regime"] = max_ulp(row), row["regime"]
-            for key in ("disagreements", "sign_errors", "nonfinite"):
-                mine[key] += row[key]
-    return out
+        rows += measure(chosen, dtypes=(dtype,), rays=config.stress_rays)
+    out = {}
+    for row in rows:
+        mine = out.setdefault(row["method"], {"max_ulp": 0.0, "worst_regime": None, "disagreements": 0,
+                                              "sign_errors": 0, "nonfinite": 0})
+        if max_ulp(row) >= mine["max_ulp"]:
+            mine["max_ulp"], mine["worst_regime"] = max_ulp(row), row["regime"]
+        for key in ("disagreements", "sign_errors", "nonfinite"):
+            mine[key] += row[key]
+    return out, rows
 
 
 def _camera(rays, spheres, dtype, seed=0):
@@ -176,7 +188,7 @@ def measure_all(config, quiet=False):
     progress = Progress("bench", quiet=quiet).step
     seconds = _throughput(all_entries, config, progress)
     progress("error of every entry in every regime")
-    errors = _errors(all_entries, config)
+    errors, stress_rows = _errors(all_entries, config)
     points = {}
     for e in all_entries:
         points.setdefault(e.dtype, {})[e.name] = (seconds[e.name], errors[e.name]["max_ulp"])
@@ -186,8 +198,12 @@ def measure_all(config, quiet=False):
               "vs_numpy_textbook": seconds[f"{BASELINE_NUMPY} [baseline] {e.dtype}"] / seconds[e.name],
               "pareto": e.name in front, **errors[e.name]} for e in all_entries]
     closest = _closest_hit(config, progress, missing)
+    shown = {e.name: e.method for e in all_entries if e.backend in ("numba", "baseline")}
+    stress = [{**row, "method": shown[row["method"]]} for row in stress_rows if row["method"] in shown]
+    progress("robust's closest hit (Scene.intersect) in every regime")
+    stress += measure_closest(rays=config.stress_rays)
     result = {"machine": machine.describe(), "config": config.__dict__, "throughput": table,
-              "ratios": _ratios(seconds, closest), "closest_hit": closest}
+              "ratios": _ratios(seconds, closest), "closest_hit": closest, "stress": stress}
     if missing is None:
         progress("Mitsuba 3 first-hit accuracy, one sphere per ray")
         robust = contenders.ours(("robust",), backend="numba")["robust"]

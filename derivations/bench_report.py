@@ -2,6 +2,13 @@
 
 import os
 
+import operator
+
+from .accuracy import failures, format_matrix
+from .metrics import ROBUST_BOUND_ULPS, max_ulp
+
+_COMPARE = {">=": operator.ge, "<=": operator.le, "<": operator.lt}
+
 REGENERATE = "derivations bench --markdown docs/benchmarks.md --plot docs/benchmarks.png"
 
 
@@ -49,6 +56,31 @@ def _ours_no_worse(row):
             and ours["disagreements"] <= theirs["disagreements"])
 
 
+def verdicts(result):
+    """What the run shows, one line each: robust's bound, the Pareto front, issue 3's targets, Mitsuba."""
+    from .bench import TARGETS
+
+    broken = failures(result["stress"])
+    where = ", ".join(f"{r['method']} {r['regime']} {r['dtype']} (max {_ulp(max_ulp(r))} ULP, "
+                      f"{r['disagreements']} hit/miss)" for r in broken)
+    lines = [f"robust within {ROBUST_BOUND_ULPS:g} ULP with no hit/miss, sign or NaN/inf errors in every regime: "
+             + (f"NO, fails in {where}" if broken else "yes")]
+    for dtype in dict.fromkeys(row["dtype"] for row in result["throughput"]):
+        on = [row["backend"] for row in result["throughput"]
+              if row["dtype"] == dtype and row["method"] == "robust" and row["pareto"]]
+        lines.append(f"robust on the Pareto front, {dtype}: " + (", ".join(on) if on else "NO"))
+    for name, comparison, bound in TARGETS:
+        if name in result["ratios"]:
+            value = result["ratios"][name]
+            met = _COMPARE[comparison](value, bound)
+            lines.append(f"{name}: {value:.2f} (target {comparison} {bound:g}: {'met' if met else 'NOT met'})")
+    if "accuracy" in result["mitsuba"]:
+        worse = [row["regime"] for row in result["mitsuba"]["accuracy"] if not _ours_no_worse(row)]
+        lines.append("robust's first-hit error ≤ Mitsuba 3's in every regime (float32): "
+                     + ("yes" if not worse else "NO, worse in " + ", ".join(worse)))
+    return lines
+
+
 def _plain(lines):
     widths = [max(len(line[i]) for line in lines) for i in range(len(lines[0]))]
     return "\n".join("  ".join(c.rjust(w) if i >= 3 else c.ljust(w) for i, (c, w) in enumerate(zip(line, widths)))
@@ -70,8 +102,10 @@ def text(result):
     parts = [f"machine: {m['cpu']}, {m['cores']} cores, {m['os']}, Python {m['python']}; {m['date']}",
              f"roots of {result['config']['rays']} rays (one sphere each), median of {result['config']['repeats']} "
              f"interleaved repeats; max ULP over every stress regime ({result['config']['stress_rays']} rays each)",
-             _plain(_rows(result)), "", "ratios from this run:", *("  " + line for line in _ratio_lines(result)),
-             "", "closest hit from one camera origin (float32):", _plain(_closest_rows(result)), ""]
+             _plain(_rows(result)), "", "verdicts:", *("  " + line for line in verdicts(result)), "",
+             "ratios from this run:", *("  " + line for line in _ratio_lines(result)),
+             "", "closest hit from one camera origin (float32):", _plain(_closest_rows(result)), "",
+             "max ULP per regime (Numba backend, baselines, robust closest hit):", format_matrix(result["stress"]), ""]
     if "skipped" in result["mitsuba"]:
         parts.append(result["mitsuba"]["skipped"])
     else:
@@ -88,7 +122,8 @@ def markdown(result, plot_path=None):
            f"Regenerate with `{REGENERATE}` (about ten minutes; `--quick` for a smoke run).", "",
            f"Machine: {m['cpu']}, {m['cores']} cores, {m['os']}; Python {m['python']}, {packages}. "
            f"Run {m['date']}. The machine is shared and noisy: compare ratios within this run, not absolute times.",
-           "", "## Roots: time per ray against max error", "",
+           "", "## Verdicts of this run", "", *(f"- {line}" for line in verdicts(result)), "",
+           "## Roots: time per ray against max error", "",
            f"{result['config']['rays']} rays, one sphere per ray (the `ordinary` regime), median of "
            f"{result['config']['repeats']} interleaved repeats. Max ULP: the larger of t_near and t_far over every "
            f"stress regime ({result['config']['stress_rays']} rays per regime and dtype), against exact roots of "
@@ -97,6 +132,12 @@ def markdown(result, plot_path=None):
            "", _markdown_table(_rows(result)), ""]
     if plot_path:
         out += [f"![ns per ray against max ULP error]({os.path.basename(plot_path)})", ""]
+    out += ["## Where each method fails", "",
+            "Max ULP over both roots per regime and dtype (our methods on the Numba backend, the hand-written "
+            "baselines, and robust's `Scene.intersect` closest hit against the exact first root ≥ 0). "
+            "Flags count rays: h hit/miss disagreements with the exact discriminant sign, s sign errors, "
+            "n NaN/inf where a finite root exists. `derivations stress` prints the full table (median, p99, max of "
+            "each root).", "", "```", format_matrix(result["stress"]), "```", ""]
     out += ["## Ratios asked for by issue 3 (this run)", "", *(f"- {line}" for line in _ratio_lines(result)), "",
             "## Closest hit from one camera origin (float32)", "", _markdown_table(_closest_rows(result)), ""]
     if "skipped" in result["mitsuba"]:
@@ -114,6 +155,13 @@ def plot(result, path):
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.lines import Line2D
+
+    legend = [Line2D([], [], color="tab:green", label="Pareto front"),
+              *(Line2D([], [], color=colour, marker=marker, linestyle="", label=label) for colour, marker, label in (
+                  ("tab:red", "o", "robust (numba)"), ("tab:red", "s", "robust (numpy)"),
+                  ("tab:blue", "o", "other methods (numba)"), ("tab:blue", "s", "other methods (numpy)"),
+                  ("tab:gray", "o", "hand-written baselines")))]
 
     dtypes = list(dict.fromkeys(row["dtype"] for row in result["throughput"]))
     figure, axes = plt.subplots(1, len(dtypes), figsize=(7 * len(dtypes), 5.5), squeeze=False)
@@ -136,7 +184,7 @@ def plot(result, path):
         ax.set_ylabel("time per ray (ns, log)")
         ax.set_title(f"{dtype}: lower left is better")
         ax.grid(True, which="both", alpha=0.3)
-        ax.legend(loc="upper right")
+        ax.legend(handles=legend, loc="upper right", fontsize=8)
     figure.tight_layout()
     figure.savefig(path, dpi=110)
     plt.close(figure)

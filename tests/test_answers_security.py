@@ -85,6 +85,8 @@ HUGE = [  # (answer, the limit that stops it)
     ("t^(1/1000001)", "root"),
     ("root(t, 99)", "root"),
     ("(t+r+d1+d2+d3+c1)^60", "terms"),
+    ("(t+r+d1+d2+d3+c1+c2)^12", "terms"),
+    ("sqrt((t+r+d1+d2+d3+c1)^12)", "terms"),
     ("((t^10)^10)^10", "degree"),
     ("((((10^30)^100)^100)^100)", "bits"),
     (r"\frac{" * 100 + "1" + "}{2}" * 100, "depth"),

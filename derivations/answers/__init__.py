@@ -4,6 +4,8 @@ The answer is read by the package's own parser (plain text or LaTeX), bounded by
 object exists, then built and judged in a forked worker that is killed at the wall-clock limit.
 """
 
+from dataclasses import replace
+
 import sympy as sp
 
 from . import guard
@@ -35,7 +37,7 @@ def equivalent(student, teacher, *, assumptions=None, limits=DEFAULT):
     True
     """
     question = _teacher_context(teacher, assumptions or (), limits)
-    return _run(student, question, Vocabulary(frozenset(question.symbols)), limits)
+    return _run(student, question, Vocabulary(frozenset(question.symbols), letters=True), limits)
 
 
 def _run(answer, question, vocabulary, limits):
@@ -49,6 +51,9 @@ def _run(answer, question, vocabulary, limits):
         return Verdict.of("invalid", f"{error} (limit: {error.limit})", method=f"limit: {error.limit}", answer=shown)
     except ParseError as error:
         return Verdict.of("invalid", str(error), method="syntax", answer=shown)
+    extra = {name: sp.Symbol(name, real=True) for name in parsed.names - set(question.symbols)}
+    if extra:  # a teacher's question admits single-letter names the teacher's answer does not use
+        question = replace(question, symbols={**question.symbols, **extra})
     outcome, finished = guard.bounded(lambda: _judged(parsed, question), limits.seconds)
     if outcome is None:
         return Verdict.of("invalid", f"checking took longer than the time limit of {limits.seconds:g} s; "

@@ -40,7 +40,12 @@ class Context:
         kind = "equation (… = 0)" if self.equation else "value"
         shape = "×".join(map(str, self.expected.shape)) + " vector" if isinstance(self.expected, sp.MatrixBase) else "scalar"
         names = ", ".join(sorted(self.symbols, key=_natural)) or "none"
-        return f"{self.name}: {kind}, {shape}; symbols: {names}"
+        line = f"{self.name}: {kind}, {shape}; symbols: {names}"
+        if self.assumptions:
+            line += "; assumes " + ", ".join(f"{sp.sstr(a.lhs)} = {sp.sstr(a.rhs)}" for a in self.assumptions)
+        if self.sheet is not None:
+            line += "; without o1, o2, o3 the sheet's origin o = 0 is meant"
+        return line
 
 
 def _natural(name):

@@ -14,8 +14,8 @@ class Limits:
     digits: int = 30            # digits of one number literal
     exponent: int = 100         # |n| for a constant exponent n
     root: int = 12              # q for a root x^(p/q) or root(x, q)
-    degree: int = 200           # total degree after full expansion (upper bound)
-    terms: int = 20000          # terms after full expansion (upper bound)
+    degree: int = 100           # total degree after full expansion (upper bound)
+    terms: int = 2000           # terms after full expansion (upper bound)
     bits: int = 20000           # bits of an integer that constant arithmetic could produce (upper bound)
     seconds: float = 0.8        # wall clock for building and deciding, enforced by killing a worker process
 
@@ -125,13 +125,15 @@ def _power(base, exponent, limits):
 
 
 def _call(node, parts, limits):
-    """A function is a new atom; root(x, n) needs a small constant order n."""
+    """A function is a new atom; a root keeps its radicand's cost (it enters the deciders' relations)."""
+    bits = max(p.bits for p in parts)
     if node[1] == "root":
         order = parts[1].value
         if order is None or order.denominator != 1 or not 1 <= order <= limits.root:
             raise LimitError("root", f"root(x, n) needs an integer 1 ≤ n ≤ {limits.root}")
-    inner = max((p.bits for p in parts), default=1)
-    return _bounded(Cost(max(1, max(p.degree for p in parts)), max(p.terms for p in parts), inner), limits)
+    if node[1] in ("sqrt", "cbrt", "root"):
+        return _bounded(Cost(max(1, parts[0].degree), parts[0].terms, bits), limits)
+    return Cost(1, 1, bits)
 
 
 def _bounded(cost, limits):

@@ -28,6 +28,7 @@ TOKEN = re.compile(r"""
   | (?P<op>\*\*|[-+*/^()\[\],=√])
 """, re.VERBOSE)
 OPENING, CLOSING = "([{", ")]}"
+LETTER = re.compile(r"[A-Za-z]\d*")
 
 
 class ParseError(ValueError):
@@ -45,13 +46,19 @@ class Parsed:
 
 @dataclass(frozen=True)
 class Vocabulary:
-    """The names an answer may use: the question's symbols; ``open`` lets any other name be a symbol (teachers)."""
+    """The names an answer may use: the question's symbols; ``letters`` adds every letter-and-digits name such
+    as ``x`` or ``d1`` (for teachers' own questions); ``open`` lets any name but a function be a symbol (teachers)."""
 
     symbols: frozenset = frozenset()
     open: bool = False
+    letters: bool = False
 
     def known(self, name):
-        return name in self.symbols or name in CONSTANTS or (self.open and name not in FUNCTIONS)
+        if name in self.symbols or name in CONSTANTS:
+            return True
+        if self.letters and LETTER.fullmatch(name):
+            return True
+        return self.open and name not in FUNCTIONS
 
 
 def parse(text, vocabulary=Vocabulary(), limits=DEFAULT, *, length=None):

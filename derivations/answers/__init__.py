@@ -17,7 +17,7 @@ from .limits import DEFAULT, LimitError, Limits
 from .parse import ParseError, Vocabulary, parse
 from .verdict import CODES, Verdict
 
-__all__ = ["check", "equivalent", "names", "Verdict", "Limits", "CODES"]
+__all__ = ["check", "equivalent", "names", "Verdict", "Limits", "LimitError", "ParseError", "Context", "CODES"]
 
 
 def check(quantity, answer, *, limits=DEFAULT):
@@ -71,11 +71,19 @@ def _parse(text, vocabulary, limits):
 
 
 def _judged(parsed, question):
-    """The judge's results; an unexpected error keeps the best result so far, or becomes an invalid one."""
+    """The judge's results; an error keeps the best result so far, or becomes an invalid one.
+
+    Numbers too large for SymPy to evaluate (OverflowError, MemoryError, RecursionError) are a limit;
+    anything else is an internal error, reported as such so that tests can find it.
+    """
     best = None
     try:
         for best in judge(parsed, question):
             yield best
+    except (OverflowError, MemoryError, RecursionError) as error:
+        if best is None:
+            yield result("invalid", "its numbers are too large to evaluate", exact=False,
+                         method=f"limit: size ({type(error).__name__})")
     except Exception as error:  # noqa: BLE001 - a student's answer must never raise out of check
         if best is None:
             yield result("invalid", f"the answer could not be checked ({type(error).__name__})",
@@ -115,7 +123,9 @@ def _teacher_value(teacher, parsed, symbols):
         raise ValueError(f"teacher: expected text or a SymPy expression, got {type(teacher).__name__}")
     if isinstance(teacher, sp.Equality):
         return Equation(teacher.lhs, teacher.rhs)
-    return sp.ImmutableMatrix(teacher) if isinstance(teacher, sp.MatrixBase) else sp.Integer(teacher) if isinstance(teacher, int) else teacher
+    if isinstance(teacher, sp.MatrixBase):
+        return sp.ImmutableMatrix(teacher)
+    return sp.Integer(teacher) if isinstance(teacher, int) else teacher
 
 
 def _teacher_equation(assumption, parsed, symbols):
@@ -137,10 +147,9 @@ def _symbols_of(value):
 def _unit_triple(equation):
     """(a, b, c) when the assumption says a² + b² + c² = 1 (points can then satisfy it exactly)."""
     difference = sp.expand(equation.lhs - equation.rhs)
-    squares = [term.base for term in sp.Add.make_args(difference + 1) if term.is_Pow and term.exp == 2 and term.base.is_Symbol]
+    squares = [term.base for term in sp.Add.make_args(difference + 1)
+               if term.is_Pow and term.exp == 2 and term.base.is_Symbol]
     if len(squares) == 3 and sp.expand(sum(s**2 for s in squares) - 1 - difference) == 0:
         return tuple(sorted(squares, key=str))
     return None
 
-
-__all__ += ["Context", "LimitError", "ParseError"]

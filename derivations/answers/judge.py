@@ -104,21 +104,27 @@ def _half_odd(exponent):
 
 
 def _parallel(value, expected, context):
-    """value = k·expected for a constant k: −1 is a wrong sign, any other k ≠ 1 the wrong length."""
-    index = next((i for i, e in enumerate(expected) if not e.free_symbols and sample.exactly_nonzero(e)), None)
-    if index is None:
+    """value = k·expected for a constant k: −1 is a wrong sign, any other k ≠ 1 the wrong length.
+
+    Numbers pick the entry to divide by and the k to try; the conclusion is proved exactly.
+    """
+    sizes = [abs(sample.numeric(e, 15) or 0) if not e.free_symbols else 0 for e in expected]
+    index = max(range(len(sizes)), key=sizes.__getitem__)
+    if sizes[index] < 1e-9:
         return None
     k = value[index] / expected[index]
-    if k.free_symbols or not sample.exactly_nonzero(k):
+    estimate = sample.numeric(k, 15)
+    if estimate is None or abs(estimate) < 1e-9 or k.free_symbols:
         return None
-    if not _plausible(value, k * expected, context):
+    if abs(estimate + 1) < 1e-9:
+        if prove_equal(value, -expected, context.assumptions).verified:
+            return result("wrong_sign", " (did you swap the factors, y × x instead of x × y?)",
+                          method="proved equal to −expected")
         return None
-    if not prove_equal(value, k * expected, context.assumptions).verified:
+    if not (_plausible(value, k * expected, context) and prove_equal(value, k * expected, context.assumptions).verified):
         return None
-    if prove_equal(k, -1).verified:
-        return result("wrong_sign", " (did you swap the factors, y × x instead of x × y?)",
-                      method="proved equal to −expected")
-    unit = prove_equal(sum(e**2 for e in expected), 1, context.assumptions).verified
+    length = sample.numeric(sum(e**2 for e in expected), 15)
+    unit = length is not None and abs(length - 1) < 1e-9 and prove_equal(sum(e**2 for e in expected), 1).verified
     detail = ": divide it by its norm" if unit else ""
     return result("not_normalized", detail, method=f"proved equal to k·expected with k = {sp.sstr(k)}")
 

@@ -75,7 +75,8 @@ def _cost(node, parts, limits, Fraction):
     if kind == "int":
         return Cost(0, 1, node[1].bit_length(), Fraction(node[1]))
     if kind == "dec":
-        return Cost(0, 1, 1, Fraction(node[1]))
+        value = Fraction(node[1])
+        return Cost(0, 1, value.numerator.bit_length() + value.denominator.bit_length(), value)
     if kind in ("const", "name"):
         return Cost(1 if kind == "name" else 0, 1, 1)
     if kind == "neg":

@@ -53,12 +53,12 @@ def exactly_nonzero(constant):
 
 def numeric(constant, digits=30):
     """A complex approximation of a constant, or None when it does not evaluate to a finite number."""
-    value = sp.N(constant, digits)
-    if not value.is_number or value.has(sp.zoo, sp.nan, sp.oo, -sp.oo):
-        return None
     try:
+        value = sp.N(constant, digits)
+        if not value.is_number or value.has(sp.zoo, sp.nan, sp.oo, -sp.oo):
+            return None
         return complex(value)
-    except (TypeError, ValueError, OverflowError):
+    except (TypeError, ValueError, OverflowError, ZeroDivisionError, ArithmeticError):
         return None
 
 

@@ -3,7 +3,11 @@
 import pytest
 
 from derivations import catalog
-from derivations.answers import check
+from derivations.answers import Limits, check
+
+# these tables are about which code an answer gets, not about time: a generous wall clock keeps them
+# independent of the machine's load (the default bound is measured by ``python -m derivations.answers.bounds``)
+GENEROUS = Limits(seconds=10)
 
 DC = "(d1*c1+d2*c2+d3*c3)"                       # a = ⟨d, c⟩ at the sheet's origin
 CC = "(c1^2+c2^2+c3^2)"                          # ‖c‖²
@@ -73,6 +77,12 @@ ACCEPTED = [  # (quantity, answer, code): each is correct; the code says whether
     ("exercise2.t_near", f"-{DF} - sqrt({DF}^2 - {FF} + r^2)", "correct"),
     ("exercise2.t_far", f"{DC} + sqrt({DC}^2 - {CC} + r^2)", "correct"),
     ("exercise2.t_far", f"{DC} + sqrt(r^2 + {DC}^2 - {CC})", "correct"),
+    ("exercise2.t_near", "a - b", "correct"),
+    ("exercise2.t_far", "a + sqrt(r^2 - D^2)", "correct"),
+    ("exercise2.quadratic", "t^2 - 2a t + c1^2+c2^2+c3^2 - r^2 = 0", "correct"),
+    ("exercise2.quadratic", "(t-a)^2 - b^2", "correct"),
+    ("exercise2.discriminant", "4(r^2 - D^2)", "correct"),
+    ("exercise2.D_squared", f"{CC} - a^2", "correct"),
     ("exercise2.t_far", r"(d_1 c_1 + d_2 c_2 + d_3 c_3) + \sqrt{(d_1 c_1 + d_2 c_2 + d_3 c_3)^2 - (c_1^2 + c_2^2 + c_3^2) + r^2}",
      "correct"),
 ]
@@ -140,12 +150,14 @@ MISTAKES = [  # (quantity, answer, code)
     ("exercise2.t_far", f"{DC} - sqrt({DC}^2 - {CC} + r^2)", "conjugate"),
     ("exercise2.t_far", f"{DC} + sqrt({DC}^2 + {CC} + r^2)", "incorrect"),
     ("exercise2.t_far", f"-{DC} + sqrt({DC}^2 - {CC} + r^2)", "incorrect"),
+    ("exercise2.t_near", "a + b", "conjugate"),
+    ("exercise2.D_squared", "D^2", "invalid"),  # the quantity itself is not an answer
 ]
 
 
 @pytest.mark.parametrize("quantity, answer, code", ACCEPTED)
 def test_equivalent_forms_are_accepted(quantity, answer, code):
-    verdict = check(quantity, answer)
+    verdict = check(quantity, answer, limits=GENEROUS)
     assert verdict.correct, (verdict, verdict.method)
     assert verdict.code == code, (verdict, verdict.method)
     assert verdict.exact
@@ -153,7 +165,7 @@ def test_equivalent_forms_are_accepted(quantity, answer, code):
 
 @pytest.mark.parametrize("quantity, answer, code", MISTAKES)
 def test_common_mistakes_get_their_code(quantity, answer, code):
-    verdict = check(quantity, answer)
+    verdict = check(quantity, answer, limits=GENEROUS)
     assert not verdict.correct
     assert verdict.code == code, (verdict, verdict.method)
 

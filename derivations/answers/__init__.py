@@ -27,7 +27,7 @@ def check(quantity, answer, *, limits=DEFAULT):
     True
     """
     question = context(quantity)
-    return _run(answer, question, Vocabulary(frozenset(question.symbols)), limits)
+    return _run(answer, question, Vocabulary(frozenset(question.names)), limits)
 
 
 def equivalent(student, teacher, *, assumptions=None, limits=DEFAULT):
@@ -51,7 +51,7 @@ def _run(answer, question, vocabulary, limits):
         return Verdict.of("invalid", f"{error} (limit: {error.limit})", method=f"limit: {error.limit}", answer=shown)
     except ParseError as error:
         return Verdict.of("invalid", str(error), method="syntax", answer=shown)
-    extra = {name: sp.Symbol(name, real=True) for name in parsed.names - set(question.symbols)}
+    extra = {name: sp.Symbol(name, real=True) for name in parsed.names - set(question.names)}
     if extra:  # a teacher's question admits single-letter names the teacher's answer does not use
         question = replace(question, symbols={**question.symbols, **extra})
     outcome, finished = guard.bounded(lambda: _judged(parsed, question), limits.seconds)

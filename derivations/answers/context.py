@@ -16,7 +16,8 @@ class Context:
 
     ``sheet`` is the expected value at the sheet's origin o = 0, used when an answer does not mention o;
     ``unit`` lists component triples assumed to be unit vectors; ``samplable`` says whether sample points
-    can satisfy every assumption (they can when each assumption is such a unit vector).
+    can satisfy every assumption (they can when each assumption is such a unit vector). ``definitions``
+    are the sheet's abbreviations an answer may use (name: (value, what it means)).
     """
 
     name: str
@@ -28,6 +29,12 @@ class Context:
     origin: frozenset = frozenset()
     unit: tuple = ()
     samplable: bool = True
+    definitions: dict = field(default_factory=dict)
+
+    @property
+    def names(self):
+        """What each name in an answer stands for: the symbols, and the sheet's abbreviations by their values."""
+        return {**self.symbols, **{name: value for name, (value, _) in self.definitions.items()}}
 
     def expected_for(self, value):
         """The expected value to compare with: the sheet's o = 0 form when the answer has no o in it."""
@@ -41,6 +48,8 @@ class Context:
         shape = "×".join(map(str, self.expected.shape)) + " vector" if isinstance(self.expected, sp.MatrixBase) else "scalar"
         names = ", ".join(sorted(self.symbols, key=_natural)) or "none"
         line = f"{self.name}: {kind}, {shape}; symbols: {names}"
+        if self.definitions:
+            line += "; abbreviations: " + ", ".join(meaning for _, meaning in self.definitions.values())
         if self.assumptions:
             line += "; assumes " + ", ".join(f"{sp.sstr(a.lhs)} = {sp.sstr(a.rhs)}" for a in self.assumptions)
         if self.sheet is not None:
@@ -79,7 +88,21 @@ def _exercise2(quantity, value):
     assumptions = (sp.Eq(sum(s**2 for s in unit), 1),)
     sheet = value.xreplace(ex.SHEET_ORIGIN)
     return Context(str(quantity), value, {str(s): s for s in symbols}, assumptions, quantity in EQUATIONS,
-                   sheet if sheet != value else None, frozenset(ex.o_components), (unit,))
+                   sheet if sheet != value else None, frozenset(ex.o_components), (unit,),
+                   definitions=_abbreviations(quantity))
+
+
+def _abbreviations(quantity):
+    """The sheet's a = ⟨d, c⟩, D = √(‖c‖² − a²), b = √(r² − D²) (at o = 0); never the quantity itself (D²)."""
+    from .. import exercise2 as ex
+
+    a = sum(di * ci for di, ci in zip(ex.d_components, ex.c_components))
+    D = sp.sqrt(sum(ci**2 for ci in ex.c_components) - a**2)
+    b = sp.sqrt(ex.r**2 - D**2)
+    definitions = {"a": (a, "a = ⟨d, c⟩"), "b": (b, "b = √(r² − D²)"), "D": (D, "D = √(‖c‖² − a²)")}
+    if quantity == "exercise2.D_squared":
+        del definitions["D"]
+    return definitions
 
 
 def names():

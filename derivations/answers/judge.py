@@ -23,7 +23,7 @@ def result(code, detail="", *, exact=True, method="", shown=""):
 def judge(parsed, context):
     """Yield results for the parsed answer in the question's context, each at least as good as the last."""
     try:
-        built = build(parsed.tree, context.symbols)
+        built = build(parsed.tree, context.names)
     except BuildError as error:
         yield result("invalid", str(error), method="meaning")
         return

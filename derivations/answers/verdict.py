@@ -47,7 +47,7 @@ class Verdict:
         verdict, sentence = CODES[code]
         feedback = sentence.format(detail=detail)
         if notes:
-            feedback += " Read as: " + "; ".join(notes) + "."
+            feedback += " Note: " + "; ".join(notes) + "."
         return cls(verdict, code, feedback, exact, method, answer, latex, tuple(notes))
 
     @property
@@ -78,7 +78,7 @@ class Verdict:
 
 def _escape(text):
     """Plain text safe inside Markdown: HTML escaped, Markdown's emphasis and code marks backslashed."""
-    text = html.escape(text)
+    text = html.escape(text, quote=False)
     for char in "\\`*_[]$":
         text = text.replace(char, "\\" + char)
     return text

@@ -2,6 +2,15 @@
 
 The answer is read by the package's own parser (plain text or LaTeX), bounded by Limits before any SymPy
 object exists, then built and judged in a forked worker that is killed at the wall-clock limit.
+
+The language: integers, decimals (never exact), ``+ - * /``, ``^`` or ``**``, parentheses, ``sqrt cbrt
+root(x, n) abs exp log ln``, trigonometric and inverse functions (``acos``/``arccos``), ``pi``, ``e``, the
+question's symbols (``derivations check --list``), vectors ``[a, b, c]`` (``^T`` allowed), matrices
+``[[a, b], [c, d]]``, ``lhs = rhs`` where the question is an equation. ``2sqrt(2)`` and ``2 x`` are products
+(reported in the feedback). LaTeX: ``\frac``, ``\sqrt``, ``\cdot``, ``\left( \right)``, ``bmatrix`` ….
+
+Feedback codes: correct, correct_unsimplified, approximate, not_normalized, wrong_sign, conjugate,
+wrong_dimension, incorrect, undecided (equal at sample points but not proved: not accepted), invalid.
 """
 
 from dataclasses import replace

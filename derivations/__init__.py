@@ -2,13 +2,15 @@
 
 from .catalog import exercises
 
-__all__ = ["exercises", "check", "equivalent"]
+__all__ = ["exercises", "roots", "Scene", "check", "equivalent"]
+
+_LAZY = {"roots": "scene", "Scene": "scene", "Hits": "scene", "check": "answers", "equivalent": "answers"}
 
 
 def __getattr__(name):
-    """Heavy parts load on first use: ``check`` and ``equivalent`` come from derivations.answers."""
-    if name in ("check", "equivalent"):
-        from . import answers
+    """Heavy parts on first use, so that ``derivations verify`` never imports Numba: scene, answers."""
+    if name in _LAZY:
+        from importlib import import_module
 
-        return getattr(answers, name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+        return getattr(import_module(f".{_LAZY[name]}", __name__), name)
+    raise AttributeError(f"module 'derivations' has no attribute {name!r}")

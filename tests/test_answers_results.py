@@ -2,8 +2,7 @@
 
 import pytest
 
-from derivations import catalog
-from derivations.answers import Limits, check
+from derivations.answers import Limits, check, names
 
 # these tables are about which code an answer gets, not about time: a generous wall clock keeps them
 # independent of the machine's load (the default bound is measured by ``python -m derivations.answers.bounds``)
@@ -171,7 +170,7 @@ def test_common_mistakes_get_their_code(quantity, answer, code):
 
 
 def test_every_named_result_is_in_both_tables():
-    for quantity in catalog.quantities():
+    for quantity in names():
         assert sum(q == quantity for q, _, _ in ACCEPTED) >= 2, quantity
         assert sum(q == quantity for q, _, _ in MISTAKES) >= 2, quantity
 

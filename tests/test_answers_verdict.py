@@ -7,8 +7,7 @@ import sys
 import pytest
 
 import derivations
-from derivations import catalog
-from derivations.answers import CODES, Verdict, check
+from derivations.answers import CODES, Verdict, check, names
 from derivations.cli import main
 
 
@@ -55,6 +54,12 @@ def test_unknown_quantity_is_the_teachers_error():
         check("exercise1.cosine", "1")
 
 
+def test_only_the_sheets_results_are_questions():
+    assert [name.partition(".")[0] for name in names()] == ["exercise1"] * 9 + ["exercise2"] * 7
+    with pytest.raises(ValueError, match="only the sheet's results"):
+        check("formulations.textbook_t_near", "1")
+
+
 def test_non_text_answer_is_invalid():
     assert check("exercise1.cos_angle", 0.8).verdict == "invalid"
 
@@ -87,7 +92,7 @@ def test_cli_check_invalid_answer_and_unknown_quantity(capsys):
 def test_cli_check_list_names_every_quantity_without_its_value(capsys):
     assert main(["check", "--list"]) == 0
     out = capsys.readouterr().out
-    for quantity in catalog.quantities():
+    for quantity in names():
         assert quantity + ":" in out
     assert "sqrt" not in out
 

@@ -1,4 +1,4 @@
-"""Exact checks of untrusted answers: ``check("exercise1.cos_angle", "(1+sqrt(2))/3")``, ``equivalent(s, t)``.
+r"""Exact checks of untrusted answers: ``check("exercise1.cos_angle", "(1+sqrt(2))/3")``, ``equivalent(s, t)``.
 
 The answer is read by the package's own parser (plain text or LaTeX), bounded by Limits before any SymPy
 object exists, then built and judged in a forked worker that is killed at the wall-clock limit.

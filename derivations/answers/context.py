@@ -7,6 +7,7 @@ import sympy as sp
 
 from .. import catalog
 
+EXERCISES = ("exercise1", "exercise2")  # the sheet's questions; formulations are for kernels, not for students
 EQUATIONS = frozenset({"exercise2.sphere_vector_form", "exercise2.ray_substituted", "exercise2.quadratic"})
 
 
@@ -72,8 +73,11 @@ def _free_symbols(value):
 @cache
 def context(quantity):
     """The Context of a catalog quantity such as ``exercise1.cos_angle``; ValueError names an unknown one."""
-    result = catalog.result(quantity)
     exercise = str(quantity).partition(".")[0]
+    if exercise not in EXERCISES and exercise in catalog.NAMES:
+        raise ValueError(f"quantity: only the sheet's results can be checked ({', '.join(EXERCISES)}), "
+                         f"got {quantity!r}")
+    result = catalog.result(quantity)
     if exercise == "exercise2":
         return _exercise2(quantity, result.value)
     return Context(str(quantity), result.value, equation=quantity in EQUATIONS)
@@ -107,4 +111,4 @@ def _abbreviations(quantity):
 
 def names():
     """Every quantity that can be checked, in the sheet's order."""
-    return catalog.quantities()
+    return [name for name in catalog.quantities() if name.partition(".")[0] in EXERCISES]

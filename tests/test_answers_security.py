@@ -131,3 +131,11 @@ def test_a_slow_decision_becomes_an_invalid_verdict_at_the_time_limit():
     verdict = check("exercise1.norm_z", "sqrt(2)+sqrt(3)+sqrt(5)+sqrt(7)", limits=Limits(seconds=0.001))
     assert verdict.verdict == "invalid" and verdict.method == "limit: seconds"
     assert not verdict.exact
+
+
+def test_without_fork_the_work_runs_in_process_with_the_same_verdicts(monkeypatch):
+    monkeypatch.delattr(os, "fork")
+    assert check("exercise1.cos_angle", "(1+sqrt(2))/3").code == "correct"
+    assert check("exercise1.cos_angle", "(1-sqrt(2))/3").code == "conjugate"
+    value, finished = guard.bounded(lambda: iter([1, 2]), 1)
+    assert (value, finished) == (2, True)

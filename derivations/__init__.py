@@ -8,9 +8,9 @@ _LAZY = {"roots": "scene", "Scene": "scene", "Hits": "scene", "check": "answers"
 
 
 def __getattr__(name):
-    """Heavy parts load on first use (``derivations verify`` never imports Numba): scene and answers."""
+    """Heavy parts on first use, so that ``derivations verify`` never imports Numba: scene, answers."""
     if name in _LAZY:
         from importlib import import_module
 
-        return getattr(import_module(f"{__name__}.{_LAZY[name]}"), name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+        return getattr(import_module(f".{_LAZY[name]}", __name__), name)
+    raise AttributeError(f"module 'derivations' has no attribute {name!r}")

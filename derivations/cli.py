@@ -105,7 +105,6 @@ def _add_bench(commands):
     bench.set_defaults(run=_bench)
 
 
-
 def _print_verdict(verdict, as_json):
     """One verdict, as the JSON contract or a line of text; exit status 0 exactly when it is correct."""
     if as_json:
@@ -169,7 +168,7 @@ def _add_equiv(commands):
     equiv.set_defaults(run=_equiv)
 
 
-COMMANDS = (_add_verify, _add_render, _add_check, _add_equiv, _add_stress, _add_bench)
+COMMANDS = (_add_verify, _add_render, _add_stress, _add_bench, _add_check, _add_equiv)
 
 
 def parser():

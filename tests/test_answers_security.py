@@ -85,6 +85,8 @@ HUGE = [  # (answer, the limit that stops it)
     ("t^(1/1000001)", "root"),
     ("root(t, 99)", "root"),
     ("(t+r+d1+d2+d3+c1)^60", "terms"),
+    ("(t+r+d1+d2+d3+c1+c2)^12", "terms"),
+    ("sqrt((t+r+d1+d2+d3+c1)^12)", "terms"),
     ("((t^10)^10)^10", "degree"),
     ("((((10^30)^100)^100)^100)", "bits"),
     (r"\frac{" * 100 + "1" + "}{2}" * 100, "depth"),
@@ -129,3 +131,11 @@ def test_a_slow_decision_becomes_an_invalid_verdict_at_the_time_limit():
     verdict = check("exercise1.norm_z", "sqrt(2)+sqrt(3)+sqrt(5)+sqrt(7)", limits=Limits(seconds=0.001))
     assert verdict.verdict == "invalid" and verdict.method == "limit: seconds"
     assert not verdict.exact
+
+
+def test_without_fork_the_work_runs_in_process_with_the_same_verdicts(monkeypatch):
+    monkeypatch.delattr(os, "fork")
+    assert check("exercise1.cos_angle", "(1+sqrt(2))/3").code == "correct"
+    assert check("exercise1.cos_angle", "(1-sqrt(2))/3").code == "conjugate"
+    value, finished = guard.bounded(lambda: iter([1, 2]), 1)
+    assert (value, finished) == (2, True)

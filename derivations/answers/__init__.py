@@ -1,8 +1,19 @@
-"""Exact checks of untrusted answers: ``check("exercise1.cos_angle", "(1+sqrt(2))/3")``, ``equivalent(s, t)``.
+r"""Exact checks of untrusted answers: ``check("exercise1.cos_angle", "(1+sqrt(2))/3")``, ``equivalent(s, t)``.
 
 The answer is read by the package's own parser (plain text or LaTeX), bounded by Limits before any SymPy
 object exists, then built and judged in a forked worker that is killed at the wall-clock limit.
+
+The language: integers, decimals (never exact), ``+ - * /``, ``^`` or ``**``, parentheses, ``sqrt cbrt
+root(x, n) abs exp log ln``, trigonometric and inverse functions (``acos``/``arccos``), ``pi``, ``e``, the
+question's symbols (``derivations check --list``), vectors ``[a, b, c]`` (``^T`` allowed), matrices
+``[[a, b], [c, d]]``, ``lhs = rhs`` where the question is an equation. ``2sqrt(2)`` and ``2 x`` are products
+(reported in the feedback). LaTeX: ``\frac``, ``\sqrt``, ``\cdot``, ``\left( \right)``, ``bmatrix`` ….
+
+Feedback codes: correct, correct_unsimplified, approximate, not_normalized, wrong_sign, conjugate,
+wrong_dimension, incorrect, undecided (equal at sample points but not proved: not accepted), invalid.
 """
+
+from dataclasses import replace
 
 import sympy as sp
 
@@ -15,7 +26,7 @@ from .limits import DEFAULT, LimitError, Limits
 from .parse import ParseError, Vocabulary, parse
 from .verdict import CODES, Verdict
 
-__all__ = ["check", "equivalent", "names", "Verdict", "Limits", "CODES"]
+__all__ = ["check", "equivalent", "names", "Verdict", "Limits", "LimitError", "ParseError", "Context", "CODES"]
 
 
 def check(quantity, answer, *, limits=DEFAULT):
@@ -25,7 +36,7 @@ def check(quantity, answer, *, limits=DEFAULT):
     True
     """
     question = context(quantity)
-    return _run(answer, question, Vocabulary(frozenset(question.symbols)), limits)
+    return _run(answer, question, Vocabulary(frozenset(question.names)), limits)
 
 
 def equivalent(student, teacher, *, assumptions=None, limits=DEFAULT):
@@ -35,7 +46,7 @@ def equivalent(student, teacher, *, assumptions=None, limits=DEFAULT):
     True
     """
     question = _teacher_context(teacher, assumptions or (), limits)
-    return _run(student, question, Vocabulary(frozenset(question.symbols)), limits)
+    return _run(student, question, Vocabulary(frozenset(question.symbols), letters=True), limits)
 
 
 def _run(answer, question, vocabulary, limits):
@@ -49,6 +60,9 @@ def _run(answer, question, vocabulary, limits):
         return Verdict.of("invalid", f"{error} (limit: {error.limit})", method=f"limit: {error.limit}", answer=shown)
     except ParseError as error:
         return Verdict.of("invalid", str(error), method="syntax", answer=shown)
+    extra = {name: sp.Symbol(name, real=True) for name in parsed.names - set(question.names)}
+    if extra:  # a teacher's question admits single-letter names the teacher's answer does not use
+        question = replace(question, symbols={**question.symbols, **extra})
     outcome, finished = guard.bounded(lambda: _judged(parsed, question), limits.seconds)
     if outcome is None:
         return Verdict.of("invalid", f"checking took longer than the time limit of {limits.seconds:g} s; "
@@ -66,11 +80,19 @@ def _parse(text, vocabulary, limits):
 
 
 def _judged(parsed, question):
-    """The judge's results; an unexpected error keeps the best result so far, or becomes an invalid one."""
+    """The judge's results; an error keeps the best result so far, or becomes an invalid one.
+
+    Numbers too large for SymPy to evaluate (OverflowError, MemoryError, RecursionError) are a limit;
+    anything else is an internal error, reported as such so that tests can find it.
+    """
     best = None
     try:
         for best in judge(parsed, question):
             yield best
+    except (OverflowError, MemoryError, RecursionError) as error:
+        if best is None:
+            yield result("invalid", "its numbers are too large to evaluate", exact=False,
+                         method=f"limit: size ({type(error).__name__})")
     except Exception as error:  # noqa: BLE001 - a student's answer must never raise out of check
         if best is None:
             yield result("invalid", f"the answer could not be checked ({type(error).__name__})",
@@ -110,7 +132,9 @@ def _teacher_value(teacher, parsed, symbols):
         raise ValueError(f"teacher: expected text or a SymPy expression, got {type(teacher).__name__}")
     if isinstance(teacher, sp.Equality):
         return Equation(teacher.lhs, teacher.rhs)
-    return sp.ImmutableMatrix(teacher) if isinstance(teacher, sp.MatrixBase) else sp.Integer(teacher) if isinstance(teacher, int) else teacher
+    if isinstance(teacher, sp.MatrixBase):
+        return sp.ImmutableMatrix(teacher)
+    return sp.Integer(teacher) if isinstance(teacher, int) else teacher
 
 
 def _teacher_equation(assumption, parsed, symbols):
@@ -132,10 +156,9 @@ def _symbols_of(value):
 def _unit_triple(equation):
     """(a, b, c) when the assumption says a² + b² + c² = 1 (points can then satisfy it exactly)."""
     difference = sp.expand(equation.lhs - equation.rhs)
-    squares = [term.base for term in sp.Add.make_args(difference + 1) if term.is_Pow and term.exp == 2 and term.base.is_Symbol]
+    squares = [term.base for term in sp.Add.make_args(difference + 1)
+               if term.is_Pow and term.exp == 2 and term.base.is_Symbol]
     if len(squares) == 3 and sp.expand(sum(s**2 for s in squares) - 1 - difference) == 0:
         return tuple(sorted(squares, key=str))
     return None
 
-
-__all__ += ["Context", "LimitError", "ParseError"]

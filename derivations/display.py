@@ -98,3 +98,22 @@ def kernel_costs(methods=("textbook", "stable", "robust"), needs=NEEDS):
             markdown.append("| " + " | ".join(row) + " |")
             plain.append("  ".join(row))
     return Shown("\n".join(markdown), "\n".join(plain))
+
+
+def exercise1_numeric():
+    """Exercise 1's results by name from the lambdified functions (``numeric``) at the sheet's inputs, in float64.
+
+    The angle is left out: it would only add the platform's arccos, not a lambdified function.
+    """
+    import numpy as np
+
+    from . import exercise1 as e1, numeric
+
+    x, y = (np.array([float(v) for v in value]) for value in (e1.x_value, e1.y_value))
+    A = np.array(e1.A_value.tolist(), dtype=np.float64)
+    z = numeric.cross(x, y)
+    z_hat = numeric.normalize(z)
+    values = {"norm_x": numeric.norm(x), "norm_y": numeric.norm(y), "inner_xy": numeric.inner(x, y),
+              "cos_angle": numeric.cos_angle(x, y), "z": z, "norm_z": numeric.norm(z), "z_hat": z_hat,
+              "u": numeric.matvec(A, z_hat)}
+    return {name: np.asarray(v, dtype=np.float64).tolist() for name, v in values.items()}

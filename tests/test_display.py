@@ -56,3 +56,17 @@ def test_kernel_costs_shrink_when_the_scene_needs_less():
     counts = {line.rsplit("  ", 2)[0]: tuple(map(int, line.split("  ")[-2:])) for line in table[1:]}
     both, near, hit = counts["textbook  t_near + t_far"], counts["textbook  t_near"], counts["textbook  hit"]
     assert both[0] >= near[0] > hit[0] and all(unit < anyd for anyd, unit in (both, near, hit))
+
+
+def test_exercise1_numeric_is_within_a_few_ulps_of_the_exact_results(ex1):
+    import numpy as np
+    import sympy as sp
+
+    values = display.exercise1_numeric()
+    assert set(values) == set(ex1.results) - {"angle"}
+    for name, value in values.items():
+        exact = np.array([float(sp.N(e, 30)) for e in sp.Matrix([ex1.result(name)])])
+        assert np.allclose(np.ravel(value), exact, rtol=4e-16, atol=1e-16), name
+    table = display.results(ex1, numeric=values)._repr_markdown_().splitlines()
+    assert table[0].endswith("| lambdified |")
+    assert next(row for row in table if row.startswith("| `angle`")).endswith("|  |")

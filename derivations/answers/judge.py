@@ -39,10 +39,22 @@ def judge(parsed, context):
     if is_matrix(value) != is_matrix(expected) or (is_matrix(value) and value.shape != expected.shape):
         yield result("wrong_dimension", f"{_shape(expected)}, got {_shape(value)}", method="shape", shown=shown)
         return
+    if value.has(sp.zoo, sp.nan):
+        yield result("incorrect", ": it is undefined (a division by zero)", method="undefined", shown=shown)
+        return
     if value.has(sp.Float):
         yield {**_approximate(value, expected, context), "latex": shown}
         return
-    decision = prove_equal(value, expected, context.assumptions, rewrite=_plausible(value, expected, context))
+    plausible = _plausible(value, expected, context)
+    if not plausible:  # numbers show a difference: an exact counterexample is cheaper than the deciders
+        refutation = _counterexample(value, expected, context)
+        if refutation is not None:
+            yield {**refutation, "latex": shown}
+            diagnosis = _diagnose(value, expected, context)
+            if diagnosis is not None:
+                yield {**diagnosis, "latex": shown}
+            return
+    decision = prove_equal(value, expected, context.assumptions, rewrite=plausible)
     if decision.verified:
         hints = list(built.hints)
         if built.radical_denominator and not _radical_denominator(expected):
@@ -148,21 +160,35 @@ def _scaled(value, expected, context):
     return None
 
 
-def _at_points(value, expected, context, method):
-    """When no proof settles it: an exact nonzero difference at a point refutes; else numbers can only suggest."""
+def _counterexample(value, expected, context):
+    """An exact refutation: a sample point (satisfying the assumptions) where the difference is exactly nonzero."""
     if not context.samplable:
-        return result("undecided", exact=False, method=method)
-    numeric_gap = False
+        return None
     for point in sample.points(value.free_symbols | expected.free_symbols, context.unit):
         for v, e in zip(sample.entries(sample.at(value, point)), sample.entries(sample.at(expected, point))):
-            difference = v - e
-            if sample.exactly_nonzero(difference):
+            if sample.exactly_nonzero(v - e):
                 return result("incorrect", method=f"refuted: the difference is nonzero at {_point(point)}")
+    return None
+
+
+def _at_points(value, expected, context, method):
+    """When no proof settles it: an exact counterexample refutes; else numbers can only suggest."""
+    if not context.samplable:
+        return result("undecided", exact=False, method=method)
+    refutation = _counterexample(value, expected, context)
+    if refutation is not None:
+        return refutation
+    compared = gaps = 0
+    for point in sample.points(value.free_symbols | expected.free_symbols, context.unit):
+        for v, e in zip(sample.entries(sample.at(value, point)), sample.entries(sample.at(expected, point))):
             a, b = sample.numeric(v), sample.numeric(e)
-            if a is not None and b is not None and abs(a - b) > SAME * (1 + abs(b)):
-                numeric_gap = True
-    if numeric_gap:
+            if a is not None and b is not None:
+                compared += 1
+                gaps += abs(a - b) > SAME * (1 + abs(b))
+    if gaps:
         return result("incorrect", exact=False, method="differs numerically at a sample point")
+    if not compared:
+        return result("undecided", exact=False, method=method + "; it does not evaluate at the sample points")
     return result("undecided", exact=False, method=method + "; equal at every sample point, not proved")
 
 

@@ -151,6 +151,7 @@ MISTAKES = [  # (quantity, answer, code)
     ("exercise2.t_far", f"-{DC} + sqrt({DC}^2 - {CC} + r^2)", "incorrect"),
     ("exercise2.t_near", "a + b", "conjugate"),
     ("exercise2.D_squared", "D^2", "invalid"),  # the quantity itself is not an answer
+    ("exercise1.cos_angle", "1/(sqrt(2)-sqrt(2))", "incorrect"),  # undefined
 ]
 
 
@@ -167,6 +168,8 @@ def test_common_mistakes_get_their_code(quantity, answer, code):
     verdict = check(quantity, answer, limits=GENEROUS)
     assert not verdict.correct
     assert verdict.code == code, (verdict, verdict.method)
+    if "." not in answer and quantity != "exercise1.angle":  # no decimals, no transcendental comparison
+        assert verdict.exact, verdict.method
 
 
 def test_every_named_result_is_in_both_tables():

@@ -3,10 +3,11 @@
 import re
 
 import pytest
+from hypothesis import given, settings, strategies as st
 
 from derivations.answers.latex import parse_latex, to_plain
 from derivations.answers.limits import LimitError
-from derivations.answers.parse import ParseError, Vocabulary, parse
+from derivations.answers.parse import ParseError, Vocabulary, parse, unparse
 
 EX2 = Vocabulary(frozenset({"t", "r", "d1", "d2", "d3", "c1", "c2", "c3"}))
 X = Vocabulary(frozenset({"x", "y"}))
@@ -136,3 +137,21 @@ def test_latex_errors_name_the_problem(latex, message):
 
 def test_latex_and_plain_give_the_same_tree():
     assert parse_latex(r"\frac{1+\sqrt{2}}{3}", X).tree == parse("(1+sqrt(2))/3", X).tree
+
+
+ATOMS = st.sampled_from([("int", 2), ("int", 0), ("dec", "1.5"), ("const", "pi"), ("const", "e"), ("name", "x"),
+                         ("name", "y")])
+
+
+def _node(children):
+    binary = st.tuples(st.sampled_from(["add", "sub", "mul", "div", "pow"]), children, children)
+    return (st.tuples(st.just("neg"), children)
+            | binary
+            | st.tuples(st.just("call"), st.sampled_from(["sqrt", "cos", "acos"]), children.map(lambda c: [c]))
+            | st.tuples(st.just("vec"), st.lists(children.filter(lambda c: c[0] != "vec"), min_size=1, max_size=3)))
+
+
+@settings(max_examples=200, deadline=None, derandomize=True)
+@given(st.recursive(ATOMS, _node, max_leaves=10))
+def test_unparse_then_parse_gives_the_same_tree(node):
+    assert parse(unparse(node, most=10**6), X).tree == node

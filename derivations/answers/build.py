@@ -6,6 +6,8 @@ from math import gcd
 
 import sympy as sp
 
+from .parse import unparse
+
 FUNCTIONS = {
     "sqrt": sp.sqrt, "cbrt": sp.cbrt, "root": sp.root, "abs": sp.Abs, "exp": sp.exp, "log": sp.log, "ln": sp.log,
     "sin": sp.sin, "cos": sp.cos, "tan": sp.tan, "sec": sp.sec, "csc": sp.csc, "cot": sp.cot,
@@ -146,17 +148,18 @@ def _hints(tree, values, most=3):
             stack.extend(_children(node))
             continue
         if node[0] in ("add", "sub", "mul", "div", "pow", "neg", "call") and value.is_Rational and not _is_literal(node):
-            hints.append(f"a part of it is just the number {sp.sstr(value)}")
+            hints.append(f"{unparse(node)} is just {sp.sstr(value)}")
             continue
         if node[0] == "call" and node[1] in ("sqrt", "cbrt", "root") and values[id(node[2][0])].is_Rational:
             if not (value.is_Pow and value.base == values[id(node[2][0])]):
-                hints.append(f"the root of {sp.sstr(values[id(node[2][0])])} simplifies to {sp.sstr(value)}")
+                hints.append(f"{unparse(node)} simplifies to {sp.sstr(value)}")
                 continue
         if node[0] in ("add", "sub"):
             written = [t for t in _terms(node) if not values[id(t)].is_Number]
             kept = [t for t in sp.Add.make_args(value) if not t.is_Number]
             if len(written) > len(kept):
-                hints.append("like terms can be collected")
+                hints.append(f"like terms can be collected in {unparse(node)}")
+                continue
         stack.extend(reversed(_children(node)))
     return hints
 

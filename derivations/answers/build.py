@@ -154,6 +154,9 @@ def _hints(tree, values, most=3):
             if not (value.is_Pow and value.base == values[id(node[2][0])]):
                 hints.append(f"{unparse(node)} simplifies to {sp.sstr(value)}")
                 continue
+        if node[0] == "div" and _common_factor(values[id(node[1])], values[id(node[2])]) > 1:
+            hints.append(f"{unparse(node)} can be reduced")
+            continue
         if node[0] in ("add", "sub"):
             written = [t for t in _terms(node) if not values[id(t)].is_Number]
             kept = [t for t in sp.Add.make_args(value) if not t.is_Number]
@@ -162,6 +165,17 @@ def _hints(tree, values, most=3):
                 continue
         stack.extend(reversed(_children(node)))
     return hints
+
+
+def _common_factor(numerator, denominator):
+    """The integer content shared by a numerator (every entry of a vector) and a denominator, e.g. 2 in (2 + 2√2)/6."""
+    if is_matrix(denominator):
+        return 1
+    parts = [e for e in numerator if e != 0] if is_matrix(numerator) else [numerator]
+    contents = [part.as_content_primitive()[0] for part in parts + [denominator]]
+    if not all(c.is_Rational and c != 0 for c in contents):
+        return 1
+    return gcd(*(int(c.p) for c in contents))
 
 
 def _children(node):

@@ -31,6 +31,7 @@ ACCEPTED = [  # (quantity, answer, code): each is correct; the code says whether
     ("exercise1.cos_angle", r"\frac{1+\sqrt{2}}{3}", "correct"),
     ("exercise1.cos_angle", "1/(3*(sqrt(2)-1))", "correct_unsimplified"),
     ("exercise1.cos_angle", "(1+sqrt(2))/(sqrt(3)*sqrt(3))", "correct_unsimplified"),
+    ("exercise1.cos_angle", "(2+2sqrt(2))/6", "correct_unsimplified"),
     ("exercise1.angle", "acos((1+sqrt(2))/3)", "correct"),
     ("exercise1.angle", "arccos((sqrt(2)+1)/3)", "correct"),
     ("exercise1.angle", r"\arccos\left(\frac{1+\sqrt{2}}{3}\right)", "correct"),
@@ -51,6 +52,7 @@ ACCEPTED = [  # (quantity, answer, code): each is correct; the code says whether
     ("exercise1.u", f"[0, 1-sqrt(2), 2]/{NORM_Z}", "correct"),
     ("exercise1.u", f"1/{NORM_Z}*[0, 1-sqrt(2), 2]", "correct"),
     ("exercise1.u", f"[[1,1,1],[2,2,1],[-1,-3,-3]]*{Z}/{NORM_Z}", "correct"),
+    ("exercise1.u", f"[0, 2-2sqrt(2), 4]/(2{NORM_Z})", "correct_unsimplified"),
     ("exercise2.sphere_vector_form", "(x-c1)^2+(y-c2)^2+(z-c3)^2-r^2", "correct"),
     ("exercise2.sphere_vector_form", "x^2+y^2+z^2 - 2*(c1*x+c2*y+c3*z) + c1^2+c2^2+c3^2 - r^2", "correct"),
     ("exercise2.sphere_vector_form", "(x-c1)^2+(y-c2)^2+(z-c3)^2 = r^2", "correct"),
@@ -74,6 +76,7 @@ ACCEPTED = [  # (quantity, answer, code): each is correct; the code says whether
     ("exercise2.t_near", f"{DC} - sqrt({DC}^2 - {CC} + r^2)", "correct"),
     ("exercise2.t_near", f"{DC} - sqrt(r^2 - ({CC} - {DC}^2))", "correct"),
     ("exercise2.t_near", f"-{DF} - sqrt({DF}^2 - {FF} + r^2)", "correct"),
+    ("exercise2.t_near", f"(2{DC} - sqrt(4{DC}^2 - 4{CC} + 4r^2))/2", "correct_unsimplified"),
     ("exercise2.t_far", f"{DC} + sqrt({DC}^2 - {CC} + r^2)", "correct"),
     ("exercise2.t_far", f"{DC} + sqrt(r^2 + {DC}^2 - {CC})", "correct"),
     ("exercise2.t_near", "a - b", "correct"),
@@ -151,6 +154,7 @@ MISTAKES = [  # (quantity, answer, code)
     ("exercise2.t_far", f"-{DC} + sqrt({DC}^2 - {CC} + r^2)", "incorrect"),
     ("exercise2.t_near", "a + b", "conjugate"),
     ("exercise2.D_squared", "D^2", "invalid"),  # the quantity itself is not an answer
+    ("exercise1.cos_angle", "1/(sqrt(2)-sqrt(2))", "incorrect"),  # undefined
 ]
 
 
@@ -167,6 +171,8 @@ def test_common_mistakes_get_their_code(quantity, answer, code):
     verdict = check(quantity, answer, limits=GENEROUS)
     assert not verdict.correct
     assert verdict.code == code, (verdict, verdict.method)
+    if "." not in answer and quantity != "exercise1.angle":  # no decimals, no transcendental comparison
+        assert verdict.exact, verdict.method
 
 
 def test_every_named_result_is_in_both_tables():

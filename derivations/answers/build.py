@@ -6,6 +6,8 @@ from math import gcd
 
 import sympy as sp
 
+from .parse import unparse
+
 FUNCTIONS = {
     "sqrt": sp.sqrt, "cbrt": sp.cbrt, "root": sp.root, "abs": sp.Abs, "exp": sp.exp, "log": sp.log, "ln": sp.log,
     "sin": sp.sin, "cos": sp.cos, "tan": sp.tan, "sec": sp.sec, "csc": sp.csc, "cot": sp.cot,
@@ -146,19 +148,34 @@ def _hints(tree, values, most=3):
             stack.extend(_children(node))
             continue
         if node[0] in ("add", "sub", "mul", "div", "pow", "neg", "call") and value.is_Rational and not _is_literal(node):
-            hints.append(f"a part of it is just the number {sp.sstr(value)}")
+            hints.append(f"{unparse(node)} is just {sp.sstr(value)}")
             continue
         if node[0] == "call" and node[1] in ("sqrt", "cbrt", "root") and values[id(node[2][0])].is_Rational:
             if not (value.is_Pow and value.base == values[id(node[2][0])]):
-                hints.append(f"the root of {sp.sstr(values[id(node[2][0])])} simplifies to {sp.sstr(value)}")
+                hints.append(f"{unparse(node)} simplifies to {sp.sstr(value)}")
                 continue
+        if node[0] == "div" and _common_factor(values[id(node[1])], values[id(node[2])]) > 1:
+            hints.append(f"{unparse(node)} can be reduced")
+            continue
         if node[0] in ("add", "sub"):
             written = [t for t in _terms(node) if not values[id(t)].is_Number]
             kept = [t for t in sp.Add.make_args(value) if not t.is_Number]
             if len(written) > len(kept):
-                hints.append("like terms can be collected")
+                hints.append(f"like terms can be collected in {unparse(node)}")
+                continue
         stack.extend(reversed(_children(node)))
     return hints
+
+
+def _common_factor(numerator, denominator):
+    """The integer content shared by a numerator (every entry of a vector) and a denominator, e.g. 2 in (2 + 2√2)/6."""
+    if is_matrix(denominator):
+        return 1
+    parts = [e for e in numerator if e != 0] if is_matrix(numerator) else [numerator]
+    contents = [part.as_content_primitive()[0] for part in parts + [denominator]]
+    if not all(c.is_Rational and c != 0 for c in contents):
+        return 1
+    return gcd(*(int(c.p) for c in contents))
 
 
 def _children(node):

@@ -32,7 +32,7 @@ def test_every_code_cell_has_stored_output_and_only_marked_cells_raise(path):
     assert cells
     assert [n for n, cell in enumerate(cells) if not cell.outputs] == []
     raised = [n for n, cell in enumerate(cells) if any(out.output_type == "error" for out in cell.outputs)]
-    assert raised == [n for n, cell in enumerate(cells) if "# NBVAL_RAISES_EXCEPTION" in cell.source]
+    assert raised == [n for n, cell in enumerate(cells) if "raises-exception" in cell.metadata.get("tags", ())]
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)

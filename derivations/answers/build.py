@@ -144,8 +144,11 @@ def _hints(tree, values, most=3):
     while stack and len(hints) < most:
         node = stack.pop()
         value = values.get(id(node))
+        if node[0] == "div" and _common_factor(values[id(node[1])], values[id(node[2])]) > 1:
+            hints.append(f"{unparse(node)} can be reduced")
+            continue
         if value is None or is_matrix(value) or isinstance(value, Equation):
-            stack.extend(_children(node))
+            stack.extend(reversed(_children(node)))
             continue
         if node[0] in ("add", "sub", "mul", "div", "pow", "neg", "call") and value.is_Rational and not _is_literal(node):
             hints.append(f"{unparse(node)} is just {sp.sstr(value)}")
@@ -154,9 +157,6 @@ def _hints(tree, values, most=3):
             if not (value.is_Pow and value.base == values[id(node[2][0])]):
                 hints.append(f"{unparse(node)} simplifies to {sp.sstr(value)}")
                 continue
-        if node[0] == "div" and _common_factor(values[id(node[1])], values[id(node[2])]) > 1:
-            hints.append(f"{unparse(node)} can be reduced")
-            continue
         if node[0] in ("add", "sub"):
             written = [t for t in _terms(node) if not values[id(t)].is_Number]
             kept = [t for t in sp.Add.make_args(value) if not t.is_Number]

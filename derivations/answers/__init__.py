@@ -68,7 +68,7 @@ def _run(answer, question, vocabulary, limits):
         return Verdict.of("invalid", f"checking took longer than the time limit of {limits.seconds:g} s; "
                                      "write the answer in a simpler form", exact=False,
                           method="limit: seconds", answer=shown, notes=parsed.notes)
-    method = outcome["method"] + ("" if finished else "; time limit reached before the diagnosis finished")
+    method = outcome["method"] + ("" if finished else "; the time limit stopped further checks")
     return Verdict.of(outcome["code"], outcome["detail"], exact=outcome["exact"], method=method, answer=shown,
                       latex=outcome["latex"], notes=parsed.notes)
 

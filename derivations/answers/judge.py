@@ -47,6 +47,7 @@ def judge(parsed, context):
         return
     plausible = _plausible(value, expected, context)
     if not plausible:  # numbers show a difference: an exact counterexample is cheaper than the deciders
+        yield result("incorrect", exact=False, method="differs numerically at a sample point", shown=shown)
         refutation = _counterexample(value, expected, context)
         if refutation is not None:
             yield {**refutation, "latex": shown}

@@ -139,3 +139,9 @@ def test_without_fork_the_work_runs_in_process_with_the_same_verdicts(monkeypatc
     assert check("exercise1.cos_angle", "(1-sqrt(2))/3").code == "conjugate"
     value, finished = guard.bounded(lambda: iter([1, 2]), 1)
     assert (value, finished) == (2, True)
+
+
+def test_a_wrong_answer_too_hard_to_refute_exactly_is_still_incorrect_in_time():
+    # the minimal polynomial of this difference has degree 128: the numeric difference is reported first
+    verdict = check("exercise1.norm_z", "sqrt(2)+sqrt(3)+sqrt(5)+sqrt(7)+sqrt(11)+sqrt(13)+sqrt(17)")
+    assert verdict.verdict == "incorrect"

@@ -95,11 +95,12 @@ class RaySphere:
                      for p in self.points)
 
     @property
-    def _relation(self):
+    def relation(self):
+        """How D compares with r: "<" (secant), "=" (tangent) or ">" (miss)."""
         return {"secant": "<", "tangent": "=", "miss": ">"}[self.case]
 
     def _repr_markdown_(self):
-        relation = self._relation
+        relation = self.relation
         lines = [f"**{self.case}**: $D^2 = {latex(self.result('D_squared'))}$, $r^2 = {latex(self.radius**2)}$, so $D {relation} r$"]
         for n, (t, p, decision) in enumerate(zip(self.roots, self.points, self.on_sphere), 1):
             lines.append(f"- $t_{n} = {latex(t)}$, $\\mathbf{{p}}_{n} = \\mathbf{{o}} + t_{n} \\mathbf{{d}} = {latex(p)}$: "
@@ -109,7 +110,7 @@ class RaySphere:
         return "\n".join(lines)
 
     def __repr__(self):
-        relation = self._relation
+        relation = self.relation
         lines = [f"{self.case}: D² = {text(self.result('D_squared'))}, r² = {text(self.radius**2)}, so D {relation} r"]
         for n, (t, p, decision) in enumerate(zip(self.roots, self.points, self.on_sphere), 1):
             lines.append(f"  t{n} = {text(t)}, p{n} = {text(p)}, on the sphere {MARK[decision.verified]}")

@@ -45,7 +45,7 @@ def three_cases(cases):
         for n, p in enumerate(case.points, 1):
             ax.plot(float(p[0]), float(p[1]), "o", color=COLORS[case.case], ms=8)
             ax.text(float(p[0]), float(p[1]), f"  p{n}" if len(case.points) > 1 else "  p", color=COLORS[case.case])
-        ax.set_title(f"{case.case}: D {case._relation} r", color=COLORS[case.case])
+        ax.set_title(f"{case.case}: D {case.relation} r", color=COLORS[case.case])
         ax.set_aspect("equal")
         ax.grid(alpha=0.3)
         corners = np.array([o, o + reach * d, c - r, c + r])

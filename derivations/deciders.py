@@ -172,7 +172,7 @@ def _eliminate_radicals(expr, normal_form=sp.expand):
     """
     fresh, relations = {}, []
     while True:
-        radicals = [p for p in expr.atoms(sp.Pow) if _is_radical(p)]
+        radicals = sorted((p for p in expr.atoms(sp.Pow) if _is_radical(p)), key=sp.default_sort_key)
         if not radicals:
             return expr, relations, list(fresh.values())
         power = next(p for p in radicals if not any(_is_radical(q) for q in p.base.atoms(sp.Pow)))
@@ -215,4 +215,4 @@ def _freeze_atoms(expr):
     """Treat every non-polynomial piece (cos(v), 2**v, π) as an independent symbol: sound, if incomplete."""
     pieces = expr.atoms(sp.Function, sp.NumberSymbol)
     pieces |= {p for p in expr.atoms(sp.Pow) if not p.exp.is_Integer}
-    return expr.xreplace({f: sp.Dummy("f") for f in pieces}), bool(pieces)
+    return expr.xreplace({f: sp.Dummy("f") for f in sorted(pieces, key=sp.default_sort_key)}), bool(pieces)

@@ -3,7 +3,13 @@
 import pytest
 import sympy as sp
 
-from derivations.answers import equivalent
+from derivations.answers import Limits, equivalent as _equivalent
+
+GENEROUS = Limits(seconds=10)  # verdicts must not depend on the machine's load; the bound is tested elsewhere
+
+
+def equivalent(student, teacher, **options):
+    return _equivalent(student, teacher, limits=GENEROUS, **options)
 
 CASES = [  # (student, teacher, verdict, code)
     ("4^(1/2)", "sqrt(4)", "correct", "correct_unsimplified"),

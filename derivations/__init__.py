@@ -2,13 +2,15 @@
 
 from .catalog import exercises
 
-__all__ = ["exercises", "roots", "Scene"]
+__all__ = ["exercises", "roots", "Scene", "check", "equivalent"]
+
+_LAZY = {"roots": "scene", "Scene": "scene", "Hits": "scene", "check": "answers", "equivalent": "answers"}
 
 
 def __getattr__(name):
-    """roots and Scene on first use, so that ``derivations verify`` never imports Numba."""
-    if name in ("roots", "Scene", "Hits"):
-        from . import scene
+    """Heavy parts on first use, so that ``derivations verify`` never imports Numba: scene, answers."""
+    if name in _LAZY:
+        from importlib import import_module
 
-        return getattr(scene, name)
+        return getattr(import_module(f".{_LAZY[name]}", __name__), name)
     raise AttributeError(f"module 'derivations' has no attribute {name!r}")

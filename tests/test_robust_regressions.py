@@ -1,0 +1,57 @@
+"""Rays on which robust has broken its promise, found by ``derivations stress`` and Hypothesis; each test names what
+broke. Strict xfails: when the kernels are fixed they pass, pytest reports XPASS as a failure, and the mark goes."""
+
+import numpy as np
+import pytest
+
+from derivations.exact import exact_roots
+from derivations.metrics import ROBUST_BOUND_ULPS
+from derivations.scene import Scene, roots
+
+# A secondary ray leaving a sphere of r ≈ 19.3 (float64): the exact tiny root is 1.93e-16.
+SECONDARY = ([-9.568909166545138, -16.74559104145399, 16.043109083345485],
+             [-0.5773502691896258, -0.5773502691896258, -0.5773502691896258], [0.0, 0.0, 17.0], 19.31047597009436)
+# A sphere of r ≈ 0.74 at distance 3.6e7 (float64), hit at t ≈ 3.57e7.
+FAR_SMALL = ([-0.21068825359425714, -0.22160800594229557, -0.2273295687114767],
+             [-0.4216320117441249, -0.7001208215269408, 0.5762441166181601],
+             [-15051585.925238112, -24993190.544207346, 20570989.978923306], 0.7393859913198101)
+
+
+def _arrays(ray):
+    return tuple(np.asarray(x, dtype=np.float64) for x in ray)
+
+
+@pytest.mark.xfail(strict=True, reason="robust float64: c = ‖f‖² − r² of a ray leaving the surface cancels past "
+                                       "double-double precision, so the tiny root t = c/q is off by > 2 ULP")
+def test_secondary_ray_tiny_root_within_bound_float64():
+    o, d, c, r = _arrays(SECONDARY)
+    near, far = exact_roots(o, d, c, r).ulp_error(*roots(o, d, c, r, method="robust"))
+    assert near <= ROBUST_BOUND_ULPS and far <= ROBUST_BOUND_ULPS
+
+
+def test_far_small_sphere_roots_are_right_float64():
+    o, d, c, r = _arrays(FAR_SMALL)
+    near, far = exact_roots(o, d, c, r).ulp_error(*roots(o, d, c, r, method="robust"))
+    assert near <= ROBUST_BOUND_ULPS and far <= ROBUST_BOUND_ULPS
+
+
+@pytest.mark.xfail(strict=True, reason="Scene.intersect's closest-hit loop rejects spheres on the plain float64 "
+                                       "discriminant h² − a·c < 0 before robust's error bound is consulted")
+@pytest.mark.parametrize("need", [("t",), ("hit",)])
+def test_far_small_sphere_is_hit_by_the_closest_hit_query_float64(need):
+    o, d, c, r = _arrays(FAR_SMALL)
+    hits = Scene(c[None], np.array([r])).intersect(o, d[None], need=need)
+    if "t" in need:
+        assert hits.t[0] == exact_roots(o, d, c, r).t_near
+    else:
+        assert hits.hit[0]
+
+
+@pytest.mark.xfail(strict=True, reason="the hit-only query tests the far root against t_min on plain float64 "
+                                       "values, so a ray leaving the surface (both roots ≤ 0) is reported a hit")
+def test_ray_leaving_the_surface_is_not_a_hit_only_hit_float64():
+    o, d, c, r = _arrays(([-0.6246950475544243, -0.6246950475544243, -0.4685212856658182],
+                          [-0.5773502691896258, -0.5773502691896258, -0.5773502691896258], [0.0, 0.0, 0.0], 1.0))
+    exact = exact_roots(o, d, c, r)
+    assert exact.t_far < 0  # both roots behind the origin: nothing to hit
+    assert not Scene(c[None], np.array([r])).intersect(o, d[None], need=("hit",)).hit[0]

@@ -55,3 +55,16 @@ def test_ray_leaving_the_surface_is_not_a_hit_only_hit_float64():
     exact = exact_roots(o, d, c, r)
     assert exact.t_far < 0  # both roots behind the origin: nothing to hit
     assert not Scene(c[None], np.array([r])).intersect(o, d[None], need=("hit",)).hit[0]
+
+
+@pytest.mark.xfail(strict=True, reason="robust's NumPy backend reports roots for a far small sphere the line "
+                                       "misses (the Numba backend answers NaN, as the exact sign says)")
+def test_far_small_miss_is_a_miss_on_the_numpy_backend_float64():
+    from derivations.kernels import kernel
+
+    o, d, c, r = (np.asarray([x], dtype=np.float64) for x in (
+        [0.5636739004396378, -0.2790101067080841, 0.8953744871813383],
+        [-0.7353231066786073, -0.5671914541340093, 0.37093635996201463],
+        [-102241456.32319337, -78863942.9682629, 51576070.969984464], 2.869708818020025))
+    assert not exact_roots(o, d, c, r).hit[0]
+    assert np.all(np.isnan(kernel("robust", "numpy", "float64")(o, d, c, r)))

@@ -74,7 +74,8 @@ def rays(draw):
     return o, d, c, r
 
 
-@pytest.mark.parametrize("dtype", [np.float32, pytest.param(np.float64, marks=pytest.mark.xfail(reason=KNOWN_FLOAT64))])
+@pytest.mark.parametrize("dtype", [np.float32,
+                                   pytest.param(np.float64, marks=pytest.mark.xfail(reason=KNOWN_FLOAT64))])
 @SETTINGS
 @given(ray=rays())
 @example(ray=SECONDARY)
@@ -110,7 +111,8 @@ def test_closest_hit_points_lie_on_the_sphere_within_the_stated_bound(dtype, ray
         assert surface_distance(p, c, r) <= bound
 
 
-@pytest.mark.parametrize("dtype", [np.float32, pytest.param(np.float64, marks=pytest.mark.xfail(reason=KNOWN_HIT_ONLY))])
+@pytest.mark.parametrize("dtype", [np.float32,
+                                   pytest.param(np.float64, marks=pytest.mark.xfail(reason=KNOWN_HIT_ONLY))])
 @SETTINGS
 @given(ray=rays())
 @example(ray=ON_SURFACE_LEAVING)

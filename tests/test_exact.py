@@ -6,7 +6,7 @@ from fractions import Fraction
 import mpmath
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import assume, given, settings, strategies as st
 
 from derivations.exact import exact_roots, surface_distance
 
@@ -46,6 +46,9 @@ def test_roots_are_correctly_rounded(dtype, precision, o, d, c, r, aim):
     expected = _oracle(o, d, c, r, precision)
     assert bool(exact.hit) == (expected is not None)
     if expected is not None:
+        info = np.finfo(dtype)
+        # the oracle rounds the mantissa only: compare where the roots are normal numbers of the dtype
+        assume(all(t == 0 or info.tiny <= abs(t) <= info.max for t in expected))
         assert (float(exact.t_near), float(exact.t_far)) == expected
 
 

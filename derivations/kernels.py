@@ -24,10 +24,12 @@ import sympy as sp
 from sympy.printing.pycode import PythonCodePrinter
 
 from . import formulations as fm
+from . import robust_code as rc
 
 NEEDS = ("hit", "t_near", "t_far")
 BACKENDS = ("numpy", "numba")
 ARGS = fm.INPUTS
+BLOCK = 8192  # rows per NumPy block: the temporaries of one block stay in cache
 CACHE = Path(os.environ.get("DERIVATIONS_CACHE", Path.home() / ".cache" / "derivations"))
 
 
@@ -93,111 +95,6 @@ def _scalar_source(name, exprs, args=ARGS):
     return "\n".join(lines)
 
 
-class _DDPrinter:
-    """An expression as double-double operations (eft.py): every value a (hi, lo) pair of float64."""
-
-    def __init__(self, variables=()):
-        self.variables = set(variables)
-
-    def __call__(self, expr):
-        if expr.is_Symbol:
-            return str(expr) if expr in self.variables else f"dd({expr})"
-        if expr.is_Number:
-            return f"dd({float(expr)!r})"
-        if isinstance(expr, sp.Piecewise):
-            (value, condition), *rest = expr.args
-            other = self(sp.Piecewise(*rest)) if rest and rest[0][1] != sp.true else self(rest[0][0])
-            return f"({self(value)} if {self._condition(condition)} else {other})"
-        if expr.is_Add:
-            terms = list(expr.args)
-            code = self(terms[0])
-            for term in terms[1:]:
-                code = f"dd_add({code}, {self(term)})"
-            return code
-        if expr.is_Mul:
-            coefficient, factors = expr.as_coeff_mul()
-            code = self(factors[0]) if len(factors) else "dd(1.0)"
-            for factor in factors[1:]:
-                code = f"dd_mul({code}, {self(factor)})"
-            if coefficient == -1:
-                return f"dd_neg({code})"
-            return code if coefficient == 1 else f"dd_mul({self(coefficient)}, {code})"
-        if expr.is_Pow:
-            if expr.exp == 2:
-                return f"dd_sq({self(expr.base)})"
-            if expr.exp == sp.S.Half:
-                return f"dd_sqrt({self(expr.base)})"
-            if expr.exp == -1:
-                return f"dd_div(dd(1.0), {self(expr.base)})"
-            if expr.exp.is_Integer and expr.exp > 2:
-                return f"dd_mul({self(expr.base)}, {self(expr.base ** (expr.exp - 1))})"
-        raise NotImplementedError(f"double-double code for {expr}")
-
-    def _condition(self, condition):
-        if isinstance(condition, sp.Ne):
-            return f"({self(condition.lhs)}[0] != {self(condition.rhs)}[0])"
-        if isinstance(condition, sp.Ge):
-            return f"({self(condition.lhs)}[0] >= {self(condition.rhs)}[0])"
-        if isinstance(condition, sp.StrictGreaterThan):
-            return f"({self(condition.lhs)}[0] > {self(condition.rhs)}[0])"
-        raise NotImplementedError(f"double-double condition {condition}")
-
-
-def _precise_source(name, need, unit):
-    """robust's program in double-double arithmetic: straight-line, one rounding per output at the end."""
-    form = fm.formulation("robust")
-    fixed = {fm.a: sp.S.One} if unit else {}
-    printer = _DDPrinter(s for s, _ in form.assignments)
-    lines = [f"def {name}({', '.join(map(str, ARGS))}):"]
-    assignments = list(form.assignments)
-    if need == ("hit",):  # the sign of the discriminant: nothing after it, no square root
-        assignments = assignments[:[s for s, _ in assignments].index(fm.discriminant) + 1]
-    for symbol, value in assignments:
-        lines.append(f"    {symbol} = {printer(fixed.get(symbol, value))}")
-    outputs = []
-    for n in need:
-        if n == "hit":
-            outputs.append("discriminant[0] >= 0.0")
-        else:
-            lines.append(f"    {n} = {printer(form.outputs[n])}")
-            outputs.append(f"dd_round({n})")
-    lines.append(f"    return ({', '.join(outputs)}, True)")
-    return "\n".join(lines)
-
-
-def _bound_exprs(unit, dtype):
-    """robust's per-lane error bound, in its own names: a fast result within ``tol`` of exact, or a certain sign.
-
-    With u the unit roundoff of float64 (the working type): |Δ̃ − Δ| ≤ E = 24u·a(‖f‖² + r²) (first order, f = o − c
-    rounded included); q = −(b' + σ√Δ) then has relative error ≤ 2u(a‖f‖²/q² + 1) + E/(√Δ|q|) + 5u, q/a three
-    more u and c/q the relative error 5u(‖f‖² + r²)/|c| of c. tol is 2⁻²⁴ for float32 output (≤ 1.5 ulp after
-    the final rounding) and 2⁻⁵³ for float64 (which the bound never meets: float64 roots take the precise path).
-    """
-    u = sp.Rational(1, 2**53)
-    tol = sp.Rational(1, 2**24) if np.dtype(dtype) == np.float32 else u
-    a = sp.S.One if unit else fm.a
-    error = 24 * u * a * (fm.ff + fm.rr)
-    size = abs(fm.half_b) + fm.root
-    relative = (2 * u * (a * fm.ff / size**2 + 1) + error / (fm.root * size) + 9 * u
-                + 5 * u * (fm.ff + fm.rr) / abs(fm.C))
-    miss = fm.discriminant < -error
-    return {"t": sp.Or(sp.And(fm.discriminant > 4 * error, relative <= tol), miss),
-            "hit": sp.Or(abs(fm.discriminant) > error)}
-
-
-def _fast_source(name, need, unit, dtype):
-    """robust's program in float64 (the wider type for float32), the outputs and the bound's verdict last."""
-    form = fm.formulation("robust")
-    program = dict(form.program())
-    fixed = {fm.a: sp.S.One} if unit else {}
-    bounds = _bound_exprs(unit, dtype)
-    outputs = [sp.Ge(sp.Symbol("discriminant"), 0) if n == "hit" else sp.Symbol(n) for n in need]
-    outputs.append(bounds["t"] if set(need) - {"hit"} else bounds["hit"])
-    for symbol, value in reversed(list(program.items())):
-        outputs = [e.xreplace({symbol: fixed.get(symbol, value)}) for e in outputs]
-    return _scalar_source(name, outputs).replace("T(", "W(")
-
-
 @dataclass(frozen=True)
 class Kernel:
     """A compiled kernel and what it is: call it as kernel(o, d, c, r) -> tuple of the needed outputs."""
@@ -219,36 +116,96 @@ class Kernel:
         """Closest hit of each ray over all spheres (Numba, need t_near and t_far): (t, index)."""
         return self.module.closest(o, d, centers, radii, t_min, t_max, hit_only)
 
+    def first_pass(self, o, d, c, r):
+        """robust only: the fast pass alone, (*outputs, verdict); lanes with verdict False are what loop redoes."""
+        with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+            return self.module.first_pass(o, d, c, r)
 
-def _loop_source(need, dtype, robust):
-    """The fused Numba loop: one pass over the rows, scalar code per row, results stored in place."""
+
+def _loads(index="i"):
+    return ", ".join([f"W(o[{index}, {k}])" for k in range(3)] + [f"W(d[{index}, {k}])" for k in range(3)]
+                     + [f"W(c[{index}, {k}])" for k in range(3)] + [f"W(r[{index}])"])
+
+
+def _loop_source(need, robust):
+    """The fused Numba loop: one pass over the rows, scalar code per row, results stored in place. robust: a
+    branch-free first pass (results and the bound's verdict per lane), then the precise program on the lanes
+    whose verdict is False."""
     outs = ", ".join(f"out{i}" for i in range(len(need)))
-    loads = ", ".join([f"W(o[i, {k}])" for k in range(3)] + [f"W(d[i, {k}])" for k in range(3)]
-                      + [f"W(c[i, {k}])" for k in range(3)] + ["W(r[i])"])
-    body = [f"        res = scalar({loads})"]
-    if robust:
-        body = [f"        res = fast({loads})",
-                f"        if not res[{len(need)}]:",
-                f"            res = precise({loads})"]
-    stores = [f"        out{i}[i] = res[{i}]" for i in range(len(need))]
     allocs = [f"    out{i} = np.empty(o.shape[0], {'np.bool_' if n == 'hit' else 'T'})" for i, n in enumerate(need)]
+    stores = [f"        out{i}[i] = res[{i}]" for i in range(len(need))]
+    if not robust:
+        return "\n".join(["@numba.njit(cache=True, error_model='numpy')", "def loop(o, d, c, r):", *allocs,
+                          "    for i in range(o.shape[0]):", f"        res = scalar({_loads()})", *stores,
+                          f"    return ({outs},)"])
     return "\n".join([
         "@numba.njit(cache=True, error_model='numpy')",
-        "def loop(o, d, c, r):",
+        "def first_pass(o, d, c, r):",
         *allocs,
+        "    verdict = np.empty(o.shape[0], np.bool_)",
         "    for i in range(o.shape[0]):",
-        *body, *stores,
+        f"        res = fast({_loads()})",
+        *stores,
+        f"        verdict[i] = res[{len(need)}]",
+        f"    return ({outs}, verdict)",
+        "",
+        "",
+        "@numba.njit(cache=True, error_model='numpy')",
+        "def loop(o, d, c, r):",
+        f"    {outs}, verdict = first_pass(o, d, c, r)",
+        "    for i in range(o.shape[0]):",
+        "        if not verdict[i]:",
+        f"            res = precise({_loads()})",
+        *["    " + line for line in stores],
         f"    return ({outs},)",
     ])
 
 
 def _closest_source(robust, unit):
-    """Closest hit over spheres: per-sphere f = o − c and c = ‖f‖² − r² hoisted when all rays share one origin;
-    a sphere whose nearest root cannot beat the best t (or whose far root is behind t_min) costs no square root."""
-    loads = ("W(o[k, 0]), W(o[k, 1]), W(o[k, 2]), dx, dy, dz, "
-             "W(centers[j, 0]), W(centers[j, 1]), W(centers[j, 2]), W(radii[j])")
-    pair = ([f"            res = fast({loads})", "            if not res[2]:",
-             f"                res = precise({loads})"] if robust else [f"            res = scalar({loads})"])
+    """Closest hit over spheres. Shared origin (camera rays): f = o − c exact and c = ‖f‖² − r² precise, once per
+    sphere. A sphere costs no square root when it certainly misses, its near root certainly lies beyond the best t
+    so far, or its far root certainly lies before t_min (tests on Δ with a margin for its error); a hit-only query
+    stops at the first sphere whose root in [t_min, t_max] is confirmed."""
+    sphere = ("W(o[k, 0]), W(o[k, 1]), W(o[k, 2]), W(centers[j, 0]), W(centers[j, 1]), W(centers[j, 2]), "
+              "W(radii[j])")
+    full = ("W(o[k, 0]), W(o[k, 1]), W(o[k, 2]), dx, dy, dz, W(centers[j, 0]), W(centers[j, 1]), "
+            "W(centers[j, 2]), W(radii[j])")
+    if robust:
+        roots = ["            if shared:",
+                 "                res = hoisted(dx, dy, dz, F[j, 0], F[j, 1], F[j, 2], F[j, 3], F[j, 4], F[j, 5], "
+                 "F[j, 6], F[j, 7], F[j, 8])",
+                 "            else:",
+                 f"                res = fast({full})",
+                 "            if not res[2]:",
+                 f"                res = precise({full})"]
+        prepare = ["    F = np.empty((m if shared else 0, 9), W)",
+                   "    if shared:",
+                   "        k = 0",
+                   "        for j in range(m):",
+                   f"            F[j] = sphere({sphere})"]
+        quantities = ["            if shared:",
+                      "                fx, fy, fz, C, S = F[j, 0], F[j, 1], F[j, 2], F[j, 6] + F[j, 7], F[j, 8]",
+                      "            else:",
+                      "                fx, fy, fz = W(o[k, 0]) - W(centers[j, 0]), W(o[k, 1]) - W(centers[j, 1]), "
+                      "W(o[k, 2]) - W(centers[j, 2])",
+                      "                S = fx * fx + fy * fy + fz * fz + W(radii[j]) * W(radii[j])",
+                      "                C = fx * fx + fy * fy + fz * fz - W(radii[j]) * W(radii[j])",
+                      "            h = dx * fx + dy * fy + dz * fz",
+                      "            disc = h * h - a * C",
+                      "            margin = W(2.0**-40) * (abs(h) * (abs(dx * fx) + abs(dy * fy) + abs(dz * fz)) + a * S)",
+                      "            if disc < -margin:",
+                      "                continue"]
+    else:
+        roots = [f"            res = scalar({full})"]
+        prepare = []
+        quantities = ["            fx, fy, fz = W(o[k, 0]) - W(centers[j, 0]), W(o[k, 1]) - W(centers[j, 1]), "
+                      "W(o[k, 2]) - W(centers[j, 2])",
+                      "            C = fx * fx + fy * fy + fz * fz - W(radii[j]) * W(radii[j])",
+                      "            h = dx * fx + dy * fy + dz * fz",
+                      "            disc = h * h - a * C",
+                      "            margin = W(0.0)",
+                      "            if disc < 0:",
+                      "                continue"]
     return "\n".join([
         "@numba.njit(cache=True, error_model='numpy')",
         "def closest(o, d, centers, radii, t_min, t_max, hit_only):",
@@ -256,12 +213,7 @@ def _closest_source(robust, unit):
         "    shared = o.shape[0] == 1",
         "    best_t = np.full(n, np.inf, T)",
         "    index = np.full(n, -1, np.int64)",
-        "    F = np.empty((m, 4), W)",
-        "    if shared:",
-        "        for j in range(m):",
-        "            for q in range(3):",
-        "                F[j, q] = W(o[0, q]) - W(centers[j, q])",
-        "            F[j, 3] = F[j, 0] * F[j, 0] + F[j, 1] * F[j, 1] + F[j, 2] * F[j, 2] - W(radii[j]) * W(radii[j])",
+        *prepare,
         "    lo, hi = W(t_min), W(t_max)",
         "    for i in range(n):",
         "        k = 0 if shared else i",
@@ -269,26 +221,20 @@ def _closest_source(robust, unit):
         "        a = W(1.0)" if unit else "        a = dx * dx + dy * dy + dz * dz",
         "        best = hi",
         "        for j in range(m):",
-        "            if shared:",
-        "                fx, fy, fz, C = F[j, 0], F[j, 1], F[j, 2], F[j, 3]",
-        "            else:",
-        "                fx, fy, fz = W(o[k, 0]) - W(centers[j, 0]), W(o[k, 1]) - W(centers[j, 1]), W(o[k, 2]) - W(centers[j, 2])",
-        "                C = fx * fx + fy * fy + fz * fz - W(radii[j]) * W(radii[j])",
-        "            h = dx * fx + dy * fy + dz * fz",
-        "            disc = h * h - a * C",
-        "            if disc < 0:",
-        "                continue",
+        *quantities,
         "            g = -h - a * best",
-        "            if g > 0 and g * g > disc:",
+        "            if g > 0 and g * g > disc + margin:",
         "                continue",
         "            g = a * lo + h",
-        "            if g > 0 and g * g > disc:",
+        "            if g > 0 and g * g > disc + margin:",
         "                continue",
-        "            if hit_only:",
-        "                index[i] = j",
-        "                break",
-        *pair,
+        *roots,
         "            t = res[0] if res[0] >= lo else res[1]",
+        "            if hit_only:",
+        "                if t >= lo and t <= hi:",
+        "                    index[i] = j",
+        "                    break",
+        "                continue",
         "            if t >= lo and t <= best and (index[i] < 0 or t < best):",
         "                best = t",
         "                index[i] = j",
@@ -321,15 +267,17 @@ def _numba_kernel(method, need, unit, dtype):
     """Source for one specialisation: imports, scalar function(s), the loop; compiled via the cache."""
     T = np.dtype(dtype).name
     header = ["import math", "import numba", "import numpy as np",
-              "from derivations.eft_numba import dd, dd_add, dd_sub, dd_neg, dd_mul, dd_sq, dd_div, dd_sqrt, dd_round",
+              "from derivations.eft_numba import two_sum, fast_two_sum, two_prod",
               f"T = np.{T}", "W = np.float64" if method == "robust" else f"W = np.{T}",
               "jit = numba.njit(inline='always', cache=True, error_model='numpy')", ""]
     if method == "robust":
-        parts = ["@jit\n" + _fast_source("fast", need, unit, dtype),
-                 "@jit\n" + _precise_source("precise", need, unit)]
+        mode = "plain" if T == "float32" else "fast"
+        parts = ["@jit\n" + rc.source("fast", mode, need, unit), "@jit\n" + rc.source("precise", "precise", need, unit)]
+        if need == ("t_near", "t_far"):
+            parts += ["@jit\n" + rc.sphere_source("sphere"), "@jit\n" + rc.hoisted_source("hoisted", mode, unit)]
     else:
         parts = ["@jit\n" + _scalar_source("scalar", specialised(method, need, unit).values())]
-    loops = [_loop_source(need, dtype, method == "robust")]
+    loops = [_loop_source(need, method == "robust")]
     if need == ("t_near", "t_far"):
         loops.append(_closest_source(method == "robust", unit))
     source = "\n".join(header) + "\n\n" + "\n\n\n".join(parts + loops) + "\n"
@@ -341,6 +289,7 @@ class _Loop:
     """The NumPy backend's stand-in for a generated module: ``loop`` is the whole-array function."""
 
     loop: object
+    first_pass: object = None
 
 
 def _numpy_kernel(method, need, unit, dtype):
@@ -355,31 +304,33 @@ def _numpy_kernel(method, need, unit, dtype):
             return tuple(np.asarray(x, np.bool_ if n == "hit" else dtype) for x, n in zip(function(*o.T, *d.T, *c.T, r), need))
 
         return "lambdify(cse=True)", _Loop(run)
-    fast_source = _fast_source("fast", need, unit, dtype).replace("math.sqrt", "np.sqrt")
-    namespace = {"np": np, "W": np.float64, "T": np.dtype(dtype).type, "pick": pick, **eft.NUMPY}
-    fast_source = _vectorise(fast_source)
-    exec(fast_source, namespace)
-    precise_source = _vectorise(_precise_source("precise", need, unit))
-    exec(precise_source, namespace)
+    namespace = {"np": np, "math": np, "abs": np.abs, "pick": np.where, **eft.NUMPY}
+    sources = [_vectorise(rc.source(name, mode, need, unit)) for name, mode in
+               (("fast", "plain" if dtype == "float32" else "fast"), ("precise", "precise"))]
+    for text in sources:
+        exec(text, namespace)
+    fast, precise = namespace["fast"], namespace["precise"]
+    kinds = [np.bool_ if n == "hit" else dtype for n in need]
+
+    def first_pass(o, d, c, r):
+        """The fast program on blocks of rows (temporaries stay in cache): outputs and the bound's verdict."""
+        results = [np.empty(len(r), kind) for kind in (*kinds, np.bool_)]
+        for start in range(0, len(r), BLOCK):
+            rows = slice(start, start + BLOCK)
+            wide = [np.asarray(x[rows], np.float64) for x in (*o.T, *d.T, *c.T, r)]
+            for out, value in zip(results, fast(*wide)):
+                out[rows] = value
+        return tuple(results)
 
     def run(o, d, c, r):
-        wide = [np.asarray(x, np.float64) for x in (*o.T, *d.T, *c.T, r)]
-        result = [np.array(np.broadcast_to(x, wide[0].shape)) for x in namespace["fast"](*wide)]
-        redo = ~result[-1].astype(bool)
-        if redo.any():
-            precise = namespace["precise"](*(x[redo] for x in wide))
-            for out, value in zip(result, precise):
+        *results, verdict = first_pass(o, d, c, r)
+        redo = np.flatnonzero(~verdict)
+        if redo.size:
+            for out, value in zip(results, precise(*(np.asarray(x[redo], np.float64) for x in (*o.T, *d.T, *c.T, r)))):
                 out[redo] = value
-        return tuple(np.asarray(x, np.bool_ if n == "hit" else dtype) for x, n in zip(result, need))
+        return tuple(results)
 
-    return fast_source + "\n\n" + precise_source, _Loop(run)
-
-
-def pick(condition, x, y):
-    """np.where for values and for (hi, lo) pairs, component by component."""
-    if isinstance(x, tuple):
-        return tuple(np.where(condition, xi, yi) for xi, yi in zip(x, y))
-    return np.where(condition, x, y)
+    return "\n\n".join(sources), _Loop(run, first_pass)
 
 
 def _vectorise(source):

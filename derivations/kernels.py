@@ -184,7 +184,7 @@ def _closest_source(robust, unit):
                    "        for j in range(m):",
                    f"            F[j] = sphere({sphere})"]
         quantities = ["            if shared:",
-                      "                fx, fy, fz, C, S = F[j, 0], F[j, 1], F[j, 2], F[j, 6] + F[j, 7], F[j, 8]",
+                      "                fx, fy, fz, C, S = F[j, 0], F[j, 2], F[j, 4], F[j, 6] + F[j, 7], F[j, 8]",
                       "            else:",
                       "                fx, fy, fz = W(o[k, 0]) - W(centers[j, 0]), W(o[k, 1]) - W(centers[j, 1]), "
                       "W(o[k, 2]) - W(centers[j, 2])",

@@ -214,13 +214,13 @@ def _program(printer, need, unit, given=()):
 
 
 def source(name, mode, need, unit):
-    """def name(o1, …, r): robust's outputs for ``need`` in ``mode``; plain and fast also return the verdict."""
+    """def name(o1, …, r): robust's outputs for ``need`` in ``mode``, then the bound's verdict (precise: True)."""
     printer = _Printer(mode)
     printer.values = {s: ("s", str(s)) for s in fm.INPUTS}
     outputs = _program(printer, need, unit)
     if mode != "precise":
         _bound(printer, need, hoisted=False)
-        outputs.append("verdict")
+    outputs.append("verdict" if mode != "precise" else "True")
     header = f"def {name}({', '.join(map(str, fm.INPUTS))}):"
     return "\n".join([header, *printer.lines, f"    return ({', '.join(outputs)},)"])
 

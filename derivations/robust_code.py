@@ -160,31 +160,37 @@ class _Printer:
         return value[1] if value[0] != "p" else f"({value[1]} + {value[2]})"
 
 
-def _bound(printer, need, hoisted):
-    """The verdict: True where every needed output is certainly within tolerance, or the line certainly misses.
+# Per mode: relative errors of b' and c in their magnitudes S_h, S_c; of c when it was hoisted (computed precisely,
+# then c = hi + lo rounded in plain); and the coefficient of E_Δ in the magnitude M of the discriminant.
+ERRORS = {"plain": {"h": 8 * U, "c": 8 * U, "c_hoisted": 2 * U, "discriminant": 32 * U},
+          "fast": {"h": 2.0**-95, "c": 2.0**-95, "c_hoisted": 2.0**-100, "discriminant": 2.0**-92}}
 
-    First-order bounds in the magnitudes S_h = Σ|d_k f_k|, S_c = ‖f‖² + r²: errors E_h, E_c, E_a of b', c, a, then
-    E_Δ = 2|b'|E_h + a E_c + |c| E_a + ε(b'² + a|c|); √Δ is off by at most E_Δ/√Δ when Δ ≥ 4E_Δ, so
-    q = −(b' + σ√Δ) is off by E_h + E_Δ/√Δ, and t = q/a, c/q add the relative errors of a and c.
+
+def _bound(printer, need, hoisted):
+    """The verdict: True where every needed output is certainly within tolerance τ, or the line certainly misses.
+
+    First-order bounds in S_h = Σ|d_k f_k| and S_c = ‖f‖² + r²: E_h = ε_h S_h, E_c = ε_c S_c (hoisted: ε_c|c|, plus
+    2⁻¹³⁵ S_c), E_a = ε a, and E_Δ = 2|b'|E_h + a E_c + |c| E_a + ε(b'² + a|c|) ≤ ε_Δ M with M = |b'| S_h + a S_c
+    (hoisted: a(|c| + 2⁻⁴⁰ S_c)). With E_Δ ≤ τΔ/4 the sign of Δ is certain and √Δ is off by E_Δ/√Δ ≤ τ/4 · |q|
+    (|q| ≥ √Δ); with E_h ≤ τ|q|/4 and E_c ≤ τ|c|/2, q/a and c/q are within τ (the roundings add a few u ≪ τ).
     """
     h, a, C, disc = (printer.high(s) for s in (fm.half_b, fm.a, fm.C, fm.discriminant))
     f = [printer.high(s) for s in fm.f]
-    eps = 4 * U if printer.mode == "plain" else 2.0**-96
-    lines = [f"S_h = abs({fm.d[0]}*{f[0]}) + abs({fm.d[1]}*{f[1]}) + abs({fm.d[2]}*{f[2]})",
-             f"E_h = {2 * eps!r} * S_h",
-             f"E_c = {2.0**-135!r} * S_c + {2 * U if printer.mode == 'plain' else 2.0**-100!r} * abs({C})" if hoisted
-             else f"E_c = {2 * eps!r} * ({printer.high(fm.ff)} + {printer.high(fm.rr)})",
-             f"E_a = {eps!r} * {a}",
-             f"E_d = 2.0 * abs({h}) * E_h + {a} * E_c + abs({C}) * E_a + {eps!r} * ({h} * {h} + {a} * abs({C}))"]
-    if need == ("hit",):
-        verdict = f"abs({disc}) > E_d"
+    errors, tol = ERRORS[printer.mode], TOLERANCE[printer.mode]
+    S_h = f"(abs({fm.d[0]}*{f[0]}) + abs({fm.d[1]}*{f[1]}) + abs({fm.d[2]}*{f[2]}))"
+    if hoisted:
+        M = f"(abs({h}) * {S_h} + {a} * (abs({C}) + {2.0**-40!r} * S_c))"
+        c_ok = f"S_c <= {tol / 4 * 2.0**135!r} * abs({C})"  # ε_c|c| ≤ τ|c|/4 always
     else:
-        root, q = printer.high(fm.root), printer.high(fm.q)
-        half = TOLERANCE[printer.mode] / 2
-        verdict = (f"({disc} >= 4.0 * E_d and E_h * {root} + E_d <= {half!r} * abs({q}) * {root} "
-                   f"and E_c <= {half!r} * abs({C})) or {disc} < -E_d")
-    for line in lines:
-        printer.emit(*line.split(" = ", 1))
+        S_c = f"({printer.high(fm.ff)} + {printer.high(fm.rr)})"
+        M = f"(abs({h}) * {S_h} + {a} * {S_c})"
+        c_ok = f"{S_c} <= {tol / 2 / errors['c']!r} * abs({C})"
+    if need == ("hit",):
+        verdict = f"abs({disc}) > {errors['discriminant']!r} * {M}"
+    else:
+        certain = f"abs({disc}) >= {4 / tol * errors['discriminant']!r} * {M}"
+        verdict = (f"({certain}) and (({disc} < 0.0) or ({S_h} <= {tol / 4 / errors['h']!r} * abs({printer.high(fm.q)})"
+                   f" and {c_ok}))")
     printer.emit("verdict", verdict)
 
 

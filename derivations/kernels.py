@@ -162,84 +162,93 @@ def _loop_source(need, robust):
 
 
 def _closest_source(robust, unit):
-    """Closest hit over spheres. Shared origin (camera rays): f = o − c exact and c = ‖f‖² − r² precise, once per
-    sphere. A sphere costs no square root when it certainly misses, its near root certainly lies beyond the best t
-    so far, or its far root certainly lies before t_min (tests on Δ with a margin for its error); a hit-only query
-    stops at the first sphere whose root in [t_min, t_max] is confirmed."""
-    sphere = ("W(o[k, 0]), W(o[k, 1]), W(o[k, 2]), W(centers[j, 0]), W(centers[j, 1]), W(centers[j, 2]), "
-              "W(radii[j])")
+    """Closest hit over spheres, a loop for shared origins (camera rays) and one for an origin per ray.
+
+    Shared: f = o − c exact and c = ‖f‖² − r² precise, once per sphere (robust's sphere program). A sphere costs
+    no square root when it certainly misses, its near root certainly lies beyond the best t so far, or its far
+    root certainly lies before t_min: tests on Δ with a margin a·2⁻³⁹(‖f‖² + r²) ≥ its error. A hit-only query
+    stops at the first sphere whose root in [t_min, t_max] is confirmed.
+    """
     full = ("W(o[k, 0]), W(o[k, 1]), W(o[k, 2]), dx, dy, dz, W(centers[j, 0]), W(centers[j, 1]), "
             "W(centers[j, 2]), W(radii[j])")
-    if robust:
-        roots = ["            if shared:",
-                 "                res = hoisted(dx, dy, dz, F[j, 0], F[j, 1], F[j, 2], F[j, 3], F[j, 4], F[j, 5], "
-                 "F[j, 6], F[j, 7], F[j, 8])",
-                 "            else:",
-                 f"                res = fast({full})",
-                 "            if not res[2]:",
-                 f"                res = precise({full})"]
-        prepare = ["    F = np.empty((m if shared else 0, 9), W)",
-                   "    if shared:",
-                   "        k = 0",
-                   "        for j in range(m):",
-                   f"            F[j] = sphere({sphere})"]
-        quantities = ["            if shared:",
-                      "                fx, fy, fz, C, S = F[j, 0], F[j, 2], F[j, 4], F[j, 6] + F[j, 7], F[j, 8]",
-                      "            else:",
-                      "                fx, fy, fz = W(o[k, 0]) - W(centers[j, 0]), W(o[k, 1]) - W(centers[j, 1]), "
-                      "W(o[k, 2]) - W(centers[j, 2])",
-                      "                S = fx * fx + fy * fy + fz * fz + W(radii[j]) * W(radii[j])",
-                      "                C = fx * fx + fy * fy + fz * fz - W(radii[j]) * W(radii[j])",
-                      "            h = dx * fx + dy * fy + dz * fz",
-                      "            disc = h * h - a * C",
-                      "            margin = W(2.0**-40) * (abs(h) * (abs(dx * fx) + abs(dy * fy) + abs(dz * fz)) + a * S)",
-                      "            if disc < -margin:",
-                      "                continue"]
-    else:
-        roots = [f"            res = scalar({full})"]
-        prepare = []
-        quantities = ["            fx, fy, fz = W(o[k, 0]) - W(centers[j, 0]), W(o[k, 1]) - W(centers[j, 1]), "
-                      "W(o[k, 2]) - W(centers[j, 2])",
-                      "            C = fx * fx + fy * fy + fz * fz - W(radii[j]) * W(radii[j])",
-                      "            h = dx * fx + dy * fy + dz * fz",
-                      "            disc = h * h - a * C",
-                      "            margin = W(0.0)",
-                      "            if disc < 0:",
-                      "                continue"]
+    sphere = "W(o[0, 0]), W(o[0, 1]), W(o[0, 2]), W(centers[j, 0]), W(centers[j, 1]), W(centers[j, 2]), W(radii[j])"
+    hoisted = "hoisted(dx, dy, dz, F[j, 0], F[j, 1], F[j, 2], F[j, 3], F[j, 4], F[j, 5], F[j, 6], F[j, 7], F[j, 8])"
+
+    def ray_loop(shared):
+        if shared:
+            quantities = ["            fx, fy, fz, C, K, E = F[j, 0], F[j, 2], F[j, 4], F[j, 10], F[j, 9], F[j, 11]",
+                          "            C_margin = W(0.0)" if robust else "            C_margin = K"]
+            near = hoisted.replace("hoisted(", "hoisted_near(")
+            roots = ([f"            near = {near}",  # the near root alone: one division, no far root
+                      "            res = (near[0], near[0], near[1])",
+                      "            if not (near[1] and near[0] >= lo):",
+                      f"                res = {hoisted}"] if robust else [f"            res = scalar({full})"])
+        else:
+            quantities = ["            fx, fy, fz = W(o[k, 0]) - W(centers[j, 0]), W(o[k, 1]) - W(centers[j, 1]), "
+                          "W(o[k, 2]) - W(centers[j, 2])",
+                          "            ff, rr = fx * fx + fy * fy + fz * fz, W(radii[j]) * W(radii[j])",
+                          "            C, K = ff - rr, W(2.0**-39) * (ff + rr)",
+                          "            E, C_margin = W(2.0**-45) * math.sqrt(ff + rr), K"]
+            roots = [f"            res = {'fast' if robust else 'scalar'}({full})"]
+        if robust:
+            roots += ["            if not res[2]:", f"                res = precise({full})"]
+        return [
+            "        for i in range(n):",
+            "            k = 0" if shared else "            k = i",
+            "            dx, dy, dz = W(d[i, 0]), W(d[i, 1]), W(d[i, 2])",
+            "            a = W(1.0)" if unit else "            a = dx * dx + dy * dy + dz * dz",
+            "            best, chosen = hi, -1",
+            "            norm_d = math.sqrt(a) if hit_only else W(0.0)",
+            "            for j in range(m):",
+            *["    " + q for q in quantities],
+            "                h = dx * fx + dy * fy + dz * fz",
+            "                disc = h * h - a * C",
+            "                margin = a * K" if robust else "                margin = W(0.0)",
+            "                if disc < -margin:",
+            "                    continue",
+            "                g = -h - a * best",
+            "                if g > 0 and g * g > disc + margin:",
+            "                    continue",
+            "                g = a * lo + h",
+            "                if g > 0 and g * g > disc + margin:",
+            "                    continue",
+            "                if hit_only and ranged and disc > margin and (C < -C_margin or h < -norm_d * E):",
+            "                    chosen = j  # t_far > 0 certainly: the origin is inside, or the ray heads to the centre",
+            "                    break",
+            *["    " + line for line in roots],
+            "                t = res[0] if res[0] >= lo else res[1]",
+            "                if t >= lo and t <= best and (chosen < 0 or t < best):",
+            "                    best, chosen = t, j",
+            "                    if hit_only:",
+            "                        break",
+            "            index[i] = chosen",
+            "            if chosen >= 0 and not hit_only:",
+            "                best_t[i] = best",
+        ]
+
+    plain = ["            for q in range(3):", "                F[j, 2 * q] = W(o[0, q]) - W(centers[j, q])",
+             "                F[j, 2 * q + 1] = W(0.0)",
+             "            F[j, 7] = W(0.0)",
+             "            ff, rr = F[j, 0] * F[j, 0] + F[j, 2] * F[j, 2] + F[j, 4] * F[j, 4], W(radii[j]) * W(radii[j])",
+             "            F[j, 6], F[j, 8] = ff - rr, ff + rr"]
+    prepare = ["        F = np.empty((m, 12), W)", "        for j in range(m):",
+               *([f"            F[j, :9] = sphere({sphere})"] if robust else plain),
+               "            F[j, 9] = W(2.0**-39) * F[j, 8]",
+               "            F[j, 10] = F[j, 6] + F[j, 7]",
+               "            F[j, 11] = W(2.0**-45) * math.sqrt(F[j, 8])"]
     return "\n".join([
         "@numba.njit(cache=True, error_model='numpy')",
         "def closest(o, d, centers, radii, t_min, t_max, hit_only):",
         "    n, m = d.shape[0], centers.shape[0]",
-        "    shared = o.shape[0] == 1",
         "    best_t = np.full(n, np.inf, T)",
         "    index = np.full(n, -1, np.int64)",
-        *prepare,
         "    lo, hi = W(t_min), W(t_max)",
-        "    for i in range(n):",
-        "        k = 0 if shared else i",
-        "        dx, dy, dz = W(d[i, 0]), W(d[i, 1]), W(d[i, 2])",
-        "        a = W(1.0)" if unit else "        a = dx * dx + dy * dy + dz * dz",
-        "        best = hi",
-        "        for j in range(m):",
-        *quantities,
-        "            g = -h - a * best",
-        "            if g > 0 and g * g > disc + margin:",
-        "                continue",
-        "            g = a * lo + h",
-        "            if g > 0 and g * g > disc + margin:",
-        "                continue",
-        *roots,
-        "            t = res[0] if res[0] >= lo else res[1]",
-        "            if hit_only:",
-        "                if t >= lo and t <= hi:",
-        "                    index[i] = j",
-        "                    break",
-        "                continue",
-        "            if t >= lo and t <= best and (index[i] < 0 or t < best):",
-        "                best = t",
-        "                index[i] = j",
-        "        if index[i] >= 0 and not hit_only:",
-        "            best_t[i] = best",
+        "    ranged = lo == 0 and hi == np.inf  # hit-only then needs no root: t_far > 0 is decided by signs",
+        "    if o.shape[0] == 1:",
+        *prepare,
+        *ray_loop(True),
+        "    else:",
+        *ray_loop(False),
         "    return best_t, index",
     ])
 
@@ -274,7 +283,8 @@ def _numba_kernel(method, need, unit, dtype):
         mode = "plain" if T == "float32" else "fast"
         parts = ["@jit\n" + rc.source("fast", mode, need, unit), "@jit\n" + rc.source("precise", "precise", need, unit)]
         if need == ("t_near", "t_far"):
-            parts += ["@jit\n" + rc.sphere_source("sphere"), "@jit\n" + rc.hoisted_source("hoisted", mode, unit)]
+            parts += ["@jit\n" + rc.sphere_source("sphere"), "@jit\n" + rc.hoisted_source("hoisted", mode, unit),
+                      "@jit\n" + rc.hoisted_source("hoisted_near", mode, unit, ("t_near",))]
     else:
         parts = ["@jit\n" + _scalar_source("scalar", specialised(method, need, unit).values())]
     loops = [_loop_source(need, method == "robust")]

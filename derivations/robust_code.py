@@ -138,6 +138,10 @@ class _Printer:
         if isinstance(condition, sp.Ne) and self.mode != "precise":
             return self.value(value, stem)  # q = 0 only where the bound fails: the precise pass decides it
         test = self.condition(condition)
+        (x_num, x_den), (y_num, y_den) = sp.fraction(value), sp.fraction(other)
+        if x_den != 1 or y_den != 1:  # one division of the chosen operands, not two divisions and a choice
+            return self._divide(self.value(sp.Piecewise((x_num, condition), (y_num, True))),
+                                self.value(sp.Piecewise((x_den, condition), (y_den, True))), stem)
         if value.is_Number and other.is_Number:
             return ("sign", self.single(stem, f"({float(value)!r} if {test} else {float(other)!r})")[1])
         x, y = self.value(value), self.value(other)
@@ -204,6 +208,9 @@ def _program(printer, need, unit, given=()):
         value = value.xreplace(definitions)
         if printer.mode == "precise" and symbol in (fm.ff, fm.rr):
             definitions[symbol] = value  # c = ‖f‖² − r² as one exact sum of its products, not of two rounded ones
+        if symbol in (fm.t_q, fm.t_c) and printer.mode != "precise":
+            definitions[symbol] = value.args[0][0] if isinstance(value, sp.Piecewise) else value
+            continue  # q/a and c/q are divided where an output chooses between them (q ≠ 0 where the bound holds)
         if symbol in fixed:
             printer.values[symbol] = ("s", "1.0")
         elif symbol not in printer.values and not ((given or symbol in definitions) and symbol in (fm.ff, fm.rr)):
@@ -215,7 +222,7 @@ def _program(printer, need, unit, given=()):
         if n == "hit":
             outputs.append(f"{printer.high(fm.discriminant)} >= 0.0")
         else:
-            outputs.append(printer.rounded(printer.value(form.outputs[n].xreplace(fixed), n)))
+            outputs.append(printer.rounded(printer.value(form.outputs[n].xreplace(definitions).xreplace(fixed), n)))
     return outputs
 
 
@@ -249,8 +256,8 @@ def sphere_source(name):
     return "\n".join([f"def {name}({args}):", *printer.lines, f"    return ({', '.join(parts)},)"])
 
 
-def hoisted_source(name, mode, unit):
-    """def name(d1, d2, d3, *SPHERE_ARGS): t_near, t_far, verdict for a ray from a shared origin (f, c given)."""
+def hoisted_source(name, mode, unit, need=("t_near", "t_far")):
+    """def name(d1, d2, d3, *SPHERE_ARGS): the needed roots and the verdict, for a ray from a shared origin (f, c given)."""
     printer = _Printer(mode)
     printer.values = {s: ("s", str(s)) for s in fm.d}
     pairs = zip(fm.f, (("f1_hi", "f1_lo"), ("f2_hi", "f2_lo"), ("f3_hi", "f3_lo")))
@@ -261,7 +268,7 @@ def hoisted_source(name, mode, unit):
     else:
         printer.values.update({s: ("p", hi, lo) for s, (hi, lo) in pairs})
         printer.values[fm.C] = ("p", "C_hi", "C_lo")
-    outputs = _program(printer, ("t_near", "t_far"), unit, given=True)
-    _bound(printer, ("t_near", "t_far"), hoisted=True)
+    outputs = _program(printer, need, unit, given=True)
+    _bound(printer, need, hoisted=True)
     args = ", ".join([*map(str, fm.d), *SPHERE_ARGS])
     return "\n".join([f"def {name}({args}):", *printer.lines, f"    return ({', '.join(outputs)}, verdict)"])

@@ -11,6 +11,7 @@ from typing import NamedTuple
 import numpy as np
 
 from .formulations import METHODS
+from .scan import all_finite, has_zero_vector
 
 FIELDS = ("hit", "t", "index", "point", "normal")
 
@@ -25,24 +26,27 @@ class Hits(NamedTuple):
     normal: object
 
 
-def _float(name, value):
-    """value as a float array: float32/float64 kept, integers and bools to float64, anything else a TypeError."""
+def _float(name, value, nonzero_rows=False):
+    """value as a float array: float32/float64 kept, integers and bools to float64, anything else a TypeError;
+    NaN or infinity a ValueError, and so is an all-zero row when ``nonzero_rows``."""
     array = np.asarray(value)
     if array.dtype.kind in "iub":
-        return array.astype(np.float64)
+        array = array.astype(np.float64)
     if array.dtype not in (np.float32, np.float64):
         raise TypeError(f"{name}: expected a float32, float64 or integer array, got dtype {array.dtype}")
-    if not np.all(np.isfinite(array)):
+    if array.size and not all_finite(array):
         raise ValueError(f"{name}: expected finite values, got NaN or infinity")
+    if nonzero_rows and array.size and has_zero_vector(array):
+        raise ValueError(f"{name}: expected nonzero vectors, got a zero-length direction")
     return array
 
 
-def _vectors(name, value):
+def _vectors(name, value, nonzero_rows=False):
     """An (..., 3) array of vectors."""
-    array = _float(name, value)
+    array = np.asarray(value)
     if array.ndim == 0 or array.shape[-1] != 3:
         raise ValueError(f"{name}: expected shape (..., 3) (3-vectors), got shape {array.shape}")
-    return array
+    return _float(name, array, nonzero_rows)
 
 
 def _radii(value, name="radii"):
@@ -53,10 +57,7 @@ def _radii(value, name="radii"):
 
 
 def _directions(value):
-    array = _vectors("directions", value)
-    if np.any(np.all(array == 0, axis=-1)):
-        raise ValueError("directions: expected nonzero vectors, got a zero-length direction")
-    return array
+    return _vectors("directions", value, nonzero_rows=True)
 
 
 def _method(method):

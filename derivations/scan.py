@@ -1,0 +1,41 @@
+"""Validation scans over an input array's bits (all finite? an all-zero 3-vector?): one vectorised pass each,
+integer max/min reductions instead of NumPy's boolean temporaries."""
+
+import numba
+import numpy as np
+
+_MASKS = {4: (np.uint32(0x7F800000), np.uint32(0x7FFFFFFF), np.uint32(1 << 23)),
+          8: (np.uint64(0x7FF0000000000000), np.uint64(0x7FFFFFFFFFFFFFFF), np.uint64(1 << 52))}
+
+
+@numba.njit(cache=True)
+def _any_exponent_full(bits, exponent, unit, magnitude):
+    carry = exponent ^ exponent  # 0 of the same unsigned type
+    for i in range(bits.shape[0]):
+        carry |= (bits[i] & exponent) + unit  # carries into the sign bit exactly when the exponent is all ones
+    return carry > magnitude
+
+
+@numba.njit(cache=True)
+def _smallest_row(bits, magnitude):
+    lowest = magnitude
+    for i in range(bits.shape[0]):
+        lowest = min(lowest, (bits[i, 0] | bits[i, 1] | bits[i, 2]) & magnitude)
+    return lowest
+
+
+def _bits(array):
+    exponent, magnitude, unit = _MASKS[array.dtype.itemsize]
+    return np.ascontiguousarray(array).view(exponent.dtype), exponent, magnitude, unit
+
+
+def all_finite(array):
+    """No NaN or infinity in a float32/float64 array (an exponent of all ones is one)."""
+    bits, exponent, magnitude, unit = _bits(array)
+    return not _any_exponent_full(bits.reshape(-1), exponent, unit, magnitude)
+
+
+def has_zero_vector(array):
+    """Some 3-vector (last axis) of a float32/float64 array is ±0 in every component."""
+    bits, _, magnitude, _ = _bits(array)
+    return bool(_smallest_row(bits.reshape(-1, 3), magnitude) == 0)

@@ -153,10 +153,9 @@ def _loop_source(need, robust):
         "@numba.njit(cache=True, error_model='numpy')",
         "def loop(o, d, c, r):",
         f"    {outs}, verdict = first_pass(o, d, c, r)",
-        "    for i in range(o.shape[0]):",
-        "        if not verdict[i]:",
-        f"            res = precise({_loads()})",
-        *["    " + line for line in stores],
+        "    for i in np.flatnonzero(~verdict):",
+        f"        res = precise({_loads()})",
+        *stores,
         f"    return ({outs},)",
     ])
 

@@ -127,11 +127,17 @@ class _Printer:
         """x / y; pairs: the quotient t1 of the high parts, then the exact residual x − t1·y over y."""
         if self.mode == "plain":
             return self.single(stem, f"{x[1]} / {y[1]}")
-        t1 = self.single(stem, f"{x[1]} / {y[1]}")[1]
+        if self.mode == "fast":  # one division: t1 = x·(1/y) is within 2u, the residual corrects it
+            inverse = self.single(f"{stem}_inverse", f"1.0 / {y[1]}")[1]
+            t1 = self.single(stem, f"{x[1]} * {inverse}")[1]
+            over = f" * {inverse}"
+        else:
+            t1 = self.single(stem, f"{x[1]} / {y[1]}")[1]
+            over = f" / {y[1]}"
         p, e = (n for n, _ in self._two_prod(t1, y[1]))
         rest = f"(({x[1]} - {p}) - {e})" + (f" + {x[2]}" if x[0] == "p" else "") + (
             f" - {t1} * {y[2]}" if y[0] == "p" else "")
-        return ("p", t1, self.single(f"{stem}_lo", f"({rest}) / {y[1]}")[1])
+        return ("p", t1, self.single(f"{stem}_lo", f"({rest}){over}")[1])
 
     def _piecewise(self, expr, stem):
         (value, condition), (other, _) = expr.args[0], expr.args[-1]
@@ -175,7 +181,7 @@ def _bound(printer, need, hoisted):
 
     First-order bounds in S_h = Σ|d_k f_k| and S_c = ‖f‖² + r²: E_h = ε_h S_h, E_c = ε_c S_c (hoisted: ε_c|c|, plus
     2⁻¹³⁵ S_c), E_a = ε a, and E_Δ = 2|b'|E_h + a E_c + |c| E_a + ε(b'² + a|c|) ≤ ε_Δ M with M = |b'| S_h + a S_c
-    (hoisted: a(|c| + 2⁻⁴⁰ S_c)). With E_Δ ≤ τΔ/4 the sign of Δ is certain and √Δ is off by E_Δ/√Δ ≤ τ/4 · |q|
+    (hoisted: a(|c| + 2⁻⁴⁰ S_c); otherwise M ≤ b'² + 2a S_c, and E_h ≤ ε_h‖d‖‖f‖). With E_Δ ≤ τΔ/4 the sign of Δ is certain and √Δ is off by E_Δ/√Δ ≤ τ/4 · |q|
     (|q| ≥ √Δ); with E_h ≤ τ|q|/4 and E_c ≤ τ|c|/2, q/a and c/q are within τ (the roundings add a few u ≪ τ).
     """
     h, a, C, disc = (printer.high(s) for s in (fm.half_b, fm.a, fm.C, fm.discriminant))
@@ -185,16 +191,20 @@ def _bound(printer, need, hoisted):
     if hoisted:
         M = f"(abs({h}) * {S_h} + {a} * (abs({C}) + {2.0**-40!r} * S_c))"
         c_ok = f"S_c <= {tol / 4 * 2.0**135!r} * abs({C})"  # ε_c|c| ≤ τ|c|/4 always
-    else:
-        S_c = f"({printer.high(fm.ff)} + {printer.high(fm.rr)})"
-        M = f"(abs({h}) * {S_h} + {a} * {S_c})"
+        h_ok = f"{S_h} <= {tol / 4 / errors['h']!r} * abs({printer.high(fm.q)})" if need != ("hit",) else ""
+    else:  # S_h ≤ ‖d‖‖f‖ (Cauchy–Schwarz), so |b'| S_h ≤ (b'² + a‖f‖²)/2 and M ≤ b'² + 2a S_c: no absolute values
+        ff = printer.high(fm.ff)
+        S_c = f"({ff} + {printer.high(fm.rr)})"
+        M = f"({h} * {h} + 2.0 * {a} * {S_c})"
         c_ok = f"{S_c} <= {tol / 2 / errors['c']!r} * abs({C})"
+        if need != ("hit",):
+            q = printer.high(fm.q)
+            h_ok = f"{a} * {ff} <= {(tol / 4 / errors['h']) ** 2!r} * ({q} * {q})"
     if need == ("hit",):
         verdict = f"abs({disc}) > {errors['discriminant']!r} * {M}"
     else:
         certain = f"abs({disc}) >= {4 / tol * errors['discriminant']!r} * {M}"
-        verdict = (f"({certain}) and (({disc} < 0.0) or ({S_h} <= {tol / 4 / errors['h']!r} * abs({printer.high(fm.q)})"
-                   f" and {c_ok}))")
+        verdict = f"({certain}) and (({disc} < 0.0) or ({h_ok} and {c_ok}))"
     printer.emit("verdict", verdict)
 
 

@@ -5,7 +5,7 @@ from fractions import Fraction
 import numpy as np
 import pytest
 
-from derivations import kernels
+from derivations import kernels, stress
 from derivations.exact import exact_roots
 from derivations.formulations import METHODS
 
@@ -96,3 +96,36 @@ def test_bad_requests_are_clear_errors():
         kernels.kernel("stable", "cuda", "float64")
     with pytest.raises(TypeError, match="dtype: expected"):
         kernels.kernel("stable", "numba", "int32")
+
+
+@pytest.mark.parametrize("backend", kernels.BACKENDS)
+@pytest.mark.parametrize("dtype", ["float32", "float64"])
+def test_robust_secondary_rays_within_2_ulp_of_exact(backend, dtype):
+    # Regression: origins on the surface (one root ≈ 0) were 97/163 ulp off in float64 when c = ‖o − c‖² − r²
+    # was double-double of a rounded f; now f is exact and c one exact sum.
+    sample = stress.generate("secondary", 300, np.dtype(dtype), seed=11)
+    exact = exact_roots(*sample)
+    t_near, t_far = kernels.kernel("robust", backend, dtype)(*sample)
+    near, far = exact.ulp_error(t_near, t_far)
+    assert np.nanmax(near) <= 2 and np.nanmax(far) <= 2
+    assert np.array_equal(~np.isnan(t_near), exact.hit)
+
+
+@pytest.mark.parametrize("backend", kernels.BACKENDS)
+def test_flagged_lanes_are_recomputed_and_the_rest_kept(backend):
+    sample = stress.generate("secondary", 300, np.float64, seed=12)
+    exact = exact_roots(*sample)
+    k = kernels.kernel("robust", backend, "float64")
+    fast_near, fast_far, verdict = k.first_pass(*sample)
+    near, far = k(*sample)
+    fast_wrong = np.fmax(*exact.ulp_error(fast_near, fast_far)) > 2
+    assert fast_wrong.any() and not (fast_wrong & verdict).any()  # the bound catches every wrong fast lane
+    assert np.nanmax(np.fmax(*exact.ulp_error(near, far))) <= 2  # ... and the second pass puts it right
+    assert np.array_equal(near[verdict], fast_near[verdict]) and np.array_equal(far[verdict], fast_far[verdict])
+
+
+@pytest.mark.parametrize("dtype", ["float32", "float64"])
+def test_robust_bound_flags_few_ordinary_lanes(dtype):
+    # The fast pass must stay the common case, or the two-pass design buys nothing.
+    *_, verdict = kernels.kernel("robust", "numba", dtype).first_pass(*stress.generate("ordinary", 2000, np.dtype(dtype)))
+    assert verdict.mean() > 0.95

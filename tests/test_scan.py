@@ -1,0 +1,29 @@
+"""The validation scans find every NaN/infinity and every all-zero 3-vector, in both float types and any layout."""
+
+import numpy as np
+import pytest
+
+from derivations.scan import all_finite, has_zero_vector
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+@pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
+def test_non_finite_values_are_found_anywhere(dtype, bad):
+    rng = np.random.default_rng(1)
+    values = (rng.uniform(-1, 1, (1001, 3)) * (np.finfo(dtype).max / 2)).astype(dtype)
+    assert all_finite(values)
+    for row in (0, 500, 1000):
+        broken = values.copy()
+        broken[row, row % 3] = bad
+        assert not all_finite(broken) and not all_finite(broken[:, ::-1].T)
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+def test_zero_vectors_are_rows_of_signed_zeros_only(dtype):
+    values = np.ones((64, 3), dtype)
+    values[5, :2] = 0.0
+    values[9, 1] = -0.0
+    values[11] = np.finfo(dtype).smallest_subnormal
+    assert not has_zero_vector(values)
+    values[40] = (0.0, -0.0, 0.0)
+    assert has_zero_vector(values) and has_zero_vector(values[::2])

@@ -5,9 +5,10 @@
 outputs among hit (the sign of the discriminant: no square root), t_near and t_far (closest hit: no far root);
 ``unit=True`` declares ‖d‖ = 1 (a = d·d becomes 1). Numba kernels are one fused loop around straight-line
 scalar code printed from the cse'd expressions; the source is written to an on-disk cache and compiled with
-Numba's cache, once per specialisation and process. ``robust`` evaluates its expressions in float64 (the
-wider type for float32 inputs) with a per-lane error bound; lanes that fail it are recomputed in
-double-double arithmetic (eft.py), generated from the same expressions.
+Numba's cache, once per specialisation and process. ``robust`` (robust_code.py) runs in two passes: a
+branch-free, vectorised first pass (float64 for float32 inputs; compensated pairs for float64) that also returns a
+per-lane verdict from an a-priori error bound, then the precise program (exact f, c as one exact sum) on the lanes
+whose verdict is False.
 """
 
 import ast
@@ -277,12 +278,13 @@ def _numba_kernel(method, need, unit, dtype):
     header = ["import math", "import numba", "import numpy as np",
               "from derivations.eft_numba import two_sum, fast_two_sum, two_prod",
               f"T = np.{T}", "W = np.float64" if method == "robust" else f"W = np.{T}",
-              "jit = numba.njit(inline='always', cache=True, error_model='numpy')", ""]
+              "jit = numba.njit(inline='always', cache=True, error_model='numpy')",
+              "rare = numba.njit(cache=True, error_model='numpy')  # called, not inlined: compiled once", ""]
     if method == "robust":
         mode = "plain" if T == "float32" else "fast"
-        parts = ["@jit\n" + rc.source("fast", mode, need, unit), "@jit\n" + rc.source("precise", "precise", need, unit)]
+        parts = ["@jit\n" + rc.source("fast", mode, need, unit), "@rare\n" + rc.source("precise", "precise", need, unit)]
         if need == ("t_near", "t_far"):
-            parts += ["@jit\n" + rc.sphere_source("sphere"), "@jit\n" + rc.hoisted_source("hoisted", mode, unit),
+            parts += ["@rare\n" + rc.sphere_source("sphere"), "@rare\n" + rc.hoisted_source("hoisted", mode, unit),
                       "@jit\n" + rc.hoisted_source("hoisted_near", mode, unit, ("t_near",))]
     else:
         parts = ["@jit\n" + _scalar_source("scalar", specialised(method, need, unit).values())]
@@ -302,7 +304,7 @@ class _Loop:
 
 
 def _numpy_kernel(method, need, unit, dtype):
-    """sympy.lambdify with cse over arrays; robust: float64 with the bound, double-double on the lanes it flags."""
+    """sympy.lambdify with cse over arrays; robust: its fast program on blocks, the precise one on the lanes it flags."""
     from . import eft
 
     exprs = specialised(method, need, unit)

@@ -2,12 +2,15 @@
 
 import os
 
-from .accuracy import format_matrix
+from .accuracy import failures, format_matrix
+from .metrics import ROBUST_BOUND_ULPS, max_ulp
+from .tables import markdown as markdown_table, plain
 
 REGENERATE = "derivations bench --markdown docs/benchmarks.md --plot docs/benchmarks.png"
 
 
 def _ulp(value):
+    """A ULP figure, short."""
     return f"{value:.3g}" if value < 1e4 else f"{value:.2g}"
 
 
@@ -24,6 +27,7 @@ def _rows(result):
 
 
 def _closest_rows(result):
+    """The closest-hit table: ns/ray of each contender per sphere count."""
     names = list(dict.fromkeys(k for row in result["closest_hit"] for k in row["ns_per_ray"]))
     lines = [("spheres", "rays", *(f"{n} ns/ray" for n in names), "index agreement", "hit fraction")]
     for row in result["closest_hit"]:
@@ -32,12 +36,24 @@ def _closest_rows(result):
     return lines
 
 
+def _regime_cost_rows(result):
+    """The cost-by-regime table: ns/ray of textbook, stable and robust (Numba) per regime and dtype."""
+    names = list(result["regime_costs"][0]["ns_per_ray"])
+    lines = [("regime", "dtype", *(f"{n} ns/ray" for n in names), "robust / stable")]
+    for row in result["regime_costs"]:
+        ns = row["ns_per_ray"]
+        lines.append((row["regime"], row["dtype"], *(f"{ns[n]:.2f}" for n in names),
+                      f"{ns['robust'] / ns['stable']:.2f}"))
+    return lines
+
+
 def _mitsuba_rows(result):
+    """Mitsuba's and robust's first-hit error per regime, side by side."""
     lines = [("regime", "mitsuba max ULP", "mitsuba median", "mitsuba hit/miss", "robust max ULP", "robust median",
               "robust hit/miss", "ours ≤ theirs")]
     for row in result["mitsuba"].get("accuracy", []):
         theirs, ours = row["mitsuba"], row["robust"]
-        lines.append((row["regime"], *(_ulp(x["t_first"]["max"] or 0) for x in (theirs,)),
+        lines.append((row["regime"], _ulp(theirs["t_first"]["max"] or 0),
                       _ulp(theirs["t_first"]["median"] or 0), str(theirs["disagreements"]),
                       _ulp(ours["t_first"]["max"] or 0), _ulp(ours["t_first"]["median"] or 0),
                       str(ours["disagreements"]), "yes" if _ours_no_worse(row) else "NO"))
@@ -51,18 +67,29 @@ def _ours_no_worse(row):
             and ours["disagreements"] <= theirs["disagreements"])
 
 
-def _plain(lines):
-    widths = [max(len(line[i]) for line in lines) for i in range(len(lines[0]))]
-    return "\n".join("  ".join(c.rjust(w) if i >= 3 else c.ljust(w) for i, (c, w) in enumerate(zip(line, widths)))
-                     .rstrip() for line in lines)
-
-
-def _markdown_table(lines):
-    return "\n".join(["| " + " | ".join(lines[0]) + " |", "|" + " --- |" * len(lines[0])]
-                     + ["| " + " | ".join(line) + " |" for line in lines[1:]])
+def verdicts(result):
+    """What the run shows, one line each: robust's bound, the Pareto front, issue 3's targets, Mitsuba."""
+    broken = failures(result["stress"])
+    where = ", ".join(f"{r['method']} {r['regime']} {r['dtype']} (max {_ulp(max_ulp(r))} ULP, "
+                      f"{r['disagreements']} hit/miss)" for r in broken)
+    lines = [f"robust within {ROBUST_BOUND_ULPS:g} ULP with no hit/miss, sign or NaN/inf errors in every regime: "
+             + (f"NO, fails in {where}" if broken else "yes")]
+    for dtype in dict.fromkeys(row["dtype"] for row in result["throughput"]):
+        on = [row["backend"] for row in result["throughput"]
+              if row["dtype"] == dtype and row["method"] == "robust" and row["pareto"]]
+        lines.append(f"robust on the Pareto front, {dtype}: " + (", ".join(on) if on else "NO"))
+    for t in result["targets"]:
+        lines.append(f"{t['name']}: {t['value']:.2f} (target {t['comparison']} {t['bound']:g}: "
+                     f"{'met' if t['met'] else 'NOT met'})")
+    if "accuracy" in result["mitsuba"]:
+        worse = [row["regime"] for row in result["mitsuba"]["accuracy"] if not _ours_no_worse(row)]
+        lines.append("robust's first-hit error ≤ Mitsuba 3's in every regime (float32): "
+                     + ("yes" if not worse else "NO, worse in " + ", ".join(worse)))
+    return lines
 
 
 def _ratio_lines(result):
+    """Every ratio of the run, one line each."""
     return [f"{name}: {value:.2f}" for name, value in result["ratios"].items()]
 
 
@@ -72,14 +99,16 @@ def text(result):
     parts = [f"machine: {m['cpu']}, {m['cores']} cores, {m['os']}, Python {m['python']}; {m['date']}",
              f"roots of {result['config']['rays']} rays (one sphere each), median of {result['config']['repeats']} "
              f"interleaved repeats; max ULP over every stress regime ({result['config']['stress_rays']} rays each)",
-             _plain(_rows(result)), "", "ratios from this run:", *("  " + line for line in _ratio_lines(result)),
-             "", "closest hit from one camera origin (float32):", _plain(_closest_rows(result)), "",
+             plain(_rows(result), left=3), "", "verdicts:", *("  " + line for line in verdicts(result)), "",
+             "ratios from this run:", *("  " + line for line in _ratio_lines(result)),
+             "", "cost by regime (Numba):", plain(_regime_cost_rows(result), left=2), "",
+             "closest hit from one camera origin (float32):", plain(_closest_rows(result)), "",
              "max ULP per regime (Numba backend, baselines, robust closest hit):", format_matrix(result["stress"]), ""]
     if "skipped" in result["mitsuba"]:
         parts.append(result["mitsuba"]["skipped"])
     else:
         parts += [f"Mitsuba {result['mitsuba']['version']}: first-hit error on the same rays (float32)",
-                  _plain(_mitsuba_rows(result))]
+                  plain(_mitsuba_rows(result))]
     return "\n".join(parts)
 
 
@@ -91,13 +120,18 @@ def markdown(result, plot_path=None):
            f"Regenerate with `{REGENERATE}` (about ten minutes; `--quick` for a smoke run).", "",
            f"Machine: {m['cpu']}, {m['cores']} cores, {m['os']}; Python {m['python']}, {packages}. "
            f"Run {m['date']}. The machine is shared and noisy: compare ratios within this run, not absolute times.",
-           "", "## Roots: time per ray against max error", "",
+           "", "Ground truth (`derivations/exact.py`): for the given floats, a = d·d, b = (o−c)·d, c = ‖o−c‖² − r² "
+           "and Δ = b² − ac are computed exactly in integer arithmetic, so hit or miss is the exact sign of Δ; the "
+           "roots are then bracketed with `math.isqrt` until both ends round to the same float (correct rounding). "
+           "Errors are in ULPs of the output dtype. The regimes (`derivations/stress.py`) are named and seeded, "
+           "with tilted random directions.", "", "## Verdicts of this run", "", *(f"- {line}" for line in verdicts(result)), "",
+           "## Roots: time per ray against max error", "",
            f"{result['config']['rays']} rays, one sphere per ray (the `ordinary` regime), median of "
            f"{result['config']['repeats']} interleaved repeats. Max ULP: the larger of t_near and t_far over every "
            f"stress regime ({result['config']['stress_rays']} rays per regime and dtype), against exact roots of "
            "the same floats, counted where the exact root is a normal float. Hit/miss, sign and NaN/inf columns "
            "count rays over all regimes. Pareto: no entry of the same dtype is both faster and at most as wrong.",
-           "", _markdown_table(_rows(result)), ""]
+           "", markdown_table(_rows(result)), ""]
     if plot_path:
         out += [f"![ns per ray against max ULP error]({os.path.basename(plot_path)})", ""]
     out += ["## Where each method fails", "",
@@ -107,13 +141,20 @@ def markdown(result, plot_path=None):
             "n NaN/inf where a finite root exists. `derivations stress` prints the full table (median, p99, max of "
             "each root).", "", "```", format_matrix(result["stress"]), "```", ""]
     out += ["## Ratios asked for by issue 3 (this run)", "", *(f"- {line}" for line in _ratio_lines(result)), "",
-            "## Closest hit from one camera origin (float32)", "", _markdown_table(_closest_rows(result)), ""]
+            "## Cost by regime (Numba backend)", "",
+            f"Median ns/ray on {result['regime_costs'][0]['rays']} rays of each regime: robust's precise path runs "
+            "only on the lanes its error bound flags, so its cost depends on the regime.", "",
+            markdown_table(_regime_cost_rows(result)), "",
+            "## Closest hit from one camera origin (float32)", "",
+            "Ours is `Scene.intersect` (method robust); the brute force tests every sphere for every ray; Mitsuba "
+            "traverses its acceleration structure (`llvm_ad_rgb`), so at large M it is not a like-for-like loop.",
+            "", markdown_table(_closest_rows(result)), ""]
     if "skipped" in result["mitsuba"]:
         out += ["## Mitsuba 3", "", result["mitsuba"]["skipped"], ""]
     else:
         out += [f"## Mitsuba {result['mitsuba']['version']}: first-hit error on the same rays (float32)", "",
                 "Mitsuba returns the first root ≥ 0; ours is reduced to the same quantity. One sphere per ray "
-                "(`scalar_rgb` variant).", "", _markdown_table(_mitsuba_rows(result)), ""]
+                "(`scalar_rgb` variant).", "", markdown_table(_mitsuba_rows(result)), ""]
     return "\n".join(out)
 
 

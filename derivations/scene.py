@@ -11,7 +11,6 @@ from typing import NamedTuple
 import numpy as np
 
 from .formulations import METHODS
-from .scan import all_finite, has_zero_vector
 
 FIELDS = ("hit", "t", "index", "point", "normal")
 
@@ -26,14 +25,18 @@ class Hits(NamedTuple):
     normal: object
 
 
-def _float(name, value, nonzero_rows=False):
+def _float(name, value, vectors=False, nonzero_rows=False):
     """value as a float array: float32/float64 kept, integers and bools to float64, anything else a TypeError;
-    NaN or infinity a ValueError, and so is an all-zero row when ``nonzero_rows``."""
+    then (vectors) shape (..., 3), and NaN or infinity, or (nonzero_rows) an all-zero row, a ValueError."""
+    from .scan import all_finite, has_zero_vector  # Numba scans, imported with the kernels that need them
+
     array = np.asarray(value)
     if array.dtype.kind in "iub":
         array = array.astype(np.float64)
     if array.dtype not in (np.float32, np.float64):
         raise TypeError(f"{name}: expected a float32, float64 or integer array, got dtype {array.dtype}")
+    if vectors and (array.ndim == 0 or array.shape[-1] != 3):
+        raise ValueError(f"{name}: expected shape (..., 3) (3-vectors), got shape {array.shape}")
     if array.size and not all_finite(array):
         raise ValueError(f"{name}: expected finite values, got NaN or infinity")
     if nonzero_rows and array.size and has_zero_vector(array):
@@ -43,10 +46,7 @@ def _float(name, value, nonzero_rows=False):
 
 def _vectors(name, value, nonzero_rows=False):
     """An (..., 3) array of vectors."""
-    array = np.asarray(value)
-    if array.ndim == 0 or array.shape[-1] != 3:
-        raise ValueError(f"{name}: expected shape (..., 3) (3-vectors), got shape {array.shape}")
-    return _float(name, array, nonzero_rows)
+    return _float(name, value, vectors=True, nonzero_rows=nonzero_rows)
 
 
 def _radii(value, name="radii"):

@@ -5,8 +5,6 @@ returns a rounded product and its exact error by Veltkamp's splitting (NumPy has
 the same names as scalar Numba functions, TwoProduct by a hardware FMA.
 """
 
-import numpy as np
-
 SPLITTER = 134217729.0  # 2**27 + 1: Veltkamp's split of a float64 into two 26-bit halves
 
 

@@ -167,7 +167,8 @@ def _closest_source(robust, unit):
     Shared: f = o − c exact and c = ‖f‖² − r² precise, once per sphere (robust's sphere program). A sphere costs
     no square root when it certainly misses, its near root certainly lies beyond the best t so far, or its far
     root certainly lies before t_min: tests on Δ with a margin a·2⁻³⁹(‖f‖² + r²) ≥ its error. A hit-only query
-    stops at the first sphere whose root in [t_min, t_max] is confirmed.
+    stops at the first sphere whose root in [t_min, t_max] is confirmed; over [0, ∞) from a shared origin it is
+    first decided by signs in a branch-free pass (index is then some sphere hit), the exact loop taking the rest.
     """
     full = ("W(o[k, 0]), W(o[k, 1]), W(o[k, 2]), dx, dy, dz, W(centers[j, 0]), W(centers[j, 1]), "
             "W(centers[j, 2]), W(radii[j])")
@@ -194,6 +195,8 @@ def _closest_source(robust, unit):
             roots += ["            if not res[2]:", f"                res = precise({full})"]
         return [
             "        for i in range(n):",
+            "            if decided[i]:",
+            "                continue",
             "            k = 0" if shared else "            k = i",
             "            dx, dy, dz = W(d[i, 0]), W(d[i, 1]), W(d[i, 2])",
             "            a = W(1.0)" if unit else "            a = dx * dx + dy * dy + dz * dz",
@@ -236,6 +239,26 @@ def _closest_source(robust, unit):
                "            F[j, 9] = W(2.0**-39) * F[j, 8]",
                "            F[j, 10] = F[j, 6] + F[j, 7]",
                "            F[j, 11] = W(2.0**-45) * math.sqrt(F[j, 8])"]
+    signs = [  # hit-only over [0, ∞) from a shared origin: a branch-free pass over the spheres (SIMD across them)
+        "        if hit_only and ranged:",
+        "            Fx, Fy, Fz, FC, FK, FE = F[:, 0].copy(), F[:, 2].copy(), F[:, 4].copy(), F[:, 10].copy(), "
+        "F[:, 9].copy(), F[:, 11].copy()",
+        f"            FCm = {'np.zeros(m, W)' if robust else '-FK'}  # robust's c is exact: its sign is certain",
+        "            for i in range(n):",
+        "                dx, dy, dz = W(d[i, 0]), W(d[i, 1]), W(d[i, 2])",
+        "                a = W(1.0)" if unit else "                a = dx * dx + dy * dy + dz * dz",
+        "                norm_d = math.sqrt(a)",
+        "                found, maybe = 0, False",
+        "                for j in range(m):",
+        "                    h = dx * Fx[j] + dy * Fy[j] + dz * Fz[j]",
+        "                    disc = h * h - a * FC[j]",
+        "                    margin = a * FK[j]",
+        "                    sure = (disc > margin) & ((FC[j] < FCm[j]) | (h < -norm_d * FE[j]))",
+        "                    found = max(found, (j + 1) * sure)  # t_far > 0: origin inside, or heading to the centre",
+        "                    maybe = maybe | ((disc >= -margin) & ((h <= 0) | (h * h <= disc + margin)))",
+        "                index[i] = found - 1",
+        "                decided[i] = found > 0 or not maybe  # the rest: the exact loop below",
+    ]
     return "\n".join([
         "@numba.njit(cache=True, error_model='numpy')",
         "def closest(o, d, centers, radii, t_min, t_max, hit_only):",
@@ -244,8 +267,10 @@ def _closest_source(robust, unit):
         "    index = np.full(n, -1, np.int64)",
         "    lo, hi = W(t_min), W(t_max)",
         "    ranged = lo == 0 and hi == np.inf  # hit-only then needs no root: t_far > 0 is decided by signs",
+        "    decided = np.zeros(n, np.bool_)",
         "    if o.shape[0] == 1:",
         *prepare,
+        *signs,
         *ray_loop(True),
         "    else:",
         *ray_loop(False),

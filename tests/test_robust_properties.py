@@ -18,15 +18,13 @@ from derivations.scene import Scene, roots
 from derivations.ulp import is_normal
 
 UNIT_ROUNDOFF = {np.float32: 2.0**-24, np.float64: 2.0**-53}
-# Rays Hypothesis found where robust float64 breaks its promise (see test_robust_regressions.py and
-# ``derivations stress``): kept as explicit examples so that the float64 cases fail deterministically until fixed.
+# Rays Hypothesis found where robust float64 broke its promise (see test_robust_regressions.py and
+# ``derivations stress``): kept as explicit examples, so that the float64 cases stay checked deterministically.
 SECONDARY = (np.array([-9.568909166545138, -16.74559104145399, 16.043109083345485]),
              np.array([-0.5773502691896258, -0.5773502691896258, -0.5773502691896258]), np.array([0.0, 0.0, 17.0]),
              19.31047597009436)
 ON_SURFACE_LEAVING = (np.array([-0.6246950475544243, -0.6246950475544243, -0.4685212856658182]),
                       np.array([-0.5773502691896258, -0.5773502691896258, -0.5773502691896258]), np.zeros(3), 1.0)
-KNOWN_FLOAT64 = "known: robust float64 breaks its bound on secondary rays (c = ‖f‖² − r² cancels past double-double)"
-KNOWN_HIT_ONLY = "known: the hit-only query decides on the plain float64 discriminant and root tests"
 SETTINGS = settings(max_examples=200, deadline=None, derandomize=True, database=None,
                     suppress_health_check=[HealthCheck.too_slow])
 
@@ -74,8 +72,7 @@ def rays(draw):
     return o, d, c, r
 
 
-@pytest.mark.parametrize("dtype", [np.float32,
-                                   pytest.param(np.float64, marks=pytest.mark.xfail(reason=KNOWN_FLOAT64))])
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
 @SETTINGS
 @given(ray=rays())
 @example(ray=SECONDARY)
@@ -111,8 +108,7 @@ def test_closest_hit_points_lie_on_the_sphere_within_the_stated_bound(dtype, ray
         assert surface_distance(p, c, r) <= bound
 
 
-@pytest.mark.parametrize("dtype", [np.float32,
-                                   pytest.param(np.float64, marks=pytest.mark.xfail(reason=KNOWN_HIT_ONLY))])
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
 @SETTINGS
 @given(ray=rays())
 @example(ray=ON_SURFACE_LEAVING)

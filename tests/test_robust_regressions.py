@@ -1,5 +1,5 @@
 """Rays on which robust has broken its promise, found by ``derivations stress`` and Hypothesis; each test names what
-broke. Strict xfails: when the kernels are fixed they pass, pytest reports XPASS as a failure, and the mark goes."""
+broke (the kernels2 branch fixed them: exact f and c, the bound-guarded closest-hit loop, the NumPy two-pass path)."""
 
 import numpy as np
 import pytest
@@ -21,8 +21,6 @@ def _arrays(ray):
     return tuple(np.asarray(x, dtype=np.float64) for x in ray)
 
 
-@pytest.mark.xfail(strict=True, reason="robust float64: c = ‖f‖² − r² of a ray leaving the surface cancels past "
-                                       "double-double precision, so the tiny root t = c/q is off by > 2 ULP")
 def test_secondary_ray_tiny_root_within_bound_float64():
     o, d, c, r = _arrays(SECONDARY)
     near, far = exact_roots(o, d, c, r).ulp_error(*roots(o, d, c, r, method="robust"))
@@ -35,8 +33,6 @@ def test_far_small_sphere_roots_are_right_float64():
     assert near <= ROBUST_BOUND_ULPS and far <= ROBUST_BOUND_ULPS
 
 
-@pytest.mark.xfail(strict=True, reason="Scene.intersect's closest-hit loop rejects spheres on the plain float64 "
-                                       "discriminant h² − a·c < 0 before robust's error bound is consulted")
 @pytest.mark.parametrize("need", [("t",), ("hit",)])
 def test_far_small_sphere_is_hit_by_the_closest_hit_query_float64(need):
     o, d, c, r = _arrays(FAR_SMALL)
@@ -47,8 +43,6 @@ def test_far_small_sphere_is_hit_by_the_closest_hit_query_float64(need):
         assert hits.hit[0]
 
 
-@pytest.mark.xfail(strict=True, reason="the hit-only query tests the far root against t_min on plain float64 "
-                                       "values, so a ray leaving the surface (both roots ≤ 0) is reported a hit")
 def test_ray_leaving_the_surface_is_not_a_hit_only_hit_float64():
     o, d, c, r = _arrays(([-0.6246950475544243, -0.6246950475544243, -0.4685212856658182],
                           [-0.5773502691896258, -0.5773502691896258, -0.5773502691896258], [0.0, 0.0, 0.0], 1.0))
@@ -57,8 +51,6 @@ def test_ray_leaving_the_surface_is_not_a_hit_only_hit_float64():
     assert not Scene(c[None], np.array([r])).intersect(o, d[None], need=("hit",)).hit[0]
 
 
-@pytest.mark.xfail(strict=True, reason="robust's NumPy backend reports roots for a far small sphere the line "
-                                       "misses (the Numba backend answers NaN, as the exact sign says)")
 def test_far_small_miss_is_a_miss_on_the_numpy_backend_float64():
     from derivations.kernels import kernel
 

@@ -240,7 +240,7 @@ def _closest_source(robust, unit):
                "            F[j, 10] = F[j, 6] + F[j, 7]",
                "            F[j, 11] = W(2.0**-45) * math.sqrt(F[j, 8])"]
     signs = [  # hit-only over [0, ∞) from a shared origin: a branch-free pass over the spheres (SIMD across them)
-        "        if hit_only and ranged:",
+        "        if hit_only and ranged and m >= 8:  # SIMD across spheres pays from about 8 of them",
         "            Fx, Fy, Fz, FC, FK, FE = F[:, 0].copy(), F[:, 2].copy(), F[:, 4].copy(), F[:, 10].copy(), "
         "F[:, 9].copy(), F[:, 11].copy()",
         f"            FCm = {'np.zeros(m, W)' if robust else '-FK'}  # robust's c is exact: its sign is certain",

@@ -95,13 +95,14 @@ def test_each_bad_input_gets_its_error(call, error, message):
         call()
 
 
+@pytest.mark.parametrize("spheres", [6, 12])  # 12: the branch-free pass over the spheres, 6: the loop alone
 @pytest.mark.parametrize("dtype", ["float32", "float64"])
 @pytest.mark.parametrize("t_range", [(0.0, np.inf), (0.0, 1.0), (0.5, np.inf)])
-def test_hit_only_agrees_with_the_t_query_from_surfaces_and_inside(dtype, t_range):
+def test_hit_only_agrees_with_the_t_query_from_surfaces_and_inside(dtype, t_range, spheres):
     # hit-only decides t_far > 0 by signs when t is in [0, inf) and by roots otherwise; both must match the t query.
     rng = np.random.default_rng(5)
-    centers = rng.uniform(-3, 3, (6, 3))
-    radii = rng.uniform(0.5, 2, 6)
+    centers = rng.uniform(-3, 3, (spheres, 3))
+    radii = rng.uniform(0.5, 2, spheres)
     on = centers[0] + radii[0] * np.array([0.6, 0.0, 0.8])  # on sphere 0's surface, inside others perhaps
     scene = Scene(centers.astype(dtype), radii.astype(dtype))
     directions = rng.normal(size=(400, 3)).astype(dtype)

@@ -25,24 +25,28 @@ class Hits(NamedTuple):
     normal: object
 
 
-def _float(name, value):
-    """value as a float array: float32/float64 kept, integers and bools to float64, anything else a TypeError."""
+def _float(name, value, vectors=False, nonzero_rows=False):
+    """value as a float array: float32/float64 kept, integers and bools to float64, anything else a TypeError;
+    then (vectors) shape (..., 3), and NaN or infinity, or (nonzero_rows) an all-zero row, a ValueError."""
+    from .scan import all_finite, has_zero_vector  # Numba scans, imported with the kernels that need them
+
     array = np.asarray(value)
     if array.dtype.kind in "iub":
-        return array.astype(np.float64)
+        array = array.astype(np.float64)
     if array.dtype not in (np.float32, np.float64):
         raise TypeError(f"{name}: expected a float32, float64 or integer array, got dtype {array.dtype}")
-    if not np.all(np.isfinite(array)):
-        raise ValueError(f"{name}: expected finite values, got NaN or infinity")
-    return array
-
-
-def _vectors(name, value):
-    """An (..., 3) array of vectors."""
-    array = _float(name, value)
-    if array.ndim == 0 or array.shape[-1] != 3:
+    if vectors and (array.ndim == 0 or array.shape[-1] != 3):
         raise ValueError(f"{name}: expected shape (..., 3) (3-vectors), got shape {array.shape}")
+    if array.size and not all_finite(array):
+        raise ValueError(f"{name}: expected finite values, got NaN or infinity")
+    if nonzero_rows and array.size and has_zero_vector(array):
+        raise ValueError(f"{name}: expected nonzero vectors, got a zero-length direction")
     return array
+
+
+def _vectors(name, value, nonzero_rows=False):
+    """An (..., 3) array of vectors."""
+    return _float(name, value, vectors=True, nonzero_rows=nonzero_rows)
 
 
 def _radii(value, name="radii"):
@@ -53,10 +57,7 @@ def _radii(value, name="radii"):
 
 
 def _directions(value):
-    array = _vectors("directions", value)
-    if np.any(np.all(array == 0, axis=-1)):
-        raise ValueError("directions: expected nonzero vectors, got a zero-length direction")
-    return array
+    return _vectors("directions", value, nonzero_rows=True)
 
 
 def _method(method):

@@ -128,8 +128,8 @@ def _robust():
                              (discriminant, half_b**2 - a * C))
     press, outputs = _press(discriminant)
     return Formulation("robust", "robust: b'² − ac and Press et al.'s choice, f, c and Δ evaluated precisely when a bound says so",
-                       "half_b's discriminant with stable's root choice; kernels evaluate it in double-double "
-                       "arithmetic on the lanes where a cheap error bound fails",
+                       "half_b's discriminant with stable's root choice; kernels evaluate it with an error bound "
+                       "per lane and redo the flagged lanes exactly enough (exact f, one exact sum for c)",
                        assignments + press, {"discriminant": discriminant, **outputs})
 
 
@@ -272,7 +272,8 @@ NOTES = [
     "Press et al.'s choice uses sign(b') with sign(0) = +1: with sign(0) = 0, q = −b' would be 0 for every ray "
     "whose b' is 0 and c/q would divide by zero; with +1, q = 0 only when b' = Δ = 0, and then both roots are 0.",
     "robust has the same real value as half_b with Press et al.'s choice; what makes it robust is how kernels.py "
-    "evaluates it (a wider type, double-double arithmetic on the lanes an error bound flags), not its algebra.",
+    "evaluates it (float64 for float32 inputs, compensated sums for float64, and on the lanes an a-priori error "
+    "bound flags, f = o − c exact and c = ‖f‖² − r² as one exact sum), not its algebra.",
 ]
 
 

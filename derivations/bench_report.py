@@ -160,41 +160,10 @@ def markdown(result, plot_path=None):
 
 
 def plot(result, path):
-    """Write the plot: ns/ray against max ULP error (log-log), one point per entry, the Pareto front per dtype."""
+    """Write the time-against-error plot (the notebooks' ``figures.time_against_error``) to ``path``."""
     import matplotlib
 
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from matplotlib.lines import Line2D
+    from .figures import time_against_error
 
-    legend = [Line2D([], [], color="tab:green", label="Pareto front"),
-              *(Line2D([], [], color=colour, marker=marker, linestyle="", label=label) for colour, marker, label in (
-                  ("tab:red", "o", "robust (numba)"), ("tab:red", "s", "robust (numpy)"),
-                  ("tab:blue", "o", "other methods (numba)"), ("tab:blue", "s", "other methods (numpy)"),
-                  ("tab:gray", "o", "hand-written baselines")))]
-
-    dtypes = list(dict.fromkeys(row["dtype"] for row in result["throughput"]))
-    figure, axes = plt.subplots(1, len(dtypes), figsize=(7 * len(dtypes), 5.5), squeeze=False)
-    for ax, dtype in zip(axes[0], dtypes):
-        rows = [row for row in result["throughput"] if row["dtype"] == dtype]
-        for row in rows:
-            error = max(row["max_ulp"], 0.1)
-            colour = "tab:red" if row["method"] == "robust" else ("tab:gray" if row["backend"] == "baseline"
-                                                                  else "tab:blue")
-            ax.scatter(error, row["ns_per_ray"], color=colour, marker="o" if row["backend"] != "numpy" else "s",
-                       zorder=3)
-            ax.annotate(f"{row['method']} [{row['backend']}]", (error, row["ns_per_ray"]), fontsize=7,
-                        xytext=(4, 3), textcoords="offset points")
-        front = sorted((max(r["max_ulp"], 0.1), r["ns_per_ray"]) for r in rows if r["pareto"])
-        xs, ys = zip(*front)
-        ax.step(xs, ys, where="post", color="tab:green", linewidth=1.5, label="Pareto front", zorder=2)
-        ax.set_xscale("log")
-        ax.set_yscale("log")
-        ax.set_xlabel(f"max error over all stress regimes (ULP of {dtype}, log)")
-        ax.set_ylabel("time per ray (ns, log)")
-        ax.set_title(f"{dtype}: lower left is better")
-        ax.grid(True, which="both", alpha=0.3)
-        ax.legend(handles=legend, loc="upper right", fontsize=8)
-    figure.tight_layout()
-    figure.savefig(path, dpi=110)
-    plt.close(figure)
+    time_against_error(result).savefig(path, dpi=110)

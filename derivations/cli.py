@@ -1,4 +1,4 @@
-"""The command line: ``derivations [verify|render] …``; no command means verify."""
+"""The command line: ``derivations [verify|render|check|equiv|stress|bench] …``; no command means verify."""
 
 import argparse
 import json

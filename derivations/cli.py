@@ -2,6 +2,7 @@
 
 import argparse
 import json
+import os
 import sys
 
 from . import catalog
@@ -192,4 +193,8 @@ def main(argv=None):
         argv = ["verify", *argv]
     args = top.parse_args(argv)
     args.exercise = tuple(args.exercise or catalog.NAMES) if hasattr(args, "exercise") else None
-    return args.run(args)
+    try:
+        return args.run(args)
+    except BrokenPipeError:  # the reader stopped early (``| head``): no traceback, and none at exit either
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 1

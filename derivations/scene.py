@@ -52,7 +52,7 @@ def _vectors(name, value, nonzero_rows=False):
 def _radii(value, name="radii"):
     array = _float(name, value)
     if np.any(array <= 0):
-        raise ValueError(f"{name}: expected radii > 0, got {array[array <= 0].ravel()[0]!r}")
+        raise ValueError(f"{name}: expected radii > 0, got {array[array <= 0].ravel()[0].item()!r}")
     return array
 
 

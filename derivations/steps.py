@@ -82,8 +82,13 @@ class Derivation:
         return [self.decide(step) for step in self.steps]
 
     @property
+    def unverified(self):
+        """(step id, why not) for every step no decider proved; empty when the derivation holds."""
+        return [(s.id, d.method) for s, d in zip(self.steps, self.decisions) if not d.verified]
+
+    @property
     def all_verified(self):
-        return all(d.verified for d in self.decisions)
+        return not self.unverified
 
     def result(self, name):
         """The value of a named result, in components."""

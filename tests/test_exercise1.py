@@ -16,8 +16,7 @@ def ex1():
 
 
 def test_every_step_is_verified(ex1):
-    failed = [(s.id, d.method) for s, d in zip(ex1.steps, ex1.decisions) if not d.verified]
-    assert failed == []
+    assert ex1.unverified == []
     assert len(ex1.steps) >= 12
 
 

@@ -14,8 +14,7 @@ def ex2():
 
 
 def test_every_step_is_verified(ex2):
-    failed = [(s.id, d.method) for s, d in zip(ex2.steps, ex2.decisions) if not d.verified]
-    assert failed == []
+    assert ex2.unverified == []
     assert len(ex2.steps) >= 12
 
 

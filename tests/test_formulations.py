@@ -15,8 +15,7 @@ def derivation():
 
 
 def test_every_formulation_step_is_verified(derivation):
-    failed = [(s.id, d.method) for s, d in zip(derivation.steps, derivation.decisions) if not d.verified]
-    assert failed == []
+    assert derivation.unverified == []
     ids = {s.id for s in derivation.steps}
     for method in fm.METHODS:
         assert any(i.startswith(f"{method}_equals_sheet") for i in ids)

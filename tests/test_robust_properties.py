@@ -72,13 +72,19 @@ def rays(draw):
     return o, d, c, r
 
 
+def _in(dtype, ray):
+    """The ray's o, d, c, r as arrays of dtype, noted so that a failing example can be replayed."""
+    o, d, c, r = (np.asarray(x, dtype=dtype) for x in ray)
+    note(f"o, d, c, r = {o.tolist()!r}, {d.tolist()!r}, {c.tolist()!r}, {r.tolist()!r}")
+    return o, d, c, r
+
+
 @pytest.mark.parametrize("dtype", [np.float32, np.float64])
 @SETTINGS
 @given(ray=rays())
 @example(ray=SECONDARY)
 def test_robust_roots_are_within_bound_and_classify_as_the_exact_sign(dtype, ray):
-    o, d, c, r = (np.asarray(x, dtype=dtype) for x in ray)
-    note(f"o, d, c, r = {o.tolist()!r}, {d.tolist()!r}, {c.tolist()!r}, {r.tolist()!r}")
+    o, d, c, r = _in(dtype, ray)
     exact = exact_roots(o, d, c, r)
     t_near, t_far = roots(o, d, c, r, method="robust")
     assert t_near.dtype == dtype
@@ -95,8 +101,7 @@ def test_robust_roots_are_within_bound_and_classify_as_the_exact_sign(dtype, ray
 @SETTINGS
 @given(ray=rays())
 def test_closest_hit_points_lie_on_the_sphere_within_the_stated_bound(dtype, ray):
-    o, d, c, r = (np.asarray(x, dtype=dtype) for x in ray)
-    note(f"o, d, c, r = {o.tolist()!r}, {d.tolist()!r}, {c.tolist()!r}, {r.tolist()!r}")
+    o, d, c, r = _in(dtype, ray)
     hits = Scene(c[None], r[None]).intersect(o, d[None], need=("t", "point"))
     exact = exact_roots(o, d, c, r)
     first = exact.t_near if exact.t_near >= 0 else exact.t_far
@@ -113,8 +118,7 @@ def test_closest_hit_points_lie_on_the_sphere_within_the_stated_bound(dtype, ray
 @given(ray=rays())
 @example(ray=ON_SURFACE_LEAVING)
 def test_hit_only_query_agrees_with_the_exact_first_root(dtype, ray):
-    o, d, c, r = (np.asarray(x, dtype=dtype) for x in ray)
-    note(f"o, d, c, r = {o.tolist()!r}, {d.tolist()!r}, {c.tolist()!r}, {r.tolist()!r}")
+    o, d, c, r = _in(dtype, ray)
     hit = Scene(c[None], r[None]).intersect(o, d[None], need=("hit",)).hit[0]
     exact = exact_roots(o, d, c, r)
     assert bool(hit) == bool(exact.hit and (exact.t_near >= 0 or exact.t_far >= 0))

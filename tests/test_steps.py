@@ -43,3 +43,11 @@ def test_derivation_results_and_display():
     markdown = d._repr_markdown_()
     assert "$$" in markdown and r"\left\| \mathbf{v} \right\|" in markdown and "a note" in markdown
     assert step._repr_latex_().startswith("$$")
+
+
+def test_unverified_names_the_failing_step_and_why():
+    good = Step("norm", "norm of v", (Norm(v), 5), "definition")
+    bad = Step("wrong", "a wrong norm", (Norm(v), 6), "a false claim")
+    d = Derivation("demo", "Demo", [good, bad], {}, BINDINGS)
+    assert [step_id for step_id, _ in d.unverified] == ["wrong"]
+    assert not d.all_verified

@@ -31,6 +31,7 @@ NEEDS = ("hit", "t_near", "t_far")
 BACKENDS = ("numpy", "numba")
 ARGS = fm.INPUTS
 BLOCK = 8192  # rows per NumPy block: the temporaries of one block stay in cache
+LANES = 2048  # rows per block of a Numba first pass: its verdicts stay in L1, the scan of them is short
 CACHE = Path(os.environ.get("DERIVATIONS_CACHE", Path.home() / ".cache" / "derivations"))
 
 
@@ -111,7 +112,10 @@ class Kernel:
 
     def __call__(self, o, d, c, r):
         with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-            return self.module.loop(o, d, c, r)
+            return self.module.loop(*self._inputs(o, d, c, r))
+
+    def _inputs(self, o, d, c, r):
+        return rows(o, d, c, r) if self.backend == "numba" else (o, d, c, r)
 
     def closest(self, o, d, centers, radii, t_min, t_max, hit_only):
         """Closest hit of each ray over all spheres (Numba, need t_near and t_far): (t, index)."""
@@ -120,43 +124,73 @@ class Kernel:
     def first_pass(self, o, d, c, r):
         """robust only: the fast pass alone, (*outputs, verdict); lanes with verdict False are what loop redoes."""
         with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-            return self.module.first_pass(o, d, c, r)
+            return self.module.first_pass(*self._inputs(o, d, c, r))
 
 
 def _loads(index="i"):
-    return ", ".join([f"W(o[{index}, {k}])" for k in range(3)] + [f"W(d[{index}, {k}])" for k in range(3)]
-                     + [f"W(c[{index}, {k}])" for k in range(3)] + [f"W(r[{index}])"])
+    return ", ".join([f"W({x}[3 * {index} + {k}])" for x in "odc" for k in range(3)] + [f"W(r[{index}])"])
 
 
-def _loop_source(need, robust):
-    """The fused Numba loop: one pass over the rows, scalar code per row, results stored in place. robust: a
-    branch-free first pass (results and the bound's verdict per lane), then the precise program on the lanes
-    whose verdict is False."""
+def rows(o, d, c, r):
+    """The Numba loops' inputs: (N, 3) arrays as flat C-contiguous rows, so element k of row i sits at 3i + k.
+
+    A constant stride lets LLVM vectorise the loop (interleaved loads); with the arrays' runtime strides it
+    only vectorised a version for stride 1, which (N, 3) rows never take."""
+    return (*(np.ascontiguousarray(x).reshape(-1) for x in (o, d, c)), np.ascontiguousarray(r))
+
+
+def _loop_source(need, robust, contract):
+    """The fused Numba loop over flat rows (``rows``): scalar code per row, results stored in place. robust: per
+    block of rows, a branch-free first pass (results and the bound's verdict per lane; FMA contraction allowed
+    when ``contract``), then the precise program on the block's lanes whose verdict is False."""
     outs = ", ".join(f"out{i}" for i in range(len(need)))
-    allocs = [f"    out{i} = np.empty(o.shape[0], {'np.bool_' if n == 'hit' else 'T'})" for i, n in enumerate(need)]
+    allocs = ["    n = r.shape[0]"] + [f"    out{i} = np.empty(n, {'np.bool_' if n == 'hit' else 'T'})"
+                                       for i, n in enumerate(need)]
     stores = [f"        out{i}[i] = res[{i}]" for i in range(len(need))]
     if not robust:
         return "\n".join(["@numba.njit(cache=True, error_model='numpy')", "def loop(o, d, c, r):", *allocs,
-                          "    for i in range(o.shape[0]):", f"        res = scalar({_loads()})", *stores,
+                          "    for i in range(n):", f"        res = scalar({_loads()})", *stores,
                           f"    return ({outs},)"])
+    fastmath = ", fastmath={'contract'}" if contract else ""
     return "\n".join([
-        "@numba.njit(cache=True, error_model='numpy')",
-        "def first_pass(o, d, c, r):",
-        *allocs,
-        "    verdict = np.empty(o.shape[0], np.bool_)",
-        "    for i in range(o.shape[0]):",
+        f"@numba.njit(cache=True, error_model='numpy'{fastmath})",
+        f"def fast_block(o, d, c, r, {outs}, verdict):",
+        "    for i in range(r.shape[0]):  # from 0 on views: indices known non-negative, so the loop vectorises",
         f"        res = fast({_loads()})",
         *stores,
         f"        verdict[i] = res[{len(need)}]",
+
+        "",
+        "",
+        "@numba.njit(cache=True, error_model='numpy')",
+        "def first_pass(o, d, c, r):",
+        *allocs,
+        "    verdict = np.empty(n, np.bool_)",
+        f"    fast_block(o, d, c, r, {outs}, verdict)",
         f"    return ({outs}, verdict)",
         "",
         "",
         "@numba.njit(cache=True, error_model='numpy')",
         "def loop(o, d, c, r):",
-        f"    {outs}, verdict = first_pass(o, d, c, r)",
-        "    for i in np.flatnonzero(~verdict):",
-        f"        res = precise({_loads()})",
-        *stores,
+        *allocs,
+        f"    verdict = np.empty({LANES}, np.bool_)  # one block's verdicts: they stay in cache",
+        "    words = verdict.view(np.uint64)",
+        f"    for start in range(0, n, {LANES}):",
+        f"        stop = min(start + {LANES}, n)",
+        "        rows, flat = slice(start, stop), slice(3 * start, 3 * stop)",
+        "        verdict[stop - start:] = True  # a short last block: lanes past its end flag nothing",
+        f"        fast_block(o[flat], d[flat], c[flat], r[rows], {', '.join(f'out{i}[rows]' for i in range(len(need)))}, "
+        "verdict)",
+        "        every = words[0]",
+        "        for w in range(1, words.shape[0]):  # eight verdicts per AND: the scan costs next to nothing",
+        "            every &= words[w]",
+        "        if every == np.uint64(0x0101010101010101):",
+        "            continue",
+        "        for i in range(start, stop):",
+        "            if verdict[i - start]:",
+        "                continue",
+        f"            res = precise({_loads()})",
+        *["    " + line for line in stores],
         f"    return ({outs},)",
     ])
 
@@ -313,7 +347,7 @@ def _numba_kernel(method, need, unit, dtype):
                       "@jit\n" + rc.hoisted_source("hoisted_near", mode, unit, ("t_near",))]
     else:
         parts = ["@jit\n" + _scalar_source("scalar", specialised(method, need, unit).values())]
-    loops = [_loop_source(need, method == "robust")]
+    loops = [_loop_source(need, method == "robust", contract=method == "robust" and T == "float32")]
     if need == ("t_near", "t_far"):
         loops.append(_closest_source(method == "robust", unit))
     source = "\n".join(header) + "\n\n" + "\n\n\n".join(parts + loops) + "\n"
@@ -352,10 +386,10 @@ def _numpy_kernel(method, need, unit, dtype):
         """The fast program on blocks of rows (temporaries stay in cache): outputs and the bound's verdict."""
         results = [np.empty(len(r), kind) for kind in (*kinds, np.bool_)]
         for start in range(0, len(r), BLOCK):
-            rows = slice(start, start + BLOCK)
-            wide = [np.asarray(x[rows], np.float64) for x in (*o.T, *d.T, *c.T, r)]
+            block = slice(start, start + BLOCK)
+            wide = [np.asarray(x[block], np.float64) for x in (*o.T, *d.T, *c.T, r)]
             for out, value in zip(results, fast(*wide)):
-                out[rows] = value
+                out[block] = value
         return tuple(results)
 
     def run(o, d, c, r):

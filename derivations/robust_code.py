@@ -6,6 +6,9 @@ Rump and Oishi's Dot2), for float64 inputs. ``precise``: every product split int
 the terms summed by distillation (two VecSum passes, then Sum2: Ogita–Rump–Oishi's SumK, K = 3), so f = o − c
 is exact and c = ‖f‖² − r² is right even when the origin lies on the surface.
 
+In ``plain``, when both roots are needed, one division w = 1/(a·q) serves both quotients (1/a = q·w, 1/q = a·w):
+for float32 inputs in float64 nothing overflows or underflows, and the few extra roundings are far below τ.
+
 ``plain`` and ``fast`` end with a per-lane verdict from an a-priori error bound (Shewchuk's idea): True when
 the rounded outputs are certainly within 1 ulp of the exact ones (or the line certainly misses); lanes that
 are not get the ``precise`` program in a second pass. The code calls two_sum, fast_two_sum, two_prod,
@@ -25,6 +28,7 @@ class _Printer:
 
     def __init__(self, mode):
         self.mode, self.lines, self.count, self.values = mode, [], 0, {}
+        self.inverses = {}  # denominator → code for its reciprocal, when one division serves several
 
     def name(self, stem):
         self.count += 1
@@ -145,6 +149,10 @@ class _Printer:
             return self.value(value, stem)  # q = 0 only where the bound fails: the precise pass decides it
         test = self.condition(condition)
         (x_num, x_den), (y_num, y_den) = sp.fraction(value), sp.fraction(other)
+        if x_den in self.inverses and y_den in self.inverses:
+            numerator = self.value(sp.Piecewise((x_num, condition), (y_num, True)))[1]
+            inverse = self.single(f"{stem}_inverse", f"({self.inverses[x_den]} if {test} else {self.inverses[y_den]})")
+            return self.single(stem, f"{numerator} * {inverse[1]}")
         if x_den != 1 or y_den != 1:  # one division of the chosen operands, not two divisions and a choice
             return self._divide(self.value(sp.Piecewise((x_num, condition), (y_num, True))),
                                 self.value(sp.Piecewise((x_den, condition), (y_den, True))), stem)
@@ -227,6 +235,10 @@ def _program(printer, need, unit, given=()):
             printer.values[symbol] = printer.value(value.xreplace(fixed), str(symbol))
         if symbol == last:
             break
+    if printer.mode == "plain" and not unit and {"t_near", "t_far"} <= set(need):
+        a, q = printer.high(fm.a), printer.high(fm.q)  # 1/a = q·w and 1/q = a·w: one division, not two
+        w = printer.single("w", f"1.0 / ({a} * {q})")[1]
+        printer.inverses = {fm.a: f"{q} * {w}", fm.q: f"{a} * {w}"}
     outputs = []
     for n in need:
         if n == "hit":

@@ -113,7 +113,7 @@ def test_robust_secondary_rays_within_2_ulp_of_exact(backend, dtype):
 
 @pytest.mark.parametrize("backend", kernels.BACKENDS)
 def test_flagged_lanes_are_recomputed_and_the_rest_kept(backend):
-    sample = stress.generate("secondary", 300, np.float64, seed=12)
+    sample = stress.generate("secondary", 2 * kernels.LANES + 77, np.float64, seed=12)  # full blocks and a short one
     exact = exact_roots(*sample)
     k = kernels.kernel("robust", backend, "float64")
     fast_near, fast_far, verdict = k.first_pass(*sample)

@@ -341,7 +341,7 @@ def _numba_kernel(method, need, unit, dtype):
               "rare = numba.njit(cache=True, error_model='numpy')  # called, not inlined: compiled once", ""]
     if method == "robust":
         mode = "plain" if T == "float32" else "fast"
-        parts = ["@jit\n" + rc.source("fast", mode, need, unit), "@rare\n" + rc.source("precise", "precise", need, unit)]
+        parts = ["@jit\n" + rc.source("fast", mode, need, unit, one_division=True), "@rare\n" + rc.source("precise", "precise", need, unit)]
         if need == ("t_near", "t_far"):
             parts += ["@rare\n" + rc.sphere_source("sphere"), "@rare\n" + rc.hoisted_source("hoisted", mode, unit),
                       "@jit\n" + rc.hoisted_source("hoisted_near", mode, unit, ("t_near",))]
@@ -403,9 +403,28 @@ def _numpy_kernel(method, need, unit, dtype):
     return "\n\n".join(sources), _Loop(run, first_pass)
 
 
+def _negated(node):
+    """y for a product −1.0·y (the −1 leftmost, as printed), else None."""
+    if not (isinstance(node, ast.BinOp) and isinstance(node.op, ast.Mult)):
+        return None
+    if ast.unparse(node.left) == "-1.0":
+        return node.right
+    inner = _negated(node.left)
+    return None if inner is None else ast.BinOp(inner, ast.Mult(), node.right)
+
+
 def _vectorise(source):
     """Scalar Python to NumPy: conditional expressions become np.where, and/or/not elementwise."""
     class Rewrite(ast.NodeTransformer):
+        def visit_BinOp(self, node):
+            self.generic_visit(node)  # x + (−1·y) is x − y, and (−1·y) + x is x − y, exactly: one array op fewer
+            if isinstance(node.op, ast.Add):
+                for kept, other in ((node.left, node.right), (node.right, node.left)):
+                    negated = _negated(other)
+                    if negated is not None:
+                        return ast.BinOp(kept, ast.Sub(), negated)
+            return node
+
         def visit_IfExp(self, node):
             self.generic_visit(node)
             return ast.Call(ast.Name("pick", ast.Load()), [node.test, node.body, node.orelse], [])

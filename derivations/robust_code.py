@@ -6,7 +6,7 @@ Rump and Oishi's Dot2), for float64 inputs. ``precise``: every product split int
 the terms summed by distillation (two VecSum passes, then Sum2: Ogita–Rump–Oishi's SumK, K = 3), so f = o − c
 is exact and c = ‖f‖² − r² is right even when the origin lies on the surface.
 
-In ``plain``, when both roots are needed, one division w = 1/(a·q) serves both quotients (1/a = q·w, 1/q = a·w):
+In ``plain`` with ``one_division``, when both roots are needed, one division w = 1/(a·q) serves both quotients (1/a = q·w, 1/q = a·w):
 for float32 inputs in float64 nothing overflows or underflows, and the few extra roundings are far below τ.
 
 ``plain`` and ``fast`` end with a per-lane verdict from an a-priori error bound (Shewchuk's idea): True when
@@ -26,9 +26,11 @@ TOLERANCE = {"plain": 2.0**-25, "fast": 2.0**-56}  # relative error allowed befo
 class _Printer:
     """Prints assignments one by one; a value is ("s", name), ("p", hi, lo) or ("sign", name)."""
 
-    def __init__(self, mode):
+    def __init__(self, mode, one_division=False):
         self.mode, self.lines, self.count, self.values = mode, [], 0, {}
+        self.one_division = one_division and mode == "plain"
         self.inverses = {}  # denominator → code for its reciprocal, when one division serves several
+        self.conditions = {}  # a comparison's text → the name it was bound to
 
     def name(self, stem):
         self.count += 1
@@ -166,9 +168,13 @@ class _Printer:
                 self.single(f"{stem}_lo", f"({xs[1]} if {test} else {ys[1]})")[1])
 
     def condition(self, condition):
-        """A comparison with 0 on the high part (a pair's sign is its high part's)."""
+        """A comparison with 0 on the high part (a pair's sign is its high part's), named once: NumPy then
+        compares once, not once per choice."""
         operator = {sp.Ne: "!=", sp.GreaterThan: ">=", sp.StrictGreaterThan: ">"}[type(condition)]
-        return f"({self.high(condition.lhs)} {operator} {self.high(condition.rhs)})"
+        text = f"{self.high(condition.lhs)} {operator} {self.high(condition.rhs)}"
+        if text not in self.conditions:
+            self.conditions[text] = self.single("test", f"({text})")[1]
+        return self.conditions[text]
 
     def high(self, expr):
         value = self.value(expr)
@@ -235,7 +241,7 @@ def _program(printer, need, unit, given=()):
             printer.values[symbol] = printer.value(value.xreplace(fixed), str(symbol))
         if symbol == last:
             break
-    if printer.mode == "plain" and not unit and {"t_near", "t_far"} <= set(need):
+    if printer.one_division and not unit and {"t_near", "t_far"} <= set(need):
         a, q = printer.high(fm.a), printer.high(fm.q)  # 1/a = q·w and 1/q = a·w: one division, not two
         w = printer.single("w", f"1.0 / ({a} * {q})")[1]
         printer.inverses = {fm.a: f"{q} * {w}", fm.q: f"{a} * {w}"}
@@ -248,9 +254,10 @@ def _program(printer, need, unit, given=()):
     return outputs
 
 
-def source(name, mode, need, unit):
-    """def name(o1, …, r): robust's outputs for ``need`` in ``mode``, then the bound's verdict (precise: True)."""
-    printer = _Printer(mode)
+def source(name, mode, need, unit, one_division=False):
+    """def name(o1, …, r): robust's outputs for ``need`` in ``mode``, then the bound's verdict (precise: True);
+    ``one_division``: plain code shares 1/(a·q) between the roots (a win in a fused loop, not in NumPy)."""
+    printer = _Printer(mode, one_division)
     printer.values = {s: ("s", str(s)) for s in fm.INPUTS}
     outputs = _program(printer, need, unit)
     if mode != "precise":

@@ -140,7 +140,8 @@ def rows(o, d, c, r):
 
 
 def _loop_source(need, robust, contract):
-    """The fused Numba loop over flat rows (``rows``): scalar code per row, results stored in place. robust: per
+    """The fused Numba loop over flat rows (``rows``), vectorised with 512-bit registers where the CPU has them
+    (simd.py): scalar code per row, results stored in place. robust: per
     block of rows, a branch-free first pass (results and the bound's verdict per lane; FMA contraction allowed
     when ``contract``), then the precise program on the block's lanes whose verdict is False."""
     outs = ", ".join(f"out{i}" for i in range(len(need)))
@@ -148,13 +149,14 @@ def _loop_source(need, robust, contract):
                                        for i, n in enumerate(need)]
     stores = [f"        out{i}[i] = res[{i}]" for i in range(len(need))]
     if not robust:
-        return "\n".join(["@numba.njit(cache=True, error_model='numpy')", "def loop(o, d, c, r):", *allocs,
+        return "\n".join(["@numba.njit(cache=True, error_model='numpy')", "def loop(o, d, c, r):", "    prefer_512()", *allocs,
                           "    for i in range(n):", f"        res = scalar({_loads()})", *stores,
                           f"    return ({outs},)"])
     fastmath = ", fastmath={'contract'}" if contract else ""
     return "\n".join([
         f"@numba.njit(cache=True, error_model='numpy'{fastmath})",
         f"def fast_block(o, d, c, r, {outs}, verdict):",
+        "    prefer_512()",
         "    for i in range(r.shape[0]):  # from 0 on views: indices known non-negative, so the loop vectorises",
         f"        res = fast({_loads()})",
         *stores,
@@ -336,6 +338,7 @@ def _numba_kernel(method, need, unit, dtype):
     T = np.dtype(dtype).name
     header = ["import math", "import numba", "import numpy as np",
               "from derivations.eft_numba import two_sum, fast_two_sum, two_prod",
+              "from derivations.simd import prefer_512",
               f"T = np.{T}", "W = np.float64" if method == "robust" else f"W = np.{T}",
               "jit = numba.njit(inline='always', cache=True, error_model='numpy')",
               "rare = numba.njit(cache=True, error_model='numpy')  # called, not inlined: compiled once", ""]

@@ -6,8 +6,9 @@ Rump and Oishi's Dot2), for float64 inputs. ``precise``: every product split int
 the terms summed by distillation (two VecSum passes, then Sum2: Ogita–Rump–Oishi's SumK, K = 3), so f = o − c
 is exact and c = ‖f‖² − r² is right even when the origin lies on the surface.
 
-In ``plain`` with ``one_division``, when both roots are needed, one division w = 1/(a·q) serves both quotients (1/a = q·w, 1/q = a·w):
-for float32 inputs in float64 nothing overflows or underflows, and the few extra roundings are far below τ.
+``one_division`` (``plain``, both roots needed, d not declared unit): w = 1/(a·q) serves both quotients (1/a = q·w,
+1/q = a·w); for float32 inputs in float64 nothing overflows or underflows, and the few extra roundings are far
+below τ. (Tried in ``fast`` mode too, √Δ's correction sharing it: slower, its divisions are not its bottleneck.)
 
 ``plain`` and ``fast`` end with a per-lane verdict from an a-priori error bound (Shewchuk's idea): True when
 the rounded outputs are certainly within 1 ulp of the exact ones (or the line certainly misses); lanes that
@@ -28,9 +29,10 @@ class _Printer:
 
     def __init__(self, mode, one_division=False):
         self.mode, self.lines, self.count, self.values = mode, [], 0, {}
-        self.one_division = one_division and mode == "plain"
-        self.inverses = {}  # denominator → code for its reciprocal, when one division serves several
+        self.one_division = one_division
+        self.inverses = {}  # denominator → name of its reciprocal, when one division serves both roots
         self.conditions = {}  # a comparison's text → the name it was bound to
+        self.exact = set()  # (p, e) names of TwoProducts: p + e = x·y exactly, |e| ≤ ulp(p)/2
 
     def name(self, stem):
         self.count += 1
@@ -80,6 +82,8 @@ class _Printer:
         cross = [(scaled(x), yl[0])] if yl else []
         cross += [(scaled(xl[0]), y)] if xl else []
         if self.mode == "fast":
+            if len(cross) == 2 and (x, xl) == (y, yl):  # a square: x·xl + xl·x is 2x·xl, exactly
+                cross = [(scaled(f"2.0*{x}"), xl[0])]
             return out + [(f"{p}*{q}", False) for p, q in cross]
         out += [t for p, q in cross for t in self._two_prod(p, q)]
         return out + ([(scaled(f"{xl[0]}*{yl[0]}"), False)] if xl and yl else [])
@@ -87,6 +91,7 @@ class _Printer:
     def _two_prod(self, x, y):
         p, e = self.name("p"), self.name("e")
         self.emit(f"{p}, {e}", f"two_prod({x}, {y})")
+        self.exact.add((p, e))
         return [(p, True), (e, False)]
 
     def _two_sum(self, x, y, stem="s"):
@@ -103,10 +108,14 @@ class _Printer:
         if self.mode == "fast":
             big = [t for t, is_big in terms if is_big]
             small = [t for t, is_big in terms if not is_big]
+            if tuple(t for t, _ in terms) in self.exact:
+                return ("p", *(t for t, _ in terms))  # a TwoProduct's p + e: already a normalised pair
             s = big[0]
             for t in big[1:]:
-                s, e = self._two_sum(s, t)
+                s, e = self._two_sum(s, t, stem if len(terms) == 2 else "s")
                 small.append(e)
+            if len(terms) == 2 and len(big) == 2:
+                return ("p", s, e)  # x + y as TwoSum's s + e: already a normalised pair
             hi, lo = self.name(stem), self.name(f"{stem}_lo")
             self.emit(f"{hi}, {lo}", f"fast_two_sum({s}, {' + '.join(small) or '0.0'})")  # |lo| ≤ ulp(hi)/2 again
             return ("p", hi, lo)
@@ -151,13 +160,12 @@ class _Printer:
             return self.value(value, stem)  # q = 0 only where the bound fails: the precise pass decides it
         test = self.condition(condition)
         (x_num, x_den), (y_num, y_den) = sp.fraction(value), sp.fraction(other)
-        if x_den in self.inverses and y_den in self.inverses:
-            numerator = self.value(sp.Piecewise((x_num, condition), (y_num, True)))[1]
-            inverse = self.single(f"{stem}_inverse", f"({self.inverses[x_den]} if {test} else {self.inverses[y_den]})")
-            return self.single(stem, f"{numerator} * {inverse[1]}")
         if x_den != 1 or y_den != 1:  # one division of the chosen operands, not two divisions and a choice
-            return self._divide(self.value(sp.Piecewise((x_num, condition), (y_num, True))),
-                                self.value(sp.Piecewise((x_den, condition), (y_den, True))), stem)
+            numerator = self.value(sp.Piecewise((x_num, condition), (y_num, True)))
+            if x_den in self.inverses and y_den in self.inverses:  # plain, one_division: times the chosen reciprocal
+                inverse = self.single(f"{stem}_inverse", f"({self.inverses[x_den]} if {test} else {self.inverses[y_den]})")
+                return self.single(stem, f"{numerator[1]} * {inverse[1]}")
+            return self._divide(numerator, self.value(sp.Piecewise((x_den, condition), (y_den, True))), stem)
         if value.is_Number and other.is_Number:
             return ("sign", self.single(stem, f"({float(value)!r} if {test} else {float(other)!r})")[1])
         x, y = self.value(value), self.value(other)
@@ -241,10 +249,10 @@ def _program(printer, need, unit, given=()):
             printer.values[symbol] = printer.value(value.xreplace(fixed), str(symbol))
         if symbol == last:
             break
-    if printer.one_division and not unit and {"t_near", "t_far"} <= set(need):
-        a, q = printer.high(fm.a), printer.high(fm.q)  # 1/a = q·w and 1/q = a·w: one division, not two
+    if printer.one_division:  # 1/a = q·w and 1/q = a·w: one division, not two
+        a, q = printer.high(fm.a), printer.high(fm.q)
         w = printer.single("w", f"1.0 / ({a} * {q})")[1]
-        printer.inverses = {fm.a: f"{q} * {w}", fm.q: f"{a} * {w}"}
+        printer.inverses = {fm.a: printer.single("inverse", f"{q} * {w}")[1], fm.q: printer.single("inverse", f"{a} * {w}")[1]}
     outputs = []
     for n in need:
         if n == "hit":
@@ -256,8 +264,10 @@ def _program(printer, need, unit, given=()):
 
 def source(name, mode, need, unit, one_division=False):
     """def name(o1, …, r): robust's outputs for ``need`` in ``mode``, then the bound's verdict (precise: True);
-    ``one_division``: plain code shares 1/(a·q) between the roots (a win in a fused loop, not in NumPy)."""
-    printer = _Printer(mode, one_division)
+    ``one_division``: plain code's roots share one division when both are needed and d is not declared unit (a
+    win in a fused loop, not in NumPy)."""
+    both = {"t_near", "t_far"} <= set(need)
+    printer = _Printer(mode, one_division and mode == "plain" and both and not unit)
     printer.values = {s: ("s", str(s)) for s in fm.INPUTS}
     outputs = _program(printer, need, unit)
     if mode != "precise":

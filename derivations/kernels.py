@@ -139,29 +139,69 @@ def rows(o, d, c, r):
     return (*(np.ascontiguousarray(x).reshape(-1) for x in (o, d, c)), np.ascontiguousarray(r))
 
 
-def _loop_source(need, robust, contract):
+def _block_source(name, scalar, need, fastmath=""):
+    """A vectorised pass of ``scalar`` over views of flat rows: outputs and the bound's verdict per lane."""
+    return "\n".join([
+        f"@numba.njit(cache=True, error_model='numpy'{fastmath})",
+        f"def {name}(o, d, c, r, {', '.join(f'out{i}' for i in range(len(need)))}, verdict):",
+        "    prefer_512()",
+        "    for i in range(r.shape[0]):  # from 0 on views: indices known non-negative, so the loop vectorises",
+        f"        res = {scalar}({_loads()})",
+        *[f"        out{i}[i] = res[{i}]" for i in range(len(need))],
+        f"        verdict[i] = res[{len(need)}]",
+    ])
+
+
+def _loop_source(need, robust, float32):
     """The fused Numba loop over flat rows (``rows``), vectorised with 512-bit registers where the CPU has them
-    (simd.py): scalar code per row, results stored in place. robust: per
-    block of rows, a branch-free first pass (results and the bound's verdict per lane; FMA contraction allowed
-    when ``contract``), then the precise program on the block's lanes whose verdict is False."""
+    (simd.py): scalar code per row, results stored in place.
+
+    robust, per block of LANES rows: a branch-free first pass (results and the bound's verdict per lane; float32:
+    plain float64 with FMA contraction), then the flagged lanes gathered and passed to the next program, vectorised
+    too: float32's compensated float64 program (judged against float32's tolerance), then the precise program."""
     outs = ", ".join(f"out{i}" for i in range(len(need)))
-    allocs = ["    n = r.shape[0]"] + [f"    out{i} = np.empty(n, {'np.bool_' if n == 'hit' else 'T'})"
-                                       for i, n in enumerate(need)]
-    stores = [f"        out{i}[i] = res[{i}]" for i in range(len(need))]
+    kinds = ["np.bool_" if n == "hit" else "T" for n in need]
+    allocs = ["    n = r.shape[0]"] + [f"    out{i} = np.empty(n, {kind})" for i, kind in enumerate(kinds)]
     if not robust:
+        stores = [f"        out{i}[i] = res[{i}]" for i in range(len(need))]
         return "\n".join(["@numba.njit(cache=True, error_model='numpy')", "def loop(o, d, c, r):", "    prefer_512()", *allocs,
                           "    for i in range(n):", f"        res = scalar({_loads()})", *stores,
                           f"    return ({outs},)"])
-    fastmath = ", fastmath={'contract'}" if contract else ""
+    blocks = [_block_source("fast_block", "fast", need, ", fastmath={'contract'}" if float32 else "")]
+    tiers = ["second", "precise"] if float32 else ["precise"]  # precise's verdict is always True
+    blocks += [_block_source(f"{tier}_block", "precise_lane" if tier == "precise" else tier, need) for tier in tiers]
+    gathered = ", ".join(f"g{i}[:m]" for i in range(len(need)))
+    redo = [
+        "        m = 0",
+        "        for i in range(start, stop):",
+        "            if not verdict[i - start]:",
+        "                index[m] = i",
+        "                m += 1",
+    ]
+    for tier in tiers:  # the lanes still flagged, gathered so that the next program runs vectorised on them too
+        redo += [
+            "        for j in range(m):",
+            "            i = index[j]",
+            "            for k in range(3):",
+            "                go[3 * j + k], gd[3 * j + k], gc[3 * j + k] = o[3 * i + k], d[3 * i + k], c[3 * i + k]",
+            "            gr[j] = r[i]",
+            f"        {tier}_block(go[:3 * m], gd[:3 * m], gc[:3 * m], gr[:m], {gathered}, verdict[:m])",
+            "        kept = 0",
+            "        for j in range(m):",
+            "            i = index[j]",
+            "            if verdict[j]:",
+            *[f"                out{k}[i] = g{k}[j]" for k in range(len(need))],
+            "            else:",
+            "                index[kept] = i",
+            "                kept += 1",
+            "        m = kept",
+        ]
+    buffers = [f"    index = np.empty({LANES}, np.int64)",
+               f"    go, gd, gc, gr = np.empty(3 * {LANES}, T), np.empty(3 * {LANES}, T), np.empty(3 * {LANES}, T), "
+               f"np.empty({LANES}, T)",
+               *[f"    g{i} = np.empty({LANES}, {kind})" for i, kind in enumerate(kinds)]]
     return "\n".join([
-        f"@numba.njit(cache=True, error_model='numpy'{fastmath})",
-        f"def fast_block(o, d, c, r, {outs}, verdict):",
-        "    prefer_512()",
-        "    for i in range(r.shape[0]):  # from 0 on views: indices known non-negative, so the loop vectorises",
-        f"        res = fast({_loads()})",
-        *stores,
-        f"        verdict[i] = res[{len(need)}]",
-
+        *blocks,
         "",
         "",
         "@numba.njit(cache=True, error_model='numpy')",
@@ -177,6 +217,7 @@ def _loop_source(need, robust, contract):
         *allocs,
         f"    verdict = np.empty({LANES}, np.bool_)  # one block's verdicts: they stay in cache",
         "    words = verdict.view(np.uint64)",
+        *buffers,
         f"    for start in range(0, n, {LANES}):",
         f"        stop = min(start + {LANES}, n)",
         "        rows, flat = slice(start, stop), slice(3 * start, 3 * stop)",
@@ -188,11 +229,7 @@ def _loop_source(need, robust, contract):
         "            every &= words[w]",
         "        if every == np.uint64(0x0101010101010101):",
         "            continue",
-        "        for i in range(start, stop):",
-        "            if verdict[i - start]:",
-        "                continue",
-        f"            res = precise({_loads()})",
-        *["    " + line for line in stores],
+        *redo,
         f"    return ({outs},)",
     ])
 
@@ -344,13 +381,17 @@ def _numba_kernel(method, need, unit, dtype):
               "rare = numba.njit(cache=True, error_model='numpy')  # called, not inlined: compiled once", ""]
     if method == "robust":
         mode = "plain" if T == "float32" else "fast"
-        parts = ["@jit\n" + rc.source("fast", mode, need, unit, one_division=True), "@rare\n" + rc.source("precise", "precise", need, unit)]
+        parts = ["@jit\n" + rc.source("fast", mode, need, unit, one_division=True),
+                 "@jit\n" + rc.source("precise_lane", "precise", need, unit),  # inlined into its vectorised block
+                 "@rare\n" + rc.source("precise", "precise", need, unit)]  # called from the closest-hit loops
+        if T == "float32":  # the middle pass: compensated float64, judged against float32's tolerance
+            parts.append("@jit\n" + rc.source("second", "fast", need, unit, tolerance=rc.TOLERANCE["plain"]))
         if need == ("t_near", "t_far"):
             parts += ["@rare\n" + rc.sphere_source("sphere"), "@rare\n" + rc.hoisted_source("hoisted", mode, unit),
                       "@jit\n" + rc.hoisted_source("hoisted_near", mode, unit, ("t_near",))]
     else:
         parts = ["@jit\n" + _scalar_source("scalar", specialised(method, need, unit).values())]
-    loops = [_loop_source(need, method == "robust", contract=method == "robust" and T == "float32")]
+    loops = [_loop_source(need, method == "robust", float32=T == "float32")]
     if need == ("t_near", "t_far"):
         loops.append(_closest_source(method == "robust", unit))
     source = "\n".join(header) + "\n\n" + "\n\n\n".join(parts + loops) + "\n"

@@ -30,6 +30,7 @@ class _Printer:
     def __init__(self, mode, one_division=False):
         self.mode, self.lines, self.count, self.values = mode, [], 0, {}
         self.one_division = one_division
+        self.tolerance = TOLERANCE.get(mode)  # the verdict's τ (precise mode has no verdict)
         self.inverses = {}  # denominator → name of its reciprocal, when one division serves both roots
         self.conditions = {}  # a comparison's text → the name it was bound to
         self.exact = set()  # (p, e) names of TwoProducts: p + e = x·y exactly, |e| ≤ ulp(p)/2
@@ -208,7 +209,7 @@ def _bound(printer, need, hoisted):
     """
     h, a, C, disc = (printer.high(s) for s in (fm.half_b, fm.a, fm.C, fm.discriminant))
     f = [printer.high(s) for s in fm.f]
-    errors, tol = ERRORS[printer.mode], TOLERANCE[printer.mode]
+    errors, tol = ERRORS[printer.mode], printer.tolerance
     S_h = f"(abs({fm.d[0]}*{f[0]}) + abs({fm.d[1]}*{f[1]}) + abs({fm.d[2]}*{f[2]}))"
     if hoisted:
         M = f"(abs({h}) * {S_h} + {a} * (abs({C}) + {2.0**-40!r} * S_c))"
@@ -262,12 +263,13 @@ def _program(printer, need, unit, given=()):
     return outputs
 
 
-def source(name, mode, need, unit, one_division=False):
+def source(name, mode, need, unit, one_division=False, tolerance=None):
     """def name(o1, …, r): robust's outputs for ``need`` in ``mode``, then the bound's verdict (precise: True);
     ``one_division``: plain code's roots share one division when both are needed and d is not declared unit (a
-    win in a fused loop, not in NumPy)."""
+    win in a fused loop, not in NumPy). ``tolerance``: the verdict's τ, if not the mode's own (TOLERANCE)."""
     both = {"t_near", "t_far"} <= set(need)
     printer = _Printer(mode, one_division and mode == "plain" and both and not unit)
+    printer.tolerance = tolerance or printer.tolerance
     printer.values = {s: ("s", str(s)) for s in fm.INPUTS}
     outputs = _program(printer, need, unit)
     if mode != "precise":

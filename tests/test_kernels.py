@@ -112,10 +112,12 @@ def test_robust_secondary_rays_within_2_ulp_of_exact(backend, dtype):
 
 
 @pytest.mark.parametrize("backend", kernels.BACKENDS)
-def test_flagged_lanes_are_recomputed_and_the_rest_kept(backend):
-    sample = stress.generate("secondary", 2 * kernels.LANES + 77, np.float64, seed=12)  # full blocks and a short one
+@pytest.mark.parametrize("dtype", ["float32", "float64"])
+def test_flagged_lanes_are_recomputed_and_the_rest_kept(backend, dtype):
+    # float32's flagged lanes go through two more programs (compensated, then precise), float64's through one.
+    sample = stress.generate("secondary", 2 * kernels.LANES + 77, np.dtype(dtype), seed=12)  # full blocks, a short one
     exact = exact_roots(*sample)
-    k = kernels.kernel("robust", backend, "float64")
+    k = kernels.kernel("robust", backend, dtype)
     fast_near, fast_far, verdict = k.first_pass(*sample)
     near, far = k(*sample)
     fast_wrong = np.fmax(*exact.ulp_error(fast_near, fast_far)) > 2
@@ -129,3 +131,16 @@ def test_robust_bound_flags_few_ordinary_lanes(dtype):
     # The fast pass must stay the common case, or the two-pass design buys nothing.
     *_, verdict = kernels.kernel("robust", "numba", dtype).first_pass(*stress.generate("ordinary", 2000, np.dtype(dtype)))
     assert verdict.mean() > 0.95
+
+
+@pytest.mark.parametrize("backend", kernels.BACKENDS)
+@pytest.mark.parametrize("dtype", ["float32", "float64"])
+def test_exact_tangents_pass_every_program_down_to_the_precise_one(backend, dtype):
+    # Δ = 0 exactly: no error bound can certify its sign, so only the last program decides these lanes.
+    n = 2 * kernels.LANES + 5
+    rng = np.random.default_rng(3)
+    o = np.column_stack([-rng.integers(2, 50, n), np.ones(n), np.zeros(n)]).astype(dtype)  # the line y = 1 ...
+    d = np.tile(np.array([1.0, 0.0, 0.0], dtype), (n, 1))
+    c, r = np.zeros((n, 3), dtype), np.ones(n, dtype)  # ... touches the unit sphere at (0, 1, 0)
+    t_near, t_far = kernels.kernel("robust", backend, dtype)(o, d, c, r)
+    assert np.array_equal(t_near, -o[:, 0]) and np.array_equal(t_far, -o[:, 0])

@@ -217,7 +217,7 @@ def _bound(printer, need, hoisted):
         h_ok = f"{S_h} <= {tol / 4 / errors['h']!r} * abs({printer.high(fm.q)})" if need != ("hit",) else ""
     else:  # S_h ≤ ‖d‖‖f‖ (Cauchy–Schwarz), so |b'| S_h ≤ (b'² + a‖f‖²)/2 and M ≤ b'² + 2a S_c: no absolute values
         ff = printer.high(fm.ff)
-        S_c = f"({ff} + {printer.high(fm.rr)})"
+        S_c = printer.single("S_c", f"{ff} + {printer.high(fm.rr)}")[1]
         M = f"({h} * {h} + 2.0 * {a} * {S_c})"
         c_ok = f"{S_c} <= {tol / 2 / errors['c']!r} * abs({C})"
         if need != ("hit",):

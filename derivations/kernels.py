@@ -427,11 +427,12 @@ def _numpy_kernel(method, need, unit, dtype):
     kinds = [np.bool_ if n == "hit" else dtype for n in need]
 
     def first_pass(o, d, c, r):
-        """The fast program on blocks of rows (temporaries stay in cache): outputs and the bound's verdict."""
+        """The fast program on blocks of rows (temporaries stay in cache): outputs and the bound's verdict. A
+        block is widened as three (B, 3) arrays, not ten columns: fewer, faster conversions."""
         results = [np.empty(len(r), kind) for kind in (*kinds, np.bool_)]
         for start in range(0, len(r), BLOCK):
             block = slice(start, start + BLOCK)
-            wide = [np.asarray(x[block], np.float64) for x in (*o.T, *d.T, *c.T, r)]
+            wide = [*(x for v in (o, d, c) for x in np.asarray(v[block], np.float64).T), np.asarray(r[block], np.float64)]
             for out, value in zip(results, fast(*wide)):
                 out[block] = value
         return tuple(results)

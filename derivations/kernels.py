@@ -32,6 +32,8 @@ BACKENDS = ("numpy", "numba")
 ARGS = fm.INPUTS
 BLOCK = 8192  # rows per NumPy block: the temporaries of one block stay in cache
 LANES = 2048  # rows per block of a Numba first pass: its verdicts stay in L1, the scan of them is short
+SWEEP = 256  # camera rays per block of the closest-hit sweep: its per-ray state stays in L1
+SWEEP_FROM = 2  # spheres from which a closest-t query sweeps (hit-only queries stop at a first hit instead)
 CACHE = Path(os.environ.get("DERIVATIONS_CACHE", Path.home() / ".cache" / "derivations"))
 
 
@@ -248,24 +250,30 @@ def _closest_source(robust, unit):
     sphere = "W(o[0, 0]), W(o[0, 1]), W(o[0, 2]), W(centers[j, 0]), W(centers[j, 1]), W(centers[j, 2]), W(radii[j])"
     hoisted = "hoisted(dx, dy, dz, F[j, 0], F[j, 1], F[j, 2], F[j, 3], F[j, 4], F[j, 5], F[j, 6], F[j, 7], F[j, 8])"
 
-    def ray_loop(shared):
+    def pair(shared):
+        """The lines that load one sphere's quantities, and those that compute its roots (res), per ray."""
         if shared:
-            quantities = ["            fx, fy, fz, C, K, E = F[j, 0], F[j, 2], F[j, 4], F[j, 10], F[j, 9], F[j, 11]",
-                          "            C_margin = W(0.0)" if robust else "            C_margin = K"]
+            quantities = ["fx, fy, fz, C, K, E = F[j, 0], F[j, 2], F[j, 4], F[j, 10], F[j, 9], F[j, 11]",
+                          "C_margin = W(0.0)" if robust else "C_margin = K"]
             near = hoisted.replace("hoisted(", "hoisted_near(")
-            roots = ([f"            near = {near}",  # the near root alone: one division, no far root
-                      "            res = (near[0], near[0], near[1])",
-                      "            if not (near[1] and near[0] >= lo):",
-                      f"                res = {hoisted}"] if robust else [f"            res = scalar({full})"])
+            roots = ([f"near = {near}",  # the near root alone: one division, no far root
+                      "res = (near[0], near[0], near[1])",
+                      "if not (near[1] and near[0] >= lo):",
+                      f"    res = {hoisted}"] if robust else [f"res = scalar({full})"])
         else:
-            quantities = ["            fx, fy, fz = W(o[k, 0]) - W(centers[j, 0]), W(o[k, 1]) - W(centers[j, 1]), "
+            quantities = ["fx, fy, fz = W(o[k, 0]) - W(centers[j, 0]), W(o[k, 1]) - W(centers[j, 1]), "
                           "W(o[k, 2]) - W(centers[j, 2])",
-                          "            ff, rr = fx * fx + fy * fy + fz * fz, W(radii[j]) * W(radii[j])",
-                          "            C, K = ff - rr, W(2.0**-39) * (ff + rr)",
-                          "            E, C_margin = W(2.0**-45) * math.sqrt(ff + rr), K"]
-            roots = [f"            res = {'fast' if robust else 'scalar'}({full})"]
+                          "ff, rr = fx * fx + fy * fy + fz * fz, W(radii[j]) * W(radii[j])",
+                          "C, K = ff - rr, W(2.0**-39) * (ff + rr)",
+                          "E, C_margin = W(2.0**-45) * math.sqrt(ff + rr), K"]
+            roots = [f"res = {'fast' if robust else 'scalar'}({full})"]
         if robust:
-            roots += ["            if not res[2]:", f"                res = precise({full})"]
+            roots += ["if not res[2]:", f"    res = precise({full})"]
+        return quantities, roots
+
+    def ray_loop(shared):
+        """Ray by ray, sphere by sphere, rejection tests first (a hit-only query stops at the first hit)."""
+        quantities, roots = pair(shared)
         return [
             "        for i in range(n):",
             "            if decided[i]:",
@@ -276,7 +284,7 @@ def _closest_source(robust, unit):
             "            best, chosen = hi, -1",
             "            norm_d = math.sqrt(a) if hit_only else W(0.0)",
             "            for j in range(m):",
-            *["    " + q for q in quantities],
+            *["                " + q for q in quantities],
             "                h = dx * fx + dy * fy + dz * fz",
             "                disc = h * h - a * C",
             "                margin = a * K" if robust else "                margin = W(0.0)",
@@ -291,7 +299,7 @@ def _closest_source(robust, unit):
             "                if hit_only and ranged and disc > margin and (C < -C_margin or h < -norm_d * E):",
             "                    chosen = j  # t_far > 0 certainly: the origin is inside, or the ray heads to the centre",
             "                    break",
-            *["    " + line for line in roots],
+            *["                " + line for line in roots],
             "                t = res[0] if res[0] >= lo else res[1]",
             "                if t >= lo and t <= best and (chosen < 0 or t < best):",
             "                    best, chosen = t, j",
@@ -300,6 +308,60 @@ def _closest_source(robust, unit):
             "            index[i] = chosen",
             "            if chosen >= 0 and not hit_only:",
             "                best_t[i] = best",
+        ]
+
+    def swept():
+        """Shared origin, SWEEP rays at a time: sphere by sphere, ray_loop's rejection tests for every ray of the
+        block in one branch-free (vectorised) pass; only the rays they keep go through the roots, one by one. The
+        same tests, roots and order as ray by ray, so the same answers."""
+        quantities, roots = pair(True)
+        lane = "                    "
+        return [
+            f"        DX, DY, DZ, A, NORM, BEST = [np.empty({SWEEP}, W) for _ in range(6)]",
+            f"        CHOSEN, OPEN, KEEP = np.empty({SWEEP}, np.int64), np.empty({SWEEP}, np.bool_), "
+            f"np.empty({SWEEP}, np.bool_)",
+            "        k = 0",
+            f"        for start in range(0, n, {SWEEP}):",
+            f"            rays = min({SWEEP}, n - start)",
+            "            for i in range(rays):",
+            "                dx, dy, dz = W(d[start + i, 0]), W(d[start + i, 1]), W(d[start + i, 2])",
+            "                DX[i], DY[i], DZ[i] = dx, dy, dz",
+            "                A[i] = W(1.0)" if unit else "                A[i] = dx * dx + dy * dy + dz * dz",
+            "                NORM[i] = math.sqrt(A[i]) if hit_only else W(0.0)",
+            "                BEST[i], CHOSEN[i], OPEN[i] = hi, -1, not decided[start + i]",
+            "            for j in range(m):",
+            *["                " + q for q in quantities],
+            "                anyone = False",
+            "                for i in range(rays):  # branch-free: vectorised across the block's rays",
+            "                    h = DX[i] * fx + DY[i] * fy + DZ[i] * fz",
+            "                    disc = h * h - A[i] * C",
+            "                    margin = A[i] * K" if robust else "                    margin = W(0.0)",
+            "                    g, e = -h - A[i] * BEST[i], A[i] * lo + h",
+            "                    keep = OPEN[i] & ~(disc < -margin) & ~((g > 0) & (g * g > disc + margin)) & "
+            "~((e > 0) & (e * e > disc + margin))",
+            "                    KEEP[i] = keep",
+            "                    anyone |= keep",
+            "                if not anyone:",
+            "                    continue",
+            "                for i in range(rays):",
+            "                    if not KEEP[i]:",
+            "                        continue",
+            "                    dx, dy, dz, a, norm_d, best = DX[i], DY[i], DZ[i], A[i], NORM[i], BEST[i]",
+            "                    h = dx * fx + dy * fy + dz * fz",
+            "                    disc = h * h - a * C",
+            "                    margin = a * K" if robust else "                    margin = W(0.0)",
+            "                    if hit_only and ranged and disc > margin and (C < -C_margin or h < -norm_d * E):",
+            "                        CHOSEN[i], OPEN[i] = j, False  # t_far > 0 certainly",
+            "                        continue",
+            *[lane + line for line in roots],
+            "                    t = res[0] if res[0] >= lo else res[1]",
+            "                    if t >= lo and t <= best and (CHOSEN[i] < 0 or t < best):",
+            "                        BEST[i], CHOSEN[i], OPEN[i] = t, j, not hit_only",
+            "            for i in range(rays):",
+            "                if not decided[start + i]:",
+            "                    index[start + i] = CHOSEN[i]",
+            "                    if CHOSEN[i] >= 0 and not hit_only:",
+            "                        best_t[start + i] = BEST[i]",
         ]
 
     plain = ["            for q in range(3):", "                F[j, 2 * q] = W(o[0, q]) - W(centers[j, q])",
@@ -335,6 +397,7 @@ def _closest_source(robust, unit):
     return "\n".join([
         "@numba.njit(cache=True, error_model='numpy')",
         "def closest(o, d, centers, radii, t_min, t_max, hit_only):",
+        "    prefer_512()",
         "    n, m = d.shape[0], centers.shape[0]",
         "    best_t = np.full(n, np.inf, T)",
         "    index = np.full(n, -1, np.int64)",
@@ -344,7 +407,10 @@ def _closest_source(robust, unit):
         "    if o.shape[0] == 1:",
         *prepare,
         *signs,
-        *ray_loop(True),
+        f"        if hit_only or m < {SWEEP_FROM}:",
+        *["    " + line for line in ray_loop(True)],
+        "        else:",
+        *["    " + line for line in swept()],
         "    else:",
         *ray_loop(False),
         "    return best_t, index",

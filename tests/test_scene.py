@@ -110,3 +110,7 @@ def test_hit_only_agrees_with_the_t_query_from_surfaces_and_inside(dtype, t_rang
         t_query = scene.intersect(origin, directions, need=("t", "index"), t_min=t_range[0], t_max=t_range[1])
         hit = scene.intersect(origin, directions, need=("hit",), t_min=t_range[0], t_max=t_range[1]).hit
         assert np.array_equal(hit, t_query.index >= 0)
+        rays = scene.intersect(np.tile(origin, (len(directions), 1)), directions, need=("t", "index"),
+                               t_min=t_range[0], t_max=t_range[1])  # ray by ray, against the shared origin's sweep
+        assert np.array_equal(rays.index, t_query.index)
+        np.testing.assert_allclose(rays.t, t_query.t, rtol=4 * np.finfo(dtype).eps)

@@ -4,11 +4,13 @@
 (N, 3), (N, 3), (N, 3), (N,) (any strides) that returns the needed outputs. Specialisations: ``need`` picks
 outputs among hit (the sign of the discriminant: no square root), t_near and t_far (closest hit: no far root);
 ``unit=True`` declares ‖d‖ = 1 (a = d·d becomes 1). Numba kernels are one fused loop around straight-line
-scalar code printed from the cse'd expressions; the source is written to an on-disk cache and compiled with
-Numba's cache, once per specialisation and process. ``robust`` (robust_code.py) runs in two passes: a
-branch-free, vectorised first pass (float64 for float32 inputs; compensated pairs for float64) that also returns a
-per-lane verdict from an a-priori error bound, then the precise program (exact f, c as one exact sum) on the lanes
-whose verdict is False.
+scalar code printed from the cse'd expressions, over flat rows (``rows``) so that LLVM vectorises it, with
+512-bit registers where the CPU has them (simd.py); the source is written to an on-disk cache and compiled
+with Numba's cache, once per specialisation and process. ``robust`` (robust_code.py) runs a branch-free,
+vectorised first pass (float64 for float32 inputs; compensated pairs for float64) that also returns a per-lane
+verdict from an a-priori error bound; the flagged lanes are gathered and passed on to the next program (float32:
+compensated float64, then precise; float64: precise, with exact f and c as one exact sum). The closest-hit loop
+is closest_code.py's.
 """
 
 import ast
@@ -24,6 +26,7 @@ import numpy as np
 import sympy as sp
 from sympy.printing.pycode import PythonCodePrinter
 
+from . import closest_code
 from . import formulations as fm
 from . import robust_code as rc
 
@@ -32,8 +35,6 @@ BACKENDS = ("numpy", "numba")
 ARGS = fm.INPUTS
 BLOCK = 8192  # rows per NumPy block: the temporaries of one block stay in cache
 LANES = 2048  # rows per block of a Numba first pass: its verdicts stay in L1, the scan of them is short
-SWEEP = 256  # camera rays per block of the closest-hit sweep: its per-ray state stays in L1
-SWEEP_FROM = 2  # spheres from which a closest-t query sweeps (hit-only queries stop at a first hit instead)
 CACHE = Path(os.environ.get("DERIVATIONS_CACHE", Path.home() / ".cache" / "derivations"))
 
 
@@ -236,187 +237,6 @@ def _loop_source(need, robust, float32):
     ])
 
 
-def _closest_source(robust, unit):
-    """Closest hit over spheres, a loop for shared origins (camera rays) and one for an origin per ray.
-
-    Shared: f = o − c exact and c = ‖f‖² − r² precise, once per sphere (robust's sphere program). A sphere costs
-    no square root when it certainly misses, its near root certainly lies beyond the best t so far, or its far
-    root certainly lies before t_min: tests on Δ with a margin a·2⁻³⁹(‖f‖² + r²) ≥ its error. A hit-only query
-    stops at the first sphere whose root in [t_min, t_max] is confirmed; over [0, ∞) from a shared origin it is
-    first decided by signs in a branch-free pass (index is then some sphere hit), the exact loop taking the rest.
-    """
-    full = ("W(o[k, 0]), W(o[k, 1]), W(o[k, 2]), dx, dy, dz, W(centers[j, 0]), W(centers[j, 1]), "
-            "W(centers[j, 2]), W(radii[j])")
-    sphere = "W(o[0, 0]), W(o[0, 1]), W(o[0, 2]), W(centers[j, 0]), W(centers[j, 1]), W(centers[j, 2]), W(radii[j])"
-    hoisted = "hoisted(dx, dy, dz, F[j, 0], F[j, 1], F[j, 2], F[j, 3], F[j, 4], F[j, 5], F[j, 6], F[j, 7], F[j, 8])"
-
-    def pair(shared):
-        """The lines that load one sphere's quantities, and those that compute its roots (res), per ray."""
-        if shared:
-            quantities = ["fx, fy, fz, C, K, E = F[j, 0], F[j, 2], F[j, 4], F[j, 10], F[j, 9], F[j, 11]",
-                          "C_margin = W(0.0)" if robust else "C_margin = K"]
-            near = hoisted.replace("hoisted(", "hoisted_near(")
-            roots = ([f"near = {near}",  # the near root alone: one division, no far root
-                      "res = (near[0], near[0], near[1])",
-                      "if not (near[1] and near[0] >= lo):",
-                      f"    res = {hoisted}"] if robust else [f"res = scalar({full})"])
-        else:
-            quantities = ["fx, fy, fz = W(o[k, 0]) - W(centers[j, 0]), W(o[k, 1]) - W(centers[j, 1]), "
-                          "W(o[k, 2]) - W(centers[j, 2])",
-                          "ff, rr = fx * fx + fy * fy + fz * fz, W(radii[j]) * W(radii[j])",
-                          "C, K = ff - rr, W(2.0**-39) * (ff + rr)",
-                          "E, C_margin = W(2.0**-45) * math.sqrt(ff + rr), K"]
-            roots = [f"res = {'fast' if robust else 'scalar'}({full})"]
-        if robust:
-            roots += ["if not res[2]:", f"    res = precise({full})"]
-        return quantities, roots
-
-    def ray_loop(shared):
-        """Ray by ray, sphere by sphere, rejection tests first (a hit-only query stops at the first hit)."""
-        quantities, roots = pair(shared)
-        return [
-            "        for i in range(n):",
-            "            if decided[i]:",
-            "                continue",
-            "            k = 0" if shared else "            k = i",
-            "            dx, dy, dz = W(d[i, 0]), W(d[i, 1]), W(d[i, 2])",
-            "            a = W(1.0)" if unit else "            a = dx * dx + dy * dy + dz * dz",
-            "            best, chosen = hi, -1",
-            "            norm_d = math.sqrt(a) if hit_only else W(0.0)",
-            "            for j in range(m):",
-            *["                " + q for q in quantities],
-            "                h = dx * fx + dy * fy + dz * fz",
-            "                disc = h * h - a * C",
-            "                margin = a * K" if robust else "                margin = W(0.0)",
-            "                if disc < -margin:",
-            "                    continue",
-            "                g = -h - a * best",
-            "                if g > 0 and g * g > disc + margin:",
-            "                    continue",
-            "                g = a * lo + h",
-            "                if g > 0 and g * g > disc + margin:",
-            "                    continue",
-            "                if hit_only and ranged and disc > margin and (C < -C_margin or h < -norm_d * E):",
-            "                    chosen = j  # t_far > 0 certainly: the origin is inside, or the ray heads to the centre",
-            "                    break",
-            *["                " + line for line in roots],
-            "                t = res[0] if res[0] >= lo else res[1]",
-            "                if t >= lo and t <= best and (chosen < 0 or t < best):",
-            "                    best, chosen = t, j",
-            "                    if hit_only:",
-            "                        break",
-            "            index[i] = chosen",
-            "            if chosen >= 0 and not hit_only:",
-            "                best_t[i] = best",
-        ]
-
-    def swept():
-        """Shared origin, SWEEP rays at a time: sphere by sphere, ray_loop's rejection tests for every ray of the
-        block in one branch-free (vectorised) pass; only the rays they keep go through the roots, one by one. The
-        same tests, roots and order as ray by ray, so the same answers."""
-        quantities, roots = pair(True)
-        lane = "                    "
-        return [
-            f"        DX, DY, DZ, A, NORM, BEST = [np.empty({SWEEP}, W) for _ in range(6)]",
-            f"        CHOSEN, OPEN, KEEP = np.empty({SWEEP}, np.int64), np.empty({SWEEP}, np.bool_), "
-            f"np.empty({SWEEP}, np.bool_)",
-            "        k = 0",
-            f"        for start in range(0, n, {SWEEP}):",
-            f"            rays = min({SWEEP}, n - start)",
-            "            for i in range(rays):",
-            "                dx, dy, dz = W(d[start + i, 0]), W(d[start + i, 1]), W(d[start + i, 2])",
-            "                DX[i], DY[i], DZ[i] = dx, dy, dz",
-            "                A[i] = W(1.0)" if unit else "                A[i] = dx * dx + dy * dy + dz * dz",
-            "                NORM[i] = math.sqrt(A[i]) if hit_only else W(0.0)",
-            "                BEST[i], CHOSEN[i], OPEN[i] = hi, -1, not decided[start + i]",
-            "            for j in range(m):",
-            *["                " + q for q in quantities],
-            "                anyone = False",
-            "                for i in range(rays):  # branch-free: vectorised across the block's rays",
-            "                    h = DX[i] * fx + DY[i] * fy + DZ[i] * fz",
-            "                    disc = h * h - A[i] * C",
-            "                    margin = A[i] * K" if robust else "                    margin = W(0.0)",
-            "                    g, e = -h - A[i] * BEST[i], A[i] * lo + h",
-            "                    keep = OPEN[i] & ~(disc < -margin) & ~((g > 0) & (g * g > disc + margin)) & "
-            "~((e > 0) & (e * e > disc + margin))",
-            "                    KEEP[i] = keep",
-            "                    anyone |= keep",
-            "                if not anyone:",
-            "                    continue",
-            "                for i in range(rays):",
-            "                    if not KEEP[i]:",
-            "                        continue",
-            "                    dx, dy, dz, a, norm_d, best = DX[i], DY[i], DZ[i], A[i], NORM[i], BEST[i]",
-            "                    h = dx * fx + dy * fy + dz * fz",
-            "                    disc = h * h - a * C",
-            "                    margin = a * K" if robust else "                    margin = W(0.0)",
-            "                    if hit_only and ranged and disc > margin and (C < -C_margin or h < -norm_d * E):",
-            "                        CHOSEN[i], OPEN[i] = j, False  # t_far > 0 certainly",
-            "                        continue",
-            *[lane + line for line in roots],
-            "                    t = res[0] if res[0] >= lo else res[1]",
-            "                    if t >= lo and t <= best and (CHOSEN[i] < 0 or t < best):",
-            "                        BEST[i], CHOSEN[i], OPEN[i] = t, j, not hit_only",
-            "            for i in range(rays):",
-            "                if not decided[start + i]:",
-            "                    index[start + i] = CHOSEN[i]",
-            "                    if CHOSEN[i] >= 0 and not hit_only:",
-            "                        best_t[start + i] = BEST[i]",
-        ]
-
-    plain = ["            for q in range(3):", "                F[j, 2 * q] = W(o[0, q]) - W(centers[j, q])",
-             "                F[j, 2 * q + 1] = W(0.0)",
-             "            F[j, 7] = W(0.0)",
-             "            ff, rr = F[j, 0] * F[j, 0] + F[j, 2] * F[j, 2] + F[j, 4] * F[j, 4], W(radii[j]) * W(radii[j])",
-             "            F[j, 6], F[j, 8] = ff - rr, ff + rr"]
-    prepare = ["        F = np.empty((m, 12), W)", "        for j in range(m):",
-               *([f"            F[j, :9] = sphere({sphere})"] if robust else plain),
-               "            F[j, 9] = W(2.0**-39) * F[j, 8]",
-               "            F[j, 10] = F[j, 6] + F[j, 7]",
-               "            F[j, 11] = W(2.0**-45) * math.sqrt(F[j, 8])"]
-    signs = [  # hit-only over [0, ∞) from a shared origin: a branch-free pass over the spheres (SIMD across them)
-        "        if hit_only and ranged and m >= 8:  # SIMD across spheres pays from about 8 of them",
-        "            Fx, Fy, Fz, FC, FK, FE = F[:, 0].copy(), F[:, 2].copy(), F[:, 4].copy(), F[:, 10].copy(), "
-        "F[:, 9].copy(), F[:, 11].copy()",
-        f"            FCm = {'np.zeros(m, W)' if robust else '-FK'}  # robust's c is exact: its sign is certain",
-        "            for i in range(n):",
-        "                dx, dy, dz = W(d[i, 0]), W(d[i, 1]), W(d[i, 2])",
-        "                a = W(1.0)" if unit else "                a = dx * dx + dy * dy + dz * dz",
-        "                norm_d = math.sqrt(a)",
-        "                found, maybe = 0, False",
-        "                for j in range(m):",
-        "                    h = dx * Fx[j] + dy * Fy[j] + dz * Fz[j]",
-        "                    disc = h * h - a * FC[j]",
-        "                    margin = a * FK[j]",
-        "                    sure = (disc > margin) & ((FC[j] < FCm[j]) | (h < -norm_d * FE[j]))",
-        "                    found = max(found, (j + 1) * sure)  # t_far > 0: origin inside, or heading to the centre",
-        "                    maybe = maybe | ((disc >= -margin) & ((h <= 0) | (h * h <= disc + margin)))",
-        "                index[i] = found - 1",
-        "                decided[i] = found > 0 or not maybe  # the rest: the exact loop below",
-    ]
-    return "\n".join([
-        "@numba.njit(cache=True, error_model='numpy')",
-        "def closest(o, d, centers, radii, t_min, t_max, hit_only):",
-        "    prefer_512()",
-        "    n, m = d.shape[0], centers.shape[0]",
-        "    best_t = np.full(n, np.inf, T)",
-        "    index = np.full(n, -1, np.int64)",
-        "    lo, hi = W(t_min), W(t_max)",
-        "    ranged = lo == 0 and hi == np.inf  # hit-only then needs no root: t_far > 0 is decided by signs",
-        "    decided = np.zeros(n, np.bool_)",
-        "    if o.shape[0] == 1:",
-        *prepare,
-        *signs,
-        f"        if hit_only or m < {SWEEP_FROM}:",
-        *["    " + line for line in ray_loop(True)],
-        "        else:",
-        *["    " + line for line in swept()],
-        "    else:",
-        *ray_loop(False),
-        "    return best_t, index",
-    ])
-
-
 def _module(source):
     """Import generated source from the on-disk cache (a file per source text, so Numba can cache it)."""
     digest = hashlib.sha256(source.encode()).hexdigest()[:16]
@@ -459,7 +279,7 @@ def _numba_kernel(method, need, unit, dtype):
         parts = ["@jit\n" + _scalar_source("scalar", specialised(method, need, unit).values())]
     loops = [_loop_source(need, method == "robust", float32=T == "float32")]
     if need == ("t_near", "t_far"):
-        loops.append(_closest_source(method == "robust", unit))
+        loops.append(closest_code.source(method == "robust", unit))
     source = "\n".join(header) + "\n\n" + "\n\n\n".join(parts + loops) + "\n"
     return source, _module(source)
 

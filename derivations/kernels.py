@@ -267,11 +267,11 @@ def _numba_kernel(method, need, unit, dtype):
               "rare = numba.njit(cache=True, error_model='numpy')  # called, not inlined: compiled once", ""]
     if method == "robust":
         mode = "plain" if T == "float32" else "fast"
-        parts = ["@jit\n" + rc.source("fast", mode, need, unit, one_division=True),
-                 "@jit\n" + rc.source("precise_lane", "precise", need, unit),  # inlined into its vectorised block
-                 "@rare\n" + rc.source("precise", "precise", need, unit)]  # called from the closest-hit loops
+        parts = ["@jit\n" + rc.source("fast", mode, need, unit, fused=True),
+                 "@jit\n" + rc.source("precise_lane", "precise", need, unit, fused=True),  # inlined into its vectorised block
+                 "@rare\n" + rc.source("precise", "precise", need, unit, fused=True)]  # called from the closest-hit loops
         if T == "float32":  # the middle pass: compensated float64, judged against float32's tolerance
-            parts.append("@jit\n" + rc.source("second", "fast", need, unit, tolerance=rc.TOLERANCE["plain"]))
+            parts.append("@jit\n" + rc.source("second", "fast", need, unit, fused=True, tolerance=rc.TOLERANCE["plain"]))
         if need == ("t_near", "t_far"):
             parts += ["@rare\n" + rc.sphere_source("sphere"), "@rare\n" + rc.hoisted_source("hoisted", mode, unit),
                       "@jit\n" + rc.hoisted_source("hoisted_near", mode, unit, ("t_near",))]

@@ -6,13 +6,15 @@ Rump and Oishi's Dot2), for float64 inputs. ``precise``: every product split int
 the terms summed by distillation (two VecSum passes, then Sum2: Ogita–Rump–Oishi's SumK, K = 3), so f = o − c
 is exact and c = ‖f‖² − r² is right even when the origin lies on the surface.
 
-``one_division`` (``plain``, both roots needed, d not declared unit): w = 1/(a·q) serves both quotients (1/a = q·w,
-1/q = a·w); for float32 inputs in float64 nothing overflows or underflows, and the few extra roundings are far
-below τ. (Tried in ``fast`` mode too, √Δ's correction sharing it: slower, its divisions are not its bottleneck.)
+``fused`` code is for a fused Numba loop, where a division costs more than a choice: a root is one division of
+the chosen operands, and in ``plain`` (both roots needed, d not declared unit) w = 1/(a·q) serves both (1/a =
+q·w, 1/q = a·w; for float32 inputs in float64 nothing overflows or underflows, and the few extra roundings are
+far below τ; tried in ``fast`` mode too, √Δ's correction sharing it: slower). Otherwise the code is for NumPy,
+where every operation is a pass over an array: ``plain`` divides each quotient once, then chooses.
 
 ``plain`` and ``fast`` end with a per-lane verdict from an a-priori error bound (Shewchuk's idea): True when
 the rounded outputs are certainly within 1 ulp of the exact ones (or the line certainly misses); lanes that
-are not get the ``precise`` program in a second pass. The code calls two_sum, fast_two_sum, two_prod,
+are not go on to a more precise program (kernels.py: float32's ``fast`` with τ of float32, then ``precise``). The code calls two_sum, fast_two_sum, two_prod,
 math.sqrt and abs, which eft_numba.py (FMA) and eft.py (NumPy, Dekker) provide.
 """
 
@@ -27,9 +29,9 @@ TOLERANCE = {"plain": 2.0**-25, "fast": 2.0**-56}  # relative error allowed befo
 class _Printer:
     """Prints assignments one by one; a value is ("s", name), ("p", hi, lo) or ("sign", name)."""
 
-    def __init__(self, mode, one_division=False):
+    def __init__(self, mode, fused=False):
         self.mode, self.lines, self.count, self.values = mode, [], 0, {}
-        self.one_division = one_division
+        self.fused = fused
         self.tolerance = TOLERANCE.get(mode)  # the verdict's τ (precise mode has no verdict)
         self.inverses = {}  # denominator → name of its reciprocal, when one division serves both roots
         self.conditions = {}  # a comparison's text → the name it was bound to
@@ -161,9 +163,14 @@ class _Printer:
             return self.value(value, stem)  # q = 0 only where the bound fails: the precise pass decides it
         test = self.condition(condition)
         (x_num, x_den), (y_num, y_den) = sp.fraction(value), sp.fraction(other)
+        if (x_den != 1 or y_den != 1) and self.mode == "plain" and not self.fused:  # NumPy: each quotient once
+            for quotient in (value, other):
+                if quotient not in self.values:
+                    self.values[quotient] = self.value(quotient)
+            return self.single(stem, f"({self.values[value][1]} if {test} else {self.values[other][1]})")
         if x_den != 1 or y_den != 1:  # one division of the chosen operands, not two divisions and a choice
             numerator = self.value(sp.Piecewise((x_num, condition), (y_num, True)))
-            if x_den in self.inverses and y_den in self.inverses:  # plain, one_division: times the chosen reciprocal
+            if x_den in self.inverses and y_den in self.inverses:  # plain, fused: times the chosen reciprocal
                 inverse = self.single(f"{stem}_inverse", f"({self.inverses[x_den]} if {test} else {self.inverses[y_den]})")
                 return self.single(stem, f"{numerator[1]} * {inverse[1]}")
             return self._divide(numerator, self.value(sp.Piecewise((x_den, condition), (y_den, True))), stem)
@@ -250,7 +257,8 @@ def _program(printer, need, unit, given=()):
             printer.values[symbol] = printer.value(value.xreplace(fixed), str(symbol))
         if symbol == last:
             break
-    if printer.one_division:  # 1/a = q·w and 1/q = a·w: one division, not two
+    if printer.fused and printer.mode == "plain" and not unit and {"t_near", "t_far"} <= set(need):
+        # 1/a = q·w and 1/q = a·w: one division, not two
         a, q = printer.high(fm.a), printer.high(fm.q)
         w = printer.single("w", f"1.0 / ({a} * {q})")[1]
         printer.inverses = {fm.a: printer.single("inverse", f"{q} * {w}")[1], fm.q: printer.single("inverse", f"{a} * {w}")[1]}
@@ -263,12 +271,11 @@ def _program(printer, need, unit, given=()):
     return outputs
 
 
-def source(name, mode, need, unit, one_division=False, tolerance=None):
+def source(name, mode, need, unit, fused=False, tolerance=None):
     """def name(o1, …, r): robust's outputs for ``need`` in ``mode``, then the bound's verdict (precise: True);
-    ``one_division``: plain code's roots share one division when both are needed and d is not declared unit (a
-    win in a fused loop, not in NumPy). ``tolerance``: the verdict's τ, if not the mode's own (TOLERANCE)."""
-    both = {"t_near", "t_far"} <= set(need)
-    printer = _Printer(mode, one_division and mode == "plain" and both and not unit)
+    ``fused``: for a fused Numba loop, not for NumPy (see the module's docstring). ``tolerance``: the verdict's τ,
+    if not the mode's own (TOLERANCE)."""
+    printer = _Printer(mode, fused)
     printer.tolerance = tolerance or printer.tolerance
     printer.values = {s: ("s", str(s)) for s in fm.INPUTS}
     outputs = _program(printer, need, unit)
@@ -299,7 +306,7 @@ def sphere_source(name):
 
 def hoisted_source(name, mode, unit, need=("t_near", "t_far")):
     """def name(d1, d2, d3, *SPHERE_ARGS): the needed roots and the verdict, for a ray from a shared origin (f, c given)."""
-    printer = _Printer(mode)
+    printer = _Printer(mode, fused=True)
     printer.values = {s: ("s", str(s)) for s in fm.d}
     pairs = zip(fm.f, (("f1_hi", "f1_lo"), ("f2_hi", "f2_lo"), ("f3_hi", "f3_lo")))
     if mode == "plain":

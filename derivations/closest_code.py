@@ -1,8 +1,8 @@
 """The closest-hit loop of a generated kernel module: every ray against every sphere, the nearest root in [t_min, t_max].
 
-From one shared origin (camera rays), the per-sphere quantities are computed once; a closest-t query over at
-least SWEEP_FROM spheres sweeps SWEEP rays at a time, the rejection tests vectorised across rays. A hit-only
-query, and rays with an origin each, go ray by ray. The code calls the module's scalar programs (scalar for the
+From one shared origin (camera rays), the per-sphere quantities are computed once. With at least SWEEP_FROM
+spheres, the query sweeps SWEEP rays at a time, the rejection tests vectorised across rays; but a hit-only query
+from a shared origin goes ray by ray (its branch-free pass over the spheres has decided most rays already). The code calls the module's scalar programs (scalar for the
 plain methods; fast, hoisted, hoisted_near, sphere and precise for robust) and prefer_512.
 """
 
@@ -84,17 +84,25 @@ def source(robust, unit):
             "                best_t[i] = best",
         ]
 
-    def swept():
-        """Shared origin, SWEEP rays at a time: sphere by sphere, ray_loop's rejection tests for every ray of the
-        block in one branch-free (vectorised) pass; only the rays they keep go through the roots, one by one. The
-        same tests, roots and order as ray by ray, so the same answers."""
-        quantities, roots = pair(True)
+    def swept(shared):
+        """SWEEP rays at a time: sphere by sphere, ray_loop's rejection tests for every ray of the block in one
+        branch-free (vectorised) pass; only the rays they keep go through the roots, one by one. The same tests,
+        roots and order as ray by ray, so the same answers."""
+        quantities, roots = pair(shared)
         lane = "                    "
+        if shared:  # the sphere's quantities are the same for every ray
+            sphere_wise, ray_wise, kept = ["                " + q for q in quantities], [], ["k = 0"]
+        else:  # from the ray's own origin: per ray, as ray_loop computes them
+            sphere_wise = ["                cx, cy, cz = W(centers[j, 0]), W(centers[j, 1]), W(centers[j, 2])",
+                           "                rr = W(radii[j]) * W(radii[j])"]
+            ray_wise = ["                    fx, fy, fz = OX[i] - cx, OY[i] - cy, OZ[i] - cz",
+                        "                    ff = fx * fx + fy * fy + fz * fz",
+                        "                    C, K = ff - rr, W(2.0**-39) * (ff + rr)"]
+            kept = ["k = start + i", *quantities]
         return [
-            f"        DX, DY, DZ, A, NORM, BEST = [np.empty({SWEEP}, W) for _ in range(6)]",
+            f"        DX, DY, DZ, A, NORM, BEST, OX, OY, OZ = [np.empty({SWEEP}, W) for _ in range(9)]",
             f"        CHOSEN, OPEN, KEEP = np.empty({SWEEP}, np.int64), np.empty({SWEEP}, np.bool_), "
             f"np.empty({SWEEP}, np.bool_)",
-            "        k = 0",
             f"        for start in range(0, n, {SWEEP}):",
             f"            rays = min({SWEEP}, n - start)",
             "            for i in range(rays):",
@@ -103,10 +111,13 @@ def source(robust, unit):
             "                A[i] = W(1.0)" if unit else "                A[i] = dx * dx + dy * dy + dz * dz",
             "                NORM[i] = math.sqrt(A[i]) if hit_only else W(0.0)",
             "                BEST[i], CHOSEN[i], OPEN[i] = hi, -1, not decided[start + i]",
+            *([] if shared else ["                OX[i], OY[i], OZ[i] = W(o[start + i, 0]), W(o[start + i, 1]), "
+                                 "W(o[start + i, 2])"]),
             "            for j in range(m):",
-            *["                " + q for q in quantities],
+            *sphere_wise,
             "                anyone = False",
             "                for i in range(rays):  # branch-free: vectorised across the block's rays",
+            *ray_wise,
             "                    h = DX[i] * fx + DY[i] * fy + DZ[i] * fz",
             "                    disc = h * h - A[i] * C",
             "                    margin = A[i] * K" if robust else "                    margin = W(0.0)",
@@ -120,6 +131,7 @@ def source(robust, unit):
             "                for i in range(rays):",
             "                    if not KEEP[i]:",
             "                        continue",
+            *[lane + line for line in kept],
             "                    dx, dy, dz, a, norm_d, best = DX[i], DY[i], DZ[i], A[i], NORM[i], BEST[i]",
             "                    h = dx * fx + dy * fy + dz * fz",
             "                    disc = h * h - a * C",
@@ -184,8 +196,10 @@ def source(robust, unit):
         f"        if hit_only or m < {SWEEP_FROM}:",
         *["    " + line for line in ray_loop(True)],
         "        else:",
-        *["    " + line for line in swept()],
-        "    else:",
+        *["    " + line for line in swept(True)],
+        f"    elif m < {SWEEP_FROM}:",
         *ray_loop(False),
+        "    else:",
+        *swept(False),
         "    return best_t, index",
     ])

@@ -197,8 +197,6 @@ def source(robust, unit):
         *["    " + line for line in ray_loop(True)],
         "        else:",
         *["    " + line for line in swept(True)],
-        f"    elif m < {SWEEP_FROM}:",
-        *ray_loop(False),
         "    else:",
         *swept(False),
         "    return best_t, index",

@@ -143,8 +143,9 @@ def markdown(result, plot_path=None):
             "each root).", "", "```", format_matrix(result["stress"]), "```", ""]
     out += ["## Ratios asked for by issue 3 (this run)", "", *(f"- {line}" for line in _ratio_lines(result)), "",
             "## Cost by regime (Numba backend)", "",
-            f"Median ns/ray on {result['regime_costs'][0]['rays']} rays of each regime: robust's precise path runs "
-            "only on the lanes its error bound flags, so its cost depends on the regime.", "",
+            f"Median ns/ray on {result['regime_costs'][0]['rays']} rays of each regime: the lanes robust's error "
+            "bound flags go on to more precise programs (float32: compensated float64, then exact), so its cost "
+            "depends on the regime.", "",
             markdown_table(_regime_cost_rows(result)), "",
             "## Closest hit from one camera origin (float32)", "",
             "Ours is `Scene.intersect` (method robust); the brute force tests every sphere for every ray; Mitsuba "

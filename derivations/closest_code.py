@@ -1,13 +1,14 @@
 """The closest-hit loop of a generated kernel module: every ray against every sphere, the nearest root in [t_min, t_max].
 
-From one shared origin (camera rays), the per-sphere quantities are computed once. With at least SWEEP_FROM
-spheres, the query sweeps SWEEP rays at a time, the rejection tests vectorised across rays; but a hit-only query
-from a shared origin goes ray by ray (its branch-free pass over the spheres has decided most rays already). The code calls the module's scalar programs (scalar for the
-plain methods; fast, hoisted, hoisted_near, sphere and precise for robust) and prefer_512.
+From one shared origin (camera rays), the per-sphere quantities are computed once. A query sweeps SWEEP rays at
+a time, sphere by sphere, the rejection tests vectorised across the rays; only a shared origin's hit-only query,
+or one with fewer than SWEEP_FROM spheres, goes ray by ray (for hit-only, a branch-free pass over the spheres has
+decided most rays already, and a ray stops at its first hit). The code calls the module's scalar programs
+(scalar for the plain methods; fast, hoisted, hoisted_near, sphere and precise for robust) and prefer_512.
 """
 
 SWEEP = 256  # camera rays per block of the sweep: its per-ray state stays in L1
-SWEEP_FROM = 2  # spheres from which a closest-t query sweeps (hit-only queries stop at a first hit instead)
+SWEEP_FROM = 2  # spheres from which a shared origin's closest-t query sweeps (one sphere: ray by ray is faster)
 
 
 def source(robust, unit):
@@ -45,14 +46,15 @@ def source(robust, unit):
             roots += ["if not res[2]:", f"    res = precise({full})"]
         return quantities, roots
 
-    def ray_loop(shared):
-        """Ray by ray, sphere by sphere, rejection tests first (a hit-only query stops at the first hit)."""
-        quantities, roots = pair(shared)
+    def ray_loop():
+        """From the shared origin, ray by ray, sphere by sphere, rejection tests first (a hit-only query stops at
+        the first hit)."""
+        quantities, roots = pair(True)
         return [
             "        for i in range(n):",
             "            if decided[i]:",
             "                continue",
-            "            k = 0" if shared else "            k = i",
+            "            k = 0",
             "            dx, dy, dz = W(d[i, 0]), W(d[i, 1]), W(d[i, 2])",
             "            a = W(1.0)" if unit else "            a = dx * dx + dy * dy + dz * dz",
             "            best, chosen = hi, -1",
@@ -194,7 +196,7 @@ def source(robust, unit):
         *prepare,
         *signs,
         f"        if hit_only or m < {SWEEP_FROM}:",
-        *["    " + line for line in ray_loop(True)],
+        *["    " + line for line in ray_loop()],
         "        else:",
         *["    " + line for line in swept(True)],
         "    else:",

@@ -12,7 +12,8 @@ SWEEP_FROM = 2  # spheres from which a shared origin's closest-t query sweeps (o
 
 
 def source(robust, unit):
-    """def closest(o, d, centers, radii, t_min, t_max, hit_only) -> (best_t, index), in a kernel module's names.
+    """closest_ray_by_ray, closest_sweep and closest_own_origins(o, d, centers, radii, t_min, t_max, hit_only) ->
+    (best_t, index), in a kernel module's names; ``loop`` picks the one for a query.
 
     Shared: f = o − c exact and c = ‖f‖² − r² precise, once per sphere (robust's sphere program). A sphere costs
     no square root when it certainly misses, its near root certainly lies beyond the best t so far, or its far
@@ -182,24 +183,29 @@ def source(robust, unit):
         "                index[i] = found - 1",
         "                decided[i] = found > 0 or not maybe  # the rest: the exact loop below",
     ]
-    return "\n".join([
-        "@numba.njit(cache=True, error_model='numpy')",
-        "def closest(o, d, centers, radii, t_min, t_max, hit_only):",
-        "    prefer_512()",
-        "    n, m = d.shape[0], centers.shape[0]",
-        "    best_t = np.full(n, np.inf, T)",
-        "    index = np.full(n, -1, np.int64)",
-        "    lo, hi = W(t_min), W(t_max)",
-        "    ranged = lo == 0 and hi == np.inf  # hit-only then needs no root: t_far > 0 is decided by signs",
-        "    decided = np.zeros(n, np.bool_)",
-        "    if o.shape[0] == 1:",
-        *prepare,
-        *signs,
-        f"        if hit_only or m < {SWEEP_FROM}:",
-        *["    " + line for line in ray_loop()],
-        "        else:",
-        *["    " + line for line in swept(True)],
-        "    else:",
-        *swept(False),
-        "    return best_t, index",
-    ])
+    def function(name, body):
+        """One of the three loops as its own function: a query compiles only the one it runs."""
+        return "\n".join([
+            "@numba.njit(cache=True, error_model='numpy')",
+            f"def {name}(o, d, centers, radii, t_min, t_max, hit_only):",
+            "    prefer_512()",
+            "    n, m = d.shape[0], centers.shape[0]",
+            "    best_t = np.full(n, np.inf, T)",
+            "    index = np.full(n, -1, np.int64)",
+            "    lo, hi = W(t_min), W(t_max)",
+            "    ranged = lo == 0 and hi == np.inf  # hit-only then needs no root: t_far > 0 is decided by signs",
+            "    decided = np.zeros(n, np.bool_)",
+            *(line[4:] for line in body),  # the loops were printed one level deeper
+            "    return best_t, index",
+        ])
+
+    return "\n\n\n".join([function("closest_ray_by_ray", prepare + signs + ray_loop()),
+                             function("closest_sweep", prepare + swept(True)),
+                             function("closest_own_origins", swept(False))])
+
+
+def loop(module, origins, spheres, hit_only):
+    """The module's closest-hit function for this query (see the module's docstring)."""
+    if origins != 1:
+        return module.closest_own_origins
+    return module.closest_ray_by_ray if hit_only or spheres < SWEEP_FROM else module.closest_sweep

@@ -122,7 +122,8 @@ class Kernel:
 
     def closest(self, o, d, centers, radii, t_min, t_max, hit_only):
         """Closest hit of each ray over all spheres (Numba, need t_near and t_far): (t, index)."""
-        return self.module.closest(o, d, centers, radii, t_min, t_max, hit_only)
+        run = closest_code.loop(self.module, o.shape[0], centers.shape[0], hit_only)
+        return run(o, d, centers, radii, t_min, t_max, hit_only)
 
     def first_pass(self, o, d, c, r):
         """robust only: the fast pass alone, (*outputs, verdict); lanes with verdict False are what loop redoes."""
@@ -161,7 +162,8 @@ def _loop_source(need, robust, float32):
 
     robust, per block of LANES rows: a branch-free first pass (results and the bound's verdict per lane; float32:
     plain float64 with FMA contraction), then the flagged lanes gathered and passed to the next program, vectorised
-    too: float32's compensated float64 program (judged against float32's tolerance), then the precise program."""
+    too: float32's compensated float64 program (judged against float32's tolerance), then precise lane by lane;
+    float64's precise program."""
     outs = ", ".join(f"out{i}" for i in range(len(need)))
     kinds = ["np.bool_" if n == "hit" else "T" for n in need]
     allocs = ["    n = r.shape[0]"] + [f"    out{i} = np.empty(n, {kind})" for i, kind in enumerate(kinds)]
@@ -171,7 +173,9 @@ def _loop_source(need, robust, float32):
                           "    for i in range(n):", f"        res = scalar({_loads()})", *stores,
                           f"    return ({outs},)"])
     blocks = [_block_source("fast_block", "fast", need, ", fastmath={'contract'}" if float32 else "")]
-    tiers = ["second", "precise"] if float32 else ["precise"]  # precise's verdict is always True
+    # float32: the compensated pass leaves next to no lane, so precise runs lane by lane (one compile fewer);
+    # float64: whole regimes reach precise (far small spheres, secondary rays), so it runs vectorised too.
+    tiers = ["second"] if float32 else ["precise"]
     blocks += [_block_source(f"{tier}_block", "precise_lane" if tier == "precise" else tier, need) for tier in tiers]
     gathered = ", ".join(f"g{i}[:m]" for i in range(len(need)))
     redo = [
@@ -199,6 +203,9 @@ def _loop_source(need, robust, float32):
             "                kept += 1",
             "        m = kept",
         ]
+    if float32:  # precise's verdict is always True: the last lanes end here
+        redo += ["        for j in range(m):", "            i = index[j]", f"            res = precise({_loads()})",
+                 *[f"            out{k}[i] = res[{k}]" for k in range(len(need))]]
     buffers = [f"    index = np.empty({LANES}, np.int64)",
                f"    go, gd, gc, gr = np.empty(3 * {LANES}, T), np.empty(3 * {LANES}, T), np.empty(3 * {LANES}, T), "
                f"np.empty({LANES}, T)",
@@ -268,8 +275,9 @@ def _numba_kernel(method, need, unit, dtype):
     if method == "robust":
         mode = "plain" if T == "float32" else "fast"
         parts = ["@jit\n" + rc.source("fast", mode, need, unit, fused=True),
-                 "@jit\n" + rc.source("precise_lane", "precise", need, unit, fused=True),  # inlined into its vectorised block
-                 "@rare\n" + rc.source("precise", "precise", need, unit, fused=True)]  # called from the closest-hit loops
+                 *(["@jit\n" + rc.source("precise_lane", "precise", need, unit, fused=True)]  # inlined: vectorised
+                   if T == "float64" else []),
+                 "@rare\n" + rc.source("precise", "precise", need, unit, fused=True)]  # called lane by lane
         if T == "float32":  # the middle pass: compensated float64, judged against float32's tolerance
             parts.append("@jit\n" + rc.source("second", "fast", need, unit, fused=True, tolerance=rc.TOLERANCE["plain"]))
         if need == ("t_near", "t_far"):

@@ -78,9 +78,10 @@ def _numba_kernels():
     def closest_hit_loop(o, d, c, r, t_min, t_max, t_out, index_out):
         # Brute force, Ray Tracing in One Weekend style (half_b), every sphere for every ray.
         for i in range(d.shape[0]):
+            k = 0 if o.shape[0] == 1 else i  # one origin for all rays, or one per ray
             best, best_index = t_max, -1
             for j in range(c.shape[0]):
-                ocx, ocy, ocz = o[0] - c[j, 0], o[1] - c[j, 1], o[2] - c[j, 2]
+                ocx, ocy, ocz = o[k, 0] - c[j, 0], o[k, 1] - c[j, 1], o[k, 2] - c[j, 2]
                 a = d[i, 0] * d[i, 0] + d[i, 1] * d[i, 1] + d[i, 2] * d[i, 2]
                 half_b = ocx * d[i, 0] + ocy * d[i, 1] + ocz * d[i, 2]
                 cc = ocx * ocx + ocy * ocy + ocz * ocz - r[j] * r[j]
@@ -109,11 +110,12 @@ def numba_stable(origins, directions, centers, radii):
     return t_near, t_far
 
 
-def numba_closest_hit(origin, directions, centers, radii, t_min=0.0, t_max=np.inf):
-    """Closest hit of rays from one origin (3,) over all spheres by a hand-written Numba brute-force loop."""
+def numba_closest_hit(origins, directions, centers, radii, t_min=0.0, t_max=np.inf):
+    """Closest hit of rays from one origin (3,) or one each (N, 3) over all spheres by a hand-written Numba
+    brute-force loop."""
     _, closest_hit_loop = _numba_kernels()
     dtype = directions.dtype.type
     t = np.empty(len(directions), dtype=directions.dtype)
     index = np.empty(len(directions), dtype=np.int64)
-    closest_hit_loop(origin, directions, centers, radii, dtype(t_min), dtype(t_max), t, index)
+    closest_hit_loop(np.atleast_2d(origins), directions, centers, radii, dtype(t_min), dtype(t_max), t, index)
     return t, index

@@ -140,19 +140,29 @@ def _camera(rays, spheres, dtype, seed=0):
     return tuple(np.ascontiguousarray(a, dtype=dtype) for a in (origin, directions, centers, radii))
 
 
+def _jittered(origin, rays, spread=0.05, seed=1):
+    """An origin per ray: the camera origin moved by up to ±spread per axis, as a thin lens's rays start."""
+    rng = np.random.default_rng(seed)
+    return (origin + rng.uniform(-spread, spread, (rays, 3))).astype(origin.dtype)
+
+
 def _closest_hit(config, progress, mitsuba_missing):
-    """Rows for M spheres: ours (t+index, hit only), the Numba brute force and Mitsuba, seconds per query."""
+    """Rows for M spheres: ours (t+index, hit only), the Numba brute force and Mitsuba, seconds per query; ours and
+    the brute force again with an origin per ray."""
     from .scene import Scene
 
     rows = []
     for spheres in config.spheres:
         origin, directions, centers, radii = _camera(config.camera_rays, spheres, np.float32)
+        own = _jittered(origin, len(directions))
         scene = Scene(centers, radii)
         functions = {
             "ours t+index": partial(scene.intersect, origin, directions, need=("t", "index")),
             "ours hit only": partial(scene.intersect, origin, directions, need=("hit",)),
             "numba brute force (hand-written)": partial(baselines.numba_closest_hit, origin, directions,
                                                         centers, radii),
+            "ours t+index, origin per ray": partial(scene.intersect, own, directions, need=("t", "index")),
+            "numba brute force, origin per ray": partial(baselines.numba_closest_hit, own, directions, centers, radii),
         }
         if mitsuba_missing is None:
             functions["mitsuba 3 llvm"] = mitsuba_peer.closest_hit_timer(origin, directions, centers, radii)

@@ -101,7 +101,7 @@ def text(result):
              plain(_rows(result), left=3), "", "verdicts:", *("  " + line for line in verdicts(result)), "",
              "ratios from this run:", *("  " + line for line in _ratio_lines(result)),
              "", "cost by regime (Numba):", plain(_regime_cost_rows(result), left=2), "",
-             "closest hit from one camera origin (float32):", plain(_closest_rows(result)), "",
+             "closest hit from one camera origin, and from an origin per ray (float32):", plain(_closest_rows(result)), "",
              "max ULP per regime (Numba backend, baselines, robust closest hit):", format_matrix(result["stress"]), ""]
     if "skipped" in result["mitsuba"]:
         parts.append(result["mitsuba"]["skipped"])
@@ -147,9 +147,11 @@ def markdown(result, plot_path=None):
             "bound flags go on to more precise programs (float32: compensated float64, then exact), so its cost "
             "depends on the regime.", "",
             markdown_table(_regime_cost_rows(result)), "",
-            "## Closest hit from one camera origin (float32)", "",
+            "## Closest hit (float32): one camera origin, and an origin per ray", "",
             "Ours is `Scene.intersect` (method robust); the brute force tests every sphere for every ray; Mitsuba "
-            "traverses its acceleration structure (`llvm_ad_rgb`), so at large M it is not a like-for-like loop.",
+            "traverses its acceleration structure (`llvm_ad_rgb`), so at large M it is not a like-for-like loop. "
+            "The columns *origin per ray* repeat ours and the brute force with the camera origin moved by up to "
+            "±0.05 per axis for each ray (as from a thin lens): no per-sphere work can be shared then.",
             "", markdown_table(_closest_rows(result)), ""]
     if "skipped" in result["mitsuba"]:
         out += ["## Mitsuba 3", "", result["mitsuba"]["skipped"], ""]

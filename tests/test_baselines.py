@@ -45,3 +45,14 @@ def test_closest_hit_is_the_nearest_exact_first_hit():
     assert 0 < hit.mean() < 1
     np.testing.assert_allclose(t[hit], firsts.min(axis=1)[hit], rtol=1e-12)
     assert np.all(np.isinf(t[~hit]))
+
+
+def test_closest_hit_takes_an_origin_per_ray_too():
+    rng = np.random.default_rng(4)
+    centers, radii = rng.uniform(-5, 5, (8, 3)) + (0, 0, 20), rng.uniform(0.5, 2, 8)
+    directions = rng.normal((0, 0, 1), 0.2, (200, 3))
+    shared = baselines.numba_closest_hit(np.zeros(3), directions, centers, radii)
+    each = baselines.numba_closest_hit(np.zeros((200, 3)), directions, centers, radii)
+    assert np.array_equal(shared[1], each[1]) and np.array_equal(shared[0], each[0])
+    moved = baselines.numba_closest_hit(np.tile([0.0, 0.0, 30.0], (200, 1)), directions, centers, radii)
+    assert not np.array_equal(moved[1], shared[1])  # the origins are used, not only the first one

@@ -95,7 +95,7 @@ def source(robust, unit):
         lane = "                    "
         if shared:  # the sphere's quantities are the same for every ray
             sphere_wise, ray_wise, kept = ["                " + q for q in quantities], [], ["k = 0"]
-        else:  # from the ray's own origin: per ray, as ray_loop computes them
+        else:  # from the ray's own origin: per ray, as pair(False) computes them
             sphere_wise = ["                cx, cy, cz = W(centers[j, 0]), W(centers[j, 1]), W(centers[j, 2])",
                            "                rr = W(radii[j]) * W(radii[j])"]
             ray_wise = ["                    fx, fy, fz = OX[i] - cx, OY[i] - cy, OZ[i] - cz",

@@ -114,3 +114,13 @@ def test_hit_only_agrees_with_the_t_query_from_surfaces_and_inside(dtype, t_rang
                                t_min=t_range[0], t_max=t_range[1])  # ray by ray, against the shared origin's sweep
         assert np.array_equal(rays.index, t_query.index)
         np.testing.assert_allclose(rays.t, t_query.t, rtol=4 * np.finfo(dtype).eps)
+
+
+@pytest.mark.parametrize("method", ["textbook", "half_b", "seed", "stable", "robust"])
+def test_an_origin_per_ray_gives_the_shared_origins_answers(camera, method):
+    # The two sweeps (per-sphere work shared, or done per ray) run different code for the same rays.
+    origin, directions, scene = camera
+    shared = scene.intersect(origin, directions, need=("t", "index"), method=method)
+    each = scene.intersect(np.tile(origin, (len(directions), 1)), directions, need=("t", "index"), method=method)
+    assert np.array_equal(shared.index, each.index)
+    np.testing.assert_allclose(shared.t, each.t, rtol=1e-12)

@@ -191,7 +191,7 @@ def source(robust, unit):
             "    prefer_512()",
             "    n, m = d.shape[0], centers.shape[0]",
             "    best_t = np.full(n, np.inf, T)",
-            "    index = np.full(n, -1, np.int64)",
+            "    index = np.empty(n, np.int64)  # every loop writes every ray's index",
             "    lo, hi = W(t_min), W(t_max)",
             "    ranged = lo == 0 and hi == np.inf  # hit-only then needs no root: t_far > 0 is decided by signs",
             "    decided = np.zeros(n, np.bool_)",

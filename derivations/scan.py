@@ -19,8 +19,8 @@ def _any_exponent_full(bits, exponent, unit, magnitude):
 @numba.njit(cache=True)
 def _smallest_row(bits, magnitude):
     lowest = magnitude
-    for i in range(bits.shape[0]):
-        lowest = min(lowest, (bits[i, 0] | bits[i, 1] | bits[i, 2]) & magnitude)
+    for i in range(bits.shape[0] // 3):  # flat rows: a constant stride, so the loop vectorises
+        lowest = min(lowest, (bits[3 * i] | bits[3 * i + 1] | bits[3 * i + 2]) & magnitude)
     return lowest
 
 
@@ -38,4 +38,4 @@ def all_finite(array):
 def has_zero_vector(array):
     """Some 3-vector (last axis) of a float32/float64 array is ±0 in every component."""
     bits, _, magnitude, _ = _bits(array)
-    return bool(_smallest_row(bits.reshape(-1, 3), magnitude) == 0)
+    return bool(_smallest_row(bits.reshape(-1), magnitude) == 0)

@@ -175,37 +175,31 @@ def _loop_source(need, robust, float32):
     blocks = [_block_source("fast_block", "fast", need, ", fastmath={'contract'}" if float32 else "")]
     # float32: the compensated pass leaves next to no lane, so precise runs lane by lane (one compile fewer);
     # float64: whole regimes reach precise (far small spheres, secondary rays), so it runs vectorised too.
-    tiers = ["second"] if float32 else ["precise"]
-    blocks += [_block_source(f"{tier}_block", "precise_lane" if tier == "precise" else tier, need) for tier in tiers]
+    tier = "second" if float32 else "precise"
+    blocks.append(_block_source(f"{tier}_block", "second" if float32 else "precise_lane", need))
     gathered = ", ".join(f"g{i}[:m]" for i in range(len(need)))
-    redo = [
+    redo = [  # the flagged lanes, gathered so that the next program runs vectorised on them too
         "        m = 0",
         "        for i in range(start, stop):",
         "            if not verdict[i - start]:",
         "                index[m] = i",
         "                m += 1",
+        "        for j in range(m):",
+        "            i = index[j]",
+        "            for k in range(3):",
+        "                go[3 * j + k], gd[3 * j + k], gc[3 * j + k] = o[3 * i + k], d[3 * i + k], c[3 * i + k]",
+        "            gr[j] = r[i]",
+        f"        {tier}_block(go[:3 * m], gd[:3 * m], gc[:3 * m], gr[:m], {gathered}, verdict[:m])",
+        "        for j in range(m):",
+        "            i = index[j]",
     ]
-    for tier in tiers:  # the lanes still flagged, gathered so that the next program runs vectorised on them too
-        redo += [
-            "        for j in range(m):",
-            "            i = index[j]",
-            "            for k in range(3):",
-            "                go[3 * j + k], gd[3 * j + k], gc[3 * j + k] = o[3 * i + k], d[3 * i + k], c[3 * i + k]",
-            "            gr[j] = r[i]",
-            f"        {tier}_block(go[:3 * m], gd[:3 * m], gc[:3 * m], gr[:m], {gathered}, verdict[:m])",
-            "        kept = 0",
-            "        for j in range(m):",
-            "            i = index[j]",
-            "            if verdict[j]:",
-            *[f"                out{k}[i] = g{k}[j]" for k in range(len(need))],
-            "            else:",
-            "                index[kept] = i",
-            "                kept += 1",
-            "        m = kept",
-        ]
-    if float32:  # precise's verdict is always True: the last lanes end here
-        redo += ["        for j in range(m):", "            i = index[j]", f"            res = precise({_loads()})",
-                 *[f"            out{k}[i] = res[{k}]" for k in range(len(need))]]
+    scatter = [f"out{k}[i] = g{k}[j]" for k in range(len(need))]
+    if float32:  # the lanes the compensated pass still flags: precise, lane by lane
+        redo += ["            if verdict[j]:", *("                " + line for line in scatter), "            else:",
+                 f"                res = precise({_loads()})",
+                 *[f"                out{k}[i] = res[{k}]" for k in range(len(need))]]
+    else:  # precise's verdict is always True
+        redo += ["            " + line for line in scatter]
     buffers = [f"    index = np.empty({LANES}, np.int64)",
                f"    go, gd, gc, gr = np.empty(3 * {LANES}, T), np.empty(3 * {LANES}, T), np.empty(3 * {LANES}, T), "
                f"np.empty({LANES}, T)",

@@ -29,10 +29,10 @@ TOLERANCE = {"plain": 2.0**-25, "fast": 2.0**-56}  # relative error allowed befo
 class _Printer:
     """Prints assignments one by one; a value is ("s", name), ("p", hi, lo) or ("sign", name)."""
 
-    def __init__(self, mode, fused=False):
+    def __init__(self, mode, fused=False, tolerance=None):
         self.mode, self.lines, self.count, self.values = mode, [], 0, {}
         self.fused = fused
-        self.tolerance = TOLERANCE.get(mode)  # the verdict's τ (precise mode has no verdict)
+        self.tolerance = tolerance or TOLERANCE.get(mode)  # the verdict's τ (precise mode has no verdict)
         self.inverses = {}  # denominator → name of its reciprocal, when one division serves both roots
         self.conditions = {}  # a comparison's text → the name it was bound to
         self.exact = set()  # (p, e) names of TwoProducts: p + e = x·y exactly, |e| ≤ ulp(p)/2
@@ -275,8 +275,7 @@ def source(name, mode, need, unit, fused=False, tolerance=None):
     """def name(o1, …, r): robust's outputs for ``need`` in ``mode``, then the bound's verdict (precise: True);
     ``fused``: for a fused Numba loop, not for NumPy (see the module's docstring). ``tolerance``: the verdict's τ,
     if not the mode's own (TOLERANCE)."""
-    printer = _Printer(mode, fused)
-    printer.tolerance = tolerance or printer.tolerance
+    printer = _Printer(mode, fused, tolerance)
     printer.values = {s: ("s", str(s)) for s in fm.INPUTS}
     outputs = _program(printer, need, unit)
     if mode != "precise":

@@ -1,10 +1,10 @@
 """Exact, decided derivations of a worked exercise sheet, and the fast numeric kernels generated from them."""
 
-from .catalog import exercises
+from .sheet.catalog import exercises
 
 __all__ = ["exercises", "roots", "Scene", "check", "equivalent"]
 
-_LAZY = {"roots": "scene", "Scene": "scene", "Hits": "scene", "check": "answers", "equivalent": "answers"}
+_LAZY = {"roots": "kernels.scene", "Scene": "kernels.scene", "Hits": "kernels.scene", "check": "answers", "equivalent": "answers"}
 
 
 def __getattr__(name):

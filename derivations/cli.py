@@ -5,11 +5,11 @@ import json
 import os
 import sys
 
-from . import catalog
+from .sheet import catalog
 
 
 def _verify(args):
-    from .render import as_json, report
+    from .present.report import as_json, report
 
     derivations = list(catalog.exercises(args.exercise).values())
     if args.json:
@@ -21,7 +21,7 @@ def _verify(args):
 
 
 def _render(args):
-    from .render import latex_document, markdown
+    from .present.report import latex_document, markdown
 
     derivations = list(catalog.exercises(args.exercise).values())
     if args.format == "latex":
@@ -51,9 +51,9 @@ def _add_render(commands):
 
 
 def _stress(args):
-    from . import contenders
-    from .accuracy import failures, format_matrix, format_table, measure, measure_closest
-    from .metrics import ROBUST_BOUND_ULPS
+    from .measure import contenders
+    from .measure.stress_table import failures, format_matrix, format_table, measure, measure_closest
+    from .measure.metrics import ROBUST_BOUND_ULPS
 
     rows = measure(contenders.ours(), rays=args.rays, seed=args.seed)
     closest = measure_closest(rays=args.closest_rays, seed=args.seed) if args.closest_rays else []
@@ -95,9 +95,17 @@ def _add_stress(commands):
 
 
 def _bench(args):
-    from .bench import run
+    from .measure.bench import FULL, QUICK, measure_all
+    from .present import bench_report
 
-    return run(quick=args.quick, as_json=args.json, plot=args.plot, markdown=args.markdown)
+    result = measure_all(QUICK if args.quick else FULL)
+    if args.plot:
+        bench_report.plot(result, args.plot)
+    if args.markdown:
+        with open(args.markdown, "w", encoding="utf-8") as out:
+            out.write(bench_report.markdown(result, args.plot))
+    print(json.dumps(result, indent=2) if args.json else bench_report.text(result))
+    return 0
 
 
 def _add_bench(commands):

@@ -5,7 +5,7 @@ import pytest
 from derivations.answers import Limits, check, names
 
 # these tables are about which code an answer gets, not about time: a generous wall clock keeps them
-# independent of the machine's load (the default bound is measured by ``python -m derivations.answers.bounds``)
+# independent of the machine's load (the default bound is measured by ``python -m derivations.measure.check_timing``)
 GENEROUS = Limits(seconds=10)
 
 DC = "(d1*c1+d2*c2+d3*c3)"                       # a = ⟨d, c⟩ at the sheet's origin

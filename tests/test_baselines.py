@@ -3,10 +3,10 @@
 import numpy as np
 import pytest
 
-from derivations import baselines
-from derivations.exact import exact_roots
-from derivations.metrics import compare, first_hit
-from derivations.stress import generate
+from derivations.measure import baselines
+from derivations.measure.exact import exact_roots
+from derivations.measure.metrics import compare, first_hit
+from derivations.measure.regimes import generate
 
 
 @pytest.mark.parametrize("dtype", [np.float32, np.float64])

@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from derivations import bench
-from derivations.timing import medians
+from derivations.measure import bench
+from derivations.measure.timing import medians
 
 
 def test_pareto_front_keeps_exactly_the_undominated():
@@ -28,7 +28,7 @@ def test_camera_rays_are_tilted_unit_and_see_the_spheres():
     assert origin.shape == (3,) and directions.shape == (10_000, 3) and centers.shape == (16, 3)
     assert directions.dtype == np.float32 and np.count_nonzero(directions == 0) == 0
     np.testing.assert_allclose(np.linalg.norm(directions, axis=1), 1, rtol=1e-6)
-    from derivations.baselines import numba_closest_hit
+    from derivations.measure.baselines import numba_closest_hit
 
     _, index = numba_closest_hit(origin, directions, centers, radii)
     assert 0.05 < np.mean(index >= 0) < 0.95 and len(set(index[index >= 0])) > 8
@@ -72,7 +72,7 @@ def test_tiny_run_reports_the_issue_ratios_and_closest_hits(tiny_result):
 def test_report_json_markdown_and_plot(tiny_result, tmp_path):
     import json
 
-    from derivations import bench_report
+    from derivations.present import bench_report
 
     json.dumps(tiny_result)  # the --json output is plain JSON
     plot = tmp_path / "bench.png"

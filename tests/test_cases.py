@@ -4,7 +4,7 @@ import pytest
 import sympy as sp
 from hypothesis import given, settings, strategies as st
 
-from derivations.cases import RaySphere
+from derivations.sheet.ray_sphere import RaySphere
 
 R = sp.Rational
 CENTER, RADIUS = (5, 0, 0), 3

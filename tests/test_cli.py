@@ -46,7 +46,7 @@ def test_unknown_exercise_is_a_clear_error(capsys):
 
 
 def test_exit_status_is_nonzero_when_a_step_fails(monkeypatch, capsys):
-    from derivations import exercise1
+    from derivations.sheet import exercise1
 
     broken = exercise1.derivation()
     monkeypatch.setattr(type(broken), "all_verified", property(lambda self: False))

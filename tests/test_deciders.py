@@ -3,7 +3,7 @@
 import sympy as sp
 from hypothesis import given, settings, strategies as st
 
-from derivations.deciders import decide_equal, decide_positive
+from derivations.proof.deciders import decide_equal, decide_positive
 
 s2 = sp.sqrt(2)
 a, b, u = sp.symbols("a b u", real=True)

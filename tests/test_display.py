@@ -2,7 +2,8 @@
 
 import pytest
 
-from derivations import display, exercises
+from derivations.present import display
+from derivations import exercises
 
 
 @pytest.fixture(scope="module")
@@ -20,7 +21,7 @@ def test_steps_show_number_claim_reason_and_verdict(ex1):
 
 
 def test_a_failed_step_shows_a_cross(ex1, monkeypatch):
-    from derivations.deciders import Decision
+    from derivations.proof.deciders import Decision
 
     decisions = list(ex1.decisions)
     decisions[1] = Decision(False, "not verified: test")

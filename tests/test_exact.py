@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from hypothesis import assume, given, settings, strategies as st
 
-from derivations.exact import exact_roots, surface_distance
+from derivations.measure.exact import exact_roots, surface_distance
 
 coordinate = st.floats(-1e3, 1e3, allow_nan=False, allow_infinity=False)
 vector = st.tuples(coordinate, coordinate, coordinate)
@@ -140,7 +140,7 @@ def test_surface_distance_is_exact_where_floats_cancel():
 
 @pytest.mark.parametrize("dtype, precision", [(np.float64, 53), (np.float32, 24)])
 def test_exact_matches_the_oracle_on_every_stress_regime(dtype, precision):
-    from derivations.stress import REGIMES, generate
+    from derivations.measure.regimes import REGIMES, generate
 
     for name in REGIMES:
         rays = generate(name, 20, dtype, seed=7)

@@ -5,7 +5,7 @@ import dataclasses
 import pytest
 import sympy as sp
 
-from derivations import exercise1
+from derivations.sheet import exercise1
 
 s2 = sp.sqrt(2)
 

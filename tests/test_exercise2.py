@@ -5,7 +5,7 @@ import dataclasses
 import pytest
 import sympy as sp
 
-from derivations import exercise2 as e2
+from derivations.sheet import exercise2 as e2
 
 
 @pytest.fixture(scope="module")

@@ -8,8 +8,8 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 import sympy as sp  # noqa: E402
 
-from derivations import figures  # noqa: E402
-from derivations.cases import RaySphere  # noqa: E402
+from derivations.present import figures  # noqa: E402
+from derivations.sheet.ray_sphere import RaySphere  # noqa: E402
 
 R = sp.Rational
 

@@ -5,8 +5,8 @@ import dataclasses
 import pytest
 import sympy as sp
 
-from derivations import catalog, formulations as fm
-from derivations.deciders import decide_equal
+from derivations.sheet import catalog, formulations as fm
+from derivations.proof.deciders import decide_equal
 
 
 @pytest.fixture(scope="module")

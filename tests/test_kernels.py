@@ -5,9 +5,10 @@ from fractions import Fraction
 import numpy as np
 import pytest
 
-from derivations import kernels, stress
-from derivations.exact import exact_roots
-from derivations.formulations import METHODS
+from derivations.kernels import generate as kernels
+from derivations.measure import regimes as stress
+from derivations.measure.exact import exact_roots
+from derivations.sheet.formulations import METHODS
 
 
 def _rays(n, dtype, seed=0):

@@ -2,8 +2,8 @@
 
 import numpy as np
 
-from derivations.exact import exact_roots
-from derivations.metrics import compare, compare_first_hit, first_hit, max_ulp, within_bound
+from derivations.measure.exact import exact_roots
+from derivations.measure.metrics import compare, compare_first_hit, first_hit, max_ulp, within_bound
 
 # Four rays along +x from the origin: roots (4, 6), (-1, 1) from inside, (-6, -4) behind, and a miss.
 RAYS = (np.zeros((4, 3)), np.tile([1.0, 0, 0], (4, 1)), np.array([[5.0, 0, 0], [0, 0, 0], [-5, 0, 0], [5, 3, 0]]),

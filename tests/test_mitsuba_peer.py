@@ -5,7 +5,7 @@ import sys
 import numpy as np
 import pytest
 
-from derivations import mitsuba_peer
+from derivations.measure import mitsuba_peer
 
 
 def test_absent_mitsuba_is_a_reason_not_an_error(monkeypatch):

@@ -2,7 +2,7 @@
 
 import sympy as sp
 
-from derivations.notation import Cross, Inner, Norm, latex, sheet_quotient, sheet_sum, text, vector
+from derivations.proof.notation import Cross, Inner, Norm, latex, sheet_quotient, sheet_sum, text, vector
 
 x, y = vector("x"), vector("y")
 VALUES = {x: sp.ImmutableMatrix([sp.sqrt(2), 1, 0]), y: sp.ImmutableMatrix([1, 1, 1])}

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from derivations import exercise1 as e1
-from derivations import numeric
+from derivations.sheet import exercise1 as e1
+from derivations.kernels import vectors as numeric
 
 x = np.array([np.sqrt(2.0), 1.0, 0.0])
 y = np.array([1.0, 1.0, 1.0])

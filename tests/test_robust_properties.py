@@ -12,10 +12,10 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, example, given, note, settings, strategies as st
 
-from derivations.exact import exact_roots, surface_distance
-from derivations.metrics import ROBUST_BOUND_ULPS
-from derivations.scene import Scene, roots
-from derivations.ulp import is_normal
+from derivations.measure.exact import exact_roots, surface_distance
+from derivations.measure.metrics import ROBUST_BOUND_ULPS
+from derivations.kernels.scene import Scene, roots
+from derivations.measure.ulp import is_normal
 
 UNIT_ROUNDOFF = {np.float32: 2.0**-24, np.float64: 2.0**-53}
 # Rays Hypothesis found where robust float64 broke its promise (see test_robust_regressions.py and

@@ -4,9 +4,9 @@ broke (the kernels2 branch fixed them: exact f and c, the bound-guarded closest-
 import numpy as np
 import pytest
 
-from derivations.exact import exact_roots
-from derivations.metrics import ROBUST_BOUND_ULPS
-from derivations.scene import Scene, roots
+from derivations.measure.exact import exact_roots
+from derivations.measure.metrics import ROBUST_BOUND_ULPS
+from derivations.kernels.scene import Scene, roots
 
 # A secondary ray leaving a sphere of r ≈ 19.3 (float64): the exact tiny root is 1.93e-16.
 SECONDARY = ([-9.568909166545138, -16.74559104145399, 16.043109083345485],
@@ -52,7 +52,7 @@ def test_ray_leaving_the_surface_is_not_a_hit_only_hit_float64():
 
 
 def test_far_small_miss_is_a_miss_on_the_numpy_backend_float64():
-    from derivations.kernels import kernel
+    from derivations.kernels.generate import kernel
 
     o, d, c, r = (np.asarray([x], dtype=np.float64) for x in (
         [0.5636739004396378, -0.2790101067080841, 0.8953744871813383],

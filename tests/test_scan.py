@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from derivations.scan import all_finite, has_zero_vector
+from derivations.kernels.validate import all_finite, has_zero_vector
 
 
 @pytest.mark.parametrize("dtype", [np.float32, np.float64])

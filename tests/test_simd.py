@@ -1,7 +1,7 @@
 import numba
 import numpy as np
 
-from derivations.simd import ATTRIBUTE, prefer_512
+from derivations.kernels.simd import ATTRIBUTE, prefer_512
 
 
 @numba.njit(error_model="numpy")

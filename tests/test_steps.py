@@ -3,8 +3,8 @@
 import pytest
 import sympy as sp
 
-from derivations.notation import Inner, Norm, vector
-from derivations.steps import Derivation, Result, Step
+from derivations.proof.notation import Inner, Norm, vector
+from derivations.proof.steps import Derivation, Result, Step
 
 v = vector("v")
 BINDINGS = {v: sp.ImmutableMatrix([3, 4, 0])}

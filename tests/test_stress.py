@@ -6,9 +6,9 @@ from fractions import Fraction
 import numpy as np
 import pytest
 
-from derivations.exact import exact_roots
-from derivations.accuracy import failures, format_matrix, format_table, measure, measure_closest
-from derivations.stress import REGIMES, generate
+from derivations.measure.exact import exact_roots
+from derivations.measure.stress_table import failures, format_matrix, format_table, measure, measure_closest
+from derivations.measure.regimes import REGIMES, generate
 
 N = 400
 
@@ -95,7 +95,7 @@ def _exact_method(*rays):
 
 
 def _textbook_method(o, d, c, r):
-    from derivations.baselines import numpy_textbook
+    from derivations.measure.baselines import numpy_textbook
 
     return numpy_textbook(o, d, c, r)
 
@@ -114,7 +114,7 @@ def test_measure_rows_and_failures_single_out_a_broken_robust():
 
 @pytest.mark.parametrize("robust, status", [(_exact_method, 0), (_textbook_method, 1)])
 def test_stress_command_exit_status_follows_robust(monkeypatch, capsys, robust, status):
-    from derivations import contenders
+    from derivations.measure import contenders
     from derivations.cli import main
 
     monkeypatch.setattr(contenders, "ours", lambda: {"robust": robust})

@@ -1,6 +1,6 @@
 """Plain and Markdown tables."""
 
-from derivations.tables import markdown, plain
+from derivations.measure.tables import markdown, plain
 
 
 def test_plain_aligns_left_then_right():

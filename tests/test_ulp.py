@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from hypothesis import given, strategies as st
 
-from derivations.ulp import FORMATS, is_normal, round_rational, ulp, ulp_error
+from derivations.measure.ulp import FORMATS, is_normal, round_rational, ulp, ulp_error
 
 F64, F32 = FORMATS["float64"], FORMATS["float32"]
 integer = st.integers(-(2**200), 2**200)

@@ -5,7 +5,7 @@ from functools import cache
 
 import sympy as sp
 
-from .. import catalog
+from ..sheet import catalog
 
 EXERCISES = ("exercise1", "exercise2")  # the sheet's questions; formulations are for kernels, not for students
 EQUATIONS = frozenset({"exercise2.sphere_vector_form", "exercise2.ray_substituted", "exercise2.quadratic"})
@@ -85,7 +85,7 @@ def context(quantity):
 
 def _exercise2(quantity, value):
     """Exercise 2: the ray's symbols, a unit direction, and the sheet's origin o = 0."""
-    from .. import exercise2 as ex
+    from ..sheet import exercise2 as ex
 
     symbols = [ex.t, ex.r, ex.x, ex.y, ex.z, *ex.d_components, *ex.c_components, *ex.o_components]
     unit = tuple(ex.d_components)
@@ -98,7 +98,7 @@ def _exercise2(quantity, value):
 
 def _abbreviations(quantity):
     """The sheet's a = ⟨d, c⟩, D = √(‖c‖² − a²), b = √(r² − D²) (at o = 0); never the quantity itself (D²)."""
-    from .. import exercise2 as ex
+    from ..sheet import exercise2 as ex
 
     a = sum(di * ci for di, ci in zip(ex.d_components, ex.c_components))
     D = sp.sqrt(sum(ci**2 for ci in ex.c_components) - a**2)

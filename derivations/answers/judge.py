@@ -6,7 +6,7 @@ is yielded as soon as equality is settled, diagnoses refine it. Whatever the wal
 
 import sympy as sp
 
-from ..notation import latex
+from ..proof.notation import latex
 from . import sample
 from .build import BuildError, Equation, build, is_matrix
 from .prove import prove_equal, refuted

@@ -349,8 +349,7 @@ def _unparse(node):
     level = PRECEDENCE[kind]
     if kind == "pow":  # right associative
         return _wrapped(left, level + 1) + "^" + _wrapped(right, level)
-    strict = kind in ("sub", "div")  # a - (b - c), a/(b*c)
-    return _wrapped(left, level) + SPELLING[kind] + _wrapped(right, level + strict)
+    return _wrapped(left, level) + SPELLING[kind] + _wrapped(right, level + 1)  # left associative: a - (b - c)
 
 
 def _wrapped(node, level):

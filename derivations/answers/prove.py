@@ -8,8 +8,8 @@ are identities, so a zero they reach is a proof.
 import sympy as sp
 from sympy.polys.polyerrors import BasePolynomialError
 
-from ..deciders import Decision
-from ..deciders import decide_equal as _decide_equal
+from ..proof.deciders import Decision
+from ..proof.deciders import decide_equal as _decide_equal
 
 
 def decide_equal(a, b, assumptions=()):

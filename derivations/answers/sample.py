@@ -10,7 +10,7 @@ import random
 import sympy as sp
 from sympy.polys.polyerrors import BasePolynomialError
 
-from ..deciders import X
+from ..proof.deciders import X
 
 SEED = 20260101
 POINTS = 4

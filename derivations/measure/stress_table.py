@@ -7,7 +7,7 @@ import numpy as np
 
 from .exact import exact_roots
 from .metrics import ROBUST_BOUND_ULPS, compare, compare_first_hit, max_ulp, within_bound
-from .stress import REGIMES, generate
+from .regimes import REGIMES, generate
 from .tables import plain
 
 DTYPES = ("float32", "float64")
@@ -55,7 +55,7 @@ def measure_closest(*, method="robust", regimes=tuple(REGIMES), dtypes=DTYPES, r
 
     Each ray is intersected with its own one-sphere Scene (t_min = 0), so the rays are the stress regimes' own.
     """
-    from .scene import Scene
+    from ..kernels.scene import Scene
 
     progress = Progress("closest hit", len(regimes) * len(dtypes), quiet)
     rows = []

@@ -2,8 +2,8 @@
 
 import sympy as sp
 
-from .notation import latex, text
-from .render import MARK
+from ..proof.notation import latex, text
+from ..proof.steps import MARK
 
 
 class Shown:
@@ -86,7 +86,7 @@ NEEDS = (("t_near", "t_far"), ("t_near",), ("hit",))
 def kernel_costs(methods=("textbook", "stable", "robust"), needs=NEEDS):
     """Operations in each generated kernel after cse, for what a scene needs: both roots, the near one, hit only;
     any direction or a unit one (‖d‖ = 1 makes a = d·d = 1)."""
-    from .kernels import count_ops
+    from ..kernels.generate import count_ops
 
     columns = ["method", "needs", "any d", "unit d"]
     markdown = ["| " + " | ".join(columns) + " |", "|" + " --- |" * len(columns)]
@@ -107,7 +107,8 @@ def exercise1_numeric():
     """
     import numpy as np
 
-    from . import exercise1 as e1, numeric
+    from ..sheet import exercise1 as e1
+    from ..kernels import vectors as numeric
 
     x, y = (np.array([float(v) for v in value]) for value in (e1.x_value, e1.y_value))
     A = np.array(e1.A_value.tolist(), dtype=np.float64)

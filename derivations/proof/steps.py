@@ -8,6 +8,8 @@ import sympy as sp
 from .deciders import Decision, decide_equal, decide_positive, explicit
 from .notation import latex
 
+MARK = {True: "✓", False: "✗"}
+
 
 @dataclass(frozen=True)
 class Step:
@@ -102,6 +104,17 @@ class Derivation:
         return explicit(expr, self.bindings)
 
     def _repr_markdown_(self):
-        from .render import markdown
-
         return markdown(self)
+
+
+def markdown(d):
+    """A Markdown handout: the steps in the sheet's notation, each with its reason and verdict."""
+    lines = [f"## {d.title}", ""]
+    for number, (step, decision) in enumerate(zip(d.steps, d.decisions), 1):
+        lines += [f"**{number}. {step.title}** — {step.reason} {MARK[decision.verified]} *({decision.method})*", "",
+                  f"$${step.latex()}$$", ""]
+    if d.results:
+        lines += ["**Results**", ""] + [f"- `{name}`: ${r.latex()}$" for name, r in d.results.items()] + [""]
+    if d.notes:
+        lines += ["**Notes**", ""] + [f"- {note}" for note in d.notes]
+    return "\n".join(lines) + "\n"

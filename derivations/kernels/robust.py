@@ -20,7 +20,7 @@ math.sqrt and abs, which eft_numba.py (FMA) and eft.py (NumPy, Dekker) provide.
 
 import sympy as sp
 
-from . import formulations as fm
+from ..sheet import formulations as fm
 
 U = 2.0**-53  # unit roundoff of float64, the working type
 TOLERANCE = {"plain": 2.0**-25, "fast": 2.0**-56}  # relative error allowed before the final rounding

@@ -9,7 +9,7 @@ from functools import cache
 import numpy as np
 import sympy as sp
 
-from .notation import Cross, Inner, Norm, vector
+from ..proof.notation import Cross, Inner, Norm, vector
 
 u_components = sp.symbols("u1:4", real=True)
 v_components = sp.symbols("v1:4", real=True)

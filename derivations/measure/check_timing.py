@@ -1,4 +1,4 @@
-"""Measure the wall time of checks on adversarial and random answers: ``python -m derivations.answers.bounds``.
+"""Measure the wall time of checks on adversarial and random answers: ``python -m derivations.measure.check_timing``.
 
 The bound is enforced by the limits and the guard, not by this script; it shows what the bound costs.
 Times are medians and maxima over repeats, next to a baseline (a trivial correct answer) from the same run.
@@ -9,7 +9,7 @@ import random
 import statistics
 import time
 
-from . import check
+from ..answers import check
 
 BASELINE = ("exercise1.norm_x", "sqrt(3)")
 ADVERSARIAL = [

@@ -4,8 +4,8 @@ from functools import cache
 
 import sympy as sp
 
-from .notation import Cross, Inner, Norm, sheet_product as times, sheet_quotient as over, sheet_sum as plus, vector
-from .steps import Derivation, Result, Step
+from ..proof.notation import Cross, Inner, Norm, sheet_product as times, sheet_quotient as over, sheet_sum as plus, vector
+from ..proof.steps import Derivation, Result, Step
 
 sqrt2 = sp.sqrt(2)
 x_value = sp.ImmutableMatrix([sqrt2, 1, 0])

@@ -6,9 +6,9 @@ from functools import cached_property
 import sympy as sp
 
 from . import exercise2
-from .deciders import decide_equal, decide_positive
-from .notation import latex, text
-from .render import MARK
+from ..proof.deciders import decide_equal, decide_positive
+from ..proof.notation import latex, text
+from ..proof.steps import MARK
 
 CASES = ("secant", "tangent", "miss")
 

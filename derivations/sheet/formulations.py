@@ -13,7 +13,7 @@ from functools import cache
 import sympy as sp
 
 from . import exercise2 as e2
-from .steps import Derivation, Step
+from ..proof.steps import Derivation, Step
 
 o, d, c = (tuple(e2.o_components), tuple(e2.d_components), tuple(e2.c_components))
 r = e2.r

@@ -12,10 +12,10 @@ from functools import partial
 import numpy as np
 
 from . import baselines, contenders, machine, mitsuba_peer
-from .accuracy import DTYPES, Progress, measure, measure_closest
+from .stress_table import DTYPES, Progress, measure, measure_closest
 from .exact import exact_roots
 from .metrics import compare_first_hit, first_hit, max_ulp
-from .stress import REGIMES, generate
+from .regimes import REGIMES, generate
 from .timing import medians
 
 
@@ -149,7 +149,7 @@ def _jittered(origin, rays, spread=0.05, seed=1):
 def _closest_hit(config, progress, mitsuba_missing):
     """Rows for M spheres: ours (t+index, hit only), the Numba brute force and Mitsuba, seconds per query; ours and
     the brute force again with an origin per ray."""
-    from .scene import Scene
+    from ..kernels.scene import Scene
 
     rows = []
     for spheres in config.spheres:
@@ -251,16 +251,3 @@ def measure_all(config, quiet=False):
         result["mitsuba"] = {"skipped": missing}
     return result
 
-
-def run(*, quick=False, as_json=False, plot=None, markdown=None):
-    """The ``derivations bench`` command: measure, print (text or JSON), optionally write plot and report."""
-    from . import bench_report
-
-    result = measure_all(QUICK if quick else FULL)
-    if plot:
-        bench_report.plot(result, plot)
-    if markdown:
-        with open(markdown, "w", encoding="utf-8") as out:
-            out.write(bench_report.markdown(result, plot))
-    print(json.dumps(result, indent=2) if as_json else bench_report.text(result))
-    return 0

@@ -5,13 +5,13 @@ Each contender is a callable (origins, directions, centers, radii) -> (t_near, t
 
 from functools import partial
 
-from .formulations import METHODS
-from .kernels import BACKENDS
+from ..sheet.formulations import METHODS
+from ..kernels.generate import BACKENDS
 
 
 def _kernel_call(method, backend, origins, directions, centers, radii):
     """One generated kernel on (N, 3)/(N,) arrays of one dtype, without roots()'s validation and broadcasting."""
-    from .kernels import kernel
+    from ..kernels.generate import kernel
 
     return kernel(method, backend, origins.dtype.name)(origins, directions, centers, radii)
 
@@ -19,7 +19,7 @@ def _kernel_call(method, backend, origins, directions, centers, radii):
 def ours(methods=METHODS, backend=None):
     """Our methods by name: through the public ``roots()`` (backend None), or one backend's kernels directly."""
     if backend is None:
-        from .scene import roots
+        from ..kernels.scene import roots
 
         return {method: partial(roots, method=method) for method in methods}
     return {method: partial(_kernel_call, method, backend) for method in methods}

@@ -4,9 +4,9 @@ from functools import cache
 
 import sympy as sp
 
-from .deciders import explicit
-from .notation import Inner, Norm, components, sheet_sum as plus, vector
-from .steps import Derivation, Result, Step
+from ..proof.deciders import explicit
+from ..proof.notation import Inner, Norm, components, sheet_sum as plus, vector
+from ..proof.steps import Derivation, Result, Step
 
 t = sp.Symbol("t", real=True)
 r = sp.Symbol("r", positive=True)

@@ -10,7 +10,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .formulations import METHODS
+from ..sheet.formulations import METHODS
 
 FIELDS = ("hit", "t", "index", "point", "normal")
 
@@ -28,7 +28,7 @@ class Hits(NamedTuple):
 def _float(name, value, vectors=False, nonzero_rows=False):
     """value as a float array: float32/float64 kept, integers and bools to float64, anything else a TypeError;
     then (vectors) shape (..., 3), and NaN or infinity, or (nonzero_rows) an all-zero row, a ValueError."""
-    from .scan import all_finite, has_zero_vector  # Numba scans, imported with the kernels that need them
+    from .validate import all_finite, has_zero_vector  # Numba scans, imported with the kernels that need them
 
     array = np.asarray(value)
     if array.dtype.kind in "iub":
@@ -73,7 +73,7 @@ def _dtype(*arrays):
 
 def roots(origins, directions, centers, radii, *, method="robust"):
     """(t_near, t_far) of the rays o + t d on the spheres ‖p − c‖ = r, broadcast; NaN where the line misses."""
-    from .kernels import kernel
+    from .generate import kernel
 
     o, d, c, r = _vectors("origins", origins), _directions(directions), _vectors("centers", centers), _radii(radii)
     dtype = _dtype(o, d, c, r)
@@ -99,7 +99,7 @@ class Scene:
 
     def intersect(self, origins, directions, *, need=("t", "index"), t_min=0.0, t_max=inf, method="robust"):
         """The closest hit in [t_min, t_max] per ray; origins (3,) shared by all rays or (N, 3)."""
-        from .kernels import kernel
+        from .generate import kernel
 
         need = (need,) if isinstance(need, str) else tuple(need)
         if not need or any(n not in FIELDS for n in need):

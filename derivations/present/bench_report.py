@@ -2,9 +2,9 @@
 
 import os
 
-from .accuracy import cell, failures, format_matrix
-from .metrics import ROBUST_BOUND_ULPS
-from .tables import markdown as markdown_table, plain
+from ..measure.stress_table import cell, failures, format_matrix
+from ..measure.metrics import ROBUST_BOUND_ULPS
+from ..measure.tables import markdown as markdown_table, plain
 
 REGENERATE = "derivations bench --markdown docs/benchmarks.md --plot docs/benchmarks.png"
 

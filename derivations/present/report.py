@@ -2,9 +2,9 @@
 
 import sympy as sp
 
-from .notation import latex, text
+from ..proof.notation import latex, text
+from ..proof.steps import MARK, markdown
 
-MARK = {True: "✓", False: "✗"}
 
 
 def _link(step):
@@ -60,19 +60,6 @@ def as_json(derivations):
             for d in derivations
         ],
     }
-
-
-def markdown(d):
-    """A Markdown handout: the steps in the sheet's notation, each with its reason and verdict."""
-    lines = [f"## {d.title}", ""]
-    for number, (step, decision) in enumerate(zip(d.steps, d.decisions), 1):
-        lines += [f"**{number}. {step.title}** — {step.reason} {MARK[decision.verified]} *({decision.method})*", "",
-                  f"$${step.latex()}$$", ""]
-    if d.results:
-        lines += ["**Results**", ""] + [f"- `{name}`: ${r.latex()}$" for name, r in d.results.items()] + [""]
-    if d.notes:
-        lines += ["**Notes**", ""] + [f"- {note}" for note in d.notes]
-    return "\n".join(lines) + "\n"
 
 
 LATEX_PREAMBLE = r"""% Compile with lualatex or xelatex (the reasons are Unicode text).

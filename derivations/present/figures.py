@@ -82,7 +82,7 @@ def camera_rays(distance, pixels=96, dtype=np.float32, fill=0.8):
 
 def shaded(method, distance, pixels=96, dtype=np.float32):
     """The image of one distant sphere as ``Scene.intersect`` sees it: Lambert shading of the normals, NaN for a miss."""
-    from .scene import Scene
+    from ..kernels.scene import Scene
 
     origin, directions, centers, radii = camera_rays(distance, pixels, dtype)
     hits = Scene(centers, radii).intersect(origin, directions, need=("hit", "normal"), method=method)
@@ -95,8 +95,8 @@ def _errors(methods, distance, pixels, dtype):
 
     NaN where the exact line misses and the method agrees; inf where the method gets hit or miss wrong.
     """
-    from .exact import exact_roots
-    from .scene import roots
+    from ..measure.exact import exact_roots
+    from ..kernels.scene import roots
 
     origin, directions, centers, radii = camera_rays(distance, pixels, dtype)
     exact = exact_roots(origin, directions, centers[0], radii[0])

@@ -26,9 +26,9 @@ import numpy as np
 import sympy as sp
 from sympy.printing.pycode import PythonCodePrinter
 
-from . import closest_code
-from . import formulations as fm
-from . import robust_code as rc
+from . import closest_hit as closest_code
+from ..sheet import formulations as fm
+from . import robust as rc
 
 NEEDS = ("hit", "t_near", "t_far")
 BACKENDS = ("numpy", "numba")
@@ -261,8 +261,8 @@ def _numba_kernel(method, need, unit, dtype):
     """Source for one specialisation: imports, scalar function(s), the loop; compiled via the cache."""
     T = np.dtype(dtype).name
     header = ["import math", "import numba", "import numpy as np",
-              "from derivations.eft_numba import two_sum, fast_two_sum, two_prod",
-              "from derivations.simd import prefer_512",
+              "from derivations.kernels.eft_numba import two_sum, fast_two_sum, two_prod",
+              "from derivations.kernels.simd import prefer_512",
               f"T = np.{T}", "W = np.float64" if method == "robust" else f"W = np.{T}",
               "jit = numba.njit(inline='always', cache=True, error_model='numpy')",
               "rare = numba.njit(cache=True, error_model='numpy')  # called, not inlined: compiled once", ""]
@@ -296,7 +296,7 @@ class _Loop:
 
 def _numpy_kernel(method, need, unit, dtype):
     """sympy.lambdify with cse over arrays; robust: its fast program on blocks, the precise one on the lanes it flags."""
-    from . import eft
+    from . import eft_numpy as eft
 
     exprs = specialised(method, need, unit)
     if method != "robust":

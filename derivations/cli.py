@@ -52,8 +52,8 @@ def _add_render(commands):
 
 def _stress(args):
     from .measure import contenders
-    from .measure.stress_table import failures, format_matrix, format_table, measure, measure_closest
     from .measure.metrics import ROBUST_BOUND_ULPS
+    from .measure.stress_table import failures, format_matrix, format_table, measure, measure_closest
 
     rows = measure(contenders.ours(), rays=args.rays, seed=args.seed)
     closest = measure_closest(rays=args.closest_rays, seed=args.seed) if args.closest_rays else []

@@ -3,7 +3,8 @@
 import pytest
 import sympy as sp
 
-from derivations.answers import Limits, equivalent as _equivalent
+from derivations.answers import Limits
+from derivations.answers import equivalent as _equivalent
 
 GENEROUS = Limits(seconds=10)  # verdicts must not depend on the machine's load; the bound is tested elsewhere
 

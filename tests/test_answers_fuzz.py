@@ -2,7 +2,8 @@
 
 import time
 
-from hypothesis import HealthCheck, given, settings, strategies as st
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from derivations.answers import Verdict, check, equivalent
 from derivations.answers.limits import DEFAULT

@@ -27,7 +27,7 @@ def test_json_contract():
 
 
 def test_every_code_has_a_sentence_and_a_verdict():
-    for code, (verdict, sentence) in CODES.items():
+    for code, (verdict, _sentence) in CODES.items():
         assert verdict in ("correct", "incorrect", "invalid")
         assert Verdict.of(code, "x").feedback.endswith(".")
 

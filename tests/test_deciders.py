@@ -1,7 +1,8 @@
 """The deciders prove true claims and never pass a false one."""
 
 import sympy as sp
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from derivations.proof.deciders import decide_equal, decide_positive
 

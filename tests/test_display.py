@@ -2,8 +2,8 @@
 
 import pytest
 
-from derivations.present import display
 from derivations import exercises
+from derivations.present import display
 
 
 @pytest.fixture(scope="module")

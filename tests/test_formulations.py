@@ -5,8 +5,9 @@ import dataclasses
 import pytest
 import sympy as sp
 
-from derivations.sheet import catalog, formulations as fm
 from derivations.proof.deciders import decide_equal
+from derivations.sheet import catalog
+from derivations.sheet import formulations as fm
 
 
 @pytest.fixture(scope="module")

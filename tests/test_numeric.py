@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from derivations.sheet import exercise1 as e1
 from derivations.kernels import vectors as numeric
+from derivations.sheet import exercise1 as e1
 
 x = np.array([np.sqrt(2.0), 1.0, 0.0])
 y = np.array([1.0, 1.0, 1.0])

@@ -10,11 +10,12 @@ which is what a t within 2 ULP (≤ 4u|t|) plus the two roundings of o + t d all
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, example, given, note, settings, strategies as st
+from hypothesis import HealthCheck, example, given, note, settings
+from hypothesis import strategies as st
 
+from derivations.kernels.scene import Scene, roots
 from derivations.measure.exact import exact_roots, surface_distance
 from derivations.measure.metrics import ROBUST_BOUND_ULPS
-from derivations.kernels.scene import Scene, roots
 from derivations.measure.ulp import is_normal
 
 UNIT_ROUNDOFF = {np.float32: 2.0**-24, np.float64: 2.0**-53}

@@ -4,9 +4,9 @@ broke (the kernels2 branch fixed them: exact f and c, the bound-guarded closest-
 import numpy as np
 import pytest
 
+from derivations.kernels.scene import Scene, roots
 from derivations.measure.exact import exact_roots
 from derivations.measure.metrics import ROBUST_BOUND_ULPS
-from derivations.kernels.scene import Scene, roots
 
 # A secondary ray leaving a sphere of r ≈ 19.3 (float64): the exact tiny root is 1.93e-16.
 SECONDARY = ([-9.568909166545138, -16.74559104145399, 16.043109083345485],

@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from derivations.measure.exact import exact_roots
-from derivations.measure.stress_table import failures, format_matrix, format_table, measure, measure_closest
 from derivations.measure.regimes import REGIMES, generate
+from derivations.measure.stress_table import failures, format_matrix, format_table, measure, measure_closest
 
 N = 400
 
@@ -114,8 +114,8 @@ def test_measure_rows_and_failures_single_out_a_broken_robust():
 
 @pytest.mark.parametrize("robust, status", [(_exact_method, 0), (_textbook_method, 1)])
 def test_stress_command_exit_status_follows_robust(monkeypatch, capsys, robust, status):
-    from derivations.measure import contenders
     from derivations.cli import main
+    from derivations.measure import contenders
 
     monkeypatch.setattr(contenders, "ours", lambda: {"robust": robust})
     assert main(["stress", "--rays", "200", "--closest-rays", "0", "--json"]) == status

@@ -2,10 +2,11 @@
 
 import math
 
-from mpmath.libmp import from_rational, to_float
 import numpy as np
 import pytest
-from hypothesis import given, strategies as st
+from hypothesis import given
+from hypothesis import strategies as st
+from mpmath.libmp import from_rational, to_float
 
 from derivations.measure.ulp import FORMATS, is_normal, round_rational, ulp, ulp_error
 

@@ -49,7 +49,7 @@ def bounded(results, seconds):
 def _inline(results):
     last = None
     try:
-        for last in results():
+        for last in results():  # noqa: B007 - the last value yielded is the result
             pass
     except Exception as error:  # noqa: BLE001 - reported to the caller as a value, like the child does
         last = ("error", f"{type(error).__name__}: {error}")

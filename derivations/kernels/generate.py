@@ -26,8 +26,8 @@ import numpy as np
 import sympy as sp
 from sympy.printing.pycode import PythonCodePrinter
 
-from . import closest_hit as closest_code
 from ..sheet import formulations as fm
+from . import closest_hit as closest_code
 from . import robust as rc
 
 NEEDS = ("hit", "t_near", "t_far")

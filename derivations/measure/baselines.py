@@ -4,7 +4,7 @@ These are deliberately *not* generated from the derivation: they are the yardsti
 (origins, directions, centers, radii) as (N, 3), (N, 3), (N, 3), (N,) arrays of one dtype.
 """
 
-from functools import lru_cache
+from functools import cache, lru_cache
 
 import numpy as np
 
@@ -43,7 +43,7 @@ def lambdify_textbook(origins, directions, centers, radii):
     return near, far
 
 
-@lru_cache(maxsize=None)
+@cache
 def _numba_kernels():
     """The hand-written Numba loops, compiled once per process (Numba caches them on disk)."""
     import math

@@ -4,7 +4,6 @@ Speed is the median of interleaved repeats on the same rays, reported as ns/ray 
 baselines measured in the same run; error is the max ULP over every stress regime against exact roots.
 """
 
-import json
 import operator
 from dataclasses import dataclass
 from functools import partial
@@ -12,10 +11,10 @@ from functools import partial
 import numpy as np
 
 from . import baselines, contenders, machine, mitsuba_peer
-from .stress_table import DTYPES, Progress, measure, measure_closest
 from .exact import exact_roots
 from .metrics import compare_first_hit, first_hit, max_ulp
 from .regimes import REGIMES, generate
+from .stress_table import DTYPES, Progress, measure, measure_closest
 from .timing import medians
 
 
@@ -166,7 +165,7 @@ def _closest_hit(config, progress, mitsuba_missing):
         }
         if mitsuba_missing is None:
             functions["mitsuba 3 llvm"] = mitsuba_peer.closest_hit_timer(origin, directions, centers, radii)
-        times = medians(functions, config.repeats, lambda what: progress(f"closest hit M={spheres}: {what}"))
+        times = medians(functions, config.repeats, lambda what, m=spheres: progress(f"closest hit M={m}: {what}"))
         ours = scene.intersect(origin, directions, need=("t", "index"))
         _, index_ref = baselines.numba_closest_hit(origin, directions, centers, radii)
         rows.append({"spheres": spheres, "rays": config.camera_rays,

@@ -6,7 +6,6 @@ Each contender is a callable (origins, directions, centers, radii) -> (t_near, t
 from functools import partial
 
 from ..sheet.formulations import METHODS
-from ..kernels.generate import BACKENDS
 
 
 def _kernel_call(method, backend, origins, directions, centers, radii):

@@ -7,8 +7,9 @@ dtype, so the stated parameters (heights, gaps, distances) are nominal: the exac
 """
 
 import zlib
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable, NamedTuple
+from typing import NamedTuple
 
 import numpy as np
 

@@ -2,9 +2,10 @@
 
 import os
 
-from ..measure.stress_table import cell, failures, format_matrix
 from ..measure.metrics import ROBUST_BOUND_ULPS
-from ..measure.tables import markdown as markdown_table, plain
+from ..measure.stress_table import cell, failures, format_matrix
+from ..measure.tables import markdown as markdown_table
+from ..measure.tables import plain
 
 REGENERATE = "derivations bench --markdown docs/benchmarks.md --plot docs/benchmarks.png"
 

@@ -107,8 +107,8 @@ def exercise1_numeric():
     """
     import numpy as np
 
-    from ..sheet import exercise1 as e1
     from ..kernels import vectors as numeric
+    from ..sheet import exercise1 as e1
 
     x, y = (np.array([float(v) for v in value]) for value in (e1.x_value, e1.y_value))
     A = np.array(e1.A_value.tolist(), dtype=np.float64)

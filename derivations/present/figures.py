@@ -95,8 +95,8 @@ def _errors(methods, distance, pixels, dtype):
 
     NaN where the exact line misses and the method agrees; inf where the method gets hit or miss wrong.
     """
-    from ..measure.exact import exact_roots
     from ..kernels.scene import roots
+    from ..measure.exact import exact_roots
 
     origin, directions, centers, radii = camera_rays(distance, pixels, dtype)
     exact = exact_roots(origin, directions, centers[0], radii[0])

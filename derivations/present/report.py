@@ -2,9 +2,8 @@
 
 import sympy as sp
 
-from ..proof.notation import latex, text
-from ..proof.steps import MARK, markdown
-
+from ..proof.notation import text
+from ..proof.steps import MARK
 
 
 def _link(step):

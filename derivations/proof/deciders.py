@@ -75,9 +75,11 @@ def _apply_assumptions(exprs, assumptions, bindings):
     rules = [(eq.lhs, explicit(eq.rhs, bindings)) for eq in assumptions]
     for index, (lhs, rhs) in enumerate(rules):
         if lhs.is_Symbol or (lhs.is_Pow and lhs.base.is_Symbol and lhs.exp.is_Integer):
-            replace = (lambda e: e.xreplace({lhs: rhs})) if lhs.is_Symbol else (lambda e: e.subs(lhs, rhs))
+            def replace(e, lhs=lhs, rhs=rhs):
+                return e.xreplace({lhs: rhs}) if lhs.is_Symbol else e.subs(lhs, rhs)
+
             exprs = [replace(e) for e in exprs]
-            rules[index + 1:] = [(replace(l), replace(r)) for l, r in rules[index + 1:]]
+            rules[index + 1:] = [(replace(left), replace(right)) for left, right in rules[index + 1:]]
         else:
             relations.append(explicit(lhs, bindings) - rhs)
     return (*exprs, relations)

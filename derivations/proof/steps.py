@@ -3,8 +3,6 @@
 from dataclasses import dataclass, field
 from functools import cached_property
 
-import sympy as sp
-
 from .deciders import Decision, decide_equal, decide_positive, explicit
 from .notation import latex
 

@@ -4,7 +4,10 @@ from functools import cache
 
 import sympy as sp
 
-from ..proof.notation import Cross, Inner, Norm, sheet_product as times, sheet_quotient as over, sheet_sum as plus, vector
+from ..proof.notation import Cross, Inner, Norm, vector
+from ..proof.notation import sheet_product as times
+from ..proof.notation import sheet_quotient as over
+from ..proof.notation import sheet_sum as plus
 from ..proof.steps import Derivation, Result, Step
 
 sqrt2 = sp.sqrt(2)

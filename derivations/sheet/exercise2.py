@@ -5,7 +5,8 @@ from functools import cache
 import sympy as sp
 
 from ..proof.deciders import explicit
-from ..proof.notation import Inner, Norm, components, sheet_sum as plus, vector
+from ..proof.notation import Inner, Norm, components, vector
+from ..proof.notation import sheet_sum as plus
 from ..proof.steps import Derivation, Result, Step
 
 t = sp.Symbol("t", real=True)

@@ -12,8 +12,8 @@ from functools import cache
 
 import sympy as sp
 
-from . import exercise2 as e2
 from ..proof.steps import Derivation, Step
+from . import exercise2 as e2
 
 o, d, c = (tuple(e2.o_components), tuple(e2.d_components), tuple(e2.c_components))
 r = e2.r
@@ -23,7 +23,7 @@ OUTPUTS = ("discriminant", "t_near", "t_far")
 f = sp.symbols("f1:4", real=True)
 a, half_b, b, C = sp.symbols("a half_b b C", real=True)
 ff, rr = sp.symbols("ff rr", real=True)
-l = sp.symbols("l1:4", real=True)
+perp = sp.symbols("l1:4", real=True)
 discriminant, root, q, sigma = sp.symbols("discriminant root q sigma", real=True)
 t_q, t_c = sp.symbols("t_q t_c", real=True)
 D2, a_s = sp.symbols("D2 a_s", real=True)
@@ -115,8 +115,8 @@ def _seed():
 
 def _stable():
     perpendicular = tuple(fi - (half_b / a) * di for fi, di in zip(f, d))
-    assignments = _COMMON + ((half_b, dot(d, f)), (C, dot(f, f) - r**2), *zip(l, perpendicular),
-                             (discriminant, a * (r**2 - dot(l, l))))
+    assignments = _COMMON + ((half_b, dot(d, f)), (C, dot(f, f) - r**2), *zip(perp, perpendicular),
+                             (discriminant, a * (r**2 - dot(perp, perp))))
     press, outputs = _press(discriminant)
     return Formulation("stable", "stable: Δ = a (r² − ‖f − (f·d / d·d) d‖²), q = −(b' + sign(b')√Δ), t = c/q, q/a",
                        "Ray Tracing Gems ch. 7: the perpendicular distance, then Press et al.'s root choice",

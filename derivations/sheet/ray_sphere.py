@@ -5,10 +5,10 @@ from functools import cached_property
 
 import sympy as sp
 
-from . import exercise2
 from ..proof.deciders import decide_equal, decide_positive
 from ..proof.notation import latex, text
 from ..proof.steps import MARK
+from . import exercise2
 
 CASES = ("secant", "tangent", "miss")
 

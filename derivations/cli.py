@@ -21,7 +21,8 @@ def _verify(args):
 
 
 def _render(args):
-    from .present.report import latex_document, markdown
+    from .present.report import latex_document
+    from .proof.steps import markdown
 
     derivations = list(catalog.exercises(args.exercise).values())
     if args.format == "latex":

@@ -10,6 +10,7 @@ from functools import partial
 
 import numpy as np
 
+from ..kernels.generate import BACKENDS
 from . import baselines, contenders, machine, mitsuba_peer
 from .exact import exact_roots
 from .metrics import compare_first_hit, first_hit, max_ulp
@@ -39,7 +40,7 @@ _COMPARE = {">=": operator.ge, "<=": operator.le, "<": operator.lt}
 TARGETS = (
     ("robust numba / hand-written numba stable, float32 (throughput)", ">=", 0.8),
     ("robust numba / sympy.lambdify textbook, float32 (throughput)", ">=", 5.0),
-    *((f"robust / textbook cost, {backend} {dtype}", "<=", 1.5) for backend in contenders.BACKENDS
+    *((f"robust / textbook cost, {backend} {dtype}", "<=", 1.5) for backend in BACKENDS
       for dtype in DTYPES),
     ("closest hit M=16: ours / numba brute force (throughput)", ">=", 0.8),
     ("closest hit M=16: hit-only / t query (cost)", "<", 1.0),
@@ -65,7 +66,7 @@ def entries():
     """Every contender × dtype: our methods on each backend, then the baselines."""
     out = []
     for dtype in DTYPES:
-        for backend in contenders.BACKENDS:
+        for backend in BACKENDS:
             out += [Entry(method, backend, dtype, f) for method, f in contenders.ours(backend=backend).items()]
         out += [Entry(name, "baseline", dtype, f) for name, f in contenders.baselines().items()]
     return out
@@ -197,7 +198,7 @@ def _ratios(seconds, closest):
                at(BASELINE_NUMBA, "baseline", "float32") / robust32,
            "robust numba / sympy.lambdify textbook, float32 (throughput)":
                at(BASELINE_LAMBDIFY, "baseline", "float32") / robust32}
-    for backend in contenders.BACKENDS:
+    for backend in BACKENDS:
         for dtype in DTYPES:
             out[f"robust / textbook cost, {backend} {dtype}"] = at("robust", backend, dtype) / at("textbook", backend,
                                                                                                   dtype)

@@ -18,6 +18,7 @@ from dataclasses import replace
 import sympy as sp
 
 from . import guard
+from . import variant as variants
 from .build import BuildError, Equation, build
 from .context import Context, context, names
 from .judge import judge, result
@@ -29,18 +30,31 @@ from .verdict import CODES, Verdict
 __all__ = ["check", "equivalent", "names", "Verdict", "Limits", "LimitError", "ParseError", "Context", "CODES"]
 
 
-def check(quantity, answer, *, limits=DEFAULT):
+def check(quantity, answer, *, variant=None, limits=DEFAULT):
     """Check an answer (text or LaTeX) to a named result such as ``exercise1.cos_angle``; never raises on the answer.
+
+    ``variant`` is a variant's id (``derivations variants``): the answer is checked against its numbers, and
+    an unknown id or a quantity the variant lacks is an ``invalid`` Verdict with the reason.
 
     >>> check("exercise1.cos_angle", "(1+sqrt(2))/3").correct
     True
     """
-    question = context(quantity)
+    if quantity == variants.CASE:
+        return variants.case_verdict(answer, variant) if variant is not None else variants.sheet_case_verdict()
+    if variant is None:
+        question = context(quantity)
+    else:
+        try:
+            question = variants.question(quantity, variant)
+        except ValueError as error:
+            return Verdict.of("invalid", str(error), method="variant")
     return _run(answer, question, Vocabulary(frozenset(question.names)), limits)
 
 
 def equivalent(student, teacher, *, assumptions=None, limits=DEFAULT):
-    """Check a student's answer against a teacher's (text, LaTeX or SymPy), modulo assumptions such as ``"d1^2+d2^2+d3^2 = 1"``.
+    """Check a student's answer against a teacher's (text, LaTeX or SymPy), modulo assumptions.
+
+    An assumption is an equation such as ``"d1^2+d2^2+d3^2 = 1"``.
 
     >>> equivalent("(x-1)*(x^2+x+1)", "x^3-1").correct
     True

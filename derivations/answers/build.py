@@ -150,7 +150,8 @@ def _hints(tree, values, most=3):
         if value is None or is_matrix(value) or isinstance(value, Equation):
             stack.extend(reversed(_children(node)))
             continue
-        if node[0] in ("add", "sub", "mul", "div", "pow", "neg", "call") and value.is_Rational and not _is_literal(node):
+        pending = node[0] in ("add", "sub", "mul", "div", "pow", "neg", "call")
+        if pending and value.is_Rational and not _is_literal(node):
             hints.append(f"{unparse(node)} is just {sp.sstr(value)}")
             continue
         if node[0] == "call" and node[1] in ("sqrt", "cbrt", "root") and values[id(node[2][0])].is_Rational:
@@ -199,9 +200,11 @@ def _is_literal(node):
         return _is_literal(node[1])
     if node[0] == "int":
         return True
-    if node[0] == "div" and node[1][0] == "int" and node[2][0] == "int":
-        p, q = node[1][1], node[2][1]
-        return q > 1 and gcd(p, q) == 1
+    if node[0] == "div" and node[2][0] == "int":
+        top = node[1][1] if node[1][0] == "neg" else node[1]  # -p/q reads as (-p)/q
+        if top[0] == "int":
+            p, q = top[1], node[2][1]
+            return q > 1 and gcd(p, q) == 1
     return False
 
 

@@ -14,10 +14,14 @@ CODES = {  # code: (verdict, the sentence for the student)
                                "expected one{detail}."),
     "wrong_dimension": ("incorrect", "Wrong shape: expected {detail}."),
     "incorrect": ("incorrect", "Not correct{detail}."),
+    "carried_forward": ("incorrect", "Not the expected value, but it follows correctly from your earlier answer"
+                                     "{detail}: partial credit."),
     "undecided": ("incorrect", "Your answer could not be proved equal to the expected one, so it is not "
                                "accepted; ask your teacher to look at it."),
     "invalid": ("invalid", "The answer could not be read: {detail}."),
 }
+
+SCORES = {"correct": 1.0, "correct_unsimplified": 0.75, "carried_forward": 0.5}  # every other code scores 0
 
 
 @dataclass(frozen=True)
@@ -26,6 +30,8 @@ class Verdict:
 
     ``exact`` is True when the verdict is certain: an exact proof or refutation, or input that was rejected;
     False when numbers decided it (a decimal answer, a numeric difference, or nothing could be proved).
+    ``score`` is in [0, 1]: by default 1 when correct, partial for ``correct_unsimplified`` and
+    ``carried_forward`` (SCORES), 0 otherwise; nbgrader gives a cell that returns it that many points.
     """
 
     verdict: str
@@ -36,19 +42,24 @@ class Verdict:
     answer: str = ""
     latex: str = ""
     notes: tuple = field(default_factory=tuple)
+    score: float = None
 
     def __post_init__(self):
         if self.code not in CODES or CODES[self.code][0] != self.verdict:
             raise ValueError(f"verdict: code {self.code!r} does not go with verdict {self.verdict!r}")
+        score = SCORES.get(self.code, 0.0) if self.score is None else self.score
+        if isinstance(score, bool) or not isinstance(score, (int, float)) or not 0 <= score <= 1:
+            raise ValueError(f"score: expected a number in [0, 1], got {self.score!r}")
+        object.__setattr__(self, "score", float(score))
 
     @classmethod
-    def of(cls, code, detail="", *, exact=True, method="", answer="", latex="", notes=()):
+    def of(cls, code, detail="", *, exact=True, method="", answer="", latex="", notes=(), score=None):
         """A Verdict for a feedback code, its sentence filled in with ``detail``."""
         verdict, sentence = CODES[code]
         feedback = sentence.format(detail=detail)
         if notes:
             feedback += " Note: " + "; ".join(notes) + "."
-        return cls(verdict, code, feedback, exact, method, answer, latex, tuple(notes))
+        return cls(verdict, code, feedback, exact, method, answer, latex, tuple(notes), score)
 
     @property
     def correct(self):
@@ -57,6 +68,12 @@ class Verdict:
 
     def __bool__(self):
         return self.correct
+
+    def assert_correct(self):
+        """Raise AssertionError with the feedback unless correct (otter-grader and nbgrader tests); else return self."""
+        if not self.correct:
+            raise AssertionError(self.feedback)
+        return self
 
     def to_json(self):
         """The contract of ``derivations check --json``: verdict, code, feedback, exact."""

@@ -43,7 +43,42 @@ def ascii_text(value):
         if value.shape[1] == 1:
             return "[" + ", ".join(ascii_text(e) for e in value) + "]"
         return "[" + ", ".join(ascii_text(value.row(i).T) for i in range(value.rows)) + "]"
-    return sp.sstr(value).replace("**", "^")
+    return sp.sstr(_simplest(sp.S(value))).replace("**", "^")
+
+
+def _simplest(value):
+    """A number rationalised with its common factor out, e.g. √14(1 + √3)/14; functions have their arguments done."""
+    if isinstance(value, sp.Function):
+        return value.func(*(_simplest(a) for a in value.args), evaluate=False)
+    if not value.is_number or _nested(value):
+        return value
+    value = sp.radsimp(value)
+    return sp.factor_terms(value) if value.is_Mul else value
+
+
+def _nested(value):
+    """A square root of a sum, such as √(6 − 2√2): rationalising or factoring it only makes it longer."""
+    return any(p.exp.is_Rational and p.exp.q == 2 and p.base.is_Add for p in sp.S(value).atoms(sp.Pow))
+
+
+def _over_norm(vector, norm):
+    """v/‖z‖ in its simplest text: rationalised when ‖z‖² is rational, else v/√N with common squares cancelled."""
+    N = sp.expand(norm**2)
+    if N.is_Rational:
+        return ascii_text(vector / norm)
+    contents = [e.as_content_primitive()[0] for e in vector if e != 0]
+    c_v = sp.gcd_list(contents) if all(c.is_Integer for c in contents) else sp.S.One
+    c_N = N.as_content_primitive()[0]
+    g = max(k for k in range(1, isqrt(int(c_N)) + 1) if c_v % k == 0 and c_N % (k * k) == 0) if c_N.is_Integer else 1
+    return f"{ascii_text(vector / g)}/sqrt({sp.sstr(sp.expand(N / g**2)).replace('**', '^')})"
+
+
+def key_text(result):
+    """A result in its simplest plain text; ẑ and u, written z/‖z‖ and Az/‖z‖ on the sheet, keep that shape."""
+    display = result.display
+    if isinstance(display, sp.MatMul) and len(display.args) == 2 and isinstance(display.args[1], sp.MatrixBase):
+        return _over_norm(display.args[1], 1 / display.args[0])
+    return ascii_text(result.value)
 
 
 @dataclass(frozen=True)
@@ -106,7 +141,8 @@ class Variant:
     @cached_property
     def answers(self):
         """The answer key: every quantity as plain text the parser reads, and the case as a word."""
-        key = {q: ascii_text(self.expected(q)) for q in self.quantities() if q != "exercise2.case"}
+        derivations = self.exercises()
+        key = {f"{e}.{n}": key_text(r) for e, d in derivations.items() for n, r in d.results.items()}
         key["exercise2.case"] = self.case
         return key
 

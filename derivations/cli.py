@@ -1,4 +1,4 @@
-"""The command line: ``derivations [verify|render|check|equiv|stress|bench] …``; no command means verify."""
+"""The command line: ``derivations [verify|render|check|equiv|stress|bench|variants|grade] …``; no command: verify."""
 
 import argparse
 import json
@@ -139,7 +139,7 @@ def _check(args):
         print("derivations check: expected QUANTITY ANSWER (or --list)", file=sys.stderr)
         return 2
     try:
-        verdict = check(args.quantity, args.answer)
+        verdict = check(args.quantity, args.answer, variant=args.variant)
     except ValueError as error:
         print(f"derivations check: {error}", file=sys.stderr)
         return 2
@@ -166,6 +166,7 @@ def _add_check(commands):
     check.add_argument("answer", nargs="?", help="the answer, e.g. '(1+sqrt(2))/3' or '\\frac{1+\\sqrt{2}}{3}'")
     check.add_argument("--list", action="store_true", help="list the quantities that can be checked")
     check.add_argument("--json", action="store_true", help='{"verdict", "code", "feedback", "exact"}')
+    check.add_argument("--variant", metavar="ID", help="check against this variant's numbers (derivations variants)")
     check.set_defaults(run=_check)
 
 
@@ -181,7 +182,96 @@ def _add_equiv(commands):
     equiv.set_defaults(run=_equiv)
 
 
-COMMANDS = (_add_verify, _add_render, _add_stress, _add_bench, _add_check, _add_equiv)
+def _variants(args):
+    from .present.variant_files import write_variants
+    from .sheet.variants import variants
+
+    try:
+        found = variants(args.count, args.seed, cases=args.cases)
+    except ValueError as error:
+        print(f"derivations variants: {error}", file=sys.stderr)
+        return 2
+    if args.out:
+        write_variants(found, args.seed, args.out)
+    if args.json:
+        print(json.dumps({"seed": args.seed, "variants": [v.to_json() for v in found]}, indent=2, ensure_ascii=False))
+    else:
+        for v in found:
+            print(f"{'✓' if v.all_verified else '✗'} {v.id}: {v.note}")
+        if args.out:
+            print(f"wrote {len(found)} handouts (markdown, LaTeX) and the answer key to {args.out}")
+    return 0
+
+
+def _cases(text):
+    """An argparse type: a comma-separated list of exercise 2's cases."""
+    from .sheet.variants import CASES
+
+    chosen = tuple(dict.fromkeys(c.strip() for c in text.split(",") if c.strip()))
+    unknown = [c for c in chosen if c not in CASES]
+    if unknown or not chosen:
+        raise argparse.ArgumentTypeError(f"expected some of {','.join(CASES)}, got {text!r}")
+    return chosen
+
+
+def _add_variants(commands):
+    variants = commands.add_parser(
+        "variants", help="seeded variants of the sheet, each with every step decided, and their answer keys",
+        description="Deterministic for a seed: the same seed gives the same variants.")
+    variants.add_argument("--count", type=_count(1), required=True, help="how many variants")
+    variants.add_argument("--seed", type=_count(0), required=True, help="the seed (an integer ≥ 0)")
+    variants.add_argument("--cases", type=_cases, default=None, metavar="CASES",
+                          help="exercise 2's cases that may occur, e.g. secant,tangent (default: all three)")
+    variants.add_argument("--out", metavar="DIR", help="write a handout per variant and the answer key to DIR")
+    variants.add_argument("--json", action="store_true", help='{"seed", "variants": [{"id", "note", …}]}')
+    variants.set_defaults(run=_variants)
+
+
+def _grade(args):
+    from .answers.grade import MalformedFile, check_scores, grade, read_submissions, results_csv, summary
+    from .present.progress import bar
+
+    try:
+        header, rows = read_submissions(args.submissions)
+        scores = check_scores(_read_json(args.scores)) if args.scores else None
+    except (MalformedFile, ValueError) as error:
+        print(f"derivations grade: {error}", file=sys.stderr)
+        return 2
+    with bar(len(rows), "grading") as tick:
+        verdicts = grade(header, rows, workers=args.workers, scores=scores, progress=tick)
+    table = results_csv(header, rows, verdicts)
+    if args.out:
+        with open(args.out, "w", encoding="utf-8", newline="") as out:
+            out.write(table)
+        print(summary(header, rows, verdicts))
+    else:
+        sys.stdout.write(table)
+        print(summary(header, rows, verdicts), file=sys.stderr)
+    return 0
+
+
+def _read_json(path):
+    try:
+        with open(path, encoding="utf-8") as stream:
+            return json.load(stream)
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as error:
+        raise ValueError(f"scores: cannot read {path} as JSON ({error})") from None
+
+
+def _add_grade(commands):
+    grade = commands.add_parser(
+        "grade", help="grade a class's answers from one CSV (student, variant, quantity, answer)",
+        description="Every row is kept, in order, with verdict, code, score and feedback added; a later answer "
+                    "that follows from the student's own wrong earlier one is carried_forward (partial credit).")
+    grade.add_argument("submissions", metavar="SUBMISSIONS.csv", help="columns student, variant, quantity, answer")
+    grade.add_argument("--out", metavar="RESULTS.csv", help="write the results here (default: standard output)")
+    grade.add_argument("--workers", type=_count(1), default=None, help="processes judging answers (default: all cores)")
+    grade.add_argument("--scores", metavar="FILE.json",
+                       help='scores per quantity and code, e.g. {"*": {"carried_forward": 0.4}}')
+    grade.set_defaults(run=_grade)
+
+
+COMMANDS = (_add_verify, _add_render, _add_stress, _add_bench, _add_check, _add_equiv, _add_variants, _add_grade)
 
 
 def parser():

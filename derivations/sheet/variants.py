@@ -1,14 +1,15 @@
 """Seeded variants of the sheet: each student's own x, y, A, o, d, c, r, every step decided, answers as plain text.
 
-Variant ``S-k`` is the k-th candidate drawn for seed S; a candidate is dropped when it is degenerate
-(x ∥ y, a zero entry of z, A z = 0, ⟨x, y⟩ = 0, the sphere behind or on the ray), repeats an earlier
-candidate's note, or has a case the teacher excluded; ``variants`` also drops any with an undecided step.
+Variant ``S-k`` is the k-th candidate drawn for seed S, from its own random stream, so an id alone finds it.
+A degenerate candidate (x ∥ y, a zero entry of z, A z = 0, ⟨x, y⟩ = 0, the sphere behind the origin or
+its centre on the line) is no variant; ``variants`` also skips a candidate whose note it has handed out,
+whose case the teacher excluded, or with any step not decided.
 """
 
 import random
 import re
 from dataclasses import dataclass, field
-from functools import cache, cached_property
+from functools import cached_property
 from math import gcd, isqrt
 
 import sympy as sp
@@ -210,7 +211,7 @@ def _exercise2(rng, case):
 
 
 def candidate(seed, number):
-    """The k-th candidate for a seed, or None when its draw is degenerate; the draw depends on (seed, k) only."""
+    """The k-th candidate for a seed, or None when its draw is degenerate; it depends on (seed, k) only."""
     rng = random.Random(f"derivations-variant:{seed}:{number}")
     x, y, A = _exercise1(rng)
     case = rng.choice(CASES)
@@ -218,20 +219,6 @@ def candidate(seed, number):
     if _exercise1_degenerate(x, y, A) or ray is None:
         return None
     return Variant(seed, number, x, y, A, *ray, case)
-
-
-@cache
-def _walk(seed, stop):
-    """Candidates 0..stop−1 of a seed with the degenerate and the repeated ones (by note) replaced by None."""
-    seen, walked = set(), []
-    for number in range(stop):
-        found = candidate(seed, number)
-        if found is not None and found.note in seen:
-            found = None
-        if found is not None:
-            seen.add(found.note)
-        walked.append(found)
-    return tuple(walked)
 
 
 def _cases(cases):
@@ -257,11 +244,12 @@ def variants(count, seed, *, cases=None):
     if isinstance(count, bool) or not isinstance(count, int) or count < 1:
         raise ValueError(f"count: expected a positive integer, got {count!r}")
     seed, chosen = _seed(seed), _cases(cases)
-    found, stop = [], MOST_CANDIDATES * count
+    found, notes, stop = [], set(), MOST_CANDIDATES * count
     for number in range(stop):
-        walked = _walk(seed, number + 1)[number]
-        if walked is not None and walked.case in chosen and walked.all_verified:
-            found.append(walked)
+        drawn = candidate(seed, number)
+        if drawn is not None and drawn.case in chosen and drawn.note not in notes and drawn.all_verified:
+            found.append(drawn)
+            notes.add(drawn.note)
             if len(found) == count:
                 return found
     raise ValueError(f"count: only {len(found)} of {count} variants found in {stop} draws for seed {seed}")
@@ -271,9 +259,10 @@ def variant(identifier):
     """The variant with this id (``"S-k"``, as ``variants`` hands out); ValueError says why there is none."""
     match = ID.fullmatch(identifier.strip()) if isinstance(identifier, str) else None
     if match is None:
-        raise ValueError(f"variant: expected an id such as '7-0' (seed-number), got {str(identifier)[:40]!r}")
+        raise ValueError(f"variant: expected an id SEED-NUMBER as 'derivations variants' lists them, "
+                         f"got {str(identifier)[:40]!r}")
     seed, number = int(match[1]), int(match[2])
-    found = _walk(seed, number + 1)[number]
+    found = candidate(seed, number)
     if found is None:
         raise ValueError(f"variant: {identifier} is not a variant of seed {seed} (that draw was rejected)")
     return found

@@ -1,0 +1,198 @@
+"""Grading a class from one CSV: every row judged (in parallel), error carried forward, scores, a summary.
+
+Columns in: ``student, variant, quantity, answer`` (variant empty = the sheet); out: the same rows, in
+order, with ``verdict, code, score, feedback``. The CSV's text is untrusted: answers go only through the
+package's own parser, each row within the per-answer time limit of ``check``.
+"""
+
+import csv
+import io
+import multiprocessing
+import os
+from collections import Counter, defaultdict
+from dataclasses import replace
+
+from . import check
+from .carried import carried_forward, depends_on
+from .limits import DEFAULT
+from .verdict import SCORES, Verdict
+
+COLUMNS = ("student", "variant", "quantity", "answer")
+ADDED = ("verdict", "code", "score", "feedback")
+MOST_FIELD = 100_000  # characters of one CSV field; an answer is bounded far below by Limits.length
+
+
+class MalformedFile(ValueError):
+    """The submissions file cannot be read as the expected CSV; the message is one line naming the problem."""
+
+
+def read_submissions(path):
+    """(header, rows) of a submissions CSV; MalformedFile when it is not UTF-8, not CSV or lacks a column."""
+    name = os.path.basename(str(path))
+    try:
+        with open(path, "rb") as stream:
+            data = stream.read()
+    except OSError as error:
+        raise MalformedFile(f"{name}: cannot be read ({error.strerror or error})") from None
+    try:
+        text = data.decode("utf-8-sig")
+    except UnicodeDecodeError as error:
+        where = f"byte 0x{data[error.start]:02x} at offset {error.start}"
+        raise MalformedFile(f"{name}: not UTF-8 text ({where})") from None
+    return parse_submissions(text, name)
+
+
+def parse_submissions(text, name="submissions"):
+    """(header, rows) of CSV text; blank lines are skipped, every other row kept as read."""
+    csv.field_size_limit(MOST_FIELD)
+    reader = csv.reader(io.StringIO(text, newline=""), strict=True)
+    try:
+        lines = [row for row in reader if row]
+    except csv.Error as error:
+        raise MalformedFile(f"{name}: not CSV at line {reader.line_num}: {error}") from None
+    if not lines:
+        raise MalformedFile(f"{name}: empty; expected a header row {','.join(COLUMNS)}")
+    header = [h.strip() for h in lines[0]]
+    missing = [c for c in COLUMNS if c not in header]
+    if missing:
+        shown = ", ".join(h[:30] for h in header[:8])
+        raise MalformedFile(f"{name}: missing column(s) {', '.join(missing)}; the header has: {shown}")
+    return header, lines[1:]
+
+
+def _cell(header, row, column):
+    index = header.index(column)
+    return row[index] if index < len(row) else ""
+
+
+def _fields(header, row):
+    """(student, variant, quantity, answer) of a row, and a reason it cannot be judged (or None)."""
+    student, variant, quantity, answer = (_cell(header, row, c) for c in COLUMNS)
+    if len(row) != len(header):
+        return (student, variant, quantity, answer), (f"this row has {len(row)} fields and the header {len(header)} "
+                                                      "(an answer with a comma must be quoted)")
+    if not quantity.strip():
+        return (student, variant, quantity, answer), "no quantity given"
+    if not answer.strip():
+        return (student, variant, quantity, answer), "the answer is empty"
+    return (student.strip(), variant.strip(), quantity.strip(), answer), None
+
+
+def _judge(task):
+    """One row's Verdict (runs in a worker): check against the sheet or the variant, never raising."""
+    quantity, answer, variant, limits = task
+    try:
+        return check(quantity, answer, variant=variant or None, limits=limits)
+    except ValueError as error:  # an unknown quantity of the sheet
+        return Verdict.of("invalid", str(error), method="quantity")
+
+
+def _carry(task):
+    """One row's carried-forward Verdict or None (runs in a worker)."""
+    quantity, answer, earlier, variant, limits = task
+    return carried_forward(quantity, answer, earlier, variant=variant or None, limits=limits)
+
+
+def _scored(verdict, quantity, scores):
+    table = {**SCORES, **scores.get("*", {}), **scores.get(quantity, {})}
+    return replace(verdict, score=float(table.get(verdict.code, 0.0)))
+
+
+def check_scores(scores):
+    """A per-quantity score table {quantity or '*': {code: score}}; ValueError names a bad entry."""
+    from .verdict import CODES
+
+    if not isinstance(scores, dict):
+        raise ValueError("scores: expected {quantity or '*': {code: score in [0, 1]}}")
+    for quantity, table in scores.items():
+        if not isinstance(table, dict):
+            raise ValueError(f"scores: {quantity!r} must map codes to scores, got {table!r}")
+        for code, score in table.items():
+            if code not in CODES:
+                raise ValueError(f"scores: unknown code {code!r} for {quantity!r}; codes: {', '.join(CODES)}")
+            if isinstance(score, bool) or not isinstance(score, (int, float)) or not 0 <= score <= 1:
+                raise ValueError(f"scores: {quantity!r} {code!r} must be a number in [0, 1], got {score!r}")
+    return scores
+
+
+def _map(function, tasks, workers, progress):
+    """function over tasks in order, on ``workers`` processes (1: in this process), ticking ``progress``."""
+    if workers == 1 or len(tasks) < 2:
+        for task in tasks:
+            yield function(task)
+            progress(1)
+        return
+    with multiprocessing.get_context("fork").Pool(workers) as pool:
+        for result in pool.imap(function, tasks, chunksize=max(1, min(16, len(tasks) // (4 * workers)))):
+            yield result
+            progress(1)
+
+
+def grade(header, rows, *, workers=None, scores=None, limits=DEFAULT, progress=None):
+    """A Verdict per row, in order: invalid rows with the reason, then error carried forward within each student."""
+    scores = check_scores(scores or {})
+    workers = workers or os.cpu_count() or 1
+    progress = progress or (lambda n: None)
+    fields = [_fields(header, row) for row in rows]
+    verdicts = [None if reason is None else Verdict.of("invalid", reason, method="row") for _, reason in fields]
+    todo = [i for i, v in enumerate(verdicts) if v is None]
+    tasks = [(fields[i][0][2], fields[i][0][3], fields[i][0][1], limits) for i in todo]
+    for i, verdict in zip(todo, _map(_judge, tasks, workers, progress)):
+        verdicts[i] = verdict
+    progress(len(rows) - len(todo))
+    carry = _carry_tasks(fields, verdicts, limits)
+    for i, found in zip(carry, _map(_carry, list(carry.values()), workers, lambda n: None)):
+        if found is not None:
+            verdicts[i] = found
+    return [_scored(v, f[0][2].strip(), scores) for v, f in zip(verdicts, fields)]
+
+
+def _carry_tasks(fields, verdicts, limits):
+    """{row: task} for every incorrect row with an earlier wrong answer, by the same student, that it can follow."""
+    latest_wrong = defaultdict(dict)  # (student, variant) -> {quantity: answer text}
+    tasks = {}
+    for i, (((student, variant, quantity, answer), _), verdict) in enumerate(zip(fields, verdicts)):
+        key = (student, variant)
+        if verdict.verdict == "incorrect":
+            earlier = {q: latest_wrong[key][q] for q in depends_on(quantity) if q in latest_wrong[key]}
+            if earlier:
+                tasks[i] = (quantity, answer, earlier, variant, limits)
+        if verdict.verdict == "incorrect":
+            latest_wrong[key][quantity] = answer
+        elif verdict.verdict == "correct":
+            latest_wrong[key].pop(quantity, None)
+    return tasks
+
+
+def results_csv(header, rows, verdicts):
+    """RESULTS.csv text: each input row (padded to the header) with verdict, code, score and feedback."""
+    out = io.StringIO()
+    writer = csv.writer(out, lineterminator="\n")
+    writer.writerow(header + list(ADDED))
+    for row, v in zip(rows, verdicts):
+        cells = (row + [""] * len(header))[:len(header)]
+        writer.writerow(cells + [v.verdict, v.code, f"{v.score:g}", v.feedback])
+    return out.getvalue()
+
+
+def summary(header, rows, verdicts):
+    """Per quantity, how many rows got each code (STACK's answer notes); per student, the total score.
+
+    A student's total counts the latest answer to each (variant, quantity).
+    """
+    by_quantity = defaultdict(Counter)
+    latest = {}
+    for row, v in zip(rows, verdicts):
+        student, variant, quantity = (_cell(header, row, c).strip() for c in COLUMNS[:3])
+        by_quantity[quantity or "(none)"][v.code] += 1
+        latest[(student, variant, quantity)] = v.score
+    lines = ["rows by quantity and code:"]
+    for quantity, codes in by_quantity.items():
+        lines.append(f"  {quantity[:40]}: " + ", ".join(f"{code} {n}" for code, n in codes.most_common()))
+    totals, counts = defaultdict(float), Counter()
+    for (student, _, _), score in latest.items():
+        totals[student] += score
+        counts[student] += 1
+    lines.append("total score per student (latest answer to each quantity):")
+    lines.extend(f"  {student[:40] or '(no name)'}: {totals[student]:g} / {counts[student]}" for student in totals)
+    return "\n".join(lines)

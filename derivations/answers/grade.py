@@ -44,6 +44,8 @@ def read_submissions(path):
 
 def parse_submissions(text, name="submissions"):
     """(header, rows) of CSV text; blank lines are skipped, every other row kept as read."""
+    if "\x00" in text:
+        raise MalformedFile(f"{name}: not CSV text (a NUL byte at offset {text.index(chr(0))})")
     csv.field_size_limit(MOST_FIELD)
     reader = csv.reader(io.StringIO(text, newline=""), strict=True)
     try:
@@ -55,7 +57,7 @@ def parse_submissions(text, name="submissions"):
     header = [h.strip() for h in lines[0]]
     missing = [c for c in COLUMNS if c not in header]
     if missing:
-        shown = ", ".join(h[:30] for h in header[:8])
+        shown = ", ".join(repr(h[:30]) for h in header[:8])
         raise MalformedFile(f"{name}: missing column(s) {', '.join(missing)}; the header has: {shown}")
     return header, lines[1:]
 

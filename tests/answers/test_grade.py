@@ -1,0 +1,133 @@
+"""Grading a class's CSV: one result row per input row, in order; carried forward, guarded; malformed files."""
+
+import csv
+import io
+
+import pytest
+
+from derivations.answers.grade import (
+    MalformedFile,
+    check_scores,
+    grade,
+    parse_submissions,
+    read_submissions,
+    results_csv,
+)
+from derivations.sheet.variants import variants
+
+Z_WRONG = "[1, -sqrt(2), sqrt(2)+1]"  # the sign of √2 in z3 flipped
+ROWS = [  # (student, variant, quantity, answer, expected code)
+    ("ann", "", "exercise1.cos_angle", "(1+sqrt(2))/3", "correct"),
+    ("ann", "", "exercise1.z", Z_WRONG, "incorrect"),
+    ("ann", "", "exercise1.norm_z", "sqrt(6+2*sqrt(2))", "carried_forward"),
+    ("ann", "", "exercise1.z_hat", Z_WRONG + "/sqrt(6+2*sqrt(2))", "carried_forward"),
+    ("ann", "", "exercise1.norm_x", "sqrt(2)", "incorrect"),
+    ("bob", "", "exercise1.z", "[1, 1, 1]", "incorrect"),              # a stock answer ...
+    ("bob", "", "exercise1.norm_z", "sqrt(3)", "incorrect"),           # ... earns nothing forward
+    ("bob", "", "exercise1.z_hat", Z_WRONG + "/sqrt(6+2*sqrt(2))", "incorrect"),  # ann's z is not bob's
+    ("bob", "", "exercise1.norm_x", "__import__('os').system('echo hacked')", "invalid"),
+    ("bob", "", "exercise1.norm_x", "   ", "invalid"),
+    ("bob", "", "exercise1.no_such", "1", "invalid"),
+    ("bob", "no-such-variant", "exercise1.norm_x", "sqrt(3)", "invalid"),
+    ("bob", "", "exercise1.norm_x", "sqrt(" * 300, "invalid"),
+    ("bob", "", "exercise1.norm_x", "sqrt(3)", "correct"),
+]
+
+
+def _csv(rows, header=("student", "variant", "quantity", "answer")):
+    out = io.StringIO()
+    writer = csv.writer(out, lineterminator="\n")
+    writer.writerow(header)
+    writer.writerows(rows)
+    return out.getvalue()
+
+
+@pytest.fixture(scope="module")
+def graded():
+    header, rows = parse_submissions(_csv([r[:4] for r in ROWS]))
+    return header, rows, grade(header, rows, workers=2)
+
+
+def test_one_result_row_per_input_row_in_order(graded):
+    header, rows, verdicts = graded
+    table = list(csv.reader(io.StringIO(results_csv(header, rows, verdicts))))
+    assert table[0] == ["student", "variant", "quantity", "answer", "verdict", "code", "score", "feedback"]
+    assert [row[:4] for row in table[1:]] == [list(r[:4]) for r in ROWS]
+    assert [row[5] for row in table[1:]] == [r[4] for r in ROWS]
+
+
+def test_scores_and_verdicts(graded):
+    _, _, verdicts = graded
+    by_code = {v.code: v for v in verdicts}
+    assert by_code["correct"].score == 1.0 and by_code["incorrect"].score == 0.0
+    assert by_code["carried_forward"].verdict == "incorrect" and 0 < by_code["carried_forward"].score < 1
+    assert "earlier answer (z)" in by_code["carried_forward"].feedback
+    assert all(v.verdict == "invalid" and v.feedback for v in verdicts if v.code == "invalid")
+
+
+def test_invalid_rows_say_why(graded):
+    _, _, verdicts = graded
+    feedback = [v.feedback for v, r in zip(verdicts, ROWS) if r[4] == "invalid"]
+    assert any("empty" in f for f in feedback) and any("no_such" in f for f in feedback)
+    assert any("variant" in f for f in feedback) and any("unexpected character" in f for f in feedback)
+
+
+def test_one_worker_gives_the_same_results(graded):
+    header, rows, verdicts = graded
+    assert [(v.code, v.score) for v in grade(header, rows, workers=1)] == [(v.code, v.score) for v in verdicts]
+
+
+def test_carried_forward_uses_the_latest_earlier_answer():
+    rows = [("cy", "", "exercise1.z", Z_WRONG), ("cy", "", "exercise1.z", "[2, 2, 3]"),
+            ("cy", "", "exercise1.norm_z", "sqrt(6+2*sqrt(2))"),  # follows the first z, not the latest
+            ("di", "", "exercise1.norm_z", "sqrt(6+2*sqrt(2))"),  # no earlier z at all
+            ("ed", "", "exercise1.norm_z", "sqrt(6+2*sqrt(2))"), ("ed", "", "exercise1.z", Z_WRONG)]  # z comes later
+    header, parsed = parse_submissions(_csv(rows))
+    verdicts = grade(header, parsed, workers=1)
+    assert all(v.verdict == "incorrect" and v.code != "carried_forward" for v in verdicts)
+
+
+def test_carried_forward_in_a_variant_and_per_quantity_scores():
+    v = variants(1, 21)[0]
+    wrong_inner = v.answers["exercise1.inner_xy"] + " + sqrt(2)*0 + 1"
+    cos = f"({wrong_inner})/(({v.answers['exercise1.norm_x']})*({v.answers['exercise1.norm_y']}))"
+    rows = [("fay", v.id, "exercise1.inner_xy", wrong_inner), ("fay", v.id, "exercise1.cos_angle", cos)]
+    header, parsed = parse_submissions(_csv(rows))
+    scores = {"exercise1.cos_angle": {"carried_forward": 0.25}}
+    verdicts = grade(header, parsed, workers=1, scores=scores)
+    assert [x.code for x in verdicts] == ["incorrect", "carried_forward"] and verdicts[1].score == 0.25
+
+
+def test_a_ragged_row_is_kept_and_invalid():
+    header, rows = parse_submissions("student,variant,quantity,answer\nann,,exercise1.norm_x,sqrt(3),extra\nann,,\n")
+    verdicts = grade(header, rows, workers=1)
+    assert [v.code for v in verdicts] == ["invalid", "invalid"] and "quoted" in verdicts[0].feedback
+    assert len(results_csv(header, rows, verdicts).splitlines()) == 3
+
+
+@pytest.mark.parametrize("data, problem", [
+    (b"", "empty"),
+    (b"name,answer\nann,1\n", "missing column(s) student, variant, quantity"),
+    (b"student,variant,quantity,answer\nann,,exercise1.z,\xff\n", "not UTF-8"),
+    (b'student,variant,quantity,answer\nann,,exercise1.z,"[1, 2\n', "not CSV"),
+    (b"\x00\x01\x02PK\x03\x04", "not CSV"),
+])
+def test_a_malformed_file_is_one_line_naming_the_problem(tmp_path, data, problem):
+    path = tmp_path / "subs.csv"
+    path.write_bytes(data)
+    with pytest.raises(MalformedFile, match="subs.csv: ") as error:
+        read_submissions(path)
+    assert problem in str(error.value) and "\n" not in str(error.value)
+
+
+def test_a_byte_order_mark_is_not_part_of_the_header(tmp_path):
+    path = tmp_path / "bom.csv"
+    path.write_bytes("student,variant,quantity,answer\nann,,exercise1.norm_x,sqrt(3)\n".encode("utf-8-sig"))
+    header, rows = read_submissions(path)
+    assert header[0] == "student" and len(rows) == 1
+
+
+@pytest.mark.parametrize("scores", [[], {"*": 1}, {"*": {"bogus": 1}}, {"*": {"correct": 2}}, {"*": {"correct": True}}])
+def test_bad_score_tables_are_refused(scores):
+    with pytest.raises(ValueError, match="scores"):
+        check_scores(scores)

@@ -1,0 +1,67 @@
+"""The variants, check --variant and grade commands keep their contracts (DESIGN.md)."""
+
+import csv
+import json
+import subprocess
+import sys
+
+from derivations.cli import main
+
+
+def test_variants_json_contract(capsys):
+    assert main(["variants", "--count", "2", "--seed", "3", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["seed"] == 3 and len(data["variants"]) == 2
+    for v in data["variants"]:
+        assert set(v) == {"id", "note", "all_verified", "parameters", "answers"} and v["all_verified"] is True
+        assert set(v["parameters"]) == {"x", "y", "A", "o", "d", "c", "r"}
+        assert v["answers"]["exercise2.case"] in ("secant", "tangent", "miss")
+        assert "exercise1.norm_x" in v["answers"] and "exercise1.z" in v["answers"]
+    assert main(["variants", "--count", "2", "--seed", "3", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out) == data
+
+
+def test_variants_out_writes_handouts_and_a_key(tmp_path, capsys):
+    assert main(["variants", "--count", "2", "--seed", "3", "--cases", "secant,miss", "--out", str(tmp_path)]) == 0
+    ids = [line.split(":")[0].split()[-1] for line in capsys.readouterr().out.splitlines()[:2]]
+    for identifier in ids:
+        handout = (tmp_path / f"{identifier}.md").read_text(encoding="utf-8")
+        assert "Exercise 1" in handout and "✗" not in handout
+        assert (tmp_path / f"{identifier}.tex").read_text(encoding="utf-8").startswith("%")
+        assert "exercise1.u" in (tmp_path / f"{identifier}-questions.md").read_text(encoding="utf-8")
+    key = json.loads((tmp_path / "answer_key.json").read_text(encoding="utf-8"))
+    assert [v["id"] for v in key["variants"]] == ids
+    assert all(v["answers"]["exercise2.case"] != "tangent" for v in key["variants"])
+    rows = list(csv.reader((tmp_path / "answer_key.csv").read_text(encoding="utf-8").splitlines()))
+    assert rows[0] == ["variant", "quantity", "answer"] and len(rows) > 20
+
+
+def test_check_against_a_variant(capsys):
+    main(["variants", "--count", "1", "--seed", "3", "--json"])
+    v = json.loads(capsys.readouterr().out)["variants"][0]
+    assert main(["check", "--variant", v["id"], "exercise1.z", v["answers"]["exercise1.z"], "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["code"] == "correct"
+    assert main(["check", "--variant", "no-such", "exercise1.z", "[1, 2, 3]", "--json"]) == 1
+    assert json.loads(capsys.readouterr().out)["verdict"] == "invalid"
+
+
+def test_grade_writes_every_row_and_a_summary(tmp_path, capsys):
+    subs = tmp_path / "subs.csv"
+    subs.write_text("student,variant,quantity,answer\nann,,exercise1.norm_x,sqrt(3)\nann,,exercise1.norm_y,2\n"
+                    "bob,,exercise1.norm_x,\n", encoding="utf-8")
+    out = tmp_path / "results.csv"
+    assert main(["grade", str(subs), "--out", str(out), "--workers", "1"]) == 0
+    rows = list(csv.DictReader(out.read_text(encoding="utf-8").splitlines()))
+    assert [(r["student"], r["code"], r["score"]) for r in rows] == [("ann", "correct", "1"), ("ann", "incorrect", "0"),
+                                                                      ("bob", "invalid", "0")]
+    summary = capsys.readouterr().out
+    assert "exercise1.norm_x: correct 1, invalid 1" in summary and "ann: 1 / 2" in summary
+
+
+def test_a_malformed_file_exits_non_zero_with_one_line_and_no_traceback(tmp_path):
+    bad = tmp_path / "bad.csv"
+    bad.write_bytes(b"student,quantity\n\xff\n")
+    done = subprocess.run([sys.executable, "-m", "derivations", "grade", str(bad)], capture_output=True, text=True,
+                          timeout=120)
+    assert done.returncode == 2 and done.stdout == ""
+    assert done.stderr.count("\n") == 1 and "bad.csv: not UTF-8" in done.stderr and "Traceback" not in done.stderr

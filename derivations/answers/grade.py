@@ -13,6 +13,7 @@ from collections import Counter, defaultdict
 from dataclasses import replace
 
 from . import check
+from . import variant as variants
 from .carried import carried_forward, depends_on
 from .limits import DEFAULT
 from .verdict import SCORES, Verdict
@@ -89,6 +90,16 @@ def _judge(task):
         return Verdict.of("invalid", str(error), method="quantity")
 
 
+def _prepare(tasks):
+    """Build each variant's questions once, here, so that every worker forked after this inherits them."""
+    for quantity, _, variant, _ in tasks:
+        if variant and quantity != variants.CASE:
+            try:
+                variants.question(quantity, variant)
+            except ValueError:
+                pass  # judged invalid, with the reason, by the worker
+
+
 def _carry(task):
     """One row's carried-forward Verdict or None (runs in a worker)."""
     quantity, answer, earlier, variant, limits = task
@@ -131,17 +142,22 @@ def _map(function, tasks, workers, progress):
 
 
 def grade(header, rows, *, workers=None, scores=None, limits=DEFAULT, progress=None):
-    """A Verdict per row, in order: invalid rows with the reason, then error carried forward within each student."""
+    """A Verdict per row, in order: invalid rows with the reason, then error carried forward within each student.
+
+    Each distinct (quantity, answer, variant) is judged once, on ``workers`` processes (default: every core).
+    """
     scores = check_scores(scores or {})
     workers = workers or os.cpu_count() or 1
     progress = progress or (lambda n: None)
     fields = [_fields(header, row) for row in rows]
     verdicts = [None if reason is None else Verdict.of("invalid", reason, method="row") for _, reason in fields]
     todo = [i for i, v in enumerate(verdicts) if v is None]
-    tasks = [(fields[i][0][2], fields[i][0][3], fields[i][0][1], limits) for i in todo]
-    for i, verdict in zip(todo, _map(_judge, tasks, workers, progress)):
-        verdicts[i] = verdict
-    progress(len(rows) - len(todo))
+    distinct = list(dict.fromkeys((fields[i][0][2], fields[i][0][3], fields[i][0][1], limits) for i in todo))
+    _prepare(distinct)
+    judged = dict(zip(distinct, _map(_judge, distinct, workers, progress)))
+    for i in todo:
+        verdicts[i] = judged[(fields[i][0][2], fields[i][0][3], fields[i][0][1], limits)]
+    progress(len(rows) - len(distinct))
     carry = _carry_tasks(fields, verdicts, limits)
     for i, found in zip(carry, _map(_carry, list(carry.values()), workers, lambda n: None)):
         if found is not None:

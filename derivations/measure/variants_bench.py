@@ -87,8 +87,8 @@ def text(result):
              f"grading {result['rows']} rows: " + ", ".join(f"{per_second[n]:.0f} rows/s on {n} worker(s)"
                                                            for n in per_second)
              + f"; speed-up {result['speedup']:.2f}×",
-             f"CPU per row {1000 * result['cpu_seconds_per_row']:.0f} ms, so {result['workers']} idle cores would grade "
-             f"{result['workers'] / result['cpu_seconds_per_row']:.0f} rows/s; load average "
+             f"CPU per row {1000 * result['cpu_seconds_per_row']:.0f} ms: {result['workers']} idle cores would grade "
+             f"about {result['workers'] / result['cpu_seconds_per_row']:.0f} rows/s; load average "
              + ", ".join(f"{x:.1f}" for x in result["load_average"]),
              f"machine: {result['machine']['cpu']}, {result['machine']['cores']} cores"]
     return "\n".join(lines)

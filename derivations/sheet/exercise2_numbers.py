@@ -59,7 +59,7 @@ def _steps(ray, values, case):
     pair = (values["D_squared"], r**2) if case == "miss" else (r**2, values["D_squared"])
     steps = [
         Step("unit_direction", "d is a unit vector", (_square_sum(d), plus(*(e**2 for e in d)), 1),
-             "‖d‖² = d₁² + d₂² + d₃², which the sheet needs to be 1"),
+             "‖d‖² is the sum of the squares of d's entries; the sheet needs it to be 1"),
         Step("f", "f = o − c", (sp.ImmutableMatrix([plus(oi, -ci) for oi, ci in zip(o, c)]), f_value),
              "the origin relative to the centre, entry by entry"),
         Step("quadratic", "‖o + t d − c‖² − r² as a quadratic in t",
@@ -73,7 +73,7 @@ def _steps(ray, values, case):
     if case != "miss":
         root = sp.sqrt(plus(beta**2, -f_squared, r**2))
         steps += [
-            Step("roots", "t_near, t_far = −⟨d, f⟩ ∓ √(⟨d, f⟩² − ‖f‖² + r²)",
+            Step("roots", "the near and far roots −⟨d, f⟩ ∓ √(⟨d, f⟩² − ‖f‖² + r²)",
                  (sp.ImmutableMatrix([plus(-beta, -root), plus(-beta, root)]),
                   sp.ImmutableMatrix([values["t_near"], values["t_far"]])),
                  "the quadratic formula with half the linear coefficient"),
@@ -101,5 +101,5 @@ def _derivation(ray):
     title = f"Exercise 2 with these numbers: the ray meets the sphere ({case})"
     numbers = ", ".join(f"{name} = {text(value)}" for name, value in
                         (("o", ray.origin), ("d", ray.direction), ("c", ray.center), ("r", ray.radius)))
-    notes = [f"{numbers}: the case is {case}" + ("; there is no real t_near or t_far." if case == "miss" else ".")]
+    notes = [f"{numbers}: the case is {case}" + ("; there is no real root." if case == "miss" else ".")]
     return NumericRay("exercise2", title, _steps(ray, values, case), results, {}, notes, case)

@@ -88,6 +88,9 @@ def _judge(task):
         return check(quantity, answer, variant=variant or None, limits=limits)
     except ValueError as error:  # an unknown quantity of the sheet
         return Verdict.of("invalid", str(error), method="quantity")
+    except Exception as error:  # noqa: BLE001 - one row must never stop a class's grading
+        return Verdict.of("invalid", f"the answer could not be checked ({type(error).__name__})",
+                          method=f"internal error: {type(error).__name__}: {str(error)[:200]}")
 
 
 def _prepare(tasks):
@@ -103,7 +106,10 @@ def _prepare(tasks):
 def _carry(task):
     """One row's carried-forward Verdict or None (runs in a worker)."""
     quantity, answer, earlier, variant, limits = task
-    return carried_forward(quantity, answer, earlier, variant=variant or None, limits=limits)
+    try:
+        return carried_forward(quantity, answer, earlier, variant=variant or None, limits=limits)
+    except Exception:  # noqa: BLE001 - no credit carried forward is the safe outcome
+        return None
 
 
 def _scored(verdict, quantity, scores):

@@ -1,6 +1,6 @@
 """Questions of one student's variant: the expected value at the variant's numbers, and the case as a word."""
 
-from functools import cache
+from functools import lru_cache
 
 from ..sheet import exercise2
 from ..sheet.variants import CASES, variant
@@ -10,7 +10,7 @@ from .verdict import Verdict
 CASE = "exercise2.case"
 
 
-@cache
+@lru_cache(maxsize=1 << 14)
 def question(quantity, identifier):
     """The Context of ``quantity`` in variant ``identifier``; ValueError names an unknown variant or quantity."""
     found = variant(identifier)

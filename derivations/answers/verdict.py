@@ -42,7 +42,7 @@ class Verdict:
     answer: str = ""
     latex: str = ""
     notes: tuple = field(default_factory=tuple)
-    score: float = None
+    score: float = field(default=None, repr=False)  # filled in from the code by __post_init__
 
     def __post_init__(self):
         if self.code not in CODES or CODES[self.code][0] != self.verdict:

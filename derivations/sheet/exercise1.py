@@ -1,6 +1,6 @@
 """Exercise 1 for any x, y and integer A: norms, ⟨x, y⟩, the angle, z = x × y, ẑ and u = Aẑ; the sheet's by default."""
 
-from functools import cache
+from functools import lru_cache
 
 import sympy as sp
 
@@ -208,7 +208,7 @@ def derivation(x=x_value, y=y_value, A=A_value):
     return _derivation(_vector3(x, "x"), _vector3(y, "y"), _integer_matrix(A, "A"))
 
 
-@cache
+@lru_cache(maxsize=4096)
 def _derivation(xv, yv, Av):
     v = _Values(xv, yv, Av)
     results = {

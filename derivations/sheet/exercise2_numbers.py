@@ -1,7 +1,7 @@
 """Exercise 2 at given numbers o, d, c, r: the steps with those numbers, the named results evaluated, and the case."""
 
 from dataclasses import dataclass
-from functools import cache
+from functools import lru_cache
 
 import sympy as sp
 
@@ -90,7 +90,7 @@ def derivation(origin, direction, center, radius):
     return _derivation(ray)
 
 
-@cache
+@lru_cache(maxsize=4096)
 def _derivation(ray):
     case = ray.case
     bindings = _bindings(ray)

@@ -18,6 +18,7 @@ from . import exercise1, exercise2_numbers
 
 CASES = ("secant", "tangent", "miss")
 SURDS = (2, 3, 5)
+MOST_VARIANTS = 1000
 MOST_CANDIDATES = 200  # per variant asked for: the draws are rejected rarely, so this bounds a hopeless request
 ID = re.compile(r"(\d{1,9})-(\d{1,6})")
 
@@ -241,8 +242,8 @@ def variants(count, seed, *, cases=None):
     >>> [v.id for v in variants(2, 7)] == [v.id for v in variants(2, 7)]
     True
     """
-    if isinstance(count, bool) or not isinstance(count, int) or count < 1:
-        raise ValueError(f"count: expected a positive integer, got {count!r}")
+    if isinstance(count, bool) or not isinstance(count, int) or not 1 <= count <= MOST_VARIANTS:
+        raise ValueError(f"count: expected an integer from 1 to {MOST_VARIANTS}, got {count!r}")
     seed, chosen = _seed(seed), _cases(cases)
     found, notes, stop = [], set(), MOST_CANDIDATES * count
     for number in range(stop):

@@ -172,7 +172,8 @@ def test_degenerate_draws_are_rejected():
 
 
 @pytest.mark.parametrize("kwargs, message", [
-    ({"count": 0, "seed": 1}, "count"), ({"count": True, "seed": 1}, "count"), ({"count": 2, "seed": -1}, "seed"),
+    ({"count": 0, "seed": 1}, "count"), ({"count": True, "seed": 1}, "count"), ({"count": 10**6, "seed": 1}, "count"),
+    ({"count": 2, "seed": -1}, "seed"),
     ({"count": 2, "seed": 1.5}, "seed"), ({"count": 1, "seed": 1, "cases": ("tangents",)}, "cases"),
     ({"count": 1, "seed": 1, "cases": ()}, "cases"),
 ])

@@ -1,6 +1,11 @@
-"""The sheet's notation as SymPy objects: bold vectors, ⟨u, v⟩ and ‖v‖ that print like the sheet and expand on doit()."""
+"""The sheet's notation as SymPy objects: bold vectors, ⟨u, v⟩, ‖v‖ and u × v, which expand on doit()."""
 
 import sympy as sp
+
+from .printer import latex, text
+
+__all__ = ["Cross", "Inner", "Norm", "components", "latex", "sheet_product", "sheet_quotient", "sheet_sum", "text",
+           "vector"]
 
 
 def vector(name):
@@ -34,14 +39,6 @@ class Inner(sp.Function):
             return sum((ui * vi for ui, vi in zip(u, v)), sp.S.Zero)
         return self.func(u, v)
 
-    def _latex(self, printer, exp=None):
-        u, v = (printer._print(arg) for arg in self.args)
-        body = r"\left\langle %s, %s \right\rangle" % (u, v)
-        return body if exp is None else "%s^{%s}" % (body, exp)
-
-    def _sympystr(self, printer):
-        return "⟨%s, %s⟩" % tuple(printer._print(arg) for arg in self.args)
-
 
 class Norm(sp.Function):
     """‖v‖ = √⟨v, v⟩, the Euclidean norm, printed with double bars."""
@@ -55,23 +52,6 @@ class Norm(sp.Function):
         inner = Inner(v, v).doit(**hints)
         return sp.sqrt(inner) if not isinstance(inner, Inner) else self.func(v)
 
-    def _latex(self, printer, exp=None):
-        body = r"\left\| %s \right\|" % printer._print(self.args[0])
-        return body if exp is None else "%s^{%s}" % (body, exp)
-
-    def _sympystr(self, printer):
-        return "‖%s‖" % printer._print(self.args[0])
-
-
-def latex(expr, **settings):
-    """LaTeX in the sheet's order (terms as written, not SymPy's canonical order), vectors bold."""
-    settings.setdefault("order", "none")
-    settings.setdefault("mat_symbol_style", "bold")
-    if isinstance(expr, sp.MatrixBase) and expr.shape[1] == 1 and expr.shape[0] > 1:
-        entries = r" \\ ".join(sp.latex(e, **settings) for e in expr)
-        return r"\begin{bmatrix} %s \end{bmatrix}" % entries
-    return sp.latex(expr, **settings)
-
 
 class Cross(sp.Function):
     """u × v, the cross product of two 3-vectors, unevaluated until doit()."""
@@ -83,12 +63,6 @@ class Cross(sp.Function):
         if isinstance(u, sp.MatrixBase) and isinstance(v, sp.MatrixBase):
             return sp.ImmutableMatrix(u.cross(v))
         return self.func(u, v)
-
-    def _latex(self, printer):
-        return r"%s \times %s" % tuple(printer._print(arg) for arg in self.args)
-
-    def _sympystr(self, printer):
-        return "%s × %s" % tuple(printer._print(arg) for arg in self.args)
 
 
 def sheet_sum(*terms):
@@ -106,44 +80,3 @@ def sheet_quotient(numerator, denominator):
 def sheet_product(*factors):
     """A product kept as the sheet writes it, e.g. √2 · √2."""
     return sp.Mul(*factors, evaluate=False)
-
-
-SUPERSCRIPTS = {2: "²", 3: "³", 4: "⁴"}
-
-
-class _TextPrinter(sp.printing.str.StrPrinter):
-    """Plain text close to the sheet: √ for square roots, ⟨·,·⟩, ‖·‖, det|…|, column vectors as [a, b, c]ᵀ."""
-
-    def _print_Pow(self, expr, rational=False):
-        if expr.exp in (sp.S.Half, -sp.S.Half):
-            base = self._print(expr.base)
-            root = "√" + base if expr.base.is_Atom else "√(%s)" % base
-            return root if expr.exp > 0 else "1/" + root
-        if expr.exp in SUPERSCRIPTS:
-            return self.parenthesize(expr.base, sp.printing.precedence.PRECEDENCE["Pow"]) + SUPERSCRIPTS[expr.exp]
-        return super()._print_Pow(expr, rational)
-
-    def _print_Mul(self, expr):
-        denominators = [f.base for f in expr.args if f.is_Pow and f.exp == -1]
-        if len(denominators) != 1:
-            return super()._print_Mul(expr)
-        numerator = sp.Mul(*(f for f in expr.args if not (f.is_Pow and f.exp == -1)), evaluate=False)
-        below = denominators[0]
-        below = self._print(below) if below.is_Atom or isinstance(below, sp.Function) else "(%s)" % self._print(below)
-        return "%s/%s" % (self.parenthesize(numerator, sp.printing.precedence.PRECEDENCE["Mul"]), below)
-
-    def _print_Determinant(self, expr):
-        rows = "; ".join(", ".join(self._print(e) for e in expr.arg.row(i)) for i in range(expr.arg.rows))
-        return "det[%s]" % rows
-
-    def _print_MatrixBase(self, expr):
-        if expr.shape[1] == 1:
-            return "[%s]ᵀ" % ", ".join(self._print(e) for e in expr)
-        return "[%s]" % "; ".join(", ".join(self._print(e) for e in expr.row(i)) for i in range(expr.rows))
-
-    _print_ImmutableDenseMatrix = _print_MutableDenseMatrix = _print_MatrixBase
-
-
-def text(expr):
-    """One line of plain text in the sheet's order, for terminals."""
-    return _TextPrinter({"order": "none"}).doprint(expr)

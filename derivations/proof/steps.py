@@ -4,7 +4,7 @@ from dataclasses import dataclass, field
 from functools import cached_property
 
 from .deciders import Decision, decide_equal, decide_positive, explicit
-from .notation import latex
+from .printer import chain_latex, latex
 
 MARK = {True: "✓", False: "✗"}
 
@@ -39,12 +39,8 @@ class Step:
         return Decision(True, ", ".join(dict.fromkeys(d.method for d in decisions)))
 
     def latex(self):
-        """The claim in the sheet's notation, with its assumptions."""
-        joiner = " = " if self.relation == "=" else " > "
-        claim = joiner.join(latex(e) for e in self.chain)
-        if self.assumptions:
-            claim += r" \quad \text{where } " + r",\ ".join(latex(a) for a in self.assumptions)
-        return claim
+        """The claim in the sheet's notation, with its assumptions; a long chain is aligned, one link per line."""
+        return chain_latex(self.chain, self.relation, self.assumptions)
 
     def _repr_latex_(self):
         return "$$%s$$" % self.latex()

@@ -6,6 +6,7 @@ import sympy as sp
 
 from ..proof.deciders import explicit
 from ..proof.notation import Inner, Norm, components, vector
+from ..proof.notation import sheet_quotient as over
 from ..proof.notation import sheet_sum as plus
 from ..proof.steps import Derivation, Result, Step
 
@@ -57,8 +58,13 @@ def _bindings():
 
 
 def implicit_sphere(px, py, pz):
-    """F(x, y, z) = (x − c_x)² + (y − c_y)² + (z − c_z)² − r², the sheet's implicit sphere."""
+    """F(x, y, z) = (x − c₁)² + (y − c₂)² + (z − c₃)² − r², the sheet's implicit sphere."""
     return plus((px - c1) ** 2, (py - c2) ** 2, (pz - c3) ** 2, -(r**2))
+
+
+def negated(term):
+    """−(term) with its bracket kept, e.g. −(a − b)."""
+    return sp.Mul(-1, term, evaluate=False)
 
 
 def quadratic_in(s):
@@ -79,7 +85,7 @@ def _sheet_steps():
         Step("implicit_as_product", "F as a product of p − c with itself", (F, plus((p_minus_c.T * p_minus_c)[0], -(r**2))),
              "a sum of squares is a row times a column"),
         Step("inner_form", "F as an inner product", (plus((p_minus_c.T * p_minus_c)[0], -(r**2)), plus(Inner(plus(p, -c), plus(p, -c)), -(r**2))),
-             "p = [x y z]ᵀ, so p − c = [x − c_x, y − c_y, z − c_z]ᵀ"),
+             "p = [x y z]ᵀ, so p − c = [x − c₁, y − c₂, z − c₃]ᵀ"),
         Step("norm_squared", "‖v‖² = ⟨v, v⟩", (Norm(v) ** 2, sp.Pow(sp.sqrt(Inner(v, v)), 2, evaluate=False), Inner(v, v)),
              "‖v‖ = √⟨v, v⟩ and (√s)² = s for s ≥ 0"),
         Step("vector_form", "the sphere in vector form", (plus(Inner(plus(p, -c), plus(p, -c)), -(r**2)), Norm(plus(p, -c)) ** 2 - r**2),
@@ -101,7 +107,7 @@ def _sheet_steps():
              "t₁,₂ = (2a ± √(4a² − 4‖c‖² + 4r²)) / 2 satisfy t² − 2at + ‖c‖² − r² = 0"),
         Step("roots_simplify", "the roots simplified",
              (roots_formula,
-              sp.ImmutableMatrix([(2 * a + half_root) / 2, (2 * a - half_root) / 2]),
+              sp.ImmutableMatrix([over(plus(2 * a, half_root), 2), over(plus(2 * a, -half_root), 2)]),
               sp.ImmutableMatrix([a + sp.sqrt(a**2 - Norm(c) ** 2 + r**2), a - sp.sqrt(a**2 - Norm(c) ** 2 + r**2)]),
               sp.ImmutableMatrix([a + sp.sqrt(plus(r**2, a**2, -Norm(c) ** 2)), a - sp.sqrt(plus(r**2, a**2, -Norm(c) ** 2))])),
              "√(4s) = 2√s, then divide by 2"),
@@ -116,15 +122,15 @@ def _sheet_steps():
         Step("D_is_distance", "D is the distance from c to the line", (D**2, Norm(plus(c, -a * d)) ** 2),
              "‖c − a d‖² = ‖c‖² − 2a⟨c, d⟩ + a²‖d‖² = ‖c‖² − a² for unit d; so D is real and D ≥ 0",
              assumptions=(UNIT_D, D_DEFINED)),
-        Step("complete_square", "completing the square", (quadratic_in(t), (t - a) ** 2 - (r**2 - D**2)),
+        Step("complete_square", "completing the square", (quadratic_in(t), plus((t - a) ** 2, negated(plus(r**2, -D**2)))),
              "t² − 2at + a² = (t − a)²", assumptions=(D_DEFINED,)),
         Step("secant", "D < r: b > 0, two roots a ± b", (b, 0),
              "write r = D + δ with δ > 0: r² − D² = 2Dδ + δ² > 0", assumptions=(sp.Eq(r, D + delta),), relation=">"),
-        Step("secant_distinct", "the two roots are 2b apart", ((a + b) - (a - b), 2 * b),
+        Step("secant_distinct", "the two roots are 2b apart", (plus(plus(a, b), negated(plus(a, -b))), 2 * b),
              "t₁ − t₂ = 2b ≠ 0 when b > 0"),
         Step("tangent", "D = r: b = 0 and one double root t = a", (sp.ImmutableMatrix([b, quadratic_in(t)]), sp.ImmutableMatrix([0, (t - a) ** 2])),
              "r² − D² = 0, so t² − 2at + ‖c‖² − r² = (t − a)²", assumptions=(sp.Eq(D, r), D_DEFINED)),
-        Step("miss", "D > r: (t − a)² + D² − r² > 0 for every t, no roots", ((t - a) ** 2 + D**2 - r**2, 0),
+        Step("miss", "D > r: (t − a)² + D² − r² > 0 for every t, no roots", (plus((t - a) ** 2, D**2, -r**2), 0),
              "write D = r + δ with δ > 0: D² − r² = 2rδ + δ² > 0", assumptions=(sp.Eq(D, r + delta),), relation=">"),
         Step("points_on_sphere", "the points t₁,₂ d lie on the sphere",
              (sp.ImmutableMatrix([Norm(plus((a + b) * d, -c)) ** 2 - r**2, Norm(plus((a - b) * d, -c)) ** 2 - r**2]), sp.ImmutableMatrix([0, 0])),

@@ -12,6 +12,7 @@ from functools import cache
 
 import sympy as sp
 
+from ..proof.printer import text
 from ..proof.steps import Derivation, Step
 from . import exercise2 as e2
 
@@ -90,16 +91,16 @@ def _textbook():
     assignments = _COMMON + ((b, 2 * dot(d, f)), (C, dot(f, f) - r**2), (discriminant, b**2 - 4 * a * C))
     outputs = {"discriminant": discriminant,
                "t_near": (-b - sp.sqrt(discriminant)) / (2 * a), "t_far": (-b + sp.sqrt(discriminant)) / (2 * a)}
-    return Formulation("textbook", "textbook: a = d·d, b = 2 d·(o−c), c = ‖o−c‖² − r², (−b ± √(b² − 4ac)) / 2a",
-                       "the quadratic formula for a t² + b t + c = 0", assignments, outputs)
+    return Formulation("textbook", "textbook: A = d·d, B = 2 d·(o − c), C = ‖o − c‖² − r², (−B ± √(B² − 4AC)) / 2A",
+                       "the quadratic formula for A t² + B t + C = 0", assignments, outputs)
 
 
 def _half_b():
     assignments = _COMMON + ((half_b, dot(d, f)), (C, dot(f, f) - r**2), (discriminant, half_b**2 - a * C))
     outputs = {"discriminant": discriminant,
                "t_near": (-half_b - sp.sqrt(discriminant)) / a, "t_far": (-half_b + sp.sqrt(discriminant)) / a}
-    return Formulation("half_b", "half_b: b = 2 b', so (−b' ± √(b'² − ac)) / a",
-                       "the quadratic formula with b = 2b': the 2s and 4s cancel", assignments, outputs)
+    return Formulation("half_b", "half_b: B = 2B′, so (−B′ ± √(B′² − AC)) / A",
+                       "the quadratic formula with B = 2B′: the 2s and 4s cancel", assignments, outputs)
 
 
 def _seed():
@@ -109,7 +110,7 @@ def _seed():
     outputs = {"discriminant": discriminant,
                "t_near": a_s - sp.sqrt(discriminant) / a, "t_far": a_s + sp.sqrt(discriminant) / a}
     return Formulation("seed", "seed: the sheet's a ± √(r² − D²), D² = ‖c‖² − a², from origin o and for any d",
-                       "the sheet's roots with c − o for c; for d ≠ 0, a = ⟨d, c − o⟩/‖d‖² and √((r² − D²)/‖d‖²)",
+                       "the sheet's roots with c − o for c; for d ≠ 0, a_s = ⟨d, c − o⟩/‖d‖² and √((r² − D²)/‖d‖²)",
                        assignments, outputs)
 
 
@@ -118,7 +119,7 @@ def _stable():
     assignments = _COMMON + ((half_b, dot(d, f)), (C, dot(f, f) - r**2), *zip(perp, perpendicular),
                              (discriminant, a * (r**2 - dot(perp, perp))))
     press, outputs = _press(discriminant)
-    return Formulation("stable", "stable: Δ = a (r² − ‖f − (f·d / d·d) d‖²), q = −(b' + sign(b')√Δ), t = c/q, q/a",
+    return Formulation("stable", "stable: Δ = A (r² − ‖f − (f·d / d·d) d‖²), q = −(B′ + sign(B′)√Δ), t = C/q, q/A",
                        "Ray Tracing Gems ch. 7: the perpendicular distance, then Press et al.'s root choice",
                        assignments + press, {"discriminant": discriminant, **outputs})
 
@@ -127,9 +128,10 @@ def _robust():
     assignments = _COMMON + ((half_b, dot(d, f)), (ff, dot(f, f)), (rr, r**2), (C, ff - rr),
                              (discriminant, half_b**2 - a * C))
     press, outputs = _press(discriminant)
-    return Formulation("robust", "robust: b'² − ac and Press et al.'s choice, f, c and Δ evaluated precisely when a bound says so",
+    return Formulation("robust", "robust: B′² − AC and Press et al.'s choice, f, C and Δ evaluated precisely "
+                       "when a bound says so",
                        "half_b's discriminant with stable's root choice; kernels evaluate it with an error bound "
-                       "per lane and redo the flagged lanes exactly enough (exact f, one exact sum for c)",
+                       "per lane and redo the flagged lanes exactly enough (exact f, one exact sum for C)",
                        assignments + press, {"discriminant": discriminant, **outputs})
 
 
@@ -185,7 +187,10 @@ def _choices(form):
     return [(name, next(iter(value.values()))) for name, value in CASES.items()]
 
 
-_PLAIN = {s: sp.Symbol(s.name) for s in (*f, *d, r, *KEEP)}
+# The proofs' names as printed: capitals for the quadratic's coefficients, so that a and b keep the sheet's meaning
+# (a = ⟨d, c⟩, b = √(r² − D²)); the kernels keep the code's names (a, half_b, …).
+SHOWN = {"a": "A", "b": "B", "half_b": "B'", "discriminant": "Delta", "D2": "D^2"}
+_PLAIN = {s: sp.Symbol(SHOWN.get(s.name, s.name)) for s in (*f, *d, r, *KEEP)}
 
 
 def in_f(expr):
@@ -223,12 +228,12 @@ def _coefficient_steps(sheet):
     t = e2.t
     ray = sp.Add(*((oi + t * di - ci) ** 2 for oi, di, ci in zip(o, d, c))) - r**2
     return [
-        BoundStep("coefficients", "the ray in the sphere is a t² + 2b' t + c, for any direction d",
+        BoundStep("coefficients", "the ray in the sphere is A t² + 2B′ t + C, for any direction d",
                   (in_f(ray), A * t**2 + 2 * H * t + K),
-                  "a = d·d, b' = d·(o − c) (half of b), c = ‖o − c‖² − r², in f = o − c", names=COEFFICIENTS),
-        BoundStep("sheet_in_coefficients", "exercise 2's t_near, t_far are −b' ∓ √(b'² − c)",
+                  "A = d·d, B′ = d·(o − c) (half of B), C = ‖o − c‖² − r², in f = o − c", names=COEFFICIENTS),
+        BoundStep("sheet_in_coefficients", "exercise 2's t_near, t_far are −B′ ∓ √(B′² − C)",
                   (sheet, sp.ImmutableMatrix([-H - sp.sqrt(H**2 - K), -H + sp.sqrt(H**2 - K)])),
-                  "exercise 2's results with ⟨d, f⟩ = b' and ‖f‖² − r² = c, unit d", assumptions=(UNIT,),
+                  "exercise 2's results with ⟨d, f⟩ = B′ and ‖f‖² − r² = C, unit d", assumptions=(UNIT,),
                   names=COEFFICIENTS),
     ]
 
@@ -244,36 +249,38 @@ def steps():
         canonical = {_PLAIN[s]: value for s, value in CANONICAL[form.name].items()}
         names = list(canonical)
         found.append(BoundStep(
-            f"{form.name}_coefficients", f"{form.name}'s {', '.join(map(str, names))} in a, b', c",
+            f"{form.name}_coefficients", f"{form.name}'s {', '.join(map(text, names))} in A, B′, C",
             (sp.ImmutableMatrix(names), sp.ImmutableMatrix(list(canonical.values()))),
             f"{form.title}; in f = o − c", names={**COEFFICIENTS, **{n: in_f(form.definition(s)) for s, n in
                                                                   zip(CANONICAL[form.name], names)}}))
         known = tuple(sp.Eq(n, value) for n, value in canonical.items())
         for case_name, sign in _choices(form):
             suffix = f"_{case_name}" if case_name else ""
-            where = {"sign_b_nonnegative": " (b' ≥ 0: σ = +1, q ≠ 0)", "sign_b_negative": " (b' < 0: σ = −1)"}.get(case_name, "")
+            where = {"sign_b_nonnegative": " (B′ ≥ 0: σ = +1, q ≠ 0)",
+                     "sign_b_negative": " (B′ < 0: σ = −1)"}.get(case_name, "")
             ours = in_f(_roots(form, sign, KEEP))
             found.append(Step(
                 f"{form.name}_equals_sheet{suffix}", f"{form.name} gives exercise 2's t_near, t_far{where}",
-                (ours, sheet_roots), f"{form.reason}; unit d (a = 1), Δ ≥ 0, denominators nonzero",
+                (ours, sheet_roots), f"{form.reason}; unit d (A = 1), Δ ≥ 0, denominators nonzero",
                 assumptions=known + (sp.Eq(A, 1),)))
             found.append(Step(
-                f"{form.name}_solves_quadratic{suffix}", f"{form.name}'s roots solve a t² + 2b' t + c = 0 for any d ≠ 0{where}",
+                f"{form.name}_solves_quadratic{suffix}",
+                f"{form.name}'s roots solve A t² + 2B′ t + C = 0 for any d ≠ 0{where}",
                 (sp.ImmutableMatrix([A * t**2 + 2 * H * t + K for t in ours]), sp.ImmutableMatrix([0, 0])),
                 "for a direction that is not unit the roots are proved to satisfy the general quadratic "
-                "(step coefficients), not rescaled via d = ‖d‖ d̂; a ≠ 0, Δ ≥ 0", assumptions=known))
+                "(step coefficients), not rescaled via d = ‖d‖ d̂; A ≠ 0, Δ ≥ 0", assumptions=known))
     return found
 
 
 NOTES = [
     "Each formulation is proved twice: equal to exercise 2's t_near, t_far when ‖d‖ = 1, and, for any "
-    "direction d ≠ 0, its two roots satisfy ‖o + t d − c‖² = r² (the general quadratic). Conditions: a = d·d ≠ 0, "
+    "direction d ≠ 0, its two roots satisfy ‖o + t d − c‖² = r² (the general quadratic). Conditions: A = d·d ≠ 0, "
     "Δ ≥ 0 (the line meets the sphere), q ≠ 0 where Press et al.'s t = c/q is used.",
-    "Press et al.'s choice uses sign(b') with sign(0) = +1: with sign(0) = 0, q = −b' would be 0 for every ray "
-    "whose b' is 0 and c/q would divide by zero; with +1, q = 0 only when b' = Δ = 0, and then both roots are 0.",
+    "Press et al.'s choice uses sign(B′) with sign(0) = +1: with sign(0) = 0, q = −B′ would be 0 for every ray "
+    "whose B′ is 0 and C/q would divide by zero; with +1, q = 0 only when B′ = Δ = 0, and then both roots are 0.",
     "robust has the same real value as half_b with Press et al.'s choice; what makes it robust is how kernels.py "
     "evaluates it (float64 for float32 inputs, compensated sums for float64, and on the lanes an a-priori error "
-    "bound flags, f = o − c exact and c = ‖f‖² − r² as one exact sum), not its algebra.",
+    "bound flags, f = o − c exact and C = ‖f‖² − r² as one exact sum), not its algebra.",
 ]
 
 

@@ -16,7 +16,7 @@ def test_steps_show_number_claim_reason_and_verdict(ex1):
     step = next(s for s in ex1.steps if s.id == "norm_x")
     assert step.latex() in shown._repr_markdown_()
     assert shown._repr_markdown_().startswith(f"**2. {step.title}** — {step.reason} ✓")
-    assert repr(shown).splitlines()[0] == "✓ 2. norm_x: ‖x‖ = √(⟨x, x⟩) = √(2 + 1 + 0) = √3"
+    assert repr(shown).splitlines()[0] == "✓ 2. norm_x: ‖x‖ = √⟨x, x⟩ = √(2 + 1 + 0) = √3"
     assert "18. u:" in repr(shown)
 
 

@@ -41,7 +41,7 @@ def test_derivation_results_and_display():
     with pytest.raises(KeyError, match="norm_v"):
         d.result("nope")
     markdown = d._repr_markdown_()
-    assert "$$" in markdown and r"\left\| \mathbf{v} \right\|" in markdown and "a note" in markdown
+    assert "$$" in markdown and r"\lVert \mathbf{v} \rVert" in markdown and "a note" in markdown
     assert step._repr_latex_().startswith("$$")
 
 

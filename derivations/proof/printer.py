@@ -1,0 +1,331 @@
+"""The sheet's printers: LaTeX and Unicode text that write signs, products, brackets and names as a teacher does.
+
+Sums keep the order they were written in; a sum SymPy built itself starts with a positive term (√2 − 1, not
+−1 + √2). A term's leading minus is pulled out through unevaluated products, so no ``+ −`` or ``(−1)·1``
+appears; the sheet's term-by-term products (√2·√2, 1·1) keep a dot, and a negative factor that is not first
+is bracketed. Multi-letter names are upright, ‖v‖ uses ``\\lVert \\rVert`` (MathJax mis-sizes ``\\left\\|``).
+"""
+
+import re
+import unicodedata
+
+import sympy as sp
+from sympy.printing.latex import LatexPrinter
+from sympy.printing.precedence import PRECEDENCE
+from sympy.printing.pretty.pretty_symbology import pretty_symbol
+from sympy.printing.str import StrPrinter
+
+SUPERSCRIPTS = {2: "²", 3: "³", 4: "⁴"}
+_PLAIN_NAME = re.compile(r"^[A-Za-z](_?[0-9A-Za-z]|'*)?$")
+
+
+def _canonical(expr):
+    """True when SymPy would build ``expr`` itself from its arguments (so their order is SymPy's, not the sheet's)."""
+    return type(expr)(*expr.args).args == expr.args
+
+
+def split_sign(term):
+    """(negative, magnitude) of one term: the leading minus, found through numbers and unevaluated products."""
+    if term.is_Number and term.is_extended_negative:
+        return True, -term
+    if isinstance(term, (sp.Mul, sp.MatMul)) and term.args:
+        negative, first = _factor_sign(term.args[0])
+        if negative:
+            written_one = len(term.args) > 1 and term.args[1].is_Number
+            rest = ([] if first == 1 and not written_one else [first]) + list(term.args[1:])
+            if len(rest) == 1:
+                return True, rest[0]
+            return True, type(term)(*rest, evaluate=False)
+    return False, term
+
+
+def _factor_sign(factor):
+    """split_sign of a product's first factor; a bracketed sum of negative terms gives its minus too: −(a + b)."""
+    if isinstance(factor, sp.Add):
+        signs = [split_sign(term) for term in factor.args]
+        if all(negative for negative, _ in signs):
+            return True, sp.Add(*(magnitude for _, magnitude in signs), evaluate=False)
+        return False, factor
+    return split_sign(factor)
+
+
+def terms_in_order(expr):
+    """The terms of a sum as written; a sum SymPy ordered itself is rotated to start with a positive term."""
+    terms = list(expr.args)
+    if _canonical(expr) and split_sign(terms[0])[0]:
+        first = next((i for i, term in enumerate(terms) if not split_sign(term)[0]), 0)
+        terms = [terms[first]] + terms[:first] + terms[first + 1:]
+    return terms
+
+
+def _is_quotient(mul):
+    return any(f.is_Pow and f.exp.is_negative for f in mul.args)
+
+
+def _is_numeric(expr):
+    return not getattr(expr, "free_symbols", True) and not isinstance(expr, sp.MatrixExpr)
+
+
+class _SheetPrinting:
+    """What both printers share: sums and products with the sheet's signs."""
+
+    minus = "-"
+    dot = "·"
+
+    def _bracket(self, text):
+        return "(%s)" % text
+
+    def _join_sum(self, terms):
+        out = ""
+        for i, term in enumerate(terms):
+            negative, magnitude = split_sign(term)
+            body = self._print(magnitude)
+            if isinstance(magnitude, (sp.Add, sp.MatAdd)):
+                body = self._bracket(body)
+            if i == 0:
+                out = (self.minus + self._after_minus) + body if negative else body
+            else:
+                out += (" %s " % self.minus if negative else " + ") + body
+        return out
+
+    _after_minus = " "
+
+    def _print_Add(self, expr, order=None):
+        return self._join_sum(terms_in_order(expr))
+
+    def _print_MatAdd(self, expr):
+        return self._join_sum(terms_in_order(expr))
+
+    def _factor(self, factor, first):
+        """One factor of a written-out product: sums and (after the first) negative factors bracketed."""
+        body = self._print(factor)
+        if isinstance(factor, (sp.Add, sp.MatAdd)) or (not first and split_sign(factor)[0]):
+            return self._bracket(body)
+        return body
+
+    def _written_product(self, factors):
+        """A product as the sheet writes it out: a dot before a number and between two constants, else juxtaposed."""
+        out = self._factor(factors[0], True)
+        for left, right in zip(factors, factors[1:]):
+            dotted = right.is_Number or (_is_numeric(left) and _is_numeric(right))
+            out += self._product_separator(dotted) + self._factor(right, False)
+        return out
+
+    def _print_Mul(self, expr):
+        negative, magnitude = split_sign(expr)
+        if negative:
+            body = self._print(magnitude)
+            if isinstance(magnitude, (sp.Add, sp.MatAdd)):
+                body = self._bracket(body)
+            return self.minus + self._after_minus + body
+        if not _canonical(expr) and not _is_quotient(expr):
+            return self._written_product(list(expr.args))
+        return self._canonical_mul(expr)
+
+    def _print_MatMul(self, expr):
+        negative, magnitude = split_sign(expr)
+        if negative:
+            return self.minus + self._after_minus + self._print(magnitude)
+        return self._canonical_matmul(expr)
+
+
+class SheetLatexPrinter(_SheetPrinting, LatexPrinter):
+    """LaTeX as the sheet writes it: vectors bold, ‖v‖ as \\lVert v \\rVert, multi-letter names upright."""
+
+    printmethod = "_sheet_latex"
+
+    def __init__(self, settings=None):
+        settings = {"order": "none", "mat_symbol_style": "bold", **(settings or {})}
+        super().__init__(settings)
+
+    def _bracket(self, text):
+        return r"\left(%s\right)" % text
+
+    def _product_separator(self, dotted):
+        return r" \cdot " if dotted else " "
+
+    def _canonical_mul(self, expr):
+        return LatexPrinter._print_Mul(self, expr)
+
+    def _canonical_matmul(self, expr):
+        return " ".join(self._factor(f, i == 0) for i, f in enumerate(expr.args))
+
+    def _print_Symbol(self, expr, style="plain"):
+        name = expr.name
+        if _PLAIN_NAME.match(name) or name.startswith("\\") or name in _GREEK:
+            return LatexPrinter._print_Symbol(self, expr, style)
+        stem, _, sub = name.partition("_")
+        if stem.isalpha() and len(stem) == 1 and sub:
+            return r"%s_{\mathrm{%s}}" % (stem, sub.replace("_", r"\_"))
+        if name.endswith("^2"):
+            return LatexPrinter._print_Symbol(self, expr, style)
+        return r"\mathrm{%s}" % name.replace("_", r"\_")
+
+    def _print_Norm(self, expr, exp=None):
+        body = r"\lVert %s \rVert" % self._print(expr.args[0])
+        return body if exp is None else "%s^{%s}" % (body, exp)
+
+    def _print_Inner(self, expr, exp=None):
+        body = r"\langle %s, %s \rangle" % tuple(self._print(arg) for arg in expr.args)
+        return body if exp is None else "%s^{%s}" % (body, exp)
+
+    def _print_Cross(self, expr, exp=None):
+        return r"%s \times %s" % tuple(self._factor(arg, True) for arg in expr.args)
+
+    def _print_acos(self, expr, exp=None):
+        body = r"\arccos\left(%s\right)" % self._print(expr.args[0])
+        return body if exp is None else r"\arccos^{%s}\left(%s\right)" % (exp, self._print(expr.args[0]))
+
+    def _print_Determinant(self, expr, exp=None):
+        rows = r" \\ ".join(" & ".join(self._print(e) for e in expr.arg.row(i)) for i in range(expr.arg.rows))
+        return r"\begin{vmatrix} %s \end{vmatrix}" % rows
+
+    def _print_MatrixBase(self, expr):
+        rows = r" \\ ".join(" & ".join(self._print(e) for e in expr.row(i)) for i in range(expr.rows))
+        return r"\begin{bmatrix} %s \end{bmatrix}" % rows
+
+    _print_ImmutableDenseMatrix = _print_MutableDenseMatrix = _print_ImmutableMatrix = _print_MatrixBase
+
+
+_GREEK = {"alpha", "beta", "gamma", "delta", "theta", "sigma", "Delta", "lambda", "mu", "pi", "tau", "phi"}
+_ACCENTS = {"hat": "\u0302", "tilde": "\u0303", "bar": "\u0304"}
+
+
+class SheetTextPrinter(_SheetPrinting, StrPrinter):
+    """Unicode text close to the sheet: √, ², ⟨·,·⟩, ‖·‖, subscripts c₁, products juxtaposed or with a dot."""
+
+    printmethod = "_sheet_text"
+    minus = "−"
+    _after_minus = ""
+
+    def __init__(self, settings=None):
+        super().__init__({"order": "none", **(settings or {})})
+
+    def _product_separator(self, dotted):
+        return "·" if dotted else ""
+
+    def _canonical_mul(self, expr):
+        numerator, denominator = [], []
+        for factor in expr.as_ordered_factors():
+            if factor.is_Pow and factor.exp.is_negative:
+                denominator.append(sp.Pow(factor.base, -factor.exp))
+            elif factor.is_Rational and factor.q != 1:
+                numerator += [sp.Integer(factor.p)] if factor.p != 1 else []
+                denominator.append(sp.Integer(factor.q))
+            else:
+                numerator.append(factor)
+        top = self._text_product(numerator) if numerator else "1"
+        return top if not denominator else "%s/%s" % (top, self._denominator(denominator))
+
+    def _denominator(self, factors):
+        bottom = self._text_product(factors)
+        return self._bracket(bottom) if len(factors) > 1 or isinstance(factors[0], sp.Mul) else bottom
+
+    def _text_product(self, factors):
+        out = self._factor(factors[0], True)
+        for left, right in zip(factors, factors[1:]):
+            text = self._factor(right, False)
+            joined = left.is_Number and not text[0].isdigit() or not text[0].isdigit() and not _is_numeric(left)
+            out += ("" if joined else "·") + text
+        return out
+
+    def _canonical_matmul(self, expr):
+        scalar, *rest = expr.args
+        if scalar.is_Pow and scalar.exp.is_negative and rest:
+            return "%s/%s" % (self._text_product(rest), self._denominator([sp.Pow(scalar.base, -scalar.exp)]))
+        return self._text_product(list(expr.args))
+
+    def _print_Symbol(self, expr):
+        name = expr.name.lstrip("\\")
+        if re.fullmatch(r"[A-Za-z]_[A-Za-z]{2,}", name):
+            return name
+        accent = re.fullmatch(r"(hat|tilde|bar)\{(\w)\}", name)
+        if accent:
+            return unicodedata.normalize("NFC", accent.group(2) + _ACCENTS[accent.group(1)])
+        return pretty_symbol(name).replace("'", "′")
+
+    def _print_MatrixSymbol(self, expr):
+        return self._print_Symbol(expr)
+
+    def _print_Pow(self, expr, rational=False):
+        base, exp = expr.base, expr.exp
+        if exp in (sp.S.Half, -sp.S.Half):
+            inner = self._print(base)
+            bare = base.is_Atom or type(base).__name__ in ("Inner", "Norm") or isinstance(base, sp.Symbol)
+            root = "√" + inner if bare and not isinstance(base, sp.Rational) or base.is_Integer else "√(%s)" % inner
+            return root if exp > 0 else "1/" + root
+        if exp.is_Integer and exp.is_negative:
+            below = self._print(sp.Pow(base, -exp)) if exp != -1 else self.parenthesize(base, PRECEDENCE["Mul"])
+            return "1/" + below
+        if exp in SUPERSCRIPTS:
+            shown = self._print(base)
+            if base.is_Pow or not (base.is_Atom or type(base).__name__ in ("Inner", "Norm")):
+                shown = self._bracket(shown)
+            return shown + SUPERSCRIPTS[exp]
+        return StrPrinter._print_Pow(self, expr, rational)
+
+    def _print_Norm(self, expr):
+        return "‖%s‖" % self._print(expr.args[0])
+
+    def _print_Inner(self, expr):
+        return "⟨%s, %s⟩" % tuple(self._print(arg) for arg in expr.args)
+
+    def _print_Cross(self, expr):
+        return "%s × %s" % tuple(self._print(arg) for arg in expr.args)
+
+    def _print_acos(self, expr):
+        return "arccos(%s)" % self._print(expr.args[0])
+
+    def _print_Relational(self, expr):
+        return "%s %s %s" % (self._print(expr.lhs), {"==": "=", "!=": "≠"}.get(expr.rel_op, expr.rel_op),
+                             self._print(expr.rhs))
+
+    def _print_Determinant(self, expr):
+        rows = "; ".join(", ".join(self._print(e) for e in expr.arg.row(i)) for i in range(expr.arg.rows))
+        return "det[%s]" % rows
+
+    def _print_MatrixBase(self, expr):
+        if expr.shape[1] == 1:
+            return "[%s]ᵀ" % ", ".join(self._print(e) for e in expr)
+        return "[%s]" % "; ".join(", ".join(self._print(e) for e in expr.row(i)) for i in range(expr.rows))
+
+    _print_ImmutableDenseMatrix = _print_MutableDenseMatrix = _print_ImmutableMatrix = _print_MatrixBase
+
+
+def latex(expr, **settings):
+    """LaTeX in the sheet's order and notation (terms as written, vectors bold, ‖v‖ with \\lVert \\rVert)."""
+    return SheetLatexPrinter(settings).doprint(expr)
+
+
+def text(expr):
+    """One line of Unicode text in the sheet's order and notation, for terminals."""
+    return SheetTextPrinter().doprint(expr)
+
+
+LINE = 64
+
+
+def width(expr):
+    """About how many characters wide ``expr`` is when typeset: a column vector is as wide as its widest entry."""
+    if isinstance(expr, sp.MatrixBase):
+        return max(len(text(entry)) for entry in expr) + 4
+    return len(text(expr))
+
+
+def chain_latex(exprs, relation="=", where=(), line=LINE):
+    """A chain e0 = e1 = … (and 'where' assumptions) in LaTeX: one line when it fits ``line`` characters,
+    else aligned with one link per line (the first expression on a line of its own when it is long)."""
+    parts, widths = [latex(e) for e in exprs], [width(e) for e in exprs]
+    clause = r"\text{where } " + r",\ ".join(latex(a) for a in where) if where else ""
+    clause_width = sum(width(a) + 2 for a in where) + 6 * bool(where)
+    link = relation + " "
+    if sum(widths) + 3 * (len(exprs) - 1) + clause_width <= line:
+        return (" %s " % relation).join(parts) + (r" \quad " + clause if clause else "")
+    if sum(widths) + 3 * (len(exprs) - 1) <= line:
+        lines = ["& " + (" %s " % relation).join(parts)]
+    elif widths[0] > line // 2:
+        lines = ["& " + parts[0]] + ["&" + link + part for part in parts[1:]]
+    else:
+        lines = [parts[0] + " &" + link + parts[1]] + ["&" + link + part for part in parts[2:]]
+    lines += [r"& \qquad " + clause] if clause else []
+    return r"\begin{aligned} %s \end{aligned}" % r" \\ ".join(lines)

@@ -21,14 +21,11 @@ def _verify(args):
 
 
 def _render(args):
-    from .present.report import latex_document
-    from .proof.steps import markdown
+    from .present import handout
 
     derivations = list(catalog.exercises(args.exercise).values())
-    if args.format == "latex":
-        print(latex_document(derivations), end="")
-    else:
-        print("\n".join(markdown(d) for d in derivations), end="")
+    render = handout.latex_document if args.format == "latex" else handout.markdown
+    print(render(derivations, proofs=args.proofs), end="")
     return 0
 
 
@@ -47,6 +44,8 @@ def _add_verify(commands):
 def _add_render(commands):
     render = commands.add_parser("render", help="print the derivation as a handout")
     render.add_argument("--format", choices=("markdown", "latex"), default="markdown")
+    render.add_argument("--proofs", action="store_true",
+                        help="say under each step how it was decided (default: in an appendix)")
     _exercise_option(render)
     render.set_defaults(run=_render)
 

@@ -102,7 +102,8 @@ def text(result):
              plain(_rows(result), left=3), "", "verdicts:", *("  " + line for line in verdicts(result)), "",
              "ratios from this run:", *("  " + line for line in _ratio_lines(result)),
              "", "cost by regime (Numba):", plain(_regime_cost_rows(result), left=2), "",
-             "closest hit from one camera origin, and from an origin per ray (float32):", plain(_closest_rows(result)), "",
+             "closest hit from one camera origin, and from an origin per ray (float32):",
+             plain(_closest_rows(result)), "",
              "max ULP per regime (Numba backend, baselines, robust closest hit):", format_matrix(result["stress"]), ""]
     if "skipped" in result["mitsuba"]:
         parts.append(result["mitsuba"]["skipped"])

@@ -55,7 +55,7 @@ def _cell(tex):
 
 
 def results(derivation, numeric=None):
-    """The named results as a table: the sheet's form; for numbers also the exact value, its float, ``numeric[name]``."""
+    """The named results as a table: the sheet's form; for numbers the exact value, its float, ``numeric[name]``."""
     numbers = all(not sp.sympify(r.value).free_symbols for r in derivation.results.values())
     columns = ["result", "as the sheet writes it"] + (["exact", "float"] if numbers else [])
     columns += ["lambdified"] if numeric is not None else []

@@ -81,7 +81,7 @@ def camera_rays(distance, pixels=96, dtype=np.float32, fill=0.8):
 
 
 def shaded(method, distance, pixels=96, dtype=np.float32):
-    """The image of one distant sphere as ``Scene.intersect`` sees it: Lambert shading of the normals, NaN for a miss."""
+    """One distant sphere as ``Scene.intersect`` sees it: Lambert shading of the normals, NaN for a miss."""
     from ..kernels.scene import Scene
 
     origin, directions, centers, radii = camera_rays(distance, pixels, dtype)
@@ -211,7 +211,8 @@ def time_against_error(result):
         for row in mine:
             baseline = row["backend"] == "baseline"
             ax.scatter(max(row["max_ulp"], 0.1), row["ns_per_ray"], s=45, zorder=3,
-                       color="0.5" if baseline else colours[row["method"]], marker=markers[row["method"] if baseline else row["backend"]],
+                       color="0.5" if baseline else colours[row["method"]],
+                       marker=markers[row["method"] if baseline else row["backend"]],
                        edgecolors="black" if baseline else "none",
                        label=row["method"] if baseline else f"{row['method']} [{row['backend']}]")
         front = sorted((max(row["max_ulp"], 0.1), row["ns_per_ray"]) for row in mine if row["pareto"])

@@ -1,4 +1,4 @@
-"""A derivation as a terminal report, JSON, a Markdown handout or a LaTeX document."""
+"""A derivation as a terminal report or as the JSON of ``derivations verify --json``."""
 
 import sympy as sp
 
@@ -59,26 +59,3 @@ def as_json(derivations):
             for d in derivations
         ],
     }
-
-
-LATEX_PREAMBLE = r"""% Compile with lualatex or xelatex (the reasons are Unicode text).
-\documentclass{article}
-\usepackage{amsmath,amssymb}
-\usepackage{unicode-math}
-\begin{document}
-"""
-
-
-def latex_document(derivations):
-    """A LaTeX handout of the given derivations."""
-    body = []
-    for d in derivations:
-        body.append(r"\section*{%s}" % d.title)
-        for step, decision in zip(d.steps, d.decisions):
-            status = "verified" if decision.verified else "NOT verified"
-            body.append(r"\paragraph{%s} %s (%s: %s)" % (step.title, step.reason, status, decision.method))
-            body.append(r"\[ %s \]" % step.latex())
-        if d.notes:
-            body.append(r"\subsection*{Notes}")
-            body.append(r"\begin{itemize}" + "".join(r"\item %s " % n for n in d.notes) + r"\end{itemize}")
-    return LATEX_PREAMBLE + "\n".join(body) + "\n\\end{document}\n"

@@ -145,7 +145,14 @@ class SheetLatexPrinter(_SheetPrinting, LatexPrinter):
         return r" \cdot " if dotted else " "
 
     def _canonical_mul(self, expr):
-        return LatexPrinter._print_Mul(self, expr)
+        if _canonical(expr):
+            return LatexPrinter._print_Mul(self, expr)
+        above = [f for f in expr.args if not (f.is_Pow and f.exp == -1)]
+        below = [f.base for f in expr.args if f.is_Pow and f.exp == -1]
+        if len(below) != 1 or any(f.is_Pow and f.exp.is_negative for f in above):
+            return LatexPrinter._print_Mul(self, expr)
+        top = self._print(above[0]) if len(above) == 1 else self._written_product(above) if above else "1"
+        return r"\frac{%s}{%s}" % (top, self._print(below[0]))
 
     def _canonical_matmul(self, expr):
         return " ".join(self._factor(f, i == 0) for i, f in enumerate(expr.args))

@@ -6,7 +6,7 @@ is yielded as soon as equality is settled, diagnoses refine it. Whatever the wal
 
 import sympy as sp
 
-from ..proof.notation import latex
+from ..proof.notation import latex, text
 from . import sample
 from .build import BuildError, Equation, build, is_matrix
 from .prove import prove_equal, refuted
@@ -166,10 +166,19 @@ def _counterexample(value, expected, context):
     if not context.samplable:
         return None
     for point in sample.points(value.free_symbols | expected.free_symbols, context.unit):
-        for v, e in zip(sample.entries(sample.at(value, point)), sample.entries(sample.at(expected, point))):
+        pairs = list(zip(sample.entries(sample.at(value, point)), sample.entries(sample.at(expected, point))))
+        for n, (v, e) in enumerate(pairs, 1):
             if sample.exactly_nonzero(v - e):
-                return result("incorrect", method=f"refuted: the difference is nonzero at {_point(point)}")
+                return result("incorrect", method=_refutation(v - e, point, n if len(pairs) > 1 else None))
     return None
+
+
+def _refutation(difference, point, entry):
+    """Where and by how much an answer differs, e.g. 'refuted: the difference is nonzero in entry 2 at r = 1:
+    answer − expected = −2√2/3'."""
+    shown = text(sp.expand(difference))
+    where = (f" in entry {entry}" if entry else "") + (f" at {_point(point)}" if point else "")
+    return f"refuted: the difference is nonzero{where}: answer − expected = {shown if len(shown) <= 60 else '…'}"
 
 
 def _at_points(value, expected, context, method):
@@ -273,5 +282,5 @@ def _latex(value):
 
 
 def _point(point):
-    return ", ".join(f"{s}={v}" for s, v in sorted(point.items(), key=lambda item: str(item[0])))
+    return ", ".join(f"{text(s)} = {text(v)}" for s, v in sorted(point.items(), key=lambda item: str(item[0])))
 

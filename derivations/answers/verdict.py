@@ -1,7 +1,8 @@
 """The outcome of checking one answer: verdict, feedback code and sentence, and how it was decided."""
 
-import html
 from dataclasses import dataclass, field
+
+from .card import card
 
 VERDICTS = ("correct", "incorrect", "invalid")
 CODES = {  # code: (verdict, the sentence for the student)
@@ -66,19 +67,5 @@ class Verdict:
         mark = {"correct": "✓", "incorrect": "✗", "invalid": "?"}[self.verdict]
         return f"{mark} {self.verdict} ({self.code}): {self.feedback}"
 
-    def _repr_markdown_(self):
-        mark = {"correct": "✅", "incorrect": "❌", "invalid": "⚠️"}[self.verdict]
-        lines = [f"{mark} **{self.verdict}** · `{self.code}`", "", _escape(self.feedback)]
-        if self.latex:
-            lines += ["", f"Your answer, as read: ${self.latex}$"]
-        if self.method:
-            lines += ["", f"<small>decided by: {_escape(self.method)}</small>"]
-        return "\n".join(lines)
-
-
-def _escape(text):
-    """Plain text safe inside Markdown: HTML escaped, Markdown's emphasis and code marks backslashed."""
-    text = html.escape(text, quote=False)
-    for char in "\\`*_[]$":
-        text = text.replace(char, "\\" + char)
-    return text
+    def _repr_html_(self):
+        return card(self)

@@ -283,6 +283,12 @@ class SheetTextPrinter(_SheetPrinting, StrPrinter):
     def _print_acos(self, expr):
         return "arccos(%s)" % self._print(expr.args[0])
 
+    def _print_Rational(self, expr):
+        return StrPrinter._print_Rational(self, expr).replace("-", "−")
+
+    def _print_Integer(self, expr):
+        return StrPrinter._print_Integer(self, expr).replace("-", "−")
+
     def _print_Relational(self, expr):
         return "%s %s %s" % (self._print(expr.lhs), {"==": "=", "!=": "≠"}.get(expr.rel_op, expr.rel_op),
                              self._print(expr.rhs))

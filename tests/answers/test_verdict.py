@@ -37,16 +37,24 @@ def test_a_code_must_match_its_verdict():
         Verdict("correct", "wrong_sign", "", True)
 
 
-def test_markdown_for_jupyter_shows_the_verdict_and_the_answer_as_read():
-    markdown = check("exercise1.cos_angle", "2sqrt(2)/3 + 1/3")._repr_markdown_()
-    assert "**incorrect**" in markdown and "`incorrect`" in markdown
-    assert r"$\frac{1}{3} + \frac{2 \sqrt{2}}{3}$" in markdown
-    assert r"2\*sqrt" in markdown  # the implicit product note, escaped for Markdown
+def test_card_for_jupyter_shows_the_verdict_the_code_and_the_answer_typed():
+    card = check("exercise1.cos_angle", "2sqrt(2)/3 + 1/3")._repr_html_()
+    assert "<strong>incorrect</strong>" in card and "<code>" not in card.split("</strong>")[1].split("</div>")[0]
+    assert "Your answer: <code>2sqrt(2)/3 + 1/3</code>" in card
+    assert "<svg" in card and not any(ord(ch) > 0xFFFF or 0x2600 <= ord(ch) <= 0x27BF for ch in card)  # no emoji
+    unsimplified = check("exercise1.cos_angle", "1/(3*(sqrt(2)-1))")._repr_html_()
+    assert "<strong>correct</strong> · <code>correct_unsimplified</code>" in unsimplified
 
 
-def test_markdown_escapes_the_students_text():
-    markdown = check("exercise1.cos_angle", "<script>")._repr_markdown_()
-    assert "<script>" not in markdown
+def test_card_escapes_the_students_text():
+    card = check("exercise1.cos_angle", "<script>")._repr_html_()
+    assert "<script>" not in card and "&lt;script&gt;" in card
+
+
+def test_a_refutation_says_where_the_difference_is_nonzero():
+    method = check("exercise1.norm_x", "2").method
+    assert method == "refuted: the difference is nonzero: answer − expected = 2 − √3"
+    assert check("exercise2.D_squared", "c1^2").method.startswith("refuted: the difference is nonzero at c₁ = ")
 
 
 def test_unknown_quantity_is_the_teachers_error():

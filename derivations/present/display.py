@@ -118,3 +118,40 @@ def exercise1_numeric():
               "cos_angle": numeric.cos_angle(x, y), "z": z, "norm_z": numeric.norm(z), "z_hat": z_hat,
               "u": numeric.matvec(A, z_hat)}
     return {name: np.asarray(v, dtype=np.float64).tolist() for name, v in values.items()}
+
+
+def _table(columns, rows):
+    """A Markdown table and its plain-text twin from a header and rows of strings."""
+    markdown = ["| " + " | ".join(columns) + " |", "|" + " --- |" * len(columns)]
+    markdown += ["| " + " | ".join(row) + " |" for row in rows]
+    widths = [max(len(str(x)) for x in column) for column in zip(columns, *rows)]
+    plain = ["  ".join(str(x).ljust(w) for x, w in zip(line, widths)).rstrip() for line in (columns, *rows)]
+    return Shown("\n".join(markdown), "\n".join(plain))
+
+
+def stress_summary(rows, dtype="float32", methods=("textbook", "stable", "robust")):
+    """The stress table in short: one row per regime, one column per method, the max ULP over both roots and
+    h/s/n flags (hit/miss, sign, NaN/inf errors), for one dtype."""
+    from ..measure.stress_table import cell
+
+    chosen = {(row["regime"], row["method"]): cell(row) for row in rows if row["dtype"] == dtype}
+    regimes = list(dict.fromkeys(regime for regime, _ in chosen))
+    if not regimes:
+        raise ValueError(f"dtype: no rows of {dtype!r}; the rows have {sorted({row['dtype'] for row in rows})}")
+    return _table(["regime", *methods], [[regime, *(chosen.get((regime, m), "") for m in methods)]
+                                         for regime in regimes])
+
+
+def speed_summary(result, dtype="float32", backend="numba"):
+    """A few rows of a benchmark run: our methods on one backend and the hand-written baselines, for one dtype,
+    with ns per ray, speed against NumPy's textbook, and the max ULP over every stress regime."""
+    rows = [row for row in result["throughput"] if row["dtype"] == dtype and row["backend"] in (backend, "baseline")
+            and "mitsuba" not in row["method"]]
+    return _table(["method", "backend", "ns/ray", "× NumPy textbook", "max ULP"],
+                  [[row["method"], row["backend"], f"{row['ns_per_ray']:.1f}", f"{row['vs_numpy_textbook']:.1f}",
+                    f"{row['max_ulp']:.3g}"] for row in rows])
+
+
+def ratios(result):
+    """The ratios a run measured (``result['ratios']``), two digits each."""
+    return _table(["comparison", "ratio"], [[name, f"{value:.2f}"] for name, value in result["ratios"].items()])

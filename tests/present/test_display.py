@@ -71,3 +71,34 @@ def test_exercise1_numeric_is_within_a_few_ulps_of_the_exact_results(ex1):
     table = display.results(ex1, numeric=values)._repr_markdown_().splitlines()
     assert table[0].endswith("| lambdified |")
     assert next(row for row in table if row.startswith("| `angle`")).endswith("|  |")
+
+
+def _stress_row(regime, method, dtype, ulp, disagreements=0):
+    stats = {"max": ulp, "median": ulp, "p99": ulp}
+    return {"regime": regime, "method": method, "dtype": dtype, "t_near": stats, "t_far": stats,
+            "disagreements": disagreements, "sign_errors": 0, "nonfinite": 0}
+
+
+def test_stress_summary_is_one_row_per_regime_for_one_dtype():
+    rows = [_stress_row(regime, method, dtype, ulp, flags) for regime in ("ordinary", "grazing")
+            for method, ulp, flags in (("textbook", 122.0, 3), ("robust", 0.5, 0)) for dtype in ("float32", "float64")]
+    table = display.stress_summary(rows, methods=("textbook", "robust"))._repr_markdown_().splitlines()
+    assert table[0] == "| regime | textbook | robust |"
+    assert table[2:] == ["| ordinary | 122 h3 | 0.5 |", "| grazing | 122 h3 | 0.5 |"]
+    with pytest.raises(ValueError, match="dtype: no rows of 'float16'"):
+        display.stress_summary(rows, dtype="float16")
+
+
+def test_speed_summary_and_ratios_show_a_few_rows_of_a_run():
+    result = {"throughput": [
+        {"method": m, "backend": b, "dtype": t, "ns_per_ray": ns, "vs_numpy_textbook": x, "max_ulp": u}
+        for m, b, t, ns, x, u in (("robust", "numba", "float32", 5.46, 11.4, 0.5),
+                                  ("robust", "numpy", "float32", 40.0, 1.5, 0.5),
+                                  ("numpy textbook", "baseline", "float32", 63.2, 1.0, 1.6e9),
+                                  ("robust", "numba", "float64", 6.0, 10.0, 0.5))],
+        "ratios": {"robust / textbook cost, numba float32": 0.9012}}
+    assert repr(display.speed_summary(result)).splitlines()[1:] == [
+        "robust          numba     5.5     11.4              0.5",
+        "numpy textbook  baseline  63.2    1.0               1.6e+09"]
+    ratios = display.ratios(result)._repr_markdown_().splitlines()
+    assert ratios[2] == "| robust / textbook cost, numba float32 | 0.90 |"

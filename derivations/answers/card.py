@@ -1,10 +1,11 @@
-"""A verdict as an HTML card for Jupyter: an inline-SVG icon (no emoji font needed), the feedback, the answer.
+"""A verdict as an HTML card for Jupyter: an SVG icon (no emoji font needed), the feedback, the answer.
 
 Everything the student typed is HTML-escaped; the card uses inline styles only, so it looks the same in
 JupyterLab, classic Notebook, VS Code and a static HTML export.
 """
 
 import html
+from urllib.parse import quote
 
 COLOURS = {"correct": "#1a7f37", "incorrect": "#cf222e", "invalid": "#9a6700"}
 BACKGROUNDS = {"correct": "#dafbe1", "incorrect": "#ffebe9", "invalid": "#fff8c5"}
@@ -14,13 +15,15 @@ PATHS = {"correct": "M3.5 8.5l3 3 6-7", "incorrect": "M4 4l8 8M12 4l-8 8",
 
 
 def icon(verdict):
-    """The verdict's icon as an inline SVG element."""
+    """The verdict's icon: an SVG in a data URI, which Jupyter shows even in an untrusted notebook (its sanitizer
+    drops inline <svg> elements and CSS transforms)."""
     colour = COLOURS[verdict]
     ring = f'<circle cx="8" cy="8" r="7" fill="none" stroke="{colour}" stroke-width="1.4"/>' if verdict == "invalid" \
         else ""
-    return (f'<svg xmlns="http://www.w3.org/2000/svg" width="18" height="18" viewBox="0 0 16 16" role="img" '
-            f'aria-label="{verdict}" style="vertical-align:-4px">{ring}<path d="{PATHS[verdict]}" fill="none" '
-            f'stroke="{colour}" stroke-width="2" stroke-linecap="round" stroke-linejoin="round"/></svg>')
+    svg = (f'<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 16 16">{ring}<path d="{PATHS[verdict]}" '
+           f'fill="none" stroke="{colour}" stroke-width="2" stroke-linecap="round" stroke-linejoin="round"/></svg>')
+    return (f'<img alt="{verdict}" width="18" height="18" style="vertical-align:-4px" '
+            f'src="data:image/svg+xml,{quote(svg)}">')
 
 
 def card(verdict):

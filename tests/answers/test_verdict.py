@@ -41,7 +41,8 @@ def test_card_for_jupyter_shows_the_verdict_the_code_and_the_answer_typed():
     card = check("exercise1.cos_angle", "2sqrt(2)/3 + 1/3")._repr_html_()
     assert "<strong>incorrect</strong>" in card and "<code>" not in card.split("</strong>")[1].split("</div>")[0]
     assert "Your answer: <code>2sqrt(2)/3 + 1/3</code>" in card
-    assert "<svg" in card and not any(ord(ch) > 0xFFFF or 0x2600 <= ord(ch) <= 0x27BF for ch in card)  # no emoji
+    assert 'src="data:image/svg+xml,' in card
+    assert not any(ord(ch) > 0xFFFF or 0x2600 <= ord(ch) <= 0x27BF for ch in card)  # no emoji
     unsimplified = check("exercise1.cos_angle", "1/(3*(sqrt(2)-1))")._repr_html_()
     assert "<strong>correct</strong> · <code>correct_unsimplified</code>" in unsimplified
 

@@ -64,7 +64,7 @@ def markdown(derivations, proofs=False):
         lines += ["### Solution", ""]
         for number, step, decision in rows:
             mark = "" if decision.verified else " **(NOT verified)**"
-            lines += [f"**{number}. {step.title}.** {step.reason}.{mark}", "", f"$${step.latex()}$$", ""]
+            lines += [f"**{number}. {step.title}** — {step.reason}.{mark}", "", f"$${step.latex()}$$", ""]
             lines += [f"*Decided by {decision.method}.*", ""] if proofs else []
         if d.results:
             lines += ["### Results", "", "| result | value |", "| --- | --- |"]
@@ -172,7 +172,7 @@ def latex_document(derivations, proofs=False):
         body.append(r"\begin{enumerate}[label=\arabic*., start=%d, leftmargin=*]" % rows[0][0])
         for _, step, decision in rows:
             mark = "" if decision.verified else r" \textbf{(NOT verified)}"
-            body.append(r"\item \textbf{%s.} %s.%s" % (text_latex(step.title), text_latex(step.reason), mark))
+            body.append(r"\item \textbf{%s} --- %s.%s" % (text_latex(step.title), text_latex(step.reason), mark))
             body.append(_display(step.latex()))
             if proofs:
                 body.append(r"\emph{Decided by %s.}" % text_latex(decision.method))

@@ -23,3 +23,11 @@ def test_quick_start_is_the_two_commands_ci_runs():
     assert commands == ['pip install -e . && derivations', 'pip install -e ".[test]" && pytest']
     ci = (Path(__file__).parents[1] / ".ci" / "run").read_text(encoding="utf-8")
     assert commands[1] in ci
+
+
+def test_commands_table_is_one_table():
+    section = README.split("## Commands", 1)[1].split("\n## ", 1)[0]
+    rows = [n for n, line in enumerate(section.splitlines()) if line.startswith("| `derivations")]
+    table = section.splitlines()[rows[0]:rows[-1] + 1]
+    assert all(line.startswith("|") for line in table)  # a blank line would end the table and show raw pipes
+    assert len(rows) >= 6

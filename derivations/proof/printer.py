@@ -340,5 +340,11 @@ def chain_latex(exprs, relation="=", where=(), line=LINE):
         lines = ["& " + parts[0]] + ["&" + link + part for part in parts[1:]]
     else:
         lines = [parts[0] + " &" + link + parts[1]] + ["&" + link + part for part in parts[2:]]
-    lines += [r"& \qquad " + clause] if clause else []
+    if clause and clause_width > line:  # one assumption per line, aligned under the first
+        shown = [latex(a) for a in where]
+        lines += [r"& \qquad \text{where } " + shown[0] + ","]
+        lines += [r"& \qquad \phantom{\text{where }} " + a + ("," if i < len(shown) - 1 else "")
+                  for i, a in enumerate(shown[1:], 1)]
+    elif clause:
+        lines.append(r"& \qquad " + clause)
     return r"\begin{aligned} %s \end{aligned}" % r" \\ ".join(lines)

@@ -86,10 +86,11 @@ PREAMBLE = r"""%% Compile with lualatex (unicode-math and Latin Modern Math set 
 \usepackage{amsmath}
 \usepackage{unicode-math}
 \setmathfont{Latin Modern Math}
-\usepackage{adjustbox}
-\usepackage{array,booktabs,longtable}
-\usepackage{enumitem}
+\usepackage{graphicx}
+\usepackage{array,longtable}
 \usepackage[hidelinks]{hyperref}
+%% A display as wide as it is, or shrunk to the line when it is wider.
+\newcommand{\fitted}[1]{\resizebox{\ifdim\width>\linewidth\linewidth\else\width\fi}{!}{#1}}
 \setlength{\parindent}{0pt}
 \setlength{\parskip}{0.5\baselineskip}
 \title{%s}
@@ -157,7 +158,7 @@ def _breakable(name):
 
 def _display(tex):
     """Display math that never runs over the margin: shrunk to the line width only when it is wider."""
-    return "\\[\n\\adjustbox{max width=\\linewidth}{$\\displaystyle %s$}\n\\]" % tex
+    return "\\[\n\\fitted{$\\displaystyle %s$}\n\\]" % tex
 
 
 def latex_document(derivations, proofs=False):
@@ -169,7 +170,7 @@ def latex_document(derivations, proofs=False):
         if problem:
             body += [r"\subsection*{Problem}"] + [paragraph_latex(p) + "\n" for p in problem]
         body.append(r"\subsection*{Solution}")
-        body.append(r"\begin{enumerate}[label=\arabic*., start=%d, leftmargin=*]" % rows[0][0])
+        body.append(r"\begin{enumerate}\setcounter{enumi}{%d}" % (rows[0][0] - 1))
         for _, step, decision in rows:
             mark = "" if decision.verified else r" \textbf{(NOT verified)}"
             body.append(r"\item \textbf{%s} --- %s.%s" % (text_latex(step.title), text_latex(step.reason), mark))
@@ -191,10 +192,10 @@ def latex_document(derivations, proofs=False):
         body.append(r"\section{How each step was decided}")
         body.append(r"\begin{longtable}{@{}r >{\ttfamily\raggedright}p{0.36\linewidth} >{\raggedright\arraybackslash}"
                     r"p{0.5\linewidth}@{}}")
-        body.append(r"\toprule step & id & decided by \\ \midrule \endhead")
+        body.append(r"\hline step & id & decided by \\ \hline \endhead")
         body += [r"%d & %s & %s: %s \\" % (number, _breakable(step.id), VERDICT[decision.verified],
                                            text_latex(decision.method))
                  for _, rows in _numbered(derivations) for number, step, decision in rows]
-        body.append(r"\bottomrule")
+        body.append(r"\hline")
         body.append(r"\end{longtable}")
     return "\n".join(body) + "\n\\end{document}\n"

@@ -55,7 +55,7 @@ def test_statement_speaks_of_the_derivations_own_givens(derivations):
 
 @pytest.mark.skipif(shutil.which("lualatex") is None,
                     reason="lualatex is not installed (apt-get install texlive-luatex texlive-latex-recommended "
-                           "texlive-latex-extra fonts-lmodern)")
+                           "fonts-lmodern)")
 def test_latex_handout_compiles_clean(tmp_path, derivations):
     (tmp_path / "handout.tex").write_text(handout.latex_document(derivations), encoding="utf-8")
     done = subprocess.run(["lualatex", "-interaction=nonstopmode", "-halt-on-error", "handout.tex"],

@@ -56,8 +56,10 @@ def test_statement_speaks_of_the_derivations_own_givens(derivations):
 @pytest.mark.skipif(shutil.which("lualatex") is None,
                     reason="lualatex is not installed (apt-get install texlive-luatex texlive-latex-recommended "
                            "fonts-lmodern)")
-def test_latex_handout_compiles_clean(tmp_path, derivations):
-    (tmp_path / "handout.tex").write_text(handout.latex_document(derivations), encoding="utf-8")
+@pytest.mark.parametrize("proofs", [False, True], ids=["appendix", "proofs"])
+def test_latex_handout_compiles_clean(tmp_path, derivations, proofs):
+    shown = derivations if not proofs else derivations[:1]  # --proofs: the deciders under each step
+    (tmp_path / "handout.tex").write_text(handout.latex_document(shown, proofs=proofs), encoding="utf-8")
     done = subprocess.run(["lualatex", "-interaction=nonstopmode", "-halt-on-error", "handout.tex"],
                           cwd=tmp_path, capture_output=True, text=True, timeout=300, check=False)
     log = (tmp_path / "handout.log").read_text(encoding="utf-8", errors="replace")

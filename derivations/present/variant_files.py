@@ -4,9 +4,8 @@ import csv
 import json
 from pathlib import Path
 
-from ..proof.steps import markdown
 from ..sheet import catalog
-from .report import latex_document
+from . import handout as handouts
 
 
 def _derivations(variant):
@@ -30,7 +29,7 @@ def questions(variant):
 def handout(variant):
     """The worked derivation with the variant's numbers, as Markdown."""
     return (f"# Assignment 1, variant {variant.id}: worked solution\n\n{_numbers(variant)}\n\n"
-            + "\n".join(markdown(d) for d in _derivations(variant)))
+            + handouts.markdown(_derivations(variant)))
 
 
 def write_variants(found, seed, directory):
@@ -40,7 +39,7 @@ def write_variants(found, seed, directory):
     for v in found:
         (out / f"{v.id}-questions.md").write_text(questions(v), encoding="utf-8")
         (out / f"{v.id}.md").write_text(handout(v), encoding="utf-8")
-        (out / f"{v.id}.tex").write_text(latex_document(_derivations(v)), encoding="utf-8")
+        (out / f"{v.id}.tex").write_text(handouts.latex_document(_derivations(v)), encoding="utf-8")
     key = {"seed": seed, "variants": [v.to_json() for v in found]}
     (out / "answer_key.json").write_text(json.dumps(key, indent=2, ensure_ascii=False) + "\n", encoding="utf-8")
     with open(out / "answer_key.csv", "w", encoding="utf-8", newline="") as stream:

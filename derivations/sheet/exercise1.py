@@ -83,7 +83,7 @@ def _squared(value):
 def plain(expr, spaced=True):
     """Prose text of a number: √ and − as in print, no '*', e.g. '√(6−2√2)' (spaced: '√2 − 1')."""
     minus, plus_sign = (" − ", " + ") if spaced else ("−", "+")
-    shown = text(expr).replace("*", "").replace(" - ", minus).replace(" + ", plus_sign)
+    shown = text(expr).replace("*", "").replace(" - ", minus).replace(" − ", minus).replace(" + ", plus_sign)
     return "−" + shown[1:] if shown.startswith("-") else shown
 
 

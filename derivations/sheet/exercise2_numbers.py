@@ -102,4 +102,4 @@ def _derivation(ray):
     numbers = ", ".join(f"{name} = {text(value)}" for name, value in
                         (("o", ray.origin), ("d", ray.direction), ("c", ray.center), ("r", ray.radius)))
     notes = [f"{numbers}: the case is {case}" + ("; there is no real root." if case == "miss" else ".")]
-    return NumericRay("exercise2", title, _steps(ray, values, case), results, {}, notes, case)
+    return NumericRay("exercise2_numbers", title, _steps(ray, values, case), results, {}, notes, case)

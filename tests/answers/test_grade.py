@@ -131,3 +131,13 @@ def test_a_byte_order_mark_is_not_part_of_the_header(tmp_path):
 def test_bad_score_tables_are_refused(scores):
     with pytest.raises(ValueError, match="scores"):
         check_scores(scores)
+
+
+def test_the_per_answer_time_bound_holds_for_every_row():
+    from derivations.answers.limits import Limits
+
+    header, rows = parse_submissions(_csv([("gus", "", "exercise1.norm_x", "sqrt(3)"),
+                                           ("gus", "", "exercise1.z", Z_WRONG)]))
+    verdicts = grade(header, rows, workers=1, limits=Limits(seconds=1e-6))
+    assert [v.code for v in verdicts] == ["invalid", "invalid"]
+    assert all("time limit" in v.feedback for v in verdicts)

@@ -10,7 +10,8 @@ question's symbols (``derivations check --list``), vectors ``[a, b, c]`` (``^T``
 (reported in the feedback). LaTeX: ``\frac``, ``\sqrt``, ``\cdot``, ``\left( \right)``, ``bmatrix`` ….
 
 Feedback codes: correct, correct_unsimplified, approximate, not_normalized, wrong_sign, conjugate,
-wrong_dimension, incorrect, undecided (equal at sample points but not proved: not accepted), invalid.
+wrong_dimension, incorrect, carried_forward (grading: it follows from the student's own earlier wrong
+answer), undecided (equal at sample points but not proved: not accepted), invalid.
 """
 
 from dataclasses import replace

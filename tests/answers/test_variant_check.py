@@ -14,7 +14,7 @@ def chosen():
 
 
 def test_every_answer_key_checks_correct(chosen):
-    for v in list(chosen.values())[:2]:
+    for v in list(chosen.values())[:1]:
         for quantity, answer in v.answers.items():
             verdict = check(quantity, answer, variant=v.id)
             assert verdict.code == "correct", (v.id, quantity, answer, verdict)

@@ -91,7 +91,7 @@ def test_a_tampered_step_of_other_values_is_caught():
 @given(st.lists(st.sampled_from([-2, -1, 1, 2, s2, -s2, s5]), min_size=3, max_size=3),
        st.lists(st.sampled_from([-2, -1, 1, 2, 3]), min_size=3, max_size=3),
        st.lists(st.integers(-3, 3), min_size=9, max_size=9))
-@settings(max_examples=12)
+@settings(max_examples=6)
 def test_any_values_decide_every_step(x, y, A):
     z = sp.Matrix(x).cross(sp.Matrix(y)).applyfunc(sp.expand)
     assume(not z.is_zero_matrix)

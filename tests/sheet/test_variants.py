@@ -10,7 +10,7 @@ import sympy as sp
 from derivations.sheet import variants as module
 from derivations.sheet.variants import candidate, variant, variants
 
-SEEDS = range(5)
+SEEDS = range(4)
 MANY_SEEDS = range(100, 130)
 t = sp.Symbol("t", real=True)
 

@@ -20,7 +20,7 @@ from .verdict import SCORES, Verdict
 
 COLUMNS = ("student", "variant", "quantity", "answer")
 ADDED = ("verdict", "code", "score", "feedback")
-MOST_FIELD = 100_000  # characters of one CSV field; an answer is bounded far below by Limits.length
+MOST_FIELD = 1_000_000  # characters of one CSV field; a longer answer is one row's problem (Limits.length)
 
 
 class MalformedFile(ValueError):

@@ -30,6 +30,7 @@ ROWS = [  # (student, variant, quantity, answer, expected code)
     ("bob", "", "exercise1.no_such", "1", "invalid"),
     ("bob", "no-such-variant", "exercise1.norm_x", "sqrt(3)", "invalid"),
     ("bob", "", "exercise1.norm_x", "sqrt(" * 300, "invalid"),
+    ("bob", "", "exercise1.norm_x", "1+" * 100_000 + "1", "invalid"),  # 200 001 characters
     ("bob", "", "exercise1.norm_x", "sqrt(3)", "correct"),
 ]
 

@@ -18,15 +18,17 @@ from dataclasses import replace
 import sympy as sp
 
 from . import guard
-from .build import BuildError, Equation, build
+from .build import BuildError, Equation, build, is_matrix
 from .context import Context, context, names
+from .interpret import Interpreted, interpret
 from .judge import judge, result
 from .latex import looks_like_latex, parse_latex
 from .limits import DEFAULT, LimitError, Limits
 from .parse import ParseError, Vocabulary, parse
 from .verdict import CODES, Verdict
 
-__all__ = ["check", "equivalent", "names", "Verdict", "Limits", "LimitError", "ParseError", "Context", "CODES"]
+__all__ = ["check", "equivalent", "names", "Verdict", "Limits", "LimitError", "ParseError", "Context", "CODES",
+           "Interpreted", "read"]
 
 
 def check(quantity, answer, *, limits=DEFAULT):
@@ -36,17 +38,32 @@ def check(quantity, answer, *, limits=DEFAULT):
     True
     """
     question = context(quantity)
-    return _run(answer, question, Vocabulary(frozenset(question.names)), limits)
+    return _run(answer, question, _vocabulary(question), limits)
+
+
+def read(quantity, answer, *, limits=DEFAULT):
+    """What an answer to ``quantity`` is read as (text, LaTeX, MathML) and the notes on how; raises ParseError or
+    LimitError with the parser's message. Pure parsing, no SymPy work: fast enough for a preview at each keystroke."""
+    if not isinstance(answer, str):
+        raise ParseError(f"answer: expected text, got {type(answer).__name__}")
+    parsed = _parse(answer, _vocabulary(context(quantity)), limits)
+    return interpret(parsed.tree), parsed.notes
+
+
+def _vocabulary(question):
+    """The names of a catalog question; tuples are vectors where the expected value is one."""
+    return Vocabulary(frozenset(question.names), vectors=is_matrix(question.expected))
 
 
 def equivalent(student, teacher, *, assumptions=None, limits=DEFAULT):
-    """Check a student's answer against a teacher's (text, LaTeX or SymPy), modulo assumptions such as ``"d1^2+d2^2+d3^2 = 1"``.
+    """Check a student's answer against a teacher's (text, LaTeX or SymPy), modulo assumptions (``"d1^2 = 1"``).
 
     >>> equivalent("(x-1)*(x^2+x+1)", "x^3-1").correct
     True
     """
     question = _teacher_context(teacher, assumptions or (), limits)
-    return _run(student, question, Vocabulary(frozenset(question.symbols), letters=True), limits)
+    vocabulary = Vocabulary(frozenset(question.symbols), letters=True, vectors=is_matrix(question.expected))
+    return _run(student, question, vocabulary, limits)
 
 
 def _run(answer, question, vocabulary, limits):
@@ -60,6 +77,7 @@ def _run(answer, question, vocabulary, limits):
         return Verdict.of("invalid", f"{error} (limit: {error.limit})", method=f"limit: {error.limit}", answer=shown)
     except ParseError as error:
         return Verdict.of("invalid", str(error), method="syntax", answer=shown)
+    interpreted = interpret(parsed.tree)
     extra = {name: sp.Symbol(name, real=True) for name in parsed.names - set(question.names)}
     if extra:  # a teacher's question admits single-letter names the teacher's answer does not use
         question = replace(question, symbols={**question.symbols, **extra})
@@ -67,10 +85,10 @@ def _run(answer, question, vocabulary, limits):
     if outcome is None:
         return Verdict.of("invalid", f"checking took longer than the time limit of {limits.seconds:g} s; "
                                      "write the answer in a simpler form", exact=False,
-                          method="limit: seconds", answer=shown, notes=parsed.notes)
+                          method="limit: seconds", answer=shown, notes=parsed.notes, interpreted=interpreted)
     method = outcome["method"] + ("" if finished else "; the time limit stopped further checks")
     return Verdict.of(outcome["code"], outcome["detail"], exact=outcome["exact"], method=method, answer=shown,
-                      latex=outcome["latex"], notes=parsed.notes)
+                      latex=outcome["latex"], notes=parsed.notes, interpreted=interpreted)
 
 
 def _parse(text, vocabulary, limits):
@@ -106,7 +124,7 @@ def _teacher_context(teacher, assumptions, limits):
     parsed = {}
     for text in texts:
         try:
-            parsed[text] = _parse(text, Vocabulary(open=True), limits)
+            parsed[text] = _parse(text, Vocabulary(open=True, vectors=True), limits)
         except (ParseError, LimitError) as error:
             raise ValueError(f"teacher: could not read {text[:60]!r}: {error}") from None
         names_used |= parsed[text].names

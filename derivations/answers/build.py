@@ -6,7 +6,7 @@ from math import gcd
 
 import sympy as sp
 
-from .parse import unparse
+from .unparse import unparse
 
 FUNCTIONS = {
     "sqrt": sp.sqrt, "cbrt": sp.cbrt, "root": sp.root, "abs": sp.Abs, "exp": sp.exp, "log": sp.log, "ln": sp.log,
@@ -150,7 +150,8 @@ def _hints(tree, values, most=3):
         if value is None or is_matrix(value) or isinstance(value, Equation):
             stack.extend(reversed(_children(node)))
             continue
-        if node[0] in ("add", "sub", "mul", "div", "pow", "neg", "call") and value.is_Rational and not _is_literal(node):
+        pending = node[0] in ("add", "sub", "mul", "div", "pow", "neg", "call")
+        if pending and value.is_Rational and not _is_literal(node):
             hints.append(f"{unparse(node)} is just {sp.sstr(value)}")
             continue
         if node[0] == "call" and node[1] in ("sqrt", "cbrt", "root") and values[id(node[2][0])].is_Rational:

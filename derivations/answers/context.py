@@ -46,7 +46,8 @@ class Context:
     def describe(self):
         """A short description for ``derivations check --list``: kind, shape and symbols, not the value."""
         kind = "equation (… = 0)" if self.equation else "value"
-        shape = "×".join(map(str, self.expected.shape)) + " vector" if isinstance(self.expected, sp.MatrixBase) else "scalar"
+        vector = isinstance(self.expected, sp.MatrixBase)
+        shape = "×".join(map(str, self.expected.shape)) + " vector" if vector else "scalar"
         names = ", ".join(sorted(self.symbols, key=_natural)) or "none"
         line = f"{self.name}: {kind}, {shape}; symbols: {names}"
         if self.definitions:

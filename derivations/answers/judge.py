@@ -96,7 +96,9 @@ def _diagnose(value, expected, context):
 
 def _plausible(value, candidate, context):
     """False when a 15-digit evaluation at one sample point shows the two differ (so no proof is attempted)."""
-    point = sample.points(value.free_symbols | candidate.free_symbols, context.unit, count=1)[0] if context.samplable else {}
+    point = {}
+    if context.samplable:
+        point = sample.points(value.free_symbols | candidate.free_symbols, context.unit, count=1)[0]
     for v, c in zip(sample.entries(sample.at(value, point)), sample.entries(sample.at(candidate, point))):
         a, b = sample.numeric(v, 15), sample.numeric(c, 15)
         if a is not None and b is not None and abs(a - b) > 1e-9 * (1 + abs(b)):
@@ -134,7 +136,9 @@ def _parallel(value, expected, context):
             return result("wrong_sign", " (did you swap the factors, y × x instead of x × y?)",
                           method="proved equal to −expected")
         return None
-    if not (_plausible(value, k * expected, context) and prove_equal(value, k * expected, context.assumptions).verified):
+    if not _plausible(value, k * expected, context):
+        return None
+    if not prove_equal(value, k * expected, context.assumptions).verified:
         return None
     length = sample.numeric(sum(e**2 for e in expected), 15)
     unit = length is not None and abs(length - 1) < 1e-9 and prove_equal(sum(e**2 for e in expected), 1).verified

@@ -144,7 +144,8 @@ def _bounded(cost, limits):
     if cost.degree > limits.degree:
         raise LimitError("degree", f"the expanded degree could reach {cost.degree}, beyond the limit {limits.degree}")
     if cost.terms > limits.terms:
-        raise LimitError("terms", f"the expansion could have {_short(cost.terms)} terms, beyond the limit {limits.terms}")
+        raise LimitError("terms", f"the expansion could have {_short(cost.terms)} terms, "
+                                  f"beyond the limit {limits.terms}")
     if cost.bits > limits.bits:
         raise LimitError("bits", f"a number could grow to {_short(cost.bits)} bits, beyond the limit {limits.bits}")
     return cost

@@ -6,12 +6,19 @@ limit (length, nesting, nodes, literal size) is checked while reading, before an
 The tree's nodes are tuples: ``("int", n)``, ``("dec", text)``, ``("const", "pi" | "e")``, ``("name", s)``,
 ``("neg", a)``, ``("add" | "sub" | "mul" | "div" | "pow", a, b)``, ``("call", f, [args])``,
 ``("vec", [entries])``, ``("mat", [[row], …])``, ``("T", a)`` (transpose) and ``("eq", lhs, rhs)``.
+
+Students' liberties are accepted and each reading is noted: implicit products (``2x``), roots of the next
+atom (``sqrt 2``, ``√ 3``), tuples ``(a, b, c)`` and ``⟨a, b, c⟩`` as vectors where a vector is expected,
+``cos²(x)``, Unicode maths (see ``unicode``). Forms with two readings (``1/2x``, ``√x²``, ``cos^-1(x)``) are
+errors whose message shows both ways to write them.
 """
 
 import re
 from dataclasses import dataclass, field
 
 from .limits import DEFAULT, LimitError, measure
+from .unicode import spell
+from .unparse import unparse
 
 FUNCTIONS = {  # name: (fewest, most) arguments
     "sqrt": (1, 1), "cbrt": (1, 1), "root": (2, 2), "abs": (1, 1), "exp": (1, 1), "log": (1, 2), "ln": (1, 1),
@@ -19,15 +26,14 @@ FUNCTIONS = {  # name: (fewest, most) arguments
     "asin": (1, 1), "acos": (1, 1), "atan": (1, 1), "arcsin": (1, 1), "arccos": (1, 1), "arctan": (1, 1),
 }
 CONSTANTS = ("pi", "e")
-UNICODE = str.maketrans({"−": "-", "–": "-", "·": "*", "⋅": "*", "×": "*", "÷": "/", "π": " pi ", "²": "^2",
-                         "³": "^3", "\u00a0": " "})
+ROOTS = {"√": "sqrt", "∛": "cbrt"}
 TOKEN = re.compile(r"""
     (?P<space>\s+)
   | (?P<number>(?:\d+\.\d*|\.\d+|\d+)(?:[eE][+-]?\d+)?)
   | (?P<name>[A-Za-z]+\d*)
-  | (?P<op>\*\*|[-+*/^()\[\],=√])
+  | (?P<op>\*\*|[-+*/^()\[\],;=√∛⟨⟩])
 """, re.VERBOSE)
-OPENING, CLOSING = "([{", ")]}"
+OPENING, CLOSING = "([{⟨", ")]}⟩"
 LETTER = re.compile(r"[A-Za-z]\d*")
 
 
@@ -47,11 +53,13 @@ class Parsed:
 @dataclass(frozen=True)
 class Vocabulary:
     """The names an answer may use: the question's symbols; ``letters`` adds every letter-and-digits name such
-    as ``x`` or ``d1`` (for teachers' own questions); ``open`` lets any name but a function be a symbol (teachers)."""
+    as ``x`` or ``d1`` (for teachers' own questions); ``open`` lets any name but a function be a symbol (teachers);
+    ``vectors`` says the answer is a vector, so that ``(a, b, c)`` and ``⟨a, b, c⟩`` are read as one."""
 
     symbols: frozenset = frozenset()
     open: bool = False
     letters: bool = False
+    vectors: bool = False
 
     def known(self, name):
         if name in self.symbols or name in CONSTANTS:
@@ -68,18 +76,21 @@ def parse(text, vocabulary=Vocabulary(), limits=DEFAULT, *, length=None):
     length = limits.length if length is None else length
     if len(text) > length:
         raise LimitError("length", f"the answer has {len(text)} characters, beyond the limit {length}")
-    text = text.translate(UNICODE)
+    text, notes = spell(text)
     check_nesting(text, limits)
     tokens = list(_tokens(text, limits))
     if not tokens:
         raise ParseError("the answer is empty")
-    reader = _Reader(tokens, vocabulary, limits)
+    reader = _Reader(tokens, vocabulary, limits, text)
     tree = reader.equation()
     if reader.peek() is not None:
         kind, value, position = reader.peek()
+        if value == ",":
+            raise ParseError(f"',' at position {position} outside brackets: write a vector as [a, b, c], "
+                             "and decimals with a point, as 0.5")
         raise ParseError(f"unexpected {value!r} at position {position}")
     measure(tree, limits)
-    return Parsed(tree, tuple(dict.fromkeys(reader.notes)), frozenset(reader.names))
+    return Parsed(tree, tuple(dict.fromkeys(notes + reader.notes)), frozenset(reader.names))
 
 
 def check_nesting(text, limits=DEFAULT):
@@ -124,11 +135,12 @@ def _check_number(value, limits):
 class _Reader:
     """Recursive descent over the tokens; its depth and node count are bounded by the limits."""
 
-    def __init__(self, tokens, vocabulary, limits):
-        self.tokens, self.index = tokens, 0
+    def __init__(self, tokens, vocabulary, limits, text):
+        self.tokens, self.index, self.text = tokens, 0, text
         self.vocabulary, self.limits = vocabulary, limits
         self.depth, self.count = 0, 0
         self.notes, self.names = [], set()
+        self.bare_root = None  # the token index just after a root written without parentheses (√2, sqrt 2)
 
     # tokens
     def peek(self, offset=0):
@@ -186,23 +198,39 @@ class _Reader:
         return node
 
     def term(self):
-        node = self.unary()
+        start = self.index
+        node, divided = self.unary(), False
         while True:
             if self.at("*", "/"):
                 op = self.take()[1]
-                node = self.node("mul" if op == "*" else "div", node, self.unary())
+                node, divided = self.node("mul" if op == "*" else "div", node, self.unary()), op == "/"
             elif self.starts_operand():
                 before, after = self.peek(-1), self.peek()
-                self.notes.append(f"'{before[1]} {after[1]}' read as '{before[1]}*{after[1]}'")
+                if divided:
+                    operand = self.power()
+                    written, (a, b, c) = self.source(start, self.index - 1), map(_group, (*node[1:], operand))
+                    raise ParseError(f"'{written}' at position {after[2]} has two readings: write ({a}/{b})*{c} "
+                                     f"or {a}/({b}*{c})")
+                if self.bare_root == self.index:
+                    root = self.source(self.index - 2, self.index)
+                    self.notes.append(f"'{root}' read as '{unparse(node)}*{after[1]}'")
+                else:
+                    self.notes.append(f"'{before[1]} {after[1]}' read as '{before[1]}*{after[1]}'")
                 node = self.node("mul", node, self.power())
             else:
                 return node
+
+    def source(self, first, last):
+        """The text of the tokens first..last (clipped), for messages."""
+        first, last = max(first, 0), min(last, len(self.tokens) - 1)
+        start, end = self.tokens[first][2], self.tokens[last][2] + len(self.tokens[last][1])
+        return self.text[start:end].strip()
 
     def starts_operand(self):
         token = self.peek()
         if token is None:
             return False
-        return token[0] in ("number", "name") or (token[0] == "op" and token[1] in "([√")
+        return token[0] in ("number", "name") or (token[0] == "op" and token[1] in "([√∛⟨")
 
     def unary(self):
         self.enter()
@@ -220,6 +248,10 @@ class _Reader:
     def power(self):
         self.enter()
         node = self.primary()
+        if self.bare_root == self.index and self.at("^", "**"):
+            root = self.source(self.index - 2, self.index - 1)
+            raise ParseError(f"'{root}^…' at position {self.peek()[2]} has two readings: write √(x^2) for the root "
+                             "of the power or (√x)^2 for the power of the root")
         while self.at("^", "**"):
             following = self.peek(1)
             if following is not None and following[:2] == ("name", "T") and not self.vocabulary.known("T"):
@@ -236,16 +268,17 @@ class _Reader:
         self.enter()
         kind, value, position = self.take()
         if kind == "number":
-            node = self.node("int", int(value)) if value.isdigit() else self.node("dec", value)
+            node = self.number(value)
         elif kind == "name":
             node = self.name(value, position)
         elif value == "(":
-            node = self.expr()
-            self.expect(")")
+            node = self.parenthesised(position)
         elif value == "[":
             node = self.bracket(position)
-        elif value == "√":
-            node = self.node("call", "sqrt", [self.primary()])
+        elif value == "⟨":
+            node = self.angled(position)
+        elif value in ROOTS:
+            node = self.root(ROOTS[value], position)
         else:
             raise ParseError(f"unexpected {value!r} at position {position}")
         self.depth -= 1
@@ -276,6 +309,10 @@ class _Reader:
         return self.node("name", name)
 
     def call(self, name, position):
+        if self.at("^", "**"):
+            return self.power_of_call(name, position)
+        if not self.at("(") and name in ("sqrt", "cbrt"):
+            return self.root(name, position)
         if not self.at("("):
             raise ParseError(f"{name} needs parentheses, as in {name}(x), at position {position}")
         self.take()
@@ -291,11 +328,23 @@ class _Reader:
         return self.node("call", name, args)
 
     def bracket(self, position):
-        entries = [self.expr()]
-        while self.at(","):
-            self.take()
-            entries.append(self.expr())
+        """[a, b, c] and [a; b; c] are column vectors; [[a, b], [c, d]] and [a, b; c, d] are matrices."""
+        rows = [[self.expr()]]
+        while self.at(",", ";"):
+            if self.take()[1] == ";":
+                rows.append([])
+            rows[-1].append(self.expr())
         self.expect("]")
+        if len(rows) > 1:
+            if any(e[0] in ("vec", "mat") for row in rows for e in row):
+                raise ParseError(f"the list at position {position} mixes ';' and nested brackets: write a matrix "
+                                 "as [[a, b], [c, d]] or as [a, b; c, d]")
+            if len({len(r) for r in rows}) != 1:
+                raise ParseError(f"the rows of the matrix at position {position} have different lengths")
+            if all(len(r) == 1 for r in rows):
+                return self.node("vec", [r[0] for r in rows])
+            return self.node("mat", rows)
+        entries = rows[0]
         rows = [e for e in entries if e[0] == "vec"]
         if not rows:
             return self.node("vec", entries)
@@ -304,6 +353,81 @@ class _Reader:
         if len({len(r[1]) for r in rows}) != 1:
             raise ParseError(f"the rows of the matrix at position {position} have different lengths")
         return self.node("mat", [r[1] for r in rows])
+
+    def parenthesised(self, position):
+        """(x) is a group; (a, b, c) is a vector where the answer is one."""
+        start = self.index - 1
+        first = self.expr()
+        if not self.at(","):
+            self.expect(")")
+            return first
+        entries = [first]
+        while self.at(","):
+            self.take()
+            entries.append(self.expr())
+        self.expect(")")
+        return self.listed(entries, start, "(a, b, c)")
+
+    def angled(self, position):
+        """⟨a, b, c⟩ is a vector where the answer is one (elsewhere it would be an inner product)."""
+        start = self.index - 1
+        entries = [self.expr()]
+        while self.at(","):
+            self.take()
+            entries.append(self.expr())
+        self.expect("⟩")
+        return self.listed(entries, start, "⟨a, b, c⟩")
+
+    def listed(self, entries, start, form):
+        """A vector written as a tuple, noted; an error where the answer is not a vector, or rows are nested."""
+        written, position = self.source(start, self.index - 1), self.tokens[start][2]
+        if not self.vocabulary.vectors:
+            raise ParseError(f"{written[:40]} at position {position} lists {len(entries)} values, but the answer is "
+                             "a single value; write one expression (a ',' never stands for a decimal point)")
+        if any(e[0] in ("vec", "mat") for e in entries):
+            raise ParseError(f"a vector of vectors at position {position}: write a matrix as [[a, b], [c, d]]")
+        self.notes.append(f"read {written} as a vector (the form {form})")
+        return self.node("vec", entries)
+
+    def root(self, name, position):
+        """√(x), √x, √ 3, sqrt 2: a root of a parenthesised group, or of the next number or name alone."""
+        token = self.peek()
+        if token is not None and token[1] == "(":
+            return self.node("call", name, [self.primary()])
+        if token is None or token[0] not in ("number", "name") or token[1] in FUNCTIONS:
+            raise ParseError(f"{name} at position {position} needs parentheses, as in {name}(x)")
+        if token[0] == "name" and not self.vocabulary.known(token[1]):
+            raise ParseError(f"'{self.source(self.index - 1, self.index)}' at position {position} has several "
+                             f"readings: put the root's argument in parentheses, as {name}({token[1]})")
+        self.take()
+        argument = self.number(token[1]) if token[0] == "number" else self.atom(token[1])
+        spaced = self.tokens[self.index - 2][1] not in ROOTS or token[2] > position + 1
+        if spaced:
+            self.notes.append(f"'{self.source(self.index - 2, self.index - 1)}' read as '{name}({token[1]})'")
+        self.bare_root = self.index
+        return self.node("call", name, [argument])
+
+    def number(self, value):
+        return self.node("int", int(value)) if value.isdigit() else self.node("dec", value)
+
+    def power_of_call(self, name, position):
+        """cos^2(x) is cos(x)^2, noted; cos^-1(x) has two readings and is an error that shows both."""
+        self.take()
+        exponent = self.unary()
+        if exponent == ("neg", ("int", 1)):
+            inverse = f"a{name}(x) for the inverse or " if f"a{name}" in FUNCTIONS else ""
+            raise ParseError(f"'{name}^-1' at position {position} has two readings: write {inverse}"
+                             f"1/{name}(x) for the reciprocal")
+        if exponent[0] != "int" or not self.at("("):
+            raise ParseError(f"write a power of {name} as {name}(x)^n, at position {position}")
+        self.notes.append(f"'{name}^{exponent[1]}(…)' read as '{name}(…)^{exponent[1]}'")
+        return self.node("pow", self.call(name, position), exponent)
+
+
+def _group(node):
+    """The plain text of a node, in parentheses unless it is a single number, name or call."""
+    text = unparse(node, most=30)
+    return text if node[0] in ("int", "dec", "const", "name", "call") else f"({text})"
 
 
 def _split(name, vocabulary):
@@ -319,39 +443,3 @@ def _split(name, vocabulary):
         parts.append(match)
         rest = rest[len(match):]
     return parts
-
-
-PRECEDENCE = {"eq": 0, "add": 1, "sub": 1, "mul": 2, "div": 2, "neg": 3, "pow": 4}
-SPELLING = {"eq": " = ", "add": " + ", "sub": " - ", "mul": "*", "div": "/", "pow": "^"}
-
-
-def unparse(node, most=60):
-    """Plain text for a tree, with the parentheses it needs; shortened to about ``most`` characters."""
-    text = _unparse(node)
-    return text if len(text) <= most else text[:most - 1] + "…"
-
-
-def _unparse(node):
-    kind = node[0]
-    if kind in ("int", "dec", "const", "name"):
-        return str(node[1])
-    if kind == "call":
-        return f"{node[1]}({', '.join(_unparse(a) for a in node[2])})"
-    if kind == "vec":
-        return "[" + ", ".join(_unparse(e) for e in node[1]) + "]"
-    if kind == "mat":
-        return "[" + ", ".join("[" + ", ".join(_unparse(e) for e in row) + "]" for row in node[1]) + "]"
-    if kind == "T":
-        return _wrapped(node[1], 5) + "^T"
-    if kind == "neg":
-        return "-" + _wrapped(node[1], 3)
-    left, right = node[1], node[2]
-    level = PRECEDENCE[kind]
-    if kind == "pow":  # right associative
-        return _wrapped(left, level + 1) + "^" + _wrapped(right, level)
-    return _wrapped(left, level) + SPELLING[kind] + _wrapped(right, level + 1)  # left associative: a - (b - c)
-
-
-def _wrapped(node, level):
-    text = _unparse(node)
-    return f"({text})" if PRECEDENCE.get(node[0], 9) < level else text

@@ -37,19 +37,20 @@ class Verdict:
     answer: str = ""
     latex: str = ""
     notes: tuple = field(default_factory=tuple)
+    interpreted: object = None  # an ``interpret.Interpreted`` (text, LaTeX, MathML) when the answer could be read
 
     def __post_init__(self):
         if self.code not in CODES or CODES[self.code][0] != self.verdict:
             raise ValueError(f"verdict: code {self.code!r} does not go with verdict {self.verdict!r}")
 
     @classmethod
-    def of(cls, code, detail="", *, exact=True, method="", answer="", latex="", notes=()):
+    def of(cls, code, detail="", *, exact=True, method="", answer="", latex="", notes=(), interpreted=None):
         """A Verdict for a feedback code, its sentence filled in with ``detail``."""
         verdict, sentence = CODES[code]
         feedback = sentence.format(detail=detail)
         if notes:
             feedback += " Note: " + "; ".join(notes) + "."
-        return cls(verdict, code, feedback, exact, method, answer, latex, tuple(notes))
+        return cls(verdict, code, feedback, exact, method, answer, latex, tuple(notes), interpreted)
 
     @property
     def correct(self):

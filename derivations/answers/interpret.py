@@ -1,0 +1,250 @@
+"""What an answer was read as, in the student's own structure: text, LaTeX and presentation MathML of the tree.
+
+The printers walk the parse tree, not a SymPy value, so ``(1+√2)/3`` stays (1 + √2)/3 (SymPy's normal form
+would be 1/3 + √2/3); parentheses appear where the tree needs them. Names and numbers come from the
+parser's whitelist; they are escaped all the same.
+"""
+
+import html
+import re
+from dataclasses import dataclass
+
+from .unparse import PRECEDENCE
+
+NAME = re.compile(r"([A-Za-z]+?)(\d*)")
+GREEK = {"pi": ("π", r"\pi")}
+FUNCTION_NAMES = {"asin": "arcsin", "acos": "arccos", "atan": "arctan", "ln": "ln"}
+SUPERSCRIPTS = str.maketrans("0123456789-", "⁰¹²³⁴⁵⁶⁷⁸⁹⁻")
+ATOMIC = 9  # the level of a node that never needs parentheses
+
+
+@dataclass(frozen=True)
+class Interpreted:
+    """The parsed answer as plain text, LaTeX and a MathML ``<math>`` element."""
+
+    text: str
+    latex: str
+    mathml: str
+
+    def to_json(self):
+        return {"text": self.text, "latex": self.latex, "mathml": self.mathml}
+
+
+def interpret(tree):
+    """The three renderings of a parse tree."""
+    return Interpreted(_Text().show(tree), _Latex().show(tree),
+                       '<math xmlns="http://www.w3.org/1998/Math/MathML" display="block">'
+                       f"{_MathML().show(tree)}</math>")
+
+
+def _level(node):
+    """How tightly a node binds when printed (a fraction bar, a root or brackets group by themselves)."""
+    if node[0] == "div":
+        return ATOMIC - 1
+    return PRECEDENCE.get(node[0], ATOMIC)
+
+
+def _juxtaposed(left, right):
+    """2x, 2√2, 3(x + 1): a number before a name, root or group reads without a sign."""
+    return left[0] == "int" and (right[0] in ("name", "const") or (right[0] == "call" and right[1] in ("sqrt", "cbrt")))
+
+
+class _Printer:
+    """One method per node kind; ``wrap`` adds parentheses when a child binds more loosely than its place needs."""
+
+    def show(self, node):
+        kind = node[0]
+        if kind in ("add", "sub", "eq"):
+            left, right = node[1], node[2]
+            return self.infix(self.wrap(left, PRECEDENCE[kind]), kind, self.wrap(right, PRECEDENCE[kind] + 1))
+        if kind == "mul":
+            left, right = node[1], node[2]
+            return self.product(self.wrap(left, 2), self.wrap(right, 3), _juxtaposed(left, right))
+        if kind == "neg":
+            return self.negative(self.wrap(node[1], 3))
+        if kind == "pow":
+            return self.power(self.wrap(node[1], ATOMIC), node[2])
+        return getattr(self, kind)(node)
+
+    def wrap(self, node, level):
+        text = self.show(node)
+        return self.parens(text) if _level(node) < level else text
+
+    def T(self, node):
+        inner = node[1]
+        body = self.row(inner[1]) if inner[0] == "vec" else self.wrap(inner, ATOMIC)
+        return self.transposed(body)
+
+    def vec(self, node):
+        return self.matrix([[e] for e in node[1]])
+
+    def mat(self, node):
+        return self.matrix(node[1])
+
+    def row(self, entries):
+        return self.matrix([entries])
+
+
+class _Text(_Printer):
+    def int(self, node):
+        return str(node[1])
+
+    dec = int
+
+    def const(self, node):
+        return GREEK.get(node[1], (node[1],))[0]
+
+    def name(self, node):
+        return node[1]
+
+    def infix(self, a, kind, b):
+        return a + {"add": " + ", "sub": " − ", "eq": " = "}[kind] + b
+
+    def product(self, a, b, juxtaposed):
+        return a + ("" if juxtaposed else "·") + b
+
+    def negative(self, a):
+        return "−" + a
+
+    def div(self, node):
+        return self.wrap(node[1], 2) + "/" + self.wrap(node[2], ATOMIC)
+
+    def power(self, base, exponent):
+        text = self.show(exponent)
+        if re.fullmatch(r"−?\d{1,3}", text):
+            return base + text.replace("−", "-").translate(SUPERSCRIPTS)
+        return base + "^" + self.wrap(exponent, ATOMIC)
+
+    def call(self, node):
+        name, args = node[1], node[2]
+        if name in ("sqrt", "cbrt"):
+            sign, argument = "√" if name == "sqrt" else "∛", self.show(args[0])
+            return sign + (argument if args[0][0] in ("int", "name", "const") else self.parens(argument))
+        return FUNCTION_NAMES.get(name, name) + self.parens(", ".join(self.show(a) for a in args))
+
+    def parens(self, text):
+        return f"({text})"
+
+    def matrix(self, rows):
+        if all(len(r) == 1 for r in rows):
+            return "[" + ", ".join(self.show(r[0]) for r in rows) + "]"
+        return "[" + "; ".join(", ".join(self.show(e) for e in r) for r in rows) + "]"
+
+    def row(self, entries):
+        return "(" + ", ".join(self.show(e) for e in entries) + ")"
+
+    def transposed(self, body):
+        return body + "ᵀ"
+
+
+class _Latex(_Printer):
+    FUNCTIONS = {"sin": r"\sin", "cos": r"\cos", "tan": r"\tan", "sec": r"\sec", "csc": r"\csc", "cot": r"\cot",
+                 "asin": r"\arcsin", "acos": r"\arccos", "atan": r"\arctan", "arcsin": r"\arcsin",
+                 "arccos": r"\arccos", "arctan": r"\arctan", "exp": r"\exp", "log": r"\log", "ln": r"\ln"}
+
+    def int(self, node):
+        return str(node[1])
+
+    def dec(self, node):
+        return node[1]
+
+    def const(self, node):
+        return GREEK.get(node[1], (None, "e"))[1]
+
+    def name(self, node):
+        letters, digits = NAME.fullmatch(node[1]).groups()
+        letters = letters if len(letters) == 1 else rf"\mathrm{{{letters}}}"
+        return f"{letters}_{{{digits}}}" if digits else letters
+
+    def infix(self, a, kind, b):
+        return a + {"add": " + ", "sub": " - ", "eq": " = "}[kind] + b
+
+    def product(self, a, b, juxtaposed):
+        return a + (" " if juxtaposed else r" \cdot ") + b
+
+    def negative(self, a):
+        return "-" + a
+
+    def div(self, node):
+        return rf"\frac{{{self.show(node[1])}}}{{{self.show(node[2])}}}"
+
+    def power(self, base, exponent):
+        return f"{base}^{{{self.show(exponent)}}}"
+
+    def call(self, node):
+        name, args = node[1], [self.show(a) for a in node[2]]
+        if name == "sqrt":
+            return rf"\sqrt{{{args[0]}}}"
+        if name == "cbrt":
+            return rf"\sqrt[3]{{{args[0]}}}"
+        if name == "root":
+            return rf"\sqrt[{args[1]}]{{{args[0]}}}"
+        if name == "abs":
+            return rf"\left|{args[0]}\right|"
+        command = self.FUNCTIONS.get(name, rf"\operatorname{{{name}}}")
+        return command + self.parens(", ".join(args))
+
+    def parens(self, text):
+        return rf"\left({text}\right)"
+
+    def matrix(self, rows):
+        body = r" \\ ".join(" & ".join(self.show(e) for e in r) for r in rows)
+        return rf"\begin{{bmatrix}} {body} \end{{bmatrix}}"
+
+    def transposed(self, body):
+        return body + r"^{\mathsf{T}}"
+
+
+class _MathML(_Printer):
+    OPERATORS = {"add": "+", "sub": "−", "eq": "="}
+
+    def int(self, node):
+        return f"<mn>{node[1]}</mn>"
+
+    def dec(self, node):
+        return f"<mn>{html.escape(node[1])}</mn>"
+
+    def const(self, node):
+        return f"<mi>{GREEK.get(node[1], (node[1],))[0]}</mi>"
+
+    def name(self, node):
+        letters, digits = NAME.fullmatch(node[1]).groups()
+        letters = html.escape(letters)
+        return f"<msub><mi>{letters}</mi><mn>{digits}</mn></msub>" if digits else f"<mi>{letters}</mi>"
+
+    def infix(self, a, kind, b):
+        return f"<mrow>{a}<mo>{self.OPERATORS[kind]}</mo>{b}</mrow>"
+
+    def product(self, a, b, juxtaposed):
+        return f"<mrow>{a}<mo>{'&#x2062;' if juxtaposed else '·'}</mo>{b}</mrow>"
+
+    def negative(self, a):
+        return f"<mrow><mo>−</mo>{a}</mrow>"
+
+    def div(self, node):
+        return f"<mfrac><mrow>{self.show(node[1])}</mrow><mrow>{self.show(node[2])}</mrow></mfrac>"
+
+    def power(self, base, exponent):
+        return f"<msup><mrow>{base}</mrow><mrow>{self.show(exponent)}</mrow></msup>"
+
+    def call(self, node):
+        name, args = node[1], [self.show(a) for a in node[2]]
+        if name == "sqrt":
+            return f"<msqrt>{args[0]}</msqrt>"
+        if name in ("cbrt", "root"):
+            order = "<mn>3</mn>" if name == "cbrt" else args[1]
+            return f"<mroot><mrow>{args[0]}</mrow><mrow>{order}</mrow></mroot>"
+        if name == "abs":
+            return f"<mrow><mo>|</mo>{args[0]}<mo>|</mo></mrow>"
+        label = html.escape(FUNCTION_NAMES.get(name, name))
+        return f"<mrow><mi>{label}</mi><mo>&#x2061;</mo>{self.parens('<mo>,</mo>'.join(args))}</mrow>"
+
+    def parens(self, text):
+        return f"<mrow><mo>(</mo>{text}<mo>)</mo></mrow>"
+
+    def matrix(self, rows):
+        body = "".join("<mtr>" + "".join(f"<mtd>{self.show(e)}</mtd>" for e in r) + "</mtr>" for r in rows)
+        return f"<mrow><mo>[</mo><mtable>{body}</mtable><mo>]</mo></mrow>"
+
+    def transposed(self, body):
+        return f"<msup><mrow>{body}</mrow><mi mathvariant=\"sans-serif\">T</mi></msup>"

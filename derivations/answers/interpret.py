@@ -46,7 +46,8 @@ def _level(node):
 
 def _juxtaposed(left, right):
     """2x, 2√2, 3(x + 1): a number before a name, root or group reads without a sign."""
-    return left[0] == "int" and (right[0] in ("name", "const") or (right[0] == "call" and right[1] in ("sqrt", "cbrt")))
+    root = right[0] == "call" and right[1] in ("sqrt", "cbrt")
+    return left[0] == "int" and (right[0] in ("name", "const", "add", "sub") or root)
 
 
 class _Printer:

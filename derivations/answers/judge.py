@@ -54,6 +54,9 @@ def judge(parsed, context):
             diagnosis = _diagnose(value, expected, context)
             if diagnosis is not None:
                 yield {**diagnosis, "latex": shown}
+            entries = _by_entry(value, expected, context, diagnosis)
+            if entries is not None:
+                yield {**entries, "latex": shown}
             return
     decision = prove_equal(value, expected, context.assumptions, rewrite=plausible)
     if decision.verified:
@@ -72,6 +75,50 @@ def judge(parsed, context):
         yield {**diagnosis, "latex": shown}
     elif not refuted(decision):
         yield {**_at_points(value, expected, context, decision.method), "latex": shown}
+    entries = _by_entry(value, expected, context, diagnosis)
+    if entries is not None:
+        yield {**entries, "latex": shown}
+
+
+def _by_entry(value, expected, context, diagnosis):
+    """For a vector or matrix with some entry wrong: which entries are right, which are not, each decided on its own.
+
+    The diagnosis's code is kept (a conjugate surd in one entry stays ``conjugate``) with the entries added.
+    """
+    if not is_matrix(expected) or len(expected) < 2:
+        return None
+    right, wrong, unsettled = [], [], []
+    columns = expected.shape[1]
+    for index, (v, e) in enumerate(zip(value, expected)):
+        label = str(index + 1) if columns == 1 else f"({index // columns + 1}, {index % columns + 1})"
+        plausible = _plausible(v, e, context)
+        decision = prove_equal(v, e, context.assumptions, rewrite=plausible)
+        if decision.verified:
+            right.append(label)
+        elif refuted(decision) or not plausible:
+            wrong.append((label, refuted(decision)))
+        else:
+            unsettled.append(label)
+    if not wrong or (diagnosis is not None and not right):
+        return None
+    parts = [f"{_entries(right)} {'is' if len(right) == 1 else 'are'} right"] if right else ["no entry is right"]
+    if right:
+        parts.append(f"{_entries([label for label, _ in wrong])} {'is' if len(wrong) == 1 else 'are'} not")
+    if unsettled:
+        parts.append(f"{_entries(unsettled)} could not be decided")
+    detail = "; ".join(parts)
+    exact = all(proved for _, proved in wrong) and not unsettled
+    method = "entry by entry" + ("" if exact else ", by numbers where no proof settles an entry")
+    if diagnosis is None or diagnosis["code"] == "incorrect":
+        return result("incorrect", f": {detail}", exact=exact, method=method)
+    return {**diagnosis, "detail": f"{diagnosis['detail']} ({detail})"}
+
+
+def _entries(labels):
+    """'entry 2', 'entries 1 and 3', 'entries 1, 2 and 3'."""
+    if len(labels) == 1:
+        return f"entry {labels[0]}"
+    return f"entries {', '.join(labels[:-1])} and {labels[-1]}"
 
 
 def _diagnose(value, expected, context):

@@ -1,9 +1,9 @@
 r"""LaTeX answers through the same safe path: a whitelist of commands rewritten to plain text, then ``parse``.
 
 Accepted: ``\frac``, ``\dfrac``, ``\tfrac``, ``\sqrt``, ``\sqrt[n]``, ``\cdot``, ``\times``, ``\left``/``\right``,
-``^{…}``, ``_{…}`` on names (``d_1`` is ``d1``), ``\pi``, ``\mathrm{e}``, the trigonometric functions, ``\exp``,
-``\ln``, ``\log`` and the matrix environments ``bmatrix``, ``pmatrix``, ``matrix``. Any other command
-(``\input``, ``\def``, …) is an error naming it.
+``\langle``/``\rangle`` (a vector), ``^{…}``, ``_{…}`` on names (``d_1`` is ``d1``), ``\pi``, ``\mathrm{e}``,
+the trigonometric functions, ``\exp``, ``\ln``, ``\log`` and the matrix environments ``bmatrix``, ``pmatrix``,
+``matrix``. Any other command (``\input``, ``\def``, …) is an error naming it.
 """
 
 import re
@@ -14,7 +14,7 @@ from .parse import ParseError, check_nesting, parse
 TOKEN = re.compile(r"\\[A-Za-z]+|\\.|[{}]|[^\\{}]", re.DOTALL)
 REPLACE = {r"\cdot": "*", r"\times": "*", r"\ast": "*", r"\div": "/", r"\pi": " pi ", r"\left": "", r"\right": "",
            r"\,": " ", r"\;": " ", r"\:": " ", r"\!": "", r"\ ": " ", r"\quad": " ", r"\qquad": " ",
-           r"\bigl": "", r"\bigr": "", r"\Bigl": "", r"\Bigr": "", r"\top": "T"}
+           r"\bigl": "", r"\bigr": "", r"\Bigl": "", r"\Bigr": "", r"\top": "T", r"\langle": "⟨", r"\rangle": "⟩"}
 FUNCTIONS = {r"\sin": "sin", r"\cos": "cos", r"\tan": "tan", r"\sec": "sec", r"\csc": "csc", r"\cot": "cot",
              r"\arcsin": "asin", r"\arccos": "acos", r"\arctan": "atan", r"\exp": "exp", r"\ln": "ln",
              r"\log": "log"}
@@ -121,7 +121,7 @@ class _Reader:
             return self.sqrt()
         if token in FUNCTIONS:
             return self.function(FUNCTIONS[token])
-        if token in (r"\mathrm", r"\operatorname", r"\text"):
+        if token in (r"\mathrm", r"\mathsf", r"\operatorname", r"\text"):
             name = self.group().strip()
             if not name.isalpha():
                 raise ParseError(f"{token}{{…}} must hold a name, got {name!r}")

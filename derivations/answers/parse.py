@@ -391,17 +391,17 @@ class _Reader:
 
     def root(self, name, position):
         """√(x), √x, √ 3, sqrt 2: a root of a parenthesised group, or of the next number or name alone."""
-        token = self.peek()
-        if token is not None and token[1] == "(":
+        token, written = self.peek(), self.tokens[self.index - 1][1]
+        if token is not None and token[1] in ("(", *ROOTS):
             return self.node("call", name, [self.primary()])
         if token is None or token[0] not in ("number", "name") or token[1] in FUNCTIONS:
             raise ParseError(f"{name} at position {position} needs parentheses, as in {name}(x)")
         if token[0] == "name" and not self.vocabulary.known(token[1]):
             raise ParseError(f"'{self.source(self.index - 1, self.index)}' at position {position} has several "
-                             f"readings: put the root's argument in parentheses, as {name}({token[1]})")
+                             f"readings: put the root's argument in parentheses, as {written}({token[1]})")
         self.take()
         argument = self.number(token[1]) if token[0] == "number" else self.atom(token[1])
-        spaced = self.tokens[self.index - 2][1] not in ROOTS or token[2] > position + 1
+        spaced = written not in ROOTS or token[2] > position + 1
         if spaced:
             self.notes.append(f"'{self.source(self.index - 2, self.index - 1)}' read as '{name}({token[1]})'")
         self.bare_root = self.index

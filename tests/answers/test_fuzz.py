@@ -9,20 +9,25 @@ from derivations.answers import Verdict, check, equivalent
 from derivations.answers.limits import DEFAULT
 
 BOUND = DEFAULT.seconds + 4.0  # generous: this catches a missing guard, it does not benchmark (see answers.bounds)
-ALPHABET = "0123456789 .+-*/^()[],=tdcr123xyzeπ√sqrtcoinaplgbm\\{}&_"
+ALPHABET = "0123456789 .+-*/^()[],;=tdcr123xyzeπ√∛sqrtcoinaplgbm\\{}&_−×·÷²³⁻¹ᵀ⟨⟩"
 QUANTITIES = ["exercise1.cos_angle", "exercise1.u", "exercise2.t_near", "exercise2.quadratic"]
 
 CONSTANTS = ["pi", "e", "2", "3", "0", "1.5", "sqrt(2)", "-1", "1/3"]
 SYMBOLS = {"exercise1": [], "exercise2": ["t", "r", "d1", "d2", "c1", "c3", "o2"]}
 UNARY = ["sqrt", "cbrt", "abs", "exp", "log", "sin", "cos", "acos", "atan", "-"]
-BINARY = ["+", "-", "*", "/", "^", " "]
+BINARY = ["+", "-", "*", "/", "^", " ", "−", "×", "·", "÷"]
 
 
 def _combine(children):
     unary = st.tuples(st.sampled_from(UNARY), children).map(lambda p: f"{p[0]}({p[1]})")
     binary = st.tuples(children, st.sampled_from(BINARY), children).map(lambda p: f"({p[0]}){p[1]}({p[2]})")
     vector = st.lists(children, min_size=1, max_size=3).map(lambda xs: "[" + ", ".join(xs) + "]")
-    return unary | binary | vector
+    tuple_ = st.lists(children, min_size=2, max_size=3).map(lambda xs: "(" + ", ".join(xs) + ")")
+    angled = st.lists(children, min_size=2, max_size=3).map(lambda xs: "⟨" + ", ".join(xs) + "⟩")
+    column = st.lists(children, min_size=1, max_size=3).map(lambda xs: "[" + "; ".join(xs) + "]")
+    root = children.map(lambda c: f"√{c}")
+    power = st.tuples(children, st.sampled_from(["²", "³", "⁻¹", "ᵀ"])).map(lambda p: f"({p[0]}){p[1]}")
+    return unary | binary | vector | tuple_ | angled | column | root | power
 
 
 def trees(exercise):

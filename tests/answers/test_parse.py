@@ -73,7 +73,7 @@ def test_decimals_and_scientific_notation_are_decimals():
     ("   ", "empty"),
     ("foo(1)", "unknown function 'foo'"),
     ("z", "unknown name 'z' at position 0; allowed names: x, y, pi, e"),
-    ("sqrt 2", "sqrt needs parentheses"),
+    ("sqrt cos(x)", "sqrt at position 0 needs parentheses"),
     ("root(2)", "root takes 2 argument(s), got 1"),
     ("log(1, 2, 3)", "log takes 1 or 2 argument(s), got 3"),
     ("(x", "unclosed '('"),

@@ -43,6 +43,14 @@ def injections(marker):
         r"\begin{verbatim}x\end{verbatim}",
         "sqrt(2)\x00",
         "x = __import__('os')",
+        f"⟨__import__('os').system('touch {path}')⟩",
+        f"(open('{path}', 'w'), 1, 2)",
+        f"[open('{path}'); 1; 2]",
+        "√__import__('os')",
+        "sqrt __import__",
+        "cos⁻¹(__class__)",
+        "x²\u202e⁻¹",
+        "1 ⁄ 0 ∗ ⁺",
     ]
 
 
@@ -90,6 +98,12 @@ HUGE = [  # (answer, the limit that stops it)
     ("((t^10)^10)^10", "degree"),
     ("((((10^30)^100)^100)^100)", "bits"),
     (r"\frac{" * 100 + "1" + "}{2}" * 100, "depth"),
+    ("⟨" * 500 + "t" + "⟩" * 500, "depth"),
+    ("t" + "⁹" * 40, "digits"),
+    ("t⁹⁹⁹", "exponent"),
+    ("√" * 1500 + "t", "depth"),
+    ("(" + ", ".join(["t"] * 600) + ")", "nodes"),
+    ("[" + "; ".join(["t"] * 600) + "]", "nodes"),
 ]
 
 

@@ -1,4 +1,4 @@
-"""The command line: ``derivations [verify|render|check|equiv|stress|bench] …``; no command means verify."""
+"""The command line: ``derivations [verify|render|check|equiv|stress|bench|serve] …``; no command means verify."""
 
 import argparse
 import json
@@ -180,7 +180,43 @@ def _add_equiv(commands):
     equiv.set_defaults(run=_equiv)
 
 
-COMMANDS = (_add_verify, _add_render, _add_stress, _add_bench, _add_check, _add_equiv)
+def _serve(args):
+    import secrets
+
+    try:
+        import uvicorn
+
+        from .serve.app import create_app
+    except ImportError as error:
+        print(f"derivations serve: needs the serve extra (pip install -e \".[serve]\"): {error}", file=sys.stderr)
+        return 2
+    token = args.teacher_token or secrets.token_urlsafe(18)
+    try:
+        app = create_app(args.db, token)
+    except ValueError as error:
+        print(f"derivations serve: {error}", file=sys.stderr)
+        return 2
+    where = f"http://{'[' + args.host + ']' if ':' in args.host else args.host}:{args.port}"
+    print(f"practice page: {where}/   attempts: {args.db}", flush=True)
+    if not args.teacher_token:
+        print(f"teacher token: {token}   (teacher's page: {where}/teacher)", flush=True)
+    uvicorn.run(app, host=args.host, port=args.port, log_level="warning")
+    return 0
+
+
+def _add_serve(commands):
+    serve = commands.add_parser(
+        "serve", help="the practice page: live preview, exact checks, stored attempts, a teacher's view",
+        description="Serve the practice page on HOST:PORT (loopback unless told otherwise). Attempts are stored in "
+                    "the SQLite file DB; the teacher's endpoints need 'Authorization: Bearer TOKEN'.")
+    serve.add_argument("--host", default="127.0.0.1", help="address to bind (127.0.0.1; 0.0.0.0 opens it to the LAN)")
+    serve.add_argument("--port", type=_count(1), default=8000, help="port (8000)")
+    serve.add_argument("--db", default="attempts.sqlite3", help="SQLite file of the attempts (attempts.sqlite3)")
+    serve.add_argument("--teacher-token", metavar="T", help="the teacher's token (default: a random one, printed)")
+    serve.set_defaults(run=_serve)
+
+
+COMMANDS = (_add_verify, _add_render, _add_stress, _add_bench, _add_check, _add_equiv, _add_serve)
 
 
 def parser():

@@ -1,0 +1,148 @@
+"""The practice page: one self-contained HTML document (no CDN, no script library; browsers render MathML)."""
+
+import html
+
+STYLE = """
+:root { color-scheme: light dark; --ink: #1d2330; --muted: #5b6475; --line: #d5d9e0; --card: #fff; --bg: #f4f5f7;
+        --accent: #2557d6; --right: #17803d; --wrong: #b42318; --unread: #9a6700; }
+@media (prefers-color-scheme: dark) {
+  :root { --ink: #e6e8ec; --muted: #a3abb9; --line: #3a4150; --card: #1c212b; --bg: #12161d; --accent: #7aa2ff;
+          --right: #4cc27a; --wrong: #ff7b6e; --unread: #e3b341; } }
+* { box-sizing: border-box; }
+body { margin: 0; background: var(--bg); color: var(--ink); font: 16px/1.5 system-ui, -apple-system, "Segoe UI",
+       Roboto, sans-serif; }
+main { max-width: 44rem; margin: 0 auto; padding: 1.5rem 1rem 3rem; }
+h1 { font-size: 1.4rem; margin: 0 0 .25rem; }
+p.lead { margin: 0 0 1.25rem; color: var(--muted); }
+form { background: var(--card); border: 1px solid var(--line); border-radius: 12px; padding: 1.25rem; }
+label { display: block; font-weight: 600; font-size: .9rem; margin: 0 0 .3rem; }
+.hint { font-weight: 400; color: var(--muted); }
+select, input { width: 100%; font: inherit; color: inherit; background: transparent; border: 1px solid var(--line);
+                border-radius: 8px; padding: .55rem .7rem; }
+select:focus, input:focus, button:focus { outline: 3px solid color-mix(in srgb, var(--accent) 35%, transparent);
+                                          outline-offset: 1px; border-color: var(--accent); }
+.row { display: grid; grid-template-columns: 1fr 1fr; gap: .75rem; margin: .9rem 0; }
+.field { margin: .9rem 0; }
+#symbols { margin: .35rem 0 0; font-size: .85rem; color: var(--muted); }
+#answer { font-size: 1.15rem; font-family: ui-monospace, "SFMono-Regular", Menlo, Consolas, monospace; }
+.box { margin: .9rem 0; border: 1px dashed var(--line); border-radius: 8px; padding: .7rem .9rem; min-height: 3.2rem; }
+.box h2 { margin: 0 0 .2rem; font-size: .75rem; text-transform: uppercase; letter-spacing: .06em; color: var(--muted); }
+#preview math { font-size: 1.35rem; }
+#preview .message { color: var(--unread); }
+#preview .notes, #verdict .notes { color: var(--muted); font-size: .85rem; margin: .3rem 0 0; }
+button { font: inherit; font-weight: 600; color: #fff; background: var(--accent); border: 0; border-radius: 8px;
+         padding: .6rem 1.2rem; cursor: pointer; }
+#verdict { border-style: solid; }
+#verdict .mark { font-weight: 700; font-size: 1.05rem; }
+#verdict.correct { border-color: var(--right); } #verdict.correct .mark { color: var(--right); }
+#verdict.incorrect { border-color: var(--wrong); } #verdict.incorrect .mark { color: var(--wrong); }
+#verdict.invalid { border-color: var(--unread); } #verdict.invalid .mark { color: var(--unread); }
+#verdict code { font-size: .85rem; color: var(--muted); }
+footer { margin-top: 1rem; color: var(--muted); font-size: .85rem; }
+kbd { border: 1px solid var(--line); border-bottom-width: 2px; border-radius: 4px; padding: 0 .3rem; font-size: .8rem; }
+@media (max-width: 34rem) { .row { grid-template-columns: 1fr; gap: 0; } .row .field { margin: .45rem 0; }
+                            main { padding: 1rem .6rem 2rem; } form { padding: 1rem; } }
+"""
+
+SCRIPT = """
+const $ = (id) => document.getElementById(id);
+const quantity = $("quantity"), answer = $("answer"), preview = $("preview-body"), verdict = $("verdict");
+let pending = null, sent = 0;
+function symbols() { $("symbols").textContent = quantity.selectedOptions[0].dataset.about; }
+function body() {
+  return JSON.stringify({quantity: quantity.value, answer: answer.value, variant: $("variant").value,
+                         student: $("student").value});
+}
+async function post(path) {
+  const response = await fetch(path, {method: "POST", headers: {"Content-Type": "application/json"}, body: body()});
+  const data = await response.json().catch(() => ({error: "the server's answer could not be read"}));
+  if (!response.ok) throw new Error(data.error || response.statusText);
+  return data;
+}
+function line(className, text) { const p = document.createElement("p"); p.className = className;
+                                 p.textContent = text; return p; }
+async function showPreview() {
+  const mine = ++sent;
+  if (!answer.value.trim()) { preview.replaceChildren(line("notes", "Type an answer: its reading appears here."));
+                              return; }
+  try {
+    const data = await post("/api/preview");
+    if (mine !== sent) return;
+    if (data.interpreted) {
+      preview.innerHTML = data.interpreted.mathml;
+      if (data.notes && data.notes.length) preview.append(line("notes", "Read: " + data.notes.join("; ")));
+    } else { preview.replaceChildren(line("message", data.message)); }
+  } catch (error) { if (mine === sent) preview.replaceChildren(line("message", error.message)); }
+}
+async function submit(event) {
+  event.preventDefault();
+  verdict.className = "box"; verdict.replaceChildren(line("notes", "Checking…"));
+  try {
+    const data = await post("/api/check");
+    verdict.className = "box " + data.verdict;
+    const head = document.createElement("p");
+    const mark = document.createElement("span"); mark.className = "mark";
+    mark.textContent = {correct: "✓ correct", incorrect: "✗ incorrect", invalid: "? not read"}[data.verdict];
+    const code = document.createElement("code"); code.textContent = " " + data.code +
+      (data.score === undefined || data.score === null ? "" : " · score " + data.score);
+    head.append(mark, code);
+    verdict.replaceChildren(head, line("feedback", data.feedback));
+    if (data.attempt) verdict.append(line("notes", "Attempt " + data.attempt + " saved."));
+  } catch (error) { verdict.className = "box invalid"; verdict.replaceChildren(line("message", error.message)); }
+  answer.focus();
+}
+answer.addEventListener("input", () => { clearTimeout(pending); pending = setTimeout(showPreview, 120); });
+quantity.addEventListener("change", () => { symbols(); showPreview(); });
+$("practice").addEventListener("submit", submit);
+symbols(); showPreview();
+"""
+
+
+def html_page(catalog):
+    """The page for ``catalog``: [(exercise, [(quantity, description)])]."""
+    groups = []
+    for exercise, quantities in catalog:
+        options = "".join(
+            f'<option value="{html.escape(q)}" data-about="{html.escape(about)}">{html.escape(q.partition(".")[2])}'
+            f"</option>" for q, about in quantities)
+        groups.append(f'<optgroup label="{html.escape(exercise)}">{options}</optgroup>')
+    return f"""<!doctype html>
+<html lang="en">
+<head>
+<meta charset="utf-8">
+<meta name="viewport" content="width=device-width, initial-scale=1">
+<title>Practice: the worked sheet</title>
+<style>{STYLE}</style>
+</head>
+<body>
+<main>
+<h1>Practice the sheet</h1>
+<p class="lead">Choose a result, type your answer as you would write it — <code>(1+√2)/3</code>,
+<code>(1, −√2, √2−1)</code>, <code>sqrt(6 - 2sqrt 2)</code> or LaTeX — and check it exactly.</p>
+<form id="practice" autocomplete="off">
+  <div class="field">
+    <label for="quantity">Result</label>
+    <select id="quantity" name="quantity">{"".join(groups)}</select>
+    <p id="symbols" aria-live="polite"></p>
+  </div>
+  <div class="row">
+    <div class="field"><label for="student">Your name <span class="hint">(optional)</span></label>
+      <input id="student" name="student" maxlength="100" autocomplete="name"></div>
+    <div class="field"><label for="variant">Variant <span class="hint">(optional)</span></label>
+      <input id="variant" name="variant" maxlength="100" placeholder="as given by your teacher"></div>
+  </div>
+  <div class="field">
+    <label for="answer">Your answer</label>
+    <input id="answer" name="answer" maxlength="2000" spellcheck="false" autocapitalize="off" autofocus
+           aria-describedby="preview" placeholder="e.g. (1+√2)/3">
+  </div>
+  <section class="box" id="preview" aria-live="polite"><h2>Read as</h2><div id="preview-body"></div></section>
+  <button type="submit">Check</button> <span class="hint">or press <kbd>Enter</kbd></span>
+  <section class="box" id="verdict" aria-live="polite"><p class="notes">Your verdict appears here.</p></section>
+</form>
+<footer>Answers are read by a safe parser and decided exactly; each checked answer is saved for your teacher.</footer>
+</main>
+<script>{SCRIPT}</script>
+</body>
+</html>
+"""

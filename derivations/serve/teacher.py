@@ -1,0 +1,90 @@
+"""The teacher's page: counts by quantity and feedback code (as a bar plot in SVG) and the latest attempts."""
+
+import html
+import time
+
+COLOURS = {"correct": "#17803d", "correct_unsimplified": "#5cb176", "approximate": "#d4a017",
+           "not_normalized": "#e07b39", "wrong_sign": "#c2410c", "conjugate": "#a855f7",
+           "wrong_dimension": "#64748b", "incorrect": "#b42318", "undecided": "#0ea5e9", "invalid": "#9ca3af"}
+STYLE = """body { font: 15px/1.45 system-ui, sans-serif; margin: 0; color: #1d2330; background: #f4f5f7; }
+main { max-width: 72rem; margin: 0 auto; padding: 1.5rem 1rem; } h1 { font-size: 1.35rem; }
+table { border-collapse: collapse; width: 100%; background: #fff; font-size: .9rem; }
+th, td { border-bottom: 1px solid #e3e6eb; padding: .35rem .5rem; text-align: left; vertical-align: top; }
+td.answer { font-family: ui-monospace, monospace; word-break: break-all; } .legend span { margin-right: 1rem; }
+.legend i { display: inline-block; width: .8rem; height: .8rem; border-radius: 2px; margin-right: .3rem; }
+svg { background: #fff; border: 1px solid #e3e6eb; border-radius: 8px; max-width: 100%; height: auto; }"""
+SIGN_IN = """<!doctype html><html lang="en"><head><meta charset="utf-8">
+<meta name="viewport" content="width=device-width, initial-scale=1"><title>Teacher: sign in</title>
+<style>body { font: 16px system-ui, sans-serif; max-width: 28rem; margin: 3rem auto; padding: 0 1rem; }
+input, button { font: inherit; padding: .5rem; } input { width: 100%; margin: .5rem 0; }</style></head><body>
+<h1>Teacher's view</h1><p>This page needs the teacher token (printed when the server started).</p>
+<form id="f"><label for="token">Token</label><input id="token" type="password" autocomplete="current-password">
+<button>Open</button></form><p id="e" role="alert"></p>
+<script>
+document.getElementById("f").addEventListener("submit", async (event) => {
+  event.preventDefault();
+  const token = document.getElementById("token").value;
+  const response = await fetch("/teacher", {headers: {Authorization: "Bearer " + token}});
+  if (!response.ok) { document.getElementById("e").textContent = "That token is not right."; return; }
+  const page = await response.text();
+  document.open(); document.write(page); document.close();
+});
+</script></body></html>"""
+
+
+def sign_in():
+    """The body of a 401 from /teacher: a form that fetches the page again with the token as a Bearer header."""
+    return SIGN_IN
+
+
+def page(rows, counts, total):
+    """The page: a stacked bar per quantity (codes in colour), then the latest attempts, newest first."""
+    codes = [code for code in COLOURS if any(code in by_code for by_code in counts.values())]
+    legend = "".join(f'<span><i style="background:{COLOURS[c]}"></i>{html_escape(c)}</span>' for c in codes)
+    lines = "".join(_row(row) for row in rows)
+    return f"""<!doctype html><html lang="en"><head><meta charset="utf-8">
+<meta name="viewport" content="width=device-width, initial-scale=1"><title>Teacher: attempts</title>
+<style>{STYLE}</style></head><body><main>
+<h1>Attempts ({total})</h1>
+<h2>By quantity and feedback code</h2>
+{_plot(counts)}
+<p class="legend">{legend}</p>
+<h2>Latest {len(rows)}</h2>
+<table><thead><tr><th>#</th><th>when (UTC)</th><th>student</th><th>variant</th><th>quantity</th><th>answer</th>
+<th>code</th><th>feedback</th></tr></thead><tbody>{lines}</tbody></table>
+</main></body></html>"""
+
+
+def _plot(counts, width=720, bar=22, gap=8, label=190):
+    """Horizontal stacked bars, one per quantity, each segment a feedback code's count."""
+    if not counts:
+        return "<p>No attempts yet.</p>"
+    most = max(sum(by_code.values()) for by_code in counts.values())
+    scale = (width - label - 60) / most
+    parts = []
+    for i, (quantity, by_code) in enumerate(sorted(counts.items())):
+        y, x = 10 + i * (bar + gap), label
+        parts.append(f'<text x="{label - 8}" y="{y + bar * 0.7:.1f}" text-anchor="end" font-size="13">'
+                     f"{html_escape(quantity)}</text>")
+        for code in COLOURS:
+            n = by_code.get(code, 0)
+            if n:
+                parts.append(f'<rect x="{x:.1f}" y="{y}" width="{n * scale:.1f}" height="{bar}" fill="{COLOURS[code]}">'
+                             f"<title>{html_escape(quantity)}: {n} {html_escape(code)}</title></rect>")
+                x += n * scale
+        parts.append(f'<text x="{x + 6:.1f}" y="{y + bar * 0.7:.1f}" font-size="12">{sum(by_code.values())}</text>')
+    height = 20 + len(counts) * (bar + gap)
+    return (f'<svg role="img" aria-label="attempts by quantity and code" viewBox="0 0 {width} {height}" '
+            f'width="{width}" height="{height}" xmlns="http://www.w3.org/2000/svg">{"".join(parts)}</svg>')
+
+
+def _row(row):
+    when = time.strftime("%Y-%m-%d %H:%M:%S", time.gmtime(row["at"]))
+    cells = [str(row["id"]), when, row["student"], row["variant"], row["quantity"], row["answer"][:200], row["code"],
+             row["feedback"][:300]]
+    classes = ["", "", "", "", "", ' class="answer"', "", ""]
+    return "<tr>" + "".join(f"<td{c}>{html_escape(v)}</td>" for c, v in zip(classes, cells)) + "</tr>"
+
+
+def html_escape(text):
+    return html.escape(str(text), quote=True)

@@ -53,6 +53,7 @@ def create_app(db, token, *, workers=None, queue=64):
     async def preview(request):
         body = await _body(request)
         quantity, answer = _field(body, "quantity", quantities), _field(body, "answer")
+        _field(body, "variant", required=False), _field(body, "student", required=False)
         try:
             shown, notes = read(quantity, answer)
         except (ParseError, LimitError) as error:

@@ -1,0 +1,145 @@
+"""The practice app in-process: its page, preview and check, every refusal with its status and a JSON message."""
+
+import asyncio
+import json
+import warnings
+
+import pytest
+
+pytest.importorskip("starlette", reason="the serve extra is not installed (pip install -e '.[serve]')")
+
+with warnings.catch_warnings():  # Starlette 1.x would rather drive its TestClient with httpx2; httpx does the same job
+    warnings.filterwarnings("ignore", "Using `httpx` with `starlette.testclient` is deprecated")
+    from starlette.testclient import TestClient  # noqa: E402
+
+from derivations.serve.app import MAX_BODY, Rejected, _Gate, create_app  # noqa: E402
+
+TOKEN = "teacher-token-for-tests"
+
+
+@pytest.fixture(scope="module")
+def client(tmp_path_factory):
+    app = create_app(str(tmp_path_factory.mktemp("serve") / "attempts.sqlite3"), TOKEN)
+    with TestClient(app, base_url="http://127.0.0.1") as client:
+        yield client
+
+
+def test_the_page_has_every_control_grouped_by_exercise(client):
+    page = client.get("/").text
+    for element in ('id="quantity"', 'id="variant"', 'id="student"', 'id="answer"', 'id="preview"', 'id="verdict"'):
+        assert element in page
+    assert '<optgroup label="exercise1">' in page and '<optgroup label="exercise2">' in page
+    assert 'value="exercise2.t_near" data-about="value, scalar; symbols: c1, c2, c3' in page
+    assert "http://" not in page.replace("http://www.w3.org", "") and "https://" not in page  # offline: no CDN
+
+
+def test_preview_shows_the_students_structure_as_mathml(client):
+    data = client.post("/api/preview", json={"quantity": "exercise1.cos_angle", "answer": "(1+√2)/3"}).json()
+    assert data["interpreted"]["text"] == "(1 + √2)/3"
+    assert data["interpreted"]["mathml"].startswith("<math") and "<mfrac>" in data["interpreted"]["mathml"]
+
+
+def test_preview_of_an_unreadable_answer_is_the_parsers_message(client):
+    response = client.post("/api/preview", json={"quantity": "exercise1.cos_angle", "answer": "1/3(1+√2)"})
+    assert response.status_code == 200
+    assert response.json() == {"interpreted": None, "message": response.json()["message"]}
+    assert "(1/3)*(1 + sqrt(2)) or 1/(3*(1 + sqrt(2)))" in response.json()["message"]
+
+
+def test_check_gives_the_cli_json_plus_interpreted_and_the_attempt(client):
+    data = client.post("/api/check", json={"quantity": "exercise1.z", "answer": "[1, sqrt(2), sqrt(2)-1]",
+                                           "student": "ada", "variant": ""}).json()
+    assert {"verdict", "code", "feedback", "exact", "interpreted", "attempt"} <= set(data)
+    assert data["code"] == "incorrect" and "entries 1 and 3 are right; entry 2 is not" in data["feedback"]
+    stored = client.get("/api/attempts", headers={"Authorization": f"Bearer {TOKEN}"}).json()
+    mine = next(a for a in stored["attempts"] if a["id"] == data["attempt"])
+    assert (mine["student"], mine["quantity"], mine["code"]) == ("ada", "exercise1.z", "incorrect")
+    assert stored["counts"]["exercise1.z"]["incorrect"] >= 1
+
+
+@pytest.mark.parametrize("answer", ["__import__('os').system('true')", "⟨" * 60, "1" * 3000, "\x00", "√" * 3000,
+                                    "(1, 2, 3)", "1/2x"], ids=range(7))
+def test_hostile_answers_are_invalid_verdicts_not_errors(client, answer):
+    response = client.post("/api/check", json={"quantity": "exercise1.cos_angle", "answer": answer})
+    assert response.status_code == 200 and response.json()["verdict"] == "invalid"
+    assert client.post("/api/preview", json={"quantity": "exercise1.cos_angle", "answer": answer}).status_code == 200
+
+
+@pytest.mark.parametrize("body, status, message", [
+    (b"x" * (MAX_BODY + 1), 413, "larger than 65536 bytes"),
+    (b'{"quantity": ', 400, "not JSON"),
+    (b"\xff\xfe", 400, "not JSON"),
+    (b"[1, 2]", 400, "must be a JSON object"),
+    (b'{"quantity": "exercise1.cos_angle"}', 422, "answer: this field is required"),
+    (b'{"answer": "1"}', 422, "quantity: this field is required"),
+    (b'{"quantity": "exercise1.cos_angle", "answer": 3}', 422, "answer: expected a string, got int"),
+    (b'{"quantity": "exercise9.x", "answer": "1"}', 422, "quantity: unknown quantity 'exercise9.x'"),
+    (b'{"quantity": "exercise1.cos_angle", "answer": "1", "student": ["a"]}', 422, "student: expected a string"),
+])
+@pytest.mark.parametrize("path", ["/api/check", "/api/preview"])
+def test_bad_requests_get_their_status_and_a_json_message(client, path, body, status, message):
+    response = client.post(path, content=body, headers={"Content-Type": "application/json"})
+    assert response.status_code == status
+    assert message in response.json()["error"]
+
+
+def test_a_field_beyond_its_bound_is_422(client):
+    response = client.post("/api/check", json={"quantity": "exercise1.cos_angle", "answer": "1" * 5000})
+    assert response.status_code == 422 and "answer: at most 4096 characters" in response.json()["error"]
+
+
+def test_a_body_streamed_without_its_length_is_bounded_too(client):
+    chunks = iter([b"{" + b" " * MAX_BODY, b"}"])
+    response = client.post("/api/check", content=chunks)
+    assert response.status_code == 413
+
+
+@pytest.mark.parametrize("headers", [{}, {"Authorization": "Bearer wrong-token"}, {"Authorization": TOKEN},
+                                     {"Authorization": f"Basic {TOKEN}"}, {"Authorization": f"Bearer {TOKEN}x"}])
+def test_teacher_endpoints_refuse_without_the_right_token(client, headers):
+    response = client.get("/api/attempts", headers=headers)
+    assert response.status_code == 401 and "Bearer" in response.json()["error"]
+    page = client.get("/teacher", headers=headers)
+    assert page.status_code == 401 and 'id="token"' in page.text  # a sign-in form, no attempts
+    assert "attempts</h1>" not in page.text
+
+
+def test_the_teacher_page_counts_and_plots_with_the_token(client):
+    client.post("/api/check", json={"quantity": "exercise1.cos_angle", "answer": "(1+√2)/3", "student": "<b>bo</b>"})
+    page = client.get("/teacher", headers={"Authorization": f"Bearer {TOKEN}"})
+    assert page.status_code == 200
+    assert "<svg" in page.text and "exercise1.cos_angle" in page.text
+    assert "&lt;b&gt;bo&lt;/b&gt;" in page.text and "<b>bo</b>" not in page.text  # a student's text is escaped
+
+
+def test_a_short_teacher_token_is_refused(tmp_path):
+    with pytest.raises(ValueError, match="token"):
+        create_app(str(tmp_path / "a.sqlite3"), "short")
+
+
+def test_the_gate_refuses_beyond_its_queue_with_503():
+    async def scenario():
+        gate, release, results = _Gate(workers=1, queue=1), asyncio.Event(), []
+
+        async def hold():
+            async with gate:
+                await release.wait()
+                results.append("done")
+
+        holders = [asyncio.create_task(hold()) for _ in range(2)]  # one running, one waiting
+        await asyncio.sleep(0)
+        with pytest.raises(Rejected) as refused:
+            async with gate:
+                pass
+        release.set()
+        await asyncio.gather(*holders)
+        return refused.value.status, results, gate.admitted
+
+    status, results, admitted = asyncio.run(scenario())
+    assert (status, results, admitted) == (503, ["done", "done"], 0)
+
+
+def test_json_answers_round_trip_unicode(client):
+    raw = json.dumps({"quantity": "exercise1.z", "answer": "(1, −√2, √2−1)"}).encode()
+    data = client.post("/api/check", content=raw).json()
+    assert data["verdict"] == "correct" and "read (1, -√2, √2-1) as a vector" in data["feedback"]

@@ -192,7 +192,7 @@ def _serve(args):
         return 2
     token = args.teacher_token or secrets.token_urlsafe(18)
     try:
-        app = create_app(args.db, token)
+        app = create_app(args.db, token, workers=args.workers)
     except ValueError as error:
         print(f"derivations serve: {error}", file=sys.stderr)
         return 2
@@ -213,6 +213,8 @@ def _add_serve(commands):
     serve.add_argument("--port", type=_count(1), default=8000, help="port (8000)")
     serve.add_argument("--db", default="attempts.sqlite3", help="SQLite file of the attempts (attempts.sqlite3)")
     serve.add_argument("--teacher-token", metavar="T", help="the teacher's token (default: a random one, printed)")
+    serve.add_argument("--workers", type=_count(1), metavar="N",
+                       help="checks run at once, each in a guarded worker process (default: twice the cores)")
     serve.set_defaults(run=_serve)
 
 

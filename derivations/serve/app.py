@@ -2,7 +2,9 @@
 
 Every request body is bounded (64 KiB: 413), must be a JSON object (400) with the required string fields
 (422). Checks run in the answer checker's guarded workers, at most ``workers`` at a time, with at most
-``queue`` more waiting; beyond that the answer is 503 with Retry-After. Teacher endpoints need
+``queue`` more waiting; beyond that the answer is 503 with Retry-After. A class types the same answers
+again and again: settled verdicts are remembered (the last ``remembered`` distinct answers), so a repeat
+is answered without a worker; verdicts cut short by the time limit are not remembered. Teacher endpoints need
 ``Authorization: Bearer <token>`` (constant-time comparison; 401 otherwise).
 """
 
@@ -12,6 +14,7 @@ import hmac
 import inspect
 import json
 import os
+from collections import OrderedDict
 
 from starlette.applications import Starlette
 from starlette.concurrency import run_in_threadpool
@@ -38,13 +41,13 @@ class Rejected(Exception):
         self.status, self.message = status, message
 
 
-def create_app(db, token, *, workers=None, queue=64):
+def create_app(db, token, *, workers=None, queue=64, remembered=4096):
     """The app storing attempts in the SQLite file ``db``; ``token`` opens the teacher's endpoints."""
     if not isinstance(token, str) or len(token) < 8:
         raise ValueError("token: expected a teacher token of at least 8 characters")
     attempts = Attempts(db)
-    workers = workers or max(2, os.cpu_count() or 2)
-    gate = _Gate(workers, queue)
+    workers = workers or 2 * (os.cpu_count() or 1)
+    gate, verdicts = _Gate(workers, queue), _Remembered(remembered)
     quantities = names()
 
     async def index(request):
@@ -65,8 +68,7 @@ def create_app(db, token, *, workers=None, queue=64):
         quantity, answer = _field(body, "quantity", quantities), _field(body, "answer")
         variant, student = _field(body, "variant", required=False), _field(body, "student", required=False)
         options = {"variant": variant or None} if CHECK_TAKES_VARIANT else {}
-        async with gate:
-            verdict = await run_in_threadpool(check, quantity, answer, **options)
+        verdict = await verdicts.get((quantity, answer, variant), lambda: _checked(gate, quantity, answer, options))
         result = verdict.to_json()
         attempt = await run_in_threadpool(
             attempts.add, student=student, variant=variant, quantity=quantity, answer=answer,
@@ -134,6 +136,39 @@ class _Gate:
     async def __aexit__(self, *exc):
         self.semaphore.release()
         self.admitted -= 1
+
+
+async def _checked(gate, quantity, answer, options):
+    async with gate:
+        return await run_in_threadpool(check, quantity, answer, **options)
+
+
+class _Remembered:
+    """The verdicts of the last ``size`` distinct answers (those a rerun would give again: not time-limited);
+    an answer already being checked is waited for, not checked twice."""
+
+    def __init__(self, size):
+        self.size, self.verdicts, self.running = size, OrderedDict(), {}
+
+    async def get(self, key, compute):
+        verdict = self.verdicts.get(key)
+        if verdict is not None:
+            self.verdicts.move_to_end(key)
+            return verdict
+        if key not in self.running:
+            task = self.running[key] = asyncio.ensure_future(compute())
+            task.add_done_callback(lambda done: self._settled(key, done))
+        return await asyncio.shield(self.running[key])
+
+    def _settled(self, key, task):
+        self.running.pop(key, None)
+        if task.cancelled() or task.exception() is not None:
+            return
+        verdict = task.result()
+        if self.size and "time limit" not in verdict.method and "limit: seconds" not in verdict.method:
+            self.verdicts[key] = verdict
+            while len(self.verdicts) > self.size:
+                self.verdicts.popitem(last=False)
 
 
 def _warm(quantities):

@@ -1,0 +1,61 @@
+"""A real ``derivations serve`` on loopback for the tests: started as a process, waited for, stopped by its pid."""
+
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import httpx
+
+TOKEN = "teacher-token-for-tests"
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def free_port():
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        return probe.getsockname()[1]
+
+
+class Server:
+    """``derivations serve`` on 127.0.0.1 with the SQLite file ``db``; ``url`` once it answers."""
+
+    def __init__(self, db, port=None):
+        self.db, self.port = str(db), port or free_port()
+        self.url = f"http://127.0.0.1:{self.port}"
+        self.process = None
+
+    def start(self, wait=60.0):
+        command = [sys.executable, "-m", "derivations", "serve", "--port", str(self.port), "--db", self.db,
+                   "--teacher-token", TOKEN]
+        self.process = subprocess.Popen(command, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                                        env={**os.environ, "PYTHONPATH": str(ROOT)})
+        deadline = time.monotonic() + wait
+        while time.monotonic() < deadline:  # bounded: the server answers within ``wait`` or the test fails
+            if self.process.poll() is not None:
+                raise RuntimeError(f"the server exited: {self.process.stderr.read().decode()[-2000:]}")
+            try:
+                if httpx.get(self.url + "/", timeout=1.0).status_code == 200:
+                    return self
+            except httpx.HTTPError:
+                time.sleep(0.2)
+        self.stop()
+        raise RuntimeError(f"the server did not answer within {wait} s")
+
+    def kill(self):
+        """SIGKILL: no shutdown handler runs."""
+        os.kill(self.process.pid, signal.SIGKILL)
+        self.process.wait(timeout=30)
+
+    def stop(self):
+        if self.process is not None and self.process.poll() is None:
+            self.process.terminate()
+            try:
+                self.process.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                self.kill()
+        if self.process is not None and self.process.stderr:
+            self.process.stderr.close()

@@ -70,7 +70,7 @@ async function showPreview() {
     if (mine !== sent) return;
     if (data.interpreted) {
       preview.innerHTML = data.interpreted.mathml;
-      if (data.notes && data.notes.length) preview.append(line("notes", "Read: " + data.notes.join("; ")));
+      if (data.notes && data.notes.length) preview.append(line("notes", data.notes.join("; ")));
     } else { preview.replaceChildren(line("message", data.message)); }
   } catch (error) { if (mine === sent) preview.replaceChildren(line("message", error.message)); }
 }

@@ -1,0 +1,70 @@
+"""The practice page in real Chromium (Debian's chromium, driven by Playwright): live MathML preview, Enter checks."""
+
+import shutil
+from pathlib import Path
+
+import pytest
+
+pytest.importorskip("uvicorn", reason="the serve extra is not installed (pip install -e '.[serve]')")
+sync_api = pytest.importorskip("playwright.sync_api", reason="playwright is not installed (pip install playwright)")
+
+from .server import Server  # noqa: E402
+
+CHROMIUM = next((path for path in ("/usr/bin/chromium", "/usr/bin/chromium-browser", shutil.which("chromium") or "")
+                 if path and Path(path).exists()), None)
+pytestmark = pytest.mark.skipif(CHROMIUM is None, reason="no Chromium at /usr/bin/chromium (apt-get install chromium)")
+WAIT = 20_000  # ms: each wait is bounded
+
+
+@pytest.fixture(scope="module")
+def page(tmp_path_factory):
+    server = Server(tmp_path_factory.mktemp("browser") / "attempts.sqlite3").start()
+    with sync_api.sync_playwright() as playwright:
+        browser = playwright.chromium.launch(executable_path=CHROMIUM, args=["--no-sandbox"])
+        try:
+            page = browser.new_page(viewport={"width": 1000, "height": 900})
+            page.goto(server.url + "/", timeout=WAIT)
+            yield page
+        finally:
+            browser.close()
+            server.stop()
+
+
+def _answer(page, text):
+    page.fill("#answer", "")
+    page.type("#answer", text, delay=15)
+
+
+def test_typing_shows_the_mathml_preview_and_enter_says_correct(page):
+    page.select_option("#quantity", "exercise1.cos_angle")
+    _answer(page, "(1+√2)/3")
+    page.wait_for_selector("#preview math mfrac msqrt", timeout=WAIT)
+    assert page.locator("#preview math").count() == 1
+    page.press("#answer", "Enter")
+    page.wait_for_selector("#verdict.correct", timeout=WAIT)
+    assert "correct" in page.inner_text("#verdict") and "Correct." in page.inner_text("#verdict")
+
+
+def test_the_conjugate_gets_its_feedback(page):
+    _answer(page, "(1−√2)/3")
+    page.wait_for_function("document.querySelector('#preview math mo') && "
+                           "document.querySelector('#preview').textContent.includes('−')", timeout=WAIT)
+    page.click("button[type=submit]")
+    page.wait_for_selector("#verdict.incorrect", timeout=WAIT)
+    text = page.inner_text("#verdict")
+    assert "conjugate" in text and "sign in front of a square root" in text
+
+
+def test_an_unreadable_answer_shows_the_parsers_message_live(page):
+    _answer(page, "1/3(1+√2)")
+    page.wait_for_selector("#preview .message", timeout=WAIT)
+    assert "write (1/3)*(1 + sqrt(2)) or 1/(3*(1 + sqrt(2)))" in page.inner_text("#preview")
+
+
+def test_the_page_is_keyboard_usable(page):
+    page.focus("#quantity")
+    order = []
+    for _ in range(4):  # bounded: the controls after the select, in order
+        page.keyboard.press("Tab")
+        order.append(page.evaluate("document.activeElement.id || document.activeElement.tagName"))
+    assert order == ["student", "variant", "answer", "BUTTON"]

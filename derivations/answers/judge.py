@@ -83,9 +83,11 @@ def judge(parsed, context):
 def _by_entry(value, expected, context, diagnosis):
     """For a vector or matrix with some entry wrong: which entries are right, which are not, each decided on its own.
 
-    The diagnosis's code is kept (a conjugate surd in one entry stays ``conjugate``) with the entries added.
+    A conjugate surd keeps its code, with the entries added; a whole-vector diagnosis (the sign, the length)
+    already says what is wrong with every entry.
     """
-    if not is_matrix(expected) or len(expected) < 2:
+    whole = (diagnosis or {}).get("code") in ("wrong_sign", "not_normalized")
+    if whole or not is_matrix(expected) or len(expected) < 2:
         return None
     right, wrong, unsettled = [], [], []
     columns = expected.shape[1]

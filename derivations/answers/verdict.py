@@ -37,7 +37,7 @@ class Verdict:
     answer: str = ""
     latex: str = ""
     notes: tuple = field(default_factory=tuple)
-    interpreted: object = None  # an ``interpret.Interpreted`` (text, LaTeX, MathML) when the answer could be read
+    interpreted: object = field(default=None, repr=False)  # ``interpret.Interpreted``: text, LaTeX, MathML of the tree
 
     def __post_init__(self):
         if self.code not in CODES or CODES[self.code][0] != self.verdict:

@@ -1,0 +1,41 @@
+"""``derivations serve``: a random teacher token is printed when none is given; bad options exit with a message."""
+
+import os
+import select
+import subprocess
+import sys
+import time
+
+import pytest
+
+from derivations.cli import main
+
+from .server import ROOT, free_port
+
+pytest.importorskip("uvicorn", reason="the serve extra is not installed (pip install -e '.[serve]')")
+
+
+def test_a_short_token_is_refused_before_anything_listens(tmp_path, capsys):
+    assert main(["serve", "--teacher-token", "short", "--db", str(tmp_path / "a.sqlite3")]) == 2
+    assert "token: expected a teacher token of at least 8 characters" in capsys.readouterr().err
+
+
+def test_without_a_token_a_random_one_is_printed(tmp_path):
+    port = free_port()
+    command = [sys.executable, "-m", "derivations", "serve", "--port", str(port), "--db", str(tmp_path / "a.sqlite3")]
+    process = subprocess.Popen(command, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
+                               env={**os.environ, "PYTHONPATH": str(ROOT)})
+    try:
+        output, deadline = b"", time.monotonic() + 60
+        while b"teacher token:" not in output and time.monotonic() < deadline:  # bounded by the deadline
+            ready, _, _ = select.select([process.stdout], [], [], 1.0)
+            if ready:
+                output += os.read(process.stdout.fileno(), 4096)
+        lines = output.decode().splitlines()
+        assert lines[0] == f"practice page: http://127.0.0.1:{port}/   attempts: {tmp_path / 'a.sqlite3'}"
+        token = lines[1].split()[2]
+        assert lines[1].startswith("teacher token: ") and len(token) >= 20
+    finally:
+        process.terminate()
+        process.wait(timeout=20)
+        process.stdout.close()

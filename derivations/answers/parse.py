@@ -76,15 +76,16 @@ def parse(text, vocabulary=Vocabulary(), limits=DEFAULT, *, length=None):
     length = limits.length if length is None else length
     if len(text) > length:
         raise LimitError("length", f"the answer has {len(text)} characters, beyond the limit {length}")
-    text, notes = spell(text)
-    check_nesting(text, limits)
-    tokens = list(_tokens(text, limits))
+    original = text
+    text, notes, origin = spell(text)
+    check_nesting(text, limits, origin)
+    tokens = list(_tokens(text, limits, origin))
     if not tokens:
         raise ParseError("the answer is empty")
-    reader = _Reader(tokens, vocabulary, limits, text)
+    reader = _Reader(tokens, vocabulary, limits, original)
     tree = reader.equation()
     if reader.peek() is not None:
-        kind, value, position = reader.peek()
+        kind, value, position, _ = reader.peek()
         if value == ",":
             raise ParseError(f"',' at position {position} outside brackets: write a vector as [a, b, c], "
                              "and decimals with a point, as 0.5")
@@ -93,10 +94,12 @@ def parse(text, vocabulary=Vocabulary(), limits=DEFAULT, *, length=None):
     return Parsed(tree, tuple(dict.fromkeys(notes + reader.notes)), frozenset(reader.names))
 
 
-def check_nesting(text, limits=DEFAULT):
-    """Brackets must balance and nest at most ``limits.depth`` deep; one pass, no recursion."""
+def check_nesting(text, limits=DEFAULT, origin=None):
+    """Brackets must balance and nest at most ``limits.depth`` deep; one pass, no recursion. Positions in a
+    message are ``origin[i]`` when given (where the character was in the student's text)."""
     stack = []
-    for position, char in enumerate(text):
+    for index, char in enumerate(text):
+        position = origin[index] if origin is not None else index
         if char in OPENING:
             stack.append(char)
             if len(stack) > limits.depth:
@@ -108,18 +111,19 @@ def check_nesting(text, limits=DEFAULT):
         raise ParseError(f"unclosed {stack[-1]!r}")
 
 
-def _tokens(text, limits):
-    """(kind, value, position) for each token; anything outside the language is an error at its position."""
+def _tokens(text, limits, origin):
+    """(kind, value, start, end) for each token, start and end in the student's text (``origin``); anything
+    outside the language is an error at its position."""
     position = 0
     while position < len(text):
         match = TOKEN.match(text, position)
         if match is None:
-            raise ParseError(f"unexpected character {text[position]!r} at position {position}")
+            raise ParseError(f"unexpected character {text[position]!r} at position {origin[position]}")
         kind, value = match.lastgroup, match.group()
         if kind == "number":
             _check_number(value, limits)
         if kind != "space":
-            yield kind, value, position
+            yield kind, value, origin[position], origin[match.end() - 1] + 1
         position = match.end()
 
 
@@ -223,8 +227,7 @@ class _Reader:
     def source(self, first, last):
         """The text of the tokens first..last (clipped), for messages."""
         first, last = max(first, 0), min(last, len(self.tokens) - 1)
-        start, end = self.tokens[first][2], self.tokens[last][2] + len(self.tokens[last][1])
-        return self.text[start:end].strip()
+        return self.text[self.tokens[first][2]:self.tokens[last][3]].strip()
 
     def starts_operand(self):
         token = self.peek()
@@ -249,8 +252,8 @@ class _Reader:
         self.enter()
         node = self.primary()
         if self.bare_root == self.index and self.at("^", "**"):
-            root = self.source(self.index - 2, self.index - 1)
-            raise ParseError(f"'{root}^…' at position {self.peek()[2]} has two readings: write √(x^2) for the root "
+            root = self.source(self.index - 2, self.index + 1)
+            raise ParseError(f"'{root}' at position {self.peek()[2]} has two readings: write √(x^2) for the root "
                              "of the power or (√x)^2 for the power of the root")
         while self.at("^", "**"):
             following = self.peek(1)
@@ -266,7 +269,7 @@ class _Reader:
 
     def primary(self):
         self.enter()
-        kind, value, position = self.take()
+        kind, value, position, _ = self.take()
         if kind == "number":
             node = self.number(value)
         elif kind == "name":

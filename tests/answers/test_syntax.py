@@ -11,9 +11,9 @@ Z = "exercise1.z"  # (1, −√2, √2 − 1)
 
 
 @pytest.mark.parametrize("quantity, answer, code, note", [
-    (Z, "(1, −√2, √2−1)", "correct", "read (1, -√2, √2-1) as a vector"),
+    (Z, "(1, −√2, √2−1)", "correct", "read (1, −√2, √2−1) as a vector"),
     (Z, "[1; -sqrt(2); sqrt(2)-1]", "correct", None),
-    (Z, "⟨1, −√2, √2−1⟩", "correct", "read ⟨1, -√2, √2-1⟩ as a vector"),
+    (Z, "⟨1, −√2, √2−1⟩", "correct", "read ⟨1, −√2, √2−1⟩ as a vector"),
     (Z, "(1, −√2, √2−1)ᵀ", "correct", "as a vector"),
     (Z, "[1, -√2, √2 - 1]^T", "correct", None),
     (Z, "(−1, √2, 1−√2)", "wrong_sign", "as a vector"),
@@ -131,6 +131,17 @@ def test_every_verdict_that_was_read_carries_its_interpretation():
 
 def test_read_previews_without_checking():
     shown, notes = read(Z, "(1, −√2, √2−1)")
-    assert shown.text == "[1, −√2, √2 − 1]" and notes == ("read (1, -√2, √2-1) as a vector (the form (a, b, c))",)
+    assert shown.text == "[1, −√2, √2 − 1]" and notes == ("read (1, −√2, √2−1) as a vector (the form (a, b, c))",)
     with pytest.raises(ParseError, match="unknown name 'q'"):
         read(Z, "q")
+
+
+@pytest.mark.parametrize("answer, message", [
+    ("π·x² + q", "unknown name 'q' at position 7"),
+    ("x⁻¹ + ⟨1, 2)", "unbalanced ')' at position 11"),
+    ("x² # 1", "unexpected character '#' at position 3"),
+    ("√x²", "'√x²' at position 2 has two readings"),
+])
+def test_positions_and_quotes_are_in_the_students_own_text(answer, message):
+    with pytest.raises(ParseError, match=re.escape(message)):
+        parse(answer, Vocabulary(frozenset({"x"}), vectors=True))

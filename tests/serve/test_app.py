@@ -142,4 +142,4 @@ def test_the_gate_refuses_beyond_its_queue_with_503():
 def test_json_answers_round_trip_unicode(client):
     raw = json.dumps({"quantity": "exercise1.z", "answer": "(1, −√2, √2−1)"}).encode()
     data = client.post("/api/check", content=raw).json()
-    assert data["verdict"] == "correct" and "read (1, -√2, √2-1) as a vector" in data["feedback"]
+    assert data["verdict"] == "correct" and "read (1, −√2, √2−1) as a vector" in data["feedback"]

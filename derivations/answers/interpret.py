@@ -37,13 +37,6 @@ def interpret(tree):
                        f"{_MathML().show(tree)}</math>")
 
 
-def _level(node):
-    """How tightly a node binds when printed (a fraction bar, a root or brackets group by themselves)."""
-    if node[0] == "div":
-        return ATOMIC - 1
-    return PRECEDENCE.get(node[0], ATOMIC)
-
-
 def _juxtaposed(left, right):
     """2x, 2√2, 3(x + 1): a number before a name, root or group reads without a sign."""
     root = right[0] == "call" and right[1] in ("sqrt", "cbrt")
@@ -69,7 +62,11 @@ class _Printer:
 
     def wrap(self, node, level):
         text = self.show(node)
-        return self.parens(text) if _level(node) < level else text
+        return self.parens(text) if self.level(node) < level else text
+
+    def level(self, node):
+        """How tightly a node binds when printed (a fraction bar, a root or brackets group by themselves)."""
+        return ATOMIC - 1 if node[0] == "div" else PRECEDENCE.get(node[0], ATOMIC)
 
     def T(self, node):
         inner = node[1]
@@ -87,6 +84,12 @@ class _Printer:
 
 
 class _Text(_Printer):
+    def level(self, node):
+        """a/b is written inline: it binds like a product; √2 without parentheses takes no exponent."""
+        if node[0] == "call" and node[1] in ("sqrt", "cbrt") and node[2][0][0] in ("int", "name", "const"):
+            return ATOMIC - 1
+        return PRECEDENCE.get(node[0], ATOMIC)
+
     def int(self, node):
         return str(node[1])
 
@@ -129,6 +132,8 @@ class _Text(_Printer):
     def matrix(self, rows):
         if all(len(r) == 1 for r in rows):
             return "[" + ", ".join(self.show(r[0]) for r in rows) + "]"
+        if len(rows) == 1:
+            return "[[" + ", ".join(self.show(e) for e in rows[0]) + "]]"
         return "[" + "; ".join(", ".join(self.show(e) for e in r) for r in rows) + "]"
 
     def row(self, entries):

@@ -1,9 +1,9 @@
 r"""LaTeX answers through the same safe path: a whitelist of commands rewritten to plain text, then ``parse``.
 
 Accepted: ``\frac``, ``\dfrac``, ``\tfrac``, ``\sqrt``, ``\sqrt[n]``, ``\cdot``, ``\times``, ``\left``/``\right``,
-``\langle``/``\rangle`` (a vector), ``^{…}``, ``_{…}`` on names (``d_1`` is ``d1``), ``\pi``, ``\mathrm{e}``,
-the trigonometric functions, ``\exp``, ``\ln``, ``\log`` and the matrix environments ``bmatrix``, ``pmatrix``,
-``matrix``. Any other command (``\input``, ``\def``, …) is an error naming it.
+``\left|…\right|`` (abs), ``\langle``/``\rangle`` (a vector), ``^{…}``, ``_{…}`` on names (``d_1`` is ``d1``),
+``\pi``, ``\mathrm{e}``, the trigonometric functions, ``\exp``, ``\ln``, ``\log`` and the matrix environments
+``bmatrix``, ``pmatrix``, ``matrix``. Any other command (``\input``, ``\def``, …) is an error naming it.
 """
 
 import re
@@ -112,6 +112,9 @@ class _Reader:
             raise ParseError(f"{token!r} outside a matrix environment")
         if not token.startswith("\\"):
             return token
+        if token in (r"\left", r"\right") and self.peek() == "|":
+            self.take()
+            return " abs(" if token == r"\left" else ")"
         if token in REPLACE:
             return REPLACE[token]
         if token in FRACTIONS:

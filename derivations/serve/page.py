@@ -4,9 +4,10 @@ import html
 
 STYLE = """
 :root { color-scheme: light dark; --ink: #1d2330; --muted: #5b6475; --line: #d5d9e0; --card: #fff; --bg: #f4f5f7;
-        --accent: #2557d6; --right: #17803d; --wrong: #b42318; --unread: #9a6700; }
+        --accent: #2557d6; --on-accent: #fff; --right: #17803d; --wrong: #b42318; --unread: #9a6700; }
 @media (prefers-color-scheme: dark) {
   :root { --ink: #e6e8ec; --muted: #a3abb9; --line: #3a4150; --card: #1c212b; --bg: #12161d; --accent: #7aa2ff;
+          --on-accent: #0b1020;
           --right: #4cc27a; --wrong: #ff7b6e; --unread: #e3b341; } }
 * { box-sizing: border-box; }
 body { margin: 0; background: var(--bg); color: var(--ink); font: 16px/1.5 system-ui, -apple-system, "Segoe UI",
@@ -30,8 +31,8 @@ select:focus, input:focus, button:focus { outline: 3px solid color-mix(in srgb, 
 #preview math { font-size: 1.35rem; }
 #preview .message { color: var(--unread); }
 #preview .notes, #verdict .notes { color: var(--muted); font-size: .85rem; margin: .3rem 0 0; }
-button { font: inherit; font-weight: 600; color: #fff; background: var(--accent); border: 0; border-radius: 8px;
-         padding: .6rem 1.2rem; cursor: pointer; }
+button { font: inherit; font-weight: 600; color: var(--on-accent); background: var(--accent); border: 0;
+         border-radius: 8px; padding: .6rem 1.2rem; cursor: pointer; }
 #verdict { border-style: solid; }
 #verdict .mark { font-weight: 700; font-size: 1.05rem; }
 #verdict.correct { border-color: var(--right); } #verdict.correct .mark { color: var(--right); }

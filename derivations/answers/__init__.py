@@ -5,9 +5,13 @@ object exists, then built and judged in a forked worker that is killed at the wa
 
 The language: integers, decimals (never exact), ``+ - * /``, ``^`` or ``**``, parentheses, ``sqrt cbrt
 root(x, n) abs exp log ln``, trigonometric and inverse functions (``acos``/``arccos``), ``pi``, ``e``, the
-question's symbols (``derivations check --list``), vectors ``[a, b, c]`` (``^T`` allowed), matrices
-``[[a, b], [c, d]]``, ``lhs = rhs`` where the question is an equation. ``2sqrt(2)`` and ``2 x`` are products
-(reported in the feedback). LaTeX: ``\frac``, ``\sqrt``, ``\cdot``, ``\left( \right)``, ``bmatrix`` ….
+question's symbols (``derivations check --list``), vectors ``[a, b, c]`` or ``[a; b; c]`` (``^T`` allowed),
+matrices ``[[a, b], [c, d]]`` or ``[a, b; c, d]``, ``lhs = rhs`` where the question is an equation. As students
+type: ``2sqrt(2)`` and ``2 x`` are products, ``sqrt 2`` and ``√ 3`` roots of the next atom, ``(a, b, c)`` and
+``⟨a, b, c⟩`` vectors where a vector is expected, ``− × · ÷ π ² ³ ⁻¹ ᵀ cos⁻¹`` Unicode (each reading named in
+the feedback); ``1/2x``, ``√x²`` and ``cos^-1(x)`` have two readings and are invalid, with both spellings.
+LaTeX: ``\frac``, ``\sqrt``, ``\cdot``, ``\left( \right)``, ``bmatrix`` …. ``read`` gives what an answer
+is read as (``Verdict.interpreted``: text, LaTeX, MathML) without checking it.
 
 Feedback codes: correct, correct_unsimplified, approximate, not_normalized, wrong_sign, conjugate,
 wrong_dimension, incorrect, undecided (equal at sample points but not proved: not accepted), invalid.

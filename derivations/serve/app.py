@@ -1,6 +1,7 @@
 """The practice page's ASGI app: preview and check answers, store every attempt, show them to the teacher.
 
-Every request body is bounded (64 KiB: 413), must be a JSON object (400) with the required string fields
+Every request body is bounded (64 KiB: 413), is declared ``application/json`` (415: a form on another site
+cannot post without the browser asking first), must be a JSON object (400) with the required string fields
 (422). Checks run in the answer checker's guarded workers, at most ``workers`` at a time, with at most
 ``queue`` more waiting; beyond that the answer is 503 with Retry-After. A class types the same answers
 again and again: settled verdicts are remembered (the last ``remembered`` distinct answers), so a repeat
@@ -56,7 +57,8 @@ def create_app(db, token, *, workers=None, queue=64, remembered=4096):
     async def preview(request):
         body = await _body(request)
         quantity, answer = _field(body, "quantity", quantities), _field(body, "answer")
-        _field(body, "variant", required=False), _field(body, "student", required=False)
+        for optional in ("variant", "student"):
+            _field(body, optional, required=False)
         try:
             shown, notes = read(quantity, answer)
         except (ParseError, LimitError) as error:
@@ -139,8 +141,12 @@ class _Gate:
 
 
 async def _checked(gate, quantity, answer, options):
+    """The verdict from a guarded worker; a question the checker cannot pose (an unknown variant) is 422."""
     async with gate:
-        return await run_in_threadpool(check, quantity, answer, **options)
+        try:
+            return await run_in_threadpool(check, quantity, answer, **options)
+        except ValueError as error:
+            raise Rejected(422, str(error)) from None
 
 
 class _Remembered:
@@ -188,6 +194,8 @@ def _catalog(quantities):
 
 async def _body(request):
     """The JSON object of a request, read to at most MAX_BODY bytes."""
+    if request.headers.get("content-type", "").partition(";")[0].strip().lower() != "application/json":
+        raise Rejected(415, "send the body as JSON, with the header Content-Type: application/json")
     declared = request.headers.get("content-length")
     if declared is not None and (not declared.isdigit() or int(declared) > MAX_BODY):
         raise Rejected(413, f"the request body is larger than {MAX_BODY} bytes")

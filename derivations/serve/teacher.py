@@ -51,7 +51,7 @@ def page(rows, counts, total):
 <p class="legend">{legend}</p>
 <h2>Latest {len(rows)}</h2>
 <table><thead><tr><th>#</th><th>when (UTC)</th><th>student</th><th>variant</th><th>quantity</th><th>answer</th>
-<th>code</th><th>feedback</th></tr></thead><tbody>{lines}</tbody></table>
+<th>code</th><th>score</th><th>feedback</th></tr></thead><tbody>{lines}</tbody></table>
 </main></body></html>"""
 
 
@@ -80,9 +80,10 @@ def _plot(counts, width=720, bar=22, gap=8, label=190):
 
 def _row(row):
     when = time.strftime("%Y-%m-%d %H:%M:%S", time.gmtime(row["at"]))
+    score = "" if row["score"] is None else f"{row['score']:g}"
     cells = [str(row["id"]), when, row["student"], row["variant"], row["quantity"], row["answer"][:200], row["code"],
-             row["feedback"][:300]]
-    classes = ["", "", "", "", "", ' class="answer"', "", ""]
+             score, row["feedback"][:300]]
+    classes = ["", "", "", "", "", ' class="answer"', "", "", ""]
     return "<tr>" + "".join(f"<td{c}>{html_escape(v)}</td>" for c, v in zip(classes, cells)) + "</tr>"
 
 

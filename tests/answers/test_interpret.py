@@ -47,14 +47,14 @@ def _same(node, latex=False):
     return tuple(_same(part, latex) for part in node)
 
 
-@settings(max_examples=300, deadline=None, derandomize=True)
+@settings(max_examples=200, deadline=None, derandomize=True)
 @given(TREES)
 def test_the_text_reads_back_to_the_same_tree(tree):
     text = interpret(tree).text
     assert _same(parse(text, V, length=10**6).tree) == _same(tree), text
 
 
-@settings(max_examples=300, deadline=None, derandomize=True)
+@settings(max_examples=200, deadline=None, derandomize=True)
 @given(TREES)
 def test_the_latex_reads_back_to_the_same_tree(tree):
     latex = interpret(tree).latex

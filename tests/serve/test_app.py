@@ -90,8 +90,41 @@ def test_a_field_beyond_its_bound_is_422(client):
 
 def test_a_body_streamed_without_its_length_is_bounded_too(client):
     chunks = iter([b"{" + b" " * MAX_BODY, b"}"])
-    response = client.post("/api/check", content=chunks)
+    response = client.post("/api/check", content=chunks, headers={"Content-Type": "application/json"})
     assert response.status_code == 413
+
+
+@pytest.mark.parametrize("content_type", [None, "text/plain", "application/x-www-form-urlencoded"])
+def test_a_body_not_declared_as_json_is_415(client, content_type):
+    headers = {"Content-Type": content_type} if content_type else {}
+    body = b'{"quantity": "exercise1.cos_angle", "answer": "1"}'
+    response = client.post("/api/check", content=body, headers=headers)
+    assert response.status_code == 415 and "Content-Type: application/json" in response.json()["error"]
+
+
+def test_a_bug_is_a_json_500_and_the_next_request_is_served(tmp_path, monkeypatch):
+    import derivations.serve.app as served
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("a bug")
+
+    monkeypatch.setattr(served, "check", broken)
+    with TestClient(create_app(str(tmp_path / "a.sqlite3"), TOKEN), raise_server_exceptions=False) as fresh:
+        response = fresh.post("/api/check", json={"quantity": "exercise1.cos_angle", "answer": "1"})
+        assert response.status_code == 500 and response.json() == {"error": "internal error: RuntimeError"}
+        assert fresh.post("/api/preview", json={"quantity": "exercise1.cos_angle", "answer": "1"}).status_code == 200
+
+
+def test_a_question_the_checker_refuses_is_422(tmp_path, monkeypatch):
+    import derivations.serve.app as served
+
+    def unknown_variant(*args, **kwargs):
+        raise ValueError("variant: no variant 'v9'")
+
+    monkeypatch.setattr(served, "check", unknown_variant)
+    with TestClient(create_app(str(tmp_path / "a.sqlite3"), TOKEN)) as fresh:
+        response = fresh.post("/api/check", json={"quantity": "exercise1.cos_angle", "answer": "1", "variant": "v9"})
+        assert response.status_code == 422 and response.json() == {"error": "variant: no variant 'v9'"}
 
 
 @pytest.mark.parametrize("headers", [{}, {"Authorization": "Bearer wrong-token"}, {"Authorization": TOKEN},
@@ -141,5 +174,5 @@ def test_the_gate_refuses_beyond_its_queue_with_503():
 
 def test_json_answers_round_trip_unicode(client):
     raw = json.dumps({"quantity": "exercise1.z", "answer": "(1, −√2, √2−1)"}).encode()
-    data = client.post("/api/check", content=raw).json()
+    data = client.post("/api/check", content=raw, headers={"Content-Type": "application/json; charset=utf-8"}).json()
     assert data["verdict"] == "correct" and "read (1, −√2, √2−1) as a vector" in data["feedback"]

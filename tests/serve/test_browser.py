@@ -61,6 +61,20 @@ def test_an_unreadable_answer_shows_the_parsers_message_live(page):
     assert "write (1/3)*(1 + sqrt(2)) or 1/(3*(1 + sqrt(2)))" in page.inner_text("#preview")
 
 
+def test_the_teacher_signs_in_with_the_token_and_sees_the_attempts(page):
+    from .server import TOKEN
+
+    root = page.url.rsplit("/", 1)[0]
+    posted = page.request.post(root + "/api/check", data={"quantity": "exercise1.cos_angle", "answer": "(1+√2)/3"})
+    assert posted.ok
+    page.goto(root + "/teacher", timeout=WAIT)
+    page.fill("#token", TOKEN)
+    page.press("#token", "Enter")
+    page.wait_for_selector("svg", timeout=WAIT)
+    assert "Attempts (" in page.inner_text("h1") and "exercise1.cos_angle" in page.inner_text("table")
+    page.goto(root + "/", timeout=WAIT)
+
+
 def test_the_page_is_keyboard_usable(page):
     page.focus("#quantity")
     order = []

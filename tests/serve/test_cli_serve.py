@@ -8,11 +8,16 @@ import time
 
 import pytest
 
-from derivations.cli import main
+from derivations.cli import main, parser
 
 from .server import ROOT, free_port
 
 pytest.importorskip("uvicorn", reason="the serve extra is not installed (pip install -e '.[serve]')")
+
+
+def test_it_binds_loopback_unless_told_otherwise():
+    args = parser().parse_args(["serve"])
+    assert (args.host, args.port, args.db, args.teacher_token) == ("127.0.0.1", 8000, "attempts.sqlite3", None)
 
 
 def test_a_short_token_is_refused_before_anything_listens(tmp_path, capsys):

@@ -7,9 +7,11 @@ from hypothesis import strategies as st
 
 from derivations.answers.interpret import interpret
 from derivations.answers.latex import parse_latex
+from derivations.answers.limits import Limits
 from derivations.answers.parse import Vocabulary, parse
 
 V = Vocabulary(frozenset({"x", "y", "d1"}), vectors=True)
+WIDE = Limits(length=10**5, nodes=10**4, exponent=10**4, root=10**4, degree=10**6, terms=10**9, bits=10**9)
 ALIASES = {"arcsin": "asin", "arccos": "acos", "arctan": "atan"}
 ATOMS = st.sampled_from([("int", 0), ("int", 2), ("int", 12), ("dec", "1.5"), ("dec", "1e-3"), ("const", "pi"),
                          ("const", "e"), ("name", "x"), ("name", "y"), ("name", "d1")])
@@ -51,14 +53,14 @@ def _same(node, latex=False):
 @given(TREES)
 def test_the_text_reads_back_to_the_same_tree(tree):
     text = interpret(tree).text
-    assert _same(parse(text, V, length=10**6).tree) == _same(tree), text
+    assert _same(parse(text, V, WIDE).tree) == _same(tree), text
 
 
 @settings(max_examples=200, deadline=None, derandomize=True)
 @given(TREES)
 def test_the_latex_reads_back_to_the_same_tree(tree):
     latex = interpret(tree).latex
-    assert _same(parse_latex(latex, V).tree, latex=True) == _same(tree, latex=True), latex
+    assert _same(parse_latex(latex, V, WIDE).tree, latex=True) == _same(tree, latex=True), latex
 
 
 @settings(max_examples=200, deadline=None, derandomize=True)

@@ -71,10 +71,11 @@ def create_app(db, token, *, workers=None, queue=64, remembered=4096):
         variant, student = _field(body, "variant", required=False), _field(body, "student", required=False)
         options = {"variant": variant or None} if CHECK_TAKES_VARIANT else {}
         verdict = await verdicts.get((quantity, answer, variant), lambda: _checked(gate, quantity, answer, options))
-        result = verdict.to_json()
+        score = getattr(verdict, "score", None)  # Verdict.score, where the checker gives one
+        result = {**verdict.to_json(), **({"score": score} if score is not None else {})}
         attempt = await run_in_threadpool(
             attempts.add, student=student, variant=variant, quantity=quantity, answer=answer,
-            verdict=verdict.verdict, code=verdict.code, score=result.get("score"), feedback=verdict.feedback)
+            verdict=verdict.verdict, code=verdict.code, score=score, feedback=verdict.feedback)
         interpreted = verdict.interpreted.to_json() if verdict.interpreted is not None else None
         return JSONResponse({**result, "interpreted": interpreted, "attempt": attempt})
 

@@ -209,6 +209,8 @@ async def _body(request):
         body = json.loads(data.decode("utf-8"))
     except (UnicodeDecodeError, ValueError) as error:
         raise Rejected(400, f"the body is not JSON: {str(error)[:100]}") from None
+    except RecursionError:
+        raise Rejected(400, "the body is not JSON this server reads: it nests too deeply") from None
     if not isinstance(body, dict):
         raise Rejected(400, f"the body must be a JSON object, got {type(body).__name__}")
     return body

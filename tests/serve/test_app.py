@@ -5,6 +5,8 @@ import json
 import warnings
 
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 pytest.importorskip("starlette", reason="the serve extra is not installed (pip install -e '.[serve]')")
 
@@ -70,6 +72,9 @@ def test_hostile_answers_are_invalid_verdicts_not_errors(client, answer):
     (b'{"quantity": ', 400, "not JSON"),
     (b"\xff\xfe", 400, "not JSON"),
     (b"[1, 2]", 400, "must be a JSON object"),
+    (b"[" * 60_000 + b"]" * 60_000, 413, "larger than 65536 bytes"),
+    (b"[" * 30_000 + b"]" * 30_000, 400, "nests too deeply"),
+    (b'{"a": ' * 5_000 + b"1" + b"}" * 5_000, 400, "nests too deeply"),
     (b'{"quantity": "exercise1.cos_angle"}', 422, "answer: this field is required"),
     (b'{"answer": "1"}', 422, "quantity: this field is required"),
     (b'{"quantity": "exercise1.cos_angle", "answer": 3}', 422, "answer: expected a string, got int"),
@@ -176,3 +181,19 @@ def test_json_answers_round_trip_unicode(client):
     raw = json.dumps({"quantity": "exercise1.z", "answer": "(1, −√2, √2−1)"}).encode()
     data = client.post("/api/check", content=raw, headers={"Content-Type": "application/json; charset=utf-8"}).json()
     assert data["verdict"] == "correct" and "read (1, −√2, √2−1) as a vector" in data["feedback"]
+
+
+JSON = st.recursive(st.none() | st.booleans() | st.integers() | st.floats(allow_nan=False) | st.text(max_size=20),
+                    lambda inner: st.lists(inner, max_size=3) | st.dictionaries(st.text(max_size=8), inner, max_size=3),
+                    max_leaves=10)
+FIELDS = st.fixed_dictionaries({}, optional={"quantity": st.sampled_from(["exercise1.cos_angle", "exercise1.z", "x"])
+                                             | JSON, "answer": st.text(max_size=40) | JSON, "variant": JSON,
+                                             "student": JSON})
+
+
+@settings(max_examples=60, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(st.sampled_from(["/api/check", "/api/preview"]), FIELDS | JSON)
+def test_random_json_bodies_never_get_a_5xx(client, path, body):
+    response = client.post(path, content=json.dumps(body), headers={"Content-Type": "application/json"})
+    assert response.status_code in (200, 400, 422), (body, response.text)
+    assert isinstance(response.json(), dict)

@@ -252,9 +252,9 @@ class _Reader:
         self.enter()
         node = self.primary()
         if self.bare_root == self.index and self.at("^", "**"):
-            root = self.source(self.index - 2, self.index + 1)
-            raise ParseError(f"'{root}' at position {self.peek()[2]} has two readings: write √(x^2) for the root "
-                             "of the power or (√x)^2 for the power of the root")
+            root, atom = self.source(self.index - 2, self.index + 1), self.peek(-1)[1]
+            raise ParseError(f"'{root}' at position {self.peek()[2]} has two readings: write √({atom}^n) for the "
+                             f"root of the power or (√{atom})^n for the power of the root")
         while self.at("^", "**"):
             following = self.peek(1)
             if following is not None and following[:2] == ("name", "T") and not self.vocabulary.known("T"):

@@ -44,7 +44,7 @@ def test_each_form_is_accepted_with_its_code_and_named(quantity, answer, code, n
 @pytest.mark.parametrize("answer, vectors, message", [
     ("1/2x", False, "has two readings: write (1/2)*x or 1/(2*x)"),
     ("1/3(1+√2)", False, "write (1/3)*(1 + sqrt(2)) or 1/(3*(1 + sqrt(2)))"),
-    ("√x²", False, "write √(x^2) for the root of the power or (√x)^2 for the power of the root"),
+    ("√x²", False, "write √(x^n) for the root of the power or (√x)^n for the power of the root"),
     ("sqrt x^2", False, "two readings"),
     ("cos^-1(x)", False, "write acos(x) for the inverse or 1/cos(x) for the reciprocal"),
     ("cos⁻¹⁻¹(x)", False, "two readings"),

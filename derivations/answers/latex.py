@@ -9,7 +9,8 @@ Accepted: ``\frac``, ``\dfrac``, ``\tfrac``, ``\sqrt``, ``\sqrt[n]``, ``\cdot``,
 import re
 
 from .limits import DEFAULT, LimitError
-from .parse import ParseError, check_nesting, parse
+from .parse import parse
+from .tokens import ParseError, check_nesting
 
 TOKEN = re.compile(r"\\[A-Za-z]+|\\.|[{}]|[^\\{}]", re.DOTALL)
 REPLACE = {r"\cdot": "*", r"\times": "*", r"\ast": "*", r"\div": "/", r"\pi": " pi ", r"\left": "", r"\right": "",

@@ -17,6 +17,7 @@ import re
 from dataclasses import dataclass, field
 
 from .limits import DEFAULT, LimitError, measure
+from .tokens import ParseError, check_nesting, tokens
 from .unicode import spell
 from .unparse import unparse
 
@@ -27,18 +28,7 @@ FUNCTIONS = {  # name: (fewest, most) arguments
 }
 CONSTANTS = ("pi", "e")
 ROOTS = {"√": "sqrt", "∛": "cbrt"}
-TOKEN = re.compile(r"""
-    (?P<space>\s+)
-  | (?P<number>(?:\d+\.\d*|\.\d+|\d+)(?:[eE][+-]?\d+)?)
-  | (?P<name>[A-Za-z]+\d*)
-  | (?P<op>\*\*|[-+*/^()\[\],;=√∛⟨⟩])
-""", re.VERBOSE)
-OPENING, CLOSING = "([{⟨", ")]}⟩"
 LETTER = re.compile(r"[A-Za-z]\d*")
-
-
-class ParseError(ValueError):
-    """The answer is not in the answer language; the message says where and what was expected."""
 
 
 @dataclass(frozen=True)
@@ -79,10 +69,10 @@ def parse(text, vocabulary=Vocabulary(), limits=DEFAULT, *, length=None):
     original = text
     text, notes, origin = spell(text)
     check_nesting(text, limits, origin)
-    tokens = list(_tokens(text, limits, origin))
-    if not tokens:
+    found = list(tokens(text, limits, origin))
+    if not found:
         raise ParseError("the answer is empty")
-    reader = _Reader(tokens, vocabulary, limits, original)
+    reader = _Reader(found, vocabulary, limits, original)
     tree = reader.equation()
     if reader.peek() is not None:
         kind, value, position, _ = reader.peek()
@@ -92,48 +82,6 @@ def parse(text, vocabulary=Vocabulary(), limits=DEFAULT, *, length=None):
         raise ParseError(f"unexpected {value!r} at position {position}")
     measure(tree, limits)
     return Parsed(tree, tuple(dict.fromkeys(notes + reader.notes)), frozenset(reader.names))
-
-
-def check_nesting(text, limits=DEFAULT, origin=None):
-    """Brackets must balance and nest at most ``limits.depth`` deep; one pass, no recursion. Positions in a
-    message are ``origin[i]`` when given (where the character was in the student's text)."""
-    stack = []
-    for index, char in enumerate(text):
-        position = origin[index] if origin is not None else index
-        if char in OPENING:
-            stack.append(char)
-            if len(stack) > limits.depth:
-                raise LimitError("depth", f"brackets nest deeper than the limit {limits.depth}")
-        elif char in CLOSING:
-            if not stack or OPENING.index(stack.pop()) != CLOSING.index(char):
-                raise ParseError(f"unbalanced {char!r} at position {position}")
-    if stack:
-        raise ParseError(f"unclosed {stack[-1]!r}")
-
-
-def _tokens(text, limits, origin):
-    """(kind, value, start, end) for each token, start and end in the student's text (``origin``); anything
-    outside the language is an error at its position."""
-    position = 0
-    while position < len(text):
-        match = TOKEN.match(text, position)
-        if match is None:
-            raise ParseError(f"unexpected character {text[position]!r} at position {origin[position]}")
-        kind, value = match.lastgroup, match.group()
-        if kind == "number":
-            _check_number(value, limits)
-        if kind != "space":
-            yield kind, value, origin[position], origin[match.end() - 1] + 1
-        position = match.end()
-
-
-def _check_number(value, limits):
-    """A literal has at most ``limits.digits`` digits and a decimal exponent within ``limits.exponent``."""
-    mantissa, _, exponent = value.lower().partition("e")
-    if sum(ch.isdigit() for ch in mantissa) > limits.digits:
-        raise LimitError("digits", f"the number {value[:12]}… has more than {limits.digits} digits")
-    if exponent and abs(int(exponent)) > limits.exponent:
-        raise LimitError("exponent", f"the exponent of {value} is beyond the limit ±{limits.exponent}")
 
 
 class _Reader:
@@ -316,6 +264,8 @@ class _Reader:
             return self.power_of_call(name, position)
         if not self.at("(") and name in ("sqrt", "cbrt"):
             return self.root(name, position)
+        if not self.at("(") and FUNCTIONS[name] == (1, 1):
+            return self.of_next_atom(name, position)
         if not self.at("("):
             raise ParseError(f"{name} needs parentheses, as in {name}(x), at position {position}")
         self.take()
@@ -329,6 +279,22 @@ class _Reader:
             expected = str(fewest) if fewest == most else f"{fewest} or {most}"
             raise ParseError(f"{name} takes {expected} argument(s), got {len(args)} at position {position}")
         return self.node("call", name, args)
+
+    def of_next_atom(self, name, position):
+        """sin x is sin(x), noted; sin 2x, sin x^2 and sin x/2 have two readings: errors that show both."""
+        start, token = self.index - 1, self.peek()
+        if token is None or token[0] not in ("number", "name") or not (token[0] == "number"
+                                                                         or self.vocabulary.known(token[1])):
+            raise ParseError(f"{name} needs parentheses, as in {name}(x), at position {position}")
+        self.take()
+        argument = self.number(token[1]) if token[0] == "number" else self.atom(token[1])
+        if self.starts_operand() or self.at("^", "**", "/"):
+            op = "*" if self.starts_operand() else self.take()[1].replace("**", "^")
+            rest = _group(self.power() if op == "*" else self.unary())
+            raise ParseError(f"'{self.source(start, self.index - 1)}' at position {position} has two readings: "
+                             f"write {name}({token[1]}{op}{rest}) or {name}({token[1]}){op}{rest}")
+        self.notes.append(f"'{name} {token[1]}' read as '{name}({token[1]})'")
+        return self.node("call", name, [argument])
 
     def bracket(self, position):
         """[a, b, c] and [a; b; c] are column vectors; [[a, b], [c, d]] and [a, b; c, d] are matrices."""

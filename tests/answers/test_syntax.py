@@ -29,6 +29,7 @@ Z = "exercise1.z"  # (1, −√2, √2 − 1)
     ("exercise1.cos_angle", "(1−√2)/3", "conjugate", None),
     ("exercise1.cos_angle", "(1+√2)·3⁻¹", "correct_unsimplified", None),
     ("exercise1.norm_z", "√(6 − 2√2)", "correct", "'2 √' read as '2*√'"),
+    ("exercise2.D_squared", "c1² + c2² + c3² − (d1c1 + d2c2 + d3c3)²", "correct", None),
     ("exercise1.norm_z", "(6 − 2×√2)^(1/2)", "correct", None),
     ("exercise2.D_squared", "c1² + c2² + c3² − (d1c1 + d2c2 + d3c3)²", "correct", "'d1 c1' read as 'd1*c1'"),
     ("exercise1.inner_xy", "1 + √2x", "invalid", None),  # no x in exercise 1: an unknown name, named
@@ -57,6 +58,11 @@ def test_each_form_is_accepted_with_its_code_and_named(quantity, answer, code, n
     ("[1, 2; 3]", True, "rows of the matrix at position 0 have different lengths"),
     ("√xy", False, "put the root's argument in parentheses, as √(xy)"),
     ("sqrt cos(x)", False, "needs parentheses, as in sqrt(x)"),
+    ("sin 2x", False, "'sin 2x' at position 0 has two readings: write sin(2*x) or sin(2)*x"),
+    ("sin x^2", False, "write sin(x^2) or sin(x)^2"),
+    ("sin x/2", False, "write sin(x/2) or sin(x)/2"),
+    ("cos x y", False, "write cos(x*y) or cos(x)*y"),
+    ("sin cos x", False, "sin needs parentheses, as in sin(x)"),
     ("cos² x", False, "write a power of cos as cos(x)^n"),
     ("⟨1, 2)", True, "unbalanced ')'"),
 ])
@@ -75,7 +81,8 @@ def test_a_two_way_form_is_invalid_in_check_with_its_message():
     ("x²", "x^2"), ("x³", "x^3"), ("x⁻¹", "x^(-1)"), ("x¹²", "x^12"), ("x − y", "x - y"), ("x × y", "x*y"),
     ("x ÷ y", "x/y"), ("x·y", "x*y"), ("√x", "sqrt(x)"), ("∛x", "cbrt(x)"), ("cos²(x)", "cos(x)^2"),
     ("cos⁻¹(x)", "acos(x)"), ("sin⁻¹(x)", "asin(x)"), ("√2x", "sqrt(2)*x"), ("x\u00a0+\u2009y", "x + y"),
-    ("[x; y]", "[x, y]"), ("[x, y; y, x]", "[[x, y], [y, x]]"),
+    ("[x; y]", "[x, y]"), ("[x, y; y, x]", "[[x, y], [y, x]]"), ("sin x + cos y", "sin(x) + cos(y)"),
+    ("2 sin x", "2*sin(x)"), ("exp 2", "exp(2)"),
 ])
 def test_unicode_and_student_spellings_give_the_plain_tree(a, b):
     vocabulary = Vocabulary(frozenset({"x", "y"}), vectors=True)

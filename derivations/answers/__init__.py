@@ -17,6 +17,7 @@ Feedback codes: correct, correct_unsimplified, approximate, not_normalized, wron
 wrong_dimension, incorrect, undecided (equal at sample points but not proved: not accepted), invalid.
 """
 
+import re
 from dataclasses import replace
 
 import sympy as sp
@@ -50,8 +51,10 @@ def read(quantity, answer, *, limits=DEFAULT):
     LimitError with the parser's message. Pure parsing, no SymPy work: fast enough for a preview at each keystroke."""
     if not isinstance(answer, str):
         raise ParseError(f"answer: expected text, got {type(answer).__name__}")
-    parsed = _parse(answer, _vocabulary(context(quantity)), limits)
-    return interpret(parsed.tree), parsed.notes
+    question = context(quantity)
+    text, named = _unnamed(answer, question)
+    parsed = _parse(text, _vocabulary(question), limits)
+    return interpret(parsed.tree), named + parsed.notes
 
 
 def _vocabulary(question):
@@ -75,13 +78,14 @@ def _run(answer, question, vocabulary, limits):
     if not isinstance(answer, str):
         return Verdict.of("invalid", f"the answer must be text, got {type(answer).__name__}", method="type")
     shown = answer if len(answer) <= 200 else answer[:200] + "…"
+    text, named = _unnamed(answer, question)
     try:
-        parsed = _parse(answer, vocabulary, limits)
+        parsed = _parse(text, vocabulary, limits)
     except LimitError as error:
         return Verdict.of("invalid", f"{error} (limit: {error.limit})", method=f"limit: {error.limit}", answer=shown)
     except ParseError as error:
         return Verdict.of("invalid", str(error), method="syntax", answer=shown)
-    interpreted = interpret(parsed.tree)
+    parsed, interpreted = replace(parsed, notes=named + parsed.notes), interpret(parsed.tree)
     extra = {name: sp.Symbol(name, real=True) for name in parsed.names - set(question.names)}
     if extra:  # a teacher's question admits single-letter names the teacher's answer does not use
         question = replace(question, symbols={**question.symbols, **extra})
@@ -93,6 +97,15 @@ def _run(answer, question, vocabulary, limits):
     method = outcome["method"] + ("" if finished else "; the time limit stopped further checks")
     return Verdict.of(outcome["code"], outcome["detail"], exact=outcome["exact"], method=method, answer=shown,
                       latex=outcome["latex"], notes=parsed.notes, interpreted=interpreted)
+
+
+def _unnamed(text, question):
+    """``z = (1, …)`` answering z: the value after '=', noted; the name is blanked, so positions stay the same."""
+    name = question.name.partition(".")[2]
+    found = re.match(rf"\s*{re.escape(name)}\s*=(?!=)", text) if name and not question.equation else None
+    if found is None:
+        return text, ()
+    return " " * found.end() + text[found.end():], (f"read '{name} = …' as the value of {name}",)
 
 
 def _parse(text, vocabulary, limits):

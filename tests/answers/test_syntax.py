@@ -32,6 +32,9 @@ Z = "exercise1.z"  # (1, −√2, √2 − 1)
     ("exercise2.D_squared", "c1² + c2² + c3² − (d1c1 + d2c2 + d3c3)²", "correct", None),
     ("exercise1.norm_z", "(6 − 2×√2)^(1/2)", "correct", None),
     ("exercise2.D_squared", "c1² + c2² + c3² − (d1c1 + d2c2 + d3c3)²", "correct", "'d1 c1' read as 'd1*c1'"),
+    (Z, "z = (1, −√2, √2−1)", "correct", "read 'z = …' as the value of z"),
+    ("exercise2.t_near", "t_near = a − b", "correct", "read 't_near = …' as the value of t_near"),
+    ("exercise1.angle", "angle=cos⁻¹((1+√2)/3)", "correct", "read 'angle = …' as the value of angle"),
     ("exercise1.inner_xy", "1 + √2x", "invalid", None),  # no x in exercise 1: an unknown name, named
 ])
 def test_each_form_is_accepted_with_its_code_and_named(quantity, answer, code, note):
@@ -69,6 +72,12 @@ def test_each_form_is_accepted_with_its_code_and_named(quantity, answer, code, n
 def test_two_way_forms_are_rejected_with_the_ways_to_write_them(answer, vectors, message):
     with pytest.raises(ParseError, match=re.escape(message)):
         parse(answer, Vocabulary(frozenset({"x", "y"}), vectors=vectors))
+
+
+def test_only_the_quantitys_own_name_may_stand_before_the_value():
+    assert "unknown name 'u' at position 0" in check(Z, "u = [1, 2, 3]").feedback
+    assert "unknown name 'q' at position 4" in check(Z, "z = q").feedback  # positions still in the typed text
+    assert check("exercise2.quadratic", "t^2 - 2(d1c1 + d2c2 + d3c3)t + c1^2 + c2^2 + c3^2 - r^2 = 0").correct
 
 
 def test_a_two_way_form_is_invalid_in_check_with_its_message():

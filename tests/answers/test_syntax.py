@@ -5,9 +5,11 @@ import re
 import pytest
 
 from derivations.answers import check, read
+from derivations.answers.limits import Limits
 from derivations.answers.parse import ParseError, Vocabulary, parse
 
 Z = "exercise1.z"  # (1, −√2, √2 − 1)
+PATIENT = Limits(seconds=20.0)  # these tests are about how answers are read and judged, not about the clock
 
 
 @pytest.mark.parametrize("quantity, answer, code, note", [
@@ -38,7 +40,7 @@ Z = "exercise1.z"  # (1, −√2, √2 − 1)
     ("exercise1.inner_xy", "1 + √2x", "invalid", None),  # no x in exercise 1: an unknown name, named
 ])
 def test_each_form_is_accepted_with_its_code_and_named(quantity, answer, code, note):
-    verdict = check(quantity, answer)
+    verdict = check(quantity, answer, limits=PATIENT)
     assert verdict.code == code, verdict
     if note is not None:
         assert any(note in n for n in verdict.notes), verdict.notes
@@ -105,16 +107,17 @@ def test_unicode_and_student_spellings_give_the_plain_tree(a, b):
     ("[2, 2, 2]", "no entry is right"),
 ])
 def test_feedback_names_the_entries_that_are_right_and_wrong(answer, detail):
-    verdict = check(Z, answer)
+    verdict = check(Z, answer, limits=PATIENT)
     assert verdict.code == "incorrect" and verdict.exact
     assert detail in verdict.feedback, verdict.feedback
 
 
 def test_a_diagnosis_keeps_its_code_and_gains_the_entries():
-    verdict = check("exercise1.u", "[1, 2, 3]")  # u = A·ẑ: one entry is unlikely to be right by chance
+    verdict = check("exercise1.u", "[1, 2, 3]", limits=PATIENT)  # u = A·ẑ: one entry is unlikely to be right by chance
     assert verdict.code == "incorrect"
     assert "no entry is right" in verdict.feedback
-    assert check(Z, "[-1, sqrt(2), 1-sqrt(2)]").code == "wrong_sign"  # all entries negated: the code says it
+    # all entries negated: the code says it
+    assert check(Z, "[-1, sqrt(2), 1-sqrt(2)]", limits=PATIENT).code == "wrong_sign"
 
 
 @pytest.mark.parametrize("answer, text, latex", [

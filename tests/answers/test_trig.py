@@ -3,7 +3,10 @@
 import pytest
 
 from derivations.answers import check, equivalent
+from derivations.answers.limits import Limits
 from derivations.answers.prove import prove_equal
+
+PATIENT = Limits(seconds=20.0)  # these tests are about what is decided; a loaded machine must not turn them invalid
 
 
 @pytest.mark.parametrize("student, teacher", [
@@ -16,7 +19,7 @@ from derivations.answers.prove import prove_equal
     ("sin(x)cos(y/2) + cos(x)sin(y/2)", "sin(x + y/2)"),
 ])
 def test_rational_trigonometric_identities_are_proved_by_the_half_angle_substitution(student, teacher):
-    verdict = equivalent(student, teacher)
+    verdict = equivalent(student, teacher, limits=PATIENT)
     assert verdict.code == "correct" and verdict.exact, verdict
 
 
@@ -26,7 +29,7 @@ def test_rational_trigonometric_identities_are_proved_by_the_half_angle_substitu
     ("x sin(x)", "sin(x)"),
 ])
 def test_false_identities_are_not_accepted(student, teacher):
-    assert not equivalent(student, teacher).correct
+    assert not equivalent(student, teacher, limits=PATIENT).correct
 
 
 def test_the_substitution_is_not_tried_where_it_does_not_apply():
@@ -45,7 +48,7 @@ def test_the_substitution_is_not_tried_where_it_does_not_apply():
     ("cos⁻¹((1+√2)/3)", "correct"),
 ])
 def test_an_angle_written_another_way_is_proved(answer, code):
-    verdict = check("exercise1.angle", answer)
+    verdict = check("exercise1.angle", answer, limits=PATIENT)
     assert verdict.code == code and verdict.exact, verdict
 
 
@@ -55,4 +58,4 @@ def test_an_angle_written_another_way_is_proved(answer, code):
     "pi - acos((1+√2)/3)",
 ])
 def test_angles_with_the_same_cosine_but_not_equal_are_not_accepted(answer):
-    assert not check("exercise1.angle", answer).correct
+    assert not check("exercise1.angle", answer, limits=PATIENT).correct

@@ -182,6 +182,7 @@ def _add_equiv(commands):
 
 def _serve(args):
     import secrets
+    import sqlite3
 
     try:
         import uvicorn
@@ -190,15 +191,19 @@ def _serve(args):
     except ImportError as error:
         print(f"derivations serve: needs the serve extra (pip install -e \".[serve]\"): {error}", file=sys.stderr)
         return 2
-    token = args.teacher_token or secrets.token_urlsafe(18)
+    given = args.teacher_token or os.environ.get("DERIVATIONS_TEACHER_TOKEN")
+    token = given or secrets.token_urlsafe(18)
     try:
         app = create_app(args.db, token, workers=args.workers)
     except ValueError as error:
         print(f"derivations serve: {error}", file=sys.stderr)
         return 2
+    except sqlite3.Error as error:
+        print(f"derivations serve: --db: cannot open {args.db!r} as an SQLite database: {error}", file=sys.stderr)
+        return 2
     where = f"http://{'[' + args.host + ']' if ':' in args.host else args.host}:{args.port}"
     print(f"practice page: {where}/   attempts: {args.db}", flush=True)
-    if not args.teacher_token:
+    if not given:
         print(f"teacher token: {token}   (teacher's page: {where}/teacher)", flush=True)
     uvicorn.run(app, host=args.host, port=args.port, log_level="warning")
     return 0
@@ -212,7 +217,8 @@ def _add_serve(commands):
     serve.add_argument("--host", default="127.0.0.1", help="address to bind (127.0.0.1; 0.0.0.0 opens it to the LAN)")
     serve.add_argument("--port", type=_count(1), default=8000, help="port (8000)")
     serve.add_argument("--db", default="attempts.sqlite3", help="SQLite file of the attempts (attempts.sqlite3)")
-    serve.add_argument("--teacher-token", metavar="T", help="the teacher's token (default: a random one, printed)")
+    serve.add_argument("--teacher-token", metavar="T",
+                       help="the teacher's token (default: $DERIVATIONS_TEACHER_TOKEN, else a random one, printed)")
     serve.add_argument("--workers", type=_count(1), metavar="N",
                        help="checks run at once, each in a guarded worker process (default: twice the cores)")
     serve.set_defaults(run=_serve)

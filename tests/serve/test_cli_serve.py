@@ -25,11 +25,24 @@ def test_a_short_token_is_refused_before_anything_listens(tmp_path, capsys):
     assert "token: expected a teacher token of at least 8 characters" in capsys.readouterr().err
 
 
+def test_a_database_that_cannot_be_opened_is_named(tmp_path, capsys):
+    missing = tmp_path / "no such directory" / "a.sqlite3"
+    assert main(["serve", "--teacher-token", "long-enough-token", "--db", str(missing)]) == 2
+    assert "--db: cannot open" in capsys.readouterr().err
+
+
+def test_a_short_token_from_the_environment_is_refused_too(tmp_path, capsys, monkeypatch):
+    monkeypatch.setenv("DERIVATIONS_TEACHER_TOKEN", "short")
+    assert main(["serve", "--db", str(tmp_path / "a.sqlite3")]) == 2
+    assert "at least 8 characters" in capsys.readouterr().err
+
+
 def test_without_a_token_a_random_one_is_printed(tmp_path):
     port = free_port()
     command = [sys.executable, "-m", "derivations", "serve", "--port", str(port), "--db", str(tmp_path / "a.sqlite3")]
+    environment = {k: v for k, v in os.environ.items() if k != "DERIVATIONS_TEACHER_TOKEN"}
     process = subprocess.Popen(command, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
-                               env={**os.environ, "PYTHONPATH": str(ROOT)})
+                               env={**environment, "PYTHONPATH": str(ROOT)})
     try:
         output, deadline = b"", time.monotonic() + 60
         while b"teacher token:" not in output and time.monotonic() < deadline:  # bounded by the deadline

@@ -11,6 +11,7 @@ import sympy as sp
 from sympy.polys.polyerrors import BasePolynomialError
 
 from ..proof.deciders import X
+from .enclose import excludes_zero
 
 SEED = 20260101
 POINTS = 4
@@ -40,11 +41,14 @@ def at(value, point):
 
 
 def exactly_nonzero(constant):
-    """True when a constant is provably nonzero (rational, or an algebraic number whose minimal polynomial is not X)."""
+    """True when a constant is provably nonzero: rational and not 0, an interval enclosure that excludes 0, or an
+    algebraic number whose minimal polynomial is not X."""
     if constant.is_Rational:
         return constant != 0
     if constant.has(sp.Float) or not constant.is_number:
         return False
+    if excludes_zero(constant):
+        return True
     try:
         return sp.minimal_polynomial(constant, X) != X
     except (BasePolynomialError, NotImplementedError, ValueError):

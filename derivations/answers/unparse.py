@@ -1,4 +1,4 @@
-"""Text for a parse tree: the plain language (``unparse``) and the way a student reads it (``spoken``)."""
+"""The plain-language text of a parse tree, with the parentheses it needs (hints and messages quote it)."""
 
 PRECEDENCE = {"eq": 0, "add": 1, "sub": 1, "mul": 2, "div": 2, "neg": 3, "pow": 4}
 SPELLING = {"eq": " = ", "add": " + ", "sub": " - ", "mul": "*", "div": "/", "pow": "^"}

@@ -11,6 +11,7 @@ is answered without a worker; verdicts cut short by the time limit are not remem
 
 import asyncio
 import contextlib
+import functools
 import hmac
 import inspect
 import json
@@ -51,8 +52,12 @@ def create_app(db, token, *, workers=None, queue=64, remembered=4096):
     gate, verdicts = _Gate(workers, queue), _Remembered(remembered)
     quantities = names()
 
+    @functools.cache
+    def practice_page():
+        return page.html_page(_catalog(quantities))
+
     async def index(request):
-        return HTMLResponse(page.html_page(_catalog(quantities)))
+        return HTMLResponse(practice_page())
 
     async def preview(request):
         body = await _body(request)
@@ -107,15 +112,15 @@ def create_app(db, token, *, workers=None, queue=64, remembered=4096):
     routes = [Route("/", index), Route("/api/preview", preview, methods=["POST"]),
               Route("/api/check", check_answer, methods=["POST"]), Route("/api/attempts", list_attempts),
               Route("/teacher", teacher_page)]
+
     @contextlib.asynccontextmanager
     async def lifespan(app):
         await run_in_threadpool(_warm, quantities)
+        await run_in_threadpool(practice_page)
         yield
         attempts.close()
 
-    app = Starlette(routes=routes, exception_handlers={Rejected: rejected, Exception: failed}, lifespan=lifespan)
-    app.state.attempts = attempts
-    return app
+    return Starlette(routes=routes, exception_handlers={Rejected: rejected, Exception: failed}, lifespan=lifespan)
 
 
 class _Gate:

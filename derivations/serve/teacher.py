@@ -12,6 +12,7 @@ table { border-collapse: collapse; width: 100%; background: #fff; font-size: .9r
 th, td { border-bottom: 1px solid #e3e6eb; padding: .35rem .5rem; text-align: left; vertical-align: top; }
 td.answer { font-family: ui-monospace, monospace; word-break: break-all; } .legend span { margin-right: 1rem; }
 .legend i { display: inline-block; width: .8rem; height: .8rem; border-radius: 2px; margin-right: .3rem; }
+.scroll { overflow-x: auto; }
 svg { background: #fff; border: 1px solid #e3e6eb; border-radius: 8px; max-width: 100%; height: auto; }"""
 SIGN_IN = """<!doctype html><html lang="en"><head><meta charset="utf-8">
 <meta name="viewport" content="width=device-width, initial-scale=1"><title>Teacher: sign in</title>
@@ -50,8 +51,9 @@ def page(rows, counts, total):
 {_plot(counts)}
 <p class="legend">{legend}</p>
 <h2>Latest {len(rows)}</h2>
-<table><thead><tr><th>#</th><th>when (UTC)</th><th>student</th><th>variant</th><th>quantity</th><th>answer</th>
-<th>code</th><th>score</th><th>feedback</th></tr></thead><tbody>{lines}</tbody></table>
+<div class="scroll"><table><thead>
+<tr><th>#</th><th>when (UTC)</th><th>student</th><th>variant</th><th>quantity</th><th>answer</th>
+<th>code</th><th>score</th><th>feedback</th></tr></thead><tbody>{lines}</tbody></table></div>
 </main></body></html>"""
 
 

@@ -18,7 +18,7 @@ def question(quantity, identifier):
     symbols = {}
     if str(quantity).startswith("exercise2."):
         symbols = {str(s): s for s in (exercise2.t, exercise2.x, exercise2.y, exercise2.z)}
-    return Context(f"{quantity} in variant {found.id}", expected, symbols, equation=quantity in EQUATIONS)
+    return Context(str(quantity), expected, symbols, equation=quantity in EQUATIONS)
 
 
 def case_verdict(answer, identifier):

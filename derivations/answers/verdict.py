@@ -43,6 +43,7 @@ class Verdict:
     answer: str = ""
     latex: str = ""
     notes: tuple = field(default_factory=tuple)
+    interpreted: object = field(default=None, repr=False)  # ``interpret.Interpreted``: text, LaTeX, MathML of the tree
     score: float = field(default=None, repr=False)  # filled in from the code by __post_init__
 
     def __post_init__(self):
@@ -54,13 +55,14 @@ class Verdict:
         object.__setattr__(self, "score", float(score))
 
     @classmethod
-    def of(cls, code, detail="", *, exact=True, method="", answer="", latex="", notes=(), score=None):
+    def of(cls, code, detail="", *, exact=True, method="", answer="", latex="", notes=(), interpreted=None,
+           score=None):
         """A Verdict for a feedback code, its sentence filled in with ``detail``."""
         verdict, sentence = CODES[code]
         feedback = sentence.format(detail=detail)
         if notes:
             feedback += " Note: " + "; ".join(notes) + "."
-        return cls(verdict, code, feedback, exact, method, answer, latex, tuple(notes), score)
+        return cls(verdict, code, feedback, exact, method, answer, latex, tuple(notes), interpreted, score)
 
     @property
     def correct(self):

@@ -8,7 +8,8 @@ from hypothesis import strategies as st
 
 from derivations.answers.latex import parse_latex, to_plain
 from derivations.answers.limits import LimitError
-from derivations.answers.parse import ParseError, Vocabulary, parse, unparse
+from derivations.answers.parse import ParseError, Vocabulary, parse
+from derivations.answers.unparse import unparse
 
 EX2 = Vocabulary(frozenset({"t", "r", "d1", "d2", "d3", "c1", "c2", "c3"}))
 X = Vocabulary(frozenset({"x", "y"}))
@@ -72,7 +73,7 @@ def test_decimals_and_scientific_notation_are_decimals():
     ("   ", "empty"),
     ("foo(1)", "unknown function 'foo'"),
     ("z", "unknown name 'z' at position 0; allowed names: x, y, pi, e"),
-    ("sqrt 2", "sqrt needs parentheses"),
+    ("sqrt cos(x)", "sqrt at position 0 needs parentheses"),
     ("root(2)", "root takes 2 argument(s), got 1"),
     ("log(1, 2, 3)", "log takes 1 or 2 argument(s), got 3"),
     ("(x", "unclosed '('"),

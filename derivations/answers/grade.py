@@ -13,7 +13,6 @@ from collections import Counter, defaultdict
 from dataclasses import replace
 
 from . import check
-from . import variant as variants
 from .carried import carried_forward, depends_on
 from .limits import DEFAULT
 from .verdict import SCORES, Verdict
@@ -93,16 +92,6 @@ def _judge(task):
                           method=f"internal error: {type(error).__name__}: {str(error)[:200]}")
 
 
-def _prepare(tasks):
-    """Build each variant's questions once, here, so that every worker forked after this inherits them."""
-    for quantity, _, variant, _ in tasks:
-        if variant and quantity != variants.CASE:
-            try:
-                variants.question(quantity, variant)
-            except ValueError:
-                pass  # judged invalid, with the reason, by the worker
-
-
 def _carry(task):
     """One row's carried-forward Verdict or None (runs in a worker)."""
     quantity, answer, earlier, variant, limits = task
@@ -150,7 +139,8 @@ def _map(function, tasks, workers, progress):
 def grade(header, rows, *, workers=None, scores=None, limits=DEFAULT, progress=None):
     """A Verdict per row, in order: invalid rows with the reason, then error carried forward within each student.
 
-    Each distinct (quantity, answer, variant) is judged once, on ``workers`` processes (default: every core).
+    Each distinct (quantity, answer, variant) is judged once, on ``workers`` processes (default: every core),
+    a variant's rows in the same chunk so that each worker builds only the variants it judges.
     """
     scores = check_scores(scores or {})
     workers = workers or os.cpu_count() or 1
@@ -159,7 +149,7 @@ def grade(header, rows, *, workers=None, scores=None, limits=DEFAULT, progress=N
     verdicts = [None if reason is None else Verdict.of("invalid", reason, method="row") for _, reason in fields]
     todo = [i for i, v in enumerate(verdicts) if v is None]
     distinct = list(dict.fromkeys((fields[i][0][2], fields[i][0][3], fields[i][0][1], limits) for i in todo))
-    _prepare(distinct)
+    distinct.sort(key=lambda task: task[2])  # one variant's rows together: a worker builds the variants it judges
     judged = dict(zip(distinct, _map(_judge, distinct, workers, progress)))
     for i in todo:
         verdicts[i] = judged[(fields[i][0][2], fields[i][0][3], fields[i][0][1], limits)]

@@ -7,6 +7,7 @@ grading on N workers is compared with one worker in the same run.
 
 import argparse
 import json
+import multiprocessing
 import os
 import random
 import resource
@@ -53,6 +54,27 @@ def _cpu_seconds():
     return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
 
 
+def _burn(n):
+    """Pure-Python arithmetic: a task every core runs alike."""
+    total = 0
+    for i in range(n):
+        total += i * i
+    return total
+
+
+def machine_speedup(workers, tasks=8, size=2_000_000):
+    """The speed-up ``workers`` processes get on independent CPU-bound tasks now: the most grading can get."""
+    start = time.perf_counter()
+    for _ in range(tasks):
+        _burn(size)
+    alone = time.perf_counter() - start
+    with multiprocessing.get_context("fork").Pool(workers) as pool:
+        start = time.perf_counter()
+        pool.map(_burn, [size] * tasks)
+        together = time.perf_counter() - start
+    return alone / together
+
+
 def measure(count=40, workers=None, repeats=3, seed=0):
     """Median seconds to generate and decide ``count`` variants; rows per second graded on 1 and on N workers."""
     workers = workers or os.cpu_count() or 1
@@ -75,7 +97,8 @@ def measure(count=40, workers=None, repeats=3, seed=0):
     return {"machine": describe(), "count": count, "rows": len(rows), "workers": workers, "repeats": repeats,
             "generate_seconds": statistics.median(generate), "generate_all": generate,
             "rows_per_second": {str(n): len(rows) / t for n, t in medians.items()},
-            "speedup": medians[1] / medians[workers], "cpu_seconds_per_row": statistics.median(cpu) / len(rows),
+            "speedup": medians[1] / medians[workers], "machine_speedup": machine_speedup(workers),
+            "cpu_seconds_per_row": statistics.median(cpu) / len(rows),
             "load_average": os.getloadavg()}
 
 
@@ -86,7 +109,7 @@ def text(result):
              f"(median of {result['repeats']}; each {', '.join(f'{t:.1f}' for t in result['generate_all'])} s)",
              f"grading {result['rows']} rows: " + ", ".join(f"{per_second[n]:.0f} rows/s on {n} worker(s)"
                                                            for n in per_second)
-             + f"; speed-up {result['speedup']:.2f}×",
+             + f"; speed-up {result['speedup']:.2f}× (a pure CPU task gets {result['machine_speedup']:.2f}× here now)",
              f"CPU per row {1000 * result['cpu_seconds_per_row']:.0f} ms: {result['workers']} idle cores would grade "
              f"about {result['workers'] / result['cpu_seconds_per_row']:.0f} rows/s; load average "
              + ", ".join(f"{x:.1f}" for x in result["load_average"]),

@@ -28,7 +28,7 @@ def questions(variant):
 
 def handout(variant):
     """The worked derivation with the variant's numbers, as Markdown."""
-    return (f"# Assignment 1, variant {variant.id}: worked solution\n\n{_numbers(variant)}\n\n"
+    return (f"**Variant {variant.id}**: worked solution with these numbers\n\n{_numbers(variant)}\n\n"
             + handouts.markdown(_derivations(variant)))
 
 

@@ -13,7 +13,6 @@ compensated float64, then precise; float64: precise, with exact f and c as one e
 is closest_code.py's.
 """
 
-import ast
 import hashlib
 import importlib.util
 import os
@@ -268,12 +267,12 @@ def _numba_kernel(method, need, unit, dtype):
               "rare = numba.njit(cache=True, error_model='numpy')  # called, not inlined: compiled once", ""]
     if method == "robust":
         mode = "plain" if T == "float32" else "fast"
-        parts = ["@jit\n" + rc.source("fast", mode, need, unit, fused=True),
-                 *(["@jit\n" + rc.source("precise_lane", "precise", need, unit, fused=True)]  # inlined: vectorised
+        parts = ["@jit\n" + rc.source("fast", mode, need, unit),
+                 *(["@jit\n" + rc.source("precise_lane", "precise", need, unit)]  # inlined: vectorised
                    if T == "float64" else []),
-                 "@rare\n" + rc.source("precise", "precise", need, unit, fused=True)]  # called lane by lane
+                 "@rare\n" + rc.source("precise", "precise", need, unit)]  # called lane by lane
         if T == "float32":  # the middle pass: compensated float64, judged against float32's tolerance
-            parts.append("@jit\n" + rc.source("second", "fast", need, unit, fused=True, tolerance=rc.TOLERANCE["plain"]))
+            parts.append("@jit\n" + rc.source("second", "fast", need, unit, tolerance=rc.TOLERANCE["plain"]))
         if need == ("t_near", "t_far"):
             parts += ["@rare\n" + rc.sphere_source("sphere"), "@rare\n" + rc.hoisted_source("hoisted", mode, unit),
                       "@jit\n" + rc.hoisted_source("hoisted_near", mode, unit, ("t_near",))]
@@ -307,7 +306,7 @@ def _numpy_kernel(method, need, unit, dtype):
 
         return "lambdify(cse=True)", _Loop(run)
     namespace = {"np": np, "math": np, "abs": np.abs, "pick": np.where, **eft.NUMPY}
-    sources = [_vectorise(rc.source(name, mode, need, unit)) for name, mode in
+    sources = [rc.source(name, mode, need, unit, target="numpy") for name, mode in
                (("fast", "plain" if dtype == "float32" else "fast"), ("precise", "precise"))]
     for text in sources:
         exec(text, namespace)
@@ -334,50 +333,6 @@ def _numpy_kernel(method, need, unit, dtype):
         return tuple(results)
 
     return "\n\n".join(sources), _Loop(run, first_pass)
-
-
-def _negated(node):
-    """y for a product −1.0·y (the −1 leftmost, as printed), else None."""
-    if not (isinstance(node, ast.BinOp) and isinstance(node.op, ast.Mult)):
-        return None
-    if ast.unparse(node.left) == "-1.0":
-        return node.right
-    inner = _negated(node.left)
-    return None if inner is None else ast.BinOp(inner, ast.Mult(), node.right)
-
-
-def _vectorise(source):
-    """Scalar Python to NumPy: conditional expressions become np.where, and/or/not elementwise."""
-    class Rewrite(ast.NodeTransformer):
-        def visit_BinOp(self, node):
-            self.generic_visit(node)  # x + (−1·y) is x − y, and (−1·y) + x is x − y, exactly: one array op fewer
-            if isinstance(node.op, ast.Add):
-                for kept, other in ((node.left, node.right), (node.right, node.left)):
-                    negated = _negated(other)
-                    if negated is not None:
-                        return ast.BinOp(kept, ast.Sub(), negated)
-            return node
-
-        def visit_IfExp(self, node):
-            self.generic_visit(node)
-            return ast.Call(ast.Name("pick", ast.Load()), [node.test, node.body, node.orelse], [])
-
-        def visit_BoolOp(self, node):
-            self.generic_visit(node)
-            function = "logical_and" if isinstance(node.op, ast.And) else "logical_or"
-            code = node.values[0]
-            for value in node.values[1:]:
-                code = ast.Call(ast.Attribute(ast.Name("np", ast.Load()), function, ast.Load()), [code, value], [])
-            return code
-
-        def visit_UnaryOp(self, node):
-            self.generic_visit(node)
-            if isinstance(node.op, ast.Not):
-                return ast.Call(ast.Attribute(ast.Name("np", ast.Load()), "logical_not", ast.Load()), [node.operand], [])
-            return node
-
-    tree = Rewrite().visit(ast.parse(source))
-    return ast.unparse(ast.fix_missing_locations(tree))
 
 
 @cache

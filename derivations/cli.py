@@ -64,13 +64,15 @@ def _stress(args):
                           "closest_rays": args.closest_rays, "seed": args.seed, "rows": rows + closest}, indent=2))
         return 1 if broken else 0
     print(format_table(rows + closest), end="\n\n")
-    print("max ULP over both roots (h: hit/miss disagreements, s: sign errors, n: NaN/inf where a root exists)")
+    print("max ULP over both roots (h: hit/miss disagreements, s: sign errors, n: NaN/inf where a root exists, "
+          "o: roots past the normal range not ±inf or not within one subnormal spacing)")
     print(format_matrix(rows + closest), end="\n\n")
     if broken:
         where = ", ".join(f"{row['method']} {row['regime']} {row['dtype']}" for row in broken)
-        print(f"robust breaks its bound (≤ {ROBUST_BOUND_ULPS:g} ULP, no hit/miss, sign or NaN/inf errors) in: {where}")
+        print(f"robust breaks its bound (≤ {ROBUST_BOUND_ULPS:g} ULP, no hit/miss, sign, NaN/inf or range errors) "
+              f"in: {where}")
         return 1
-    print(f"robust is within its bound (≤ {ROBUST_BOUND_ULPS:g} ULP, no hit/miss, sign or NaN/inf errors) "
+    print(f"robust is within its bound (≤ {ROBUST_BOUND_ULPS:g} ULP, no hit/miss, sign, NaN/inf or range errors) "
           "in every regime and dtype")
     return 0
 

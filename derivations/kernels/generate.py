@@ -193,12 +193,11 @@ def _loop_source(need, robust, float32):
         "            i = index[j]",
     ]
     scatter = [f"out{k}[i] = g{k}[j]" for k in range(len(need))]
-    if float32:  # the lanes the compensated pass still flags: precise, lane by lane
-        redo += ["            if verdict[j]:", *("                " + line for line in scatter), "            else:",
-                 f"                res = precise({_loads()})",
-                 *[f"                out{k}[i] = res[{k}]" for k in range(len(need))]]
-    else:  # precise's verdict is always True
-        redo += ["            " + line for line in scatter]
+    # the lanes the vectorised tier still flags (float32: the compensated pass's; float64: rays out of range):
+    # precise, lane by lane, which hands a ray out of range to extreme
+    redo += ["            if verdict[j]:", *("                " + line for line in scatter), "            else:",
+             f"                res = precise({_loads()})",
+             *[f"                out{k}[i] = res[{k}]" for k in range(len(need))]]
     buffers = [f"    index = np.empty({LANES}, np.int64)",
                f"    go, gd, gc, gr = np.empty(3 * {LANES}, T), np.empty(3 * {LANES}, T), np.empty(3 * {LANES}, T), "
                f"np.empty({LANES}, T)",
@@ -261,6 +260,7 @@ def _numba_kernel(method, need, unit, dtype):
     T = np.dtype(dtype).name
     header = ["import math", "import numba", "import numpy as np",
               "from derivations.kernels.eft_numba import two_sum, fast_two_sum, two_prod",
+              "from derivations.kernels.rescale import rescale, unscale",
               "from derivations.kernels.simd import prefer_512",
               f"T = np.{T}", "W = np.float64" if method == "robust" else f"W = np.{T}",
               "jit = numba.njit(inline='always', cache=True, error_model='numpy')",
@@ -270,7 +270,8 @@ def _numba_kernel(method, need, unit, dtype):
         parts = ["@jit\n" + rc.source("fast", mode, need, unit),
                  *(["@jit\n" + rc.source("precise_lane", "precise", need, unit)]  # inlined: vectorised
                    if T == "float64" else []),
-                 "@rare\n" + rc.source("precise", "precise", need, unit)]  # called lane by lane
+                 "@rare\n" + rc.source("precise", "precise", need, unit, extreme="extreme"),  # lane by lane
+                 "@rare\n" + rc.extreme_source("extreme", need, unit)]
         if T == "float32":  # the middle pass: compensated float64, judged against float32's tolerance
             parts.append("@jit\n" + rc.source("second", "fast", need, unit, tolerance=rc.TOLERANCE["plain"]))
         if need == ("t_near", "t_far"):
@@ -305,12 +306,16 @@ def _numpy_kernel(method, need, unit, dtype):
             return tuple(np.asarray(x, np.bool_ if n == "hit" else dtype) for x, n in zip(function(*o.T, *d.T, *c.T, r), need))
 
         return "lambdify(cse=True)", _Loop(run)
-    namespace = {"np": np, "math": np, "abs": np.abs, "pick": np.where, **eft.NUMPY}
+    from .rescale import rescale_arrays, unscale_arrays
+
+    namespace = {"np": np, "math": np, "abs": np.abs, "pick": np.where, "rescale": rescale_arrays,
+                 "unscale": unscale_arrays, **eft.NUMPY}
     sources = [rc.source(name, mode, need, unit, target="numpy") for name, mode in
                (("fast", "plain" if dtype == "float32" else "fast"), ("precise", "precise"))]
+    sources.append(rc.extreme_source("extreme", need, unit, target="numpy"))
     for text in sources:
         exec(text, namespace)
-    fast, precise = namespace["fast"], namespace["precise"]
+    fast, precise, extreme = namespace["fast"], namespace["precise"], namespace["extreme"]
     kinds = [np.bool_ if n == "hit" else dtype for n in need]
 
     def first_pass(o, d, c, r):
@@ -324,12 +329,20 @@ def _numpy_kernel(method, need, unit, dtype):
                 out[block] = value
         return tuple(results)
 
+    def redo(program, results, lanes, o, d, c, r):
+        """program on the given lanes, its outputs stored there; returns the lanes its verdict rejects."""
+        *values, verdict = program(*(np.asarray(x[lanes], np.float64) for x in (*o.T, *d.T, *c.T, r)))
+        for out, value in zip(results, values):
+            out[lanes] = value
+        return lanes[~np.broadcast_to(verdict, lanes.shape)]
+
     def run(o, d, c, r):
         *results, verdict = first_pass(o, d, c, r)
-        redo = np.flatnonzero(~verdict)
-        if redo.size:
-            for out, value in zip(results, precise(*(np.asarray(x[redo], np.float64) for x in (*o.T, *d.T, *c.T, r)))):
-                out[redo] = value
+        lanes = np.flatnonzero(~verdict)
+        if lanes.size:  # precise, then extreme for the rays out of its range
+            lanes = redo(precise, results, lanes, o, d, c, r)
+        if lanes.size:
+            redo(extreme, results, lanes, o, d, c, r)
         return tuple(results)
 
     return "\n\n".join(sources), _Loop(run, first_pass)

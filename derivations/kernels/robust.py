@@ -25,6 +25,9 @@ from .robust_printer import PRINTERS, Pair, Single
 
 U = 2.0**-53  # unit roundoff of float64, the working type
 TOLERANCE = {"plain": 2.0**-25, "fast": 2.0**-56}  # relative error allowed before the final rounding
+# a = ‖d‖² and S_c = ‖f‖² + r² within [LOW, HIGH]: no product of a float64 program overflows, and what underflows
+# is far below its error bound. Outside, the precise pass hands the lane to ``extreme`` (rescale.py).
+LOW, HIGH = 2.0**-450, 2.0**450
 
 
 # Per mode: relative errors of b' and c in their magnitudes S_h, S_c; of c when it was hoisted (computed precisely,
@@ -63,11 +66,25 @@ def _bound(printer, need, hoisted):
     else:
         certain = f"abs({disc}) >= {4 / tol * errors['discriminant']!r} * {M}"
         verdict = printer.all_of(certain, printer.any_of(f"{disc} < 0.0", printer.all_of(h_ok, c_ok)))
+    if printer.mode == "fast":  # float64 inputs: the bound holds only where nothing over- or underflows
+        verdict = printer.all_of(_in_range(printer, a, "S_c" if hoisted else S_c), verdict)
     printer.emit("verdict", verdict)
 
 
-def _program(printer, need, unit, given=()):
-    """Assignments of robust (a = 1 when unit; names in ``given`` already bound), up to what ``need`` uses."""
+def _in_range(printer, a, S_c):
+    """The test that a and S_c lie in [LOW, HIGH] (False for NaN); a = 1.0 when d is declared unit."""
+    tests = [f"{S_c} >= {LOW!r}", f"{S_c} <= {HIGH!r}"]
+    tests += [f"{a} >= {LOW!r}", f"{a} <= {HIGH!r}"] if a != "1.0" else []
+    text = tests[0]
+    for test in tests[1:]:
+        text = printer.all_of(text, test)
+    return text
+
+
+def _program(printer, need, unit, given=(), finish=None):
+    """Assignments of robust (a = 1 when unit; names in ``given`` already bound), up to what ``need`` uses; a
+    root's value becomes output text by ``finish`` (default: hi + lo rounded)."""
+    finish = finish or printer.rounded
     form = fm.formulation("robust")
     fixed = {fm.a: sp.S.One} if unit else {}
     last = fm.discriminant if need == ("hit",) else None
@@ -96,7 +113,7 @@ def _program(printer, need, unit, given=()):
         if n == "hit":
             outputs.append(f"{printer.high(fm.discriminant)} >= 0.0")
         else:
-            outputs.append(printer.rounded(printer.value(form.outputs[n].xreplace(definitions).xreplace(fixed), n)))
+            outputs.append(finish(printer.value(form.outputs[n].xreplace(definitions).xreplace(fixed), n)))
     return outputs
 
 
@@ -107,17 +124,42 @@ def printer(mode, target="numba", tolerance=None):
     return PRINTERS[target](mode, tolerance or TOLERANCE.get(mode))
 
 
-def source(name, mode, need, unit, target="numba", tolerance=None):
-    """def name(o1, …, r): robust's outputs for ``need`` in ``mode``, then the bound's verdict (precise: True),
-    printed for ``target``; ``tolerance``: the verdict's τ, if not the mode's own (TOLERANCE)."""
+def source(name, mode, need, unit, target="numba", tolerance=None, extreme=None):
+    """def name(o1, …, r): robust's outputs for ``need`` in ``mode``, then the verdict, printed for ``target``.
+
+    The verdict of ``plain`` and ``fast`` is the bound's (``tolerance``: its τ, if not the mode's own); of
+    ``precise``, that the ray is in range (a and S_c within [LOW, HIGH]). ``extreme`` (Numba, precise): the name
+    of extreme_source's function, which then answers for a ray out of range, so that the verdict is always True.
+    """
     printer_ = printer(mode, target, tolerance)
     printer_.values = {s: Single(str(s)) for s in fm.INPUTS}
     outputs = _program(printer_, need, unit)
     if mode != "precise":
         _bound(printer_, need, hoisted=False)
-    outputs.append("verdict" if mode != "precise" else "True")
-    header = f"def {name}({', '.join(map(str, fm.INPUTS))}):"
-    return "\n".join([header, *printer_.lines, f"    return ({', '.join(outputs)},)"])
+    else:
+        f_hi = [printer_.high(s) for s in fm.f]
+        S_c = printer_.single("S_c", " + ".join(f"{x} * {x}" for x in (*f_hi, fm.r))).name
+        printer_.emit("verdict", _in_range(printer_, printer_.high(fm.a) if not unit else "1.0", S_c))
+    lines = [f"def {name}({', '.join(map(str, fm.INPUTS))}):", *printer_.lines]
+    if extreme:
+        lines += ["    if not verdict:", f"        return {extreme}({', '.join(map(str, fm.INPUTS))})"]
+        outputs.append("True")
+    else:
+        outputs.append("verdict")
+    return "\n".join([*lines, f"    return ({', '.join(outputs)},)"])
+
+
+def extreme_source(name, need, unit, target="numba"):
+    """def name(o1, …, r): the precise program on the ray rescaled by powers of two (rescale.py), its roots
+    scaled back with one rounding; right for every finite input. Verdict True."""
+    printer_ = printer("precise", target)
+    printer_.values = {s: Single(str(s)) for s in (*fm.d, fm.r)}
+    printer_.values.update({s: Pair(f"{s}_hi", f"{s}_lo") for s in fm.f})
+    scaled = ", ".join([*(f"{s}_{part}" for s in fm.f for part in ("hi", "lo")), *map(str, fm.d), str(fm.r)])
+    printer_.emit(f"{scaled}, shift", f"rescale({', '.join(map(str, fm.INPUTS))})")
+    outputs = _program(printer_, need, unit, finish=lambda value: f"unscale({', '.join(value.pair)}, shift)")
+    lines = [f"def {name}({', '.join(map(str, fm.INPUTS))}):", *printer_.lines]
+    return "\n".join([*lines, f"    return ({', '.join([*outputs, 'True'])},)"])
 
 
 SPHERE_ARGS = ("f1_hi", "f1_lo", "f2_hi", "f2_lo", "f3_hi", "f3_lo", "C_hi", "C_lo", "S_c")

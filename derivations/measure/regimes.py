@@ -3,7 +3,9 @@
 ``generate(name, n, dtype, seed=0)`` returns ``Rays(origins, directions, centers, radii)`` of that dtype; the
 same name, n, dtype and seed always give the same rays. Geometry is drawn in float64 and then rounded to the
 dtype, so the stated parameters (heights, gaps, distances) are nominal: the exact ground truth
-(``exact.exact_roots``) is always taken of the rounded floats.
+(``exact.exact_roots``) is always taken of the rounded floats. REGIMES live at human scales; RANGE_REGIMES
+take ordinary scenes to the ends of the dtype's range (positions and directions scaled by powers of ten);
+STRESS_REGIMES is both.
 """
 
 import zlib
@@ -160,15 +162,68 @@ REGIMES = {regime.name: regime for regime in (
 )}
 
 
+# Decimal exponents of the scales per dtype: huge and tiny positions, subnormal directions (whose largest
+# component stays above the smallest subnormal, so that no direction rounds to zero).
+SCALES = {np.float32: {"huge": (10, 36), "tiny": (-36, -10), "subnormal": (-43, -39), "near_max": 38.2},
+          np.float64: {"huge": (100, 305), "tiny": (-305, -100), "subnormal": (-318, -309), "near_max": 308.2}}
+
+
+def _scaled(position, direction):
+    """A regime: the ordinary scene with positions (o, c, r) times P and directions times D, where position and
+    direction name how P and D are drawn: "huge", "tiny", "subnormal" (decimal exponents uniform in SCALES),
+    "unit" (1), "same" (D = P) or "inverse" (D = 1/P)."""
+    def draw(rng, n, dtype):
+        origins, directions, centers, radii = _scene(rng, n, 1.5, 20)
+        exponent = {"unit": np.zeros(n)}
+        for kind in ("huge", "tiny", "subnormal"):
+            exponent[kind] = rng.uniform(*SCALES[dtype][kind], n)
+        p = exponent[position]
+        exponent.update(same=p, inverse=-p)
+        P, D = 10.0 ** p, 10.0 ** exponent[direction]
+        return origins * P[:, None], directions * D[:, None], centers * P[:, None], radii * P
+    return draw
+
+
+def _near_max(rng, n, dtype):
+    """Spheres at up to ~max in every coordinate with the origin across zero from them, seen from 1.5–4 radii:
+    o − c passes max in many rays, and roots do."""
+    centers = rng.choice((-1, 1), (n, 3)) * rng.uniform(0.2, 1, (n, 3))
+    origins = -centers * rng.uniform(0.5, 1, (n, 1))
+    radii = np.minimum(np.linalg.norm(origins - centers, axis=1) / rng.uniform(1.5, 4, n), 1)
+    directions = _aim(rng, origins, centers, radii, rng.uniform(0, 1.3, n))
+    scale = 10.0 ** SCALES[dtype]["near_max"]
+    return origins * scale, directions, centers * scale, radii * scale
+
+
+RANGE_REGIMES = {regime.name: regime for regime in (
+    Regime("huge_unit", "ordinary scene at 1e100–1e305 (float32: 1e10–1e36), unit directions", _scaled("huge", "unit")),
+    Regime("huge_same", "scene and directions both at 1e100–1e305 (1e10–1e36): t of order 1", _scaled("huge", "same")),
+    Regime("huge_inverse", "scene at 1e100–1e305 (1e10–1e36), directions at its inverse: roots overflow",
+           _scaled("huge", "inverse")),
+    Regime("tiny_unit", "ordinary scene at 1e-305–1e-100 (float32: 1e-36–1e-10), unit directions",
+           _scaled("tiny", "unit")),
+    Regime("tiny_same", "scene and directions both at 1e-305–1e-100 (1e-36–1e-10): t of order 1",
+           _scaled("tiny", "same")),
+    Regime("tiny_inverse", "scene at 1e-305–1e-100 (1e-36–1e-10), directions at its inverse: roots underflow",
+           _scaled("tiny", "inverse")),
+    Regime("subnormal_direction", "ordinary scene, directions at 1e-318–1e-309 (float32: 1e-43–1e-39): roots "
+           "overflow", _scaled("unit", "subnormal")),
+    Regime("near_max", "spheres at up to ~max across zero from the origin (o − c overflows), unit directions",
+           _near_max),
+)}
+STRESS_REGIMES = {**REGIMES, **RANGE_REGIMES}
+
+
 def generate(name, n, dtype=np.float64, seed=0):
-    """n rays of the named regime in dtype (float32 or float64), reproducible from (name, n, dtype, seed)."""
-    if name not in REGIMES:
-        raise ValueError(f"name: expected one of {', '.join(REGIMES)}, got {name!r}")
+    """n rays of the named regime (any of STRESS_REGIMES) in dtype (float32 or float64), reproducible from
+    (name, n, dtype, seed)."""
+    if name not in STRESS_REGIMES:
+        raise ValueError(f"name: expected one of {', '.join(STRESS_REGIMES)}, got {name!r}")
     dtype = np.dtype(dtype)
     if dtype not in (np.float32, np.float64):
         raise TypeError(f"dtype: expected float32 or float64, got {dtype}")
     if int(n) != n or n < 1:
         raise ValueError(f"n: expected a positive integer, got {n!r}")
     rng = np.random.default_rng([seed, zlib.crc32(name.encode()), dtype.itemsize])
-    arrays = REGIMES[name].draw(rng, int(n), dtype.type)
+    arrays = STRESS_REGIMES[name].draw(rng, int(n), dtype.type)
     return Rays(*(np.ascontiguousarray(a, dtype=dtype) for a in arrays))

@@ -71,14 +71,14 @@ def measure_closest(*, method="robust", regimes=tuple(REGIMES), dtypes=DTYPES, r
             exact = exact_roots(o, d, c, r)
             rows.append({"regime": regime, "dtype": dtype, "method": f"{method} closest hit",
                          **compare_first_hit(exact, t)})
-            hit_only = compare_first_hit(exact, np.where(hit, 0.0, np.inf))  # only hit or not is compared
-            rows.append({"regime": regime, "dtype": dtype, "method": f"{method} hit only",
-                         **hit_only, "t_first": {"median": None, "p99": None, "max": None}})
+            hit_only = compare_first_hit(exact, np.where(hit, 0.0, np.inf), hit)  # only hit or not is compared
+            rows.append({"regime": regime, "dtype": dtype, "method": f"{method} hit only", **hit_only,
+                         "t_first": {"median": None, "p99": None, "max": None}, "range_errors": 0})
     return rows
 
 
 def failures(rows, methods=("robust", "robust closest hit", "robust hit only"), ulps=ROBUST_BOUND_ULPS):
-    """The rows of ``methods`` that break robust's bound (≤ ulps, no hit/miss, sign or NaN/inf errors)."""
+    """The rows of ``methods`` that break robust's bound (≤ ulps, no hit/miss, sign, NaN/inf or range errors)."""
     return [row for row in rows if row["method"] in methods and not within_bound(row, ulps)]
 
 
@@ -95,20 +95,22 @@ def format_table(rows):
     A closest-hit row has one root, the first ≥ 0: its figures stand in the near columns.
     """
     header = ("regime", "dtype", "method", "near med", "p99", "max", "far med", "p99", "max",
-              "hit/miss", "sign", "nan/inf")
+              "hit/miss", "sign", "nan/inf", "range")
     lines = [header]
     for row in rows:
         near, far = (row["t_near"], row["t_far"]) if "t_near" in row else (row["t_first"], {})
         lines.append((row["regime"], row["dtype"], row["method"],
                       *(_number(s.get(k)) for s in (near, far) for k in ("median", "p99", "max")),
-                      str(row["disagreements"]), str(row["sign_errors"]), str(row["nonfinite"])))
+                      str(row["disagreements"]), str(row["sign_errors"]), str(row["nonfinite"]),
+                      str(row.get("range_errors", 0))))
     return plain(lines, left=3)
 
 
 def cell(row):
-    """One row in short: max ULP over its roots ('-' if none compared), then h/s/n counts where non-zero."""
-    flags = "".join(f" {tag}{row[key]}" for tag, key in (("h", "disagreements"), ("s", "sign_errors"),
-                                                       ("n", "nonfinite")) if row[key])
+    """One row in short: max ULP over its roots ('-' if none compared), then h/s/n/o counts where non-zero."""
+    flags = "".join(f" {tag}{row.get(key, 0)}" for tag, key in (("h", "disagreements"), ("s", "sign_errors"),
+                                                              ("n", "nonfinite"), ("o", "range_errors"))
+                    if row.get(key, 0))
     compared = any(row[k]["max"] is not None for k in ("t_near", "t_far", "t_first") if k in row)
     return (_number(max_ulp(row)) if compared else "-") + flags
 

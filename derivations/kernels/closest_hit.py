@@ -7,8 +7,21 @@ decided most rays already, and a ray stops at its first hit). The code calls the
 (scalar for the plain methods; fast, hoisted, hoisted_near, sphere and precise for robust) and prefer_512.
 """
 
+from .robust import HIGH, LOW
+
 SWEEP = 256  # camera rays per block of the sweep: its per-ray state stays in L1
 SWEEP_FROM = 2  # spheres from which a shared origin's closest-t query sweeps (one sphere: ray by ray is faster)
+FLOOR = 2.0**-1000  # the margins' absolute part: what underflow can cost (nothing in range: it rounds away)
+
+
+def _scale(S):
+    """K = 2⁻³⁹·S, S = ‖f‖² + r²; inf where S is out of robust's range, so that no test rejects or confirms."""
+    return f"(W(2.0**-39) * {S} if W({LOW!r}) <= {S} <= W({HIGH!r}) else W(np.inf))"
+
+
+def _margin(a, K):
+    """The margin of Δ: a·K, plus what underflow can cost where a or K is tiny."""
+    return f"({a} + W({FLOOR!r})) * {K} + W({FLOOR!r})"
 
 
 def source(robust, unit):
@@ -17,9 +30,10 @@ def source(robust, unit):
 
     Shared: f = o − c exact and c = ‖f‖² − r² precise, once per sphere (robust's sphere program). A sphere costs
     no square root when it certainly misses, its near root certainly lies beyond the best t so far, or its far
-    root certainly lies before t_min: tests on Δ with a margin a·2⁻³⁹(‖f‖² + r²) ≥ its error. A hit-only query
-    stops at the first sphere whose root in [t_min, t_max] is confirmed; over [0, ∞) from a shared origin it is
-    first decided by signs in a branch-free pass (index is then some sphere hit), the exact loop taking the rest.
+    root certainly lies before t_min: tests on Δ with a margin a·2⁻³⁹(‖f‖² + r²) ≥ its error (see _margin). A
+    hit-only query stops at the first sphere whose root in [t_min, t_max] is confirmed; over [0, ∞) from a shared
+    origin it is first decided by signs in a branch-free pass (index is then some sphere hit), the exact loop
+    taking the rest.
     """
     full = ("W(o[k, 0]), W(o[k, 1]), W(o[k, 2]), dx, dy, dz, W(centers[j, 0]), W(centers[j, 1]), "
             "W(centers[j, 2]), W(radii[j])")
@@ -40,7 +54,7 @@ def source(robust, unit):
             quantities = ["fx, fy, fz = W(o[k, 0]) - W(centers[j, 0]), W(o[k, 1]) - W(centers[j, 1]), "
                           "W(o[k, 2]) - W(centers[j, 2])",
                           "ff, rr = fx * fx + fy * fy + fz * fz, W(radii[j]) * W(radii[j])",
-                          "C, K = ff - rr, W(2.0**-39) * (ff + rr)",
+                          f"C, K = ff - rr, {_scale('(ff + rr)')}",
                           "E, C_margin = W(2.0**-45) * math.sqrt(ff + rr), K"]
             roots = [f"res = {'fast' if robust else 'scalar'}({full})"]
         if robust:
@@ -64,7 +78,7 @@ def source(robust, unit):
             *["                " + q for q in quantities],
             "                h = dx * fx + dy * fy + dz * fz",
             "                disc = h * h - a * C",
-            "                margin = a * K" if robust else "                margin = W(0.0)",
+            f"                margin = {_margin('a', 'K')}" if robust else "                margin = W(0.0)",
             "                if disc < -margin:",
             "                    continue",
             "                g = -h - a * best",
@@ -100,7 +114,7 @@ def source(robust, unit):
                            "                rr = W(radii[j]) * W(radii[j])"]
             ray_wise = ["                    fx, fy, fz = OX[i] - cx, OY[i] - cy, OZ[i] - cz",
                         "                    ff = fx * fx + fy * fy + fz * fz",
-                        "                    C, K = ff - rr, W(2.0**-39) * (ff + rr)"]
+                        f"                    C, K = ff - rr, {_scale('(ff + rr)')}"]
             kept = ["k = start + i", *quantities]
         return [
             f"        DX, DY, DZ, A, NORM, BEST, OX, OY, OZ = [np.empty({SWEEP}, W) for _ in range(9)]",
@@ -123,7 +137,7 @@ def source(robust, unit):
             *ray_wise,
             "                    h = DX[i] * fx + DY[i] * fy + DZ[i] * fz",
             "                    disc = h * h - A[i] * C",
-            "                    margin = A[i] * K" if robust else "                    margin = W(0.0)",
+            f"                    margin = {_margin('A[i]', 'K')}" if robust else "                    margin = W(0.0)",
             "                    g, e = -h - A[i] * BEST[i], A[i] * lo + h",
             "                    keep = OPEN[i] & ~(disc < -margin) & ~((g > 0) & (g * g > disc + margin)) & "
             "~((e > 0) & (e * e > disc + margin))",
@@ -138,7 +152,7 @@ def source(robust, unit):
             "                    dx, dy, dz, a, norm_d, best = DX[i], DY[i], DZ[i], A[i], NORM[i], BEST[i]",
             "                    h = dx * fx + dy * fy + dz * fz",
             "                    disc = h * h - a * C",
-            "                    margin = a * K" if robust else "                    margin = W(0.0)",
+            f"                    margin = {_margin('a', 'K')}" if robust else "                    margin = W(0.0)",
             "                    if hit_only and ranged and disc > margin and (C < -C_margin or h < -norm_d * E):",
             "                        CHOSEN[i], OPEN[i] = j, False  # t_far > 0 certainly",
             "                        continue",
@@ -160,7 +174,7 @@ def source(robust, unit):
              "            F[j, 6], F[j, 8] = ff - rr, ff + rr"]
     prepare = ["        F = np.empty((m, 12), W)", "        for j in range(m):",
                *([f"            F[j, :9] = sphere({sphere})"] if robust else plain),
-               "            F[j, 9] = W(2.0**-39) * F[j, 8]",
+               f"            F[j, 9] = {_scale('F[j, 8]')}",
                "            F[j, 10] = F[j, 6] + F[j, 7]",
                "            F[j, 11] = W(2.0**-45) * math.sqrt(F[j, 8])"]
     signs = [  # hit-only over [0, ∞) from a shared origin: a branch-free pass over the spheres (SIMD across them)
@@ -176,7 +190,7 @@ def source(robust, unit):
         "                for j in range(m):",
         "                    h = dx * Fx[j] + dy * Fy[j] + dz * Fz[j]",
         "                    disc = h * h - a * FC[j]",
-        "                    margin = a * FK[j]",
+        f"                    margin = {_margin('a', 'FK[j]')}",
         "                    sure = (disc > margin) & ((FC[j] < FCm[j]) | (h < -norm_d * FE[j]))",
         "                    found = max(found, (j + 1) * sure)  # t_far > 0: origin inside, or heading to the centre",
         "                    maybe = maybe | ((disc >= -margin) & ((h <= 0) | (h * h <= disc + margin)))",

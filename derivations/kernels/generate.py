@@ -260,6 +260,7 @@ def _numba_kernel(method, need, unit, dtype):
     T = np.dtype(dtype).name
     header = ["import math", "import numba", "import numpy as np",
               "from derivations.kernels.eft_numba import two_sum, fast_two_sum, two_prod",
+              "from derivations.kernels.exact_discriminant import settled",
               "from derivations.kernels.rescale import rescale, unscale",
               "from derivations.kernels.simd import prefer_512",
               f"T = np.{T}", "W = np.float64" if method == "robust" else f"W = np.{T}",
@@ -306,10 +307,11 @@ def _numpy_kernel(method, need, unit, dtype):
             return tuple(np.asarray(x, np.bool_ if n == "hit" else dtype) for x, n in zip(function(*o.T, *d.T, *c.T, r), need))
 
         return "lambdify(cse=True)", _Loop(run)
+    from .exact_discriminant import settled_arrays
     from .rescale import rescale_arrays, unscale_arrays
 
     namespace = {"np": np, "math": np, "abs": np.abs, "pick": np.where, "rescale": rescale_arrays,
-                 "unscale": unscale_arrays, **eft.NUMPY}
+                 "unscale": unscale_arrays, "settled": settled_arrays, **eft.NUMPY}
     sources = [rc.source(name, mode, need, unit, target="numpy") for name, mode in
                (("fast", "plain" if dtype == "float32" else "fast"), ("precise", "precise"))]
     sources.append(rc.extreme_source("extreme", need, unit, target="numpy"))

@@ -3,7 +3,8 @@
 Scaling o − c and r by 2ᵏ and d by 2ʲ is exact in binary floating point and scales every root t by 2ᵏ⁻ʲ, so
 a ray whose products would overflow or underflow is solved at unit scale and its roots scaled back. ``rescale``
 returns f = o − c as exact pairs and r scaled so that the largest of |f_k|, r lies in [0.5, 1), d scaled so that
-its largest |d_k| does, and the shift: a root of the scaled ray times 2**shift is a root of the given one.
+its largest |d_k| does, the shift (a root of the scaled ray times 2**shift is a root of the given one) and the
+scale of the discriminant.
 ``unscale`` applies the shift to a pair hi + lo with one rounding, also where the result is subnormal.
 Parts of the inputs below 2⁻¹⁰⁷⁴ after scaling (more than 2¹⁰⁷⁴ times smaller than the ray's largest) are lost;
 no other bit is.
@@ -25,7 +26,8 @@ SUBNORMAL_ULP = 1074  # 2⁻¹⁰⁷⁴: the spacing of the subnormals
 
 @jit
 def rescale(o1, o2, o3, d1, d2, d3, c1, c2, c3, r):
-    """(f1_hi, f1_lo, f2_hi, f2_lo, f3_hi, f3_lo, d1, d2, d3, r, shift) of the scaled ray (see the module)."""
+    """(f1_hi, f1_lo, f2_hi, f2_lo, f3_hi, f3_lo, d1, d2, d3, r, shift, scale) of the scaled ray (see the module);
+    its Δ is the given ray's times 2**scale."""
     big = max(abs(o1), abs(o2), abs(o3), abs(c1), abs(c2), abs(c3), r)
     p = -2 if big >= QUARTER_FROM else 0
     f1_hi, f1_lo = two_sum(math.ldexp(o1, p), -math.ldexp(c1, p))
@@ -36,7 +38,7 @@ def rescale(o1, o2, o3, d1, d2, d3, c1, c2, c3, r):
     j = math.frexp(max(abs(d1), abs(d2), abs(d3)))[1]
     return (math.ldexp(f1_hi, -k), math.ldexp(f1_lo, -k), math.ldexp(f2_hi, -k), math.ldexp(f2_lo, -k),
             math.ldexp(f3_hi, -k), math.ldexp(f3_lo, -k), math.ldexp(d1, -j), math.ldexp(d2, -j),
-            math.ldexp(d3, -j), math.ldexp(r, -k), k - j - p)
+            math.ldexp(d3, -j), math.ldexp(r, -k), k - j - p, 2 * (p - k - j))
 
 
 @jit
@@ -58,6 +60,11 @@ def unscale(hi, lo, shift):
 
 def rescale_arrays(o1, o2, o3, d1, d2, d3, c1, c2, c3, r):
     """``rescale`` on float64 arrays (one ray per element)."""
+    with np.errstate(over="ignore", under="ignore"):
+        return _rescale_arrays(o1, o2, o3, d1, d2, d3, c1, c2, c3, r)
+
+
+def _rescale_arrays(o1, o2, o3, d1, d2, d3, c1, c2, c3, r):
     big = np.maximum.reduce([np.abs(x) for x in (o1, o2, o3, c1, c2, c3)] + [r])
     p = np.where(big >= QUARTER_FROM, -2, 0)
     f = [two_sum_arrays(np.ldexp(o, p), -np.ldexp(c, p)) for o, c in ((o1, c1), (o2, c2), (o3, c3))]
@@ -65,14 +72,15 @@ def rescale_arrays(o1, o2, o3, d1, d2, d3, c1, c2, c3, r):
     k = np.frexp(np.maximum.reduce([np.abs(hi) for hi, _ in f] + [r]))[1]
     j = np.frexp(np.maximum.reduce([np.abs(d1), np.abs(d2), np.abs(d3)]))[1]
     return (*(np.ldexp(x, -k) for pair in f for x in pair), *(np.ldexp(x, -j) for x in (d1, d2, d3)),
-            np.ldexp(r, -k), k - j - p)
+            np.ldexp(r, -k), k - j - p, 2 * (p - k - j))
 
 
 def unscale_arrays(hi, lo, shift):
     """``unscale`` on float64 arrays."""
-    t = np.ldexp(hi + lo, shift)
-    whole, part = np.ldexp(hi, SUBNORMAL_ULP + shift), np.ldexp(lo, SUBNORMAL_ULP + shift)
-    n = np.rint(whole)
-    rest = whole - n
-    n = n + ((rest == 0.5) & (part > 0)) - ((rest == -0.5) & (part < 0))
-    return np.where(np.abs(t) < TINY, np.ldexp(n, -SUBNORMAL_ULP), t)
+    with np.errstate(over="ignore", under="ignore", invalid="ignore"):
+        t = np.ldexp(hi + lo, shift)
+        whole, part = np.ldexp(hi, SUBNORMAL_ULP + shift), np.ldexp(lo, SUBNORMAL_ULP + shift)
+        n = np.rint(whole)
+        rest = whole - n
+        n = n + ((rest == 0.5) & (part > 0)) - ((rest == -0.5) & (part < 0))
+        return np.where(np.abs(t) < TINY, np.ldexp(n, -SUBNORMAL_ULP), t)

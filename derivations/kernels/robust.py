@@ -15,12 +15,19 @@ then chooses.
 ``plain`` and ``fast`` end with a per-lane verdict from an a-priori error bound (Shewchuk's idea): True when the
 rounded outputs are certainly within 1 ulp of the exact ones (or the line certainly misses); lanes that are not go
 on to a more precise program. The code calls two_sum, fast_two_sum, two_prod, math.sqrt and abs, which
-eft_numba.py (FMA) and eft_numpy.py (Dekker) provide.
+eft_numba.py (FMA) and eft_numpy.py (Dekker) provide, and settled, rescale and unscale (exact_discriminant.py,
+rescale.py).
+
+robust's domain is every finite input. The float64 fast bound holds where a = ‖d‖² and S_c = ‖f‖² + r² lie in
+[LOW, HIGH]; the precise program also trusts Δ's sign only beyond its error, and settles it exactly otherwise;
+``extreme`` solves a ray out of range rescaled by powers of two: ±inf where a root passes the largest float, a
+subnormal root correctly rounded.
 """
 
 import sympy as sp
 
 from ..sheet import formulations as fm
+from .exact_discriminant import FLOOR, MARGIN
 from .robust_printer import PRINTERS, Pair, Single
 
 U = 2.0**-53  # unit roundoff of float64, the working type
@@ -81,9 +88,10 @@ def _in_range(printer, a, S_c):
     return text
 
 
-def _program(printer, need, unit, given=(), finish=None):
+def _program(printer, need, unit, given=(), finish=None, at_discriminant=None):
     """Assignments of robust (a = 1 when unit; names in ``given`` already bound), up to what ``need`` uses; a
-    root's value becomes output text by ``finish`` (default: hi + lo rounded)."""
+    root's value becomes output text by ``finish`` (default: hi + lo rounded); ``at_discriminant()`` is called
+    once Δ is bound."""
     finish = finish or printer.rounded
     form = fm.formulation("robust")
     fixed = {fm.a: sp.S.One} if unit else {}
@@ -100,6 +108,8 @@ def _program(printer, need, unit, given=(), finish=None):
             printer.values[symbol] = Single("1.0")
         elif symbol not in printer.values and not ((given or symbol in definitions) and symbol in (fm.ff, fm.rr)):
             printer.values[symbol] = printer.value(value.xreplace(fixed), str(symbol))
+        if symbol == fm.discriminant and at_discriminant:
+            at_discriminant()
         if symbol == last:
             break
     if printer.shares_reciprocal and printer.mode == "plain" and not unit and {"t_near", "t_far"} <= set(need):
@@ -124,22 +134,45 @@ def printer(mode, target="numba", tolerance=None):
     return PRINTERS[target](mode, tolerance or TOLERANCE.get(mode))
 
 
+def _uncertain(printer, operator="<="):
+    """The test that precise's Δ is too close to 0 for its sign to be certain (exact_discriminant.py); with
+    operator ">", that it is certain."""
+    h, a, C, disc = (printer.high(s) for s in (fm.half_b, fm.a, fm.C, fm.discriminant))
+    return f"abs({disc}) {operator} {MARGIN!r} * ({h} * {h} + {a} * abs({C})) + {FLOOR!r}"
+
+
+def _settle(printer, uncertain, scale):
+    """Rebind Δ's pair to the exact Δ·2**scale where ``uncertain`` holds."""
+    disc = printer.values[fm.discriminant]
+    inputs = ", ".join(map(str, fm.INPUTS))
+    printer.emit(f"{disc.hi}, {disc.lo}", f"settled({uncertain}, {disc.hi}, {disc.lo}, {inputs}, {scale})")
+
+
 def source(name, mode, need, unit, target="numba", tolerance=None, extreme=None):
     """def name(o1, …, r): robust's outputs for ``need`` in ``mode``, then the verdict, printed for ``target``.
 
-    The verdict of ``plain`` and ``fast`` is the bound's (``tolerance``: its τ, if not the mode's own); of
-    ``precise``, that the ray is in range (a and S_c within [LOW, HIGH]). ``extreme`` (Numba, precise): the name
-    of extreme_source's function, which then answers for a ray out of range, so that the verdict is always True.
+    The verdict of ``plain`` and ``fast`` is the bound's (``tolerance``: its τ, if not the mode's own). In
+    ``precise``, Δ too close to 0 for a certain sign is replaced by the exact one (exact_discriminant.py), and
+    the verdict is that the ray is in range (a and S_c within [LOW, HIGH]); ``extreme``: the name of
+    extreme_source's function, which then answers for a ray out of range, so that the verdict is always True.
+    Numba's inlined precise pass (target numba, ``extreme`` None) leaves Δ alone and returns False for it too.
     """
     printer_ = printer(mode, target, tolerance)
     printer_.values = {s: Single(str(s)) for s in fm.INPUTS}
-    outputs = _program(printer_, need, unit)
-    if mode != "precise":
-        _bound(printer_, need, hoisted=False)
-    else:
+
+    def at_discriminant():
         f_hi = [printer_.high(s) for s in fm.f]
         S_c = printer_.single("S_c", " + ".join(f"{x} * {x}" for x in (*f_hi, fm.r))).name
-        printer_.emit("verdict", _in_range(printer_, printer_.high(fm.a) if not unit else "1.0", S_c))
+        in_range = _in_range(printer_, printer_.high(fm.a) if not unit else "1.0", S_c)
+        if target == "numba" and not extreme:  # inlined and vectorised: the exact Δ is the next pass's
+            printer_.emit("verdict", printer_.all_of(in_range, _uncertain(printer_, ">")))
+            return
+        printer_.emit("verdict", in_range)
+        _settle(printer_, printer_.single("uncertain", printer_.all_of("verdict", _uncertain(printer_))).name, "0")
+
+    outputs = _program(printer_, need, unit, at_discriminant=at_discriminant if mode == "precise" else None)
+    if mode != "precise":
+        _bound(printer_, need, hoisted=False)
     lines = [f"def {name}({', '.join(map(str, fm.INPUTS))}):", *printer_.lines]
     if extreme:
         lines += ["    if not verdict:", f"        return {extreme}({', '.join(map(str, fm.INPUTS))})"]
@@ -150,14 +183,16 @@ def source(name, mode, need, unit, target="numba", tolerance=None, extreme=None)
 
 
 def extreme_source(name, need, unit, target="numba"):
-    """def name(o1, …, r): the precise program on the ray rescaled by powers of two (rescale.py), its roots
-    scaled back with one rounding; right for every finite input. Verdict True."""
+    """def name(o1, …, r): the precise program on the ray rescaled by powers of two (rescale.py), Δ settled
+    exactly where its sign is uncertain, the roots scaled back with one rounding; right for every finite input.
+    Verdict True."""
     printer_ = printer("precise", target)
-    printer_.values = {s: Single(str(s)) for s in (*fm.d, fm.r)}
+    printer_.values = {s: Single(f"{s}_s") for s in (*fm.d, fm.r)}
     printer_.values.update({s: Pair(f"{s}_hi", f"{s}_lo") for s in fm.f})
-    scaled = ", ".join([*(f"{s}_{part}" for s in fm.f for part in ("hi", "lo")), *map(str, fm.d), str(fm.r)])
-    printer_.emit(f"{scaled}, shift", f"rescale({', '.join(map(str, fm.INPUTS))})")
-    outputs = _program(printer_, need, unit, finish=lambda value: f"unscale({', '.join(value.pair)}, shift)")
+    scaled = ", ".join([*(f"{s}_{part}" for s in fm.f for part in ("hi", "lo")), *(f"{s}_s" for s in (*fm.d, fm.r))])
+    printer_.emit(f"{scaled}, shift, scale", f"rescale({', '.join(map(str, fm.INPUTS))})")
+    outputs = _program(printer_, need, unit, finish=lambda value: f"unscale({', '.join(value.pair)}, shift)",
+                       at_discriminant=lambda: _settle(printer_, _uncertain(printer_), "scale"))
     lines = [f"def {name}({', '.join(map(str, fm.INPUTS))}):", *printer_.lines]
     return "\n".join([*lines, f"    return ({', '.join([*outputs, 'True'])},)"])
 

@@ -72,7 +72,10 @@ def _dtype(*arrays):
 
 
 def roots(origins, directions, centers, radii, *, method="robust"):
-    """(t_near, t_far) of the rays o + t d on the spheres ‖p − c‖ = r, broadcast; NaN where the line misses."""
+    """(t_near, t_far) of the rays o + t d on the spheres ‖p − c‖ = r, broadcast; NaN where the line misses.
+
+    ``robust`` (the default) is right for every finite input: ±inf where a root passes the dtype's largest float.
+    """
     from .generate import kernel
 
     o, d, c, r = _vectors("origins", origins), _directions(directions), _vectors("centers", centers), _radii(radii)

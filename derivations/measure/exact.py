@@ -29,11 +29,21 @@ class ExactRoots:
     t_far: np.ndarray
     near_residual: np.ndarray
     far_residual: np.ndarray
+    near_sign: np.ndarray  # int8: the exact root's sign (−1, 0, +1), also where it rounds to ±0; 0 on a miss
+    far_sign: np.ndarray
 
     @property
     def hit(self):
         """The line meets the sphere: the exact discriminant is ≥ 0."""
         return self.discriminant_sign >= 0
+
+    def first_hit(self):
+        """(t, residual, exists): the first exact root ≥ 0 as rounded (inf where none) and exact − rounded, and
+        whether it exists (a root past the largest float counts; a negative root that rounds to −0 does not)."""
+        near_ok, far_ok = self.hit & (self.near_sign >= 0), self.hit & (self.far_sign >= 0)
+        t = np.where(near_ok, self.t_near, np.where(far_ok, self.t_far, np.inf))
+        residual = np.where(near_ok, self.near_residual, np.where(far_ok, self.far_residual, 0.0))
+        return t, residual, far_ok
 
     def ulp_error(self, t_near, t_far):
         """The ULP errors (near, far) of computed roots against these exact ones; NaN where not comparable."""
@@ -103,11 +113,12 @@ def _rounded(bounds, fmt):
 
 
 def _roots(b, a, c, discriminant, exponent, fmt):
-    """(t_near, near residual, t_far, far residual) of a t² + 2 b t + c = 0 scaled by 2**exponent; Δ ≥ 0."""
+    """(t_near, near residual, t_far, far residual, near sign, far sign) of a t² + 2 b t + c = 0 scaled by
+    2**exponent; Δ ≥ 0."""
     root = math.isqrt(discriminant)
     if root * root == discriminant:
         if b == 0 and root == 0:
-            return 0.0, 0.0, 0.0, 0.0  # double root at 0 (then c = 0)
+            return 0.0, 0.0, 0.0, 0.0, 0, 0  # double root at 0 (then c = 0)
         brackets, k = ((root, root),), 0  # exact: the bracket has zero width
     else:
         k = max(0, fmt.precision + _GUARD_BITS - discriminant.bit_length() // 2)
@@ -127,8 +138,10 @@ def _roots(b, a, c, discriminant, exponent, fmt):
             break
         k += 64
         brackets = None
+    signs = (sign, sign * ((c > 0) - (c < 0)))  # of q/a and of c/q
     (near, near_res), (far, far_res) = (first_r, second_r) if sign < 0 else (second_r, first_r)
-    return near, near_res, far, far_res
+    near_sign, far_sign = signs if sign < 0 else signs[::-1]
+    return near, near_res, far, far_res, near_sign, far_sign
 
 
 def exact_roots(origins, directions, centers, radii, *, dtype=None):
@@ -144,6 +157,7 @@ def exact_roots(origins, directions, centers, radii, *, dtype=None):
     n = len(e_pos)
     sign = np.zeros(n, dtype=np.int8)
     out = np.full((4, n), np.nan)
+    signs = np.zeros((2, n), dtype=np.int8)
     for i, (p, d, ep, ed) in enumerate(zip(positions, directions_int, e_pos, e_dir)):
         f = (p[0] - p[3], p[1] - p[4], p[2] - p[5])  # o − c, exact
         a = d[0] * d[0] + d[1] * d[1] + d[2] * d[2]
@@ -154,10 +168,11 @@ def exact_roots(origins, directions, centers, radii, *, dtype=None):
             sign[i] = -1
             continue
         sign[i] = 1 if discriminant > 0 else 0
-        out[:, i] = _roots(b, a, c, discriminant, ep - ed, fmt)
+        *out[:, i], signs[0, i], signs[1, i] = _roots(b, a, c, discriminant, ep - ed, fmt)
     near, near_res, far, far_res = (row.reshape(shape) for row in out)
     return ExactRoots(dtype, sign.reshape(shape), near, far,
-                      np.where(np.isnan(near), np.nan, near_res), np.where(np.isnan(far), np.nan, far_res))
+                      np.where(np.isnan(near), np.nan, near_res), np.where(np.isnan(far), np.nan, far_res),
+                      signs[0].reshape(shape), signs[1].reshape(shape))
 
 
 def surface_distance(points, centers, radii):

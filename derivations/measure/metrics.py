@@ -82,13 +82,9 @@ def compare_first_hit(exact, t, hit=None):
     first root ≥ 0; with ``hit`` (a hit-only query's answer), hit/miss is judged on it instead: a root past the
     range is a hit."""
     t = np.asarray(t, dtype=np.float64).ravel()
-    near, far = exact.t_near.ravel(), exact.t_far.ravel()
-    truth = first_hit(near, far)
-    residual = np.where(near >= 0, exact.near_residual.ravel(), exact.far_residual.ravel())
+    truth, residual, exists = (x.ravel() for x in exact.first_hit())
     errors = ulp_error(t, truth, residual, exact.dtype)
     normal = is_normal(truth, exact.dtype)
-    with np.errstate(invalid="ignore"):
-        exists = exact.hit.ravel() & (far >= 0)  # far = +inf counts: the root exists, past the range
     wrong = (np.asarray(hit).ravel() != exists) if hit is not None else (np.isinf(t) != np.isinf(truth))
     return {"rays": int(t.size), "hits": int(np.count_nonzero(exists)),
             "disagreements": int(np.count_nonzero(wrong)),

@@ -7,6 +7,7 @@ import pytest
 
 from derivations.kernels import eft_numpy
 from derivations.kernels import robust as rc
+from derivations.kernels.exact_discriminant import settled, settled_arrays
 from derivations.kernels.robust_printer import NumbaPrinter, NumpyPrinter, Pair, Single, Term
 from derivations.measure.regimes import generate
 
@@ -54,10 +55,12 @@ def test_numba_and_numpy_programs_give_the_same_bits(mode, need):
     o, d, c, r = (np.concatenate(parts) for parts in zip(*rays))
     columns = [*o.T, *d.T, *c.T, r]
     arrays = _run(rc.source("program", mode, need, False, target="numpy"),
-                  {"np": np, "math": np, "abs": np.abs, "pick": np.where, **eft_numpy.NUMPY}, columns)
+                  {"np": np, "math": np, "abs": np.abs, "pick": np.where, "settled": settled_arrays, **eft_numpy.NUMPY},
+                  columns)
     scalar = rc.source("program", mode, need, False, target="numba")
     for i in range(len(r)):
-        lane = _run(scalar, {"math": np, **eft_numpy.NUMPY}, [x[i] for x in columns])  # NumPy scalars: IEEE
+        lane = _run(scalar, {"math": np, "settled": settled, **eft_numpy.NUMPY},
+                    [x[i] for x in columns])  # NumPy scalars: IEEE
         for got, want in zip(lane, arrays):
             want = np.broadcast_to(want, r.shape)[i]
             same = got == want or (math.isnan(got) and math.isnan(want))

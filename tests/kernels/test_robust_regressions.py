@@ -1,5 +1,5 @@
 """Rays on which robust has broken its promise, found by ``derivations stress`` and Hypothesis; each test names what
-broke (the kernels2 branch fixed them: exact f and c, the bound-guarded closest-hit loop, the NumPy two-pass path)."""
+broke."""
 
 import numpy as np
 import pytest
@@ -60,3 +60,37 @@ def test_far_small_miss_is_a_miss_on_the_numpy_backend_float64():
         [-102241456.32319337, -78863942.9682629, 51576070.969984464], 2.869708818020025))
     assert not exact_roots(o, d, c, r).hit[0]
     assert np.all(np.isnan(kernel("robust", "numpy", "float64")(o, d, c, r)))
+
+
+@pytest.mark.parametrize("backend", ["numba", "numpy"])
+def test_roots_near_the_largest_float_are_not_nan_float64(backend):
+    from derivations.kernels.generate import kernel
+
+    o, d, c, r = (np.asarray([x], dtype=np.float64) for x in ([0, 0, -1e308], [0, 0, 1], [0, 0, 0], 1e307))
+    t_near, t_far = kernel("robust", backend, "float64")(o, d, c, r)
+    assert (t_near[0], t_far[0]) == (9e307, 1.1e308)  # o − c at 1e308: both roots are floats
+
+
+@pytest.mark.parametrize("backend", ["numba", "numpy"])
+def test_a_subnormal_direction_that_hits_gives_inf_not_nan_float64(backend):
+    from derivations.kernels.generate import kernel
+
+    o, d, c, r = (np.asarray([x], dtype=np.float64) for x in ([0, 0, -5.0], [0, 0, 1e-310], [0, 0, 0], 1.0))
+    t_near, t_far = kernel("robust", backend, "float64")(o, d, c, r)
+    assert t_near[0] == t_far[0] == np.inf  # t = 4e310 and 6e310: past the range
+    assert Scene(c, r).intersect(o[0], d, need=("hit",)).hit[0]
+
+
+@pytest.mark.parametrize("scale", [1e100, 1e200, 1e-100, 1e-200])
+@pytest.mark.parametrize("backend", ["numba", "numpy"])
+def test_scaled_scenes_hit_where_the_unit_scene_hits_float64(scale, backend):
+    """Positions and directions at 1e±100 and 1e±200 (t of order 1): every hit found, within the bound."""
+    from derivations.kernels.generate import kernel
+    from derivations.measure.metrics import compare
+    from derivations.measure.regimes import generate
+
+    o, d, c, r = generate("ordinary", 60, np.float64, seed=14)
+    o, d, c, r = o * scale, d * scale, c * scale, r * scale
+    metrics = compare(exact_roots(o, d, c, r), *kernel("robust", backend, "float64")(o, d, c, r))
+    assert metrics["hits"] > 0 and metrics["disagreements"] == metrics["nonfinite"] == 0
+    assert max(metrics["t_near"]["max"], metrics["t_far"]["max"]) <= ROBUST_BOUND_ULPS

@@ -10,6 +10,7 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from derivations.measure.exact import exact_roots, surface_distance
+from derivations.measure.ulp import FORMATS, round_rational
 
 coordinate = st.floats(-1e3, 1e3, allow_nan=False, allow_infinity=False)
 vector = st.tuples(coordinate, coordinate, coordinate)
@@ -151,3 +152,36 @@ def test_exact_matches_the_oracle_on_every_stress_regime(dtype, precision):
             assert bool(exact.hit[i]) == (expected is not None), (name, i)
             if expected is not None:
                 assert (float(exact.t_near[i]), float(exact.t_far[i])) == expected, (name, i)
+
+
+def _rounded(x, fmt):
+    """An mpmath number rounded once to ``fmt`` (subnormals and overflow included), through its exact ratio."""
+    negative, man, exp, _ = x._mpf_
+    n, d = (man << exp, 1) if exp >= 0 else (man, 1 << -exp)
+    return round_rational(-n if negative else n, d, fmt)
+
+
+full_range = st.floats(allow_nan=False, allow_infinity=False, allow_subnormal=True)
+
+
+@settings(max_examples=150, deadline=None, derandomize=True, database=None)
+@given(o=st.tuples(full_range, full_range, full_range), c=st.tuples(full_range, full_range, full_range),
+       r=full_range.map(abs), towards=st.booleans(), d=st.tuples(full_range, full_range, full_range))
+def test_roots_are_right_over_the_whole_float64_range(o, c, r, towards, d):
+    """Against 12000-bit mpmath (exact for any three float64 vectors): signs, overflow to ±inf, subnormals."""
+    if towards:  # aim at the centre, so that many examples hit
+        with np.errstate(over="ignore", invalid="ignore"):
+            d = tuple(np.subtract(c, o) * np.ldexp(1.0, -2))
+    assume(r > 0 and np.all(np.isfinite(d)) and np.any(np.asarray(d) != 0))
+    exact = exact_roots(np.array(o), np.array(d), np.array(c), r)
+    with mpmath.workprec(12000):
+        f = [mpmath.mpf(oi) - mpmath.mpf(ci) for oi, ci in zip(o, c)]
+        dd = [mpmath.mpf(x) for x in d]
+        a, b = sum(x * x for x in dd), sum(x * y for x, y in zip(f, dd))
+        disc = b * b - a * (sum(x * x for x in f) - mpmath.mpf(r) ** 2)
+        assert int(exact.discriminant_sign) == (disc > 0) - (disc < 0)
+        if disc < 0:
+            return
+        for t, rounded, sign in zip(((-b - mpmath.sqrt(disc)) / a, (-b + mpmath.sqrt(disc)) / a),
+                                    (exact.t_near, exact.t_far), (exact.near_sign, exact.far_sign)):
+            assert float(rounded) == _rounded(t, FORMATS["float64"]) and int(sign) == (t > 0) - (t < 0)

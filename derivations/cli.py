@@ -54,10 +54,12 @@ def _add_render(commands):
 def _stress(args):
     from .measure import contenders
     from .measure.metrics import ROBUST_BOUND_ULPS
+    from .measure.regimes import STRESS_REGIMES
     from .measure.stress_table import failures, format_matrix, format_table, measure, measure_closest
 
-    rows = measure(contenders.ours(), rays=args.rays, seed=args.seed)
-    closest = measure_closest(rays=args.closest_rays, seed=args.seed) if args.closest_rays else []
+    regimes = tuple(STRESS_REGIMES)  # human scales, then the ends of the float range
+    rows = measure(contenders.ours(), regimes=regimes, rays=args.rays, seed=args.seed)
+    closest = measure_closest(regimes=regimes, rays=args.closest_rays, seed=args.seed) if args.closest_rays else []
     broken = failures(rows + closest)
     if args.json:
         print(json.dumps({"bound_ulps": ROBUST_BOUND_ULPS, "robust_within_bound": not broken, "rays": args.rays,

@@ -35,3 +35,16 @@ def test_first_hit_and_its_comparison():
     metrics = compare_first_hit(EXACT, [4.0, 1.0, np.inf, 2.0])
     assert metrics["hits"] == 2 and metrics["disagreements"] == 1 and metrics["t_first"]["max"] == 0.0
     assert not within_bound(metrics) and within_bound(compare_first_hit(EXACT, [4.0, 1.0, np.inf, np.inf]))
+
+
+def test_roots_past_the_range_must_be_inf_and_subnormal_ones_within_a_spacing():
+    # from z = −5 along a subnormal d the roots 4e310, 6e310 overflow; from z = −1 along 1.7e308·ẑ to r = 0.5
+    # they are 2.9e-309 and 8.8e-309, subnormal
+    overflow = exact_roots([[0, 0, -5.0]], [[0, 0, 1e-310]], np.zeros((1, 3)), np.ones(1))
+    subnormal = exact_roots([[0, 0, -1.0]], [[0, 0, 1.7e308]], np.zeros((1, 3)), np.full(1, 0.5))
+    assert np.isinf(overflow.t_near[0]) and 0 < subnormal.t_near[0] < np.finfo(np.float64).tiny
+    assert compare(overflow, [np.inf], [np.inf])["range_errors"] == 0
+    assert compare(overflow, [np.finfo(np.float64).max], [np.inf])["range_errors"] == 1
+    assert compare(subnormal, subnormal.t_near, subnormal.t_far)["range_errors"] == 0
+    assert not within_bound(compare(subnormal, 2 * subnormal.t_near, subnormal.t_far))
+    assert compare_first_hit(overflow, [np.inf], hit=[True])["disagreements"] == 0  # a root past max is a hit

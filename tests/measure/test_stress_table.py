@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from derivations.measure.exact import exact_roots
-from derivations.measure.regimes import REGIMES, generate
+from derivations.measure.regimes import RANGE_REGIMES, REGIMES, SCALES, STRESS_REGIMES, generate
 from derivations.measure.stress_table import failures, format_matrix, format_table, measure, measure_closest
 
 N = 400
@@ -149,3 +149,27 @@ def test_full_stress_command_reports_consistently(capsys):
     assert len(data["rows"]) == len(REGIMES) * 2 * (5 + 2)  # five methods, robust's closest hit and hit only
     textbook = [row for row in data["rows"] if row["method"] == "textbook"]
     assert max(max(row["t_near"]["max"], row["t_far"]["max"]) for row in textbook) > 1e6  # it does fail
+
+
+@pytest.mark.parametrize("name", RANGE_REGIMES)
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+def test_range_regimes_are_seeded_finite_and_reach_the_ends_of_the_range(name, dtype):
+    rays = generate(name, N, dtype)
+    for a, b in zip(rays, generate(name, N, dtype)):
+        assert a.dtype == dtype and np.all(np.isfinite(a))
+        np.testing.assert_array_equal(a, b)
+    assert np.all(rays.radii > 0) and np.all(np.abs(rays.directions).max(axis=1) > 0)
+    exact = exact_roots(*rays)
+    assert 0 < np.count_nonzero(exact.hit)
+    low, high = SCALES[dtype]["tiny"][1], SCALES[dtype]["huge"][0]
+    if name.startswith("huge"):  # radii 0.5–3 times the scale
+        assert np.all(rays.radii > 10.0 ** (high - 1))
+    if name.startswith("tiny"):
+        assert np.all(rays.radii < 10.0 ** (low + 1))
+    with np.errstate(invalid="ignore"):
+        roots = np.abs(np.concatenate([exact.t_near[exact.hit], exact.t_far[exact.hit]]))
+    if name in ("huge_inverse", "subnormal_direction"):
+        assert np.mean(np.isinf(roots)) > 0.5  # the roots overflow
+    if name == "tiny_inverse":
+        assert np.mean(roots < np.finfo(dtype).tiny) > 0.5  # the roots underflow
+    assert set(STRESS_REGIMES) == set(REGIMES) | set(RANGE_REGIMES)

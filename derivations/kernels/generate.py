@@ -161,8 +161,8 @@ def _loop_source(need, robust, float32):
 
     robust, per block of LANES rows: a branch-free first pass (results and the bound's verdict per lane; float32:
     plain float64 with FMA contraction), then the flagged lanes gathered and passed to the next program, vectorised
-    too: float32's compensated float64 program (judged against float32's tolerance), then precise lane by lane;
-    float64's precise program."""
+    too: float32's compensated float64 program (judged against float32's tolerance), float64's precise program;
+    then precise lane by lane for the lanes still flagged (float64: rays out of range, or Δ's sign uncertain)."""
     outs = ", ".join(f"out{i}" for i in range(len(need)))
     kinds = ["np.bool_" if n == "hit" else "T" for n in need]
     allocs = ["    n = r.shape[0]"] + [f"    out{i} = np.empty(n, {kind})" for i, kind in enumerate(kinds)]

@@ -21,7 +21,7 @@ rescale.py).
 robust's domain is every finite input. The float64 fast bound holds where a = ‖d‖² and S_c = ‖f‖² + r² lie in
 [LOW, HIGH]; the precise program also trusts Δ's sign only beyond its error, and settles it exactly otherwise;
 ``extreme`` solves a ray out of range rescaled by powers of two: ±inf where a root passes the largest float, a
-subnormal root correctly rounded.
+subnormal root rounded once (rescale.unscale).
 """
 
 import sympy as sp

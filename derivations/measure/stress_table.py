@@ -44,7 +44,8 @@ def measure(methods, *, regimes=tuple(REGIMES), dtypes=DTYPES, rays=10_000, seed
             sample = generate(regime, rays, np.dtype(dtype), seed)
             exact = exact_roots(*sample)
             for name, method in methods.items():
-                t_near, t_far = method(*sample)
+                with np.errstate(all="ignore"):  # at the ends of the range, plain formulas overflow: measured
+                    t_near, t_far = method(*sample)
                 rows.append({"regime": regime, "dtype": dtype, "method": name, **compare(exact, t_near, t_far)})
     return rows
 

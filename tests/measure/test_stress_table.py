@@ -121,7 +121,7 @@ def test_stress_command_exit_status_follows_robust(monkeypatch, capsys, robust, 
     assert main(["stress", "--rays", "200", "--closest-rays", "0", "--json"]) == status
     data = json.loads(capsys.readouterr().out)
     assert data["robust_within_bound"] is (status == 0)
-    assert {row["regime"] for row in data["rows"]} == set(REGIMES)
+    assert {row["regime"] for row in data["rows"]} == set(STRESS_REGIMES)  # human scales and the range ends
     assert main(["stress", "--rays", "200", "--closest-rays", "0"]) == status
     out = capsys.readouterr().out
     assert ("within its bound" if status == 0 else "breaks its bound") in out

@@ -193,7 +193,7 @@ def source(robust, unit):
         f"                    margin = {_margin('a', 'FK[j]')}",
         "                    sure = (disc > margin) & ((FC[j] < FCm[j]) | (h < -norm_d * FE[j]))",
         "                    found = max(found, (j + 1) * sure)  # t_far > 0: origin inside, or heading to the centre",
-        "                    maybe = maybe | ((disc >= -margin) & ((h <= 0) | (h * h <= disc + margin)))",
+        "                    maybe = maybe | (~(disc < -margin) & ((h <= 0) | ~(h * h > disc + margin)))  # NaN: maybe",
         "                index[i] = found - 1",
         "                decided[i] = found > 0 or not maybe  # the rest: the exact loop below",
     ]

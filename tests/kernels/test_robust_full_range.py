@@ -110,3 +110,26 @@ def test_roots_and_closest_hit_of_any_finite_floats_against_exact(dtype, data):
     o, d, c, r = data.draw(raw_rays(dtype))
     exact = _roots_agree(o, d, c, r, dtype)
     _closest_agrees(o, d, c, r, exact)
+
+
+@pytest.mark.numba
+@pytest.mark.parametrize("scale, direction", [(1e150, 1.0), (1e-150, 1.0), (1e-150, 1e-150), (1.0, 1e-160),
+                                              (1e300, 1e-10)])
+@pytest.mark.parametrize("shared", [True, False])
+def test_scenes_of_many_spheres_at_the_ends_of_the_range_give_the_exact_closest_hit(scale, direction, shared):
+    """Every closest-hit loop (sign pass, sweep, ray by ray, origins per ray) on twelve spheres, scaled."""
+    rng = np.random.default_rng(14)
+    centers, radii = rng.uniform(-10, 10, (12, 3)), rng.uniform(0.5, 3, 12)
+    directions = centers[rng.integers(0, 12, 64)] + rng.normal(0, 2, (64, 3)) - [0, 0, -30.0]
+    origins = np.array([0, 0, -30.0]) + (0 if shared else rng.normal(0, 1, (64, 3)))
+    o, d, c, r = origins * scale, directions * direction, centers * scale, radii * scale
+    scene = Scene(c, r)
+    hits = scene.intersect(o, d, need=("t", "index"))
+    only = scene.intersect(o, d, need=("hit",)).hit
+    rays = np.broadcast_to(o, d.shape)
+    for i in range(len(d)):
+        exact = exact_roots(np.broadcast_to(rays[i], c.shape), np.broadcast_to(d[i], c.shape), c, r)
+        t, _, exists = exact.first_hit()
+        nearest = float(t.min()) if exists.any() else np.inf
+        assert bool(only[i]) == bool(exists.any()) == (hits.index[i] >= 0)
+        assert hits.t[i] == nearest or abs(hits.t[i] - nearest) <= ROBUST_BOUND_ULPS * np.spacing(nearest)

@@ -193,8 +193,8 @@ def _loop_source(need, robust, float32):
         "            i = index[j]",
     ]
     scatter = [f"out{k}[i] = g{k}[j]" for k in range(len(need))]
-    # the lanes the vectorised tier still flags (float32: the compensated pass's; float64: rays out of range):
-    # precise, lane by lane, which hands a ray out of range to extreme
+    # the lanes the vectorised tier still flags (float32: the compensated pass's; float64: rays out of range or
+    # with Δ's sign uncertain): precise, lane by lane, rescaled
     redo += ["            if verdict[j]:", *("                " + line for line in scatter), "            else:",
              f"                res = precise({_loads()})",
              *[f"                out{k}[i] = res[{k}]" for k in range(len(need))]]
@@ -271,8 +271,7 @@ def _numba_kernel(method, need, unit, dtype):
         parts = ["@jit\n" + rc.source("fast", mode, need, unit),
                  *(["@jit\n" + rc.source("precise_lane", "precise", need, unit)]  # inlined: vectorised
                    if T == "float64" else []),
-                 "@rare\n" + rc.source("precise", "precise", need, unit, extreme="extreme"),  # lane by lane
-                 "@rare\n" + rc.extreme_source("extreme", need, unit)]
+                 "@rare\n" + rc.extreme_source("precise", need, unit)]  # lane by lane, rescaled: any finite ray
         if T == "float32":  # the middle pass: compensated float64, judged against float32's tolerance
             parts.append("@jit\n" + rc.source("second", "fast", need, unit, tolerance=rc.TOLERANCE["plain"]))
         if need == ("t_near", "t_far"):

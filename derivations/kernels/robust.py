@@ -20,8 +20,8 @@ rescale.py).
 
 robust's domain is every finite input. The float64 fast bound holds where a = ‖d‖² and S_c = ‖f‖² + r² lie in
 [LOW, HIGH]; the precise program also trusts Δ's sign only beyond its error, and settles it exactly otherwise;
-``extreme`` solves a ray out of range rescaled by powers of two: ±inf where a root passes the largest float, a
-subnormal root rounded once (rescale.unscale).
+extreme_source's program (Numba's lane-by-lane precise pass) solves a ray rescaled by powers of two: ±inf where a
+root passes the largest float, a subnormal root rounded once (rescale.unscale).
 """
 
 import sympy as sp
@@ -33,7 +33,7 @@ from .robust_printer import PRINTERS, Pair, Single
 U = 2.0**-53  # unit roundoff of float64, the working type
 TOLERANCE = {"plain": 2.0**-25, "fast": 2.0**-56}  # relative error allowed before the final rounding
 # a = ‖d‖² and S_c = ‖f‖² + r² within [LOW, HIGH]: no product of a float64 program overflows, and what underflows
-# is far below its error bound. Outside, the precise pass hands the lane to ``extreme`` (rescale.py).
+# is far below its error bound. Outside, the precise pass hands the lane to extreme_source's program.
 LOW, HIGH = 2.0**-450, 2.0**450
 
 
@@ -148,14 +148,13 @@ def _settle(printer, uncertain, scale):
     printer.emit(f"{disc.hi}, {disc.lo}", f"settled({uncertain}, {disc.hi}, {disc.lo}, {inputs}, {scale})")
 
 
-def source(name, mode, need, unit, target="numba", tolerance=None, extreme=None):
+def source(name, mode, need, unit, target="numba", tolerance=None):
     """def name(o1, …, r): robust's outputs for ``need`` in ``mode``, then the verdict, printed for ``target``.
 
-    The verdict of ``plain`` and ``fast`` is the bound's (``tolerance``: its τ, if not the mode's own). In
-    ``precise``, Δ too close to 0 for a certain sign is replaced by the exact one (exact_discriminant.py), and
-    the verdict is that the ray is in range (a and S_c within [LOW, HIGH]); ``extreme``: the name of
-    extreme_source's function, which then answers for a ray out of range, so that the verdict is always True.
-    Numba's inlined precise pass (target numba, ``extreme`` None) leaves Δ alone and returns False for it too.
+    The verdict of ``plain`` and ``fast`` is the bound's (``tolerance``: its τ, if not the mode's own); of
+    ``precise``, that the ray is in range (a and S_c within [LOW, HIGH]) and, for Numba's inlined pass, that Δ's
+    sign is certain; NumPy's precise program replaces an uncertain Δ by the exact one (exact_discriminant.py).
+    What precise rejects, extreme_source's program answers.
     """
     printer_ = printer(mode, target, tolerance)
     printer_.values = {s: Single(str(s)) for s in fm.INPUTS}
@@ -164,7 +163,7 @@ def source(name, mode, need, unit, target="numba", tolerance=None, extreme=None)
         f_hi = [printer_.high(s) for s in fm.f]
         S_c = printer_.single("S_c", " + ".join(f"{x} * {x}" for x in (*f_hi, fm.r))).name
         in_range = _in_range(printer_, printer_.high(fm.a) if not unit else "1.0", S_c)
-        if target == "numba" and not extreme:  # inlined and vectorised: the exact Δ is the next pass's
+        if target == "numba":  # inlined and vectorised: the exact Δ is the next program's
             printer_.emit("verdict", printer_.all_of(in_range, _uncertain(printer_, ">")))
             return
         printer_.emit("verdict", in_range)
@@ -174,18 +173,13 @@ def source(name, mode, need, unit, target="numba", tolerance=None, extreme=None)
     if mode != "precise":
         _bound(printer_, need, hoisted=False)
     lines = [f"def {name}({', '.join(map(str, fm.INPUTS))}):", *printer_.lines]
-    if extreme:
-        lines += ["    if not verdict:", f"        return {extreme}({', '.join(map(str, fm.INPUTS))})"]
-        outputs.append("True")
-    else:
-        outputs.append("verdict")
-    return "\n".join([*lines, f"    return ({', '.join(outputs)},)"])
+    return "\n".join([*lines, f"    return ({', '.join([*outputs, 'verdict'])},)"])
 
 
 def extreme_source(name, need, unit, target="numba"):
     """def name(o1, …, r): the precise program on the ray rescaled by powers of two (rescale.py), Δ settled
-    exactly where its sign is uncertain, the roots scaled back with one rounding; right for every finite input.
-    Verdict True."""
+    exactly where its sign is uncertain, the roots scaled back with one rounding; right for every finite input
+    (for a ray in range, the same bits as precise: the scaling is exact). Verdict True."""
     printer_ = printer("precise", target)
     printer_.values = {s: Single(f"{s}_s") for s in (*fm.d, fm.r)}
     printer_.values.update({s: Pair(f"{s}_hi", f"{s}_lo") for s in fm.f})

@@ -1,4 +1,4 @@
-"""The command line: ``derivations [verify|render|check|equiv|stress|bench] …``; no command means verify."""
+"""The command line: ``derivations [verify|render|check|equiv|stress|bench|serve] …``; no command means verify."""
 
 import argparse
 import json
@@ -21,14 +21,11 @@ def _verify(args):
 
 
 def _render(args):
-    from .present.report import latex_document
-    from .proof.steps import markdown
+    from .present import handout
 
     derivations = list(catalog.exercises(args.exercise).values())
-    if args.format == "latex":
-        print(latex_document(derivations), end="")
-    else:
-        print("\n".join(markdown(d) for d in derivations), end="")
+    render = handout.latex_document if args.format == "latex" else handout.markdown
+    print(render(derivations, proofs=args.proofs), end="")
     return 0
 
 
@@ -47,6 +44,8 @@ def _add_verify(commands):
 def _add_render(commands):
     render = commands.add_parser("render", help="print the derivation as a handout")
     render.add_argument("--format", choices=("markdown", "latex"), default="markdown")
+    render.add_argument("--proofs", action="store_true",
+                        help="say under each step how it was decided (default: in an appendix)")
     _exercise_option(render)
     render.set_defaults(run=_render)
 
@@ -185,7 +184,51 @@ def _add_equiv(commands):
     equiv.set_defaults(run=_equiv)
 
 
-COMMANDS = (_add_verify, _add_render, _add_stress, _add_bench, _add_check, _add_equiv)
+def _serve(args):
+    import secrets
+    import sqlite3
+
+    try:
+        import uvicorn
+
+        from .serve.app import create_app
+    except ImportError as error:
+        print(f"derivations serve: needs the serve extra (pip install -e \".[serve]\"): {error}", file=sys.stderr)
+        return 2
+    given = args.teacher_token or os.environ.get("DERIVATIONS_TEACHER_TOKEN")
+    token = given or secrets.token_urlsafe(18)
+    try:
+        app = create_app(args.db, token, workers=args.workers)
+    except ValueError as error:
+        print(f"derivations serve: {error}", file=sys.stderr)
+        return 2
+    except sqlite3.Error as error:
+        print(f"derivations serve: --db: cannot open {args.db!r} as an SQLite database: {error}", file=sys.stderr)
+        return 2
+    where = f"http://{'[' + args.host + ']' if ':' in args.host else args.host}:{args.port}"
+    print(f"practice page: {where}/   attempts: {args.db}", flush=True)
+    if not given:
+        print(f"teacher token: {token}   (teacher's page: {where}/teacher)", flush=True)
+    uvicorn.run(app, host=args.host, port=args.port, log_level="warning")
+    return 0
+
+
+def _add_serve(commands):
+    serve = commands.add_parser(
+        "serve", help="the practice page: live preview, exact checks, stored attempts, a teacher's view",
+        description="Serve the practice page on HOST:PORT (loopback unless told otherwise). Attempts are stored in "
+                    "the SQLite file DB; the teacher's endpoints need 'Authorization: Bearer TOKEN'.")
+    serve.add_argument("--host", default="127.0.0.1", help="address to bind (127.0.0.1; 0.0.0.0 opens it to the LAN)")
+    serve.add_argument("--port", type=_count(1), default=8000, help="port (8000)")
+    serve.add_argument("--db", default="attempts.sqlite3", help="SQLite file of the attempts (attempts.sqlite3)")
+    serve.add_argument("--teacher-token", metavar="T",
+                       help="the teacher's token (default: $DERIVATIONS_TEACHER_TOKEN, else a random one, printed)")
+    serve.add_argument("--workers", type=_count(1), metavar="N",
+                       help="checks run at once, each in a guarded worker process (default: twice the cores)")
+    serve.set_defaults(run=_serve)
+
+
+COMMANDS = (_add_verify, _add_render, _add_stress, _add_bench, _add_check, _add_equiv, _add_serve)
 
 
 def parser():

@@ -5,28 +5,35 @@ object exists, then built and judged in a forked worker that is killed at the wa
 
 The language: integers, decimals (never exact), ``+ - * /``, ``^`` or ``**``, parentheses, ``sqrt cbrt
 root(x, n) abs exp log ln``, trigonometric and inverse functions (``acos``/``arccos``), ``pi``, ``e``, the
-question's symbols (``derivations check --list``), vectors ``[a, b, c]`` (``^T`` allowed), matrices
-``[[a, b], [c, d]]``, ``lhs = rhs`` where the question is an equation. ``2sqrt(2)`` and ``2 x`` are products
-(reported in the feedback). LaTeX: ``\frac``, ``\sqrt``, ``\cdot``, ``\left( \right)``, ``bmatrix`` ….
+question's symbols (``derivations check --list``), vectors ``[a, b, c]`` or ``[a; b; c]`` (``^T`` allowed),
+matrices ``[[a, b], [c, d]]`` or ``[a, b; c, d]``, ``lhs = rhs`` where the question is an equation. As students
+type: ``2sqrt(2)`` and ``2 x`` are products, ``sqrt 2`` and ``√ 3`` roots of the next atom, ``(a, b, c)`` and
+``⟨a, b, c⟩`` vectors where a vector is expected, ``− × · ÷ π ² ³ ⁻¹ ᵀ cos⁻¹`` Unicode (each reading named in
+the feedback); ``1/2x``, ``√x²`` and ``cos^-1(x)`` have two readings and are invalid, with both spellings.
+LaTeX: ``\frac``, ``\sqrt``, ``\cdot``, ``\left( \right)``, ``bmatrix`` …. ``read`` gives what an answer
+is read as (``Verdict.interpreted``: text, LaTeX, MathML) without checking it.
 
 Feedback codes: correct, correct_unsimplified, approximate, not_normalized, wrong_sign, conjugate,
 wrong_dimension, incorrect, undecided (equal at sample points but not proved: not accepted), invalid.
 """
 
+import re
 from dataclasses import replace
 
 import sympy as sp
 
 from . import guard
-from .build import BuildError, Equation, build
+from .build import BuildError, Equation, build, is_matrix
 from .context import Context, context, names
+from .interpret import Interpreted, interpret
 from .judge import judge, result
 from .latex import looks_like_latex, parse_latex
 from .limits import DEFAULT, LimitError, Limits
 from .parse import ParseError, Vocabulary, parse
 from .verdict import CODES, Verdict
 
-__all__ = ["check", "equivalent", "names", "Verdict", "Limits", "LimitError", "ParseError", "Context", "CODES"]
+__all__ = ["check", "equivalent", "names", "Verdict", "Limits", "LimitError", "ParseError", "Context", "CODES",
+           "Interpreted", "read"]
 
 
 def check(quantity, answer, *, limits=DEFAULT):
@@ -36,17 +43,34 @@ def check(quantity, answer, *, limits=DEFAULT):
     True
     """
     question = context(quantity)
-    return _run(answer, question, Vocabulary(frozenset(question.names)), limits)
+    return _run(answer, question, _vocabulary(question), limits)
+
+
+def read(quantity, answer, *, limits=DEFAULT):
+    """What an answer to ``quantity`` is read as (text, LaTeX, MathML) and the notes on how; raises ParseError or
+    LimitError with the parser's message. Pure parsing, no SymPy work: fast enough for a preview at each keystroke."""
+    if not isinstance(answer, str):
+        raise ParseError(f"answer: expected text, got {type(answer).__name__}")
+    question = context(quantity)
+    text, named = _unnamed(answer, question)
+    parsed = _parse(text, _vocabulary(question), limits)
+    return interpret(parsed.tree), named + parsed.notes
+
+
+def _vocabulary(question):
+    """The names of a catalog question; tuples are vectors where the expected value is one."""
+    return Vocabulary(frozenset(question.names), vectors=is_matrix(question.expected))
 
 
 def equivalent(student, teacher, *, assumptions=None, limits=DEFAULT):
-    """Check a student's answer against a teacher's (text, LaTeX or SymPy), modulo assumptions such as ``"d1^2+d2^2+d3^2 = 1"``.
+    """Check a student's answer against a teacher's (text, LaTeX or SymPy), modulo assumptions (``"d1^2 = 1"``).
 
     >>> equivalent("(x-1)*(x^2+x+1)", "x^3-1").correct
     True
     """
     question = _teacher_context(teacher, assumptions or (), limits)
-    return _run(student, question, Vocabulary(frozenset(question.symbols), letters=True), limits)
+    vocabulary = Vocabulary(frozenset(question.symbols), letters=True, vectors=is_matrix(question.expected))
+    return _run(student, question, vocabulary, limits)
 
 
 def _run(answer, question, vocabulary, limits):
@@ -54,12 +78,14 @@ def _run(answer, question, vocabulary, limits):
     if not isinstance(answer, str):
         return Verdict.of("invalid", f"the answer must be text, got {type(answer).__name__}", method="type")
     shown = answer if len(answer) <= 200 else answer[:200] + "…"
+    text, named = _unnamed(answer, question)
     try:
-        parsed = _parse(answer, vocabulary, limits)
+        parsed = _parse(text, vocabulary, limits)
     except LimitError as error:
         return Verdict.of("invalid", f"{error} (limit: {error.limit})", method=f"limit: {error.limit}", answer=shown)
     except ParseError as error:
         return Verdict.of("invalid", str(error), method="syntax", answer=shown)
+    parsed, interpreted = replace(parsed, notes=named + parsed.notes), interpret(parsed.tree)
     extra = {name: sp.Symbol(name, real=True) for name in parsed.names - set(question.names)}
     if extra:  # a teacher's question admits single-letter names the teacher's answer does not use
         question = replace(question, symbols={**question.symbols, **extra})
@@ -67,10 +93,19 @@ def _run(answer, question, vocabulary, limits):
     if outcome is None:
         return Verdict.of("invalid", f"checking took longer than the time limit of {limits.seconds:g} s; "
                                      "write the answer in a simpler form", exact=False,
-                          method="limit: seconds", answer=shown, notes=parsed.notes)
+                          method="limit: seconds", answer=shown, notes=parsed.notes, interpreted=interpreted)
     method = outcome["method"] + ("" if finished else "; the time limit stopped further checks")
     return Verdict.of(outcome["code"], outcome["detail"], exact=outcome["exact"], method=method, answer=shown,
-                      latex=outcome["latex"], notes=parsed.notes)
+                      latex=outcome["latex"], notes=parsed.notes, interpreted=interpreted)
+
+
+def _unnamed(text, question):
+    """``z = (1, …)`` answering z: the value after '=', noted; the name is blanked, so positions stay the same."""
+    name = question.name.partition(".")[2]
+    found = re.match(rf"\s*{re.escape(name)}\s*=(?!=)", text) if name and not question.equation else None
+    if found is None:
+        return text, ()
+    return " " * found.end() + text[found.end():], (f"read '{name} = …' as the value of {name}",)
 
 
 def _parse(text, vocabulary, limits):
@@ -106,7 +141,7 @@ def _teacher_context(teacher, assumptions, limits):
     parsed = {}
     for text in texts:
         try:
-            parsed[text] = _parse(text, Vocabulary(open=True), limits)
+            parsed[text] = _parse(text, Vocabulary(open=True, vectors=True), limits)
         except (ParseError, LimitError) as error:
             raise ValueError(f"teacher: could not read {text[:60]!r}: {error}") from None
         names_used |= parsed[text].names

@@ -6,7 +6,7 @@ is yielded as soon as equality is settled, diagnoses refine it. Whatever the wal
 
 import sympy as sp
 
-from ..proof.notation import latex
+from ..proof.notation import latex, text
 from . import sample
 from .build import BuildError, Equation, build, is_matrix
 from .prove import prove_equal, refuted
@@ -54,6 +54,9 @@ def judge(parsed, context):
             diagnosis = _diagnose(value, expected, context)
             if diagnosis is not None:
                 yield {**diagnosis, "latex": shown}
+            entries = _by_entry(value, expected, context, diagnosis)
+            if entries is not None:
+                yield {**entries, "latex": shown}
             return
     decision = prove_equal(value, expected, context.assumptions, rewrite=plausible)
     if decision.verified:
@@ -72,6 +75,52 @@ def judge(parsed, context):
         yield {**diagnosis, "latex": shown}
     elif not refuted(decision):
         yield {**_at_points(value, expected, context, decision.method), "latex": shown}
+    entries = _by_entry(value, expected, context, diagnosis)
+    if entries is not None:
+        yield {**entries, "latex": shown}
+
+
+def _by_entry(value, expected, context, diagnosis):
+    """For a vector or matrix with some entry wrong: which entries are right, which are not, each decided on its own.
+
+    A conjugate surd keeps its code, with the entries added; a whole-vector diagnosis (the sign, the length)
+    already says what is wrong with every entry.
+    """
+    whole = (diagnosis or {}).get("code") in ("wrong_sign", "not_normalized")
+    if whole or not is_matrix(expected) or len(expected) < 2:
+        return None
+    right, wrong, unsettled = [], [], []
+    columns = expected.shape[1]
+    for index, (v, e) in enumerate(zip(value, expected)):
+        label = str(index + 1) if columns == 1 else f"({index // columns + 1}, {index % columns + 1})"
+        plausible = _plausible(v, e, context)
+        decision = prove_equal(v, e, context.assumptions, rewrite=plausible)
+        if decision.verified:
+            right.append(label)
+        elif refuted(decision) or not plausible:
+            wrong.append((label, refuted(decision)))
+        else:
+            unsettled.append(label)
+    if not wrong or (diagnosis is not None and not right):
+        return None
+    parts = [f"{_entries(right)} {'is' if len(right) == 1 else 'are'} right"] if right else ["no entry is right"]
+    if right:
+        parts.append(f"{_entries([label for label, _ in wrong])} {'is' if len(wrong) == 1 else 'are'} not")
+    if unsettled:
+        parts.append(f"{_entries(unsettled)} could not be decided")
+    detail = "; ".join(parts)
+    exact = all(proved for _, proved in wrong) and not unsettled
+    method = "entry by entry" + ("" if exact else ", by numbers where no proof settles an entry")
+    if diagnosis is None or diagnosis["code"] == "incorrect":
+        return result("incorrect", f": {detail}", exact=exact, method=method)
+    return {**diagnosis, "detail": f"{diagnosis['detail']} ({detail})"}
+
+
+def _entries(labels):
+    """'entry 2', 'entries 1 and 3', 'entries 1, 2 and 3'."""
+    if len(labels) == 1:
+        return f"entry {labels[0]}"
+    return f"entries {', '.join(labels[:-1])} and {labels[-1]}"
 
 
 def _diagnose(value, expected, context):
@@ -96,7 +145,9 @@ def _diagnose(value, expected, context):
 
 def _plausible(value, candidate, context):
     """False when a 15-digit evaluation at one sample point shows the two differ (so no proof is attempted)."""
-    point = sample.points(value.free_symbols | candidate.free_symbols, context.unit, count=1)[0] if context.samplable else {}
+    point = {}
+    if context.samplable:
+        point = sample.points(value.free_symbols | candidate.free_symbols, context.unit, count=1)[0]
     for v, c in zip(sample.entries(sample.at(value, point)), sample.entries(sample.at(candidate, point))):
         a, b = sample.numeric(v, 15), sample.numeric(c, 15)
         if a is not None and b is not None and abs(a - b) > 1e-9 * (1 + abs(b)):
@@ -134,7 +185,9 @@ def _parallel(value, expected, context):
             return result("wrong_sign", " (did you swap the factors, y × x instead of x × y?)",
                           method="proved equal to −expected")
         return None
-    if not (_plausible(value, k * expected, context) and prove_equal(value, k * expected, context.assumptions).verified):
+    if not _plausible(value, k * expected, context):
+        return None
+    if not prove_equal(value, k * expected, context.assumptions).verified:
         return None
     length = sample.numeric(sum(e**2 for e in expected), 15)
     unit = length is not None and abs(length - 1) < 1e-9 and prove_equal(sum(e**2 for e in expected), 1).verified
@@ -166,10 +219,19 @@ def _counterexample(value, expected, context):
     if not context.samplable:
         return None
     for point in sample.points(value.free_symbols | expected.free_symbols, context.unit):
-        for v, e in zip(sample.entries(sample.at(value, point)), sample.entries(sample.at(expected, point))):
+        pairs = list(zip(sample.entries(sample.at(value, point)), sample.entries(sample.at(expected, point))))
+        for n, (v, e) in enumerate(pairs, 1):
             if sample.exactly_nonzero(v - e):
-                return result("incorrect", method=f"refuted: the difference is nonzero at {_point(point)}")
+                return result("incorrect", method=_refutation(v - e, point, n if len(pairs) > 1 else None))
     return None
+
+
+def _refutation(difference, point, entry):
+    """Where and by how much an answer differs, e.g. 'refuted: the difference is nonzero in entry 2 at r = 1:
+    answer − expected = −2√2/3'."""
+    shown = text(sp.expand(difference))
+    where = (f" in entry {entry}" if entry else "") + (f" at {_point(point)}" if point else "")
+    return f"refuted: the difference is nonzero{where}: answer − expected = {shown if len(shown) <= 60 else '…'}"
 
 
 def _at_points(value, expected, context, method):
@@ -273,5 +335,5 @@ def _latex(value):
 
 
 def _point(point):
-    return ", ".join(f"{s}={v}" for s, v in sorted(point.items(), key=lambda item: str(item[0])))
+    return ", ".join(f"{text(s)} = {text(v)}" for s, v in sorted(point.items(), key=lambda item: str(item[0])))
 

@@ -13,7 +13,6 @@ compensated float64, then precise; float64: precise, with exact f and c as one e
 is closest_code.py's.
 """
 
-import ast
 import hashlib
 import importlib.util
 import os
@@ -162,8 +161,8 @@ def _loop_source(need, robust, float32):
 
     robust, per block of LANES rows: a branch-free first pass (results and the bound's verdict per lane; float32:
     plain float64 with FMA contraction), then the flagged lanes gathered and passed to the next program, vectorised
-    too: float32's compensated float64 program (judged against float32's tolerance), then precise lane by lane;
-    float64's precise program."""
+    too: float32's compensated float64 program (judged against float32's tolerance), float64's precise program;
+    then precise lane by lane for the lanes still flagged (float64: rays out of range, or Δ's sign uncertain)."""
     outs = ", ".join(f"out{i}" for i in range(len(need)))
     kinds = ["np.bool_" if n == "hit" else "T" for n in need]
     allocs = ["    n = r.shape[0]"] + [f"    out{i} = np.empty(n, {kind})" for i, kind in enumerate(kinds)]
@@ -194,12 +193,11 @@ def _loop_source(need, robust, float32):
         "            i = index[j]",
     ]
     scatter = [f"out{k}[i] = g{k}[j]" for k in range(len(need))]
-    if float32:  # the lanes the compensated pass still flags: precise, lane by lane
-        redo += ["            if verdict[j]:", *("                " + line for line in scatter), "            else:",
-                 f"                res = precise({_loads()})",
-                 *[f"                out{k}[i] = res[{k}]" for k in range(len(need))]]
-    else:  # precise's verdict is always True
-        redo += ["            " + line for line in scatter]
+    # the lanes the vectorised tier still flags (float32: the compensated pass's; float64: rays out of range or
+    # with Δ's sign uncertain): precise, lane by lane, rescaled
+    redo += ["            if verdict[j]:", *("                " + line for line in scatter), "            else:",
+             f"                res = precise({_loads()})",
+             *[f"                out{k}[i] = res[{k}]" for k in range(len(need))]]
     buffers = [f"    index = np.empty({LANES}, np.int64)",
                f"    go, gd, gc, gr = np.empty(3 * {LANES}, T), np.empty(3 * {LANES}, T), np.empty(3 * {LANES}, T), "
                f"np.empty({LANES}, T)",
@@ -262,18 +260,20 @@ def _numba_kernel(method, need, unit, dtype):
     T = np.dtype(dtype).name
     header = ["import math", "import numba", "import numpy as np",
               "from derivations.kernels.eft_numba import two_sum, fast_two_sum, two_prod",
+              "from derivations.kernels.exact_discriminant import settled",
+              "from derivations.kernels.rescale import rescale, unscale",
               "from derivations.kernels.simd import prefer_512",
               f"T = np.{T}", "W = np.float64" if method == "robust" else f"W = np.{T}",
               "jit = numba.njit(inline='always', cache=True, error_model='numpy')",
               "rare = numba.njit(cache=True, error_model='numpy')  # called, not inlined: compiled once", ""]
     if method == "robust":
         mode = "plain" if T == "float32" else "fast"
-        parts = ["@jit\n" + rc.source("fast", mode, need, unit, fused=True),
-                 *(["@jit\n" + rc.source("precise_lane", "precise", need, unit, fused=True)]  # inlined: vectorised
+        parts = ["@jit\n" + rc.source("fast", mode, need, unit),
+                 *(["@jit\n" + rc.source("precise_lane", "precise", need, unit)]  # inlined: vectorised
                    if T == "float64" else []),
-                 "@rare\n" + rc.source("precise", "precise", need, unit, fused=True)]  # called lane by lane
+                 "@rare\n" + rc.extreme_source("precise", need, unit)]  # lane by lane, rescaled: any finite ray
         if T == "float32":  # the middle pass: compensated float64, judged against float32's tolerance
-            parts.append("@jit\n" + rc.source("second", "fast", need, unit, fused=True, tolerance=rc.TOLERANCE["plain"]))
+            parts.append("@jit\n" + rc.source("second", "fast", need, unit, tolerance=rc.TOLERANCE["plain"]))
         if need == ("t_near", "t_far"):
             parts += ["@rare\n" + rc.sphere_source("sphere"), "@rare\n" + rc.hoisted_source("hoisted", mode, unit),
                       "@jit\n" + rc.hoisted_source("hoisted_near", mode, unit, ("t_near",))]
@@ -306,12 +306,17 @@ def _numpy_kernel(method, need, unit, dtype):
             return tuple(np.asarray(x, np.bool_ if n == "hit" else dtype) for x, n in zip(function(*o.T, *d.T, *c.T, r), need))
 
         return "lambdify(cse=True)", _Loop(run)
-    namespace = {"np": np, "math": np, "abs": np.abs, "pick": np.where, **eft.NUMPY}
-    sources = [_vectorise(rc.source(name, mode, need, unit)) for name, mode in
+    from .exact_discriminant import settled_arrays
+    from .rescale import rescale_arrays, unscale_arrays
+
+    namespace = {"np": np, "math": np, "abs": np.abs, "pick": np.where, "rescale": rescale_arrays,
+                 "unscale": unscale_arrays, "settled": settled_arrays, **eft.NUMPY}
+    sources = [rc.source(name, mode, need, unit, target="numpy") for name, mode in
                (("fast", "plain" if dtype == "float32" else "fast"), ("precise", "precise"))]
+    sources.append(rc.extreme_source("extreme", need, unit, target="numpy"))
     for text in sources:
         exec(text, namespace)
-    fast, precise = namespace["fast"], namespace["precise"]
+    fast, precise, extreme = namespace["fast"], namespace["precise"], namespace["extreme"]
     kinds = [np.bool_ if n == "hit" else dtype for n in need]
 
     def first_pass(o, d, c, r):
@@ -325,59 +330,23 @@ def _numpy_kernel(method, need, unit, dtype):
                 out[block] = value
         return tuple(results)
 
+    def redo(program, results, lanes, o, d, c, r):
+        """program on the given lanes, its outputs stored there; returns the lanes its verdict rejects."""
+        *values, verdict = program(*(np.asarray(x[lanes], np.float64) for x in (*o.T, *d.T, *c.T, r)))
+        for out, value in zip(results, values):
+            out[lanes] = value
+        return lanes[~np.broadcast_to(verdict, lanes.shape)]
+
     def run(o, d, c, r):
         *results, verdict = first_pass(o, d, c, r)
-        redo = np.flatnonzero(~verdict)
-        if redo.size:
-            for out, value in zip(results, precise(*(np.asarray(x[redo], np.float64) for x in (*o.T, *d.T, *c.T, r)))):
-                out[redo] = value
+        lanes = np.flatnonzero(~verdict)
+        if lanes.size:  # precise, then extreme for the rays out of its range
+            lanes = redo(precise, results, lanes, o, d, c, r)
+        if lanes.size:
+            redo(extreme, results, lanes, o, d, c, r)
         return tuple(results)
 
     return "\n\n".join(sources), _Loop(run, first_pass)
-
-
-def _negated(node):
-    """y for a product −1.0·y (the −1 leftmost, as printed), else None."""
-    if not (isinstance(node, ast.BinOp) and isinstance(node.op, ast.Mult)):
-        return None
-    if ast.unparse(node.left) == "-1.0":
-        return node.right
-    inner = _negated(node.left)
-    return None if inner is None else ast.BinOp(inner, ast.Mult(), node.right)
-
-
-def _vectorise(source):
-    """Scalar Python to NumPy: conditional expressions become np.where, and/or/not elementwise."""
-    class Rewrite(ast.NodeTransformer):
-        def visit_BinOp(self, node):
-            self.generic_visit(node)  # x + (−1·y) is x − y, and (−1·y) + x is x − y, exactly: one array op fewer
-            if isinstance(node.op, ast.Add):
-                for kept, other in ((node.left, node.right), (node.right, node.left)):
-                    negated = _negated(other)
-                    if negated is not None:
-                        return ast.BinOp(kept, ast.Sub(), negated)
-            return node
-
-        def visit_IfExp(self, node):
-            self.generic_visit(node)
-            return ast.Call(ast.Name("pick", ast.Load()), [node.test, node.body, node.orelse], [])
-
-        def visit_BoolOp(self, node):
-            self.generic_visit(node)
-            function = "logical_and" if isinstance(node.op, ast.And) else "logical_or"
-            code = node.values[0]
-            for value in node.values[1:]:
-                code = ast.Call(ast.Attribute(ast.Name("np", ast.Load()), function, ast.Load()), [code, value], [])
-            return code
-
-        def visit_UnaryOp(self, node):
-            self.generic_visit(node)
-            if isinstance(node.op, ast.Not):
-                return ast.Call(ast.Attribute(ast.Name("np", ast.Load()), "logical_not", ast.Load()), [node.operand], [])
-            return node
-
-    tree = Rewrite().visit(ast.parse(source))
-    return ast.unparse(ast.fix_missing_locations(tree))
 
 
 @cache

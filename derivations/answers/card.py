@@ -1,7 +1,9 @@
 """A verdict as an HTML card for Jupyter: an SVG icon (no emoji font needed), the feedback, the answer.
 
 Everything the student typed is HTML-escaped; the card uses inline styles only, so it looks the same in
-JupyterLab, classic Notebook, VS Code and a static HTML export.
+JupyterLab, classic Notebook, VS Code and a static HTML export. The answer is shown as read, in the student's own
+structure (``Verdict.interpreted``), as Unicode text: JupyterLab's sanitizer for untrusted notebooks removes
+``<math>`` elements (and keeps their bare text), so MathML would print (1 + √2)/3 as "1+√23" there.
 """
 
 import html
@@ -9,6 +11,7 @@ from urllib.parse import quote
 
 COLOURS = {"correct": "#1a7f37", "incorrect": "#cf222e", "invalid": "#9a6700"}
 BACKGROUNDS = {"correct": "#dafbe1", "incorrect": "#ffebe9", "invalid": "#fff8c5"}
+MATH_STYLE = "font-family:'STIX Two Math','Cambria Math','Latin Modern Math',serif;font-size:110%"
 # 16×16 icons drawn with strokes: a tick, a cross, a question mark in a circle.
 PATHS = {"correct": "M3.5 8.5l3 3 6-7", "incorrect": "M4 4l8 8M12 4l-8 8",
          "invalid": "M6 6.2a2 2 0 1 1 2.8 1.8c-.6.3-.8.7-.8 1.3M8 11.6v.4"}
@@ -27,14 +30,17 @@ def icon(verdict):
 
 
 def card(verdict):
-    """The HTML card of a Verdict: icon and verdict (with the code when it says more), feedback, the answer typed,
-    and how it was decided."""
+    """The HTML card of a Verdict: icon and verdict (with the code when it says more), feedback, the answer as read
+    (or as typed, when it could not be read), and how it was decided."""
     v = verdict.verdict
     head = f"<strong>{v}</strong>"
     if verdict.code != v:
         head += f' · <code>{html.escape(verdict.code)}</code>'
     parts = [f'<div style="margin-bottom:4px">{icon(v)} {head}</div>', f"<div>{html.escape(verdict.feedback)}</div>"]
-    if verdict.answer:
+    if verdict.interpreted is not None:
+        parts.append(f'<div style="margin-top:4px">Your answer, as read: <span style="{MATH_STYLE}">'
+                     f"{html.escape(verdict.interpreted.text)}</span></div>")
+    elif verdict.answer:
         parts.append(f'<div style="margin-top:4px">Your answer: <code>{html.escape(verdict.answer)}</code></div>')
     if verdict.method:
         parts.append(f'<div style="margin-top:4px;font-size:85%;opacity:.8">decided by: '

@@ -231,7 +231,11 @@ def _refutation(difference, point, entry):
     answer − expected = −2√2/3'."""
     shown = text(sp.expand(difference))
     where = (f" in entry {entry}" if entry else "") + (f" at {_point(point)}" if point else "")
-    return f"refuted: the difference is nonzero{where}: answer − expected = {shown if len(shown) <= 60 else '…'}"
+    if len(shown) > 60:  # too long to read: its value to six digits (the point makes it a number)
+        shown = "≈ " + text(sp.N(difference, 6)) if difference.is_number else "a nonzero expression"
+    else:
+        shown = "= " + shown
+    return f"refuted: the difference is nonzero{where}: answer − expected {shown}"
 
 
 def _at_points(value, expected, context, method):

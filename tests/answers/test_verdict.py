@@ -37,14 +37,25 @@ def test_a_code_must_match_its_verdict():
         Verdict("correct", "wrong_sign", "", True)
 
 
-def test_card_for_jupyter_shows_the_verdict_the_code_and_the_answer_typed():
+def test_card_for_jupyter_shows_the_verdict_the_code_and_the_answer_as_read():
     card = check("exercise1.cos_angle", "2sqrt(2)/3 + 1/3")._repr_html_()
     assert "<strong>incorrect</strong>" in card and "<code>" not in card.split("</strong>")[1].split("</div>")[0]
-    assert "Your answer: <code>2sqrt(2)/3 + 1/3</code>" in card
+    assert "2√2/3 + 1/3</span>" in card.split("Your answer, as read:")[1]
     assert 'src="data:image/svg+xml,' in card
     assert not any(ord(ch) > 0xFFFF or 0x2600 <= ord(ch) <= 0x27BF for ch in card)  # no emoji
     unsimplified = check("exercise1.cos_angle", "1/(3*(sqrt(2)-1))")._repr_html_()
     assert "<strong>correct</strong> · <code>correct_unsimplified</code>" in unsimplified
+
+
+def test_card_shows_the_students_structure_not_the_normal_form():
+    card = check("exercise1.cos_angle", "(1+√2)/3")._repr_html_()
+    assert "(1 + √2)/3</span>" in card and "1/3 + √2/3" not in card
+    assert "<math" not in card  # JupyterLab's sanitizer drops MathML in untrusted notebooks
+
+
+def test_card_shows_the_text_typed_when_it_could_not_be_read():
+    card = check("exercise1.norm_x", "sqrt(3")._repr_html_()
+    assert "Your answer: <code>sqrt(3</code>" in card and "as read" not in card
 
 
 def test_card_escapes_the_students_text():
@@ -56,6 +67,12 @@ def test_a_refutation_says_where_the_difference_is_nonzero():
     method = check("exercise1.norm_x", "2").method
     assert method == "refuted: the difference is nonzero: answer − expected = 2 − √3"
     assert check("exercise2.D_squared", "c1^2").method.startswith("refuted: the difference is nonzero at c₁ = ")
+
+
+def test_a_long_refutation_ends_with_a_value_not_an_ellipsis():
+    method = check("exercise1.norm_x", "(1+sqrt(2))^7/(3+sqrt(5))^3 + sqrt(7)/11 + sqrt(13)/(2+sqrt(3))").method
+    assert method.startswith("refuted: the difference is nonzero: answer − expected ≈ ")
+    assert method[-1].isdigit()
 
 
 def test_unknown_quantity_is_the_teachers_error():

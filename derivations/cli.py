@@ -26,9 +26,29 @@ def _verify(args):
 def _render(args):
     from .present import handout
 
+    if args.variant is not None:
+        return _render_variant(args)
     derivations = list(catalog.exercises(args.exercise).values())
     render = handout.latex_document if args.format == "latex" else handout.markdown
     print(render(derivations, proofs=args.proofs), end="")
+    return 0
+
+
+def _render_variant(args):
+    from .present import variant_files
+    from .sheet.variants import variant
+
+    if args.exercise != tuple(catalog.NAMES):
+        print("derivations render: --exercise: a variant's sheet is printed whole; leave out --exercise",
+              file=sys.stderr)
+        return 2
+    try:
+        found = variant(args.variant)
+    except ValueError as error:
+        print(f"derivations render: --{error}", file=sys.stderr)
+        return 2
+    render = variant_files.handout_latex if args.format == "latex" else variant_files.handout
+    print(render(found, proofs=args.proofs), end="")
     return 0
 
 
@@ -49,6 +69,7 @@ def _add_render(commands):
     render.add_argument("--format", choices=("markdown", "latex"), default="markdown")
     render.add_argument("--proofs", action="store_true",
                         help="say under each step how it was decided (default: in an appendix)")
+    render.add_argument("--variant", metavar="ID", help="print this student's sheet (an id from derivations variants)")
     _exercise_option(render)
     render.set_defaults(run=_render)
 

@@ -53,9 +53,11 @@ def _cell(tex):
     return "$%s$" % tex.replace("|", r"\vert ")
 
 
-def markdown(derivations, proofs=False):
-    """The handout in Markdown with $…$ math (Jupyter, GitHub, MyST)."""
-    lines = [f"# {TITLE}", "", f"*{SUBTITLE}: {_summary(derivations)}*", ""]
+def markdown(derivations, proofs=False, *, subtitle=SUBTITLE, preface=()):
+    """The handout in Markdown with $…$ math (Jupyter, GitHub, MyST); ``preface`` paragraphs (as in a statement)
+    go under the title."""
+    lines = [f"# {TITLE}", "", f"*{subtitle}: {_summary(derivations)}*", ""]
+    lines += [line for p in preface for line in (p, "")]
     for d, rows in _numbered(derivations):
         lines += [f"## {d.title}", ""]
         problem = statement(d)
@@ -161,9 +163,12 @@ def _display(tex):
     return "\\[\n\\fitted{$\\displaystyle %s$}\n\\]" % tex
 
 
-def latex_document(derivations, proofs=False):
-    """The handout as a LaTeX document; it compiles with lualatex with no error, missing glyph or overfull line."""
-    body = [PREAMBLE % (TITLE.replace("ray-sphere", "ray--sphere"), SUBTITLE, text_latex(_summary(derivations)))]
+def latex_document(derivations, proofs=False, *, subtitle=SUBTITLE, preface=()):
+    """The handout as a LaTeX document; it compiles with lualatex with no error, missing glyph or overfull line.
+    ``preface`` paragraphs (as in a statement) go under the title."""
+    body = [PREAMBLE % (TITLE.replace("ray-sphere", "ray--sphere"), text_latex(subtitle),
+                        text_latex(_summary(derivations)))]
+    body += [paragraph_latex(p) + "\n" for p in preface]
     for d, rows in _numbered(derivations):
         body.append(r"\section{%s}" % text_latex(d.title))
         problem = statement(d)

@@ -4,6 +4,7 @@ import csv
 import json
 from pathlib import Path
 
+from ..proof.printer import latex
 from ..sheet import catalog
 from . import handout as handouts
 
@@ -26,10 +27,34 @@ def questions(variant):
             f"\n\n{asked}\n")
 
 
-def handout(variant):
+def _preface(variant):
+    """The variant's numbers and what exercise 2 asks with them, as statement paragraphs (ASCII text, $math$)."""
+    v = {name: latex(getattr(variant, name)) for name in ("o", "d", "c", "r")}
+    return [
+        f"**Variant {variant.id}.** Exercise 1 is asked with your " + r"$\mathbf{x}$, $\mathbf{y}$ and "
+        r"$\mathbf{A}$, given below. In exercise 2, after the general derivation, take the ray "
+        r"$\gamma(t) = \mathbf{o} + t \mathbf{d}$ and the sphere with centre $\mathbf{c}$ and radius $r$, "
+        "with your numbers",
+        r"$\mathbf{o} = %s,\quad \mathbf{d} = %s,\quad \mathbf{c} = %s,\quad r = %s$"
+        % (v["o"], v["d"], v["c"], v["r"]),
+        r"and find the quadratic in $t$, its discriminant, $D^{2}$, the roots $t_{\mathrm{near}}$ and "
+        r"$t_{\mathrm{far}}$, and whether the ray is a secant, a tangent or misses the sphere.",
+    ]
+
+
+def _subtitle(variant):
+    return f"Variant {variant.id}: worked solutions with your numbers, every step decided exactly"
+
+
+def handout(variant, proofs=False):
     """The worked derivation with the variant's numbers, as Markdown."""
-    return (f"**Variant {variant.id}**: worked solution with these numbers\n\n{_numbers(variant)}\n\n"
-            + handouts.markdown(_derivations(variant)))
+    return handouts.markdown(_derivations(variant), proofs, subtitle=_subtitle(variant), preface=_preface(variant))
+
+
+def handout_latex(variant, proofs=False):
+    """The worked derivation with the variant's numbers, as a LaTeX document for lualatex."""
+    return handouts.latex_document(_derivations(variant), proofs, subtitle=_subtitle(variant),
+                                   preface=_preface(variant))
 
 
 def write_variants(found, seed, directory):
@@ -39,7 +64,7 @@ def write_variants(found, seed, directory):
     for v in found:
         (out / f"{v.id}-questions.md").write_text(questions(v), encoding="utf-8")
         (out / f"{v.id}.md").write_text(handout(v), encoding="utf-8")
-        (out / f"{v.id}.tex").write_text(handouts.latex_document(_derivations(v)), encoding="utf-8")
+        (out / f"{v.id}.tex").write_text(handout_latex(v), encoding="utf-8")
     key = {"seed": seed, "variants": [v.to_json() for v in found]}
     (out / "answer_key.json").write_text(json.dumps(key, indent=2, ensure_ascii=False) + "\n", encoding="utf-8")
     with open(out / "answer_key.csv", "w", encoding="utf-8", newline="") as stream:

@@ -111,7 +111,8 @@ class _Text(_Printer):
         return "−" + a
 
     def div(self, node):
-        return self.wrap(node[1], 2) + "/" + self.wrap(node[2], ATOMIC)
+        """a/b inline; a denominator √3 needs no parentheses (ATOMIC − 1 is a root of an atom's level)."""
+        return self.wrap(node[1], 2) + "/" + self.wrap(node[2], ATOMIC - 1)
 
     def power(self, base, exponent):
         text = self.show(exponent)

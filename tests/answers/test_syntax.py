@@ -132,6 +132,8 @@ def test_a_diagnosis_keeps_its_code_and_gains_the_entries():
     ("cos⁻¹(x)", "arccos(x)", r"\arccos\left(x\right)"),
     ("(x, y)ᵀ", "(x, y)ᵀ", r"\begin{bmatrix} x & y \end{bmatrix}^{\mathsf{T}}"),
     ("[x; y]", "[x, y]", r"\begin{bmatrix} x \\ y \end{bmatrix}"),
+    ("(1+sqrt(2))/sqrt(3)", "(1 + √2)/√3", r"\frac{1 + \sqrt{2}}{\sqrt{3}}"),
+    ("x/√(x+1)", "x/√(x + 1)", r"\frac{x}{\sqrt{x + 1}}"),
 ])
 def test_interpreted_keeps_the_students_structure(answer, text, latex):
     from derivations.answers.interpret import interpret

@@ -11,7 +11,6 @@ from urllib.parse import quote
 
 COLOURS = {"correct": "#1a7f37", "incorrect": "#cf222e", "invalid": "#9a6700"}
 BACKGROUNDS = {"correct": "#dafbe1", "incorrect": "#ffebe9", "invalid": "#fff8c5"}
-MATH_STYLE = "font-family:'STIX Two Math','Cambria Math','Latin Modern Math',serif;font-size:110%"
 # 16×16 icons drawn with strokes: a tick, a cross, a question mark in a circle.
 PATHS = {"correct": "M3.5 8.5l3 3 6-7", "incorrect": "M4 4l8 8M12 4l-8 8",
          "invalid": "M6 6.2a2 2 0 1 1 2.8 1.8c-.6.3-.8.7-.8 1.3M8 11.6v.4"}
@@ -38,7 +37,7 @@ def card(verdict):
         head += f' · <code>{html.escape(verdict.code)}</code>'
     parts = [f'<div style="margin-bottom:4px">{icon(v)} {head}</div>', f"<div>{html.escape(verdict.feedback)}</div>"]
     if verdict.interpreted is not None:
-        parts.append(f'<div style="margin-top:4px">Your answer, as read: <span style="{MATH_STYLE}">'
+        parts.append(f'<div style="margin-top:4px">Your answer, as read: <span class="derivations-read">'
                      f"{html.escape(verdict.interpreted.text)}</span></div>")
     elif verdict.answer:
         parts.append(f'<div style="margin-top:4px">Your answer: <code>{html.escape(verdict.answer)}</code></div>')

@@ -59,12 +59,15 @@ def check(quantity, answer, *, variant=None, limits=DEFAULT):
     return _run(answer, question, _vocabulary(question), limits)
 
 
-def read(quantity, answer, *, limits=DEFAULT):
+def read(quantity, answer, *, variant=None, limits=DEFAULT):
     """What an answer to ``quantity`` is read as (text, LaTeX, MathML) and the notes on how; raises ParseError or
-    LimitError with the parser's message. Pure parsing, no SymPy work: fast enough for a preview at each keystroke."""
+    LimitError with the parser's message, ValueError (as check's invalid verdict says) for an unknown variant or a
+    quantity it lacks. Pure parsing, no SymPy work: fast enough for a preview at each keystroke."""
     if not isinstance(answer, str):
         raise ParseError(f"answer: expected text, got {type(answer).__name__}")
-    question = context(quantity)
+    if quantity == variants.CASE:
+        return variants.case_read(answer, variant), ()
+    question = context(quantity) if variant is None else variants.question(quantity, variant)
     text, named = _unnamed(answer, question)
     parsed = _parse(text, _vocabulary(question), limits)
     return interpret(parsed.tree), named + parsed.notes

@@ -5,9 +5,12 @@ from functools import lru_cache
 from ..sheet import exercise2
 from ..sheet.variants import CASES, variant
 from .context import EQUATIONS, Context
+from .interpret import Interpreted
+from .tokens import ParseError
 from .verdict import Verdict
 
 CASE = "exercise2.case"
+SHEET_CASE = "exercise2.case depends on the numbers: check it against a variant (--variant ID)"
 
 
 @lru_cache(maxsize=1 << 14)
@@ -38,8 +41,20 @@ def case_verdict(answer, identifier):
     return Verdict.of("incorrect", ": compare D² with r² again", method=f"the case is not {word}", answer=shown)
 
 
+def case_read(answer, identifier):
+    """The case word as read, for a preview; ValueError without a variant or with an unknown one, ParseError
+    for a word that is not a case."""
+    if identifier is None:
+        raise ValueError(SHEET_CASE)
+    variant(identifier)
+    word = answer.strip().lower()
+    if word not in CASES:
+        raise ParseError(f"expected one of {', '.join(CASES)}, got {answer[:40]!r}")
+    return Interpreted(word, rf"\text{{{word}}}",
+                       f'<math xmlns="http://www.w3.org/1998/Math/MathML" display="block"><mtext>{word}</mtext></math>')
+
+
 def sheet_case_verdict():
     """exercise2.case without a variant: the sheet's ray has no numbers, so there is no case to check."""
-    return Verdict.of("invalid", "exercise2.case depends on the numbers: check it against a variant "
-                                 "(--variant ID)", method="case")
+    return Verdict.of("invalid", SHEET_CASE, method="case")
 

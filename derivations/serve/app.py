@@ -13,7 +13,6 @@ import asyncio
 import contextlib
 import functools
 import hmac
-import inspect
 import json
 import os
 from collections import OrderedDict
@@ -23,16 +22,17 @@ from starlette.concurrency import run_in_threadpool
 from starlette.responses import HTMLResponse, JSONResponse
 from starlette.routing import Route
 
-from ..answers import ParseError, check, names, read
+from ..answers import check, names, read
 from ..answers.context import context
 from ..answers.limits import LimitError
+from ..answers.variant import CASE
 from . import page, teacher
 from .store import Attempts
 
 MAX_BODY = 64 * 1024
 TEXT_FIELD = 4096     # characters of one field; the answer's own limit is shorter and gives a parser message
 RETRY_AFTER = "2"
-CHECK_TAKES_VARIANT = "variant" in inspect.signature(check).parameters
+CASE_ABOUT = "secant, tangent or miss: needs your variant, since the sheet's own ray has no numbers"
 
 
 class Rejected(Exception):
@@ -50,7 +50,7 @@ def create_app(db, token, *, workers=None, queue=64, remembered=4096):
     attempts = Attempts(db)
     workers = workers or 2 * (os.cpu_count() or 1)
     gate, verdicts = _Gate(workers, queue), _Remembered(remembered)
-    quantities = names()
+    quantities = names() + [CASE]
 
     @functools.cache
     def practice_page():
@@ -62,11 +62,11 @@ def create_app(db, token, *, workers=None, queue=64, remembered=4096):
     async def preview(request):
         body = await _body(request)
         quantity, answer = _field(body, "quantity", quantities), _field(body, "answer")
-        for optional in ("variant", "student"):
-            _field(body, optional, required=False)
+        variant = _field(body, "variant", required=False)
+        _field(body, "student", required=False)
         try:
-            shown, notes = read(quantity, answer)
-        except (ParseError, LimitError) as error:
+            shown, notes = read(quantity, answer, variant=variant or None)
+        except (ValueError, LimitError) as error:  # ValueError: the parser's ParseError, or the variant's reason
             return JSONResponse({"interpreted": None, "message": str(error)})
         return JSONResponse({"interpreted": shown.to_json(), "notes": list(notes)})
 
@@ -74,7 +74,7 @@ def create_app(db, token, *, workers=None, queue=64, remembered=4096):
         body = await _body(request)
         quantity, answer = _field(body, "quantity", quantities), _field(body, "answer")
         variant, student = _field(body, "variant", required=False), _field(body, "student", required=False)
-        options = {"variant": variant or None} if CHECK_TAKES_VARIANT else {}
+        options = {"variant": variant or None}
         verdict = await verdicts.get((quantity, answer, variant), lambda: _checked(gate, quantity, answer, options))
         score = getattr(verdict, "score", None)  # Verdict.score, where the checker gives one
         result = {**verdict.to_json(), **({"score": score} if score is not None else {})}
@@ -186,14 +186,15 @@ class _Remembered:
 def _warm(quantities):
     """Build every question's context once at start, so the first student does not wait for it."""
     for quantity in quantities:
-        context(quantity)
+        if quantity != CASE:
+            context(quantity)
 
 
 def _catalog(quantities):
     """[(exercise, [(quantity, description)])] for the page's grouped select."""
     grouped = {}
     for quantity in quantities:
-        described = context(quantity).describe().partition(": ")[2]
+        described = CASE_ABOUT if quantity == CASE else context(quantity).describe().partition(": ")[2]
         grouped.setdefault(quantity.partition(".")[0], []).append((quantity, described))
     return list(grouped.items())
 

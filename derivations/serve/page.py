@@ -2,6 +2,10 @@
 
 import html
 
+from ..answers.variant import CASE
+
+NEEDS_VARIANT = frozenset({CASE})
+
 STYLE = """
 :root { color-scheme: light dark; --ink: #1d2330; --muted: #5b6475; --line: #d5d9e0; --card: #fff; --bg: #f4f5f7;
         --accent: #2557d6; --on-accent: #fff; --right: #17803d; --wrong: #b42318; --unread: #9a6700; }
@@ -84,28 +88,40 @@ async function submit(event) {
     const head = document.createElement("p");
     const mark = document.createElement("span"); mark.className = "mark";
     mark.textContent = {correct: "✓ correct", incorrect: "✗ incorrect", invalid: "? not read"}[data.verdict];
-    const code = document.createElement("code"); code.textContent = " " + data.code +
-      (data.score === undefined || data.score === null ? "" : " · score " + data.score);
+    const more = [];  // the code only when it says more than the verdict, as the notebook's card does
+    if (data.code !== data.verdict) more.push(data.code);
+    if (data.score !== undefined && data.score !== null) more.push("score " + data.score);
+    const code = document.createElement("code"); code.textContent = more.length ? " " + more.join(" · ") : "";
     head.append(mark, code);
     verdict.replaceChildren(head, line("feedback", data.feedback));
     if (data.attempt) verdict.append(line("notes", "Attempt " + data.attempt + " saved."));
   } catch (error) { verdict.className = "box invalid"; verdict.replaceChildren(line("message", error.message)); }
   answer.focus();
 }
-answer.addEventListener("input", () => { clearTimeout(pending); pending = setTimeout(showPreview, 120); });
+function needsVariant() {  // a result that depends on a variant's numbers is offered only when one is given
+  const given = $("variant").value.trim() !== "";
+  for (const option of quantity.querySelectorAll("option[data-needs-variant]")) option.disabled = !given;
+  if (quantity.selectedOptions[0].disabled) { quantity.selectedIndex = 0; symbols(); }
+}
+const later = () => { clearTimeout(pending); pending = setTimeout(showPreview, 120); };
+answer.addEventListener("input", later);
+$("variant").addEventListener("input", () => { needsVariant(); later(); });
 quantity.addEventListener("change", () => { symbols(); showPreview(); });
 $("practice").addEventListener("submit", submit);
-symbols(); showPreview();
+needsVariant(); symbols(); showPreview();
 """
 
 
 def html_page(catalog):
-    """The page for ``catalog``: [(exercise, [(quantity, description)])]."""
+    """The page for ``catalog``: [(exercise, [(quantity, description)])]; a quantity in NEEDS_VARIANT is offered
+    only while the variant field is filled in."""
     groups = []
     for exercise, quantities in catalog:
         options = "".join(
-            f'<option value="{html.escape(q)}" data-about="{html.escape(about)}">{html.escape(q.partition(".")[2])}'
-            f"</option>" for q, about in quantities)
+            f'<option value="{html.escape(q)}" data-about="{html.escape(about)}"'
+            + (' data-needs-variant disabled' if q in NEEDS_VARIANT else "")
+            + f'>{html.escape(q.partition(".")[2])}{" (with a variant)" if q in NEEDS_VARIANT else ""}</option>'
+            for q, about in quantities)
         groups.append(f'<optgroup label="{html.escape(exercise)}">{options}</optgroup>')
     return f"""<!doctype html>
 <html lang="en">

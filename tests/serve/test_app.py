@@ -41,6 +41,35 @@ def test_preview_shows_the_students_structure_as_mathml(client):
     assert data["interpreted"]["mathml"].startswith("<math") and "<mfrac>" in data["interpreted"]["mathml"]
 
 
+def test_the_case_is_offered_only_with_a_variant_and_says_why(client):
+    page = client.get("/").text
+    option = page.split('value="exercise2.case"')[1].split("</option>")[0]
+    assert "data-needs-variant disabled" in option and "needs your variant" in option and "(with a variant)" in option
+
+
+@pytest.mark.parametrize("body, field, expected", [
+    ({"quantity": "exercise2.t_near", "answer": "13/3", "variant": "2026-0"}, "text", "13/3"),
+    ({"quantity": "exercise2.t_near", "answer": "d1", "variant": "2026-0"}, "message", "unknown name 'd1'"),
+    ({"quantity": "exercise2.t_near", "answer": "13/3", "variant": "7-x"}, "message", "variant: expected an id"),
+    ({"quantity": "exercise2.case", "answer": "Tangent", "variant": "2026-0"}, "text", "tangent"),
+    ({"quantity": "exercise2.case", "answer": "tangent"}, "message", "depends on the numbers"),
+    ({"quantity": "exercise2.case", "answer": "touching", "variant": "2026-0"}, "message", "one of secant, tangent"),
+])
+def test_preview_reads_an_answer_as_check_does_for_the_variant_given(client, body, field, expected):
+    response = client.post("/api/preview", json=body)
+    assert response.status_code == 200
+    data = response.json()
+    shown = data["interpreted"]["text"] if field == "text" else data["message"]
+    assert expected in shown and (data["interpreted"] is None) == (field == "message")
+
+
+def test_the_case_is_checked_against_the_variant(client):
+    body = {"quantity": "exercise2.case", "answer": "tangent", "variant": "2026-0"}
+    assert client.post("/api/check", json=body).json()["verdict"] == "correct"
+    body = {"quantity": "exercise2.case", "answer": "tangent"}
+    assert "depends on the numbers" in client.post("/api/check", json=body).json()["feedback"]
+
+
 def test_preview_of_an_unreadable_answer_is_the_parsers_message(client):
     response = client.post("/api/preview", json={"quantity": "exercise1.cos_angle", "answer": "1/3(1+√2)"})
     assert response.status_code == 200

@@ -55,6 +55,14 @@ def test_the_conjugate_gets_its_feedback(page):
     assert "conjugate" in text and "sign in front of a square root" in text
 
 
+def test_the_verdict_names_its_code_only_when_it_says_more(page):
+    _answer(page, "2")
+    page.press("#answer", "Enter")
+    page.wait_for_function("document.querySelector('#verdict').textContent.includes('Not correct')", timeout=WAIT)
+    head = page.inner_text("#verdict .mark") + page.inner_text("#verdict code")
+    assert head.split() == ["✗", "incorrect", "score", "0"], head
+
+
 def test_an_unreadable_answer_shows_the_parsers_message_live(page):
     _answer(page, "1/3(1+√2)")
     page.wait_for_selector("#preview .message", timeout=WAIT)
@@ -82,3 +90,19 @@ def test_the_page_is_keyboard_usable(page):
         page.keyboard.press("Tab")
         order.append(page.evaluate("document.activeElement.id || document.activeElement.tagName"))
     assert order == ["student", "variant", "answer", "BUTTON"]
+
+
+def test_the_case_needs_a_variant(page):
+    assert page.locator('#quantity option[value="exercise2.case"]').is_disabled()
+    page.fill("#variant", "2026-0")
+    page.dispatch_event("#variant", "input")
+    page.select_option("#quantity", "exercise2.case")
+    _answer(page, "tangent")
+    page.wait_for_selector("#preview math mtext", timeout=WAIT)
+    page.press("#answer", "Enter")
+    page.wait_for_selector("#verdict.correct", timeout=WAIT)
+    page.fill("#variant", "")
+    page.dispatch_event("#variant", "input")
+    assert page.locator('#quantity option[value="exercise2.case"]').is_disabled()
+    assert page.eval_on_selector("#quantity", "q => q.value") != "exercise2.case"
+    page.select_option("#quantity", "exercise1.cos_angle")

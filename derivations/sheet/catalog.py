@@ -29,5 +29,7 @@ def result(quantity):
         raise ValueError(f"quantity: expected 'exercise.result' such as 'exercise1.cos_angle', got {quantity!r}")
     found = derivation(exercise).results.get(name)
     if found is None:
-        raise ValueError(f"quantity: {exercise} has no result {name!r}; it has {', '.join(derivation(exercise).results)}")
+        raise ValueError(
+            f"quantity: {exercise} has no result {name!r}; it has {', '.join(derivation(exercise).results)}"
+        )
     return found

@@ -1,4 +1,4 @@
-"""One ray and one sphere given by exact numbers: exercise 2's results evaluated, its case decided, its points checked."""
+"""One ray and one sphere in exact numbers: exercise 2's results evaluated, its case decided, its points checked."""
 
 from dataclasses import dataclass
 from functools import cached_property
@@ -17,7 +17,9 @@ def _exact(value, argument):
     """An exact SymPy number (integers, fractions, square roots); floats are refused, they would make '= 0' a guess."""
     number = sp.sympify(value)
     if number.atoms(sp.Float) or not number.is_number or number.is_real is False:
-        raise ValueError(f"{argument}: expected exact real numbers such as 3, Rational(4, 5) or sqrt(21)/5, got {value!r}")
+        raise ValueError(
+            f"{argument}: expected exact real numbers such as 3, Rational(4, 5) or sqrt(21)/5, got {value!r}"
+        )
     return number
 
 
@@ -46,14 +48,19 @@ class RaySphere:
             raise ValueError(f"radius: expected a positive number, got {self.radius}")
         norm_squared = sum(e**2 for e in self.direction)
         if not decide_equal(norm_squared, 1).verified:
-            raise ValueError(f"direction: expected a unit vector (‖d‖ = 1, as the sheet assumes), "
-                             f"got {text(self.direction)} with ‖d‖² = {text(sp.nsimplify(norm_squared))}")
+            raise ValueError(
+                f"direction: expected a unit vector (‖d‖ = 1, as the sheet assumes), "
+                f"got {text(self.direction)} with ‖d‖² = {text(sp.nsimplify(norm_squared))}"
+            )
 
     @cached_property
     def _values(self):
         symbols = {exercise2.r: self.radius}
-        for names, vector in ((exercise2.d_components, self.direction), (exercise2.c_components, self.center),
-                              (exercise2.o_components, self.origin)):
+        for names, vector in (
+            (exercise2.d_components, self.direction),
+            (exercise2.c_components, self.center),
+            (exercise2.o_components, self.origin),
+        ):
             symbols.update(zip(names, vector))
         return symbols
 
@@ -84,15 +91,19 @@ class RaySphere:
     @cached_property
     def points(self):
         """The intersection points p = o + t d, one per root."""
-        return tuple(sp.ImmutableMatrix([sp.radsimp(sp.simplify(e)) for e in self.origin + t * self.direction])
-                     for t in self.roots)
+        return tuple(
+            sp.ImmutableMatrix([sp.radsimp(sp.simplify(e)) for e in self.origin + t * self.direction])
+            for t in self.roots
+        )
 
     @cached_property
     def on_sphere(self):
         """For each point, the exact decision that ‖p − c‖² − r² = 0 (exercise 2's sphere in vector form)."""
         form = exercise2.derivation().result("sphere_vector_form")
-        return tuple(decide_equal(form.subs(self._values).subs(dict(zip((exercise2.x, exercise2.y, exercise2.z), p))), 0)
-                     for p in self.points)
+        return tuple(
+            decide_equal(form.subs(self._values).subs(dict(zip((exercise2.x, exercise2.y, exercise2.z), p))), 0)
+            for p in self.points
+        )
 
     @property
     def relation(self):
@@ -101,10 +112,13 @@ class RaySphere:
 
     def _repr_markdown_(self):
         relation = self.relation
-        lines = [f"**{self.case}**: $D^2 = {latex(self.result('D_squared'))}$, $r^2 = {latex(self.radius**2)}$, so $D {relation} r$"]
+        D_squared, r_squared = latex(self.result("D_squared")), latex(self.radius**2)
+        lines = [f"**{self.case}**: $D^2 = {D_squared}$, $r^2 = {r_squared}$, so $D {relation} r$"]
         for n, (t, p, decision) in enumerate(zip(self.roots, self.points, self.on_sphere), 1):
-            lines.append(f"- $t_{n} = {latex(t)}$, $\\mathbf{{p}}_{n} = \\mathbf{{o}} + t_{n} \\mathbf{{d}} = {latex(p)}$: "
-                         f"on the sphere {MARK[decision.verified]} *({decision.method})*")
+            lines.append(
+                f"- $t_{n} = {latex(t)}$, $\\mathbf{{p}}_{n} = \\mathbf{{o}} + t_{n} \\mathbf{{d}} = {latex(p)}$: "
+                f"on the sphere {MARK[decision.verified]} *({decision.method})*"
+            )
         if not self.roots:
             lines.append("- no real root: the line passes the sphere by")
         return "\n".join(lines)

@@ -12,6 +12,7 @@ GENEROUS = Limits(seconds=10)  # verdicts must not depend on the machine's load;
 def equivalent(student, teacher, **options):
     return _equivalent(student, teacher, limits=GENEROUS, **options)
 
+
 CASES = [  # (student, teacher, verdict, code)
     ("4^(1/2)", "sqrt(4)", "correct", "correct_unsimplified"),
     ("2", "sqrt(4)", "correct", "correct"),
@@ -75,15 +76,20 @@ def test_the_teacher_may_give_sympy_objects():
     assert equivalent("x^2 = 1", sp.Eq(x**2, 1)).correct
     assert equivalent("2", 2).correct
     d1 = sp.Symbol("d1", real=True)
-    assert equivalent("d1^2", 1 - sp.Symbol("d2", real=True) ** 2, assumptions=[sp.Eq(d1**2 + sp.Symbol("d2", real=True) ** 2, 1)]).correct
+    assert equivalent(
+        "d1^2", 1 - sp.Symbol("d2", real=True) ** 2, assumptions=[sp.Eq(d1**2 + sp.Symbol("d2", real=True) ** 2, 1)]
+    ).correct
 
 
-@pytest.mark.parametrize("teacher, assumptions, message", [
-    ("[1, 2] + 1", (), "teacher: cannot add"),
-    ("foo(", (), "teacher: could not read"),
-    (object(), (), "teacher: expected text or a SymPy expression"),
-    ("x", ("x",), "assumptions: expected equations"),
-])
+@pytest.mark.parametrize(
+    "teacher, assumptions, message",
+    [
+        ("[1, 2] + 1", (), "teacher: cannot add"),
+        ("foo(", (), "teacher: could not read"),
+        (object(), (), "teacher: expected text or a SymPy expression"),
+        ("x", ("x",), "assumptions: expected equations"),
+    ],
+)
 def test_teacher_errors_raise_with_the_argument_named(teacher, assumptions, message):
     with pytest.raises(ValueError, match=message.replace("(", r"\(")):
         equivalent("1", teacher, assumptions=assumptions)

@@ -8,10 +8,10 @@ from derivations.answers import Limits, check, names
 # independent of the machine's load (the default bound is measured by ``python -m derivations.measure.check_timing``)
 GENEROUS = Limits(seconds=10)
 
-DC = "(d1*c1+d2*c2+d3*c3)"                       # a = ⟨d, c⟩ at the sheet's origin
-CC = "(c1^2+c2^2+c3^2)"                          # ‖c‖²
-DF = "(d1*(o1-c1)+d2*(o2-c2)+d3*(o3-c3))"        # ⟨d, o − c⟩ for a general origin
-FF = "((o1-c1)^2+(o2-c2)^2+(o3-c3)^2)"           # ‖o − c‖²
+DC = "(d1*c1+d2*c2+d3*c3)"  # a = ⟨d, c⟩ at the sheet's origin
+CC = "(c1^2+c2^2+c3^2)"  # ‖c‖²
+DF = "(d1*(o1-c1)+d2*(o2-c2)+d3*(o3-c3))"  # ⟨d, o − c⟩ for a general origin
+FF = "((o1-c1)^2+(o2-c2)^2+(o3-c3)^2)"  # ‖o − c‖²
 Z = "[1, -sqrt(2), sqrt(2)-1]"
 NORM_Z = "sqrt(6-2*sqrt(2))"
 
@@ -85,8 +85,11 @@ ACCEPTED = [  # (quantity, answer, code): each is correct; the code says whether
     ("exercise2.quadratic", "(t-a)^2 - b^2", "correct"),
     ("exercise2.discriminant", "4(r^2 - D^2)", "correct"),
     ("exercise2.D_squared", f"{CC} - a^2", "correct"),
-    ("exercise2.t_far", r"(d_1 c_1 + d_2 c_2 + d_3 c_3) + \sqrt{(d_1 c_1 + d_2 c_2 + d_3 c_3)^2 - (c_1^2 + c_2^2 + c_3^2) + r^2}",
-     "correct"),
+    (
+        "exercise2.t_far",
+        r"(d_1 c_1 + d_2 c_2 + d_3 c_3) + \sqrt{(d_1 c_1 + d_2 c_2 + d_3 c_3)^2 - (c_1^2 + c_2^2 + c_3^2) + r^2}",
+        "correct",
+    ),
 ]
 
 MISTAKES = [  # (quantity, answer, code)

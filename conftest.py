@@ -22,3 +22,4 @@ def pytest_collection_modifyitems(items):
     for item in items:
         if item.path.suffix == ".ipynb" or item.path.name == "test_notebooks.py":
             item.add_marker(pytest.mark.notebooks)
+

@@ -5,9 +5,12 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 README = (Path(__file__).parents[1] / "README.md").read_text(encoding="utf-8")
 
 
+@pytest.mark.numba
 def test_python_example_runs(tmp_path):
     example = "\n".join(re.findall(r"```python\n(.*?)```", README, re.S))
     script = tmp_path / "example.py"

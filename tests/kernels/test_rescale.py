@@ -12,6 +12,8 @@ from hypothesis import strategies as st
 from derivations.kernels.rescale import rescale, rescale_arrays, unscale, unscale_arrays
 from derivations.measure.ulp import FORMATS, round_rational
 
+pytestmark = pytest.mark.numba
+
 finite = st.floats(allow_nan=False, allow_infinity=False, allow_subnormal=True)
 SETTINGS = settings(max_examples=200, deadline=None, derandomize=True, database=None)
 

@@ -15,6 +15,8 @@ from derivations.measure.exact import exact_roots
 from derivations.measure.metrics import ROBUST_BOUND_ULPS
 from derivations.measure.ulp import is_normal
 
+pytestmark = pytest.mark.numba
+
 SETTINGS = settings(max_examples=150, deadline=None, derandomize=True, database=None,
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 EXPONENTS = {np.float32: (-160, 140), np.float64: (-1100, 1040)}

@@ -11,6 +11,8 @@ from derivations.kernels.exact_discriminant import settled, settled_arrays
 from derivations.kernels.robust_printer import NumbaPrinter, NumpyPrinter, Pair, Single, Term
 from derivations.measure.regimes import generate
 
+pytestmark = pytest.mark.numba
+
 
 def test_a_value_is_a_single_or_a_pair_with_its_parts():
     assert Single("x").pair == ("x", "0.0") and Single("x").parts == ("x",)

@@ -18,6 +18,8 @@ from derivations.measure.exact import exact_roots, surface_distance
 from derivations.measure.metrics import ROBUST_BOUND_ULPS
 from derivations.measure.ulp import is_normal
 
+pytestmark = pytest.mark.numba
+
 UNIT_ROUNDOFF = {np.float32: 2.0**-24, np.float64: 2.0**-53}
 # Rays Hypothesis found where robust float64 broke its promise (see test_robust_regressions.py and
 # ``derivations stress``): kept as explicit examples, so that the float64 cases stay checked deterministically.

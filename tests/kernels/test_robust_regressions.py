@@ -8,6 +8,8 @@ from derivations.kernels.scene import Scene, roots
 from derivations.measure.exact import exact_roots
 from derivations.measure.metrics import ROBUST_BOUND_ULPS
 
+pytestmark = pytest.mark.numba
+
 # A secondary ray leaving a sphere of r ≈ 19.3 (float64): the exact tiny root is 1.93e-16.
 SECONDARY = ([-9.568909166545138, -16.74559104145399, 16.043109083345485],
              [-0.5773502691896258, -0.5773502691896258, -0.5773502691896258], [0.0, 0.0, 17.0], 19.31047597009436)

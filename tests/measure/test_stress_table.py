@@ -10,6 +10,8 @@ from derivations.measure.exact import exact_roots
 from derivations.measure.regimes import RANGE_REGIMES, REGIMES, SCALES, STRESS_REGIMES, generate
 from derivations.measure.stress_table import failures, format_matrix, format_table, measure, measure_closest
 
+pytestmark = pytest.mark.numba
+
 N = 400
 
 

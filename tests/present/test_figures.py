@@ -11,6 +11,8 @@ import sympy as sp  # noqa: E402
 from derivations.present import figures  # noqa: E402
 from derivations.sheet.ray_sphere import RaySphere  # noqa: E402
 
+pytestmark = pytest.mark.numba
+
 R = sp.Rational
 
 

@@ -26,7 +26,7 @@ def test_zero_is_never_excluded_and_what_cannot_be_enclosed_has_no_enclosure():
 TERMS = st.tuples(st.integers(-4, 4), st.integers(1, 3), st.sampled_from([1, 2, 3, 5, 6]))
 
 
-@settings(max_examples=80, deadline=None, derandomize=True)
+@settings(max_examples=80)
 @given(st.lists(TERMS, min_size=1, max_size=4), st.integers(-6, 6))
 def test_an_enclosure_agrees_with_the_minimal_polynomial(terms, constant):
     value = sum((sp.Rational(p, q) * s(r) for p, q, r in terms), sp.Integer(constant))

@@ -36,7 +36,7 @@ def trees(exercise):
 
 
 TREES = trees("exercise2")
-FUZZ = settings(max_examples=60, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
+FUZZ = settings(max_examples=60, suppress_health_check=[HealthCheck.too_slow])
 
 
 def _checked(quantity, answer):
@@ -70,7 +70,7 @@ def test_random_expression_trees_never_raise(case):
         assert verdict.exact
 
 
-@settings(max_examples=30, deadline=None, derandomize=True)
+@settings(max_examples=30)
 @given(TREES, TREES)
 def test_random_pairs_in_equivalent_never_raise(student, teacher):
     try:

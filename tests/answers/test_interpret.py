@@ -49,21 +49,21 @@ def _same(node, latex=False):
     return tuple(_same(part, latex) for part in node)
 
 
-@settings(max_examples=200, deadline=None, derandomize=True)
+@settings(max_examples=200)
 @given(TREES)
 def test_the_text_reads_back_to_the_same_tree(tree):
     text = interpret(tree).text
     assert _same(parse(text, V, WIDE).tree) == _same(tree), text
 
 
-@settings(max_examples=200, deadline=None, derandomize=True)
+@settings(max_examples=200)
 @given(TREES)
 def test_the_latex_reads_back_to_the_same_tree(tree):
     latex = interpret(tree).latex
     assert _same(parse_latex(latex, V, WIDE).tree, latex=True) == _same(tree, latex=True), latex
 
 
-@settings(max_examples=200, deadline=None, derandomize=True)
+@settings(max_examples=200)
 @given(TREES)
 def test_the_mathml_is_one_well_formed_math_element(tree):
     element = ElementTree.fromstring(interpret(tree).mathml)

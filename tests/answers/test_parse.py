@@ -153,7 +153,7 @@ def _node(children):
             | st.tuples(st.just("vec"), st.lists(children.filter(lambda c: c[0] != "vec"), min_size=1, max_size=3)))
 
 
-@settings(max_examples=200, deadline=None, derandomize=True)
+@settings(max_examples=200)
 @given(st.recursive(ATOMS, _node, max_leaves=10))
 def test_unparse_then_parse_gives_the_same_tree(node):
     assert parse(unparse(node, most=10**6), X).tree == node

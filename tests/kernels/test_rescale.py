@@ -15,7 +15,7 @@ from derivations.measure.ulp import FORMATS, round_rational
 pytestmark = pytest.mark.numba
 
 finite = st.floats(allow_nan=False, allow_infinity=False, allow_subnormal=True)
-SETTINGS = settings(max_examples=200, deadline=None, derandomize=True, database=None)
+SETTINGS = settings(max_examples=200)
 
 
 def _power_of_two(ratio):

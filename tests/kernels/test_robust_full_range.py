@@ -17,8 +17,7 @@ from derivations.measure.ulp import is_normal
 
 pytestmark = pytest.mark.numba
 
-SETTINGS = settings(max_examples=150, deadline=None, derandomize=True, database=None,
-                    suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+SETTINGS = settings(max_examples=150, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 EXPONENTS = {np.float32: (-160, 140), np.float64: (-1100, 1040)}
 
 

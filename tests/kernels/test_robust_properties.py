@@ -28,8 +28,7 @@ SECONDARY = (np.array([-9.568909166545138, -16.74559104145399, 16.04310908334548
              19.31047597009436)
 ON_SURFACE_LEAVING = (np.array([-0.6246950475544243, -0.6246950475544243, -0.4685212856658182]),
                       np.array([-0.5773502691896258, -0.5773502691896258, -0.5773502691896258]), np.zeros(3), 1.0)
-SETTINGS = settings(max_examples=200, deadline=None, derandomize=True, database=None,
-                    suppress_health_check=[HealthCheck.too_slow])
+SETTINGS = settings(max_examples=200, suppress_health_check=[HealthCheck.too_slow])
 
 
 def _unit(v):

@@ -36,7 +36,7 @@ def _oracle(o, d, c, r, precision):
 
 
 @pytest.mark.parametrize("dtype, precision", [(np.float64, 53), (np.float32, 24)])
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=150)
 @given(o=vector, d=vector, c=vector, r=radius, aim=st.booleans())
 def test_roots_are_correctly_rounded(dtype, precision, o, d, c, r, aim):
     if aim:  # make most examples hits: point the ray at the centre, perturbed
@@ -164,7 +164,7 @@ def _rounded(x, fmt):
 full_range = st.floats(allow_nan=False, allow_infinity=False, allow_subnormal=True)
 
 
-@settings(max_examples=150, deadline=None, derandomize=True, database=None)
+@settings(max_examples=150)
 @given(o=st.tuples(full_range, full_range, full_range), c=st.tuples(full_range, full_range, full_range),
        r=full_range.map(abs), towards=st.booleans(), d=st.tuples(full_range, full_range, full_range))
 def test_roots_are_right_over_the_whole_float64_range(o, c, r, towards, d):

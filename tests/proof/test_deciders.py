@@ -70,7 +70,7 @@ def test_positivity_from_symbol_assumptions():
     assert not decide_positive(a).verified
 
 
-@settings(max_examples=60, deadline=None, derandomize=True)
+@settings(max_examples=60)
 @given(st.integers(-20, 20), st.integers(-20, 20), st.integers(1, 20))
 def test_constant_claims_agree_with_integer_arithmetic(p, q, n):
     # (p + q√n)² = p² + n q² + 2pq√n always; shifting the rational part by one is always false.

@@ -191,7 +191,7 @@ FIELDS = st.fixed_dictionaries({}, optional={"quantity": st.sampled_from(["exerc
                                              "student": JSON})
 
 
-@settings(max_examples=60, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(max_examples=60, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(st.sampled_from(["/api/check", "/api/preview"]), FIELDS | JSON)
 def test_random_json_bodies_never_get_a_5xx(client, path, body):
     response = client.post(path, content=json.dumps(body), headers={"Content-Type": "application/json"})

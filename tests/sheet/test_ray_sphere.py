@@ -32,7 +32,7 @@ def test_moving_the_origin_along_the_ray_shifts_t_not_the_points():
     assert here.points == behind.points
 
 
-@settings(max_examples=25, deadline=None, derandomize=True)
+@settings(max_examples=25)
 @given(st.integers(-20, 20), st.integers(1, 20), st.integers(-9, 9), st.integers(-9, 9), st.integers(1, 6))
 def test_points_found_lie_on_the_sphere_and_on_the_ray(m, n, cx, cy, radius):
     direction = (R(n * n - m * m, n * n + m * m), R(2 * m * n, n * n + m * m), 0)  # a rational unit vector

@@ -91,7 +91,7 @@ async function submit(event) {
     const more = [];  // the code only when it says more than the verdict, as the notebook's card does
     if (data.code !== data.verdict) more.push(data.code);
     if (data.score !== undefined && data.score !== null) more.push("score " + data.score);
-    const code = document.createElement("code"); code.textContent = more.length ? " " + more.join(" · ") : "";
+    const code = document.createElement("code"); code.textContent = more.length ? " · " + more.join(" · ") : "";
     head.append(mark, code);
     verdict.replaceChildren(head, line("feedback", data.feedback));
     if (data.attempt) verdict.append(line("notes", "Attempt " + data.attempt + " saved."));

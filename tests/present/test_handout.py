@@ -2,8 +2,6 @@
 its LaTeX compiles with lualatex with no error, missing glyph or overfull line."""
 
 import re
-import shutil
-import subprocess
 
 import pytest
 from hypothesis import given
@@ -11,6 +9,7 @@ from hypothesis import strategies as st
 
 from derivations import exercises
 from derivations.present import handout
+from tests import lualatex
 
 NOISE = re.compile(r"\\left\\\||\+ -|1 \\sqrt|\(-1\) 1|\(-1\\right\) 1|\\\\_|[a-z]_\{[a-z]{2,}\}")
 
@@ -53,18 +52,9 @@ def test_statement_speaks_of_the_derivations_own_givens(derivations):
     assert handout.statement(derivations[-1])  # the formulations are posed too
 
 
-@pytest.mark.skipif(shutil.which("lualatex") is None,
-                    reason="lualatex is not installed (apt-get install texlive-luatex texlive-latex-recommended "
-                           "fonts-lmodern)")
+@lualatex.needed
 @pytest.mark.parametrize("proofs", [False, True], ids=["appendix", "proofs"])
 def test_latex_handout_compiles_clean(tmp_path, derivations, proofs):
     shown = derivations if not proofs else derivations[:1]  # --proofs: the deciders under each step
-    (tmp_path / "handout.tex").write_text(handout.latex_document(shown, proofs=proofs), encoding="utf-8")
-    done = subprocess.run(["lualatex", "-interaction=nonstopmode", "-halt-on-error", "handout.tex"],
-                          cwd=tmp_path, capture_output=True, text=True, timeout=300, check=False)
-    log = (tmp_path / "handout.log").read_text(encoding="utf-8", errors="replace")
-    assert done.returncode == 0, log[-2000:]
-    problems = [line for line in log.splitlines() if line.startswith("!") or "Missing character" in line
-                or line.startswith("Overfull")]
-    assert problems == []
+    assert lualatex.problems(tmp_path, "handout", handout.latex_document(shown, proofs=proofs)) == []
     assert (tmp_path / "handout.pdf").stat().st_size > 10_000

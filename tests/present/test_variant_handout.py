@@ -1,8 +1,6 @@
 """`derivations render --variant ID` prints that student's sheet: their numbers, the problems, the worked steps."""
 
 import re
-import shutil
-import subprocess
 
 import pytest
 
@@ -10,6 +8,7 @@ from derivations.cli import main
 from derivations.present import variant_files
 from derivations.proof.printer import latex
 from derivations.sheet.variants import variants
+from tests import lualatex
 
 NOISE = re.compile(r"\\left\\\||\+ -|1 \\sqrt|\(-1\) 1|\\\\_")
 
@@ -47,17 +46,8 @@ def test_a_bad_argument_is_one_line_naming_it_and_status_2(capsys, argv, argumen
     assert captured.err.count("\n") == 1
 
 
-@pytest.mark.skipif(shutil.which("lualatex") is None,
-                    reason="lualatex is not installed (apt-get install texlive-luatex texlive-latex-recommended "
-                           "fonts-lmodern)")
+@lualatex.needed
 def test_latex_sheet_compiles_clean(tmp_path, mine, capsys):
     assert main(["render", "--variant", mine.id, "--format", "latex"]) == 0
-    (tmp_path / "sheet.tex").write_text(capsys.readouterr().out, encoding="utf-8")
-    done = subprocess.run(["lualatex", "-interaction=nonstopmode", "-halt-on-error", "sheet.tex"],
-                          cwd=tmp_path, capture_output=True, text=True, timeout=300, check=False)
-    log = (tmp_path / "sheet.log").read_text(encoding="utf-8", errors="replace")
-    assert done.returncode == 0, log[-2000:]
-    problems = [line for line in log.splitlines() if line.startswith("!") or "Missing character" in line
-                or line.startswith("Overfull")]
-    assert problems == []
+    assert lualatex.problems(tmp_path, "sheet", capsys.readouterr().out) == []
     assert "Variant " + mine.id in (tmp_path / "sheet.tex").read_text(encoding="utf-8")

@@ -1,211 +1,318 @@
-"""The closest-hit loop of a generated kernel module: every ray against every sphere, the nearest root in [t_min, t_max].
+"""The closest-hit loops of a kernel: every ray against every sphere, the nearest root in [t_min, t_max].
 
-From one shared origin (camera rays), the per-sphere quantities are computed once. A query sweeps SWEEP rays at
-a time, sphere by sphere, the rejection tests vectorised across the rays; only a shared origin's hit-only query,
-or one with fewer than SWEEP_FROM spheres, goes ray by ray (for hit-only, a branch-free pass over the spheres has
-decided most rays already, and a ray stops at its first hit). The code calls the module's scalar programs
-(scalar for the plain methods; fast, hoisted, hoisted_near, sphere and precise for robust) and prefer_512.
+Templates (template.py), bound per kernel; each takes (o, d, centers, radii, t_min, t_max, hit_only) with o of
+shape (1, 3) (one shared origin) or (N, 3) and returns (best_t, index). From a shared origin the per-sphere
+quantities are computed once into a table (columns named below): f = o − c exact and c = ‖f‖² − r² precise
+(robust's ``sphere`` program). A sphere costs no square root when it certainly misses, its near root certainly
+lies beyond the best t so far, or its far root certainly lies before t_min: tests on Δ with a margin
+a·2⁻³⁹(‖f‖² + r²) ≥ its error. A hit-only query stops at the first sphere whose root in [t_min, t_max] is
+confirmed; over [0, ∞) from a shared origin it is first decided by signs in a branch-free pass (index is then
+some sphere hit), the exact loop taking the rest. ``closest_sweep`` takes SWEEP rays at a time, sphere by sphere,
+the rejection tests vectorised across the rays; the same tests, roots and order as ray by ray, so the same answers.
 """
+
+import math
+
+import numpy as np
+
+from .simd import prefer_512
+from .template import template
 
 SWEEP = 256  # camera rays per block of the sweep: its per-ray state stays in L1
 SWEEP_FROM = 2  # spheres from which a shared origin's closest-t query sweeps (one sphere: ray by ray is faster)
+SIGNS_FROM = 8  # spheres from which the hit-only sign pass (SIMD across spheres) pays
+MARGIN = 2.0**-39  # relative error bound of Δ's rejection tests, times ‖f‖² + r²
+EXTENT = 2.0**-45  # of h's sign test, times √(‖f‖² + r²)
+
+# The sphere table: robust's sphere program's outputs (robust.SPHERE_ARGS, in order), then three derived columns.
+F1, F1_LO, F2, F2_LO, F3, F3_LO, C_HI, C_LO, S_C, K, C, E = range(12)
+COLUMNS = 12
+
+# Bound per kernel (template.bind): the generated module's programs and types, and the kernel's constants.
+T = W = None
+fast = precise = scalar = sphere = hoisted = hoisted_near = None
+ROBUST = UNIT = None
 
 
-def source(robust, unit):
-    """closest_ray_by_ray, closest_sweep and closest_own_origins(o, d, centers, radii, t_min, t_max, hit_only) ->
-    (best_t, index), in a kernel module's names; ``loop`` picks the one for a query.
-
-    Shared: f = o − c exact and c = ‖f‖² − r² precise, once per sphere (robust's sphere program). A sphere costs
-    no square root when it certainly misses, its near root certainly lies beyond the best t so far, or its far
-    root certainly lies before t_min: tests on Δ with a margin a·2⁻³⁹(‖f‖² + r²) ≥ its error. A hit-only query
-    stops at the first sphere whose root in [t_min, t_max] is confirmed; over [0, ∞) from a shared origin it is
-    first decided by signs in a branch-free pass (index is then some sphere hit), the exact loop taking the rest.
-    """
-    full = ("W(o[k, 0]), W(o[k, 1]), W(o[k, 2]), dx, dy, dz, W(centers[j, 0]), W(centers[j, 1]), "
-            "W(centers[j, 2]), W(radii[j])")
-    sphere = "W(o[0, 0]), W(o[0, 1]), W(o[0, 2]), W(centers[j, 0]), W(centers[j, 1]), W(centers[j, 2]), W(radii[j])"
-    hoisted = "hoisted(dx, dy, dz, F[j, 0], F[j, 1], F[j, 2], F[j, 3], F[j, 4], F[j, 5], F[j, 6], F[j, 7], F[j, 8])"
-
-    def pair(shared):
-        """The lines that load one sphere's quantities, and those that compute its roots (res), per ray."""
-        if shared:
-            quantities = ["fx, fy, fz, C, K, E = F[j, 0], F[j, 2], F[j, 4], F[j, 10], F[j, 9], F[j, 11]",
-                          "C_margin = W(0.0)" if robust else "C_margin = K"]
-            near = hoisted.replace("hoisted(", "hoisted_near(")
-            roots = ([f"near = {near}",  # the near root alone: one division, no far root
-                      "res = (near[0], near[0], near[1])",
-                      "if not (near[1] and near[0] >= lo):",
-                      f"    res = {hoisted}"] if robust else [f"res = scalar({full})"])
+@template(inline="always")
+def sphere_table(o, centers, radii):
+    """Per sphere, from the shared origin o[0]: f = o − c (hi, lo), c (hi, lo), S_c = ‖f‖² + r², K = MARGIN·S_c,
+    C = c rounded, E = EXTENT·√S_c."""
+    m = centers.shape[0]
+    F = np.empty((m, COLUMNS), W)
+    for j in range(m):
+        if ROBUST:
+            F[j, :S_C + 1] = sphere(W(o[0, 0]), W(o[0, 1]), W(o[0, 2]), W(centers[j, 0]), W(centers[j, 1]),
+                                    W(centers[j, 2]), W(radii[j]))
         else:
-            quantities = ["fx, fy, fz = W(o[k, 0]) - W(centers[j, 0]), W(o[k, 1]) - W(centers[j, 1]), "
-                          "W(o[k, 2]) - W(centers[j, 2])",
-                          "ff, rr = fx * fx + fy * fy + fz * fz, W(radii[j]) * W(radii[j])",
-                          "C, K = ff - rr, W(2.0**-39) * (ff + rr)",
-                          "E, C_margin = W(2.0**-45) * math.sqrt(ff + rr), K"]
-            roots = [f"res = {'fast' if robust else 'scalar'}({full})"]
-        if robust:
-            roots += ["if not res[2]:", f"    res = precise({full})"]
-        return quantities, roots
+            for q in range(3):
+                F[j, F1 + 2 * q] = W(o[0, q]) - W(centers[j, q])
+                F[j, F1_LO + 2 * q] = W(0.0)
+            F[j, C_LO] = W(0.0)
+            ff = F[j, F1] * F[j, F1] + F[j, F2] * F[j, F2] + F[j, F3] * F[j, F3]
+            rr = W(radii[j]) * W(radii[j])
+            F[j, C_HI], F[j, S_C] = ff - rr, ff + rr
+        F[j, K] = W(MARGIN) * F[j, S_C]
+        F[j, C] = F[j, C_HI] + F[j, C_LO]
+        F[j, E] = W(EXTENT) * math.sqrt(F[j, S_C])
+    return F
 
-    def ray_loop():
-        """From the shared origin, ray by ray, sphere by sphere, rejection tests first (a hit-only query stops at
-        the first hit)."""
-        quantities, roots = pair(True)
-        return [
-            "        for i in range(n):",
-            "            if decided[i]:",
-            "                continue",
-            "            k = 0",
-            "            dx, dy, dz = W(d[i, 0]), W(d[i, 1]), W(d[i, 2])",
-            "            a = W(1.0)" if unit else "            a = dx * dx + dy * dy + dz * dz",
-            "            best, chosen = hi, -1",
-            "            norm_d = math.sqrt(a) if hit_only else W(0.0)",
-            "            for j in range(m):",
-            *["                " + q for q in quantities],
-            "                h = dx * fx + dy * fy + dz * fz",
-            "                disc = h * h - a * C",
-            "                margin = a * K" if robust else "                margin = W(0.0)",
-            "                if disc < -margin:",
-            "                    continue",
-            "                g = -h - a * best",
-            "                if g > 0 and g * g > disc + margin:",
-            "                    continue",
-            "                g = a * lo + h",
-            "                if g > 0 and g * g > disc + margin:",
-            "                    continue",
-            "                if hit_only and ranged and disc > margin and (C < -C_margin or h < -norm_d * E):",
-            "                    chosen = j  # t_far > 0 certainly: the origin is inside, or the ray heads to the centre",
-            "                    break",
-            *["                " + line for line in roots],
-            "                t = res[0] if res[0] >= lo else res[1]",
-            "                if t >= lo and t <= best and (chosen < 0 or t < best):",
-            "                    best, chosen = t, j",
-            "                    if hit_only:",
-            "                        break",
-            "            index[i] = chosen",
-            "            if chosen >= 0 and not hit_only:",
-            "                best_t[i] = best",
-        ]
 
-    def swept(shared):
-        """SWEEP rays at a time: sphere by sphere, ray_loop's rejection tests for every ray of the block in one
-        branch-free (vectorised) pass; only the rays they keep go through the roots, one by one. The same tests,
-        roots and order as ray by ray, so the same answers."""
-        quantities, roots = pair(shared)
-        lane = "                    "
-        if shared:  # the sphere's quantities are the same for every ray
-            sphere_wise, ray_wise, kept = ["                " + q for q in quantities], [], ["k = 0"]
-        else:  # from the ray's own origin: per ray, as pair(False) computes them
-            sphere_wise = ["                cx, cy, cz = W(centers[j, 0]), W(centers[j, 1]), W(centers[j, 2])",
-                           "                rr = W(radii[j]) * W(radii[j])"]
-            ray_wise = ["                    fx, fy, fz = OX[i] - cx, OY[i] - cy, OZ[i] - cz",
-                        "                    ff = fx * fx + fy * fy + fz * fz",
-                        "                    C, K = ff - rr, W(2.0**-39) * (ff + rr)"]
-            kept = ["k = start + i", *quantities]
-        return [
-            f"        DX, DY, DZ, A, NORM, BEST, OX, OY, OZ = [np.empty({SWEEP}, W) for _ in range(9)]",
-            f"        CHOSEN, OPEN, KEEP = np.empty({SWEEP}, np.int64), np.empty({SWEEP}, np.bool_), "
-            f"np.empty({SWEEP}, np.bool_)",
-            f"        for start in range(0, n, {SWEEP}):",
-            f"            rays = min({SWEEP}, n - start)",
-            "            for i in range(rays):",
-            "                dx, dy, dz = W(d[start + i, 0]), W(d[start + i, 1]), W(d[start + i, 2])",
-            "                DX[i], DY[i], DZ[i] = dx, dy, dz",
-            "                A[i] = W(1.0)" if unit else "                A[i] = dx * dx + dy * dy + dz * dz",
-            "                NORM[i] = math.sqrt(A[i]) if hit_only else W(0.0)",
-            "                BEST[i], CHOSEN[i], OPEN[i] = hi, -1, not decided[start + i]",
-            *([] if shared else ["                OX[i], OY[i], OZ[i] = W(o[start + i, 0]), W(o[start + i, 1]), "
-                                 "W(o[start + i, 2])"]),
-            "            for j in range(m):",
-            *sphere_wise,
-            "                anyone = False",
-            "                for i in range(rays):  # branch-free: vectorised across the block's rays",
-            *ray_wise,
-            "                    h = DX[i] * fx + DY[i] * fy + DZ[i] * fz",
-            "                    disc = h * h - A[i] * C",
-            "                    margin = A[i] * K" if robust else "                    margin = W(0.0)",
-            "                    g, e = -h - A[i] * BEST[i], A[i] * lo + h",
-            "                    keep = OPEN[i] & ~(disc < -margin) & ~((g > 0) & (g * g > disc + margin)) & "
-            "~((e > 0) & (e * e > disc + margin))",
-            "                    KEEP[i] = keep",
-            "                    anyone |= keep",
-            "                if not anyone:",
-            "                    continue",
-            "                for i in range(rays):",
-            "                    if not KEEP[i]:",
-            "                        continue",
-            *[lane + line for line in kept],
-            "                    dx, dy, dz, a, norm_d, best = DX[i], DY[i], DZ[i], A[i], NORM[i], BEST[i]",
-            "                    h = dx * fx + dy * fy + dz * fz",
-            "                    disc = h * h - a * C",
-            "                    margin = a * K" if robust else "                    margin = W(0.0)",
-            "                    if hit_only and ranged and disc > margin and (C < -C_margin or h < -norm_d * E):",
-            "                        CHOSEN[i], OPEN[i] = j, False  # t_far > 0 certainly",
-            "                        continue",
-            *[lane + line for line in roots],
-            "                    t = res[0] if res[0] >= lo else res[1]",
-            "                    if t >= lo and t <= best and (CHOSEN[i] < 0 or t < best):",
-            "                        BEST[i], CHOSEN[i], OPEN[i] = t, j, not hit_only",
-            "            for i in range(rays):",
-            "                if not decided[start + i]:",
-            "                    index[start + i] = CHOSEN[i]",
-            "                    if CHOSEN[i] >= 0 and not hit_only:",
-            "                        best_t[start + i] = BEST[i]",
-        ]
+@template(inline="always")
+def direction(d, i):
+    """Ray i's direction in W and a = ‖d‖² (1 when declared unit)."""
+    dx, dy, dz = W(d[i, 0]), W(d[i, 1]), W(d[i, 2])
+    return dx, dy, dz, (W(1.0) if UNIT else dx * dx + dy * dy + dz * dz)
 
-    plain = ["            for q in range(3):", "                F[j, 2 * q] = W(o[0, q]) - W(centers[j, q])",
-             "                F[j, 2 * q + 1] = W(0.0)",
-             "            F[j, 7] = W(0.0)",
-             "            ff, rr = F[j, 0] * F[j, 0] + F[j, 2] * F[j, 2] + F[j, 4] * F[j, 4], W(radii[j]) * W(radii[j])",
-             "            F[j, 6], F[j, 8] = ff - rr, ff + rr"]
-    prepare = ["        F = np.empty((m, 12), W)", "        for j in range(m):",
-               *([f"            F[j, :9] = sphere({sphere})"] if robust else plain),
-               "            F[j, 9] = W(2.0**-39) * F[j, 8]",
-               "            F[j, 10] = F[j, 6] + F[j, 7]",
-               "            F[j, 11] = W(2.0**-45) * math.sqrt(F[j, 8])"]
-    signs = [  # hit-only over [0, ∞) from a shared origin: a branch-free pass over the spheres (SIMD across them)
-        "        if hit_only and ranged and m >= 8:  # SIMD across spheres pays from about 8 of them",
-        "            Fx, Fy, Fz, FC, FK, FE = F[:, 0].copy(), F[:, 2].copy(), F[:, 4].copy(), F[:, 10].copy(), "
-        "F[:, 9].copy(), F[:, 11].copy()",
-        f"            FCm = {'np.zeros(m, W)' if robust else '-FK'}  # robust's c is exact: its sign is certain",
-        "            for i in range(n):",
-        "                dx, dy, dz = W(d[i, 0]), W(d[i, 1]), W(d[i, 2])",
-        "                a = W(1.0)" if unit else "                a = dx * dx + dy * dy + dz * dz",
-        "                norm_d = math.sqrt(a)",
-        "                found, maybe = 0, False",
-        "                for j in range(m):",
-        "                    h = dx * Fx[j] + dy * Fy[j] + dz * Fz[j]",
-        "                    disc = h * h - a * FC[j]",
-        "                    margin = a * FK[j]",
-        "                    sure = (disc > margin) & ((FC[j] < FCm[j]) | (h < -norm_d * FE[j]))",
-        "                    found = max(found, (j + 1) * sure)  # t_far > 0: origin inside, or heading to the centre",
-        "                    maybe = maybe | ((disc >= -margin) & ((h <= 0) | (h * h <= disc + margin)))",
-        "                index[i] = found - 1",
-        "                decided[i] = found > 0 or not maybe  # the rest: the exact loop below",
-    ]
-    def function(name, body):
-        """One of the three loops as its own function: a query compiles only the one it runs."""
-        return "\n".join([
-            "@numba.njit(cache=True, error_model='numpy')",
-            f"def {name}(o, d, centers, radii, t_min, t_max, hit_only):",
-            "    prefer_512()",
-            "    n, m = d.shape[0], centers.shape[0]",
-            "    best_t = np.full(n, np.inf, T)",
-            "    index = np.empty(n, np.int64)  # every loop writes every ray's index",
-            "    lo, hi = W(t_min), W(t_max)",
-            "    ranged = lo == 0 and hi == np.inf  # hit-only then needs no root: t_far > 0 is decided by signs",
-            "    decided = np.zeros(n, np.bool_)",
-            *(line[4:] for line in body),  # the loops were printed one level deeper
-            "    return best_t, index",
-        ])
 
-    return "\n\n\n".join([function("closest_ray_by_ray", prepare + signs + ray_loop()),
-                             function("closest_sweep", prepare + swept(True)),
-                             function("closest_own_origins", swept(False))])
+@template(inline="always")
+def full_inputs(o, k, dx, dy, dz, centers, j, radii):
+    """The program inputs of ray (o[k], d) and sphere j."""
+    return (W(o[k, 0]), W(o[k, 1]), W(o[k, 2]), dx, dy, dz, W(centers[j, 0]), W(centers[j, 1]), W(centers[j, 2]),
+            W(radii[j]))
+
+
+@template(inline="always")
+def roots_shared(o, dx, dy, dz, centers, radii, F, j, lo):
+    """(t_near, t_far) of a ray from the shared origin on sphere j, from its row of the table (robust: the near
+    root alone when it is certain and ≥ lo; one division, no far root)."""
+    if ROBUST:
+        near = hoisted_near(dx, dy, dz, F[j, F1], F[j, F1_LO], F[j, F2], F[j, F2_LO], F[j, F3], F[j, F3_LO],
+                            F[j, C_HI], F[j, C_LO], F[j, S_C])
+        if near[1] and near[0] >= lo:
+            return near[0], near[0]
+        res = hoisted(dx, dy, dz, F[j, F1], F[j, F1_LO], F[j, F2], F[j, F2_LO], F[j, F3], F[j, F3_LO],
+                      F[j, C_HI], F[j, C_LO], F[j, S_C])
+        if not res[2]:
+            x = full_inputs(o, 0, dx, dy, dz, centers, j, radii)
+            res = precise(x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8], x[9])
+        return res[0], res[1]
+    x = full_inputs(o, 0, dx, dy, dz, centers, j, radii)
+    res = scalar(x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8], x[9])
+    return res[0], res[1]
+
+
+@template(inline="always")
+def roots_own(o, k, dx, dy, dz, centers, radii, j):
+    """(t_near, t_far) of a ray from its own origin o[k] on sphere j."""
+    x = full_inputs(o, k, dx, dy, dz, centers, j, radii)
+    if ROBUST:
+        res = fast(x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8], x[9])
+        if not res[2]:
+            res = precise(x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8], x[9])
+        return res[0], res[1]
+    res = scalar(x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8], x[9])
+    return res[0], res[1]
+
+
+@template(inline="always")
+def own_quantities(o, k, centers, radii, j):
+    """f = o[k] − c, c = ‖f‖² − r², K, E and the margin on c's sign, for a ray from its own origin."""
+    fx, fy, fz = W(o[k, 0]) - W(centers[j, 0]), W(o[k, 1]) - W(centers[j, 1]), W(o[k, 2]) - W(centers[j, 2])
+    ff, rr = fx * fx + fy * fy + fz * fz, W(radii[j]) * W(radii[j])
+    K_j = W(MARGIN) * (ff + rr)
+    return fx, fy, fz, ff - rr, K_j, W(EXTENT) * math.sqrt(ff + rr), K_j
+
+
+@template(inline="always")
+def rejected(h, disc, a, margin, best, lo):
+    """The sphere certainly gives no root in [lo, best]: Δ < 0, the near root beyond best, or the far before lo."""
+    if disc < -margin:
+        return True
+    g = -h - a * best
+    if g > 0 and g * g > disc + margin:
+        return True
+    g = a * lo + h
+    return g > 0 and g * g > disc + margin
+
+
+@template(inline="always")
+def kept(open_, h, disc, a, margin, best, lo):
+    """``not rejected(...)`` for an open ray, branch-free (so that it vectorises across rays)."""
+    g, e = -h - a * best, a * lo + h
+    return open_ & ~(disc < -margin) & ~((g > 0) & (g * g > disc + margin)) & ~((e > 0) & (e * e > disc + margin))
+
+
+@template(inline="always")
+def surely_hit(hit_only, ranged, disc, margin, C_j, C_margin, h, norm_d, E_j):
+    """A hit-only query over [0, ∞) may stop here: t_far > 0 certainly (the origin is inside, or the ray heads to
+    the centre)."""
+    return hit_only and ranged and disc > margin and (C_j < -C_margin or h < -norm_d * E_j)
+
+
+@template(inline="always")
+def signs_pass(d, F, index, decided):
+    """Hit-only over [0, ∞) from a shared origin: decided by signs where they are certain, branch-free across the
+    spheres (index is then some sphere hit); the rest is left undecided for the exact loop."""
+    m = F.shape[0]
+    Fx, Fy, Fz, FC, FK, FE = F[:, F1].copy(), F[:, F2].copy(), F[:, F3].copy(), F[:, C].copy(), F[:, K].copy(), \
+        F[:, E].copy()
+    FCm = np.zeros(m, W) if ROBUST else -FK  # robust's c is exact: its sign is certain
+    for i in range(d.shape[0]):
+        dx, dy, dz, a = direction(d, i)
+        norm_d = math.sqrt(a)
+        found, maybe = 0, False
+        for j in range(m):
+            h = dx * Fx[j] + dy * Fy[j] + dz * Fz[j]
+            disc = h * h - a * FC[j]
+            margin = a * FK[j]
+            sure = (disc > margin) & ((FC[j] < FCm[j]) | (h < -norm_d * FE[j]))
+            found = max(found, (j + 1) * sure)  # t_far > 0: origin inside, or heading to the centre
+            maybe = maybe | ((disc >= -margin) & ((h <= 0) | (h * h <= disc + margin)))
+        index[i] = found - 1
+        decided[i] = found > 0 or not maybe
+
+
+@template(inline="always")
+def results(n, t_min, t_max):
+    """best_t (inf), index (every loop writes every ray's), decided (False), lo, hi and whether [lo, hi] is [0, ∞)."""
+    lo, hi = W(t_min), W(t_max)
+    return np.full(n, np.inf, T), np.empty(n, np.int64), np.zeros(n, np.bool_), lo, hi, lo == 0 and hi == np.inf
+
+
+@template()
+def closest_ray_by_ray(o, d, centers, radii, t_min, t_max, hit_only):
+    """From the shared origin, ray by ray, sphere by sphere, rejection tests first (hit-only: stop at a hit)."""
+    prefer_512()
+    n, m = d.shape[0], centers.shape[0]
+    best_t, index, decided, lo, hi, ranged = results(n, t_min, t_max)
+    F = sphere_table(o, centers, radii)
+    if hit_only and ranged and m >= SIGNS_FROM:
+        signs_pass(d, F, index, decided)
+    for i in range(n):
+        if decided[i]:
+            continue
+        dx, dy, dz, a = direction(d, i)
+        best, chosen = hi, -1
+        norm_d = math.sqrt(a) if hit_only else W(0.0)
+        for j in range(m):
+            C_margin = W(0.0) if ROBUST else F[j, K]
+            h = dx * F[j, F1] + dy * F[j, F2] + dz * F[j, F3]
+            disc = h * h - a * F[j, C]
+            margin = a * F[j, K] if ROBUST else W(0.0)
+            if rejected(h, disc, a, margin, best, lo):
+                continue
+            if surely_hit(hit_only, ranged, disc, margin, F[j, C], C_margin, h, norm_d, F[j, E]):
+                chosen = j
+                break
+            near, far = roots_shared(o, dx, dy, dz, centers, radii, F, j, lo)
+            t = near if near >= lo else far
+            if t >= lo and t <= best and (chosen < 0 or t < best):
+                best, chosen = t, j
+                if hit_only:
+                    break
+        index[i] = chosen
+        if chosen >= 0 and not hit_only:
+            best_t[i] = best
+    return best_t, index
+
+
+@template()
+def closest_sweep(o, d, centers, radii, t_min, t_max, hit_only):
+    """From the shared origin, SWEEP rays at a time: sphere by sphere, the rejection tests for every ray of the
+    block in one branch-free pass; only the rays they keep go through the roots, one by one."""
+    prefer_512()
+    n, m = d.shape[0], centers.shape[0]
+    best_t, index, decided, lo, hi, ranged = results(n, t_min, t_max)
+    F = sphere_table(o, centers, radii)
+    DX, DY, DZ, A, NORM, BEST = [np.empty(SWEEP, W) for _ in range(6)]
+    CHOSEN, OPEN, KEEP = np.empty(SWEEP, np.int64), np.empty(SWEEP, np.bool_), np.empty(SWEEP, np.bool_)
+    for start in range(0, n, SWEEP):
+        rays = min(SWEEP, n - start)
+        for i in range(rays):
+            DX[i], DY[i], DZ[i], A[i] = direction(d, start + i)
+            NORM[i] = math.sqrt(A[i]) if hit_only else W(0.0)
+            BEST[i], CHOSEN[i], OPEN[i] = hi, -1, not decided[start + i]
+        for j in range(m):
+            fx, fy, fz, C_j, K_j, E_j = F[j, F1], F[j, F2], F[j, F3], F[j, C], F[j, K], F[j, E]
+            C_margin = W(0.0) if ROBUST else K_j
+            anyone = False
+            for i in range(rays):  # branch-free: vectorised across the block's rays
+                h = DX[i] * fx + DY[i] * fy + DZ[i] * fz
+                disc = h * h - A[i] * C_j
+                keep = kept(OPEN[i], h, disc, A[i], A[i] * K_j if ROBUST else W(0.0), BEST[i], lo)
+                KEEP[i] = keep
+                anyone |= keep
+            if not anyone:
+                continue
+            for i in range(rays):
+                if not KEEP[i]:
+                    continue
+                dx, dy, dz, a, norm_d, best = DX[i], DY[i], DZ[i], A[i], NORM[i], BEST[i]
+                h = dx * fx + dy * fy + dz * fz
+                disc = h * h - a * C_j
+                margin = a * K_j if ROBUST else W(0.0)
+                if surely_hit(hit_only, ranged, disc, margin, C_j, C_margin, h, norm_d, E_j):
+                    CHOSEN[i], OPEN[i] = j, False
+                    continue
+                near, far = roots_shared(o, dx, dy, dz, centers, radii, F, j, lo)
+                t = near if near >= lo else far
+                if t >= lo and t <= best and (CHOSEN[i] < 0 or t < best):
+                    BEST[i], CHOSEN[i], OPEN[i] = t, j, not hit_only
+        for i in range(rays):
+            if not decided[start + i]:
+                index[start + i] = CHOSEN[i]
+                if CHOSEN[i] >= 0 and not hit_only:
+                    best_t[start + i] = BEST[i]
+    return best_t, index
+
+
+@template()
+def closest_own_origins(o, d, centers, radii, t_min, t_max, hit_only):
+    """Rays with an origin each, SWEEP at a time as ``closest_sweep``, the sphere's quantities per ray."""
+    prefer_512()
+    n, m = d.shape[0], centers.shape[0]
+    best_t, index, decided, lo, hi, ranged = results(n, t_min, t_max)
+    DX, DY, DZ, A, NORM, BEST, OX, OY, OZ = [np.empty(SWEEP, W) for _ in range(9)]
+    CHOSEN, OPEN, KEEP = np.empty(SWEEP, np.int64), np.empty(SWEEP, np.bool_), np.empty(SWEEP, np.bool_)
+    for start in range(0, n, SWEEP):
+        rays = min(SWEEP, n - start)
+        for i in range(rays):
+            DX[i], DY[i], DZ[i], A[i] = direction(d, start + i)
+            NORM[i] = math.sqrt(A[i]) if hit_only else W(0.0)
+            BEST[i], CHOSEN[i], OPEN[i] = hi, -1, True
+            OX[i], OY[i], OZ[i] = W(o[start + i, 0]), W(o[start + i, 1]), W(o[start + i, 2])
+        for j in range(m):
+            cx, cy, cz = W(centers[j, 0]), W(centers[j, 1]), W(centers[j, 2])
+            rr = W(radii[j]) * W(radii[j])
+            anyone = False
+            for i in range(rays):  # branch-free: vectorised across the block's rays
+                fx, fy, fz = OX[i] - cx, OY[i] - cy, OZ[i] - cz
+                ff = fx * fx + fy * fy + fz * fz
+                h = DX[i] * fx + DY[i] * fy + DZ[i] * fz
+                disc = h * h - A[i] * (ff - rr)
+                keep = kept(OPEN[i], h, disc, A[i], A[i] * (W(MARGIN) * (ff + rr)) if ROBUST else W(0.0), BEST[i],
+                            lo)
+                KEEP[i] = keep
+                anyone |= keep
+            if not anyone:
+                continue
+            for i in range(rays):
+                if not KEEP[i]:
+                    continue
+                k = start + i
+                fx, fy, fz, C_j, K_j, E_j, C_margin = own_quantities(o, k, centers, radii, j)
+                dx, dy, dz, a, norm_d, best = DX[i], DY[i], DZ[i], A[i], NORM[i], BEST[i]
+                h = dx * fx + dy * fy + dz * fz
+                disc = h * h - a * C_j
+                margin = a * K_j if ROBUST else W(0.0)
+                if surely_hit(hit_only, ranged, disc, margin, C_j, C_margin, h, norm_d, E_j):
+                    CHOSEN[i], OPEN[i] = j, False
+                    continue
+                near, far = roots_own(o, k, dx, dy, dz, centers, radii, j)
+                t = near if near >= lo else far
+                if t >= lo and t <= best and (CHOSEN[i] < 0 or t < best):
+                    BEST[i], CHOSEN[i], OPEN[i] = t, j, not hit_only
+        for i in range(rays):
+            index[start + i] = CHOSEN[i]
+            if CHOSEN[i] >= 0 and not hit_only:
+                best_t[start + i] = BEST[i]
+    return best_t, index
 
 
 def loop(module, origins, spheres, hit_only):
-    """The module's closest-hit function for this query (see the module's docstring)."""
+    """The module's closest-hit function for a query: rays with an origin each sweep; from a shared origin a
+    hit-only query or one on fewer than SWEEP_FROM spheres goes ray by ray, the rest sweeps."""
     if origins != 1:
         return module.closest_own_origins
     return module.closest_ray_by_ray if hit_only or spheres < SWEEP_FROM else module.closest_sweep

@@ -3,14 +3,10 @@
 ``kernel(method, backend, dtype, need, unit)`` returns a compiled callable for (o, d, c, r) arrays of shape
 (N, 3), (N, 3), (N, 3), (N,) (any strides) that returns the needed outputs. Specialisations: ``need`` picks
 outputs among hit (the sign of the discriminant: no square root), t_near and t_far (closest hit: no far root);
-``unit=True`` declares ‖d‖ = 1 (a = d·d becomes 1). Numba kernels are one fused loop around straight-line
-scalar code printed from the cse'd expressions, over flat rows (``rows``) so that LLVM vectorises it, with
-512-bit registers where the CPU has them (simd.py); the source is written to an on-disk cache and compiled
-with Numba's cache, once per specialisation and process. ``robust`` (robust_code.py) runs a branch-free,
-vectorised first pass (float64 for float32 inputs; compensated pairs for float64) that also returns a per-lane
-verdict from an a-priori error bound; the flagged lanes are gathered and passed on to the next program (float32:
-compensated float64, then precise; float64: precise, with exact f and c as one exact sum). The closest-hit loop
-is closest_code.py's.
+``unit=True`` declares ‖d‖ = 1 (a = d·d becomes 1). A Numba kernel is a generated module of straight-line
+programs printed from the cse'd expressions (robust's from robust.py) and the loop templates of row_loops.py and
+closest_hit.py bound to them (template.py), specialised by the compile-time constants the module sets; the
+module is written to an on-disk cache and compiled with Numba's cache, once per specialisation.
 """
 
 import ast
@@ -22,19 +18,22 @@ from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
 
+import numba
 import numpy as np
 import sympy as sp
 from sympy.printing.pycode import PythonCodePrinter
 
 from ..sheet import formulations as fm
-from . import closest_hit as closest_code
+from . import closest_hit, row_loops, template
 from . import robust as rc
 
 NEEDS = ("hit", "t_near", "t_far")
 BACKENDS = ("numpy", "numba")
 ARGS = fm.INPUTS
 BLOCK = 8192  # rows per NumPy block: the temporaries of one block stay in cache
-LANES = 2048  # rows per block of a Numba first pass: its verdicts stay in L1, the scan of them is short
+LANES = row_loops.LANES
+PARALLEL_FROM = 16_384  # rays from which the Numba loops run on all threads
+TEMPLATES = (row_loops, closest_hit)
 CACHE = Path(os.environ.get("DERIVATIONS_CACHE", Path.home() / ".cache" / "derivations"))
 
 
@@ -115,24 +114,31 @@ class Kernel:
 
     def __call__(self, o, d, c, r):
         with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-            return self.module.loop(*self._inputs(o, d, c, r))
+            if self.backend == "numpy":
+                return self.module.loop(o, d, c, r)
+            return self._needed(self._loop(len(r))(*rows(o, d, c, r)))
 
-    def _inputs(self, o, d, c, r):
-        return rows(o, d, c, r) if self.backend == "numba" else (o, d, c, r)
+    def _loop(self, n):
+        """The Numba loop for n rays: on all of Numba's threads from PARALLEL_FROM rays, else on this one."""
+        parallel = n >= PARALLEL_FROM and numba.get_num_threads() > 1
+        return self.module.loop_parallel if parallel else self.module.loop
+
+    def _needed(self, outputs):
+        """The needed outputs among the Numba loops' (hit, t_near, t_far)."""
+        return tuple(outputs[NEEDS.index(n)] for n in self.need)
 
     def closest(self, o, d, centers, radii, t_min, t_max, hit_only):
         """Closest hit of each ray over all spheres (Numba, need t_near and t_far): (t, index)."""
-        run = closest_code.loop(self.module, o.shape[0], centers.shape[0], hit_only)
+        run = closest_hit.loop(self.module, o.shape[0], centers.shape[0], hit_only)
         return run(o, d, centers, radii, t_min, t_max, hit_only)
 
     def first_pass(self, o, d, c, r):
         """robust only: the fast pass alone, (*outputs, verdict); lanes with verdict False are what loop redoes."""
         with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-            return self.module.first_pass(*self._inputs(o, d, c, r))
-
-
-def _loads(index="i"):
-    return ", ".join([f"W({x}[3 * {index} + {k}])" for x in "odc" for k in range(3)] + [f"W(r[{index}])"])
+            if self.backend == "numpy":
+                return self.module.first_pass(o, d, c, r)
+            *outputs, verdict = self.module.first_pass(*rows(o, d, c, r))
+            return (*self._needed(outputs), verdict)
 
 
 def rows(o, d, c, r):
@@ -141,101 +147,6 @@ def rows(o, d, c, r):
     A constant stride lets LLVM vectorise the loop (interleaved loads); with the arrays' runtime strides it
     only vectorised a version for stride 1, which (N, 3) rows never take."""
     return (*(np.ascontiguousarray(x).reshape(-1) for x in (o, d, c)), np.ascontiguousarray(r))
-
-
-def _block_source(name, scalar, need, fastmath=""):
-    """A vectorised pass of ``scalar`` over views of flat rows: outputs and the bound's verdict per lane."""
-    return "\n".join([
-        f"@numba.njit(cache=True, error_model='numpy'{fastmath})",
-        f"def {name}(o, d, c, r, {', '.join(f'out{i}' for i in range(len(need)))}, verdict):",
-        "    prefer_512()",
-        "    for i in range(r.shape[0]):  # from 0 on views: indices known non-negative, so the loop vectorises",
-        f"        res = {scalar}({_loads()})",
-        *[f"        out{i}[i] = res[{i}]" for i in range(len(need))],
-        f"        verdict[i] = res[{len(need)}]",
-    ])
-
-
-def _loop_source(need, robust, float32):
-    """The fused Numba loop over flat rows (``rows``), vectorised with 512-bit registers where the CPU has them
-    (simd.py): scalar code per row, results stored in place.
-
-    robust, per block of LANES rows: a branch-free first pass (results and the bound's verdict per lane; float32:
-    plain float64 with FMA contraction), then the flagged lanes gathered and passed to the next program, vectorised
-    too: float32's compensated float64 program (judged against float32's tolerance), then precise lane by lane;
-    float64's precise program."""
-    outs = ", ".join(f"out{i}" for i in range(len(need)))
-    kinds = ["np.bool_" if n == "hit" else "T" for n in need]
-    allocs = ["    n = r.shape[0]"] + [f"    out{i} = np.empty(n, {kind})" for i, kind in enumerate(kinds)]
-    if not robust:
-        stores = [f"        out{i}[i] = res[{i}]" for i in range(len(need))]
-        return "\n".join(["@numba.njit(cache=True, error_model='numpy')", "def loop(o, d, c, r):", "    prefer_512()", *allocs,
-                          "    for i in range(n):", f"        res = scalar({_loads()})", *stores,
-                          f"    return ({outs},)"])
-    blocks = [_block_source("fast_block", "fast", need, ", fastmath={'contract'}" if float32 else "")]
-    # float32: the compensated pass leaves next to no lane, so precise runs lane by lane (one compile fewer);
-    # float64: whole regimes reach precise (far small spheres, secondary rays), so it runs vectorised too.
-    tier = "second" if float32 else "precise"
-    blocks.append(_block_source(f"{tier}_block", "second" if float32 else "precise_lane", need))
-    gathered = ", ".join(f"g{i}[:m]" for i in range(len(need)))
-    redo = [  # the flagged lanes, gathered so that the next program runs vectorised on them too
-        "        m = 0",
-        "        for i in range(start, stop):",
-        "            if not verdict[i - start]:",
-        "                index[m] = i",
-        "                m += 1",
-        "        for j in range(m):",
-        "            i = index[j]",
-        "            for k in range(3):",
-        "                go[3 * j + k], gd[3 * j + k], gc[3 * j + k] = o[3 * i + k], d[3 * i + k], c[3 * i + k]",
-        "            gr[j] = r[i]",
-        f"        {tier}_block(go[:3 * m], gd[:3 * m], gc[:3 * m], gr[:m], {gathered}, verdict[:m])",
-        "        for j in range(m):",
-        "            i = index[j]",
-    ]
-    scatter = [f"out{k}[i] = g{k}[j]" for k in range(len(need))]
-    if float32:  # the lanes the compensated pass still flags: precise, lane by lane
-        redo += ["            if verdict[j]:", *("                " + line for line in scatter), "            else:",
-                 f"                res = precise({_loads()})",
-                 *[f"                out{k}[i] = res[{k}]" for k in range(len(need))]]
-    else:  # precise's verdict is always True
-        redo += ["            " + line for line in scatter]
-    buffers = [f"    index = np.empty({LANES}, np.int64)",
-               f"    go, gd, gc, gr = np.empty(3 * {LANES}, T), np.empty(3 * {LANES}, T), np.empty(3 * {LANES}, T), "
-               f"np.empty({LANES}, T)",
-               *[f"    g{i} = np.empty({LANES}, {kind})" for i, kind in enumerate(kinds)]]
-    return "\n".join([
-        *blocks,
-        "",
-        "",
-        "@numba.njit(cache=True, error_model='numpy')",
-        "def first_pass(o, d, c, r):",
-        *allocs,
-        "    verdict = np.empty(n, np.bool_)",
-        f"    fast_block(o, d, c, r, {outs}, verdict)",
-        f"    return ({outs}, verdict)",
-        "",
-        "",
-        "@numba.njit(cache=True, error_model='numpy')",
-        "def loop(o, d, c, r):",
-        *allocs,
-        f"    verdict = np.empty({LANES}, np.bool_)  # one block's verdicts: they stay in cache",
-        "    words = verdict.view(np.uint64)",
-        *buffers,
-        f"    for start in range(0, n, {LANES}):",
-        f"        stop = min(start + {LANES}, n)",
-        "        rows, flat = slice(start, stop), slice(3 * start, 3 * stop)",
-        "        verdict[stop - start:] = True  # a short last block: lanes past its end flag nothing",
-        f"        fast_block(o[flat], d[flat], c[flat], r[rows], {', '.join(f'out{i}[rows]' for i in range(len(need)))}, "
-        "verdict)",
-        "        every = words[0]",
-        "        for w in range(1, words.shape[0]):  # eight verdicts per AND: the scan costs next to nothing",
-        "            every &= words[w]",
-        "        if every == np.uint64(0x0101010101010101):",
-        "            continue",
-        *redo,
-        f"    return ({outs},)",
-    ])
 
 
 def _module(source):
@@ -257,32 +168,57 @@ def _module(source):
     return module
 
 
-def _numba_kernel(method, need, unit, dtype):
-    """Source for one specialisation: imports, scalar function(s), the loop; compiled via the cache."""
-    T = np.dtype(dtype).name
-    header = ["import math", "import numba", "import numpy as np",
-              "from derivations.kernels.eft_numba import two_sum, fast_two_sum, two_prod",
-              "from derivations.kernels.simd import prefer_512",
-              f"T = np.{T}", "W = np.float64" if method == "robust" else f"W = np.{T}",
-              "jit = numba.njit(inline='always', cache=True, error_model='numpy')",
-              "rare = numba.njit(cache=True, error_model='numpy')  # called, not inlined: compiled once", ""]
-    if method == "robust":
-        mode = "plain" if T == "float32" else "fast"
-        parts = ["@jit\n" + rc.source("fast", mode, need, unit, fused=True),
-                 *(["@jit\n" + rc.source("precise_lane", "precise", need, unit, fused=True)]  # inlined: vectorised
-                   if T == "float64" else []),
-                 "@rare\n" + rc.source("precise", "precise", need, unit, fused=True)]  # called lane by lane
-        if T == "float32":  # the middle pass: compensated float64, judged against float32's tolerance
-            parts.append("@jit\n" + rc.source("second", "fast", need, unit, fused=True, tolerance=rc.TOLERANCE["plain"]))
-        if need == ("t_near", "t_far"):
-            parts += ["@rare\n" + rc.sphere_source("sphere"), "@rare\n" + rc.hoisted_source("hoisted", mode, unit),
-                      "@jit\n" + rc.hoisted_source("hoisted_near", mode, unit, ("t_near",))]
-    else:
-        parts = ["@jit\n" + _scalar_source("scalar", specialised(method, need, unit).values())]
-    loops = [_loop_source(need, method == "robust", float32=T == "float32")]
+def constants(method, need, unit, dtype):
+    """The loops' compile-time constants for one specialisation (row_loops, closest_hit)."""
+    at = {n: need.index(n) if n in need else 0 for n in NEEDS}
+    return {"ROBUST": method == "robust", "FLOAT32": dtype == "float32", "UNIT": unit,
+            "NEED_HIT": "hit" in need, "NEED_NEAR": "t_near" in need, "NEED_FAR": "t_far" in need,
+            "HIT_AT": at["hit"], "NEAR_AT": at["t_near"], "FAR_AT": at["t_far"], "VERDICT_AT": len(need),
+            "OS": 3, "CS": 3, "RS": 1}
+
+
+def programs(method, need, unit, dtype):
+    """The straight-line programs a kernel's loops call, as (decorator, source) pairs: ``scalar`` for the plain
+    methods; robust's ``fast``, ``middle`` and ``precise`` (and, for the closest hit, ``sphere``, ``hoisted``,
+    ``hoisted_near``). ``jit`` programs are inlined into the loops (vectorised), ``rare`` ones called."""
+    if method != "robust":
+        return [("jit", _scalar_source("scalar", specialised(method, need, unit).values()))]
+    mode = "plain" if dtype == "float32" else "fast"
+    if dtype == "float32":  # compensated float64, judged against float32's tolerance
+        middle = rc.source("middle", "fast", need, unit, fused=True, tolerance=rc.TOLERANCE["plain"])
+    else:  # float64: whole regimes reach precise (far small spheres, secondary rays), so it runs vectorised too
+        middle = rc.source("middle", "precise", need, unit, fused=True)
+    out = [("jit", rc.source("fast", mode, need, unit, fused=True)), ("jit", middle),
+           ("rare", rc.source("precise", "precise", need, unit, fused=True))]
     if need == ("t_near", "t_far"):
-        loops.append(closest_code.source(method == "robust", unit))
-    source = "\n".join(header) + "\n\n" + "\n\n\n".join(parts + loops) + "\n"
+        out += [("rare", rc.sphere_source("sphere")), ("rare", rc.hoisted_source("hoisted", mode, unit)),
+                ("jit", rc.hoisted_source("hoisted_near", mode, unit, ("t_near",)))]
+    return out
+
+
+def module_source(method, need, unit, dtype):
+    """The generated module of one specialisation: imports, types, the loops' constants, the straight-line
+    programs, then the loop templates bound to them."""
+    T = np.dtype(dtype).name
+    header = [f'"""Kernel {method} {T} need={"+".join(need)}{" unit" if unit else ""}: generated by '
+              'derivations.kernels.generate."""',
+              "import math  # noqa: F401", "", "import numba", "import numpy as np", "",
+              "from derivations.kernels import closest_hit, row_loops",
+              "from derivations.kernels.eft_numba import fast_two_sum, two_prod, two_sum  # noqa: F401",
+              "from derivations.kernels.template import bind", "",
+              f"T = np.{T}", "W = np.float64" if method == "robust" else f"W = np.{T}",
+              *(f"{name} = {value!r}" for name, value in constants(method, need, unit, T).items()),
+              f"TEMPLATES = {template.fingerprint(TEMPLATES)!r}  # the loops' source: a change recompiles",
+              "jit = numba.njit(inline='always', cache=True, error_model='numpy')",
+              "rare = numba.njit(cache=True, error_model='numpy')  # called, not inlined: compiled once"]
+    parts = [f"@{decorator}\n{text}" for decorator, text in programs(method, need, unit, T)]
+    footer = "bind(globals(), (row_loops, closest_hit))"
+    return "\n".join(header) + "\n\n\n" + "\n\n\n".join(parts) + "\n\n\n" + footer + "\n"
+
+
+def _numba_kernel(method, need, unit, dtype):
+    """The generated module of one specialisation, compiled via the cache."""
+    source = module_source(method, need, unit, dtype)
     return source, _module(source)
 
 
@@ -295,7 +231,8 @@ class _Loop:
 
 
 def _numpy_kernel(method, need, unit, dtype):
-    """sympy.lambdify with cse over arrays; robust: its fast program on blocks, the precise one on the lanes it flags."""
+    """sympy.lambdify with cse over arrays; robust: its fast program on blocks, the precise one on the lanes it
+    flags."""
     from . import eft_numpy as eft
 
     exprs = specialised(method, need, unit)
@@ -303,7 +240,8 @@ def _numpy_kernel(method, need, unit, dtype):
         function = sp.lambdify(ARGS, list(exprs.values()), modules="numpy", cse=True)
 
         def run(o, d, c, r):
-            return tuple(np.asarray(x, np.bool_ if n == "hit" else dtype) for x, n in zip(function(*o.T, *d.T, *c.T, r), need))
+            outputs = function(*o.T, *d.T, *c.T, r)
+            return tuple(np.asarray(x, np.bool_ if n == "hit" else dtype) for x, n in zip(outputs, need))
 
         return "lambdify(cse=True)", _Loop(run)
     namespace = {"np": np, "math": np, "abs": np.abs, "pick": np.where, **eft.NUMPY}
@@ -320,7 +258,8 @@ def _numpy_kernel(method, need, unit, dtype):
         results = [np.empty(len(r), kind) for kind in (*kinds, np.bool_)]
         for start in range(0, len(r), BLOCK):
             block = slice(start, start + BLOCK)
-            wide = [*(x for v in (o, d, c) for x in np.asarray(v[block], np.float64).T), np.asarray(r[block], np.float64)]
+            wide = [*(x for v in (o, d, c) for x in np.asarray(v[block], np.float64).T),
+                    np.asarray(r[block], np.float64)]
             for out, value in zip(results, fast(*wide)):
                 out[block] = value
         return tuple(results)
@@ -373,7 +312,8 @@ def _vectorise(source):
         def visit_UnaryOp(self, node):
             self.generic_visit(node)
             if isinstance(node.op, ast.Not):
-                return ast.Call(ast.Attribute(ast.Name("np", ast.Load()), "logical_not", ast.Load()), [node.operand], [])
+                function = ast.Attribute(ast.Name("np", ast.Load()), "logical_not", ast.Load())
+                return ast.Call(function, [node.operand], [])
             return node
 
     tree = Rewrite().visit(ast.parse(source))

@@ -86,7 +86,7 @@ def test_op_counts_shrink_with_what_is_skipped(method):
 @pytest.mark.parametrize("method", ["textbook", "half_b", "stable", "robust"])
 def test_hit_only_code_has_no_square_root(method):
     source = kernels.kernel(method, "numba", "float32", ("hit",)).source
-    scalar = source[source.index("@jit"):source.index("def loop")]
+    scalar = source[source.index("@jit"):source.index("bind(globals()")]  # the programs, not the loops
     assert "sqrt" not in scalar
 
 

@@ -1,0 +1,190 @@
+"""The loops of ``kernel(...)``: one ray per row, each row through the module's straight-line programs.
+
+Templates (template.py), bound per kernel. Inputs are flat rows (generate.rows): element k of row i of o sits at
+``OS·i + k``, so a shared origin (OS = 0) is read once and never copied; likewise the centre (CS) and radius (RS).
+Plain methods call ``scalar`` per row. ``robust``, per block of LANES rows: the branch-free ``fast`` program
+with the bound's verdict per lane, then the flagged lanes gathered and passed to ``middle`` (float32:
+compensated float64 judged against float32's tolerance; float64: precise, vectorised), and the lanes it still
+flags to ``precise``, lane by lane. ``loop_parallel`` runs chunks of CHUNK rows on Numba's threads; every row's
+result depends on that row alone, so it is the same for any thread count.
+"""
+
+import numba
+import numpy as np
+
+from .simd import prefer_512
+from .template import template
+
+LANES = 2048  # rows per block of robust's first pass: its verdicts stay in L1, the scan of them is short
+CHUNK = 8 * LANES  # rows per parallel task
+ALL_TRUE = np.uint64(0x0101010101010101)  # eight True verdicts read as one word
+
+# Bound per kernel (template.bind): the generated module's programs and types, and the kernel's constants.
+T = W = None
+fast = middle = precise = scalar = None
+ROBUST = FLOAT32 = NEED_HIT = NEED_NEAR = NEED_FAR = None
+HIT_AT = NEAR_AT = FAR_AT = VERDICT_AT = OS = CS = RS = None
+
+
+@template(inline="always")
+def row(o, d, c, r, i):
+    """The program inputs (o1, o2, o3, d1, d2, d3, c1, c2, c3, r) of row i, in the working type W (a program
+    inlined by Numba takes no *args: call it as program(x[0], …, x[9]))."""
+    return (W(o[OS * i]), W(o[OS * i + 1]), W(o[OS * i + 2]), W(d[3 * i]), W(d[3 * i + 1]), W(d[3 * i + 2]),
+            W(c[CS * i]), W(c[CS * i + 1]), W(c[CS * i + 2]), W(r[RS * i]))
+
+
+@template(inline="always")
+def store(hit, near, far, i, res):
+    """A program's needed outputs into row i of the output arrays."""
+    if NEED_HIT:
+        hit[i] = res[HIT_AT]
+    if NEED_NEAR:
+        near[i] = res[NEAR_AT]
+    if NEED_FAR:
+        far[i] = res[FAR_AT]
+
+
+@template(inline="always")
+def outputs(n):
+    """The output arrays of n rows (length 0 for an output not needed)."""
+    return np.empty(n * NEED_HIT, np.bool_), np.empty(n * NEED_NEAR, T), np.empty(n * NEED_FAR, T)
+
+
+@template(inline="always")
+def rows_of(x, stride, width, start, stop):
+    """The view of rows start..stop of a flat input (a shared row, stride 0: the row itself)."""
+    if stride == 0:
+        return x[0:width]
+    return x[stride * start:stride * stop]
+
+
+@template(inline="always")
+def gather(x, buffer, stride, width, index, m):
+    """The rows index[:m] of a flat input, copied into buffer (a shared row, stride 0: the row itself)."""
+    if stride == 0:
+        return x[0:width]
+    for j in range(m):
+        for k in range(stride):
+            buffer[stride * j + k] = x[stride * index[j] + k]
+    return buffer[0:stride * m]
+
+
+@template()
+def plain_block(o, d, c, r, hit, near, far):
+    """``scalar`` over views of flat rows, from 0: indices known non-negative, so the loop vectorises."""
+    prefer_512()
+    for i in range(d.shape[0] // 3):
+        x = row(o, d, c, r, i)
+        store(hit, near, far, i, scalar(x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8], x[9]))
+
+
+@template(fastmath=lambda scope: {"contract"} if scope["FLOAT32"] else False)
+def fast_block(o, d, c, r, hit, near, far, verdict):
+    """robust's branch-free first pass over views of flat rows: outputs and the bound's verdict per lane (float32:
+    plain float64 with FMA contraction)."""
+    prefer_512()
+    for i in range(d.shape[0] // 3):
+        x = row(o, d, c, r, i)
+        res = fast(x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8], x[9])
+        store(hit, near, far, i, res)
+        verdict[i] = res[VERDICT_AT]
+
+
+@template()
+def middle_block(o, d, c, r, hit, near, far, verdict):
+    """robust's second program over the gathered flagged lanes, vectorised too: outputs and verdicts."""
+    prefer_512()
+    for i in range(d.shape[0] // 3):
+        x = row(o, d, c, r, i)
+        res = middle(x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8], x[9])
+        store(hit, near, far, i, res)
+        verdict[i] = res[VERDICT_AT]
+
+
+@template(inline="always")
+def plain_rows(o, d, c, r, hit, near, far, first, last):
+    """Rows first..last of a plain method."""
+    plain_block(rows_of(o, OS, 3, first, last), rows_of(d, 3, 3, first, last), rows_of(c, CS, 3, first, last),
+                rows_of(r, RS, 1, first, last), hit[first * NEED_HIT:last * NEED_HIT],
+                near[first * NEED_NEAR:last * NEED_NEAR], far[first * NEED_FAR:last * NEED_FAR])
+
+
+@template()
+def robust_rows(o, d, c, r, hit, near, far, first, last):
+    """Rows first..last of robust, block by block: the fast pass, then the flagged lanes gathered and passed on."""
+    verdict = np.empty(LANES, np.bool_)  # one block's verdicts: they stay in cache
+    words = verdict.view(np.uint64)
+    index = np.empty(LANES, np.int64)
+    go, gd, gc, gr = np.empty(3 * LANES, T), np.empty(3 * LANES, T), np.empty(3 * LANES, T), np.empty(LANES, T)
+    g_hit, g_near, g_far = outputs(LANES)
+    for start in range(first, last, LANES):
+        stop = min(start + LANES, last)
+        verdict[stop - start:] = True  # a short last block: lanes past its end flag nothing
+        fast_block(rows_of(o, OS, 3, start, stop), rows_of(d, 3, 3, start, stop), rows_of(c, CS, 3, start, stop),
+                   rows_of(r, RS, 1, start, stop), hit[start * NEED_HIT:stop * NEED_HIT],
+                   near[start * NEED_NEAR:stop * NEED_NEAR], far[start * NEED_FAR:stop * NEED_FAR], verdict)
+        every = words[0]
+        for w in range(1, words.shape[0]):  # eight verdicts per AND: the scan costs next to nothing
+            every &= words[w]
+        if every == ALL_TRUE:
+            continue
+        m = 0
+        for i in range(start, stop):
+            if not verdict[i - start]:
+                index[m] = i
+                m += 1
+        middle_block(gather(o, go, OS, 3, index, m), gather(d, gd, 3, 3, index, m), gather(c, gc, CS, 3, index, m),
+                     gather(r, gr, RS, 1, index, m), g_hit[:m * NEED_HIT], g_near[:m * NEED_NEAR],
+                     g_far[:m * NEED_FAR], verdict[:m])
+        for j in range(m):
+            i = index[j]
+            if verdict[j]:
+                if NEED_HIT:
+                    hit[i] = g_hit[j]
+                if NEED_NEAR:
+                    near[i] = g_near[j]
+                if NEED_FAR:
+                    far[i] = g_far[j]
+            else:  # what middle still flags (float32 only: float64's middle is precise): precise, lane by lane
+                x = row(o, d, c, r, i)
+                store(hit, near, far, i, precise(x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8], x[9]))
+
+
+@template(inline="always")
+def rows_range(o, d, c, r, hit, near, far, first, last):
+    """Rows first..last by the kernel's method."""
+    if ROBUST:
+        robust_rows(o, d, c, r, hit, near, far, first, last)
+    else:
+        plain_rows(o, d, c, r, hit, near, far, first, last)
+
+
+@template()
+def loop(o, d, c, r):
+    """(hit, t_near, t_far) of every row on the calling thread; an output not needed has length 0."""
+    n = d.shape[0] // 3
+    hit, near, far = outputs(n)
+    rows_range(o, d, c, r, hit, near, far, 0, n)
+    return hit, near, far
+
+
+@template(parallel=True)
+def loop_parallel(o, d, c, r):
+    """``loop`` with chunks of CHUNK rows on Numba's threads."""
+    n = d.shape[0] // 3
+    hit, near, far = outputs(n)
+    for chunk in numba.prange((n + CHUNK - 1) // CHUNK):
+        first = chunk * CHUNK
+        rows_range(o, d, c, r, hit, near, far, first, min(first + CHUNK, n))
+    return hit, near, far
+
+
+@template()
+def first_pass(o, d, c, r):
+    """robust's fast pass alone: (hit, t_near, t_far, verdict); lanes with verdict False are what ``loop`` redoes."""
+    n = d.shape[0] // 3
+    hit, near, far = outputs(n)
+    verdict = np.empty(n, np.bool_)
+    fast_block(o, d, c, r, hit, near, far, verdict)
+    return hit, near, far, verdict

@@ -1,0 +1,57 @@
+"""Loop templates: ordinary Numba source, compiled per kernel against a generated module's straight-line programs.
+
+A template is a plain function marked ``@template(**numba_options)``. Its free names (the programs ``fast``,
+``precise``, …, the types ``T`` and ``W`` and compile-time constants such as ``ROBUST``) are declared as
+placeholders in its own module and bound by ``bind`` to one generated module's values: Numba freezes globals as
+constants, so every branch on a constant is resolved at compile time and each kernel gets loops specialised to it.
+A bound template's code is filed under the generated module's path, so Numba caches it per kernel on disk.
+"""
+
+import hashlib
+import inspect
+import types
+
+import numba
+
+OPTIONS = {"cache": True, "error_model": "numpy"}
+
+
+def template(**options):
+    """Marks a function as a loop template, compiled by ``bind`` with Numba ``options`` (a callable value is
+    called with the bound scope, so an option may depend on the kernel's constants)."""
+
+    def mark(function):
+        function.numba_options = options
+        return function
+
+    return mark
+
+
+def templates(module):
+    """The templates a module defines, by name."""
+    return {name: value for name, value in vars(module).items()
+            if inspect.isfunction(value) and hasattr(value, "numba_options") and value.__module__ == module.__name__}
+
+
+def fingerprint(modules):
+    """A digest of the template modules' source: a generated module that prints it is recompiled when they change."""
+    return hashlib.sha256("".join(inspect.getsource(m) for m in modules).encode()).hexdigest()[:16]
+
+
+def bind(namespace, modules):
+    """Compile the templates of ``modules`` against ``namespace`` (a generated module's globals: its programs,
+    types and constants); the compiled functions are added to ``namespace`` under the templates' names."""
+    scope = {}
+    for module in modules:
+        scope.update({k: v for k, v in vars(module).items() if not k.startswith("__")})
+    scope.update(namespace)
+    compiled = {}
+    for module in modules:
+        for name, function in templates(module).items():
+            code = function.__code__.replace(co_filename=namespace["__file__"])
+            bound = types.FunctionType(code, scope, name, function.__defaults__)
+            bound.__qualname__ = function.__qualname__
+            options = {k: (v(scope) if callable(v) else v) for k, v in function.numba_options.items()}
+            compiled[name] = numba.njit(**{**OPTIONS, **options})(bound)
+    scope.update(compiled)
+    namespace.update(compiled)

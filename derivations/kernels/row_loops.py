@@ -21,8 +21,8 @@ ALL_TRUE = np.uint64(0x0101010101010101)  # eight True verdicts read as one word
 
 # Bound per kernel (template.bind): the generated module's programs and types, and the kernel's constants.
 T = W = None
-fast = middle = precise = scalar = None
-ROBUST = FLOAT32 = NEED_HIT = NEED_NEAR = NEED_FAR = None
+fast = middle = precise = scalar = sphere = hoisted = None
+ROBUST = FLOAT32 = HOISTED = NEED_HIT = NEED_NEAR = NEED_FAR = None
 HIT_AT = NEAR_AT = FAR_AT = VERDICT_AT = OS = CS = RS = None
 
 
@@ -32,6 +32,25 @@ def row(o, d, c, r, i):
     inlined by Numba takes no *args: call it as program(x[0], …, x[9]))."""
     return (W(o[OS * i]), W(o[OS * i + 1]), W(o[OS * i + 2]), W(d[3 * i]), W(d[3 * i + 1]), W(d[3 * i + 2]),
             W(c[CS * i]), W(c[CS * i + 1]), W(c[CS * i + 2]), W(r[RS * i]))
+
+
+@template(inline="always")
+def admissible(x):
+    """Row inputs x (as ``row`` gives them) look valid: finite (x − x is 0 for a finite x, NaN for NaN and ±inf,
+    and the sum of the inputs times 0 is 0 unless one is not finite or the sum overflows), the direction not
+    zero (nor underflowing in ‖d‖₁) and the radius positive. False is certain only after an exact check."""
+    total = (x[0] - x[6]) + (x[1] - x[7]) + (x[2] - x[8]) + x[3] + x[4] + x[5] + x[9]
+    return (total * W(0.0) == 0) & (abs(x[3]) + abs(x[4]) + abs(x[5]) > 0) & (x[9] > 0)
+
+
+@template(inline="always")
+def shared_sphere(o, c, r):
+    """HOISTED (origin and sphere shared by every row): robust's sphere program once, f = o − c exact and
+    c = ‖f‖² − r² precise, as the hoisted program takes them (robust.SPHERE_ARGS); otherwise zeros, unused."""
+    if HOISTED:
+        return sphere(W(o[0]), W(o[1]), W(o[2]), W(c[0]), W(c[1]), W(c[2]), W(r[0]))
+    zero = W(0.0)
+    return zero, zero, zero, zero, zero, zero, zero, zero, zero
 
 
 @template(inline="always")
@@ -74,21 +93,31 @@ def gather(x, buffer, stride, width, index, m):
 def plain_block(o, d, c, r, hit, near, far):
     """``scalar`` over views of flat rows, from 0: indices known non-negative, so the loop vectorises."""
     prefer_512()
+    valid = True
     for i in range(d.shape[0] // 3):
         x = row(o, d, c, r, i)
         store(hit, near, far, i, scalar(x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8], x[9]))
+        valid &= admissible(x)
+    return valid
 
 
 @template(fastmath=lambda scope: {"contract"} if scope["FLOAT32"] else False)
-def fast_block(o, d, c, r, hit, near, far, verdict):
+def fast_block(o, d, c, r, hit, near, far, verdict, s):
     """robust's branch-free first pass over views of flat rows: outputs and the bound's verdict per lane (float32:
-    plain float64 with FMA contraction)."""
+    plain float64 with FMA contraction; HOISTED: the hoisted program on the shared sphere's quantities s), and
+    whether every row is admissible."""
     prefer_512()
+    valid = True
     for i in range(d.shape[0] // 3):
         x = row(o, d, c, r, i)
-        res = fast(x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8], x[9])
+        if HOISTED:
+            res = hoisted(x[3], x[4], x[5], s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7], s[8])
+        else:
+            res = fast(x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8], x[9])
         store(hit, near, far, i, res)
         verdict[i] = res[VERDICT_AT]
+        valid &= admissible(x)
+    return valid
 
 
 @template()
@@ -104,15 +133,18 @@ def middle_block(o, d, c, r, hit, near, far, verdict):
 
 @template(inline="always")
 def plain_rows(o, d, c, r, hit, near, far, first, last):
-    """Rows first..last of a plain method."""
-    plain_block(rows_of(o, OS, 3, first, last), rows_of(d, 3, 3, first, last), rows_of(c, CS, 3, first, last),
+    """Rows first..last of a plain method; whether every one is admissible."""
+    return plain_block(rows_of(o, OS, 3, first, last), rows_of(d, 3, 3, first, last), rows_of(c, CS, 3, first, last),
                 rows_of(r, RS, 1, first, last), hit[first * NEED_HIT:last * NEED_HIT],
                 near[first * NEED_NEAR:last * NEED_NEAR], far[first * NEED_FAR:last * NEED_FAR])
 
 
 @template()
 def robust_rows(o, d, c, r, hit, near, far, first, last):
-    """Rows first..last of robust, block by block: the fast pass, then the flagged lanes gathered and passed on."""
+    """Rows first..last of robust, block by block: the fast pass, then the flagged lanes gathered and passed on;
+    whether every row is admissible."""
+    s = shared_sphere(o, c, r)
+    valid = True
     verdict = np.empty(LANES, np.bool_)  # one block's verdicts: they stay in cache
     words = verdict.view(np.uint64)
     index = np.empty(LANES, np.int64)
@@ -121,9 +153,10 @@ def robust_rows(o, d, c, r, hit, near, far, first, last):
     for start in range(first, last, LANES):
         stop = min(start + LANES, last)
         verdict[stop - start:] = True  # a short last block: lanes past its end flag nothing
-        fast_block(rows_of(o, OS, 3, start, stop), rows_of(d, 3, 3, start, stop), rows_of(c, CS, 3, start, stop),
-                   rows_of(r, RS, 1, start, stop), hit[start * NEED_HIT:stop * NEED_HIT],
-                   near[start * NEED_NEAR:stop * NEED_NEAR], far[start * NEED_FAR:stop * NEED_FAR], verdict)
+        valid &= fast_block(rows_of(o, OS, 3, start, stop), rows_of(d, 3, 3, start, stop),
+                            rows_of(c, CS, 3, start, stop), rows_of(r, RS, 1, start, stop),
+                            hit[start * NEED_HIT:stop * NEED_HIT], near[start * NEED_NEAR:stop * NEED_NEAR],
+                            far[start * NEED_FAR:stop * NEED_FAR], verdict, s)
         every = words[0]
         for w in range(1, words.shape[0]):  # eight verdicts per AND: the scan costs next to nothing
             every &= words[w]
@@ -149,24 +182,25 @@ def robust_rows(o, d, c, r, hit, near, far, first, last):
             else:  # what middle still flags (float32 only: float64's middle is precise): precise, lane by lane
                 x = row(o, d, c, r, i)
                 store(hit, near, far, i, precise(x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8], x[9]))
+    return valid
 
 
 @template(inline="always")
 def rows_range(o, d, c, r, hit, near, far, first, last):
-    """Rows first..last by the kernel's method."""
+    """Rows first..last by the kernel's method; whether every one is admissible."""
     if ROBUST:
-        robust_rows(o, d, c, r, hit, near, far, first, last)
-    else:
-        plain_rows(o, d, c, r, hit, near, far, first, last)
+        return robust_rows(o, d, c, r, hit, near, far, first, last)
+    return plain_rows(o, d, c, r, hit, near, far, first, last)
 
 
 @template()
 def loop(o, d, c, r):
-    """(hit, t_near, t_far) of every row on the calling thread; an output not needed has length 0."""
+    """(hit, t_near, t_far, valid) of every row on the calling thread; an output not needed has length 0, valid
+    says whether every row is admissible (finite, nonzero direction, positive radius)."""
     n = d.shape[0] // 3
     hit, near, far = outputs(n)
-    rows_range(o, d, c, r, hit, near, far, 0, n)
-    return hit, near, far
+    valid = rows_range(o, d, c, r, hit, near, far, 0, n)
+    return hit, near, far, valid
 
 
 @template(parallel=True)
@@ -174,10 +208,12 @@ def loop_parallel(o, d, c, r):
     """``loop`` with chunks of CHUNK rows on Numba's threads."""
     n = d.shape[0] // 3
     hit, near, far = outputs(n)
-    for chunk in numba.prange((n + CHUNK - 1) // CHUNK):
+    chunks = (n + CHUNK - 1) // CHUNK
+    valid = np.empty(chunks, np.bool_)
+    for chunk in numba.prange(chunks):
         first = chunk * CHUNK
-        rows_range(o, d, c, r, hit, near, far, first, min(first + CHUNK, n))
-    return hit, near, far
+        valid[chunk] = rows_range(o, d, c, r, hit, near, far, first, min(first + CHUNK, n))
+    return hit, near, far, valid.all()
 
 
 @template()
@@ -186,5 +222,5 @@ def first_pass(o, d, c, r):
     n = d.shape[0] // 3
     hit, near, far = outputs(n)
     verdict = np.empty(n, np.bool_)
-    fast_block(o, d, c, r, hit, near, far, verdict)
+    fast_block(o, d, c, r, hit, near, far, verdict, shared_sphere(o, c, r))
     return hit, near, far, verdict

@@ -25,11 +25,9 @@ class Hits(NamedTuple):
     normal: object
 
 
-def _float(name, value, vectors=False, nonzero_rows=False):
+def _array(name, value, vectors=False):
     """value as a float array: float32/float64 kept, integers and bools to float64, anything else a TypeError;
-    then (vectors) shape (..., 3), and NaN or infinity, or (nonzero_rows) an all-zero row, a ValueError."""
-    from .validate import all_finite, has_zero_vector  # Numba scans, imported with the kernels that need them
-
+    (vectors) a shape other than (..., 3) a ValueError."""
     array = np.asarray(value)
     if array.dtype.kind in "iub":
         array = array.astype(np.float64)
@@ -37,23 +35,34 @@ def _float(name, value, vectors=False, nonzero_rows=False):
         raise TypeError(f"{name}: expected a float32, float64 or integer array, got dtype {array.dtype}")
     if vectors and (array.ndim == 0 or array.shape[-1] != 3):
         raise ValueError(f"{name}: expected shape (..., 3) (3-vectors), got shape {array.shape}")
+    return array
+
+
+def _checked(name, array, nonzero_rows=False, positive=False):
+    """array, after a ValueError for NaN or infinity, (nonzero_rows) an all-zero 3-vector or (positive) a value ≤ 0."""
+    from .validate import all_finite, has_zero_vector  # Numba scans, imported with the kernels that need them
+
     if array.size and not all_finite(array):
         raise ValueError(f"{name}: expected finite values, got NaN or infinity")
     if nonzero_rows and array.size and has_zero_vector(array):
         raise ValueError(f"{name}: expected nonzero vectors, got a zero-length direction")
+    if positive and np.any(array <= 0):
+        raise ValueError(f"{name}: expected radii > 0, got {array[array <= 0].ravel()[0].item()!r}")
     return array
 
 
+def _float(name, value, vectors=False, nonzero_rows=False, positive=False):
+    """``_array`` then ``_checked``: a float array whose values are valid."""
+    return _checked(name, _array(name, value, vectors), nonzero_rows, positive)
+
+
 def _vectors(name, value, nonzero_rows=False):
-    """An (..., 3) array of vectors."""
+    """An (..., 3) array of finite vectors."""
     return _float(name, value, vectors=True, nonzero_rows=nonzero_rows)
 
 
 def _radii(value, name="radii"):
-    array = _float(name, value)
-    if np.any(array <= 0):
-        raise ValueError(f"{name}: expected radii > 0, got {array[array <= 0].ravel()[0].item()!r}")
-    return array
+    return _float(name, value, positive=True)
 
 
 def _directions(value):
@@ -71,21 +80,53 @@ def _dtype(*arrays):
     return np.result_type(*(a.dtype for a in arrays)).name
 
 
+def _rows(name, array, shape, dtype):
+    """An input for the kernel and whether it is shared: one row (a camera origin, one sphere) stays one row,
+    never broadcast; the broadcast shape is kept as it is; only a partial broadcast is copied (by rows())."""
+    vector = name != "r"
+    array = array.astype(dtype, copy=False)
+    if name != "d" and array.size == (3 if vector else 1):
+        return array.reshape(-1), True
+    if (array.shape[:-1] if vector else array.shape) != shape:
+        array = np.broadcast_to(array, (*shape, 3) if vector else shape)
+    return array, False
+
+
 def roots(origins, directions, centers, radii, *, method="robust"):
-    """(t_near, t_far) of the rays o + t d on the spheres ‖p − c‖ = r, broadcast; NaN where the line misses."""
+    """(t_near, t_far) of the rays o + t d on the spheres ‖p − c‖ = r, broadcast; NaN where the line misses.
+
+    An input that is one row (a camera origin, one sphere) is read once, not broadcast; the values are checked in
+    the kernel's own pass, and a bad one raises its named error before any result is returned."""
     from .generate import kernel
 
-    o, d, c, r = _vectors("origins", origins), _directions(directions), _vectors("centers", centers), _radii(radii)
-    dtype = _dtype(o, d, c, r)
+    arrays = {"o": _array("origins", origins, vectors=True), "d": _array("directions", directions, vectors=True),
+              "c": _array("centers", centers, vectors=True), "r": _array("radii", radii)}
+    o, d, c, r = arrays.values()
+    method = _method(method)
     try:
         shape = np.broadcast_shapes(o.shape[:-1], d.shape[:-1], c.shape[:-1], r.shape)
     except ValueError:
         raise ValueError(f"origins, directions, centers, radii: shapes {o.shape}, {d.shape}, {c.shape}, {r.shape} "
                          "do not broadcast (vectors (..., 3), radii (...))") from None
-    flat = [np.broadcast_to(x.astype(dtype, copy=False), (*shape, 3)).reshape(-1, 3) for x in (o, d, c)]
-    radius = np.broadcast_to(r.astype(dtype, copy=False), shape).reshape(-1)
-    t_near, t_far = kernel(_method(method), "numba", dtype, ("t_near", "t_far"))(*flat, radius)
+    dtype = _dtype(o, d, c, r)
+    if not np.prod(shape, dtype=np.int64):
+        _check_all(o, d, c, r)
+        return np.empty(shape, dtype), np.empty(shape, dtype)
+    inputs, shared = {}, []
+    for name, array in arrays.items():
+        inputs[name], one = _rows(name, array, shape, dtype)
+        shared += [name] * one
+    (t_near, t_far), valid = kernel(method, "numba", dtype, ("t_near", "t_far"), shared=tuple(shared)).checked(
+        *inputs.values())
+    if not valid:  # some row may be bad: the exact checks raise its named error (else the rows were good)
+        _check_all(o, d, c, r)
     return t_near.reshape(shape), t_far.reshape(shape)
+
+
+def _check_all(o, d, c, r):
+    """The named error of the first bad input, if any."""
+    _checked("origins", o), _checked("directions", d, nonzero_rows=True), _checked("centers", c)
+    _checked("radii", r, positive=True)
 
 
 class Scene:
@@ -94,7 +135,8 @@ class Scene:
     def __init__(self, centers, radii):
         centers, radii = _vectors("centers", centers), _radii(radii)
         if centers.ndim != 2 or radii.ndim != 1 or len(centers) != len(radii) or not len(radii):
-            raise ValueError(f"centers, radii: expected shapes (M, 3) and (M,) with M ≥ 1, got {centers.shape} and {radii.shape}")
+            raise ValueError("centers, radii: expected shapes (M, 3) and (M,) with M ≥ 1, "
+                             f"got {centers.shape} and {radii.shape}")
         self.centers, self.radii = centers, radii
 
     def intersect(self, origins, directions, *, need=("t", "index"), t_min=0.0, t_max=inf, method="robust"):
@@ -110,7 +152,8 @@ class Scene:
         if o.ndim == 1:
             o = o[None, :]
         if o.ndim != 2 or len(o) not in (1, len(d)):
-            raise ValueError(f"origins: expected shape (3,) or ({len(d)}, 3) to match directions, got {np.shape(origins)}")
+            raise ValueError(f"origins: expected shape (3,) or ({len(d)}, 3) to match directions, "
+                             f"got {np.shape(origins)}")
         if not (np.isfinite(t_min) and t_max >= t_min and not np.isnan(t_max)):
             raise ValueError(f"t_min, t_max: expected finite t_min ≤ t_max, got {t_min!r}, {t_max!r}")
         dtype = _dtype(o, d, self.centers, self.radii)
@@ -128,5 +171,6 @@ class Scene:
             fields["point"] = point.astype(dtype)
             if "normal" in need:
                 safe = np.maximum(index, 0)
-                fields["normal"] = np.where(hit[:, None], (point - centers[safe]) / radii[safe, None], np.nan).astype(dtype)
+                normal = np.where(hit[:, None], (point - centers[safe]) / radii[safe, None], np.nan)
+                fields["normal"] = normal.astype(dtype)
         return Hits(*(fields[name] if name in need else None for name in FIELDS))

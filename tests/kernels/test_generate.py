@@ -130,7 +130,8 @@ def test_flagged_lanes_are_recomputed_and_the_rest_kept(backend, dtype):
 @pytest.mark.parametrize("dtype", ["float32", "float64"])
 def test_robust_bound_flags_few_ordinary_lanes(dtype):
     # The fast pass must stay the common case, or the two-pass design buys nothing.
-    *_, verdict = kernels.kernel("robust", "numba", dtype).first_pass(*stress.generate("ordinary", 2000, np.dtype(dtype)))
+    sample = stress.generate("ordinary", 2000, np.dtype(dtype))
+    *_, verdict = kernels.kernel("robust", "numba", dtype).first_pass(*sample)
     assert verdict.mean() > 0.95
 
 

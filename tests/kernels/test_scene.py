@@ -75,6 +75,11 @@ def test_t_range_and_inside_origin():
     assert scene.intersect([0, 0, -5], [[0, 0, 1]], t_min=4.5).t[0] == 6
 
 
+def _one():
+    """A scene of one unit sphere at the origin."""
+    return Scene(np.zeros((1, 3)), [1.0])
+
+
 @pytest.mark.parametrize("call, error, message", [
     (lambda: roots([0, 0], [0, 0, 1], [0, 0, 0], 1), ValueError, "origins: expected shape"),
     (lambda: roots([0, 0, 0], [0, 0, 0], [0, 0, 5], 1), ValueError, "directions: expected nonzero"),
@@ -86,9 +91,9 @@ def test_t_range_and_inside_origin():
     (lambda: roots(np.zeros((2, 3)), np.ones((3, 3)), [0, 0, 5], 1), ValueError, "do not broadcast"),
     (lambda: roots([0, 0, 0], [0, 0, 1], [0, 0, 5], 1, method="fast"), ValueError, "method: expected"),
     (lambda: Scene(np.zeros((2, 3)), [1.0]), ValueError, "centers, radii: expected shapes"),
-    (lambda: Scene(np.zeros((1, 3)), [1.0]).intersect(np.zeros((2, 3)), np.ones((3, 3))), ValueError, "origins: expected shape"),
-    (lambda: Scene(np.zeros((1, 3)), [1.0]).intersect([0, 0, 0], [[0, 0, 1]], need=("colour",)), ValueError, "need: expected"),
-    (lambda: Scene(np.zeros((1, 3)), [1.0]).intersect([0, 0, 0], [[0, 0, 1]], t_min=2, t_max=1), ValueError, "t_min, t_max"),
+    (lambda: _one().intersect(np.zeros((2, 3)), np.ones((3, 3))), ValueError, "origins: expected shape"),
+    (lambda: _one().intersect([0, 0, 0], [[0, 0, 1]], need=("colour",)), ValueError, "need: expected"),
+    (lambda: _one().intersect([0, 0, 0], [[0, 0, 1]], t_min=2, t_max=1), ValueError, "t_min, t_max"),
 ])
 def test_each_bad_input_gets_its_error(call, error, message):
     with pytest.raises(error, match=message):

@@ -129,8 +129,12 @@ def _check_all(o, d, c, r):
     _checked("radii", r, positive=True)
 
 
+BVH_FROM = 64  # spheres from which a scene builds a bounding-volume hierarchy (fewer: brute force is faster)
+
+
 class Scene:
-    """Spheres (centers (M, 3), radii (M,)) to intersect rays with, closest hit first."""
+    """Spheres (centers (M, 3), radii (M,)) to intersect rays with, closest hit first; from BVH_FROM spheres
+    through a bounding-volume hierarchy built here (bvh.py), else by brute force."""
 
     def __init__(self, centers, radii):
         centers, radii = _vectors("centers", centers), _radii(radii)
@@ -138,6 +142,11 @@ class Scene:
             raise ValueError("centers, radii: expected shapes (M, 3) and (M,) with M ≥ 1, "
                              f"got {centers.shape} and {radii.shape}")
         self.centers, self.radii = centers, radii
+        self.tree = None
+        if len(radii) >= BVH_FROM:
+            from .bvh import Tree
+
+            self.tree = Tree.build(centers, radii)
 
     def intersect(self, origins, directions, *, need=("t", "index"), t_min=0.0, t_max=inf, method="robust"):
         """The closest hit in [t_min, t_max] per ray; origins (3,) shared by all rays or (N, 3)."""
@@ -162,7 +171,7 @@ class Scene:
         hit_only = set(need) <= {"hit"}
         run = kernel(_method(method), "numba", dtype, ("t_near", "t_far"))
         with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-            t, index = run.closest(o, d, centers, radii, float(t_min), float(t_max), hit_only)
+            t, index = run.closest(o, d, centers, radii, float(t_min), float(t_max), hit_only, self.tree)
         hit = index >= 0
         fields = {"hit": hit, "t": t, "index": index}
         if {"point", "normal"} & set(need):

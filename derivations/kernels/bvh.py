@@ -1,0 +1,156 @@
+"""A bounding-volume hierarchy over spheres, built in Numba by binned SAH, in flattened node arrays.
+
+``Tree.build(centers, radii)``: each sphere's box is c ± r widened by a relative 2⁻⁴⁰ (so it holds the sphere
+whatever the rounding); huge spheres (radius above HUGE times the median, such as a ground sphere of radius 1000
+beside spheres of 0.2) stay out of the tree, in ``huge``, tested by every ray: in a box they would cover the
+whole scene. Nodes are in depth-first order: a node's left child is the next node, its right child
+``right[node]``; a leaf (``right < 0``) holds the spheres ``order[first:first + count]``.
+"""
+
+from dataclasses import dataclass
+
+import numba
+import numpy as np
+
+BINS = 16  # candidate split planes per axis: SAH cost at BINS − 1 bin boundaries
+LEAF = 2  # spheres at most in a leaf that SAH would still split
+MAX_LEAF = 8  # a leaf of up to this many spheres is kept when splitting costs more than testing them
+TRAVERSAL = 1.0  # SAH cost of a node visit, in sphere tests
+HUGE = 64.0  # radius / median radius above which a sphere stays out of the tree
+WIDEN = 2.0**-40  # relative widening of a sphere's box
+
+
+@dataclass(frozen=True)
+class Tree:
+    """The flattened hierarchy: box (nodes, 6) as lo xyz, hi xyz; right, first, count per node; order (spheres in
+    leaf order); huge (spheres outside the tree); depth (nodes on the longest root-to-leaf path)."""
+
+    box: np.ndarray
+    right: np.ndarray
+    first: np.ndarray
+    count: np.ndarray
+    order: np.ndarray
+    huge: np.ndarray
+    depth: int
+
+    @classmethod
+    def build(cls, centers, radii):
+        """The hierarchy of spheres (centers (M, 3), radii (M,), finite, radii > 0)."""
+        centers, radii = np.asarray(centers, np.float64), np.asarray(radii, np.float64)
+        huge = radii > HUGE * np.median(radii)
+        inside = np.flatnonzero(~huge)
+        spread = (np.abs(centers[inside]) + radii[inside, None]) * WIDEN
+        lo = centers[inside] - radii[inside, None] - spread
+        hi = centers[inside] + radii[inside, None] + spread
+        box, right, first, count, order, depth = _build(lo, hi, centers[inside])
+        return cls(box, right, first, count, inside[order], np.flatnonzero(huge), int(depth))
+
+
+@numba.njit(cache=True)
+def _area(lo, hi):
+    """Half the surface area of a box (SAH compares ratios)."""
+    x, y, z = max(hi[0] - lo[0], 0.0), max(hi[1] - lo[1], 0.0), max(hi[2] - lo[2], 0.0)
+    return x * y + y * z + z * x
+
+
+@numba.njit(cache=True)
+def _bounds(lo, hi, order, start, end):
+    """The box around the boxes order[start:end]."""
+    out = np.empty(6)
+    out[:3], out[3:] = np.inf, -np.inf
+    for p in range(start, end):
+        s = order[p]
+        for k in range(3):
+            out[k] = min(out[k], lo[s, k])
+            out[3 + k] = max(out[3 + k], hi[s, k])
+    return out
+
+
+@numba.njit(cache=True)
+def _split(lo, hi, mid, order, start, end, parent_area):
+    """Binned SAH over the centres of order[start:end]: (axis, plane, cost) of the cheapest split; axis −1 if the
+    centres coincide."""
+    low, high = np.full(3, np.inf), np.full(3, -np.inf)
+    for p in range(start, end):
+        for k in range(3):
+            low[k] = min(low[k], mid[order[p], k])
+            high[k] = max(high[k], mid[order[p], k])
+    best_axis, best_plane, best_cost = -1, 0.0, np.inf
+    for axis in range(3):
+        extent = high[axis] - low[axis]
+        if not extent > 0:
+            continue
+        counts = np.zeros(BINS, np.int64)
+        boxes = np.empty((BINS, 6))
+        boxes[:, :3], boxes[:, 3:] = np.inf, -np.inf
+        for p in range(start, end):
+            s = order[p]
+            b = min(int((mid[s, axis] - low[axis]) / extent * BINS), BINS - 1)
+            counts[b] += 1
+            for k in range(3):
+                boxes[b, k] = min(boxes[b, k], lo[s, k])
+                boxes[b, 3 + k] = max(boxes[b, 3 + k], hi[s, k])
+        left_area, left_count = np.empty(BINS), np.zeros(BINS, np.int64)
+        acc = np.empty(6)
+        acc[:3], acc[3:] = np.inf, -np.inf
+        running = 0
+        for b in range(BINS - 1):
+            for k in range(3):
+                acc[k] = min(acc[k], boxes[b, k])
+                acc[3 + k] = max(acc[3 + k], boxes[b, 3 + k])
+            running += counts[b]
+            left_area[b], left_count[b] = _area(acc[:3], acc[3:]), running
+        acc[:3], acc[3:] = np.inf, -np.inf
+        running = 0
+        for b in range(BINS - 1, 0, -1):
+            for k in range(3):
+                acc[k] = min(acc[k], boxes[b, k])
+                acc[3 + k] = max(acc[3 + k], boxes[b, 3 + k])
+            running += counts[b]
+            if left_count[b - 1] == 0 or running == 0:
+                continue
+            cost = TRAVERSAL + (left_area[b - 1] * left_count[b - 1] + _area(acc[:3], acc[3:]) * running) / parent_area
+            if cost < best_cost:
+                best_axis, best_plane, best_cost = axis, low[axis] + extent * b / BINS, cost
+    return best_axis, best_plane, best_cost
+
+
+@numba.njit(cache=True)
+def _build(lo, hi, mid):
+    """Nodes in depth-first order from an explicit stack of (start, end, parent, depth) ranges of ``order``."""
+    m = lo.shape[0]
+    nodes = max(2 * m - 1, 1)
+    box, right = np.empty((nodes, 6)), np.full(nodes, -1, np.int64)
+    first, count = np.zeros(nodes, np.int64), np.zeros(nodes, np.int64)
+    order = np.arange(m)
+    stack = np.empty((nodes + 1, 4), np.int64)
+    stack[0] = (0, m, -1, 1)
+    top, used, depth = 1, 0, 0
+    while top:
+        top -= 1
+        start, end, parent, level = stack[top]
+        node = used
+        used += 1
+        depth = max(depth, level)
+        if parent >= 0 and parent + 1 != node:
+            right[parent] = node
+        box[node] = _bounds(lo, hi, order, start, end)
+        n = end - start
+        axis, plane, cost = (-1, 0.0, np.inf) if n <= LEAF else _split(lo, hi, mid, order, start, end,
+                                                                        max(_area(box[node, :3], box[node, 3:]),
+                                                                            1e-300))
+        if n <= LEAF or (n <= MAX_LEAF and cost >= n):
+            first[node], count[node] = start, n
+            continue
+        split = start
+        if axis >= 0:  # partition by the plane: centres below it first
+            for p in range(start, end):
+                if mid[order[p], axis] < plane:
+                    order[p], order[split] = order[split], order[p]
+                    split += 1
+        if split == start or split == end:  # coincident centres: halve by position in order
+            split = start + n // 2
+        stack[top] = (split, end, node, level + 1)
+        stack[top + 1] = (start, split, node, level + 1)
+        top += 2
+    return box[:used], right[:used], first[:used], count[:used], order, depth

@@ -1,0 +1,110 @@
+"""The BVH gives brute force's closest hits (same index, same t) on random and degenerate scenes, in every query."""
+
+import numpy as np
+import pytest
+
+from derivations.kernels import scene as scene_module
+from derivations.kernels.bvh import Tree
+from derivations.kernels.scene import Scene
+
+
+def _brute(centers, radii, monkeypatch):
+    """The same scene without a tree."""
+    monkeypatch.setattr(scene_module, "BVH_FROM", 10**9)
+    scene = Scene(centers, radii)
+    monkeypatch.undo()
+    return scene
+
+
+def _rays(n, seed=0, origin=(0.0, 0.5, -12.0)):
+    """n directions from origin spread over the scene, and an origin per ray jittered around it."""
+    rng = np.random.default_rng(seed)
+    d = rng.normal(size=(n, 3)) * [0.35, 0.35, 1.0] + [0.0, 0.0, 1.0]
+    o = np.asarray(origin)
+    return o, d, o + rng.uniform(-0.3, 0.3, (n, 3))
+
+
+def _cloud(m, seed=0):
+    rng = np.random.default_rng(seed)
+    return rng.uniform(-4, 4, (m, 3)), rng.uniform(0.05, 0.6, m)
+
+
+def _weekend(seed=0):
+    """A ground sphere of radius 1000 under a grid of small spheres, as in Ray Tracing in One Weekend."""
+    rng = np.random.default_rng(seed)
+    grid = np.array([(a + 0.9 * rng.uniform(), 0.2, b + 0.9 * rng.uniform()) for a in range(-6, 6)
+                     for b in range(-6, 6)])
+    centers = np.vstack([[0.0, -1000.0, 0.0], grid, [[0, 1, 0], [-4, 1, 0], [4, 1, 0]]])
+    return centers, np.concatenate([[1000.0], np.full(len(grid), 0.2), [1.0, 1.0, 1.0]])
+
+
+SCENES = {
+    "random": lambda: _cloud(300),
+    "all equal": lambda: (np.tile([0.3, -0.2, 1.0], (80, 1)), np.full(80, 0.7)),
+    "nested": lambda: (np.tile([0.0, 0.0, 2.0], (70, 1)) + np.linspace(0, 1e-3, 70)[:, None], np.linspace(0.1, 3, 70)),
+    "coincident centres": lambda: (np.repeat(_cloud(20, 1)[0], 5, axis=0), np.tile([0.1, 0.2, 0.3, 0.4, 0.5], 20)),
+    "one huge sphere": _weekend,
+}
+
+
+def _same(a, b, need):
+    if need == ("hit",):
+        return np.array_equal(a.hit, b.hit)
+    return np.array_equal(a.index, b.index) and np.array_equal(a.t, b.t)
+
+
+@pytest.mark.parametrize("name", SCENES)
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+def test_the_tree_gives_brute_forces_hits(name, dtype, monkeypatch):
+    centers, radii = (x.astype(dtype) for x in SCENES[name]())
+    tree_scene, brute = Scene(centers, radii), _brute(centers, radii, monkeypatch)
+    assert tree_scene.tree is not None
+    origin, d, own = (x.astype(dtype) for x in _rays(3000, origin=(0.0, 1.5, -12.0) if name == "one huge sphere"
+                                                     else (0.0, 0.5, -12.0)))
+    for o in (origin, own):
+        for need in (("t", "index"), ("hit",)):
+            for t_min, t_max in ((0.0, np.inf), (11.0, 13.5)):
+                a = tree_scene.intersect(o, d, need=need, t_min=t_min, t_max=t_max)
+                b = brute.intersect(o, d, need=need, t_min=t_min, t_max=t_max)
+                assert _same(a, b, need), (o.shape, need, t_min, t_max)
+                if need == ("t", "index") and t_max == np.inf:
+                    assert 0.01 < np.mean(a.index >= 0)  # the scene is in view
+
+
+def test_ties_go_to_the_lowest_index():
+    centers, radii = np.tile([0.0, 0.0, 0.0], (100, 1)), np.ones(100)
+    hits = Scene(centers, radii).intersect([0.0, 0.0, -5.0], [[0.0, 0.0, 1.0], [0.01, 0.0, 1.0]])
+    assert list(hits.index) == [0, 0] and hits.t[0] == 4.0
+
+
+def test_hit_only_agrees_with_the_t_query_from_inside_and_on_surfaces():
+    centers, radii = _cloud(400, seed=3)
+    scene = Scene(centers, radii)
+    rng = np.random.default_rng(4)
+    on_surface = centers[:50] + radii[:50, None] * np.array([1.0, 0.0, 0.0])
+    inside = centers[50:100] + 0.1 * radii[50:100, None]
+    origins = np.vstack([on_surface, inside])
+    d = rng.normal(size=(100, 3))
+    for t_min, t_max in ((0.0, np.inf), (0.0, 0.05), (0.5, np.inf)):
+        full = scene.intersect(origins, d, t_min=t_min, t_max=t_max)
+        hit = scene.intersect(origins, d, need=("hit",), t_min=t_min, t_max=t_max)
+        assert np.array_equal(hit.hit, full.index >= 0)
+
+
+def test_empty_batches():
+    scene = Scene(*_cloud(100))
+    for origins in (np.zeros(3), np.zeros((0, 3))):
+        hits = scene.intersect(origins, np.zeros((0, 3)), need=("hit", "t", "index"))
+        assert hits.hit.shape == hits.t.shape == hits.index.shape == (0,)
+
+
+def test_every_sphere_is_in_one_leaf_or_the_huge_list_and_inside_its_box():
+    centers, radii = _weekend()
+    tree = Tree.build(centers, radii)
+    assert list(tree.huge) == [0]  # the ground sphere stays out of the tree
+    leaves = np.flatnonzero(tree.right < 0)
+    held = np.concatenate([tree.order[tree.first[n]:tree.first[n] + tree.count[n]] for n in leaves])
+    assert sorted(held) == list(range(1, len(radii)))
+    for n in leaves:
+        for s in tree.order[tree.first[n]:tree.first[n] + tree.count[n]]:
+            assert np.all(tree.box[n, :3] <= centers[s] - radii[s]) and np.all(centers[s] + radii[s] <= tree.box[n, 3:])

@@ -4,7 +4,9 @@
 whatever the rounding); huge spheres (radius above HUGE times the median, such as a ground sphere of radius 1000
 beside spheres of 0.2) stay out of the tree, in ``huge``, tested by every ray: in a box they would cover the
 whole scene. Nodes are in depth-first order: a node's left child is the next node, its right child
-``right[node]``; a leaf (``right < 0``) holds the spheres ``order[first:first + count]``.
+``right[node]``; a leaf (``right < 0``) holds the spheres ``order[first:first + count]``. An inner node also
+holds its two children's boxes side by side in float32 rounded outwards (``pair``), so a visit reads one cache
+line.
 """
 
 from dataclasses import dataclass
@@ -22,10 +24,12 @@ WIDEN = 2.0**-40  # relative widening of a sphere's box
 
 @dataclass(frozen=True)
 class Tree:
-    """The flattened hierarchy: box (nodes, 6) as lo xyz, hi xyz; right, first, count per node; order (spheres in
-    leaf order); huge (spheres outside the tree); depth (nodes on the longest root-to-leaf path)."""
+    """The flattened hierarchy: box (nodes, 6) as lo xyz, hi xyz; pair (nodes, 12): the children's boxes; right,
+    first, count per node; order (spheres in leaf order); huge (spheres outside the tree); depth (nodes on the
+    longest root-to-leaf path)."""
 
     box: np.ndarray
+    pair: np.ndarray
     right: np.ndarray
     first: np.ndarray
     count: np.ndarray
@@ -43,7 +47,19 @@ class Tree:
         lo = centers[inside] - radii[inside, None] - spread
         hi = centers[inside] + radii[inside, None] + spread
         box, right, first, count, order, depth = _build(lo, hi, centers[inside])
-        return cls(box, right, first, count, inside[order], np.flatnonzero(huge), int(depth))
+        pair = np.zeros((len(box), 12), np.float32)
+        inner = np.flatnonzero(right >= 0)
+        pair[inner, :6], pair[inner, 6:] = _outwards(box[inner + 1]), _outwards(box[right[inner]])
+        return cls(box, pair, right, first, count, inside[order], np.flatnonzero(huge), int(depth))
+
+
+def _outwards(box):
+    """Boxes (n, 6) in float32, each bound rounded away from the box's inside."""
+    single = box.astype(np.float32)
+    low, high = single[:, :3], single[:, 3:]
+    low[...] = np.where(low > box[:, :3], np.nextafter(low, np.float32(-np.inf)), low)
+    high[...] = np.where(high < box[:, 3:], np.nextafter(high, np.float32(np.inf)), high)
+    return single
 
 
 @numba.njit(cache=True)

@@ -41,14 +41,27 @@ W = ROBUST = None
 
 
 @template(inline="always")
-def box_entry(box, node, ox, oy, oz, ix, iy, iz):
-    """[enter, leave] of the ray (o, 1/d) on node's box, widened by SLACK; enter > leave: the ray misses it."""
-    t1, t2 = (box[node, 0] - ox) * ix, (box[node, 3] - ox) * ix
-    enter, leave = min(t1, t2), max(t1, t2)
-    t1, t2 = (box[node, 1] - oy) * iy, (box[node, 4] - oy) * iy
-    enter, leave = max(enter, min(t1, t2)), min(leave, max(t1, t2))
-    t1, t2 = (box[node, 2] - oz) * iz, (box[node, 5] - oz) * iz
-    enter, leave = max(enter, min(t1, t2)), min(leave, max(t1, t2))
+def lower(x, y):
+    """min(x, y) as one select (no NaN handling: none arises)."""
+    return x if x < y else y
+
+
+@template(inline="always")
+def upper(x, y):
+    """max(x, y) as one select."""
+    return x if x > y else y
+
+
+@template(inline="always")
+def box_entry(box, node, at, ox, oy, oz, ix, iy, iz):
+    """[enter, leave] of the ray (o, 1/d) on the box box[node, at:at + 6] (lo xyz, hi xyz), computed in float64
+    and widened by SLACK; enter > leave: the ray misses it."""
+    t1, t2 = (np.float64(box[node, at]) - ox) * ix, (np.float64(box[node, at + 3]) - ox) * ix
+    enter, leave = lower(t1, t2), upper(t1, t2)
+    t1, t2 = (np.float64(box[node, at + 1]) - oy) * iy, (np.float64(box[node, at + 4]) - oy) * iy
+    enter, leave = upper(enter, lower(t1, t2)), lower(leave, upper(t1, t2))
+    t1, t2 = (np.float64(box[node, at + 2]) - oz) * iz, (np.float64(box[node, at + 5]) - oz) * iz
+    enter, leave = upper(enter, lower(t1, t2)), lower(leave, upper(t1, t2))
     return enter - abs(enter) * SLACK, leave + abs(leave) * SLACK
 
 
@@ -85,7 +98,7 @@ def inverse(x):
 
 
 @template(parallel=True)
-def closest_bvh(o, d, centers, radii, t_min, t_max, hit_only, box, right, first, count, order, huge, depth):
+def closest_bvh(o, d, centers, radii, t_min, t_max, hit_only, box, pair, right, first, count, order, huge, depth):
     """(best_t, index) per ray through the tree (bvh.Tree's arrays), the huge spheres first."""
     n = d.shape[0]
     shared = o.shape[0] == 1
@@ -113,7 +126,7 @@ def closest_bvh(o, d, centers, radii, t_min, t_max, hit_only, box, right, first,
                 ix, iy, iz = inverse(dx), inverse(dy), inverse(dz)
                 node, top = -1, 0
                 if not done and order.shape[0]:
-                    enter, leave = box_entry(box, 0, ox, oy, oz, ix, iy, iz)
+                    enter, leave = box_entry(box, 0, 0, ox, oy, oz, ix, iy, iz)
                     if enter <= leave and enter <= best and leave >= lo:
                         node = 0
                 while node >= 0:
@@ -128,8 +141,8 @@ def closest_bvh(o, d, centers, radii, t_min, t_max, hit_only, box, right, first,
                         node = -1
                     else:  # the nearer child next, the farther one on the stack
                         near_child, far_child = node + 1, right[node]
-                        e1, l1 = box_entry(box, near_child, ox, oy, oz, ix, iy, iz)
-                        e2, l2 = box_entry(box, far_child, ox, oy, oz, ix, iy, iz)
+                        e1, l1 = box_entry(pair, node, 0, ox, oy, oz, ix, iy, iz)
+                        e2, l2 = box_entry(pair, node, 6, ox, oy, oz, ix, iy, iz)
                         open1 = e1 <= l1 and e1 <= best and l1 >= lo
                         open2 = e2 <= l2 and e2 <= best and l2 >= lo
                         if open1 and open2 and e2 < e1:

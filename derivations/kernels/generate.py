@@ -143,8 +143,8 @@ class Kernel:
         """Closest hit of each ray over all spheres (Numba, need t_near and t_far): (t, index); through ``tree``
         (a bvh.Tree of the spheres) when given, else brute force."""
         if tree is not None:
-            return self.module.closest_bvh(o, d, centers, radii, t_min, t_max, hit_only, tree.box, tree.right,
-                                           tree.first, tree.count, tree.order, tree.huge, tree.depth)
+            return self.module.closest_bvh(o, d, centers, radii, t_min, t_max, hit_only, tree.box, tree.pair,
+                                           tree.right, tree.first, tree.count, tree.order, tree.huge, tree.depth)
         run = closest_hit.loop(self.module, o.shape[0], centers.shape[0], hit_only)
         return run(o, d, centers, radii, t_min, t_max, hit_only)
 

@@ -10,10 +10,15 @@ from derivations.kernels.scene import Scene
 
 def _brute(centers, radii, monkeypatch):
     """The same scene without a tree."""
-    monkeypatch.setattr(scene_module, "BVH_FROM", 10**9)
-    scene = Scene(centers, radii)
-    monkeypatch.undo()
-    return scene
+    with monkeypatch.context() as patch:
+        patch.setattr(scene_module, "BVH_FROM", 10**9)
+        return Scene(centers, radii)
+
+
+@pytest.fixture(autouse=True)
+def _trees_from_two_spheres(monkeypatch):
+    """Every scene of these tests (2 spheres or more) builds its tree."""
+    monkeypatch.setattr(scene_module, "BVH_FROM", 2)
 
 
 def _rays(n, seed=0, origin=(0.0, 0.5, -12.0)):

@@ -5,13 +5,14 @@ baselines measured in the same run; error is the max ULP over every stress regim
 """
 
 import operator
+import time
 from dataclasses import dataclass
 from functools import partial
 
 import numpy as np
 
 from ..kernels.generate import BACKENDS
-from . import baselines, contenders, machine, mitsuba_peer
+from . import baselines, contenders, machine, mitsuba_peer, weekend
 from .exact import exact_roots
 from .metrics import compare_first_hit, first_hit, max_ulp
 from .regimes import REGIMES, generate
@@ -27,11 +28,13 @@ class Config:
     repeats: int
     stress_rays: int  # rays per regime and dtype for the error
     camera_rays: int  # rays for the closest-hit query
-    spheres: tuple = (1, 16, 256)
+    spheres: tuple = (1, 16, 256, 4096, 65536)
+    weekend_width: int = 600  # pixels across the One-Weekend-like scene's image (3:2)
 
 
 FULL = Config(rays=2_000_000, repeats=7, stress_rays=5_000, camera_rays=1_000_000)
-QUICK = Config(rays=200_000, repeats=3, stress_rays=500, camera_rays=100_000)
+QUICK = Config(rays=200_000, repeats=3, stress_rays=500, camera_rays=100_000, weekend_width=300)
+BRUTE_WORK = 2e8  # ray-sphere pairs at most per brute-force query: its rays are cut to this over M
 BASELINE_NUMPY = "numpy textbook (hand-written)"
 BASELINE_LAMBDIFY = "sympy.lambdify textbook"
 BASELINE_NUMBA = "numba stable (hand-written)"
@@ -44,6 +47,14 @@ TARGETS = (
       for dtype in DTYPES),
     ("closest hit M=16: ours / numba brute force (throughput)", ">=", 0.8),
     ("closest hit M=16: hit-only / t query (cost)", "<", 1.0),
+    ("front door, 1 thread: roots() shared origin and sphere / hand-written numba stable (throughput)", ">=", 1.0),
+    ("front door, 1 thread: roots() per-ray origin and sphere / hand-written numba stable (throughput)", ">=", 0.8),
+    ("front door: roots() shared, all threads / 1 thread (throughput)", ">=", 1.5),
+    ("closest hit M=4096: ours / mitsuba 3 (throughput)", ">=", 1.0),
+    ("closest hit M=65536: ours / mitsuba 3 (throughput)", ">=", 1.0),
+    ("closest hit, One Weekend: ours / mitsuba 3 (throughput)", ">=", 1.0),
+    ("closest hit: ns/ray at M=65536 / at M=256 (growth)", "<=", 4.0),
+    ("Scene construction of 65536 spheres (seconds)", "<=", 2.0),
 )
 
 
@@ -147,15 +158,18 @@ def _jittered(origin, rays, spread=0.05, seed=1):
 
 
 def _closest_hit(config, progress, mitsuba_missing):
-    """Rows for M spheres: ours (t+index, hit only), the Numba brute force and Mitsuba, seconds per query; ours and
-    the brute force again with an origin per ray."""
+    """Rows for M spheres on the camera frustum: ours (t+index, hit only; all threads), the Numba brute force and
+    Mitsuba, seconds per query; ours and the brute force again with an origin per ray; the scene's build time."""
     from ..kernels.scene import Scene
 
     rows = []
     for spheres in config.spheres:
-        origin, directions, centers, radii = _camera(config.camera_rays, spheres, np.float32)
+        rays = int(min(config.camera_rays, max(10_000, BRUTE_WORK / spheres)))
+        origin, directions, centers, radii = _camera(rays, spheres, np.float32)
         own = _jittered(origin, len(directions))
+        start = time.perf_counter()
         scene = Scene(centers, radii)
+        build = time.perf_counter() - start
         functions = {
             "ours t+index": partial(scene.intersect, origin, directions, need=("t", "index")),
             "ours hit only": partial(scene.intersect, origin, directions, need=("hit",)),
@@ -169,10 +183,72 @@ def _closest_hit(config, progress, mitsuba_missing):
         times = medians(functions, config.repeats, lambda what, m=spheres: progress(f"closest hit M={m}: {what}"))
         ours = scene.intersect(origin, directions, need=("t", "index"))
         _, index_ref = baselines.numba_closest_hit(origin, directions, centers, radii)
-        rows.append({"spheres": spheres, "rays": config.camera_rays,
-                     "seconds": times, "ns_per_ray": {k: v / config.camera_rays * 1e9 for k, v in times.items()},
+        rows.append({"spheres": spheres, "rays": rays, "build_seconds": build, "tree": scene.tree is not None,
+                     "seconds": times, "ns_per_ray": {k: v / rays * 1e9 for k, v in times.items()},
                      "index_agreement": float(np.mean(ours.index == index_ref)),
                      "hit_fraction": float(np.mean(index_ref >= 0))})
+    return rows
+
+
+def _weekend(config, progress, mitsuba_missing):
+    """The One-Weekend-like scene through its camera: ours (tree), ours by brute force, the hand-written brute
+    force and Mitsuba, seconds per query, and the build time."""
+    from ..kernels.scene import Scene
+
+    centers, radii = (x.astype(np.float32) for x in weekend.spheres())
+    origin, directions = weekend.camera(config.weekend_width)
+    start = time.perf_counter()
+    scene = Scene(centers, radii)
+    build = time.perf_counter() - start
+    brute = Scene(centers, radii)
+    brute.tree = None  # the same scene, by brute force
+    functions = {"ours t+index": partial(scene.intersect, origin, directions),
+                 "ours hit only": partial(scene.intersect, origin, directions, need=("hit",)),
+                 "ours by brute force": partial(brute.intersect, origin, directions),
+                 "numba brute force (hand-written)": partial(baselines.numba_closest_hit, origin, directions,
+                                                             centers, radii)}
+    if mitsuba_missing is None:
+        functions["mitsuba 3 llvm"] = mitsuba_peer.closest_hit_timer(origin, directions, centers, radii)
+    times = medians(functions, config.repeats, lambda what: progress(f"One Weekend: {what}"))
+    rays = len(directions)
+    agree = np.mean(scene.intersect(origin, directions).index == brute.intersect(origin, directions).index)
+    return {"spheres": len(radii), "rays": rays, "build_seconds": build, "seconds": times,
+            "ns_per_ray": {k: v / rays * 1e9 for k, v in times.items()}, "index_agreement": float(agree)}
+
+
+def _front_door(config, progress):
+    """roots() as a user calls it (float32 unit directions; one camera origin and sphere, or one each per ray)
+    against the hand-written Numba stable loop on the same rays as full arrays, at 1 thread and all threads."""
+    import numba
+
+    from ..kernels.scene import roots
+
+    rng = np.random.default_rng(7)
+    n = config.rays
+    d = rng.normal(size=(n, 3)) * [0.3, 0.3, 1.0] + [0.0, 0.0, 1.0]
+    d = (d / np.linalg.norm(d, axis=1, keepdims=True)).astype(np.float32)
+    o, c, r = np.array([0.1, -0.2, -5.0], np.float32), np.array([0.3, 0.2, 0.1], np.float32), np.float32(1.5)
+    full_o, full_c, full_r = np.tile(o, (n, 1)), np.tile(c, (n, 1)), np.full(n, r)
+    own_o = (full_o + rng.uniform(-0.1, 0.1, (n, 3))).astype(np.float32)
+    own_c = (full_c + rng.uniform(-0.1, 0.1, (n, 3))).astype(np.float32)
+    own_r = (full_r * rng.uniform(0.9, 1.1, n)).astype(np.float32)
+    rows, before = [], numba.get_num_threads()
+    try:
+        for threads in sorted({1, numba.config.NUMBA_NUM_THREADS}):
+            numba.set_num_threads(threads)
+            functions = {"roots() shared origin and sphere": partial(roots, o, d, c, r),
+                         "roots() per-ray origin and sphere": partial(roots, own_o, d, own_c, own_r),
+                         "numba stable (hand-written), full arrays": partial(baselines.numba_stable, full_o, d,
+                                                                             full_c, full_r),
+                         "numba stable (hand-written), per ray": partial(baselines.numba_stable, own_o, d, own_c,
+                                                                         own_r),
+                         "sympy.lambdify textbook, full arrays": partial(baselines.lambdify_textbook, full_o, d,
+                                                                         full_c, full_r)}
+            times = medians(functions, config.repeats, lambda what, t=threads: progress(f"front door {t}t: {what}"))
+            rows.append({"threads": threads, "rays": n, "seconds": times,
+                         "ns_per_ray": {k: v / n * 1e9 for k, v in times.items()}})
+    finally:
+        numba.set_num_threads(before)
     return rows
 
 
@@ -188,7 +264,7 @@ def _mitsuba_accuracy(config, robust):
     return rows
 
 
-def _ratios(seconds, closest):
+def _ratios(seconds, closest, front=(), weekend_row=None):
     """The ratios issue 3 asks for, from this run: throughput ratios (>1: ours faster) and cost ratios."""
     def at(method, backend, dtype):
         return seconds[f"{method} [{backend}] {dtype}"]
@@ -207,6 +283,29 @@ def _ratios(seconds, closest):
         out[f"closest hit M={row['spheres']}: ours / numba brute force (throughput)"] = (
             s["numba brute force (hand-written)"] / s["ours t+index"])
         out[f"closest hit M={row['spheres']}: hit-only / t query (cost)"] = s["ours hit only"] / s["ours t+index"]
+        if "mitsuba 3 llvm" in s:
+            name = f"closest hit M={row['spheres']}: ours / mitsuba 3 (throughput)"
+            out[name] = s["mitsuba 3 llvm"] / s["ours t+index"]
+        if row["spheres"] == 65536:
+            out["Scene construction of 65536 spheres (seconds)"] = row["build_seconds"]
+    per_ray = {row["spheres"]: row["ns_per_ray"]["ours t+index"] for row in closest}
+    if 256 in per_ray and 65536 in per_ray:
+        out["closest hit: ns/ray at M=65536 / at M=256 (growth)"] = per_ray[65536] / per_ray[256]
+    if weekend_row and "mitsuba 3 llvm" in weekend_row["seconds"]:
+        s = weekend_row["seconds"]
+        out["closest hit, One Weekend: ours / mitsuba 3 (throughput)"] = s["mitsuba 3 llvm"] / s["ours t+index"]
+    by_threads = {row["threads"]: row["seconds"] for row in front}
+    if 1 in by_threads:
+        one = by_threads[1]
+        hand = one["numba stable (hand-written), full arrays"]
+        out["front door, 1 thread: roots() shared origin and sphere / hand-written numba stable (throughput)"] = (
+            hand / one["roots() shared origin and sphere"])
+        out["front door, 1 thread: roots() per-ray origin and sphere / hand-written numba stable (throughput)"] = (
+            one["numba stable (hand-written), per ray"] / one["roots() per-ray origin and sphere"])
+        most = by_threads[max(by_threads)]
+        if max(by_threads) > 1:
+            out["front door: roots() shared, all threads / 1 thread (throughput)"] = (
+                one["roots() shared origin and sphere"] / most["roots() shared origin and sphere"])
     return out
 
 
@@ -235,14 +334,16 @@ def measure_all(config, quiet=False):
               "pareto": e.name in front, **errors[e.name]} for e in all_entries]
     regime_costs = _regime_costs(config, progress)
     closest = _closest_hit(config, progress, missing)
+    weekend_row = _weekend(config, progress, missing)
+    front = _front_door(config, progress)
     shown = {e.name: e.method for e in all_entries if e.backend in ("numba", "baseline")}
     stress = [{**row, "method": shown[row["method"]]} for row in stress_rows if row["method"] in shown]
     progress("robust's closest hit (Scene.intersect) in every regime")
     stress += measure_closest(rays=config.stress_rays, quiet=quiet)
-    ratios = _ratios(seconds, closest)
+    ratios = _ratios(seconds, closest, front, weekend_row)
     result = {"machine": machine.describe(), "config": config.__dict__, "throughput": table,
-              "ratios": ratios, "targets": _targets(ratios), "closest_hit": closest, "stress": stress,
-              "regime_costs": regime_costs}
+              "ratios": ratios, "targets": _targets(ratios), "closest_hit": closest, "weekend": weekend_row,
+              "front_door": front, "stress": stress, "regime_costs": regime_costs}
     if missing is None:
         progress("Mitsuba 3 first-hit accuracy, one sphere per ray")
         robust = contenders.ours(("robust",), backend="numba")["robust"]

@@ -1,6 +1,7 @@
 """The benchmark's results as a text table, a Markdown report (docs/benchmarks.md) and a time-against-error plot."""
 
 import os
+from pathlib import Path
 
 from ..measure.metrics import ROBUST_BOUND_ULPS
 from ..measure.stress_table import cell, failures, format_matrix
@@ -35,6 +36,23 @@ def _closest_rows(result):
         lines.append((str(row["spheres"]), str(row["rays"]), *(f"{row['ns_per_ray'][n]:.2f}" for n in names),
                       f"{row['index_agreement']:.6f}", f"{row['hit_fraction']:.3f}"))
     return lines
+
+
+def _front_door_rows(result):
+    """The front-door table: ns/ray of roots() and the hand-written loops per thread count."""
+    names = list(dict.fromkeys(k for row in result["front_door"] for k in row["ns_per_ray"]))
+    lines = [("threads", *(f"{n} ns/ray" for n in names))]
+    for row in result["front_door"]:
+        lines.append((str(row["threads"]), *(f"{row['ns_per_ray'][n]:.2f}" for n in names)))
+    return lines
+
+
+def _weekend_rows(result):
+    """The One-Weekend-like scene: ns/ray of each contender, and the build time."""
+    row = result["weekend"]
+    return [("spheres", "rays", *(f"{n} ns/ray" for n in row["ns_per_ray"]), "build (s)"),
+            (str(row["spheres"]), str(row["rays"]), *(f"{v:.2f}" for v in row["ns_per_ray"].values()),
+             f"{row['build_seconds']:.4f}")]
 
 
 def _regime_cost_rows(result):
@@ -102,7 +120,11 @@ def text(result):
              plain(_rows(result), left=3), "", "verdicts:", *("  " + line for line in verdicts(result)), "",
              "ratios from this run:", *("  " + line for line in _ratio_lines(result)),
              "", "cost by regime (Numba):", plain(_regime_cost_rows(result), left=2), "",
-             "closest hit from one camera origin, and from an origin per ray (float32):", plain(_closest_rows(result)), "",
+             "closest hit from one camera origin, and from an origin per ray (float32):", plain(_closest_rows(result)),
+             "", *(["One-Weekend-like scene (float32):", plain(_weekend_rows(result)), ""] if "weekend" in result
+                   else []),
+             *(["front door, roots() (float32):", plain(_front_door_rows(result)), ""] if "front_door" in result
+               else []),
              "max ULP per regime (Numba backend, baselines, robust closest hit):", format_matrix(result["stress"]), ""]
     if "skipped" in result["mitsuba"]:
         parts.append(result["mitsuba"]["skipped"])
@@ -154,6 +176,18 @@ def markdown(result, plot_path=None):
             "The columns *origin per ray* repeat ours and the brute force with the camera origin moved by up to "
             "±0.05 per axis for each ray (as from a thin lens): no per-sphere work can be shared then.",
             "", markdown_table(_closest_rows(result)), ""]
+    if "weekend" in result:
+        out += ["## Closest hit on a One-Weekend-like scene (float32)", "",
+                "A ground sphere of radius 1000, ~480 spheres of radius 0.2 and three of radius 1, through its "
+                "camera; ours through the scene's BVH (the ground kept out of it), by brute force, and Mitsuba.",
+                "", markdown_table(_weekend_rows(result)), ""]
+        if plot_path:
+            out += [f"![closest hit: ns per ray against M]({_growth_path(plot_path).name})", ""]
+    if "front_door" in result:
+        out += ["## Front door: `roots()` as a user calls it (float32, unit directions)", "",
+                "One camera origin and one sphere (shapes (3,), (3,), ()), or an origin and sphere per ray, against "
+                "the hand-written Numba loop of the stable form on the same rays as full arrays.", "",
+                markdown_table(_front_door_rows(result)), ""]
     if "skipped" in result["mitsuba"]:
         out += ["## Mitsuba 3", "", result["mitsuba"]["skipped"], ""]
     else:
@@ -171,3 +205,13 @@ def plot(result, path):
     from .figures import time_against_error
 
     time_against_error(result).savefig(path, dpi=110)
+    if "weekend" in result:
+        from .figures import closest_hit_growth
+
+        closest_hit_growth(result).savefig(_growth_path(path), dpi=110)
+
+
+def _growth_path(path):
+    """Where ``plot`` puts the closest-hit growth plot: beside ``path``, ``_closest_hit`` added to its name."""
+    path = Path(path)
+    return path.with_name(f"{path.stem}_closest_hit{path.suffix}")

@@ -81,7 +81,8 @@ def camera_rays(distance, pixels=96, dtype=np.float32, fill=0.8):
 
 
 def shaded(method, distance, pixels=96, dtype=np.float32):
-    """The image of one distant sphere as ``Scene.intersect`` sees it: Lambert shading of the normals, NaN for a miss."""
+    """The image of one distant sphere as ``Scene.intersect`` sees it: Lambert shading of the normals, NaN for a
+    miss."""
     from ..kernels.scene import Scene
 
     origin, directions, centers, radii = camera_rays(distance, pixels, dtype)
@@ -211,7 +212,8 @@ def time_against_error(result):
         for row in mine:
             baseline = row["backend"] == "baseline"
             ax.scatter(max(row["max_ulp"], 0.1), row["ns_per_ray"], s=45, zorder=3,
-                       color="0.5" if baseline else colours[row["method"]], marker=markers[row["method"] if baseline else row["backend"]],
+                       color="0.5" if baseline else colours[row["method"]],
+                       marker=markers[row["method"] if baseline else row["backend"]],
                        edgecolors="black" if baseline else "none",
                        label=row["method"] if baseline else f"{row['method']} [{row['backend']}]")
         front = sorted((max(row["max_ulp"], 0.1), row["ns_per_ray"]) for row in mine if row["pareto"])
@@ -226,3 +228,59 @@ def time_against_error(result):
     handles, labels = axes[0][0].get_legend_handles_labels()
     fig.legend(handles, labels, loc="outside right center", fontsize=8)
     return _closed(fig)
+
+
+def closest_hit_growth(result):
+    """ns/ray of the closest hit against the number of spheres M (log–log) on the camera frustum, from ``bench``:
+    ours (a BVH from ``scene.BVH_FROM`` spheres), the brute force and Mitsuba 3 where it ran; the One-Weekend-like
+    scene as single points at its M."""
+    rows = result["closest_hit"]
+    names = [n for n in ("ours t+index", "numba brute force (hand-written)", "mitsuba 3 llvm")
+             if all(n in row["ns_per_ray"] for row in rows)]
+    fig, ax = plt.subplots(figsize=(6.4, 4.2), layout="constrained")
+    for i, name in enumerate(names):
+        colour = plt.get_cmap("tab10")(i)
+        ax.plot([row["spheres"] for row in rows], [row["ns_per_ray"][name] for row in rows], "o-", color=colour,
+                label=name)
+        weekend = result.get("weekend")
+        if weekend and name in weekend["ns_per_ray"]:
+            ax.scatter(weekend["spheres"], weekend["ns_per_ray"][name], marker="*", s=140, color=colour,
+                       edgecolors="black", zorder=3, label=f"{name}, One Weekend")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("spheres M")
+    ax.set_ylabel("time per ray (ns)")
+    ax.set_title("closest hit, float32, all threads: lower is better", fontsize=10)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    return _closed(fig)
+
+
+def one_weekend(width=300, shading="normals", dtype=np.float32):
+    """The One-Weekend-like scene rendered through ``Scene.intersect``: (image (H, W, 3) in [0, 1], seconds of the
+    intersect call). ``shading``: "normals" (n/2 + 1/2) or "diffuse" (Lambert under a sky light); misses show the
+    sky's gradient."""
+    from time import perf_counter
+
+    from ..kernels.scene import Scene
+    from ..measure import weekend
+
+    if shading not in ("normals", "diffuse"):
+        raise ValueError(f"shading: expected 'normals' or 'diffuse', got {shading!r}")
+    centers, radii = (x.astype(dtype) for x in weekend.spheres())
+    origin, directions = weekend.camera(width, dtype=dtype)
+    scene = Scene(centers, radii)
+    scene.intersect(origin, directions[:1], need=("normal",))  # compiled (or loaded) before timing
+    start = perf_counter()
+    hits = scene.intersect(origin, directions, need=("hit", "normal"))
+    seconds = perf_counter() - start
+    up = 0.5 * (directions[:, 1:2].astype(np.float64) + 1)
+    sky = (1 - up) * np.ones(3) + up * np.array([0.5, 0.7, 1.0])
+    normal = np.nan_to_num(hits.normal.astype(np.float64))
+    if shading == "normals":
+        colour = 0.5 * (normal + 1)
+    else:
+        light = np.array([0.3, 1.0, 0.2]) / np.linalg.norm([0.3, 1.0, 0.2])
+        colour = (0.15 + 0.85 * np.clip(normal @ light, 0, 1))[:, None] * np.array([0.8, 0.75, 0.7])
+    image = np.where(hits.hit[:, None], colour, sky)
+    return image.reshape(-1, width, 3).clip(0, 1), seconds

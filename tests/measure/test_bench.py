@@ -34,7 +34,7 @@ def test_camera_rays_are_tilted_unit_and_see_the_spheres():
     assert 0.05 < np.mean(index >= 0) < 0.95 and len(set(index[index >= 0])) > 8
 
 
-TINY = bench.Config(rays=2_000, repeats=1, stress_rays=30, camera_rays=2_000, spheres=(1, 4))
+TINY = bench.Config(rays=2_000, repeats=1, stress_rays=30, camera_rays=2_000, spheres=(1, 4, 500), weekend_width=60)
 
 
 @pytest.fixture(scope="module")
@@ -65,6 +65,11 @@ def test_tiny_run_reports_the_issue_ratios_and_closest_hits(tiny_result):
         assert row["index_agreement"] > 0.99 and set(row["ns_per_ray"]) >= {"ours t+index", "ours hit only"}
     regimes = {(row["regime"], row["method"]) for row in tiny_result["stress"]}
     assert ("secondary", "robust closest hit") in regimes and ("grazing", "textbook") in regimes
+    assert [row["tree"] for row in tiny_result["closest_hit"]] == [False, False, True]
+    assert tiny_result["weekend"]["index_agreement"] == 1.0 and tiny_result["weekend"]["spheres"] > 400
+    for row in tiny_result["front_door"]:
+        assert set(row["ns_per_ray"]) >= {"roots() shared origin and sphere", "roots() per-ray origin and sphere"}
+    assert "front door, 1 thread: roots() shared origin and sphere / hand-written numba stable (throughput)" in ratios
     mitsuba = tiny_result["mitsuba"]
     assert "skipped" in mitsuba or len(mitsuba["accuracy"]) == 10
 

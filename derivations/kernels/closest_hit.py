@@ -13,12 +13,14 @@ the rejection tests vectorised across the rays; the same tests, roots and order 
 
 import math
 
+import numba
 import numpy as np
 
 from .simd import prefer_512
 from .template import template
 
 SWEEP = 256  # camera rays per block of the sweep: its per-ray state stays in L1
+TASKS = 64  # parallel tasks of a sweep, each taking every TASKS-th block: a thread's share spreads over the image
 SWEEP_FROM = 2  # spheres from which a shared origin's closest-t query sweeps (one sphere: ray by ray is faster)
 SIGNS_FROM = 8  # spheres from which the hit-only sign pass (SIMD across spheres) pays
 MARGIN = 2.0**-39  # relative error bound of Δ's rejection tests, times ‖f‖² + r²
@@ -170,7 +172,7 @@ def results(n, t_min, t_max):
     return np.full(n, np.inf, T), np.empty(n, np.int64), np.zeros(n, np.bool_), lo, hi, lo == 0 and hi == np.inf
 
 
-@template()
+@template(parallel=True)
 def closest_ray_by_ray(o, d, centers, radii, t_min, t_max, hit_only):
     """From the shared origin, ray by ray, sphere by sphere, rejection tests first (hit-only: stop at a hit)."""
     prefer_512()
@@ -179,7 +181,7 @@ def closest_ray_by_ray(o, d, centers, radii, t_min, t_max, hit_only):
     F = sphere_table(o, centers, radii)
     if hit_only and ranged and m >= SIGNS_FROM:
         signs_pass(d, F, index, decided)
-    for i in range(n):
+    for i in numba.prange(n):
         if decided[i]:
             continue
         dx, dy, dz, a = direction(d, i)
@@ -207,7 +209,7 @@ def closest_ray_by_ray(o, d, centers, radii, t_min, t_max, hit_only):
     return best_t, index
 
 
-@template()
+@template(parallel=True)
 def closest_sweep(o, d, centers, radii, t_min, t_max, hit_only):
     """From the shared origin, SWEEP rays at a time: sphere by sphere, the rejection tests for every ray of the
     block in one branch-free pass; only the rays they keep go through the roots, one by one."""
@@ -215,98 +217,106 @@ def closest_sweep(o, d, centers, radii, t_min, t_max, hit_only):
     n, m = d.shape[0], centers.shape[0]
     best_t, index, decided, lo, hi, ranged = results(n, t_min, t_max)
     F = sphere_table(o, centers, radii)
-    DX, DY, DZ, A, NORM, BEST = [np.empty(SWEEP, W) for _ in range(6)]
-    CHOSEN, OPEN, KEEP = np.empty(SWEEP, np.int64), np.empty(SWEEP, np.bool_), np.empty(SWEEP, np.bool_)
-    for start in range(0, n, SWEEP):
-        rays = min(SWEEP, n - start)
-        for i in range(rays):
-            DX[i], DY[i], DZ[i], A[i] = direction(d, start + i)
-            NORM[i] = math.sqrt(A[i]) if hit_only else W(0.0)
-            BEST[i], CHOSEN[i], OPEN[i] = hi, -1, not decided[start + i]
-        for j in range(m):
-            fx, fy, fz, C_j, K_j, E_j = F[j, F1], F[j, F2], F[j, F3], F[j, C], F[j, K], F[j, E]
-            C_margin = W(0.0) if ROBUST else K_j
-            anyone = False
-            for i in range(rays):  # branch-free: vectorised across the block's rays
-                h = DX[i] * fx + DY[i] * fy + DZ[i] * fz
-                disc = h * h - A[i] * C_j
-                keep = kept(OPEN[i], h, disc, A[i], A[i] * K_j if ROBUST else W(0.0), BEST[i], lo)
-                KEEP[i] = keep
-                anyone |= keep
-            if not anyone:
-                continue
+    blocks = (n + SWEEP - 1) // SWEEP
+    tasks = min(blocks, TASKS)
+    for task in numba.prange(tasks):  # each task takes every tasks-th block, with its own buffers
+        DX, DY, DZ, A, NORM, BEST = [np.empty(SWEEP, W) for _ in range(6)]
+        CHOSEN, OPEN, KEEP = np.empty(SWEEP, np.int64), np.empty(SWEEP, np.bool_), np.empty(SWEEP, np.bool_)
+        for block in range(task, blocks, tasks):
+            start = block * SWEEP
+            rays = min(SWEEP, n - start)
             for i in range(rays):
-                if not KEEP[i]:
+                DX[i], DY[i], DZ[i], A[i] = direction(d, start + i)
+                NORM[i] = math.sqrt(A[i]) if hit_only else W(0.0)
+                BEST[i], CHOSEN[i], OPEN[i] = hi, -1, not decided[start + i]
+            for j in range(m):
+                fx, fy, fz, C_j, K_j, E_j = F[j, F1], F[j, F2], F[j, F3], F[j, C], F[j, K], F[j, E]
+                C_margin = W(0.0) if ROBUST else K_j
+                anyone = False
+                for i in range(rays):  # branch-free: vectorised across the block's rays
+                    h = DX[i] * fx + DY[i] * fy + DZ[i] * fz
+                    disc = h * h - A[i] * C_j
+                    keep = kept(OPEN[i], h, disc, A[i], A[i] * K_j if ROBUST else W(0.0), BEST[i], lo)
+                    KEEP[i] = keep
+                    anyone |= keep
+                if not anyone:
                     continue
-                dx, dy, dz, a, norm_d, best = DX[i], DY[i], DZ[i], A[i], NORM[i], BEST[i]
-                h = dx * fx + dy * fy + dz * fz
-                disc = h * h - a * C_j
-                margin = a * K_j if ROBUST else W(0.0)
-                if surely_hit(hit_only, ranged, disc, margin, C_j, C_margin, h, norm_d, E_j):
-                    CHOSEN[i], OPEN[i] = j, False
-                    continue
-                near, far = roots_shared(o, dx, dy, dz, centers, radii, F, j, lo)
-                t = near if near >= lo else far
-                if t >= lo and t <= best and (CHOSEN[i] < 0 or t < best):
-                    BEST[i], CHOSEN[i], OPEN[i] = t, j, not hit_only
-        for i in range(rays):
-            if not decided[start + i]:
-                index[start + i] = CHOSEN[i]
-                if CHOSEN[i] >= 0 and not hit_only:
-                    best_t[start + i] = BEST[i]
+                for i in range(rays):
+                    if not KEEP[i]:
+                        continue
+                    dx, dy, dz, a, norm_d, best = DX[i], DY[i], DZ[i], A[i], NORM[i], BEST[i]
+                    h = dx * fx + dy * fy + dz * fz
+                    disc = h * h - a * C_j
+                    margin = a * K_j if ROBUST else W(0.0)
+                    if surely_hit(hit_only, ranged, disc, margin, C_j, C_margin, h, norm_d, E_j):
+                        CHOSEN[i], OPEN[i] = j, False
+                        continue
+                    near, far = roots_shared(o, dx, dy, dz, centers, radii, F, j, lo)
+                    t = near if near >= lo else far
+                    if t >= lo and t <= best and (CHOSEN[i] < 0 or t < best):
+                        BEST[i], CHOSEN[i], OPEN[i] = t, j, not hit_only
+            for i in range(rays):
+                if not decided[start + i]:
+                    index[start + i] = CHOSEN[i]
+                    if CHOSEN[i] >= 0 and not hit_only:
+                        best_t[start + i] = BEST[i]
     return best_t, index
 
 
-@template()
+@template(parallel=True)
 def closest_own_origins(o, d, centers, radii, t_min, t_max, hit_only):
     """Rays with an origin each, SWEEP at a time as ``closest_sweep``, the sphere's quantities per ray."""
     prefer_512()
     n, m = d.shape[0], centers.shape[0]
     best_t, index, decided, lo, hi, ranged = results(n, t_min, t_max)
-    DX, DY, DZ, A, NORM, BEST, OX, OY, OZ = [np.empty(SWEEP, W) for _ in range(9)]
-    CHOSEN, OPEN, KEEP = np.empty(SWEEP, np.int64), np.empty(SWEEP, np.bool_), np.empty(SWEEP, np.bool_)
-    for start in range(0, n, SWEEP):
-        rays = min(SWEEP, n - start)
-        for i in range(rays):
-            DX[i], DY[i], DZ[i], A[i] = direction(d, start + i)
-            NORM[i] = math.sqrt(A[i]) if hit_only else W(0.0)
-            BEST[i], CHOSEN[i], OPEN[i] = hi, -1, True
-            OX[i], OY[i], OZ[i] = W(o[start + i, 0]), W(o[start + i, 1]), W(o[start + i, 2])
-        for j in range(m):
-            cx, cy, cz = W(centers[j, 0]), W(centers[j, 1]), W(centers[j, 2])
-            rr = W(radii[j]) * W(radii[j])
-            anyone = False
-            for i in range(rays):  # branch-free: vectorised across the block's rays
-                fx, fy, fz = OX[i] - cx, OY[i] - cy, OZ[i] - cz
-                ff = fx * fx + fy * fy + fz * fz
-                h = DX[i] * fx + DY[i] * fy + DZ[i] * fz
-                disc = h * h - A[i] * (ff - rr)
-                keep = kept(OPEN[i], h, disc, A[i], A[i] * (W(MARGIN) * (ff + rr)) if ROBUST else W(0.0), BEST[i],
-                            lo)
-                KEEP[i] = keep
-                anyone |= keep
-            if not anyone:
-                continue
+    blocks = (n + SWEEP - 1) // SWEEP
+    tasks = min(blocks, TASKS)
+    for task in numba.prange(tasks):  # each task takes every tasks-th block, with its own buffers
+        DX, DY, DZ, A, NORM, BEST, OX, OY, OZ = [np.empty(SWEEP, W) for _ in range(9)]
+        CHOSEN, OPEN, KEEP = np.empty(SWEEP, np.int64), np.empty(SWEEP, np.bool_), np.empty(SWEEP, np.bool_)
+        for block in range(task, blocks, tasks):
+            start = block * SWEEP
+            rays = min(SWEEP, n - start)
             for i in range(rays):
-                if not KEEP[i]:
+                DX[i], DY[i], DZ[i], A[i] = direction(d, start + i)
+                NORM[i] = math.sqrt(A[i]) if hit_only else W(0.0)
+                BEST[i], CHOSEN[i], OPEN[i] = hi, -1, True
+                OX[i], OY[i], OZ[i] = W(o[start + i, 0]), W(o[start + i, 1]), W(o[start + i, 2])
+            for j in range(m):
+                cx, cy, cz = W(centers[j, 0]), W(centers[j, 1]), W(centers[j, 2])
+                rr = W(radii[j]) * W(radii[j])
+                anyone = False
+                for i in range(rays):  # branch-free: vectorised across the block's rays
+                    fx, fy, fz = OX[i] - cx, OY[i] - cy, OZ[i] - cz
+                    ff = fx * fx + fy * fy + fz * fz
+                    h = DX[i] * fx + DY[i] * fy + DZ[i] * fz
+                    disc = h * h - A[i] * (ff - rr)
+                    keep = kept(OPEN[i], h, disc, A[i], A[i] * (W(MARGIN) * (ff + rr)) if ROBUST else W(0.0), BEST[i],
+                                lo)
+                    KEEP[i] = keep
+                    anyone |= keep
+                if not anyone:
                     continue
-                k = start + i
-                fx, fy, fz, C_j, K_j, E_j, C_margin = own_quantities(o, k, centers, radii, j)
-                dx, dy, dz, a, norm_d, best = DX[i], DY[i], DZ[i], A[i], NORM[i], BEST[i]
-                h = dx * fx + dy * fy + dz * fz
-                disc = h * h - a * C_j
-                margin = a * K_j if ROBUST else W(0.0)
-                if surely_hit(hit_only, ranged, disc, margin, C_j, C_margin, h, norm_d, E_j):
-                    CHOSEN[i], OPEN[i] = j, False
-                    continue
-                near, far = roots_own(o, k, dx, dy, dz, centers, radii, j)
-                t = near if near >= lo else far
-                if t >= lo and t <= best and (CHOSEN[i] < 0 or t < best):
-                    BEST[i], CHOSEN[i], OPEN[i] = t, j, not hit_only
-        for i in range(rays):
-            index[start + i] = CHOSEN[i]
-            if CHOSEN[i] >= 0 and not hit_only:
-                best_t[start + i] = BEST[i]
+                for i in range(rays):
+                    if not KEEP[i]:
+                        continue
+                    k = start + i
+                    fx, fy, fz, C_j, K_j, E_j, C_margin = own_quantities(o, k, centers, radii, j)
+                    dx, dy, dz, a, norm_d, best = DX[i], DY[i], DZ[i], A[i], NORM[i], BEST[i]
+                    h = dx * fx + dy * fy + dz * fz
+                    disc = h * h - a * C_j
+                    margin = a * K_j if ROBUST else W(0.0)
+                    if surely_hit(hit_only, ranged, disc, margin, C_j, C_margin, h, norm_d, E_j):
+                        CHOSEN[i], OPEN[i] = j, False
+                        continue
+                    near, far = roots_own(o, k, dx, dy, dz, centers, radii, j)
+                    t = near if near >= lo else far
+                    if t >= lo and t <= best and (CHOSEN[i] < 0 or t < best):
+                        BEST[i], CHOSEN[i], OPEN[i] = t, j, not hit_only
+            for i in range(rays):
+                index[start + i] = CHOSEN[i]
+                if CHOSEN[i] >= 0 and not hit_only:
+                    best_t[start + i] = BEST[i]
     return best_t, index
 
 

@@ -113,3 +113,23 @@ def test_every_sphere_is_in_one_leaf_or_the_huge_list_and_inside_its_box():
     for n in leaves:
         for s in tree.order[tree.first[n]:tree.first[n] + tree.count[n]]:
             assert np.all(tree.box[n, :3] <= centers[s] - radii[s]) and np.all(centers[s] + radii[s] <= tree.box[n, 3:])
+
+
+@pytest.mark.parametrize("tree", [True, False])
+def test_every_thread_count_gives_the_same_hits(tree, monkeypatch):
+    import numba
+
+    centers, radii = _cloud(40, seed=5)
+    scene = Scene(centers, radii) if tree else _brute(centers, radii, monkeypatch)
+    origin, d, own = _rays(5000, seed=6)
+    before = numba.get_num_threads()
+    try:
+        answers = []
+        for threads in sorted({1, min(2, numba.config.NUMBA_NUM_THREADS), numba.config.NUMBA_NUM_THREADS}):
+            numba.set_num_threads(threads)
+            answers.append([getattr(scene.intersect(o, d, need=need), field) for o in (origin, own)
+                            for need, field in ((("t", "index"), "t"), (("t", "index"), "index"), (("hit",), "hit"))])
+    finally:
+        numba.set_num_threads(before)
+    for other in answers[1:]:
+        assert all(np.array_equal(a, b) for a, b in zip(answers[0], other))

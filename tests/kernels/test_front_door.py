@@ -49,7 +49,7 @@ def test_one_row_inputs_give_the_broadcast_answers(method, dtype, shared):
 def test_a_shared_origin_and_sphere_are_never_broadcast():
     n = 200_000
     o, d, c, r = _camera(n, np.float64)
-    roots(o, d[:10], c, r)  # compiled before measuring
+    roots(o, d, c, r)  # compiled (the loop for this many rays) before measuring
     tracemalloc.start()
     roots(o, d, c, r)
     _, peak = tracemalloc.get_traced_memory()

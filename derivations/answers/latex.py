@@ -1,20 +1,21 @@
 r"""LaTeX answers through the same safe path: a whitelist of commands rewritten to plain text, then ``parse``.
 
 Accepted: ``\frac``, ``\dfrac``, ``\tfrac``, ``\sqrt``, ``\sqrt[n]``, ``\cdot``, ``\times``, ``\left``/``\right``,
-``^{…}``, ``_{…}`` on names (``d_1`` is ``d1``), ``\pi``, ``\mathrm{e}``, the trigonometric functions, ``\exp``,
-``\ln``, ``\log`` and the matrix environments ``bmatrix``, ``pmatrix``, ``matrix``. Any other command
-(``\input``, ``\def``, …) is an error naming it.
+``\left|…\right|`` (abs), ``\langle``/``\rangle`` (a vector), ``^{…}``, ``_{…}`` on names (``d_1`` is ``d1``),
+``\pi``, ``\mathrm{e}``, the trigonometric functions, ``\exp``, ``\ln``, ``\log`` and the matrix environments
+``bmatrix``, ``pmatrix``, ``matrix``. Any other command (``\input``, ``\def``, …) is an error naming it.
 """
 
 import re
 
 from .limits import DEFAULT, LimitError
-from .parse import ParseError, check_nesting, parse
+from .parse import parse
+from .tokens import ParseError, check_nesting
 
 TOKEN = re.compile(r"\\[A-Za-z]+|\\.|[{}]|[^\\{}]", re.DOTALL)
 REPLACE = {r"\cdot": "*", r"\times": "*", r"\ast": "*", r"\div": "/", r"\pi": " pi ", r"\left": "", r"\right": "",
            r"\,": " ", r"\;": " ", r"\:": " ", r"\!": "", r"\ ": " ", r"\quad": " ", r"\qquad": " ",
-           r"\bigl": "", r"\bigr": "", r"\Bigl": "", r"\Bigr": "", r"\top": "T"}
+           r"\bigl": "", r"\bigr": "", r"\Bigl": "", r"\Bigr": "", r"\top": "T", r"\langle": "⟨", r"\rangle": "⟩"}
 FUNCTIONS = {r"\sin": "sin", r"\cos": "cos", r"\tan": "tan", r"\sec": "sec", r"\csc": "csc", r"\cot": "cot",
              r"\arcsin": "asin", r"\arccos": "acos", r"\arctan": "atan", r"\exp": "exp", r"\ln": "ln",
              r"\log": "log"}
@@ -112,6 +113,9 @@ class _Reader:
             raise ParseError(f"{token!r} outside a matrix environment")
         if not token.startswith("\\"):
             return token
+        if token in (r"\left", r"\right") and self.peek() == "|":
+            self.take()
+            return " abs(" if token == r"\left" else ")"
         if token in REPLACE:
             return REPLACE[token]
         if token in FRACTIONS:
@@ -121,7 +125,7 @@ class _Reader:
             return self.sqrt()
         if token in FUNCTIONS:
             return self.function(FUNCTIONS[token])
-        if token in (r"\mathrm", r"\operatorname", r"\text"):
+        if token in (r"\mathrm", r"\mathsf", r"\operatorname", r"\text"):
             name = self.group().strip()
             if not name.isalpha():
                 raise ParseError(f"{token}{{…}} must hold a name, got {name!r}")

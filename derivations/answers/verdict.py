@@ -1,7 +1,8 @@
 """The outcome of checking one answer: verdict, feedback code and sentence, and how it was decided."""
 
-import html
 from dataclasses import dataclass, field
+
+from .card import card
 
 VERDICTS = ("correct", "incorrect", "invalid")
 CODES = {  # code: (verdict, the sentence for the student)
@@ -36,19 +37,20 @@ class Verdict:
     answer: str = ""
     latex: str = ""
     notes: tuple = field(default_factory=tuple)
+    interpreted: object = field(default=None, repr=False)  # ``interpret.Interpreted``: text, LaTeX, MathML of the tree
 
     def __post_init__(self):
         if self.code not in CODES or CODES[self.code][0] != self.verdict:
             raise ValueError(f"verdict: code {self.code!r} does not go with verdict {self.verdict!r}")
 
     @classmethod
-    def of(cls, code, detail="", *, exact=True, method="", answer="", latex="", notes=()):
+    def of(cls, code, detail="", *, exact=True, method="", answer="", latex="", notes=(), interpreted=None):
         """A Verdict for a feedback code, its sentence filled in with ``detail``."""
         verdict, sentence = CODES[code]
         feedback = sentence.format(detail=detail)
         if notes:
             feedback += " Note: " + "; ".join(notes) + "."
-        return cls(verdict, code, feedback, exact, method, answer, latex, tuple(notes))
+        return cls(verdict, code, feedback, exact, method, answer, latex, tuple(notes), interpreted)
 
     @property
     def correct(self):
@@ -66,19 +68,5 @@ class Verdict:
         mark = {"correct": "✓", "incorrect": "✗", "invalid": "?"}[self.verdict]
         return f"{mark} {self.verdict} ({self.code}): {self.feedback}"
 
-    def _repr_markdown_(self):
-        mark = {"correct": "✅", "incorrect": "❌", "invalid": "⚠️"}[self.verdict]
-        lines = [f"{mark} **{self.verdict}** · `{self.code}`", "", _escape(self.feedback)]
-        if self.latex:
-            lines += ["", f"Your answer, as read: ${self.latex}$"]
-        if self.method:
-            lines += ["", f"<small>decided by: {_escape(self.method)}</small>"]
-        return "\n".join(lines)
-
-
-def _escape(text):
-    """Plain text safe inside Markdown: HTML escaped, Markdown's emphasis and code marks backslashed."""
-    text = html.escape(text, quote=False)
-    for char in "\\`*_[]$":
-        text = text.replace(char, "\\" + char)
-    return text
+    def _repr_html_(self):
+        return card(self)

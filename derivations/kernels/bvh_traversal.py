@@ -21,6 +21,7 @@ from .closest_hit import (
     E,
     K,
     direction,
+    margin_of,
     own_quantities,
     rejected,
     results,
@@ -75,7 +76,7 @@ def consider(o, k, shared, F, dx, dy, dz, a, norm_d, centers, radii, j, best, ch
         fx, fy, fz, C_j, K_j, E_j, C_margin = own_quantities(o, k, centers, radii, j)
     h = dx * fx + dy * fy + dz * fz
     disc = h * h - a * C_j
-    margin = a * K_j if ROBUST else W(0.0)
+    margin = margin_of(a, K_j)
     if rejected(h, disc, a, margin, best, lo):
         return best, chosen, False
     if surely_hit(hit_only, ranged, disc, margin, C_j, C_margin, h, norm_d, E_j):

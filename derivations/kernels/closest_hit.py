@@ -16,6 +16,7 @@ import math
 import numba
 import numpy as np
 
+from .robust import HIGH, LOW
 from .simd import prefer_512
 from .template import template
 
@@ -25,6 +26,7 @@ SWEEP_FROM = 2  # spheres from which a shared origin's closest-t query sweeps (o
 SIGNS_FROM = 8  # spheres from which the hit-only sign pass (SIMD across spheres) pays
 MARGIN = 2.0**-39  # relative error bound of Δ's rejection tests, times ‖f‖² + r²
 EXTENT = 2.0**-45  # of h's sign test, times √(‖f‖² + r²)
+FLOOR = 2.0**-1000  # the margins' absolute part: what underflow can cost (nothing in range: it rounds away)
 
 # The sphere table: robust's sphere program's outputs (robust.SPHERE_ARGS, in order), then three derived columns.
 F1, F1_LO, F2, F2_LO, F3, F3_LO, C_HI, C_LO, S_C, K, C, E = range(12)
@@ -38,7 +40,7 @@ ROBUST = UNIT = None
 
 @template(inline="always")
 def sphere_table(o, centers, radii):
-    """Per sphere, from the shared origin o[0]: f = o − c (hi, lo), c (hi, lo), S_c = ‖f‖² + r², K = MARGIN·S_c,
+    """Per sphere, from the shared origin o[0]: f = o − c (hi, lo), c (hi, lo), S_c = ‖f‖² + r², K = scaled(S_c),
     C = c rounded, E = EXTENT·√S_c."""
     m = centers.shape[0]
     F = np.empty((m, COLUMNS), W)
@@ -54,10 +56,24 @@ def sphere_table(o, centers, radii):
             ff = F[j, F1] * F[j, F1] + F[j, F2] * F[j, F2] + F[j, F3] * F[j, F3]
             rr = W(radii[j]) * W(radii[j])
             F[j, C_HI], F[j, S_C] = ff - rr, ff + rr
-        F[j, K] = W(MARGIN) * F[j, S_C]
+        F[j, K] = scaled(F[j, S_C])
         F[j, C] = F[j, C_HI] + F[j, C_LO]
         F[j, E] = W(EXTENT) * math.sqrt(F[j, S_C])
     return F
+
+
+@template(inline="always")
+def scaled(S):
+    """K = MARGIN·S, S = ‖f‖² + r²; inf where S is out of robust's range, so that no test rejects or confirms."""
+    return W(MARGIN) * S if W(LOW) <= S <= W(HIGH) else W(np.inf)
+
+
+@template(inline="always")
+def margin_of(a, K):
+    """The margin of Δ: robust's a·K plus what underflow can cost where a or K is tiny; 0 for a plain method."""
+    if ROBUST:
+        return (a + W(FLOOR)) * K + W(FLOOR)
+    return W(0.0)
 
 
 @template(inline="always")
@@ -112,7 +128,7 @@ def own_quantities(o, k, centers, radii, j):
     """f = o[k] − c, c = ‖f‖² − r², K, E and the margin on c's sign, for a ray from its own origin."""
     fx, fy, fz = W(o[k, 0]) - W(centers[j, 0]), W(o[k, 1]) - W(centers[j, 1]), W(o[k, 2]) - W(centers[j, 2])
     ff, rr = fx * fx + fy * fy + fz * fz, W(radii[j]) * W(radii[j])
-    K_j = W(MARGIN) * (ff + rr)
+    K_j = scaled(ff + rr)
     return fx, fy, fz, ff - rr, K_j, W(EXTENT) * math.sqrt(ff + rr), K_j
 
 
@@ -157,10 +173,10 @@ def signs_pass(d, F, index, decided):
         for j in range(m):
             h = dx * Fx[j] + dy * Fy[j] + dz * Fz[j]
             disc = h * h - a * FC[j]
-            margin = a * FK[j]
+            margin = margin_of(a, FK[j])
             sure = (disc > margin) & ((FC[j] < FCm[j]) | (h < -norm_d * FE[j]))
             found = max(found, (j + 1) * sure)  # t_far > 0: origin inside, or heading to the centre
-            maybe = maybe | ((disc >= -margin) & ((h <= 0) | (h * h <= disc + margin)))
+            maybe = maybe | (~(disc < -margin) & ((h <= 0) | ~(h * h > disc + margin)))  # NaN: maybe
         index[i] = found - 1
         decided[i] = found > 0 or not maybe
 
@@ -191,7 +207,7 @@ def closest_ray_by_ray(o, d, centers, radii, t_min, t_max, hit_only):
             C_margin = W(0.0) if ROBUST else F[j, K]
             h = dx * F[j, F1] + dy * F[j, F2] + dz * F[j, F3]
             disc = h * h - a * F[j, C]
-            margin = a * F[j, K] if ROBUST else W(0.0)
+            margin = margin_of(a, F[j, K])
             if rejected(h, disc, a, margin, best, lo):
                 continue
             if surely_hit(hit_only, ranged, disc, margin, F[j, C], C_margin, h, norm_d, F[j, E]):
@@ -236,7 +252,7 @@ def closest_sweep(o, d, centers, radii, t_min, t_max, hit_only):
                 for i in range(rays):  # branch-free: vectorised across the block's rays
                     h = DX[i] * fx + DY[i] * fy + DZ[i] * fz
                     disc = h * h - A[i] * C_j
-                    keep = kept(OPEN[i], h, disc, A[i], A[i] * K_j if ROBUST else W(0.0), BEST[i], lo)
+                    keep = kept(OPEN[i], h, disc, A[i], margin_of(A[i], K_j), BEST[i], lo)
                     KEEP[i] = keep
                     anyone |= keep
                 if not anyone:
@@ -247,7 +263,7 @@ def closest_sweep(o, d, centers, radii, t_min, t_max, hit_only):
                     dx, dy, dz, a, norm_d, best = DX[i], DY[i], DZ[i], A[i], NORM[i], BEST[i]
                     h = dx * fx + dy * fy + dz * fz
                     disc = h * h - a * C_j
-                    margin = a * K_j if ROBUST else W(0.0)
+                    margin = margin_of(a, K_j)
                     if surely_hit(hit_only, ranged, disc, margin, C_j, C_margin, h, norm_d, E_j):
                         CHOSEN[i], OPEN[i] = j, False
                         continue
@@ -291,8 +307,7 @@ def closest_own_origins(o, d, centers, radii, t_min, t_max, hit_only):
                     ff = fx * fx + fy * fy + fz * fz
                     h = DX[i] * fx + DY[i] * fy + DZ[i] * fz
                     disc = h * h - A[i] * (ff - rr)
-                    keep = kept(OPEN[i], h, disc, A[i], A[i] * (W(MARGIN) * (ff + rr)) if ROBUST else W(0.0), BEST[i],
-                                lo)
+                    keep = kept(OPEN[i], h, disc, A[i], margin_of(A[i], scaled(ff + rr)), BEST[i], lo)
                     KEEP[i] = keep
                     anyone |= keep
                 if not anyone:
@@ -305,7 +320,7 @@ def closest_own_origins(o, d, centers, radii, t_min, t_max, hit_only):
                     dx, dy, dz, a, norm_d, best = DX[i], DY[i], DZ[i], A[i], NORM[i], BEST[i]
                     h = dx * fx + dy * fy + dz * fz
                     disc = h * h - a * C_j
-                    margin = a * K_j if ROBUST else W(0.0)
+                    margin = margin_of(a, K_j)
                     if surely_hit(hit_only, ranged, disc, margin, C_j, C_margin, h, norm_d, E_j):
                         CHOSEN[i], OPEN[i] = j, False
                         continue

@@ -9,7 +9,6 @@ closest_hit.py bound to them (template.py), specialised by the compile-time cons
 module is written to an on-disk cache and compiled with Numba's cache, once per specialisation.
 """
 
-import ast
 import hashlib
 import importlib.util
 import os
@@ -203,11 +202,11 @@ def programs(method, need, unit, dtype):
         return [("jit", _scalar_source("scalar", specialised(method, need, unit).values()))]
     mode = "plain" if dtype == "float32" else "fast"
     if dtype == "float32":  # compensated float64, judged against float32's tolerance
-        middle = rc.source("middle", "fast", need, unit, fused=True, tolerance=rc.TOLERANCE["plain"])
+        middle = rc.source("middle", "fast", need, unit, tolerance=rc.TOLERANCE["plain"])
     else:  # float64: whole regimes reach precise (far small spheres, secondary rays), so it runs vectorised too
-        middle = rc.source("middle", "precise", need, unit, fused=True)
-    out = [("jit", rc.source("fast", mode, need, unit, fused=True)), ("jit", middle),
-           ("rare", rc.source("precise", "precise", need, unit, fused=True))]
+        middle = rc.source("middle", "precise", need, unit)
+    out = [("jit", rc.source("fast", mode, need, unit)), ("jit", middle),
+           ("rare", rc.extreme_source("precise", need, unit))]  # lane by lane, rescaled: any finite ray
     if need == ("t_near", "t_far"):
         out += [("rare", rc.sphere_source("sphere")), ("rare", rc.hoisted_source("hoisted", mode, unit)),
                 ("jit", rc.hoisted_source("hoisted_near", mode, unit, ("t_near",)))]
@@ -224,6 +223,8 @@ def module_source(method, need, unit, dtype, shared=()):
               "import math  # noqa: F401", "", "import numba", "import numpy as np", "",
               "from derivations.kernels import bvh_traversal, closest_hit, row_loops",
               "from derivations.kernels.eft_numba import fast_two_sum, two_prod, two_sum  # noqa: F401",
+              "from derivations.kernels.exact_discriminant import settled  # noqa: F401",
+              "from derivations.kernels.rescale import rescale, unscale  # noqa: F401",
               "from derivations.kernels.template import bind", "",
               f"T = np.{T}", "W = np.float64" if method == "robust" else f"W = np.{T}",
               *(f"{name} = {value!r}" for name, value in constants(method, need, unit, T, shared).items()),
@@ -263,12 +264,17 @@ def _numpy_kernel(method, need, unit, dtype, shared):
             return tuple(np.asarray(x, np.bool_ if n == "hit" else dtype) for x, n in zip(outputs, need))
 
         return "lambdify(cse=True)", _Loop(run)
-    namespace = {"np": np, "math": np, "abs": np.abs, "pick": np.where, **eft.NUMPY}
-    sources = [_vectorise(rc.source(name, mode, need, unit)) for name, mode in
+    from .exact_discriminant import settled_arrays
+    from .rescale import rescale_arrays, unscale_arrays
+
+    namespace = {"np": np, "math": np, "abs": np.abs, "pick": np.where, "rescale": rescale_arrays,
+                 "unscale": unscale_arrays, "settled": settled_arrays, **eft.NUMPY}
+    sources = [rc.source(name, mode, need, unit, target="numpy") for name, mode in
                (("fast", "plain" if dtype == "float32" else "fast"), ("precise", "precise"))]
+    sources.append(rc.extreme_source("extreme", need, unit, target="numpy"))
     for text in sources:
         exec(text, namespace)
-    fast, precise = namespace["fast"], namespace["precise"]
+    fast, precise, extreme = namespace["fast"], namespace["precise"], namespace["extreme"]
     kinds = [np.bool_ if n == "hit" else dtype for n in need]
 
     def first_pass(o, d, c, r):
@@ -283,60 +289,23 @@ def _numpy_kernel(method, need, unit, dtype, shared):
                 out[block] = value
         return tuple(results)
 
+    def redo(program, results, lanes, o, d, c, r):
+        """program on the given lanes, its outputs stored there; returns the lanes its verdict rejects."""
+        *values, verdict = program(*(np.asarray(x[lanes], np.float64) for x in (*o.T, *d.T, *c.T, r)))
+        for out, value in zip(results, values):
+            out[lanes] = value
+        return lanes[~np.broadcast_to(verdict, lanes.shape)]
+
     def run(o, d, c, r):
         *results, verdict = first_pass(o, d, c, r)
-        redo = np.flatnonzero(~verdict)
-        if redo.size:
-            for out, value in zip(results, precise(*(np.asarray(x[redo], np.float64) for x in (*o.T, *d.T, *c.T, r)))):
-                out[redo] = value
+        lanes = np.flatnonzero(~verdict)
+        if lanes.size:  # precise, then extreme for the rays out of its range
+            lanes = redo(precise, results, lanes, o, d, c, r)
+        if lanes.size:
+            redo(extreme, results, lanes, o, d, c, r)
         return tuple(results)
 
     return "\n\n".join(sources), _Loop(run, first_pass)
-
-
-def _negated(node):
-    """y for a product −1.0·y (the −1 leftmost, as printed), else None."""
-    if not (isinstance(node, ast.BinOp) and isinstance(node.op, ast.Mult)):
-        return None
-    if ast.unparse(node.left) == "-1.0":
-        return node.right
-    inner = _negated(node.left)
-    return None if inner is None else ast.BinOp(inner, ast.Mult(), node.right)
-
-
-def _vectorise(source):
-    """Scalar Python to NumPy: conditional expressions become np.where, and/or/not elementwise."""
-    class Rewrite(ast.NodeTransformer):
-        def visit_BinOp(self, node):
-            self.generic_visit(node)  # x + (−1·y) is x − y, and (−1·y) + x is x − y, exactly: one array op fewer
-            if isinstance(node.op, ast.Add):
-                for kept, other in ((node.left, node.right), (node.right, node.left)):
-                    negated = _negated(other)
-                    if negated is not None:
-                        return ast.BinOp(kept, ast.Sub(), negated)
-            return node
-
-        def visit_IfExp(self, node):
-            self.generic_visit(node)
-            return ast.Call(ast.Name("pick", ast.Load()), [node.test, node.body, node.orelse], [])
-
-        def visit_BoolOp(self, node):
-            self.generic_visit(node)
-            function = "logical_and" if isinstance(node.op, ast.And) else "logical_or"
-            code = node.values[0]
-            for value in node.values[1:]:
-                code = ast.Call(ast.Attribute(ast.Name("np", ast.Load()), function, ast.Load()), [code, value], [])
-            return code
-
-        def visit_UnaryOp(self, node):
-            self.generic_visit(node)
-            if isinstance(node.op, ast.Not):
-                function = ast.Attribute(ast.Name("np", ast.Load()), "logical_not", ast.Load())
-                return ast.Call(function, [node.operand], [])
-            return node
-
-    tree = Rewrite().visit(ast.parse(source))
-    return ast.unparse(ast.fix_missing_locations(tree))
 
 
 def _shared(shared, backend):

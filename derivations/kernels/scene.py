@@ -95,6 +95,7 @@ def _rows(name, array, shape, dtype):
 def roots(origins, directions, centers, radii, *, method="robust"):
     """(t_near, t_far) of the rays o + t d on the spheres ‖p − c‖ = r, broadcast; NaN where the line misses.
 
+    ``robust`` (the default) is right for every finite input: ±inf where a root passes the dtype's largest float.
     An input that is one row (a camera origin, one sphere) is read once, not broadcast; the values are checked in
     the kernel's own pass, and a bad one raises its named error before any result is returned."""
     from .generate import kernel

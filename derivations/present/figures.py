@@ -81,8 +81,7 @@ def camera_rays(distance, pixels=96, dtype=np.float32, fill=0.8):
 
 
 def shaded(method, distance, pixels=96, dtype=np.float32):
-    """The image of one distant sphere as ``Scene.intersect`` sees it: Lambert shading of the normals, NaN for a
-    miss."""
+    """One distant sphere as ``Scene.intersect`` sees it: Lambert shading of the normals, NaN for a miss."""
     from ..kernels.scene import Scene
 
     origin, directions, centers, radii = camera_rays(distance, pixels, dtype)

@@ -98,9 +98,70 @@ def inverse(x):
     return 1.0 / x if x != 0 else PARALLEL
 
 
+@template()
+def trace_task(o, d, centers, radii, F, shared, lo, hi, ranged, hit_only, box, pair, right, first, count, order, huge,
+               depth, task, tasks, best_t, index):
+    """One parallel task of ``closest_bvh``: every tasks-th block of rays from block ``task``."""
+    n = d.shape[0]
+    blocks = (n + TRACE - 1) // TRACE
+    stack, entry = np.empty(depth + 1, np.int64), np.empty(depth + 1, np.float64)
+    for block in range(task, blocks, tasks):
+        for i in range(block * TRACE, min(block * TRACE + TRACE, n)):
+            k = 0 if shared else i
+            dx, dy, dz, a = direction(d, i)
+            norm_d = math.sqrt(a) if hit_only else W(0.0)
+            best, chosen, done = hi, -1, False
+            for q in range(huge.shape[0]):
+                best, chosen, done = consider(o, k, shared, F, dx, dy, dz, a, norm_d, centers, radii, huge[q],
+                                              best, chosen, lo, hit_only, ranged)
+                if done:
+                    break
+            ox, oy, oz = np.float64(o[k, 0]), np.float64(o[k, 1]), np.float64(o[k, 2])
+            ix, iy, iz = inverse(dx), inverse(dy), inverse(dz)
+            node, top = -1, 0
+            if not done and order.shape[0]:
+                enter, leave = box_entry(box, 0, 0, ox, oy, oz, ix, iy, iz)
+                if enter <= leave and enter <= best and leave >= lo:
+                    node = 0
+            while node >= 0:
+                if right[node] < 0:  # a leaf: its spheres, as brute force tests them
+                    for p in range(first[node], first[node] + count[node]):
+                        best, chosen, done = consider(o, k, shared, F, dx, dy, dz, a, norm_d, centers, radii,
+                                                      order[p], best, chosen, lo, hit_only, ranged)
+                        if done:
+                            break
+                    if done:
+                        break
+                    node = -1
+                else:  # the nearer child next, the farther one on the stack
+                    near_child, far_child = node + 1, right[node]
+                    e1, l1 = box_entry(pair, node, 0, ox, oy, oz, ix, iy, iz)
+                    e2, l2 = box_entry(pair, node, 6, ox, oy, oz, ix, iy, iz)
+                    open1 = e1 <= l1 and e1 <= best and l1 >= lo
+                    open2 = e2 <= l2 and e2 <= best and l2 >= lo
+                    if open1 and open2 and e2 < e1:
+                        near_child, far_child, e1, e2 = far_child, near_child, e2, e1
+                    if open1 and open2:
+                        stack[top], entry[top] = far_child, e2
+                        top += 1
+                        node = near_child
+                    elif open1 or open2:
+                        node = near_child if open1 else far_child
+                    else:
+                        node = -1
+                while node < 0 and top > 0:  # the nearest waiting node still before the best t
+                    top -= 1
+                    if entry[top] <= best:
+                        node = stack[top]
+            index[i] = chosen
+            if chosen >= 0 and not hit_only:
+                best_t[i] = best
+
+
 @template(parallel=True)
 def closest_bvh(o, d, centers, radii, t_min, t_max, hit_only, box, pair, right, first, count, order, huge, depth):
-    """(best_t, index) per ray through the tree (bvh.Tree's arrays), the huge spheres first."""
+    """(best_t, index) per ray through the tree (bvh.Tree's arrays), the huge spheres first; blocks of rays dealt to
+    TASKS tasks on Numba's threads."""
     n = d.shape[0]
     shared = o.shape[0] == 1
     best_t, index, _, lo, hi, ranged = results(n, t_min, t_max)
@@ -108,59 +169,8 @@ def closest_bvh(o, d, centers, radii, t_min, t_max, hit_only, box, pair, right, 
         F = sphere_table(o, centers, radii)
     else:
         F = np.empty((0, COLUMNS), W)
-    blocks = (n + TRACE - 1) // TRACE
-    tasks = min(blocks, TASKS)
+    tasks = min((n + TRACE - 1) // TRACE, TASKS)
     for task in numba.prange(tasks):
-        stack, entry = np.empty(depth + 1, np.int64), np.empty(depth + 1, np.float64)
-        for block in range(task, blocks, tasks):
-            for i in range(block * TRACE, min(block * TRACE + TRACE, n)):
-                k = 0 if shared else i
-                dx, dy, dz, a = direction(d, i)
-                norm_d = math.sqrt(a) if hit_only else W(0.0)
-                best, chosen, done = hi, -1, False
-                for q in range(huge.shape[0]):
-                    best, chosen, done = consider(o, k, shared, F, dx, dy, dz, a, norm_d, centers, radii, huge[q],
-                                                  best, chosen, lo, hit_only, ranged)
-                    if done:
-                        break
-                ox, oy, oz = np.float64(o[k, 0]), np.float64(o[k, 1]), np.float64(o[k, 2])
-                ix, iy, iz = inverse(dx), inverse(dy), inverse(dz)
-                node, top = -1, 0
-                if not done and order.shape[0]:
-                    enter, leave = box_entry(box, 0, 0, ox, oy, oz, ix, iy, iz)
-                    if enter <= leave and enter <= best and leave >= lo:
-                        node = 0
-                while node >= 0:
-                    if right[node] < 0:  # a leaf: its spheres, as brute force tests them
-                        for p in range(first[node], first[node] + count[node]):
-                            best, chosen, done = consider(o, k, shared, F, dx, dy, dz, a, norm_d, centers, radii,
-                                                          order[p], best, chosen, lo, hit_only, ranged)
-                            if done:
-                                break
-                        if done:
-                            break
-                        node = -1
-                    else:  # the nearer child next, the farther one on the stack
-                        near_child, far_child = node + 1, right[node]
-                        e1, l1 = box_entry(pair, node, 0, ox, oy, oz, ix, iy, iz)
-                        e2, l2 = box_entry(pair, node, 6, ox, oy, oz, ix, iy, iz)
-                        open1 = e1 <= l1 and e1 <= best and l1 >= lo
-                        open2 = e2 <= l2 and e2 <= best and l2 >= lo
-                        if open1 and open2 and e2 < e1:
-                            near_child, far_child, e1, e2 = far_child, near_child, e2, e1
-                        if open1 and open2:
-                            stack[top], entry[top] = far_child, e2
-                            top += 1
-                            node = near_child
-                        elif open1 or open2:
-                            node = near_child if open1 else far_child
-                        else:
-                            node = -1
-                    while node < 0 and top > 0:  # the nearest waiting node still before the best t
-                        top -= 1
-                        if entry[top] <= best:
-                            node = stack[top]
-                index[i] = chosen
-                if chosen >= 0 and not hit_only:
-                    best_t[i] = best
+        trace_task(o, d, centers, radii, F, shared, lo, hi, ranged, hit_only, box, pair, right, first, count, order,
+                   huge, depth, task, tasks, best_t, index)
     return best_t, index

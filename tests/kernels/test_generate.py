@@ -86,7 +86,7 @@ def test_op_counts_shrink_with_what_is_skipped(method):
 @pytest.mark.parametrize("method", ["textbook", "half_b", "stable", "robust"])
 def test_hit_only_code_has_no_square_root(method):
     source = kernels.kernel(method, "numba", "float32", ("hit",)).source
-    scalar = source[source.index("@jit"):source.index("def loop")]
+    scalar = source[source.index("@jit"):source.index("bind(globals()")]  # the programs, not the loops
     assert "sqrt" not in scalar
 
 
@@ -130,7 +130,8 @@ def test_flagged_lanes_are_recomputed_and_the_rest_kept(backend, dtype):
 @pytest.mark.parametrize("dtype", ["float32", "float64"])
 def test_robust_bound_flags_few_ordinary_lanes(dtype):
     # The fast pass must stay the common case, or the two-pass design buys nothing.
-    *_, verdict = kernels.kernel("robust", "numba", dtype).first_pass(*stress.generate("ordinary", 2000, np.dtype(dtype)))
+    sample = stress.generate("ordinary", 2000, np.dtype(dtype))
+    *_, verdict = kernels.kernel("robust", "numba", dtype).first_pass(*sample)
     assert verdict.mean() > 0.95
 
 

@@ -1,4 +1,4 @@
-# The README's test command on a fresh runner: the unit tests and the notebooks (nbval), as `.ci/run` does.
+# Lint, then the README's test command on a fresh runner: the unit tests and the notebooks (nbval), as `.ci/run` does.
 name: tests
 
 on:
@@ -18,5 +18,7 @@ jobs:
         with:
           python-version: ${{ matrix.python-version }}
           cache: pip
+      - name: Lint (ruff, configured in pyproject.toml)
+        run: pip install -e ".[lint]" && ruff check .
       - name: Install and test (README, Quick start, second line)
         run: pip install -e ".[test]" && pytest

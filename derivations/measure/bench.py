@@ -39,7 +39,7 @@ BASELINE_NUMPY = "numpy textbook (hand-written)"
 BASELINE_LAMBDIFY = "sympy.lambdify textbook"
 BASELINE_NUMBA = "numba stable (hand-written)"
 _COMPARE = {">=": operator.ge, "<=": operator.le, "<": operator.lt}
-# Issue 3's targets for the ratios of _ratios(): (name, comparison, bound).
+# The targets for the ratios of _ratios(): (name, comparison, bound).
 TARGETS = (
     ("robust numba / hand-written numba stable, float32 (throughput)", ">=", 0.8),
     ("robust numba / sympy.lambdify textbook, float32 (throughput)", ">=", 5.0),
@@ -265,7 +265,7 @@ def _mitsuba_accuracy(config, robust):
 
 
 def _ratios(seconds, closest, front=(), weekend_row=None):
-    """The ratios issue 3 asks for, from this run: throughput ratios (>1: ours faster) and cost ratios."""
+    """The ratios that have targets, from this run: throughput ratios (>1: ours faster) and cost ratios."""
     def at(method, backend, dtype):
         return seconds[f"{method} [{backend}] {dtype}"]
 
@@ -310,7 +310,7 @@ def _ratios(seconds, closest, front=(), weekend_row=None):
 
 
 def _targets(ratios):
-    """Each of issue 3's targets with this run's value and whether it is met."""
+    """Each target with this run's value and whether it is met."""
     return [{"name": name, "value": ratios[name], "comparison": comparison, "bound": bound,
              "met": bool(_COMPARE[comparison](ratios[name], bound))}
             for name, comparison, bound in TARGETS if name in ratios]

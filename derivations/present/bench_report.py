@@ -87,7 +87,7 @@ def _ours_no_worse(row):
 
 
 def verdicts(result):
-    """What the run shows, one line each: robust's bound, the Pareto front, issue 3's targets, Mitsuba."""
+    """What the run shows, one line each: robust's bound, the Pareto front, the targets, Mitsuba."""
     broken = failures(result["stress"])
     where = "; ".join(f"{r['method']} {r['regime']} {r['dtype']}: {cell(r)}" for r in broken)
     lines = [f"robust within {ROBUST_BOUND_ULPS:g} ULP with no hit/miss, sign or NaN/inf errors in every regime: "
@@ -164,7 +164,7 @@ def markdown(result, plot_path=None):
             "Flags count rays: h hit/miss disagreements with the exact discriminant sign, s sign errors, "
             "n NaN/inf where a finite root exists. `derivations stress` prints the full table (median, p99, max of "
             "each root).", "", "```", format_matrix(result["stress"]), "```", ""]
-    out += ["## Ratios asked for by issue 3 (this run)", "", *(f"- {line}" for line in _ratio_lines(result)), "",
+    out += ["## Ratios against their targets (this run)", "", *(f"- {line}" for line in _ratio_lines(result)), "",
             "## Cost by regime (Numba backend)", "",
             f"Median ns/ray on {result['regime_costs'][0]['rays']} rays of each regime: the lanes robust's error "
             "bound flags go on to more precise programs (float32: compensated float64, then exact), so its cost "

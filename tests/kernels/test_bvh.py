@@ -7,6 +7,8 @@ from derivations.kernels import scene as scene_module
 from derivations.kernels.bvh import Tree
 from derivations.kernels.scene import Scene
 
+pytestmark = pytest.mark.numba
+
 
 def _brute(centers, radii, monkeypatch):
     """The same scene without a tree."""

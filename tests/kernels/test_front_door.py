@@ -11,6 +11,8 @@ from derivations import roots
 from derivations.kernels.generate import PARALLEL_FROM
 from derivations.measure.exact import exact_roots
 
+pytestmark = pytest.mark.numba
+
 
 def _camera(n, dtype, seed=0):
     """n unit directions from one origin towards one sphere, about half of them hitting it."""

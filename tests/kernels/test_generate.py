@@ -10,6 +10,8 @@ from derivations.measure import regimes as stress
 from derivations.measure.exact import exact_roots
 from derivations.sheet.formulations import METHODS
 
+pytestmark = pytest.mark.numba
+
 
 def _rays(n, dtype, seed=0):
     """Ordinary rays at spheres a few radii away, about half of them hitting."""

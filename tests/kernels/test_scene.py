@@ -5,6 +5,8 @@ import pytest
 
 from derivations import Scene, roots
 
+pytestmark = pytest.mark.numba
+
 
 def test_roots_broadcast_dtype_and_miss():
     t_near, t_far = roots([0, 0, -5], [[0, 0, 1], [0, 1, 0]], [0, 0, 0], 1)

@@ -1,7 +1,10 @@
 import numba
 import numpy as np
+import pytest
 
 from derivations.kernels.simd import ATTRIBUTE, prefer_512
+
+pytestmark = pytest.mark.numba
 
 
 @numba.njit(error_model="numpy")

@@ -5,6 +5,8 @@ import pytest
 
 from derivations.kernels.validate import all_finite, has_zero_vector
 
+pytestmark = pytest.mark.numba
+
 
 @pytest.mark.parametrize("dtype", [np.float32, np.float64])
 @pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])

@@ -8,6 +8,8 @@ from derivations.measure.exact import exact_roots
 from derivations.measure.metrics import compare, first_hit
 from derivations.measure.regimes import generate
 
+pytestmark = pytest.mark.numba
+
 
 @pytest.mark.parametrize("dtype", [np.float32, np.float64])
 @pytest.mark.parametrize("function", [baselines.numpy_textbook, baselines.lambdify_textbook,

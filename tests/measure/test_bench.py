@@ -6,6 +6,8 @@ import pytest
 from derivations.measure import bench
 from derivations.measure.timing import medians
 
+pytestmark = pytest.mark.numba
+
 
 def test_pareto_front_keeps_exactly_the_undominated():
     points = {"fast wrong": (1.0, 100.0), "slow right": (10.0, 0.5), "dominated": (10.0, 100.0),
@@ -86,7 +88,7 @@ def test_report_json_markdown_and_plot(tiny_result, tmp_path):
     text = bench_report.markdown(tiny_result, str(plot))
     for heading in ("## Verdicts of this run", "## Cost by regime", "- robust within 2 ULP",
                     "robust on the Pareto front, float32",
-                    "## Roots: time per ray", "## Where each method fails", "## Ratios asked for by issue 3",
+                    "## Roots: time per ray", "## Where each method fails", "## Ratios against their targets",
                     "## Closest hit", "![ns per ray against max ULP error](bench.png)", bench_report.REGENERATE):
         assert heading in text
     assert tiny_result["machine"]["cpu"] in text and "| robust | numba | float32 |" in text

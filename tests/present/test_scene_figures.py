@@ -5,6 +5,8 @@ import pytest
 
 from derivations.present.figures import closest_hit_growth, one_weekend
 
+pytestmark = pytest.mark.numba
+
 
 def test_the_render_shows_ground_spheres_and_sky():
     image, seconds = one_weekend(width=90, shading="normals")

@@ -139,14 +139,14 @@ def markdown(result, plot_path=None):
     m = result["machine"]
     packages = ", ".join(f"{k} {v}" for k, v in m["packages"].items() if v)
     out = ["# Benchmarks: run time against error", "",
-           f"Regenerate with `{REGENERATE}` (a few minutes; `--quick` for a smoke run under a minute).", "",
+           f"Regenerate with `{REGENERATE}` (on an idle machine; `--quick` for a smaller run).", "",
            f"Machine: {m['cpu']}, {m['cores']} cores, {m['os']}; Python {m['python']}, {packages}. "
            f"Run {m['date']}. The machine is shared and noisy: compare ratios within this run, not absolute times.",
-           "", "Ground truth (`derivations/exact.py`): for the given floats, a = d·d, b = (o−c)·d, c = ‖o−c‖² − r² "
-           "and Δ = b² − ac are computed exactly in integer arithmetic, so hit or miss is the exact sign of Δ; the "
-           "roots are then bracketed with `math.isqrt` until both ends round to the same float (correct rounding). "
-           "Errors are in ULPs of the output dtype. The regimes (`derivations/stress.py`) are named and seeded, "
-           "with tilted random directions.", "",
+           "", "Ground truth (`derivations/measure/exact.py`): for the given floats, a = d·d, b = (o−c)·d, "
+           "c = ‖o−c‖² − r² and Δ = b² − ac are computed exactly in integer arithmetic, so hit or miss is the exact "
+           "sign of Δ; the roots are then bracketed with `math.isqrt` until both ends round to the same float "
+           "(correct rounding). Errors are in ULPs of the output dtype. The regimes "
+           "(`derivations/measure/regimes.py`) are named and seeded, with tilted random directions.", "",
            "## Verdicts of this run", "", *(f"- {line}" for line in verdicts(result)), "",
            "## Roots: time per ray against max error", "",
            f"{result['config']['rays']} rays, one sphere per ray (the `ordinary` regime), median of "

@@ -9,6 +9,7 @@ from derivations.kernels import generate as kernels
 from derivations.measure import regimes as stress
 from derivations.measure.exact import exact_roots
 from derivations.sheet.formulations import METHODS
+from tests.rays import unit_rows
 
 pytestmark = pytest.mark.numba
 
@@ -18,14 +19,9 @@ def _rays(n, dtype, seed=0):
     rng = np.random.default_rng(seed)
     c = rng.uniform(-5, 5, (n, 3))
     r = rng.uniform(0.5, 2, n)
-    o = c + rng.uniform(2, 6, n)[:, None] * r[:, None] * _unit(rng, n)
-    d = (c + 1.5 * r[:, None] * _unit(rng, n)) - o
+    o = c + rng.uniform(2, 6, n)[:, None] * r[:, None] * unit_rows(rng, n)
+    d = (c + 1.5 * r[:, None] * unit_rows(rng, n)) - o
     return [x.astype(dtype) for x in (o, d, c, r)]
-
-
-def _unit(rng, n):
-    v = rng.normal(size=(n, 3))
-    return v / np.linalg.norm(v, axis=1, keepdims=True)
 
 
 @pytest.mark.parametrize("backend", kernels.BACKENDS)

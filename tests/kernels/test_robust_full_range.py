@@ -14,6 +14,7 @@ from derivations.kernels.scene import Scene, roots
 from derivations.measure.exact import exact_roots
 from derivations.measure.metrics import ROBUST_BOUND_ULPS
 from derivations.measure.ulp import is_normal
+from tests.rays import unit as normalised
 
 pytestmark = pytest.mark.numba
 
@@ -21,24 +22,19 @@ SETTINGS = settings(max_examples=150, suppress_health_check=[HealthCheck.too_slo
 EXPONENTS = {np.float32: (-160, 140), np.float64: (-1100, 1040)}
 
 
-def _unit(v):
-    v = np.asarray(v, dtype=np.float64)
-    return v / np.linalg.norm(v)
-
-
 @st.composite
 def scaled_rays(draw, dtype):
     """An ordinary ray aimed near a sphere (hits and misses), then o − c and r scaled by 2**p and d by 2**q, each
     exponent anywhere in (and past) the dtype's range; rounded to dtype, kept when every input is finite, r > 0
     and d ≠ 0."""
-    unit = st.tuples(*[st.floats(-1, 1)] * 3).filter(lambda v: np.linalg.norm(v) > 0.1).map(_unit)
+    unit = st.tuples(*[st.floats(-1, 1)] * 3).filter(lambda v: np.linalg.norm(v) > 0.1).map(normalised)
     c = np.array(draw(st.tuples(*[st.floats(-10, 10)] * 3)))
     r = draw(st.floats(0.1, 10))
     n, w = draw(unit), draw(unit)
     side = np.cross(n, w)
     assume(np.linalg.norm(side) > 1e-3)
     o = c + r * draw(st.floats(1.5, 30)) * n  # outside: the aimed direction is never zero
-    d = _unit(c + draw(st.floats(0, 1.5)) * r * _unit(side) - o) if draw(st.booleans()) else w
+    d = normalised(c + draw(st.floats(0, 1.5)) * r * normalised(side) - o) if draw(st.booleans()) else w
     low, high = EXPONENTS[dtype]
     p, q = draw(st.integers(low, high)), draw(st.integers(low, high))
     with np.errstate(over="ignore", under="ignore"):

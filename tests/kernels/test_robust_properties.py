@@ -17,6 +17,7 @@ from derivations.kernels.scene import Scene, roots
 from derivations.measure.exact import exact_roots, surface_distance
 from derivations.measure.metrics import ROBUST_BOUND_ULPS
 from derivations.measure.ulp import is_normal
+from tests.rays import unit as normalised
 
 pytestmark = pytest.mark.numba
 
@@ -31,16 +32,10 @@ ON_SURFACE_LEAVING = (np.array([-0.6246950475544243, -0.6246950475544243, -0.468
 SETTINGS = settings(max_examples=200, suppress_health_check=[HealthCheck.too_slow])
 
 
-def _unit(v):
-    v = np.asarray(v, dtype=np.float64)
-    n = np.linalg.norm(v)
-    return v / n
-
-
 # Tilted directions whose components stay well away from underflow: the bound assumes no underflow (as error
 # bounds of floating-point geometry do); subnormal intermediate products are outside it.
 component = st.tuples(st.sampled_from((-1.0, 1.0)), st.floats(0.05, 1)).map(lambda sv: sv[0] * sv[1])
-unit = st.tuples(component, component, component).map(_unit)
+unit = st.tuples(component, component, component).map(normalised)
 log_scale = st.floats(-3, 6).map(lambda e: 10.0**e)
 
 
@@ -52,7 +47,7 @@ def rays(draw):
     c = np.array(draw(st.tuples(*[st.floats(-100, 100).filter(lambda x: x == 0 or abs(x) > 1e-6)] * 3)))
     n, w = draw(unit), draw(unit)
     side = np.cross(n, w)
-    side = side / np.linalg.norm(side) if np.linalg.norm(side) > 1e-6 else _unit(np.cross(n, [0.3, 0.4, 0.5]))
+    side = side / np.linalg.norm(side) if np.linalg.norm(side) > 1e-6 else normalised(np.cross(n, [0.3, 0.4, 0.5]))
     if kind == "inside":
         o, d = c + draw(st.floats(0, 0.999)) * r * n, w
     elif kind == "surface":
@@ -60,13 +55,13 @@ def rays(draw):
     elif kind == "huge":
         r = draw(st.floats(1e3, 6.4e6))
         o = c + (r + draw(st.floats(1e-2, 1))) * n
-        d = _unit(-draw(st.floats(0, 1)) * n + side)
+        d = normalised(-draw(st.floats(0, 1)) * n + side)
     else:
         distance = r * (10.0 ** draw(st.floats(2, 8)) if kind == "far" else draw(st.floats(1.5, 50)))
         o = c + distance * n
         gap = 1 + draw(st.sampled_from((-1, 1))) * draw(st.floats(-7, -1).map(lambda e: 10.0**e)) \
             if kind == "grazing" else draw(st.floats(0, 1.3))
-        d = _unit(c + gap * r * side - o)
+        d = normalised(c + gap * r * side - o)
         if kind == "offset":
             shift = 1e6 * draw(unit)
             o, c = o + shift, c + shift

@@ -2,7 +2,7 @@
 
 Inputs are validated (shape, length, finiteness, zero directions, radii, dtype) with errors that name the
 argument; float32 stays float32, float64 stays float64, integers become float64. The work is done by the
-generated kernels (kernels.py).
+generated kernels (kernels/generate.py).
 """
 
 from math import inf

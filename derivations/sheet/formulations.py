@@ -2,7 +2,7 @@
 
 A formulation is a straight-line program: named assignments (``f``, ``a``, ``half_b``, ``C``, ``discriminant``,
 …) over the inputs ``o, d, c, r`` and earlier names, and three outputs: ``discriminant`` (its sign decides
-hit or miss), ``t_near`` and ``t_far``. Kernels (kernels.py) are generated from these expressions; the steps
+hit or miss), ``t_near`` and ``t_far``. Kernels (kernels/generate.py) are generated from these expressions; the steps
 here prove each one equal to ``exercise2.derivation().result("t_near"/"t_far")`` for a unit direction, and
 that its roots solve the general quadratic ‖o + t d − c‖² = r² for any d ≠ 0.
 """
@@ -278,7 +278,7 @@ NOTES = [
     "Δ ≥ 0 (the line meets the sphere), q ≠ 0 where Press et al.'s t = c/q is used.",
     "Press et al.'s choice uses sign(B′) with sign(0) = +1: with sign(0) = 0, q = −B′ would be 0 for every ray "
     "whose B′ is 0 and C/q would divide by zero; with +1, q = 0 only when B′ = Δ = 0, and then both roots are 0.",
-    "robust has the same real value as half_b with Press et al.'s choice; what makes it robust is how kernels.py "
+    "robust has the same real value as half_b with Press et al.'s choice; what makes it robust is how kernels/ "
     "evaluates it (float64 for float32 inputs, compensated sums for float64, and on the lanes an a-priori error "
     "bound flags, f = o − c exact and C = ‖f‖² − r² as one exact sum), not its algebra.",
 ]
@@ -288,6 +288,6 @@ NOTES = [
 def derivation():
     """The formulations as a Derivation: one pair of steps per formulation and sign case, decided like the sheet's.
 
-    Its results are the formulations themselves (``formulations()``), which kernels.py turns into code."""
+    Its results are the formulations themselves (``formulations()``), which kernels/generate.py turns into code."""
     return Derivation("formulations", "Formulations of the roots, each proved equal to exercise 2's",
                       steps(), {}, {}, NOTES)

@@ -58,6 +58,18 @@ def terms_in_order(expr):
     return terms
 
 
+def _bracketed_term(negative, inner):
+    """A bracketed sum after + or −, never opening with a minus: a positive term first, or the minus pulled out."""
+    terms = terms_in_order(inner)
+    signs = [split_sign(term) for term in terms]
+    if not signs[0][0]:
+        return negative, inner
+    if all(minus for minus, _ in signs):
+        return not negative, sp.Add(*(magnitude for _, magnitude in signs), evaluate=False)
+    first = next(i for i, (minus, _) in enumerate(signs) if not minus)
+    return negative, sp.Add(terms[first], *terms[:first], *terms[first + 1:], evaluate=False)
+
+
 def _is_quotient(mul):
     return any(f.is_Pow and f.exp.is_negative for f in mul.args)
 
@@ -79,6 +91,8 @@ class _SheetPrinting:
         out = ""
         for i, term in enumerate(terms):
             negative, magnitude = split_sign(term)
+            if i and isinstance(magnitude, sp.Add):
+                negative, magnitude = _bracketed_term(negative, magnitude)
             body = self._print(magnitude)
             if isinstance(magnitude, (sp.Add, sp.MatAdd)):
                 body = self._bracket(body)

@@ -60,7 +60,7 @@ def test_the_verdict_names_its_code_only_when_it_says_more(page):
     page.press("#answer", "Enter")
     page.wait_for_function("document.querySelector('#verdict').textContent.includes('Not correct')", timeout=WAIT)
     head = page.inner_text("#verdict .mark") + page.inner_text("#verdict code")
-    assert head.split() == ["✗", "incorrect", "score", "0"], head
+    assert head.split() == ["✗", "incorrect", "·", "score", "0"], head
 
 
 def test_an_unreadable_answer_shows_the_parsers_message_live(page):

@@ -71,12 +71,13 @@ def genuine(value, truth):
     surds = any(_has_root(t) for t in expected)
     if surds and not any(_has_root(e) for e in entries):
         return False
-    trivial = {sp.S(-1), sp.S.Zero, sp.S.One}
+    trivial = {sp.Integer(-1), sp.S.Zero, sp.S.One}
     return not (all(e in trivial for e in entries) and not all(t in trivial for t in expected))
 
 
 def _has_root(value):
-    return any(p.exp.is_Rational and not p.exp.is_Integer for p in sp.S(value).atoms(sp.Pow))
+    """True when the built expression ``value`` holds a root (a power with a fractional exponent)."""
+    return any(p.exp.is_Rational and not p.exp.is_Integer for p in value.atoms(sp.Pow))
 
 
 def _truths(quantities, variant):

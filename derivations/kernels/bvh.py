@@ -1,12 +1,13 @@
-"""A bounding-volume hierarchy over spheres, built in Numba by binned SAH, in flattened node arrays.
+"""A bounding-volume hierarchy over spheres: a binary tree built in Numba by binned SAH, collapsed into WIDE-way nodes.
 
 ``Tree.build(centers, radii)``: each sphere's box is c ± r widened by a relative 2⁻⁴⁰ (so it holds the sphere
 whatever the rounding); huge spheres (radius above HUGE times the median, such as a ground sphere of radius 1000
 beside spheres of 0.2) stay out of the tree, in ``huge``, tested by every ray: in a box they would cover the
-whole scene. Nodes are in depth-first order: a node's left child is the next node, its right child
-``right[node]``; a leaf (``right < 0``) holds the spheres ``order[first:first + count]``. An inner node also
-holds its two children's boxes side by side in float32 rounded outwards (``pair``), so a visit reads one cache
-line.
+whole scene. The binary tree is collapsed top-down (a node's largest inner child is replaced by its two children
+until it has WIDE), so a ray tests a node's children's boxes side by side, one per SIMD lane: node n's slot s
+holds a box ``bounds[n, :, s]`` (lo xyz, hi xyz, float32 rounded outwards) and either a leaf, the spheres
+``order[child:child + count]`` (count > 0), or the inner node ``child`` (count = 0); an empty slot (child −1)
+has an inside-out box that no ray enters. Node 0 is the root.
 """
 
 from dataclasses import dataclass
@@ -18,20 +19,18 @@ BINS = 16  # candidate split planes per axis: SAH cost at BINS − 1 bin boundar
 LEAF = 2  # spheres at most in a leaf that SAH would still split
 MAX_LEAF = 8  # a leaf of up to this many spheres is kept when splitting costs more than testing them
 TRAVERSAL = 1.0  # SAH cost of a node visit, in sphere tests
+WIDE = 8  # children per node of the collapsed tree: one float64 box test per lane of a 512-bit register
 HUGE = 64.0  # radius / median radius above which a sphere stays out of the tree
 WIDEN = 2.0**-40  # relative widening of a sphere's box
 
 
 @dataclass(frozen=True)
 class Tree:
-    """The flattened hierarchy: box (nodes, 6) as lo xyz, hi xyz; pair (nodes, 12): the children's boxes; right,
-    first, count per node; order (spheres in leaf order); huge (spheres outside the tree); depth (nodes on the
-    longest root-to-leaf path)."""
+    """The collapsed hierarchy: bounds (nodes, 6, WIDE), child and count (nodes, WIDE) per slot; order (spheres
+    in leaf order); huge (spheres outside the tree); depth (nodes on the longest root-to-leaf path)."""
 
-    box: np.ndarray
-    pair: np.ndarray
-    right: np.ndarray
-    first: np.ndarray
+    bounds: np.ndarray
+    child: np.ndarray
     count: np.ndarray
     order: np.ndarray
     huge: np.ndarray
@@ -46,15 +45,14 @@ class Tree:
         spread = (np.abs(centers[inside]) + radii[inside, None]) * WIDEN
         lo = centers[inside] - radii[inside, None] - spread
         hi = centers[inside] + radii[inside, None] + spread
-        box, right, first, count, order, depth = _build(lo, hi, centers[inside])
-        pair = np.zeros((len(box), 12), np.float32)
-        inner = np.flatnonzero(right >= 0)
-        pair[inner, :6], pair[inner, 6:] = _outwards(box[inner + 1]), _outwards(box[right[inner]])
-        return cls(box, pair, right, first, count, inside[order], np.flatnonzero(huge), int(depth))
+        box, right, first, count, order = _build(lo, hi, centers[inside])
+        boxes, child, count, depth = _collapse(box, right, first, count)
+        bounds = _outwards(boxes.reshape(-1, 6)).reshape(boxes.shape).transpose(0, 2, 1).copy()
+        return cls(bounds, child, count, inside[order], np.flatnonzero(huge), int(depth))
 
 
 def _outwards(box):
-    """Boxes (n, 6) in float32, each bound rounded away from the box's inside."""
+    """Boxes (n, 6) in float32, each bound rounded away from the box's inside (an inside-out box stays so)."""
     single = box.astype(np.float32)
     low, high = single[:, :3], single[:, 3:]
     low[...] = np.where(low > box[:, :3], np.nextafter(low, np.float32(-np.inf)), low)
@@ -133,21 +131,21 @@ def _split(lo, hi, mid, order, start, end, parent_area):
 
 @numba.njit(cache=True)
 def _build(lo, hi, mid):
-    """Nodes in depth-first order from an explicit stack of (start, end, parent, depth) ranges of ``order``."""
+    """The binary tree in depth-first order from an explicit stack of (start, end, parent) ranges of ``order``:
+    box (lo xyz, hi xyz), right child (the left one is the next node; −1: a leaf), first and count of a leaf."""
     m = lo.shape[0]
     nodes = max(2 * m - 1, 1)
     box, right = np.empty((nodes, 6)), np.full(nodes, -1, np.int64)
     first, count = np.zeros(nodes, np.int64), np.zeros(nodes, np.int64)
     order = np.arange(m)
-    stack = np.empty((nodes + 1, 4), np.int64)
-    stack[0] = (0, m, -1, 1)
-    top, used, depth = 1, 0, 0
+    stack = np.empty((nodes + 1, 3), np.int64)
+    stack[0] = (0, m, -1)
+    top, used = 1, 0
     while top:
         top -= 1
-        start, end, parent, level = stack[top]
+        start, end, parent = stack[top]
         node = used
         used += 1
-        depth = max(depth, level)
         if parent >= 0 and parent + 1 != node:
             right[parent] = node
         box[node] = _bounds(lo, hi, order, start, end)
@@ -166,7 +164,44 @@ def _build(lo, hi, mid):
                     split += 1
         if split == start or split == end:  # coincident centres: halve by position in order
             split = start + n // 2
-        stack[top] = (split, end, node, level + 1)
-        stack[top + 1] = (start, split, node, level + 1)
+        stack[top] = (split, end, node)
+        stack[top + 1] = (start, split, node)
         top += 2
-    return box[:used], right[:used], first[:used], count[:used], order, depth
+    return box[:used], right[:used], first[:used], count[:used], order
+
+
+@numba.njit(cache=True)
+def _collapse(box, right, first, count):
+    """The binary tree's nodes gathered WIDE at a time, top-down: (boxes (nodes, WIDE, 6), child, count, depth)."""
+    binary = box.shape[0]
+    boxes = np.empty((binary, WIDE, 6))
+    boxes[:, :, :3], boxes[:, :, 3:] = np.inf, -np.inf
+    child, held = np.full((binary, WIDE), -1, np.int64), np.zeros((binary, WIDE), np.int64)
+    todo, level = np.zeros(binary, np.int64), np.ones(binary, np.int64)  # wide node w gathers binary node todo[w]
+    slots = np.empty(WIDE, np.int64)
+    made, depth = 1, 1
+    for w in range(binary):
+        if w == made:
+            break
+        b = todo[w]
+        depth = max(depth, level[w])
+        slots[0], filled = b, 1
+        while filled < WIDE:  # open the largest inner slot into its two children
+            widest, area = -1, -1.0
+            for s in range(filled):
+                if right[slots[s]] >= 0 and _area(box[slots[s], :3], box[slots[s], 3:]) > area:
+                    widest, area = s, _area(box[slots[s], :3], box[slots[s], 3:])
+            if widest < 0:
+                break
+            x = slots[widest]
+            slots[widest], slots[filled] = x + 1, right[x]
+            filled += 1
+        for s in range(filled):
+            x = slots[s]
+            boxes[w, s] = box[x]
+            if right[x] < 0:
+                child[w, s], held[w, s] = first[x], count[x]
+            else:
+                child[w, s], todo[made], level[made] = made, x, level[w] + 1
+                made += 1
+    return boxes[:made], child[:made], held[:made], depth

@@ -1,9 +1,12 @@
-"""The closest hit through a bvh.Tree: front to back, t_max shrinking as hits are found, leaves tested as brute force.
+"""The closest hit through a bvh.Tree, rays traced in packets: front to back, each ray's best t shrinking as it hits.
 
 A template (template.py), bound per kernel beside closest_hit.py's loops, whose sphere test it shares: the same
 rejection tests, roots and programs, so a ray's closest hit is the brute force's (ties between spheres at the
-same t go to the lower index, as brute force gives them). The huge spheres outside the tree are tested first.
-Rays are traced in blocks of TRACE, the blocks dealt to TASKS parallel tasks in turn (a thread's share of an
+same t go to the lower index, as brute force gives them). PACKET rays walk the tree together: a node's boxes are
+tested slot by slot, each against every ray of the packet side by side in SIMD lanes; a box is entered when one
+of the rays still searching enters it before its own best t, and the boxes are taken nearest entry first. A leaf's
+spheres (and first the huge spheres outside the tree) get the rejection tests for all the packet's rays at once,
+the roots only for the rays they keep. Packets are dealt to TASKS parallel tasks in turn (a thread's share of an
 image is spread over all of it, so sky and ground even out); each ray's answer depends on that ray alone.
 """
 
@@ -12,6 +15,7 @@ import math
 import numba
 import numpy as np
 
+from .bvh import WIDE
 from .closest_hit import (
     COLUMNS,
     F1,
@@ -21,19 +25,22 @@ from .closest_hit import (
     E,
     K,
     direction,
+    kept,
     margin_of,
     own_quantities,
-    rejected,
     results,
     roots_own,
     roots_shared,
+    scaled,
     sphere_table,
     surely_hit,
 )
+from .float_keys import LARGEST, SMALLEST, key, value
+from .simd import prefer_512
 from .template import template
 
-TRACE = 64  # rays per block
-TASKS = 256  # parallel tasks, each taking every TASKS-th block
+PACKET = 16  # rays that walk the tree together, one SIMD lane each
+TASKS = 256  # parallel tasks, each taking every TASKS-th packet
 SLACK = 2.0**-40  # relative widening of a box's [enter, leave]: the slab test's rounding stays inside it
 PARALLEL = 1e300  # the inverse of a zero direction component: finite, so 0 · it is 0, never NaN
 
@@ -54,41 +61,92 @@ def upper(x, y):
 
 
 @template(inline="always")
-def box_entry(box, node, at, ox, oy, oz, ix, iy, iz):
-    """[enter, leave] of the ray (o, 1/d) on the box box[node, at:at + 6] (lo xyz, hi xyz), computed in float64
-    and widened by SLACK; enter > leave: the ray misses it."""
-    t1, t2 = (np.float64(box[node, at]) - ox) * ix, (np.float64(box[node, at + 3]) - ox) * ix
-    enter, leave = lower(t1, t2), upper(t1, t2)
-    t1, t2 = (np.float64(box[node, at + 1]) - oy) * iy, (np.float64(box[node, at + 4]) - oy) * iy
-    enter, leave = upper(enter, lower(t1, t2)), lower(leave, upper(t1, t2))
-    t1, t2 = (np.float64(box[node, at + 2]) - oz) * iz, (np.float64(box[node, at + 5]) - oz) * iz
-    enter, leave = upper(enter, lower(t1, t2)), lower(leave, upper(t1, t2))
-    return enter - abs(enter) * SLACK, leave + abs(leave) * SLACK
+def slab(low, high, origin, inverse_d):
+    """[enter, leave] of a ray on one axis's slab [low, high] (float64; either sign of d)."""
+    t1, t2 = (low - origin) * inverse_d, (high - origin) * inverse_d
+    return lower(t1, t2), upper(t1, t2)
 
 
 @template(inline="always")
-def consider(o, k, shared, F, dx, dy, dz, a, norm_d, centers, radii, j, best, chosen, lo, hit_only, ranged):
-    """Sphere j for the ray (o[k], d): (best, chosen, done) after it; done when a hit-only query may stop."""
+def entering(bounds, node, s, OX, OY, OZ, IX, IY, IZ, BEST, OPEN, lo):
+    """(lanes, nearest) for slot s's box of ``node``: the bits of the searching rays that enter it within
+    [lo, their best t] (slab test in float64 widened by SLACK), and the nearest of their entries; branch-free
+    across the packet's lanes."""
+    low_x, low_y, low_z = np.float64(bounds[node, 0, s]), np.float64(bounds[node, 1, s]), np.float64(bounds[node, 2, s])
+    high_x, high_y, high_z = (np.float64(bounds[node, 3, s]), np.float64(bounds[node, 4, s]),
+                              np.float64(bounds[node, 5, s]))
+    lanes, nearest = 0, LARGEST
+    for i in range(PACKET):
+        e1, l1 = slab(low_x, high_x, OX[i], IX[i])
+        e2, l2 = slab(low_y, high_y, OY[i], IY[i])
+        e3, l3 = slab(low_z, high_z, OZ[i], IZ[i])
+        enter, leave = upper(upper(e1, e2), e3), lower(lower(l1, l2), l3)
+        enter, leave = enter - abs(enter) * SLACK, leave + abs(leave) * SLACK
+        inside = OPEN[i] & (enter <= leave) & (enter <= np.float64(BEST[i])) & (leave >= lo)
+        lanes |= np.int64(inside) << i
+        k = key(enter) if inside else LARGEST
+        nearest = k if k < nearest else nearest
+    return lanes, value(nearest)
+
+
+@template(inline="always")
+def farthest_best(BEST, OPEN):
+    """The largest best t of the rays still searching (−inf when none is): no box beyond it is entered."""
+    farthest = SMALLEST
+    for i in range(PACKET):
+        k = key(np.float64(BEST[i])) if OPEN[i] else SMALLEST
+        farthest = k if k > farthest else farthest
+    return value(farthest)
+
+
+@template(inline="always")
+def sphere_for_packet(o, shared, F, centers, radii, j, start, DX, DY, DZ, A, NORM, OX, OY, OZ, BEST, CHOSEN, OPEN,
+                      KEEP, lo, ranged, hit_only):
+    """Sphere j for the packet's searching rays: the rejection tests side by side, then the roots ray by ray for
+    those they keep, as brute force takes them (a tie in t goes to the lower index)."""
+    anyone = False
     if shared:
-        fx, fy, fz, C_j, K_j, E_j = F[j, F1], F[j, F2], F[j, F3], F[j, C], F[j, K], F[j, E]
-        C_margin = W(0.0) if ROBUST else K_j
+        fx, fy, fz, C_j, K_j = F[j, F1], F[j, F2], F[j, F3], F[j, C], F[j, K]
+        for i in range(PACKET):
+            h = DX[i] * fx + DY[i] * fy + DZ[i] * fz
+            keep = kept(OPEN[i], h, h * h - A[i] * C_j, A[i], margin_of(A[i], K_j), BEST[i], lo)
+            KEEP[i] = keep
+            anyone |= keep
     else:
-        fx, fy, fz, C_j, K_j, E_j, C_margin = own_quantities(o, k, centers, radii, j)
-    h = dx * fx + dy * fy + dz * fz
-    disc = h * h - a * C_j
-    margin = margin_of(a, K_j)
-    if rejected(h, disc, a, margin, best, lo):
-        return best, chosen, False
-    if surely_hit(hit_only, ranged, disc, margin, C_j, C_margin, h, norm_d, E_j):
-        return best, j, True
-    if shared:
-        near, far = roots_shared(o, dx, dy, dz, centers, radii, F, j, lo)
-    else:
-        near, far = roots_own(o, k, dx, dy, dz, centers, radii, j)
-    t = near if near >= lo else far
-    if t >= lo and t <= best and (chosen < 0 or t < best or j < chosen):
-        return t, j, hit_only
-    return best, chosen, False
+        cx, cy, cz = W(centers[j, 0]), W(centers[j, 1]), W(centers[j, 2])
+        rr = W(radii[j]) * W(radii[j])
+        for i in range(PACKET):
+            fx, fy, fz = OX[i] - cx, OY[i] - cy, OZ[i] - cz
+            ff = fx * fx + fy * fy + fz * fz
+            h = DX[i] * fx + DY[i] * fy + DZ[i] * fz
+            keep = kept(OPEN[i], h, h * h - A[i] * (ff - rr), A[i], margin_of(A[i], scaled(ff + rr)), BEST[i], lo)
+            KEEP[i] = keep
+            anyone |= keep
+    if not anyone:
+        return
+    for i in range(PACKET):
+        if not KEEP[i]:
+            continue
+        k = 0 if shared else start + i
+        if shared:
+            fx, fy, fz, C_j, K_j, E_j = F[j, F1], F[j, F2], F[j, F3], F[j, C], F[j, K], F[j, E]
+            C_margin = W(0.0) if ROBUST else K_j
+        else:
+            fx, fy, fz, C_j, K_j, E_j, C_margin = own_quantities(o, k, centers, radii, j)
+        dx, dy, dz, a, best = DX[i], DY[i], DZ[i], A[i], BEST[i]
+        h = dx * fx + dy * fy + dz * fz
+        disc = h * h - a * C_j
+        margin = margin_of(a, K_j)
+        if surely_hit(hit_only, ranged, disc, margin, C_j, C_margin, h, NORM[i], E_j):
+            CHOSEN[i], OPEN[i] = j, False
+            continue
+        if shared:
+            near, far = roots_shared(o, dx, dy, dz, centers, radii, F, j, lo)
+        else:
+            near, far = roots_own(o, k, dx, dy, dz, centers, radii, j)
+        t = near if near >= lo else far
+        if t >= lo and t <= best and (CHOSEN[i] < 0 or t < best or j < CHOSEN[i]):
+            BEST[i], CHOSEN[i], OPEN[i] = t, j, not hit_only
 
 
 @template(inline="always")
@@ -98,70 +156,88 @@ def inverse(x):
     return 1.0 / x if x != 0 else PARALLEL
 
 
-@template()
-def trace_task(o, d, centers, radii, F, shared, lo, hi, ranged, hit_only, box, pair, right, first, count, order, huge,
-               depth, task, tasks, best_t, index):
-    """One parallel task of ``closest_bvh``: every tasks-th block of rays from block ``task``."""
+@template(inline="always")
+def trace(o, d, centers, radii, F, shared, lo, hi, ranged, hit_only, bounds, child, count, order, huge, depth, task,
+          tasks, best_t, index):
+    """One parallel task of ``closest_bvh``: every tasks-th packet of rays from packet ``task``."""
     n = d.shape[0]
-    blocks = (n + TRACE - 1) // TRACE
-    stack, entry = np.empty(depth + 1, np.int64), np.empty(depth + 1, np.float64)
-    for block in range(task, blocks, tasks):
-        for i in range(block * TRACE, min(block * TRACE + TRACE, n)):
-            k = 0 if shared else i
-            dx, dy, dz, a = direction(d, i)
-            norm_d = math.sqrt(a) if hit_only else W(0.0)
-            best, chosen, done = hi, -1, False
-            for q in range(huge.shape[0]):
-                best, chosen, done = consider(o, k, shared, F, dx, dy, dz, a, norm_d, centers, radii, huge[q],
-                                              best, chosen, lo, hit_only, ranged)
-                if done:
+    packets = (n + PACKET - 1) // PACKET
+    size = depth * (WIDE - 1) + 2
+    stack, held, entry = np.empty(size, np.int64), np.empty(size, np.int64), np.empty(size, np.float64)
+    DX, DY, DZ, A, NORM, BEST, OX, OY, OZ = [np.empty(PACKET, W) for _ in range(9)]
+    IX, IY, IZ, PX, PY, PZ = [np.empty(PACKET, np.float64) for _ in range(6)]
+    CHOSEN, OPEN, KEEP = np.empty(PACKET, np.int64), np.empty(PACKET, np.bool_), np.empty(PACKET, np.bool_)
+    for packet in range(task, packets, tasks):
+        start = packet * PACKET
+        rays = min(PACKET, n - start)
+        for i in range(PACKET):  # lanes past the last ray repeat it, closed
+            ray = start + min(i, rays - 1)
+            k = 0 if shared else ray
+            DX[i], DY[i], DZ[i], A[i] = direction(d, ray)
+            NORM[i] = math.sqrt(A[i]) if hit_only else W(0.0)
+            OX[i], OY[i], OZ[i] = W(o[k, 0]), W(o[k, 1]), W(o[k, 2])
+            PX[i], PY[i], PZ[i] = np.float64(o[k, 0]), np.float64(o[k, 1]), np.float64(o[k, 2])
+            IX[i], IY[i], IZ[i] = inverse(DX[i]), inverse(DY[i]), inverse(DZ[i])
+            BEST[i], CHOSEN[i], OPEN[i] = hi, -1, i < rays
+        for q in range(huge.shape[0]):
+            sphere_for_packet(o, shared, F, centers, radii, huge[q], start, DX, DY, DZ, A, NORM, OX, OY, OZ, BEST,
+                              CHOSEN, OPEN, KEEP, lo, ranged, hit_only)
+        farthest = farthest_best(BEST, OPEN)
+        top = 0
+        if farthest >= lo and order.shape[0]:
+            stack[0], held[0], entry[0], top = 0, 0, -np.inf, 1
+        while top > 0:
+            top -= 1
+            if entry[top] > farthest:
+                continue
+            node, spheres = stack[top], held[top]
+            if spheres:  # a leaf
+                for p in range(node, node + spheres):
+                    sphere_for_packet(o, shared, F, centers, radii, order[p], start, DX, DY, DZ, A, NORM, OX, OY, OZ,
+                                      BEST, CHOSEN, OPEN, KEEP, lo, ranged, hit_only)
+                farthest = farthest_best(BEST, OPEN)
+                continue
+            base = top
+            for s in range(WIDE):  # the slots entered, pushed farthest first: the nearest is taken next
+                if child[node, s] < 0:
                     break
-            ox, oy, oz = np.float64(o[k, 0]), np.float64(o[k, 1]), np.float64(o[k, 2])
-            ix, iy, iz = inverse(dx), inverse(dy), inverse(dz)
-            node, top = -1, 0
-            if not done and order.shape[0]:
-                enter, leave = box_entry(box, 0, 0, ox, oy, oz, ix, iy, iz)
-                if enter <= leave and enter <= best and leave >= lo:
-                    node = 0
-            while node >= 0:
-                if right[node] < 0:  # a leaf: its spheres, as brute force tests them
-                    for p in range(first[node], first[node] + count[node]):
-                        best, chosen, done = consider(o, k, shared, F, dx, dy, dz, a, norm_d, centers, radii,
-                                                      order[p], best, chosen, lo, hit_only, ranged)
-                        if done:
-                            break
-                    if done:
-                        break
-                    node = -1
-                else:  # the nearer child next, the farther one on the stack
-                    near_child, far_child = node + 1, right[node]
-                    e1, l1 = box_entry(pair, node, 0, ox, oy, oz, ix, iy, iz)
-                    e2, l2 = box_entry(pair, node, 6, ox, oy, oz, ix, iy, iz)
-                    open1 = e1 <= l1 and e1 <= best and l1 >= lo
-                    open2 = e2 <= l2 and e2 <= best and l2 >= lo
-                    if open1 and open2 and e2 < e1:
-                        near_child, far_child, e1, e2 = far_child, near_child, e2, e1
-                    if open1 and open2:
-                        stack[top], entry[top] = far_child, e2
-                        top += 1
-                        node = near_child
-                    elif open1 or open2:
-                        node = near_child if open1 else far_child
-                    else:
-                        node = -1
-                while node < 0 and top > 0:  # the nearest waiting node still before the best t
-                    top -= 1
-                    if entry[top] <= best:
-                        node = stack[top]
-            index[i] = chosen
-            if chosen >= 0 and not hit_only:
-                best_t[i] = best
+                lanes, t = entering(bounds, node, s, PX, PY, PZ, IX, IY, IZ, BEST, OPEN, lo)
+                if not lanes:
+                    continue
+                p = top
+                while p > base and entry[p - 1] < t:
+                    stack[p], held[p], entry[p] = stack[p - 1], held[p - 1], entry[p - 1]
+                    p -= 1
+                stack[p], held[p], entry[p] = child[node, s], count[node, s], t
+                top += 1
+        for i in range(rays):
+            index[start + i] = CHOSEN[i]
+            if CHOSEN[i] >= 0 and not hit_only:
+                best_t[start + i] = BEST[i]
+
+
+@template()
+def trace_shared(o, d, centers, radii, F, lo, hi, ranged, hit_only, bounds, child, count, order, huge, depth, task,
+                 tasks, best_t, index):
+    """``trace`` for rays from one shared origin (its branches on ``shared`` compiled away)."""
+    prefer_512()
+    trace(o, d, centers, radii, F, True, lo, hi, ranged, hit_only, bounds, child, count, order, huge, depth, task,
+          tasks, best_t, index)
+
+
+@template()
+def trace_own(o, d, centers, radii, F, lo, hi, ranged, hit_only, bounds, child, count, order, huge, depth, task,
+              tasks, best_t, index):
+    """``trace`` for rays with an origin each."""
+    prefer_512()
+    trace(o, d, centers, radii, F, False, lo, hi, ranged, hit_only, bounds, child, count, order, huge, depth, task,
+          tasks, best_t, index)
 
 
 @template(parallel=True)
-def closest_bvh(o, d, centers, radii, t_min, t_max, hit_only, box, pair, right, first, count, order, huge, depth):
-    """(best_t, index) per ray through the tree (bvh.Tree's arrays), the huge spheres first; blocks of rays dealt to
-    TASKS tasks on Numba's threads."""
+def closest_bvh(o, d, centers, radii, t_min, t_max, hit_only, bounds, child, count, order, huge, depth):
+    """(best_t, index) per ray through the tree (bvh.Tree's arrays), the huge spheres first; packets of rays dealt
+    to TASKS tasks on Numba's threads."""
     n = d.shape[0]
     shared = o.shape[0] == 1
     best_t, index, _, lo, hi, ranged = results(n, t_min, t_max)
@@ -169,8 +245,12 @@ def closest_bvh(o, d, centers, radii, t_min, t_max, hit_only, box, pair, right, 
         F = sphere_table(o, centers, radii)
     else:
         F = np.empty((0, COLUMNS), W)
-    tasks = min((n + TRACE - 1) // TRACE, TASKS)
+    tasks = min((n + PACKET - 1) // PACKET, TASKS)
     for task in numba.prange(tasks):
-        trace_task(o, d, centers, radii, F, shared, lo, hi, ranged, hit_only, box, pair, right, first, count, order,
-                   huge, depth, task, tasks, best_t, index)
+        if shared:
+            trace_shared(o, d, centers, radii, F, lo, hi, ranged, hit_only, bounds, child, count, order, huge, depth,
+                         task, tasks, best_t, index)
+        else:
+            trace_own(o, d, centers, radii, F, lo, hi, ranged, hit_only, bounds, child, count, order, huge, depth,
+                      task, tasks, best_t, index)
     return best_t, index

@@ -23,7 +23,7 @@ import sympy as sp
 from sympy.printing.pycode import PythonCodePrinter
 
 from ..sheet import formulations as fm
-from . import bvh_traversal, closest_hit, row_loops, template
+from . import bvh, bvh_traversal, closest_hit, float_keys, row_loops, template
 from . import robust as rc
 
 NEEDS = ("hit", "t_near", "t_far")
@@ -33,6 +33,7 @@ BLOCK = 8192  # rows per NumPy block: the temporaries of one block stay in cache
 LANES = row_loops.LANES
 PARALLEL_FROM = 16_384  # rays from which the Numba loops run on all threads
 TEMPLATES = (row_loops, closest_hit, bvh_traversal)
+COMPILED = (*TEMPLATES, bvh, float_keys)  # the source a kernel is compiled from: the templates, WIDE, the keys
 SHARED = ("o", "c", "r")  # inputs a kernel may take as one row for every ray
 CACHE = Path(os.environ.get("DERIVATIONS_CACHE", Path.home() / ".cache" / "derivations"))
 
@@ -142,8 +143,8 @@ class Kernel:
         """Closest hit of each ray over all spheres (Numba, need t_near and t_far): (t, index); through ``tree``
         (a bvh.Tree of the spheres) when given, else brute force."""
         if tree is not None:
-            return self.module.closest_bvh(o, d, centers, radii, t_min, t_max, hit_only, tree.box, tree.pair,
-                                           tree.right, tree.first, tree.count, tree.order, tree.huge, tree.depth)
+            return self.module.closest_bvh(o, d, centers, radii, t_min, t_max, hit_only, tree.bounds,
+                                           tree.child, tree.count, tree.order, tree.huge, tree.depth)
         run = closest_hit.loop(self.module, o.shape[0], centers.shape[0], hit_only)
         return run(o, d, centers, radii, t_min, t_max, hit_only)
 
@@ -228,7 +229,7 @@ def module_source(method, need, unit, dtype, shared=()):
               "from derivations.kernels.template import bind", "",
               f"T = np.{T}", "W = np.float64" if method == "robust" else f"W = np.{T}",
               *(f"{name} = {value!r}" for name, value in constants(method, need, unit, T, shared).items()),
-              f"TEMPLATES = {template.fingerprint(TEMPLATES)!r}  # the loops' source: a change recompiles",
+              f"TEMPLATES = {template.fingerprint(COMPILED)!r}  # the loops' source: a change recompiles",
               "jit = numba.njit(inline='always', cache=True, error_model='numpy')",
               "rare = numba.njit(cache=True, error_model='numpy')  # called, not inlined: compiled once"]
     parts = [f"@{decorator}\n{text}" for decorator, text in programs(method, need, unit, T)]

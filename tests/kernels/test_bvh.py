@@ -109,12 +109,26 @@ def test_every_sphere_is_in_one_leaf_or_the_huge_list_and_inside_its_box():
     centers, radii = _weekend()
     tree = Tree.build(centers, radii)
     assert list(tree.huge) == [0]  # the ground sphere stays out of the tree
-    leaves = np.flatnonzero(tree.right < 0)
-    held = np.concatenate([tree.order[tree.first[n]:tree.first[n] + tree.count[n]] for n in leaves])
+    slots = np.argwhere(tree.count > 0)
+    held = np.concatenate([tree.order[tree.child[n, s]:tree.child[n, s] + tree.count[n, s]] for n, s in slots])
     assert sorted(held) == list(range(1, len(radii)))
-    for n in leaves:
-        for s in tree.order[tree.first[n]:tree.first[n] + tree.count[n]]:
-            assert np.all(tree.box[n, :3] <= centers[s] - radii[s]) and np.all(centers[s] + radii[s] <= tree.box[n, 3:])
+    for n, s in slots:
+        low, high = tree.bounds[n, :3, s], tree.bounds[n, 3:, s]
+        for j in tree.order[tree.child[n, s]:tree.child[n, s] + tree.count[n, s]]:
+            assert np.all(low <= centers[j] - radii[j]) and np.all(centers[j] + radii[j] <= high)
+
+
+def test_each_inner_node_is_reached_once_and_its_box_holds_its_children():
+    tree = Tree.build(*_cloud(3000, seed=2))
+    inner = np.argwhere((tree.count == 0) & (tree.child >= 0))
+    assert sorted(tree.child[n, s] for n, s in inner) == list(range(1, len(tree.child)))
+    for n, s in inner:
+        node = tree.child[n, s]
+        filled = tree.child[node] >= 0
+        assert np.all(tree.bounds[n, :3, s, None] <= tree.bounds[node, :3][:, filled])
+        assert np.all(tree.bounds[node, 3:][:, filled] <= tree.bounds[n, 3:, s, None])
+    assert np.all(tree.bounds[:, :3][tree.child[:, None, :].repeat(3, 1) < 0] == np.inf)  # empty slots: no ray enters
+    assert np.mean(tree.child >= 0) > 0.4  # the collapse fills its slots (a leaf holds up to MAX_LEAF spheres)
 
 
 @pytest.mark.parametrize("tree", [True, False])

@@ -24,6 +24,7 @@ SWEEP = 256  # camera rays per block of the sweep: its per-ray state stays in L1
 TASKS = 64  # parallel tasks of a sweep, each taking every TASKS-th block: a thread's share spreads over the image
 SWEEP_FROM = 2  # spheres from which a shared origin's closest-t query sweeps (one sphere: ray by ray is faster)
 SIGNS_FROM = 8  # spheres from which the hit-only sign pass (SIMD across spheres) pays
+TABLE_BLOCK = 2048  # spheres per parallel block of the sphere table
 MARGIN = 2.0**-39  # relative error bound of Δ's rejection tests, times ‖f‖² + r²
 EXTENT = 2.0**-45  # of h's sign test, times √(‖f‖² + r²)
 FLOOR = 2.0**-1000  # the margins' absolute part: what underflow can cost (nothing in range: it rounds away)
@@ -41,24 +42,27 @@ ROBUST = UNIT = None
 @template(inline="always")
 def sphere_table(o, centers, radii):
     """Per sphere, from the shared origin o[0]: f = o − c (hi, lo), c (hi, lo), S_c = ‖f‖² + r², K = scaled(S_c),
-    C = c rounded, E = EXTENT·√S_c."""
+    C = c rounded, E = EXTENT·√S_c; rows in blocks of TABLE_BLOCK on Numba's threads."""
     m = centers.shape[0]
     F = np.empty((m, COLUMNS), W)
-    for j in range(m):
-        if ROBUST:
-            F[j, :S_C + 1] = sphere(W(o[0, 0]), W(o[0, 1]), W(o[0, 2]), W(centers[j, 0]), W(centers[j, 1]),
-                                    W(centers[j, 2]), W(radii[j]))
-        else:
-            for q in range(3):
-                F[j, F1 + 2 * q] = W(o[0, q]) - W(centers[j, q])
-                F[j, F1_LO + 2 * q] = W(0.0)
-            F[j, C_LO] = W(0.0)
-            ff = F[j, F1] * F[j, F1] + F[j, F2] * F[j, F2] + F[j, F3] * F[j, F3]
-            rr = W(radii[j]) * W(radii[j])
-            F[j, C_HI], F[j, S_C] = ff - rr, ff + rr
-        F[j, K] = scaled(F[j, S_C])
-        F[j, C] = F[j, C_HI] + F[j, C_LO]
-        F[j, E] = W(EXTENT) * math.sqrt(F[j, S_C])
+    for block in numba.prange((m + TABLE_BLOCK - 1) // TABLE_BLOCK):
+        for j in range(block * TABLE_BLOCK, min(m, block * TABLE_BLOCK + TABLE_BLOCK)):
+            if ROBUST:
+                row = sphere(W(o[0, 0]), W(o[0, 1]), W(o[0, 2]), W(centers[j, 0]), W(centers[j, 1]),
+                             W(centers[j, 2]), W(radii[j]))
+                for q in range(S_C + 1):
+                    F[j, q] = row[q]
+            else:
+                for q in range(3):
+                    F[j, F1 + 2 * q] = W(o[0, q]) - W(centers[j, q])
+                    F[j, F1_LO + 2 * q] = W(0.0)
+                F[j, C_LO] = W(0.0)
+                ff = F[j, F1] * F[j, F1] + F[j, F2] * F[j, F2] + F[j, F3] * F[j, F3]
+                rr = W(radii[j]) * W(radii[j])
+                F[j, C_HI], F[j, S_C] = ff - rr, ff + rr
+            F[j, K] = scaled(F[j, S_C])
+            F[j, C] = F[j, C_HI] + F[j, C_LO]
+            F[j, E] = W(EXTENT) * math.sqrt(F[j, S_C])
     return F
 
 

@@ -130,7 +130,7 @@ def _check_all(o, d, c, r):
     _checked("radii", r, positive=True)
 
 
-BVH_FROM = 400  # spheres from which a scene builds a bounding-volume hierarchy (fewer: brute force is faster)
+BVH_FROM = 64  # spheres from which a scene builds a bounding-volume hierarchy (fewer: brute force is faster)
 
 
 class Scene:

@@ -1,7 +1,8 @@
 """Run time against error: every method × backend × dtype beside hand-written baselines and Mitsuba 3.
 
-Speed is the median of interleaved repeats on the same rays, reported as ns/ray and as ratios to the
-baselines measured in the same run; error is the max ULP over every stress regime against exact roots.
+Speed is the median of interleaved repeats on the same rays (for the closest hit, where contenders run their own
+thread pools, of repeats in blocks after a pause), reported as ns/ray and as ratios to the baselines measured in
+the same run; error is the max ULP over every stress regime against exact roots.
 """
 
 import operator
@@ -17,7 +18,7 @@ from .exact import exact_roots
 from .metrics import compare_first_hit, first_hit, max_ulp
 from .regimes import REGIMES, generate
 from .stress_table import DTYPES, Progress, measure, measure_closest
-from .timing import medians
+from .timing import blocks, medians
 
 
 @dataclass(frozen=True)
@@ -180,7 +181,7 @@ def _closest_hit(config, progress, mitsuba_missing):
         }
         if mitsuba_missing is None:
             functions["mitsuba 3 llvm"] = mitsuba_peer.closest_hit_timer(origin, directions, centers, radii)
-        times = medians(functions, config.repeats, lambda what, m=spheres: progress(f"closest hit M={m}: {what}"))
+        times = blocks(functions, config.repeats, lambda what, m=spheres: progress(f"closest hit M={m}: {what}"))
         ours = scene.intersect(origin, directions, need=("t", "index"))
         _, index_ref = baselines.numba_closest_hit(origin, directions, centers, radii)
         rows.append({"spheres": spheres, "rays": rays, "build_seconds": build, "tree": scene.tree is not None,
@@ -209,7 +210,7 @@ def _weekend(config, progress, mitsuba_missing):
                                                              centers, radii)}
     if mitsuba_missing is None:
         functions["mitsuba 3 llvm"] = mitsuba_peer.closest_hit_timer(origin, directions, centers, radii)
-    times = medians(functions, config.repeats, lambda what: progress(f"One Weekend: {what}"))
+    times = blocks(functions, config.repeats, lambda what: progress(f"One Weekend: {what}"))
     rays = len(directions)
     agree = np.mean(scene.intersect(origin, directions).index == brute.intersect(origin, directions).index)
     return {"spheres": len(radii), "rays": rays, "build_seconds": build, "seconds": times,

@@ -1,4 +1,5 @@
-"""Run time on a noisy machine: interleaved repeats, medians, and ratios taken within one run."""
+"""Run time on a noisy machine: interleaved repeats (or blocks, for contenders with thread pools), medians, and
+ratios taken within one run."""
 
 import time
 
@@ -26,3 +27,31 @@ def medians(functions, repeats, progress=None):
             function()
             times[name].append(time.perf_counter() - start)
     return {name: float(np.median(values)) for name, values in times.items()}
+
+
+PAUSE = 0.2  # seconds idle before a block: long enough for a thread pool's workers (OpenMP's, Dr.Jit's) to sleep
+
+
+def blocks(functions, repeats, progress=None, rounds=2, pause=PAUSE):
+    """Median wall time (s) of each zero-argument function, timed in a block of its own: a pause, a warm-up call,
+    ``repeats`` calls; ``rounds`` rounds over all the functions, the least of each function's medians kept.
+
+    For contenders that run on their own thread pools: interleaved call by call, one pool's workers still spin
+    on the cores while the other's run, and each is timed slower than it is.
+    """
+    if repeats < 1 or rounds < 1:
+        raise ValueError(f"repeats, rounds: expected positive integers, got {repeats}, {rounds}")
+    best = {}
+    for round_ in range(rounds):
+        for name, function in functions.items():
+            if progress is not None:
+                progress(f"block {round_ + 1}/{rounds}: {name}")
+            time.sleep(pause)
+            function()
+            times = []
+            for _ in range(repeats):
+                start = time.perf_counter()
+                function()
+                times.append(time.perf_counter() - start)
+            best[name] = min(best.get(name, np.inf), float(np.median(times)))
+    return best

@@ -171,8 +171,10 @@ def markdown(result, plot_path=None):
             "depends on the regime.", "",
             markdown_table(_regime_cost_rows(result)), "",
             "## Closest hit (float32): one camera origin, and an origin per ray", "",
-            "Ours is `Scene.intersect` (method robust); the brute force tests every sphere for every ray; Mitsuba "
-            "traverses its acceleration structure (`llvm_ad_rgb`), so at large M it is not a like-for-like loop. "
+            "Ours is `Scene.intersect` (method robust): a tree walked by packets of 16 rays from 64 spheres; the brute "
+            "force tests every sphere for every ray; Mitsuba traverses Embree's tree (`llvm_ad_rgb`). Each contender "
+            "is timed in a block of its own after a pause (median of the repeats, the better of two rounds): timed "
+            "call by call in turn, one contender's thread pool still spins on the cores while the other runs. "
             "The columns *origin per ray* repeat ours and the brute force with the camera origin moved by up to "
             "±0.05 per axis for each ray (as from a thin lens): no per-sphere work can be shared then.",
             "", markdown_table(_closest_rows(result)), ""]

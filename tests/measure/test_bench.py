@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from derivations.measure import bench
-from derivations.measure.timing import medians
+from derivations.measure.timing import blocks, medians
 
 pytestmark = pytest.mark.numba
 
@@ -23,6 +23,15 @@ def test_medians_warm_up_once_and_interleave():
     assert set(result) == {"a", "b"} and all(v >= 0 for v in result.values())
     with pytest.raises(ValueError, match="repeats: expected a positive integer"):
         medians({}, 0)
+
+
+def test_blocks_time_each_function_alone_and_keep_its_best_round():
+    calls = []
+    result = blocks({"a": lambda: calls.append("a"), "b": lambda: calls.append("b")}, repeats=3, rounds=2, pause=0)
+    assert calls == (["a"] * 4 + ["b"] * 4) * 2
+    assert set(result) == {"a", "b"} and all(v >= 0 for v in result.values())
+    with pytest.raises(ValueError, match="repeats, rounds: expected positive integers"):
+        blocks({}, 1, rounds=0)
 
 
 def test_camera_rays_are_tilted_unit_and_see_the_spheres():

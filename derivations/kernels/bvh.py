@@ -16,10 +16,10 @@ import numba
 import numpy as np
 
 BINS = 16  # candidate split planes per axis: SAH cost at BINS − 1 bin boundaries
-LEAF = 2  # spheres at most in a leaf that SAH would still split
-MAX_LEAF = 8  # a leaf of up to this many spheres is kept when splitting costs more than testing them
+LEAF = 1  # spheres at most in a leaf that SAH would still split
+MAX_LEAF = 4  # a leaf of up to this many spheres is kept when splitting costs more than testing them
 TRAVERSAL = 1.0  # SAH cost of a node visit, in sphere tests
-WIDE = 8  # children per node of the collapsed tree: one float64 box test per lane of a 512-bit register
+WIDE = 8  # children per node of the collapsed tree
 HUGE = 64.0  # radius / median radius above which a sphere stays out of the tree
 WIDEN = 2.0**-40  # relative widening of a sphere's box
 

@@ -17,10 +17,16 @@ import numpy as np
 
 from .bvh import WIDE
 from .closest_hit import (
+    C_HI,
+    C_LO,
     COLUMNS,
     F1,
+    F1_LO,
     F2,
+    F2_LO,
     F3,
+    F3_LO,
+    S_C,
     C,
     E,
     K,
@@ -44,8 +50,8 @@ TASKS = 256  # parallel tasks, each taking every TASKS-th packet
 SLACK = 2.0**-40  # relative widening of a box's [enter, leave]: the slab test's rounding stays inside it
 PARALLEL = 1e300  # the inverse of a zero direction component: finite, so 0 · it is 0, never NaN
 
-# Bound per kernel (template.bind): the generated module's types and constants.
-W = ROBUST = None
+# Bound per kernel (template.bind): the generated module's types, constants and programs.
+W = ROBUST = hoisted_near = None
 
 
 @template(inline="always")
@@ -99,6 +105,35 @@ def farthest_best(BEST, OPEN):
     return value(farthest)
 
 
+@template()
+def settled_shared(F, j, DX, DY, DZ, A, NORM, BEST, CHOSEN, OPEN, KEEP, lo, ranged, hit_only):
+    """Sphere j from the shared origin for the packet's searching rays, side by side in SIMD lanes: the rejection
+    tests and (robust) a sure hit (hit-only) or a certain near root settle a ray here; KEEP marks the rays left for
+    the roots one by one, and the result says whether there is one. Called, not inlined: compiled on its own, the
+    loop vectorises."""
+    prefer_512()
+    anyone = False
+    fx, fy, fz, C_j, K_j, E_j = F[j, F1], F[j, F2], F[j, F3], F[j, C], F[j, K], F[j, E]
+    for i in range(PACKET):
+        h = DX[i] * fx + DY[i] * fy + DZ[i] * fz
+        disc = h * h - A[i] * C_j
+        margin = margin_of(A[i], K_j)
+        keep = kept(OPEN[i], h, disc, A[i], margin, BEST[i], lo)
+        if ROBUST:
+            sure = keep & surely_hit(hit_only, ranged, disc, margin, C_j, W(0.0), h, NORM[i], E_j)
+            near, certain = hoisted_near(DX[i], DY[i], DZ[i], F[j, F1], F[j, F1_LO], F[j, F2], F[j, F2_LO],
+                                         F[j, F3], F[j, F3_LO], F[j, C_HI], F[j, C_LO], F[j, S_C])
+            found = keep & ~sure & certain & (near >= lo)
+            better = found & (near <= BEST[i]) & ((CHOSEN[i] < 0) | (near < BEST[i]) | (j < CHOSEN[i]))
+            BEST[i] = near if better else BEST[i]
+            CHOSEN[i] = j if better | sure else CHOSEN[i]
+            OPEN[i] = OPEN[i] & ~sure & ~(better & hit_only)
+            keep = keep & ~sure & ~found
+        KEEP[i] = keep
+        anyone |= keep
+    return anyone
+
+
 @template(inline="always")
 def sphere_for_packet(o, shared, F, centers, radii, j, start, DX, DY, DZ, A, NORM, OX, OY, OZ, BEST, CHOSEN, OPEN,
                       KEEP, lo, ranged, hit_only):
@@ -106,12 +141,7 @@ def sphere_for_packet(o, shared, F, centers, radii, j, start, DX, DY, DZ, A, NOR
     those they keep, as brute force takes them (a tie in t goes to the lower index)."""
     anyone = False
     if shared:
-        fx, fy, fz, C_j, K_j = F[j, F1], F[j, F2], F[j, F3], F[j, C], F[j, K]
-        for i in range(PACKET):
-            h = DX[i] * fx + DY[i] * fy + DZ[i] * fz
-            keep = kept(OPEN[i], h, h * h - A[i] * C_j, A[i], margin_of(A[i], K_j), BEST[i], lo)
-            KEEP[i] = keep
-            anyone |= keep
+        anyone = settled_shared(F, j, DX, DY, DZ, A, NORM, BEST, CHOSEN, OPEN, KEEP, lo, ranged, hit_only)
     else:
         cx, cy, cz = W(centers[j, 0]), W(centers[j, 1]), W(centers[j, 2])
         rr = W(radii[j]) * W(radii[j])

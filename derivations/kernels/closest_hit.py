@@ -158,8 +158,8 @@ def kept(open_, h, disc, a, margin, best, lo):
 @template(inline="always")
 def surely_hit(hit_only, ranged, disc, margin, C_j, C_margin, h, norm_d, E_j):
     """A hit-only query over [0, ∞) may stop here: t_far > 0 certainly (the origin is inside, or the ray heads to
-    the centre)."""
-    return hit_only and ranged and disc > margin and (C_j < -C_margin or h < -norm_d * E_j)
+    the centre). Branch-free, so that it vectorises across rays."""
+    return hit_only & ranged & (disc > margin) & ((C_j < -C_margin) | (h < -norm_d * E_j))
 
 
 @template(inline="always")

@@ -6,8 +6,10 @@ same t go to the lower index, as brute force gives them). PACKET rays walk the t
 tested slot by slot, each against every ray of the packet side by side in SIMD lanes; a box is entered when one
 of the rays still searching enters it before its own best t, and the boxes are taken nearest entry first. A leaf's
 spheres (and first the huge spheres outside the tree) get the rejection tests for all the packet's rays at once,
-the roots only for the rays they keep. Packets are dealt to TASKS parallel tasks in turn (a thread's share of an
-image is spread over all of it, so sky and ground even out); each ray's answer depends on that ray alone.
+the roots only for the rays they keep (a ray whose 1/d overflows, from a float64 subnormal component, would
+meet 0 · inf on a box's plane: it tests every sphere instead). Packets are dealt to TASKS parallel tasks in turn
+(a thread's share of an image is spread over all of it, so sky and ground even out); each ray's answer depends
+on that ray alone.
 """
 
 import math
@@ -196,10 +198,12 @@ def trace(o, d, centers, radii, F, shared, lo, hi, ranged, hit_only, bounds, chi
     stack, held, entry = np.empty(size, np.int64), np.empty(size, np.int64), np.empty(size, np.float64)
     DX, DY, DZ, A, NORM, BEST, OX, OY, OZ = [np.empty(PACKET, W) for _ in range(9)]
     IX, IY, IZ, PX, PY, PZ = [np.empty(PACKET, np.float64) for _ in range(6)]
-    CHOSEN, OPEN, KEEP = np.empty(PACKET, np.int64), np.empty(PACKET, np.bool_), np.empty(PACKET, np.bool_)
+    CHOSEN, OPEN = np.empty(PACKET, np.int64), np.empty(PACKET, np.bool_)
+    KEEP, SOLO = np.empty(PACKET, np.bool_), np.empty(PACKET, np.bool_)
     for packet in range(task, packets, tasks):
         start = packet * PACKET
         rays = min(PACKET, n - start)
+        alone = False
         for i in range(PACKET):  # lanes past the last ray repeat it, closed
             ray = start + min(i, rays - 1)
             k = 0 if shared else ray
@@ -209,6 +213,9 @@ def trace(o, d, centers, radii, F, shared, lo, hi, ranged, hit_only, bounds, chi
             PX[i], PY[i], PZ[i] = np.float64(o[k, 0]), np.float64(o[k, 1]), np.float64(o[k, 2])
             IX[i], IY[i], IZ[i] = inverse(DX[i]), inverse(DY[i]), inverse(DZ[i])
             BEST[i], CHOSEN[i], OPEN[i] = hi, -1, i < rays
+            SOLO[i] = OPEN[i] & ((abs(IX[i]) == np.inf) | (abs(IY[i]) == np.inf) | (abs(IZ[i]) == np.inf))
+            OPEN[i] &= ~SOLO[i]
+            alone |= SOLO[i]
         for q in range(huge.shape[0]):
             sphere_for_packet(o, shared, F, centers, radii, huge[q], start, DX, DY, DZ, A, NORM, OX, OY, OZ, BEST,
                               CHOSEN, OPEN, KEEP, lo, ranged, hit_only)
@@ -240,6 +247,12 @@ def trace(o, d, centers, radii, F, shared, lo, hi, ranged, hit_only, bounds, chi
                     p -= 1
                 stack[p], held[p], entry[p] = child[node, s], count[node, s], t
                 top += 1
+        if alone:  # rays whose 1/d overflowed (a float64 subnormal component): no slab test, every sphere
+            for i in range(PACKET):
+                OPEN[i] = SOLO[i]
+            for j in range(centers.shape[0]):
+                sphere_for_packet(o, shared, F, centers, radii, j, start, DX, DY, DZ, A, NORM, OX, OY, OZ, BEST,
+                                  CHOSEN, OPEN, KEEP, lo, ranged, hit_only)
         for i in range(rays):
             index[start + i] = CHOSEN[i]
             if CHOSEN[i] >= 0 and not hit_only:

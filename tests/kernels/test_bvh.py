@@ -98,6 +98,22 @@ def test_hit_only_agrees_with_the_t_query_from_inside_and_on_surfaces():
         assert np.array_equal(hit.hit, full.index >= 0)
 
 
+def test_a_subnormal_direction_from_a_box_plane_finds_its_sphere(monkeypatch):
+    """1/d overflows for a float64 subnormal component; from an origin on a box's plane the slab test would read
+    0 · inf = NaN there and skip the box."""
+    centers, radii = _cloud(200, seed=3)
+    tree_scene, brute = Scene(centers, radii), _brute(centers, radii, monkeypatch)
+    origin = np.array([float(tree_scene.tree.bounds[0, 0, 0]), 0.25, -6.0])  # on the root's first box's low-x plane
+    d = np.ldexp(centers - origin, -1070)  # towards every sphere's centre, every component subnormal
+    assert np.all(np.abs(d) < 2.0**-1024)  # so 1/d overflows
+    own = origin + np.random.default_rng(4).uniform(-0.01, 0.01, d.shape) * [0, 1, 1]  # x stays on the plane
+    for o in (origin, own):
+        for need in (("t", "index"), ("hit",)):
+            a, b = tree_scene.intersect(o, d, need=need), brute.intersect(o, d, need=need)
+            assert _same(a, b, need), (o.shape, need)
+    assert np.mean(brute.intersect(origin, d).index >= 0) > 0.9
+
+
 def test_empty_batches():
     scene = Scene(*_cloud(100))
     for origins in (np.zeros(3), np.zeros((0, 3))):

@@ -4,7 +4,10 @@ A template (template.py), bound per kernel beside closest_hit.py's loops, whose 
 rejection tests, roots and programs, so a ray's closest hit is the brute force's (ties between spheres at the
 same t go to the lower index, as brute force gives them). PACKET rays walk the tree together: a node's boxes are
 tested slot by slot, each against every ray of the packet side by side in SIMD lanes; a box is entered when one
-of the rays still searching enters it before its own best t, and the boxes are taken nearest entry first. A leaf's
+of the rays still searching enters it before its own best t, and the boxes are taken nearest entry first. From a
+shared origin every box's plane offsets are computed once per query (``shared_planes``), so a slab costs a ray two
+multiplies; the sphere table too, unless the scene has more spheres than the query's packets can use
+(ROWS_PER_PACKET each): then a row is computed where a packet tests its sphere. A leaf's
 spheres (and first the huge spheres outside the tree) get the rejection tests for all the packet's rays at once,
 the roots only for the rays they keep (a ray whose 1/d overflows, from a float64 subnormal component, would
 meet 0 · inf on a box's plane: it tests every sphere instead). Packets are dealt to TASKS parallel tasks in turn
@@ -29,6 +32,7 @@ from .closest_hit import (
     F3,
     F3_LO,
     S_C,
+    TABLE_BLOCK,
     C,
     E,
     K,
@@ -42,6 +46,7 @@ from .closest_hit import (
     scaled,
     sphere_table,
     surely_hit,
+    table_row,
 )
 from .float_keys import LARGEST, SMALLEST, key, value
 from .simd import prefer_512
@@ -50,6 +55,8 @@ from .template import template
 PACKET = 16  # rays that walk the tree together, one SIMD lane each
 TASKS = 256  # parallel tasks, each taking every TASKS-th packet
 SLACK = 2.0**-40  # relative widening of a box's [enter, leave]: the slab test's rounding stays inside it
+ROWS_PER_PACKET = 4  # about the spheres a packet tests: a scene with more per packet of a query computes the rows
+# of its sphere table where they are used, not all of them first
 PARALLEL = 1e300  # the inverse of a zero direction component: finite, so 0 · it is 0, never NaN
 
 # Bound per kernel (template.bind): the generated module's types, constants and programs.
@@ -76,25 +83,55 @@ def slab(low, high, origin, inverse_d):
 
 
 @template(inline="always")
-def entering(bounds, node, s, OX, OY, OZ, IX, IY, IZ, BEST, OPEN, lo):
-    """(lanes, nearest) for slot s's box of ``node``: the bits of the searching rays that enter it within
-    [lo, their best t] (slab test in float64 widened by SLACK), and the nearest of their entries; branch-free
-    across the packet's lanes."""
-    low_x, low_y, low_z = np.float64(bounds[node, 0, s]), np.float64(bounds[node, 1, s]), np.float64(bounds[node, 2, s])
-    high_x, high_y, high_z = (np.float64(bounds[node, 3, s]), np.float64(bounds[node, 4, s]),
-                              np.float64(bounds[node, 5, s]))
-    lanes, nearest = 0, LARGEST
+def planes(low, high, origin):
+    """A shared origin's offsets to one axis's slab planes, (low − origin) · (1 ∓ SLACK) and (high − origin) ·
+    (1 ± SLACK), each moved away from the other by SLACK of itself: times a ray's 1/d, they give its slab
+    interval already widened (the entry earlier, the exit later, whichever the sign of d), for two multiplies."""
+    a, b = low - origin, high - origin
+    return a - abs(a) * SLACK, b + abs(b) * SLACK
+
+
+@template(inline="always")
+def shared_planes(o, bounds):
+    """Every slot's ``planes`` from the shared origin o[0], (nodes, 6, WIDE) in float64 as bounds is laid out:
+    the whole tree in one pass, nodes in blocks on Numba's threads (an empty slot's are NaN: never read)."""
+    nodes = bounds.shape[0]
+    out = np.empty((nodes, 6, WIDE), np.float64)
+    for block in numba.prange((nodes + TABLE_BLOCK - 1) // TABLE_BLOCK):
+        for n in range(block * TABLE_BLOCK, min(nodes, block * TABLE_BLOCK + TABLE_BLOCK)):
+            for k in range(3):
+                origin = np.float64(o[0, k])
+                for s in range(WIDE):
+                    out[n, k, s], out[n, k + 3, s] = planes(np.float64(bounds[n, k, s]),
+                                                            np.float64(bounds[n, k + 3, s]), origin)
+    return out
+
+
+@template(inline="always")
+def entering(bounds, node, s, shared, OX, OY, OZ, IX, IY, IZ, BEST, OPEN, lo):
+    """The nearest entry into slot s's box of ``node`` of the rays still searching that enter it within [lo,
+    their best t], as a float_keys key: LARGEST when none does. A slab test in float64 widened by SLACK,
+    branch-free across the packet's lanes; from a shared origin ``bounds`` holds the slots' ``shared_planes``,
+    the widening folded in."""
+    ax, ay, az = np.float64(bounds[node, 0, s]), np.float64(bounds[node, 1, s]), np.float64(bounds[node, 2, s])
+    bx, by, bz = np.float64(bounds[node, 3, s]), np.float64(bounds[node, 4, s]), np.float64(bounds[node, 5, s])
+    nearest = LARGEST
     for i in range(PACKET):
-        e1, l1 = slab(low_x, high_x, OX[i], IX[i])
-        e2, l2 = slab(low_y, high_y, OY[i], IY[i])
-        e3, l3 = slab(low_z, high_z, OZ[i], IZ[i])
-        enter, leave = upper(upper(e1, e2), e3), lower(lower(l1, l2), l3)
-        enter, leave = enter - abs(enter) * SLACK, leave + abs(leave) * SLACK
+        if shared:
+            e1, l1 = lower(ax * IX[i], bx * IX[i]), upper(ax * IX[i], bx * IX[i])
+            e2, l2 = lower(ay * IY[i], by * IY[i]), upper(ay * IY[i], by * IY[i])
+            e3, l3 = lower(az * IZ[i], bz * IZ[i]), upper(az * IZ[i], bz * IZ[i])
+            enter, leave = upper(upper(e1, e2), e3), lower(lower(l1, l2), l3)
+        else:
+            e1, l1 = slab(ax, bx, OX[i], IX[i])
+            e2, l2 = slab(ay, by, OY[i], IY[i])
+            e3, l3 = slab(az, bz, OZ[i], IZ[i])
+            enter, leave = upper(upper(e1, e2), e3), lower(lower(l1, l2), l3)
+            enter, leave = enter - abs(enter) * SLACK, leave + abs(leave) * SLACK
         inside = OPEN[i] & (enter <= leave) & (enter <= np.float64(BEST[i])) & (leave >= lo)
-        lanes |= np.int64(inside) << i
         k = key(enter) if inside else LARGEST
         nearest = k if k < nearest else nearest
-    return lanes, value(nearest)
+    return nearest
 
 
 @template(inline="always")
@@ -108,14 +145,14 @@ def farthest_best(BEST, OPEN):
 
 
 @template()
-def settled_shared(F, j, DX, DY, DZ, A, NORM, BEST, CHOSEN, OPEN, KEEP, lo, ranged, hit_only):
-    """Sphere j from the shared origin for the packet's searching rays, side by side in SIMD lanes: the rejection
-    tests and (robust) a sure hit (hit-only) or a certain near root settle a ray here; KEEP marks the rays left for
-    the roots one by one, and the result says whether there is one. Called, not inlined: compiled on its own, the
-    loop vectorises."""
+def settled_shared(F, row, j, DX, DY, DZ, A, NORM, BEST, CHOSEN, OPEN, KEEP, lo, ranged, hit_only):
+    """Sphere j (its table row F[row]) from the shared origin for the packet's searching rays, side by side in
+    SIMD lanes: the rejection tests and (robust) a sure hit (hit-only) or a certain near root settle a ray here;
+    KEEP marks the rays left for the roots one by one, and the result says whether there is one. Called, not
+    inlined: compiled on its own, the loop vectorises."""
     prefer_512()
     anyone = False
-    fx, fy, fz, C_j, K_j, E_j = F[j, F1], F[j, F2], F[j, F3], F[j, C], F[j, K], F[j, E]
+    fx, fy, fz, C_j, K_j, E_j = F[row, F1], F[row, F2], F[row, F3], F[row, C], F[row, K], F[row, E]
     for i in range(PACKET):
         h = DX[i] * fx + DY[i] * fy + DZ[i] * fz
         disc = h * h - A[i] * C_j
@@ -123,8 +160,8 @@ def settled_shared(F, j, DX, DY, DZ, A, NORM, BEST, CHOSEN, OPEN, KEEP, lo, rang
         keep = kept(OPEN[i], h, disc, A[i], margin, BEST[i], lo)
         if ROBUST:
             sure = keep & surely_hit(hit_only, ranged, disc, margin, C_j, W(0.0), h, NORM[i], E_j)
-            near, certain = hoisted_near(DX[i], DY[i], DZ[i], F[j, F1], F[j, F1_LO], F[j, F2], F[j, F2_LO],
-                                         F[j, F3], F[j, F3_LO], F[j, C_HI], F[j, C_LO], F[j, S_C])
+            near, certain = hoisted_near(DX[i], DY[i], DZ[i], F[row, F1], F[row, F1_LO], F[row, F2], F[row, F2_LO],
+                                         F[row, F3], F[row, F3_LO], F[row, C_HI], F[row, C_LO], F[row, S_C])
             found = keep & ~sure & certain & (near >= lo)
             better = found & (near <= BEST[i]) & ((CHOSEN[i] < 0) | (near < BEST[i]) | (j < CHOSEN[i]))
             BEST[i] = near if better else BEST[i]
@@ -137,13 +174,19 @@ def settled_shared(F, j, DX, DY, DZ, A, NORM, BEST, CHOSEN, OPEN, KEEP, lo, rang
 
 
 @template(inline="always")
-def sphere_for_packet(o, shared, F, centers, radii, j, start, DX, DY, DZ, A, NORM, OX, OY, OZ, BEST, CHOSEN, OPEN,
-                      KEEP, lo, ranged, hit_only):
+def sphere_for_packet(o, shared, F, ROW, lazy, centers, radii, j, start, DX, DY, DZ, A, NORM, OX, OY, OZ, BEST,
+                      CHOSEN, OPEN, KEEP, lo, ranged, hit_only):
     """Sphere j for the packet's searching rays: the rejection tests side by side, then the roots ray by ray for
-    those they keep, as brute force takes them (a tie in t goes to the lower index)."""
+    those they keep, as brute force takes them (a tie in t goes to the lower index). From a shared origin the
+    sphere's row is F[j], or (lazy) computed here into ROW[0]."""
     anyone = False
     if shared:
-        anyone = settled_shared(F, j, DX, DY, DZ, A, NORM, BEST, CHOSEN, OPEN, KEEP, lo, ranged, hit_only)
+        if lazy:
+            table_row(o, centers, radii, j, ROW, 0)
+            F, row = ROW, 0
+        else:
+            row = j
+        anyone = settled_shared(F, row, j, DX, DY, DZ, A, NORM, BEST, CHOSEN, OPEN, KEEP, lo, ranged, hit_only)
     else:
         cx, cy, cz = W(centers[j, 0]), W(centers[j, 1]), W(centers[j, 2])
         rr = W(radii[j]) * W(radii[j])
@@ -161,7 +204,7 @@ def sphere_for_packet(o, shared, F, centers, radii, j, start, DX, DY, DZ, A, NOR
             continue
         k = 0 if shared else start + i
         if shared:
-            fx, fy, fz, C_j, K_j, E_j = F[j, F1], F[j, F2], F[j, F3], F[j, C], F[j, K], F[j, E]
+            fx, fy, fz, C_j, K_j, E_j = F[row, F1], F[row, F2], F[row, F3], F[row, C], F[row, K], F[row, E]
             C_margin = W(0.0) if ROBUST else K_j
         else:
             fx, fy, fz, C_j, K_j, E_j, C_margin = own_quantities(o, k, centers, radii, j)
@@ -173,7 +216,7 @@ def sphere_for_packet(o, shared, F, centers, radii, j, start, DX, DY, DZ, A, NOR
             CHOSEN[i], OPEN[i] = j, False
             continue
         if shared:
-            near, far = roots_shared(o, dx, dy, dz, centers, radii, F, j, lo)
+            near, far = roots_shared(o, dx, dy, dz, centers, radii, F, row, j, lo)
         else:
             near, far = roots_own(o, k, dx, dy, dz, centers, radii, j)
         t = near if near >= lo else far
@@ -189,8 +232,8 @@ def inverse(x):
 
 
 @template(inline="always")
-def trace(o, d, centers, radii, F, shared, lo, hi, ranged, hit_only, bounds, child, count, order, huge, depth, task,
-          tasks, best_t, index):
+def trace(o, d, centers, radii, F, lazy, shared, lo, hi, ranged, hit_only, bounds, child, count, order, huge, depth,
+          task, tasks, best_t, index):
     """One parallel task of ``closest_bvh``: every tasks-th packet of rays from packet ``task``."""
     n = d.shape[0]
     packets = (n + PACKET - 1) // PACKET
@@ -200,6 +243,7 @@ def trace(o, d, centers, radii, F, shared, lo, hi, ranged, hit_only, bounds, chi
     IX, IY, IZ, PX, PY, PZ = [np.empty(PACKET, np.float64) for _ in range(6)]
     CHOSEN, OPEN = np.empty(PACKET, np.int64), np.empty(PACKET, np.bool_)
     KEEP, SOLO = np.empty(PACKET, np.bool_), np.empty(PACKET, np.bool_)
+    ROW = np.empty((1, COLUMNS), W)
     for packet in range(task, packets, tasks):
         start = packet * PACKET
         rays = min(PACKET, n - start)
@@ -217,8 +261,8 @@ def trace(o, d, centers, radii, F, shared, lo, hi, ranged, hit_only, bounds, chi
             OPEN[i] &= ~SOLO[i]
             alone |= SOLO[i]
         for q in range(huge.shape[0]):
-            sphere_for_packet(o, shared, F, centers, radii, huge[q], start, DX, DY, DZ, A, NORM, OX, OY, OZ, BEST,
-                              CHOSEN, OPEN, KEEP, lo, ranged, hit_only)
+            sphere_for_packet(o, shared, F, ROW, lazy, centers, radii, huge[q], start, DX, DY, DZ, A, NORM, OX, OY, OZ,
+                              BEST, CHOSEN, OPEN, KEEP, lo, ranged, hit_only)
         farthest = farthest_best(BEST, OPEN)
         top = 0
         if farthest >= lo and order.shape[0]:
@@ -230,17 +274,18 @@ def trace(o, d, centers, radii, F, shared, lo, hi, ranged, hit_only, bounds, chi
             node, spheres = stack[top], held[top]
             if spheres:  # a leaf
                 for p in range(node, node + spheres):
-                    sphere_for_packet(o, shared, F, centers, radii, order[p], start, DX, DY, DZ, A, NORM, OX, OY, OZ,
-                                      BEST, CHOSEN, OPEN, KEEP, lo, ranged, hit_only)
+                    sphere_for_packet(o, shared, F, ROW, lazy, centers, radii, order[p], start, DX, DY, DZ, A, NORM,
+                                      OX, OY, OZ, BEST, CHOSEN, OPEN, KEEP, lo, ranged, hit_only)
                 farthest = farthest_best(BEST, OPEN)
                 continue
             base = top
             for s in range(WIDE):  # the slots entered, pushed farthest first: the nearest is taken next
                 if child[node, s] < 0:
                     break
-                lanes, t = entering(bounds, node, s, PX, PY, PZ, IX, IY, IZ, BEST, OPEN, lo)
-                if not lanes:
+                nearest = entering(bounds, node, s, shared, PX, PY, PZ, IX, IY, IZ, BEST, OPEN, lo)
+                if nearest == LARGEST:
                     continue
+                t = value(nearest)
                 p = top
                 while p > base and entry[p - 1] < t:
                     stack[p], held[p], entry[p] = stack[p - 1], held[p - 1], entry[p - 1]
@@ -251,8 +296,8 @@ def trace(o, d, centers, radii, F, shared, lo, hi, ranged, hit_only, bounds, chi
             for i in range(PACKET):
                 OPEN[i] = SOLO[i]
             for j in range(centers.shape[0]):
-                sphere_for_packet(o, shared, F, centers, radii, j, start, DX, DY, DZ, A, NORM, OX, OY, OZ, BEST,
-                                  CHOSEN, OPEN, KEEP, lo, ranged, hit_only)
+                sphere_for_packet(o, shared, F, ROW, lazy, centers, radii, j, start, DX, DY, DZ, A, NORM, OX, OY, OZ,
+                                  BEST, CHOSEN, OPEN, KEEP, lo, ranged, hit_only)
         for i in range(rays):
             index[start + i] = CHOSEN[i]
             if CHOSEN[i] >= 0 and not hit_only:
@@ -260,12 +305,12 @@ def trace(o, d, centers, radii, F, shared, lo, hi, ranged, hit_only, bounds, chi
 
 
 @template()
-def trace_shared(o, d, centers, radii, F, lo, hi, ranged, hit_only, bounds, child, count, order, huge, depth, task,
-                 tasks, best_t, index):
+def trace_shared(o, d, centers, radii, F, lazy, lo, hi, ranged, hit_only, bounds, child, count, order, huge, depth,
+                 task, tasks, best_t, index):
     """``trace`` for rays from one shared origin (its branches on ``shared`` compiled away)."""
     prefer_512()
-    trace(o, d, centers, radii, F, True, lo, hi, ranged, hit_only, bounds, child, count, order, huge, depth, task,
-          tasks, best_t, index)
+    trace(o, d, centers, radii, F, lazy, True, lo, hi, ranged, hit_only, bounds, child, count, order, huge, depth,
+          task, tasks, best_t, index)
 
 
 @template()
@@ -273,8 +318,8 @@ def trace_own(o, d, centers, radii, F, lo, hi, ranged, hit_only, bounds, child, 
               tasks, best_t, index):
     """``trace`` for rays with an origin each."""
     prefer_512()
-    trace(o, d, centers, radii, F, False, lo, hi, ranged, hit_only, bounds, child, count, order, huge, depth, task,
-          tasks, best_t, index)
+    trace(o, d, centers, radii, F, False, False, lo, hi, ranged, hit_only, bounds, child, count, order, huge, depth,
+          task, tasks, best_t, index)
 
 
 @template(parallel=True)
@@ -284,15 +329,18 @@ def closest_bvh(o, d, centers, radii, t_min, t_max, hit_only, bounds, child, cou
     n = d.shape[0]
     shared = o.shape[0] == 1
     best_t, index, _, lo, hi, ranged = results(n, t_min, t_max)
+    packets = (n + PACKET - 1) // PACKET
+    lazy = shared and centers.shape[0] > ROWS_PER_PACKET * packets
     if shared:
-        F = sphere_table(o, centers, radii)
+        F = np.empty((0, COLUMNS), W) if lazy else sphere_table(o, centers, radii)
+        planes_ = shared_planes(o, bounds)
     else:
-        F = np.empty((0, COLUMNS), W)
-    tasks = min((n + PACKET - 1) // PACKET, TASKS)
+        F, planes_ = np.empty((0, COLUMNS), W), np.empty((0, 6, WIDE), np.float64)
+    tasks = min(packets, TASKS)
     for task in numba.prange(tasks):
         if shared:
-            trace_shared(o, d, centers, radii, F, lo, hi, ranged, hit_only, bounds, child, count, order, huge, depth,
-                         task, tasks, best_t, index)
+            trace_shared(o, d, centers, radii, F, lazy, lo, hi, ranged, hit_only, planes_, child, count, order, huge,
+                         depth, task, tasks, best_t, index)
         else:
             trace_own(o, d, centers, radii, F, lo, hi, ranged, hit_only, bounds, child, count, order, huge, depth,
                       task, tasks, best_t, index)

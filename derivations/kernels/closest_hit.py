@@ -41,29 +41,36 @@ ROBUST = UNIT = None
 
 @template(inline="always")
 def sphere_table(o, centers, radii):
-    """Per sphere, from the shared origin o[0]: f = o − c (hi, lo), c (hi, lo), S_c = ‖f‖² + r², K = scaled(S_c),
-    C = c rounded, E = EXTENT·√S_c; rows in blocks of TABLE_BLOCK on Numba's threads."""
+    """Per sphere, from the shared origin o[0], its ``table_row``: rows in blocks of TABLE_BLOCK on Numba's
+    threads."""
     m = centers.shape[0]
     F = np.empty((m, COLUMNS), W)
     for block in numba.prange((m + TABLE_BLOCK - 1) // TABLE_BLOCK):
         for j in range(block * TABLE_BLOCK, min(m, block * TABLE_BLOCK + TABLE_BLOCK)):
-            if ROBUST:
-                row = sphere(W(o[0, 0]), W(o[0, 1]), W(o[0, 2]), W(centers[j, 0]), W(centers[j, 1]),
-                             W(centers[j, 2]), W(radii[j]))
-                for q in range(S_C + 1):
-                    F[j, q] = row[q]
-            else:
-                for q in range(3):
-                    F[j, F1 + 2 * q] = W(o[0, q]) - W(centers[j, q])
-                    F[j, F1_LO + 2 * q] = W(0.0)
-                F[j, C_LO] = W(0.0)
-                ff = F[j, F1] * F[j, F1] + F[j, F2] * F[j, F2] + F[j, F3] * F[j, F3]
-                rr = W(radii[j]) * W(radii[j])
-                F[j, C_HI], F[j, S_C] = ff - rr, ff + rr
-            F[j, K] = scaled(F[j, S_C])
-            F[j, C] = F[j, C_HI] + F[j, C_LO]
-            F[j, E] = W(EXTENT) * math.sqrt(F[j, S_C])
+            table_row(o, centers, radii, j, F, j)
     return F
+
+
+@template(inline="always")
+def table_row(o, centers, radii, j, F, row):
+    """F[row] for sphere j from the shared origin o[0]: f = o − c (hi, lo), c (hi, lo), S_c = ‖f‖² + r²,
+    K = scaled(S_c), C = c rounded, E = EXTENT·√S_c."""
+    if ROBUST:
+        out = sphere(W(o[0, 0]), W(o[0, 1]), W(o[0, 2]), W(centers[j, 0]), W(centers[j, 1]), W(centers[j, 2]),
+                     W(radii[j]))
+        for q in range(S_C + 1):
+            F[row, q] = out[q]
+    else:
+        for q in range(3):
+            F[row, F1 + 2 * q] = W(o[0, q]) - W(centers[j, q])
+            F[row, F1_LO + 2 * q] = W(0.0)
+        F[row, C_LO] = W(0.0)
+        ff = F[row, F1] * F[row, F1] + F[row, F2] * F[row, F2] + F[row, F3] * F[row, F3]
+        rr = W(radii[j]) * W(radii[j])
+        F[row, C_HI], F[row, S_C] = ff - rr, ff + rr
+    F[row, K] = scaled(F[row, S_C])
+    F[row, C] = F[row, C_HI] + F[row, C_LO]
+    F[row, E] = W(EXTENT) * math.sqrt(F[row, S_C])
 
 
 @template(inline="always")
@@ -95,16 +102,16 @@ def full_inputs(o, k, dx, dy, dz, centers, j, radii):
 
 
 @template(inline="always")
-def roots_shared(o, dx, dy, dz, centers, radii, F, j, lo):
-    """(t_near, t_far) of a ray from the shared origin on sphere j, from its row of the table (robust: the near
+def roots_shared(o, dx, dy, dz, centers, radii, F, row, j, lo):
+    """(t_near, t_far) of a ray from the shared origin on sphere j, from its row F[row] of the table (robust: the near
     root alone when it is certain and ≥ lo; one division, no far root)."""
     if ROBUST:
-        near = hoisted_near(dx, dy, dz, F[j, F1], F[j, F1_LO], F[j, F2], F[j, F2_LO], F[j, F3], F[j, F3_LO],
-                            F[j, C_HI], F[j, C_LO], F[j, S_C])
+        near = hoisted_near(dx, dy, dz, F[row, F1], F[row, F1_LO], F[row, F2], F[row, F2_LO], F[row, F3], F[row, F3_LO],
+                            F[row, C_HI], F[row, C_LO], F[row, S_C])
         if near[1] and near[0] >= lo:
             return near[0], near[0]
-        res = hoisted(dx, dy, dz, F[j, F1], F[j, F1_LO], F[j, F2], F[j, F2_LO], F[j, F3], F[j, F3_LO],
-                      F[j, C_HI], F[j, C_LO], F[j, S_C])
+        res = hoisted(dx, dy, dz, F[row, F1], F[row, F1_LO], F[row, F2], F[row, F2_LO], F[row, F3], F[row, F3_LO],
+                      F[row, C_HI], F[row, C_LO], F[row, S_C])
         if not res[2]:
             x = full_inputs(o, 0, dx, dy, dz, centers, j, radii)
             res = precise(x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8], x[9])
@@ -217,7 +224,7 @@ def closest_ray_by_ray(o, d, centers, radii, t_min, t_max, hit_only):
             if surely_hit(hit_only, ranged, disc, margin, F[j, C], C_margin, h, norm_d, F[j, E]):
                 chosen = j
                 break
-            near, far = roots_shared(o, dx, dy, dz, centers, radii, F, j, lo)
+            near, far = roots_shared(o, dx, dy, dz, centers, radii, F, j, j, lo)
             t = near if near >= lo else far
             if t >= lo and t <= best and (chosen < 0 or t < best):
                 best, chosen = t, j
@@ -266,7 +273,7 @@ def closest_sweep_task(o, d, centers, radii, F, best_t, index, decided, lo, hi, 
                 if surely_hit(hit_only, ranged, disc, margin, C_j, C_margin, h, norm_d, E_j):
                     CHOSEN[i], OPEN[i] = j, False
                     continue
-                near, far = roots_shared(o, dx, dy, dz, centers, radii, F, j, lo)
+                near, far = roots_shared(o, dx, dy, dz, centers, radii, F, j, j, lo)
                 t = near if near >= lo else far
                 if t >= lo and t <= best and (CHOSEN[i] < 0 or t < best):
                     BEST[i], CHOSEN[i], OPEN[i] = t, j, not hit_only

@@ -5,6 +5,7 @@ import pytest
 
 from derivations.kernels import scene as scene_module
 from derivations.kernels.bvh import Tree
+from derivations.kernels.bvh_traversal import PACKET, ROWS_PER_PACKET
 from derivations.kernels.scene import Scene
 
 pytestmark = pytest.mark.numba
@@ -76,6 +77,24 @@ def test_the_tree_gives_brute_forces_hits(name, dtype, monkeypatch):
                 assert _same(a, b, need), (o.shape, need, t_min, t_max)
                 if need == ("t", "index") and t_max == np.inf:
                     assert 0.01 < np.mean(a.index >= 0)  # the scene is in view
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+def test_rows_computed_where_tested_give_the_tables_hits(dtype, monkeypatch):
+    """A query with fewer rays than the scene has spheres (per packet, ROWS_PER_PACKET) computes the sphere rows
+    it uses where it uses them, instead of the whole table first: the same hits either way."""
+    centers, radii = (x.astype(dtype) for x in _weekend(seed=1))
+    centers, radii = np.vstack([centers, _cloud(2000, seed=7)[0]]).astype(dtype), np.concatenate(
+        [radii, np.full(2000, 0.05)]).astype(dtype)
+    tree_scene, brute = Scene(centers, radii), _brute(centers, radii, monkeypatch)
+    few, many = 2 * PACKET, PACKET * (len(radii) // ROWS_PER_PACKET + 1)
+    assert len(radii) > ROWS_PER_PACKET * 2 and len(radii) < ROWS_PER_PACKET * many // PACKET
+    origin, d, _ = (x.astype(dtype) for x in _rays(many, seed=8, origin=(0.0, 1.5, -12.0)))
+    for rays in (few, many):  # rows where tested; the table
+        for need in (("t", "index"), ("hit",)):
+            a, b = tree_scene.intersect(origin, d[:rays], need=need), brute.intersect(origin, d[:rays], need=need)
+            assert _same(a, b, need), (rays, need)
+    assert np.mean(tree_scene.intersect(origin, d[:few]).index >= 0) > 0.1
 
 
 def test_ties_go_to_the_lowest_index():

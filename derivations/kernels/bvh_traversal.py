@@ -328,7 +328,7 @@ def closest_bvh(o, d, centers, radii, t_min, t_max, hit_only, bounds, child, cou
     to TASKS tasks on Numba's threads."""
     n = d.shape[0]
     shared = o.shape[0] == 1
-    best_t, index, _, lo, hi, ranged = results(n, t_min, t_max)
+    best_t, index, lo, hi, ranged = results(n, t_min, t_max)
     packets = (n + PACKET - 1) // PACKET
     lazy = shared and centers.shape[0] > ROWS_PER_PACKET * packets
     if shared:

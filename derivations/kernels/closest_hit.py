@@ -6,9 +6,9 @@ quantities are computed once into a table (columns named below): f = o − c exa
 (robust's ``sphere`` program). A sphere costs no square root when it certainly misses, its near root certainly
 lies beyond the best t so far, or its far root certainly lies before t_min: tests on Δ with a margin
 a·2⁻³⁹(‖f‖² + r²) ≥ its error. A hit-only query stops at the first sphere whose root in [t_min, t_max] is
-confirmed; over [0, ∞) from a shared origin it is first decided by signs in a branch-free pass (index is then
-some sphere hit), the exact loop taking the rest. ``closest_sweep`` takes SWEEP rays at a time, sphere by sphere,
-the rejection tests vectorised across the rays; the same tests, roots and order as ray by ray, so the same answers.
+confirmed, or over [0, ∞) whose hit is sure from signs alone (index is then some sphere hit). ``closest_sweep``
+takes SWEEP rays at a time, sphere by sphere, the rejection tests vectorised across the rays; the same tests,
+roots and order as ray by ray, so the same answers.
 """
 
 import math
@@ -23,7 +23,6 @@ from .template import template
 SWEEP = 256  # camera rays per block of the sweep: its per-ray state stays in L1
 TASKS = 64  # parallel tasks of a sweep, each taking every TASKS-th block: a thread's share spreads over the image
 SWEEP_FROM = 2  # spheres from which a shared origin's closest-t query sweeps (one sphere: ray by ray is faster)
-SIGNS_FROM = 8  # spheres from which the hit-only sign pass (SIMD across spheres) pays
 TABLE_BLOCK = 2048  # spheres per parallel block of the sphere table
 MARGIN = 2.0**-39  # relative error bound of Δ's rejection tests, times ‖f‖² + r²
 EXTENT = 2.0**-45  # of h's sign test, times √(‖f‖² + r²)
@@ -170,33 +169,10 @@ def surely_hit(hit_only, ranged, disc, margin, C_j, C_margin, h, norm_d, E_j):
 
 
 @template(inline="always")
-def signs_pass(d, F, index, decided):
-    """Hit-only over [0, ∞) from a shared origin: decided by signs where they are certain, branch-free across the
-    spheres (index is then some sphere hit); the rest is left undecided for the exact loop."""
-    m = F.shape[0]
-    Fx, Fy, Fz, FC, FK, FE = F[:, F1].copy(), F[:, F2].copy(), F[:, F3].copy(), F[:, C].copy(), F[:, K].copy(), \
-        F[:, E].copy()
-    FCm = np.zeros(m, W) if ROBUST else -FK  # robust's c is exact: its sign is certain
-    for i in range(d.shape[0]):
-        dx, dy, dz, a = direction(d, i)
-        norm_d = math.sqrt(a)
-        found, maybe = 0, False
-        for j in range(m):
-            h = dx * Fx[j] + dy * Fy[j] + dz * Fz[j]
-            disc = h * h - a * FC[j]
-            margin = margin_of(a, FK[j])
-            sure = (disc > margin) & ((FC[j] < FCm[j]) | (h < -norm_d * FE[j]))
-            found = max(found, (j + 1) * sure)  # t_far > 0: origin inside, or heading to the centre
-            maybe = maybe | (~(disc < -margin) & ((h <= 0) | ~(h * h > disc + margin)))  # NaN: maybe
-        index[i] = found - 1
-        decided[i] = found > 0 or not maybe
-
-
-@template(inline="always")
 def results(n, t_min, t_max):
-    """best_t (inf), index (every loop writes every ray's), decided (False), lo, hi and whether [lo, hi] is [0, ∞)."""
+    """best_t (inf), index (every loop writes every ray's), lo, hi and whether [lo, hi] is [0, ∞)."""
     lo, hi = W(t_min), W(t_max)
-    return np.full(n, np.inf, T), np.empty(n, np.int64), np.zeros(n, np.bool_), lo, hi, lo == 0 and hi == np.inf
+    return np.full(n, np.inf, T), np.empty(n, np.int64), lo, hi, lo == 0 and hi == np.inf
 
 
 @template(parallel=True)
@@ -204,13 +180,9 @@ def closest_ray_by_ray(o, d, centers, radii, t_min, t_max, hit_only):
     """From the shared origin, ray by ray, sphere by sphere, rejection tests first (hit-only: stop at a hit)."""
     prefer_512()
     n, m = d.shape[0], centers.shape[0]
-    best_t, index, decided, lo, hi, ranged = results(n, t_min, t_max)
+    best_t, index, lo, hi, ranged = results(n, t_min, t_max)
     F = sphere_table(o, centers, radii)
-    if hit_only and ranged and m >= SIGNS_FROM:
-        signs_pass(d, F, index, decided)
     for i in numba.prange(n):
-        if decided[i]:
-            continue
         dx, dy, dz, a = direction(d, i)
         best, chosen = hi, -1
         norm_d = math.sqrt(a) if hit_only else W(0.0)
@@ -237,7 +209,7 @@ def closest_ray_by_ray(o, d, centers, radii, t_min, t_max, hit_only):
 
 
 @template()
-def closest_sweep_task(o, d, centers, radii, F, best_t, index, decided, lo, hi, ranged, hit_only, task, tasks):
+def closest_sweep_task(o, d, centers, radii, F, best_t, index, lo, hi, ranged, hit_only, task, tasks):
     """One parallel task of ``closest_sweep``: every tasks-th block of SWEEP rays from block ``task``."""
     prefer_512()
     n, m = d.shape[0], centers.shape[0]
@@ -250,7 +222,7 @@ def closest_sweep_task(o, d, centers, radii, F, best_t, index, decided, lo, hi, 
         for i in range(rays):
             DX[i], DY[i], DZ[i], A[i] = direction(d, start + i)
             NORM[i] = math.sqrt(A[i]) if hit_only else W(0.0)
-            BEST[i], CHOSEN[i], OPEN[i] = hi, -1, not decided[start + i]
+            BEST[i], CHOSEN[i], OPEN[i] = hi, -1, True
         for j in range(m):
             fx, fy, fz, C_j, K_j, E_j = F[j, F1], F[j, F2], F[j, F3], F[j, C], F[j, K], F[j, E]
             C_margin = W(0.0) if ROBUST else K_j
@@ -278,10 +250,9 @@ def closest_sweep_task(o, d, centers, radii, F, best_t, index, decided, lo, hi, 
                 if t >= lo and t <= best and (CHOSEN[i] < 0 or t < best):
                     BEST[i], CHOSEN[i], OPEN[i] = t, j, not hit_only
         for i in range(rays):
-            if not decided[start + i]:
-                index[start + i] = CHOSEN[i]
-                if CHOSEN[i] >= 0 and not hit_only:
-                    best_t[start + i] = BEST[i]
+            index[start + i] = CHOSEN[i]
+            if CHOSEN[i] >= 0 and not hit_only:
+                best_t[start + i] = BEST[i]
 
 
 @template(parallel=True)
@@ -290,16 +261,16 @@ def closest_sweep(o, d, centers, radii, t_min, t_max, hit_only):
     block in one branch-free pass; only the rays they keep go through the roots, one by one."""
     prefer_512()
     n = d.shape[0]
-    best_t, index, decided, lo, hi, ranged = results(n, t_min, t_max)
+    best_t, index, lo, hi, ranged = results(n, t_min, t_max)
     F = sphere_table(o, centers, radii)
     tasks = min((n + SWEEP - 1) // SWEEP, TASKS)
     for task in numba.prange(tasks):  # each task takes every tasks-th block, with its own buffers
-        closest_sweep_task(o, d, centers, radii, F, best_t, index, decided, lo, hi, ranged, hit_only, task, tasks)
+        closest_sweep_task(o, d, centers, radii, F, best_t, index, lo, hi, ranged, hit_only, task, tasks)
     return best_t, index
 
 
 @template()
-def closest_own_origins_task(o, d, centers, radii, best_t, index, decided, lo, hi, ranged, hit_only, task, tasks):
+def closest_own_origins_task(o, d, centers, radii, best_t, index, lo, hi, ranged, hit_only, task, tasks):
     """One parallel task of ``closest_own_origins``: every tasks-th block of SWEEP rays from block ``task``."""
     prefer_512()
     n, m = d.shape[0], centers.shape[0]
@@ -355,16 +326,16 @@ def closest_own_origins(o, d, centers, radii, t_min, t_max, hit_only):
     """Rays with an origin each, SWEEP at a time as ``closest_sweep``, the sphere's quantities per ray."""
     prefer_512()
     n = d.shape[0]
-    best_t, index, decided, lo, hi, ranged = results(n, t_min, t_max)
+    best_t, index, lo, hi, ranged = results(n, t_min, t_max)
     tasks = min((n + SWEEP - 1) // SWEEP, TASKS)
     for task in numba.prange(tasks):  # each task takes every tasks-th block, with its own buffers
-        closest_own_origins_task(o, d, centers, radii, best_t, index, decided, lo, hi, ranged, hit_only, task, tasks)
+        closest_own_origins_task(o, d, centers, radii, best_t, index, lo, hi, ranged, hit_only, task, tasks)
     return best_t, index
 
 
 def loop(module, origins, spheres, hit_only):
     """The module's closest-hit function for a query: rays with an origin each sweep; from a shared origin a
-    hit-only query or one on fewer than SWEEP_FROM spheres goes ray by ray, the rest sweeps."""
+    query on fewer than SWEEP_FROM spheres goes ray by ray, the rest sweeps."""
     if origins != 1:
         return module.closest_own_origins
-    return module.closest_ray_by_ray if hit_only or spheres < SWEEP_FROM else module.closest_sweep
+    return module.closest_ray_by_ray if spheres < SWEEP_FROM else module.closest_sweep

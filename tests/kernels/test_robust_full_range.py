@@ -114,7 +114,7 @@ def test_roots_and_closest_hit_of_any_finite_floats_against_exact(dtype, data):
                                               (1e300, 1e-10)])
 @pytest.mark.parametrize("shared", [True, False])
 def test_scenes_of_many_spheres_at_the_ends_of_the_range_give_the_exact_closest_hit(scale, direction, shared):
-    """Every closest-hit loop (sign pass, sweep, ray by ray, origins per ray) on twelve spheres, scaled."""
+    """The closest-hit loops of twelve spheres (sweep, hit-only sweep, origins per ray), scaled."""
     rng = np.random.default_rng(14)
     centers, radii = rng.uniform(-10, 10, (12, 3)), rng.uniform(0.5, 3, 12)
     directions = centers[rng.integers(0, 12, 64)] + rng.normal(0, 2, (64, 3)) - [0, 0, -30.0]

@@ -333,7 +333,7 @@ def closest_own_origins(o, d, centers, radii, t_min, t_max, hit_only):
     return best_t, index
 
 
-def loop(module, origins, spheres, hit_only):
+def loop(module, origins, spheres):
     """The module's closest-hit function for a query: rays with an origin each sweep; from a shared origin a
     query on fewer than SWEEP_FROM spheres goes ray by ray, the rest sweeps."""
     if origins != 1:

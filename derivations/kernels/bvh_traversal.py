@@ -5,15 +5,16 @@ rejection tests, roots and programs, so a ray's closest hit is the brute force's
 same t go to the lower index, as brute force gives them). PACKET rays walk the tree together: a node's boxes are
 tested slot by slot, each against every ray of the packet side by side in SIMD lanes; a box is entered when one
 of the rays still searching enters it before its own best t, and the boxes are taken nearest entry first. From a
-shared origin every box's plane offsets are computed once per query (``shared_planes``), so a slab costs a ray two
-multiplies; the sphere table too, unless the scene has more spheres than the query's packets can use
+shared origin every box's plane offsets are computed once per query (``shared_planes``), in float32 and widened
+past the test's roundings, so a slab costs a ray two float32 multiplies and a node's slots are tested before any
+is pushed; the sphere table too, unless the scene has more spheres than the query's packets can use
 (ROWS_PER_PACKET each): then a row is computed where a packet tests its sphere. A leaf's
 spheres (and first the huge spheres outside the tree) get the rejection tests for all the packet's rays at once,
 the roots only for the rays they keep (a ray whose 1/d overflows, from a float64 subnormal component, would
-meet 0 · inf on a box's plane: it tests every sphere instead). Packets are dealt to TASKS parallel tasks in turn
+meet 0 · inf on a box's plane, and from a shared origin one whose 1/d lies outside INVERSE32 could leave the
+float32 range: such a ray tests every sphere instead). Packets are dealt to TASKS parallel tasks in turn
 (a thread's share of an image is spread over all of it, so sky and ground even out); each ray's answer depends
-on that ray alone.
-"""
+on that ray alone."""
 
 import math
 
@@ -48,13 +49,18 @@ from .closest_hit import (
     surely_hit,
     table_row,
 )
-from .float_keys import LARGEST, SMALLEST, key, value
+from .float_keys import LARGEST, LARGEST32, SMALLEST, down32, key, key32, up32, value, value32
 from .simd import prefer_512
 from .template import template
 
 PACKET = 16  # rays that walk the tree together, one SIMD lane each
 TASKS = 256  # parallel tasks, each taking every TASKS-th packet
 SLACK = 2.0**-40  # relative widening of a box's [enter, leave]: the slab test's rounding stays inside it
+SLACK32 = 2.0**-20  # the same for the float32 slab test from a shared origin
+NEAR32 = 2.0**-60  # a shared origin's plane offsets in float32 are kept out of (−NEAR32, NEAR32) ...
+FAR32 = 2.0**60  # ... and beyond ±FAR32 made infinite (outwards), so a product with a 1/d in
+INVERSE32 = 2.0**-64, 2.0**64  # this range is a normal float32; a ray with a 1/d outside it tests every sphere
+FLOAT32_MAX = 3.4028234663852886e38
 ROWS_PER_PACKET = 4  # about the spheres a packet tests: a scene with more per packet of a query computes the rows
 # of its sphere table where they are used, not all of them first
 PARALLEL = 1e300  # the inverse of a zero direction component: finite, so 0 · it is 0, never NaN
@@ -84,50 +90,105 @@ def slab(low, high, origin, inverse_d):
 
 @template(inline="always")
 def planes(low, high, origin):
-    """A shared origin's offsets to one axis's slab planes, (low − origin) · (1 ∓ SLACK) and (high − origin) ·
-    (1 ± SLACK), each moved away from the other by SLACK of itself: times a ray's 1/d, they give its slab
-    interval already widened (the entry earlier, the exit later, whichever the sign of d), for two multiplies."""
+    """A shared origin's offsets to one axis's slab planes as float32: low − origin moved down and high − origin up
+    by SLACK32 of itself, then kept out of (−NEAR32, NEAR32) and within ±FAR32 by moving them outwards (past FAR32
+    to ±inf), rounded outwards. Times a ray's float32 1/d within INVERSE32 (or inf for d = 0) they give its slab
+    interval, a normal float32 and already widened past the roundings of 1/d and the product, whichever the sign
+    of d, for two multiplies; the box only grows."""
     a, b = low - origin, high - origin
-    return a - abs(a) * SLACK, b + abs(b) * SLACK
+    a, b = a - abs(a) * SLACK32, b + abs(b) * SLACK32
+    a = -NEAR32 if abs(a) < NEAR32 else (-np.inf if a < -FAR32 else min(a, FAR32))
+    b = NEAR32 if abs(b) < NEAR32 else (np.inf if b > FAR32 else max(b, -FAR32))
+    return down32(a), up32(b)
 
 
 @template(inline="always")
 def shared_planes(o, bounds):
-    """Every slot's ``planes`` from the shared origin o[0], (nodes, 6, WIDE) in float64 as bounds is laid out:
+    """Every slot's ``planes`` from the shared origin o[0], (nodes, 6, WIDE) in float32 as bounds is laid out:
     the whole tree in one pass, nodes in blocks on Numba's threads (an empty slot's are NaN: never read)."""
     nodes = bounds.shape[0]
-    out = np.empty((nodes, 6, WIDE), np.float64)
+    out = np.empty((nodes, 6, WIDE), np.float32)
     for block in numba.prange((nodes + TABLE_BLOCK - 1) // TABLE_BLOCK):
         for n in range(block * TABLE_BLOCK, min(nodes, block * TABLE_BLOCK + TABLE_BLOCK)):
             for k in range(3):
                 origin = np.float64(o[0, k])
                 for s in range(WIDE):
-                    out[n, k, s], out[n, k + 3, s] = planes(np.float64(bounds[n, k, s]),
-                                                            np.float64(bounds[n, k + 3, s]), origin)
+                    low, high = np.float64(bounds[n, k, s]), np.float64(bounds[n, k + 3, s])
+                    if low != low:
+                        out[n, k, s] = out[n, k + 3, s] = np.float32(np.nan)
+                    else:
+                        out[n, k, s], out[n, k + 3, s] = planes(low, high, origin)
     return out
 
 
 @template(inline="always")
-def entering(bounds, node, s, shared, OX, OY, OZ, IX, IY, IZ, BEST, OPEN, lo):
-    """The nearest entry into slot s's box of ``node`` of the rays still searching that enter it within [lo,
-    their best t], as a float_keys key: LARGEST when none does. A slab test in float64 widened by SLACK,
-    branch-free across the packet's lanes; from a shared origin ``bounds`` holds the slots' ``shared_planes``,
-    the widening folded in."""
+def entering_shared(planes_, node, signs, IX, IY, IZ, LIMIT, lo, KEYS):
+    """KEYS[s]: the nearest entry into slot s's box of ``node`` of the packet's rays from the shared origin that
+    enter it within [lo, LIMIT] (a ray's best t rounded up; −inf once it stops searching), as a float_keys key32:
+    LARGEST32 when none does. A slab test in float32 on the slots' ``shared_planes``, all 16 lanes in one SIMD
+    register; when the packet's rays agree on the sign of 1/d per axis (``signs``, as ``agreed`` gives them)
+    each axis's entry and exit planes are known, not chosen per ray. An empty slot's key is never read."""
+    for s in range(WIDE):
+        nearest = LARGEST32
+        if signs:
+            nx = planes_[node, 3 - 3 * (signs & 1), s]
+            ny = planes_[node, 4 - 3 * ((signs >> 1) & 1), s]
+            nz = planes_[node, 5 - 3 * ((signs >> 2) & 1), s]
+            fx = planes_[node, 3 * (signs & 1), s]
+            fy = planes_[node, 1 + 3 * ((signs >> 1) & 1), s]
+            fz = planes_[node, 2 + 3 * ((signs >> 2) & 1), s]
+            for i in range(PACKET):
+                enter = upper(upper(upper(nx * IX[i], ny * IY[i]), nz * IZ[i]), lo)
+                leave = lower(lower(lower(fx * IX[i], fy * IY[i]), fz * IZ[i]), LIMIT[i])
+                k = key32(enter) if enter <= leave else LARGEST32
+                nearest = k if k < nearest else nearest
+        else:
+            ax, ay, az = planes_[node, 0, s], planes_[node, 1, s], planes_[node, 2, s]
+            bx, by, bz = planes_[node, 3, s], planes_[node, 4, s], planes_[node, 5, s]
+            for i in range(PACKET):
+                e1, l1 = lower(ax * IX[i], bx * IX[i]), upper(ax * IX[i], bx * IX[i])
+                e2, l2 = lower(ay * IY[i], by * IY[i]), upper(ay * IY[i], by * IY[i])
+                e3, l3 = lower(az * IZ[i], bz * IZ[i]), upper(az * IZ[i], bz * IZ[i])
+                enter = upper(upper(upper(e1, e2), e3), lo)
+                leave = lower(lower(lower(l1, l2), l3), LIMIT[i])
+                k = key32(enter) if enter <= leave else LARGEST32
+                nearest = k if k < nearest else nearest
+        KEYS[s] = nearest
+
+
+@template(inline="always")
+def agreed(IX, IY, IZ, OPEN):
+    """Bits 1, 2, 4 set for the axes x, y, z on which every searching ray's 1/d is ≥ 0 and 8 when each axis is
+    agreed on (all ≥ 0 or all < 0); 0 when some axis is not (or no ray searches)."""
+    plus, minus = 0, 0
+    for i in range(PACKET):
+        if OPEN[i]:
+            plus |= (1 if IX[i] >= 0 else 0) | (2 if IY[i] >= 0 else 0) | (4 if IZ[i] >= 0 else 0)
+            minus |= (1 if IX[i] < 0 else 0) | (2 if IY[i] < 0 else 0) | (4 if IZ[i] < 0 else 0)
+    return plus | 8 if plus ^ minus == 7 else 0
+
+
+@template(inline="always")
+def limits(BEST, OPEN, LIMIT):
+    """LIMIT[i]: ray i's best t rounded up to float32 while it searches, −inf once it stops."""
+    for i in range(PACKET):
+        LIMIT[i] = up32(np.float64(BEST[i])) if OPEN[i] else np.float32(-np.inf)
+
+
+@template(inline="always")
+def entering_own(bounds, node, s, OX, OY, OZ, IX, IY, IZ, BEST, OPEN, lo):
+    """The nearest entry into slot s's box of ``node`` of the rays (an origin each) still searching that enter it
+    within [lo, their best t], as a float_keys key: LARGEST when none does. A slab test in float64 widened by
+    SLACK, branch-free across the packet's lanes."""
     ax, ay, az = np.float64(bounds[node, 0, s]), np.float64(bounds[node, 1, s]), np.float64(bounds[node, 2, s])
     bx, by, bz = np.float64(bounds[node, 3, s]), np.float64(bounds[node, 4, s]), np.float64(bounds[node, 5, s])
     nearest = LARGEST
     for i in range(PACKET):
-        if shared:
-            e1, l1 = lower(ax * IX[i], bx * IX[i]), upper(ax * IX[i], bx * IX[i])
-            e2, l2 = lower(ay * IY[i], by * IY[i]), upper(ay * IY[i], by * IY[i])
-            e3, l3 = lower(az * IZ[i], bz * IZ[i]), upper(az * IZ[i], bz * IZ[i])
-            enter, leave = upper(upper(e1, e2), e3), lower(lower(l1, l2), l3)
-        else:
-            e1, l1 = slab(ax, bx, OX[i], IX[i])
-            e2, l2 = slab(ay, by, OY[i], IY[i])
-            e3, l3 = slab(az, bz, OZ[i], IZ[i])
-            enter, leave = upper(upper(e1, e2), e3), lower(lower(l1, l2), l3)
-            enter, leave = enter - abs(enter) * SLACK, leave + abs(leave) * SLACK
+        e1, l1 = slab(ax, bx, OX[i], IX[i])
+        e2, l2 = slab(ay, by, OY[i], IY[i])
+        e3, l3 = slab(az, bz, OZ[i], IZ[i])
+        enter, leave = upper(upper(e1, e2), e3), lower(lower(l1, l2), l3)
+        enter, leave = enter - abs(enter) * SLACK, leave + abs(leave) * SLACK
         inside = OPEN[i] & (enter <= leave) & (enter <= np.float64(BEST[i])) & (leave >= lo)
         k = key(enter) if inside else LARGEST
         nearest = k if k < nearest else nearest
@@ -232,6 +293,15 @@ def inverse(x):
 
 
 @template(inline="always")
+def inverse32(x, inverse_x):
+    """1/x in float32 from its float64 inverse_x, +inf for x = 0, and whether it is one the float32 slab test
+    takes (x = 0 or inverse_x within INVERSE32)."""
+    if x == 0:
+        return np.float32(np.inf), True
+    return np.float32(inverse_x), INVERSE32[0] <= abs(inverse_x) <= INVERSE32[1]
+
+
+@template(inline="always")
 def trace(o, d, centers, radii, F, lazy, shared, lo, hi, ranged, hit_only, bounds, child, count, order, huge, depth,
           task, tasks, best_t, index):
     """One parallel task of ``closest_bvh``: every tasks-th packet of rays from packet ``task``."""
@@ -241,6 +311,9 @@ def trace(o, d, centers, radii, F, lazy, shared, lo, hi, ranged, hit_only, bound
     stack, held, entry = np.empty(size, np.int64), np.empty(size, np.int64), np.empty(size, np.float64)
     DX, DY, DZ, A, NORM, BEST, OX, OY, OZ = [np.empty(PACKET, W) for _ in range(9)]
     IX, IY, IZ, PX, PY, PZ = [np.empty(PACKET, np.float64) for _ in range(6)]
+    JX, JY, JZ, LIMIT = [np.empty(PACKET, np.float32) for _ in range(4)]
+    KEYS = np.empty(WIDE, np.int32)
+    lo32 = max(down32(np.float64(lo)), np.float32(-FLOAT32_MAX))
     CHOSEN, OPEN = np.empty(PACKET, np.int64), np.empty(PACKET, np.bool_)
     KEEP, SOLO = np.empty(PACKET, np.bool_), np.empty(PACKET, np.bool_)
     ROW = np.empty((1, COLUMNS), W)
@@ -257,13 +330,21 @@ def trace(o, d, centers, radii, F, lazy, shared, lo, hi, ranged, hit_only, bound
             PX[i], PY[i], PZ[i] = np.float64(o[k, 0]), np.float64(o[k, 1]), np.float64(o[k, 2])
             IX[i], IY[i], IZ[i] = inverse(DX[i]), inverse(DY[i]), inverse(DZ[i])
             BEST[i], CHOSEN[i], OPEN[i] = hi, -1, i < rays
-            SOLO[i] = OPEN[i] & ((abs(IX[i]) == np.inf) | (abs(IY[i]) == np.inf) | (abs(IZ[i]) == np.inf))
+            if shared:
+                (JX[i], x), (JY[i], y), (JZ[i], z) = (inverse32(DX[i], IX[i]), inverse32(DY[i], IY[i]),
+                                                      inverse32(DZ[i], IZ[i]))
+                SOLO[i] = OPEN[i] & ~(x & y & z)
+            else:
+                SOLO[i] = OPEN[i] & ((abs(IX[i]) == np.inf) | (abs(IY[i]) == np.inf) | (abs(IZ[i]) == np.inf))
             OPEN[i] &= ~SOLO[i]
             alone |= SOLO[i]
         for q in range(huge.shape[0]):
             sphere_for_packet(o, shared, F, ROW, lazy, centers, radii, huge[q], start, DX, DY, DZ, A, NORM, OX, OY, OZ,
                               BEST, CHOSEN, OPEN, KEEP, lo, ranged, hit_only)
         farthest = farthest_best(BEST, OPEN)
+        if shared:
+            signs = agreed(JX, JY, JZ, OPEN)
+            limits(BEST, OPEN, LIMIT)
         top = 0
         if farthest >= lo and order.shape[0]:
             stack[0], held[0], entry[0], top = 0, 0, -np.inf, 1
@@ -277,22 +358,32 @@ def trace(o, d, centers, radii, F, lazy, shared, lo, hi, ranged, hit_only, bound
                     sphere_for_packet(o, shared, F, ROW, lazy, centers, radii, order[p], start, DX, DY, DZ, A, NORM,
                                       OX, OY, OZ, BEST, CHOSEN, OPEN, KEEP, lo, ranged, hit_only)
                 farthest = farthest_best(BEST, OPEN)
+                if shared:
+                    limits(BEST, OPEN, LIMIT)
                 continue
+            if shared:  # every slot first, their tests overlapping
+                entering_shared(bounds, node, signs, JX, JY, JZ, LIMIT, lo32, KEYS)
             base = top
             for s in range(WIDE):  # the slots entered, pushed farthest first: the nearest is taken next
                 if child[node, s] < 0:
                     break
-                nearest = entering(bounds, node, s, shared, PX, PY, PZ, IX, IY, IZ, BEST, OPEN, lo)
-                if nearest == LARGEST:
-                    continue
-                t = value(nearest)
+                if shared:
+                    if KEYS[s] == LARGEST32:
+                        continue
+                    t = np.float64(value32(KEYS[s]))
+                else:
+                    nearest = entering_own(bounds, node, s, PX, PY, PZ, IX, IY, IZ, BEST, OPEN, lo)
+                    if nearest == LARGEST:
+                        continue
+                    t = value(nearest)
                 p = top
                 while p > base and entry[p - 1] < t:
                     stack[p], held[p], entry[p] = stack[p - 1], held[p - 1], entry[p - 1]
                     p -= 1
                 stack[p], held[p], entry[p] = child[node, s], count[node, s], t
                 top += 1
-        if alone:  # rays whose 1/d overflowed (a float64 subnormal component): no slab test, every sphere
+        if alone:  # rays whose 1/d overflowed (a float64 subnormal component), or from a shared origin is outside
+            # INVERSE32: no slab test, every sphere
             for i in range(PACKET):
                 OPEN[i] = SOLO[i]
             for j in range(centers.shape[0]):
@@ -335,7 +426,7 @@ def closest_bvh(o, d, centers, radii, t_min, t_max, hit_only, bounds, child, cou
         F = np.empty((0, COLUMNS), W) if lazy else sphere_table(o, centers, radii)
         planes_ = shared_planes(o, bounds)
     else:
-        F, planes_ = np.empty((0, COLUMNS), W), np.empty((0, 6, WIDE), np.float64)
+        F, planes_ = np.empty((0, COLUMNS), W), np.empty((0, 6, WIDE), np.float32)
     tasks = min(packets, TASKS)
     for task in numba.prange(tasks):
         if shared:

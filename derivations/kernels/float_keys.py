@@ -1,13 +1,16 @@
-"""float64 ↔ int64 keys that order as the floats do, so that a min or max over SIMD lanes is an integer reduction
-(which LLVM vectorises; a float one it leaves scalar, not knowing that no NaN arises)."""
+"""float64 ↔ int64 and float32 ↔ int32 keys that order as the floats do, so that a min or max over SIMD lanes is
+an integer reduction (which LLVM vectorises; a float one it leaves scalar, not knowing that no NaN arises), and
+float64 → float32 rounded down or up through them."""
 
 import numba
+import numpy as np
 from llvmlite import ir
 from numba import types
 from numba.extending import intrinsic
 
 LARGEST = 0x7FFFFFFFFFFFFFFF  # above every float's key (+inf's included)
 SMALLEST = -0x7FFFFFFFFFFFFFFF - 1  # below every float's key (−inf's included)
+LARGEST32 = np.int32(0x7FFFFFFF)  # above every float32's key
 
 
 @intrinsic
@@ -41,3 +44,60 @@ def key(x):
 def value(k):
     """The float64 whose key is k."""
     return _float(k if k >= 0 else k ^ LARGEST)
+
+
+@intrinsic
+def _bits32(typingctx, x):
+    """The bits of a float32 as an int32."""
+
+    def codegen(context, builder, signature, args):
+        return builder.bitcast(args[0], ir.IntType(32))
+
+    return types.int32(types.float32), codegen
+
+
+@intrinsic
+def _float32(typingctx, x):
+    """The float32 with an int32's bits."""
+
+    def codegen(context, builder, signature, args):
+        return builder.bitcast(args[0], ir.FloatType())
+
+    return types.float32(types.int32), codegen
+
+
+@intrinsic
+def _flip32(typingctx, x):
+    """x ^ 0x7FFFFFFF kept in 32 bits (Numba's own ^ widens an int32 to int64, and with it the SIMD lanes)."""
+
+    def codegen(context, builder, signature, args):
+        return builder.xor(args[0], ir.Constant(ir.IntType(32), 0x7FFFFFFF))
+
+    return types.int32(types.int32), codegen
+
+
+@numba.njit(inline="always")
+def key32(x):
+    """An int32 that orders as the float32 x does (x not NaN; −0 just below +0)."""
+    b = _bits32(x)
+    return b if b >= 0 else _flip32(b)
+
+
+@numba.njit(inline="always")
+def value32(k):
+    """The float32 whose key is k."""
+    return _float32(k if k >= 0 else _flip32(k))
+
+
+@numba.njit(inline="always")
+def down32(x):
+    """The largest float32 ≤ the float64 x (x not NaN)."""
+    f = np.float32(x)
+    return value32(np.int32(key32(f) - 1)) if np.float64(f) > x else f
+
+
+@numba.njit(inline="always")
+def up32(x):
+    """The smallest float32 ≥ the float64 x (x not NaN)."""
+    f = np.float32(x)
+    return value32(np.int32(key32(f) + 1)) if np.float64(f) < x else f

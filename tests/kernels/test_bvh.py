@@ -5,7 +5,7 @@ import pytest
 
 from derivations.kernels import scene as scene_module
 from derivations.kernels.bvh import Tree
-from derivations.kernels.bvh_traversal import PACKET, ROWS_PER_PACKET
+from derivations.kernels.bvh_traversal import INVERSE32, NEAR32, PACKET, ROWS_PER_PACKET
 from derivations.kernels.scene import Scene
 
 pytestmark = pytest.mark.numba
@@ -131,6 +131,31 @@ def test_a_subnormal_direction_from_a_box_plane_finds_its_sphere(monkeypatch):
             a, b = tree_scene.intersect(o, d, need=need), brute.intersect(o, d, need=need)
             assert _same(a, b, need), (o.shape, need)
     assert np.mean(brute.intersect(origin, d).index >= 0) > 0.9
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+def test_the_float32_slab_test_keeps_edge_rays_and_planes(dtype, monkeypatch):
+    """From a shared origin the slab test runs in float32: rays with a zero component, with 1/d just inside and
+    outside INVERSE32, from an origin on a box's plane or within NEAR32 of one, windows beyond float32's range."""
+    centers, radii = _cloud(400, seed=5)
+    centers, radii = centers.astype(dtype), radii.astype(dtype)
+    tree_scene, brute = Scene(centers, radii), _brute(centers, radii, monkeypatch)
+    low_x = float(tree_scene.tree.bounds[0, 0, 0])
+    towards = centers - [low_x, 0.25, -6.0]
+    d = np.vstack([towards * [0, 1, 1], towards * [1, 0, 1], towards * [1, 1, 0]])  # every zero-component case
+    edge = towards[:, 2] / np.abs(towards[:, 2])
+    for scale in (INVERSE32[0] / 2, INVERSE32[0] * 2, INVERSE32[1] / 2, INVERSE32[1] * 2):
+        tilted = towards.copy()
+        tilted[:, 0] = edge / scale  # 1/d_x = ±scale: outside INVERSE32 at either end for the first and last
+        d = np.vstack([d, tilted])
+    d = d.astype(dtype)
+    for origin in ([low_x, 0.25, -6.0], [low_x + NEAR32 / 4, 0.25, -6.0], [low_x - NEAR32 / 4, 0.25, -6.0]):
+        o = np.asarray(origin, dtype)
+        for window in ({}, {"t_min": -3.0, "t_max": 9.0}, {"t_min": -1e300, "t_max": 1e300}):
+            for need in (("t", "index"), ("hit",)):
+                a, b = tree_scene.intersect(o, d, need=need, **window), brute.intersect(o, d, need=need, **window)
+                assert _same(a, b, need), (origin, window, need)
+    assert np.sum(brute.intersect(np.asarray([low_x, 0.25, -6.0], dtype), d).index >= 0) > 250  # of 2800 rays
 
 
 def test_empty_batches():

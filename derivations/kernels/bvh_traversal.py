@@ -57,8 +57,8 @@ PACKET = 16  # rays that walk the tree together, one SIMD lane each
 TASKS = 256  # parallel tasks, each taking every TASKS-th packet
 SLACK = 2.0**-40  # relative widening of a box's [enter, leave]: the slab test's rounding stays inside it
 SLACK32 = 2.0**-20  # the same for the float32 slab test from a shared origin
-NEAR32 = 2.0**-60  # a shared origin's plane offsets in float32 are kept out of (−NEAR32, NEAR32) ...
-FAR32 = 2.0**60  # ... and beyond ±FAR32 made infinite (outwards), so a product with a 1/d in
+NEAR32 = 2.0**-60  # a shared origin's float32 plane offsets are moved outwards out of (−NEAR32, NEAR32) ...
+FAR32 = 2.0**60  # ... and into [−FAR32, FAR32] or to ±inf, so their product with a 1/d in
 INVERSE32 = 2.0**-64, 2.0**64  # this range is a normal float32; a ray with a 1/d outside it tests every sphere
 FLOAT32_MAX = 3.4028234663852886e38
 ROWS_PER_PACKET = 4  # about the spheres a packet tests: a scene with more per packet of a query computes the rows
@@ -125,7 +125,7 @@ def shared_planes(o, bounds):
 def entering_shared(planes_, node, signs, IX, IY, IZ, LIMIT, lo, KEYS):
     """KEYS[s]: the nearest entry into slot s's box of ``node`` of the packet's rays from the shared origin that
     enter it within [lo, LIMIT] (a ray's best t rounded up; −inf once it stops searching), as a float_keys key32:
-    LARGEST32 when none does. A slab test in float32 on the slots' ``shared_planes``, all 16 lanes in one SIMD
+    LARGEST32 when none does. A slab test in float32 on the slots' ``shared_planes``, the 16 lanes in one AVX-512
     register; when the packet's rays agree on the sign of 1/d per axis (``signs``, as ``agreed`` gives them)
     each axis's entry and exit planes are known, not chosen per ray. An empty slot's key is never read."""
     for s in range(WIDE):

@@ -13,24 +13,23 @@ SMALLEST = -0x7FFFFFFFFFFFFFFF - 1  # below every float's key (−inf's included
 LARGEST32 = np.int32(0x7FFFFFFF)  # above every float32's key
 
 
-@intrinsic
-def _bits(typingctx, x):
-    """The bits of a float64 as an int64."""
+def _bitcast(source, target, llvm_target):
+    """An intrinsic reading a ``source`` value's bits as a ``target`` (types of the same width)."""
 
-    def codegen(context, builder, signature, args):
-        return builder.bitcast(args[0], ir.IntType(64))
+    @intrinsic
+    def cast(typingctx, x):
+        def codegen(context, builder, signature, args):
+            return builder.bitcast(args[0], llvm_target)
 
-    return types.int64(types.float64), codegen
+        return target(source), codegen
+
+    return cast
 
 
-@intrinsic
-def _float(typingctx, x):
-    """The float64 with an int64's bits."""
-
-    def codegen(context, builder, signature, args):
-        return builder.bitcast(args[0], ir.DoubleType())
-
-    return types.float64(types.int64), codegen
+_bits = _bitcast(types.float64, types.int64, ir.IntType(64))
+_float = _bitcast(types.int64, types.float64, ir.DoubleType())
+_bits32 = _bitcast(types.float32, types.int32, ir.IntType(32))
+_float32 = _bitcast(types.int32, types.float32, ir.FloatType())
 
 
 @numba.njit(inline="always")
@@ -44,26 +43,6 @@ def key(x):
 def value(k):
     """The float64 whose key is k."""
     return _float(k if k >= 0 else k ^ LARGEST)
-
-
-@intrinsic
-def _bits32(typingctx, x):
-    """The bits of a float32 as an int32."""
-
-    def codegen(context, builder, signature, args):
-        return builder.bitcast(args[0], ir.IntType(32))
-
-    return types.int32(types.float32), codegen
-
-
-@intrinsic
-def _float32(typingctx, x):
-    """The float32 with an int32's bits."""
-
-    def codegen(context, builder, signature, args):
-        return builder.bitcast(args[0], ir.FloatType())
-
-    return types.float32(types.int32), codegen
 
 
 @intrinsic

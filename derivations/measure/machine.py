@@ -26,9 +26,20 @@ def _version(package):
         return None
 
 
+def _vector_width():
+    """The widest SIMD registers LLVM compiles for on this CPU, as LLVM names the CPU: "znver1, AVX2"."""
+    from llvmlite import binding
+
+    features = binding.get_host_cpu_features()
+    widest = next((name for flag, name in (("avx512f", "AVX-512"), ("avx2", "AVX2"), ("avx", "AVX"), ("sse2", "SSE2"))
+                   if features.get(flag)), "no x86 SIMD")
+    return f"{binding.get_host_cpu_name()}, {widest}"
+
+
 def describe():
-    """CPU, core count, OS, Python and library versions, and the UTC time, as a JSON-ready dict."""
-    return {"cpu": _cpu_model(), "cores": os.cpu_count(), "os": platform.platform(),
+    """CPU (and the SIMD width the kernels get), core count, OS, Python and library versions, and the UTC time, as
+    a JSON-ready dict."""
+    return {"cpu": _cpu_model(), "simd": _vector_width(), "cores": os.cpu_count(), "os": platform.platform(),
             "python": platform.python_version(),
             "packages": {name: _version(name) for name in ("numpy", "numba", "sympy", "mitsuba")},
             "date": datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC")}

@@ -140,7 +140,8 @@ def markdown(result, plot_path=None):
     packages = ", ".join(f"{k} {v}" for k, v in m["packages"].items() if v)
     out = ["# Benchmarks: run time against error", "",
            f"Regenerate with `{REGENERATE}` (on an idle machine; `--quick` for a smaller run).", "",
-           f"Machine: {m['cpu']}, {m['cores']} cores, {m['os']}; Python {m['python']}, {packages}. "
+           f"Machine: {m['cpu']} ({m['simd']}), {m['cores']} cores, {m['os']}; "
+           f"Python {m['python']}, {packages}. "
            f"Run {m['date']}. The machine is shared and noisy: compare ratios within this run, not absolute times.",
            "", "Ground truth (`derivations/measure/exact.py`): for the given floats, a = d·d, b = (o−c)·d, "
            "c = ‖o−c‖² − r² and Δ = b² − ac are computed exactly in integer arithmetic, so hit or miss is the exact "

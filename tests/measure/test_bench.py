@@ -100,7 +100,8 @@ def test_report_json_markdown_and_plot(tiny_result, tmp_path):
                     "## Roots: time per ray", "## Where each method fails", "## Ratios against their targets",
                     "## Closest hit", "![ns per ray against max ULP error](bench.png)", bench_report.REGENERATE):
         assert heading in text
-    assert tiny_result["machine"]["cpu"] in text and "| robust | numba | float32 |" in text
+    machine = tiny_result["machine"]
+    assert machine["cpu"] in text and machine["simd"] in text and "| robust | numba | float32 |" in text
 
 
 def test_bench_command_writes_what_it_is_asked(monkeypatch, tmp_path, capsys):

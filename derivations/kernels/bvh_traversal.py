@@ -205,12 +205,13 @@ def farthest_best(BEST, OPEN):
     return value(farthest)
 
 
-@template()
+@template(_nrt=False)
 def settled_shared(F, row, j, DX, DY, DZ, A, NORM, BEST, CHOSEN, OPEN, KEEP, lo, ranged, hit_only):
     """Sphere j (its table row F[row]) from the shared origin for the packet's searching rays, side by side in
     SIMD lanes: the rejection tests and (robust) a sure hit (hit-only) or a certain near root settle a ray here;
     KEEP marks the rays left for the roots one by one, and the result says whether there is one. Called, not
-    inlined: compiled on its own, the loop vectorises."""
+    inlined: compiled on its own, the loop vectorises; without Numba's reference counting, which would cost two
+    atomic operations per array passed, per call."""
     prefer_512()
     anyone = False
     fx, fy, fz, C_j, K_j, E_j = F[row, F1], F[row, F2], F[row, F3], F[row, C], F[row, K], F[row, E]
@@ -302,39 +303,48 @@ def inverse32(x, inverse_x):
 
 
 @template(inline="always")
-def trace(o, d, centers, radii, F, lazy, shared, lo, hi, ranged, hit_only, bounds, child, count, order, huge, depth,
+def scratch(depth):
+    """One task's arrays for ``trace``, allocated where Numba counts references (``trace`` runs without): the node
+    stack and entries, the packet's lanes (W, float64, float32, chosen spheres, flags), slot keys, a table row."""
+    size = depth * (WIDE - 1) + 2
+    return (np.empty((2, size), np.int64), np.empty(size, np.float64), np.empty((9, PACKET), W),
+            np.empty((6, PACKET), np.float64), np.empty((4, PACKET), np.float32), np.empty(PACKET, np.int64),
+            np.empty((3, PACKET), np.bool_), np.empty(WIDE, np.int32), np.empty((1, COLUMNS), W))
+
+
+@template(inline="always")
+def trace(o, d, centers, radii, F, lazy, shared, lo, hi, ranged, hit_only, bounds, child, count, order, huge, work,
           task, tasks, best_t, index):
-    """One parallel task of ``closest_bvh``: every tasks-th packet of rays from packet ``task``."""
+    """One parallel task of ``closest_bvh``: every tasks-th packet of rays from packet ``task``, in the arrays of
+    ``work`` (``scratch``)."""
     n = d.shape[0]
     packets = (n + PACKET - 1) // PACKET
-    size = depth * (WIDE - 1) + 2
-    stack, held, entry = np.empty(size, np.int64), np.empty(size, np.int64), np.empty(size, np.float64)
-    DX, DY, DZ, A, NORM, BEST, OX, OY, OZ = [np.empty(PACKET, W) for _ in range(9)]
-    IX, IY, IZ, PX, PY, PZ = [np.empty(PACKET, np.float64) for _ in range(6)]
-    JX, JY, JZ, LIMIT = [np.empty(PACKET, np.float32) for _ in range(4)]
-    KEYS = np.empty(WIDE, np.int32)
+    nodes, entry, RAYS, RAYS64, RAYS32, CHOSEN, FLAGS, KEYS, ROW = work
+    stack, held = nodes[0], nodes[1]
+    DX, DY, DZ, A, NORM, BEST = RAYS[0], RAYS[1], RAYS[2], RAYS[3], RAYS[4], RAYS[5]
+    OX, OY, OZ = RAYS[6], RAYS[7], RAYS[8]
+    IX, IY, IZ, PX, PY, PZ = RAYS64[0], RAYS64[1], RAYS64[2], RAYS64[3], RAYS64[4], RAYS64[5]
+    JX, JY, JZ, LIMIT = RAYS32[0], RAYS32[1], RAYS32[2], RAYS32[3]
+    OPEN, KEEP, SOLO = FLAGS[0], FLAGS[1], FLAGS[2]
     lo32 = max(down32(np.float64(lo)), np.float32(-FLOAT32_MAX))
-    CHOSEN, OPEN = np.empty(PACKET, np.int64), np.empty(PACKET, np.bool_)
-    KEEP, SOLO = np.empty(PACKET, np.bool_), np.empty(PACKET, np.bool_)
-    ROW = np.empty((1, COLUMNS), W)
     for packet in range(task, packets, tasks):
         start = packet * PACKET
         rays = min(PACKET, n - start)
         alone = False
         for i in range(PACKET):  # lanes past the last ray repeat it, closed
             ray = start + min(i, rays - 1)
-            k = 0 if shared else ray
             DX[i], DY[i], DZ[i], A[i] = direction(d, ray)
             NORM[i] = math.sqrt(A[i]) if hit_only else W(0.0)
-            OX[i], OY[i], OZ[i] = W(o[k, 0]), W(o[k, 1]), W(o[k, 2])
-            PX[i], PY[i], PZ[i] = np.float64(o[k, 0]), np.float64(o[k, 1]), np.float64(o[k, 2])
-            IX[i], IY[i], IZ[i] = inverse(DX[i]), inverse(DY[i]), inverse(DZ[i])
             BEST[i], CHOSEN[i], OPEN[i] = hi, -1, i < rays
-            if shared:
-                (JX[i], x), (JY[i], y), (JZ[i], z) = (inverse32(DX[i], IX[i]), inverse32(DY[i], IY[i]),
-                                                      inverse32(DZ[i], IZ[i]))
+            if shared:  # the origin is o[0]; only the float32 1/d is read
+                (JX[i], x), (JY[i], y), (JZ[i], z) = (inverse32(DX[i], inverse(DX[i])),
+                                                      inverse32(DY[i], inverse(DY[i])),
+                                                      inverse32(DZ[i], inverse(DZ[i])))
                 SOLO[i] = OPEN[i] & ~(x & y & z)
             else:
+                OX[i], OY[i], OZ[i] = W(o[ray, 0]), W(o[ray, 1]), W(o[ray, 2])
+                PX[i], PY[i], PZ[i] = np.float64(o[ray, 0]), np.float64(o[ray, 1]), np.float64(o[ray, 2])
+                IX[i], IY[i], IZ[i] = inverse(DX[i]), inverse(DY[i]), inverse(DZ[i])
                 SOLO[i] = OPEN[i] & ((abs(IX[i]) == np.inf) | (abs(IY[i]) == np.inf) | (abs(IZ[i]) == np.inf))
             OPEN[i] &= ~SOLO[i]
             alone |= SOLO[i]
@@ -395,21 +405,22 @@ def trace(o, d, centers, radii, F, lazy, shared, lo, hi, ranged, hit_only, bound
                 best_t[start + i] = BEST[i]
 
 
-@template()
-def trace_shared(o, d, centers, radii, F, lazy, lo, hi, ranged, hit_only, bounds, child, count, order, huge, depth,
+@template(_nrt=False)
+def trace_shared(o, d, centers, radii, F, lazy, lo, hi, ranged, hit_only, bounds, child, count, order, huge, work,
                  task, tasks, best_t, index):
-    """``trace`` for rays from one shared origin (its branches on ``shared`` compiled away)."""
+    """``trace`` for rays from one shared origin (its branches on ``shared`` compiled away), without Numba's reference
+    counting: its caller holds every array, and each inlined call would count each array twice, atomically."""
     prefer_512()
-    trace(o, d, centers, radii, F, lazy, True, lo, hi, ranged, hit_only, bounds, child, count, order, huge, depth,
+    trace(o, d, centers, radii, F, lazy, True, lo, hi, ranged, hit_only, bounds, child, count, order, huge, work,
           task, tasks, best_t, index)
 
 
-@template()
-def trace_own(o, d, centers, radii, F, lo, hi, ranged, hit_only, bounds, child, count, order, huge, depth, task,
+@template(_nrt=False)
+def trace_own(o, d, centers, radii, F, lo, hi, ranged, hit_only, bounds, child, count, order, huge, work, task,
               tasks, best_t, index):
-    """``trace`` for rays with an origin each."""
+    """``trace`` for rays with an origin each, as ``trace_shared`` is compiled."""
     prefer_512()
-    trace(o, d, centers, radii, F, False, False, lo, hi, ranged, hit_only, bounds, child, count, order, huge, depth,
+    trace(o, d, centers, radii, F, False, False, lo, hi, ranged, hit_only, bounds, child, count, order, huge, work,
           task, tasks, best_t, index)
 
 
@@ -429,10 +440,11 @@ def closest_bvh(o, d, centers, radii, t_min, t_max, hit_only, bounds, child, cou
         F, planes_ = np.empty((0, COLUMNS), W), np.empty((0, 6, WIDE), np.float32)
     tasks = min(packets, TASKS)
     for task in numba.prange(tasks):
+        work = scratch(depth)
         if shared:
             trace_shared(o, d, centers, radii, F, lazy, lo, hi, ranged, hit_only, planes_, child, count, order, huge,
-                         depth, task, tasks, best_t, index)
+                         work, task, tasks, best_t, index)
         else:
-            trace_own(o, d, centers, radii, F, lo, hi, ranged, hit_only, bounds, child, count, order, huge, depth,
+            trace_own(o, d, centers, radii, F, lo, hi, ranged, hit_only, bounds, child, count, order, huge, work,
                       task, tasks, best_t, index)
     return best_t, index

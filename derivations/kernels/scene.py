@@ -135,7 +135,8 @@ BVH_FROM = 64  # spheres from which a scene builds a bounding-volume hierarchy (
 
 class Scene:
     """Spheres (centers (M, 3), radii (M,)) to intersect rays with, closest hit first; from BVH_FROM spheres
-    through a bounding-volume hierarchy built here (bvh.py), else by brute force."""
+    through a bounding-volume hierarchy built here (bvh.py), or for a camera's query (one origin, rays within about
+    80° of their mean) through a grid over its directions built for it (direction_grid.py); else by brute force."""
 
     def __init__(self, centers, radii):
         centers, radii = _vectors("centers", centers), _radii(radii)
@@ -171,8 +172,13 @@ class Scene:
         centers, radii = self.centers.astype(dtype, copy=False), self.radii.astype(dtype, copy=False)
         hit_only = set(need) <= {"hit"}
         run = kernel(_method(method), "numba", dtype, ("t_near", "t_far"))
+        grid = None
+        if self.tree is not None and len(o) == 1 and method == "robust" and t_min >= 0:
+            from .direction_grid import build
+
+            grid = build(o[0], d, centers, radii)
         with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-            t, index = run.closest(o, d, centers, radii, float(t_min), float(t_max), hit_only, self.tree)
+            t, index = run.closest(o, d, centers, radii, float(t_min), float(t_max), hit_only, self.tree, grid)
         hit = index >= 0
         fields = {"hit": hit, "t": t, "index": index}
         if {"point", "normal"} & set(need):

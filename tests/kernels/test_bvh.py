@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from derivations.kernels import direction_grid
 from derivations.kernels import scene as scene_module
 from derivations.kernels.bvh import Tree
 from derivations.kernels.bvh_traversal import INVERSE32, NEAR32, PACKET, ROWS_PER_PACKET
@@ -20,8 +21,10 @@ def _brute(centers, radii, monkeypatch):
 
 @pytest.fixture(autouse=True)
 def _trees_from_two_spheres(monkeypatch):
-    """Every scene of these tests (2 spheres or more) builds its tree."""
+    """Every scene of these tests (2 spheres or more) builds its tree, and every query takes it (no direction grid:
+    test_direction_grid.py tests that)."""
     monkeypatch.setattr(scene_module, "BVH_FROM", 2)
+    monkeypatch.setattr(direction_grid, "build", lambda *query: None)
 
 
 def _rays(n, seed=0, origin=(0.0, 0.5, -12.0)):

@@ -1,0 +1,284 @@
+"""A grid over the directions of a query's rays from one shared origin, listing per cell the spheres a ray through
+it can hit, nearest first.
+
+Directions are mapped by the gnomonic projection onto the plane one unit along the rays' mean direction w:
+d ↦ (u, v) = (d·e₁, d·e₂) / (d·w), which keeps a pinhole camera's image plane uniform. A sphere with f = c − o at
+depth Z = f·w > r/GLOBAL projects onto an ellipse whose bounding box is exact: the planes through o that hold e₂
+and touch the sphere are u = (XZ ± r√(X² + Z² − r²)) / (Z² − r²) (and likewise v with Y), widened past their
+rounding. A sphere the origin is inside, or too wide or too near the plane Z = 0 for that box, is listed in every
+cell; one wholly behind it in none. Each entry carries a lower bound of its sphere's distance ‖f‖ − r, and the
+lists are ordered by it (sorted cell by cell), so a ray stops at the first entry beyond its best
+t. The cell size minimises a cost model (entries built, entries a ray reads, cells); a query whose rays spread
+too wide, or whose rays would read more than READS entries each, gets no grid (the tree takes it), and so does
+a query too small to pay for the grid's build."""
+
+import math
+from typing import NamedTuple
+
+import numba
+import numpy as np
+
+from .grid_cells import column
+
+SPREAD = 0.17  # the least d·w/‖d‖ of a ray (about 80° from the mean direction): a wider query gets no grid
+GLOBAL = 0.9  # a sphere with r ≥ GLOBAL·Z is listed in every cell
+WIDEN = 2.0**-24  # relative widening of a sphere's projected interval, far past its float64 rounding
+KEY_SLACK = 2.0**-40  # relative lowering of a sphere's distance bound ‖f‖ − r, past its rounding
+READS = 256  # entries a ray may read on average (a list ends where its spheres lie beyond the hit) before the
+# grid is judged worse than the tree
+BLOCK = 4096  # rays or spheres per parallel block of the passes
+SAMPLE = 1024  # rays the mean direction is taken over (any axis serves: every ray's angle to it is checked)
+MAX_CELLS = 1 << 22
+SHORT = 32  # entries of a cell sorted by insertion; a longer list by merge sort
+SORTED_UPTO = 4  # entries per ray up to which the lists are sorted; past it sorting costs more than it saves
+LARGEST32 = float(np.finfo(np.float32).max)
+TINY = 2.0**-100  # a distance bound below it is 0 (so that rounding it to float32 stays below it)
+BUILD, READ, CELL = 1.0, 1.0, 0.5  # the cost model's weights: an entry built, an entry read, a cell
+FRAME = 15  # the frame row: w, e₁, e₂, u₀, v₀, cells per unit along u and v, cells along u and v
+ENTRIES = 8  # entries a grid may hold per ray and sphere of its query
+RAYS_FROM = 1024  # rays from which a query may take a grid: its O(M) build is paid once per query,
+SPHERES_PER_RAY = 8  # and at most this many spheres per ray
+
+
+class Grid(NamedTuple):
+    """The frame row (``FRAME`` values), the cells' first entries (cells + 1) and the entries' spheres and
+    distance bounds (float32, rounded down)."""
+
+    frame: np.ndarray
+    start: np.ndarray
+    sphere: np.ndarray
+    near: np.ndarray
+
+
+@numba.njit(cache=True)
+def _frame(d):
+    """The frame row (w, e₁, e₂ set, the rest 0) with w the unit mean of SAMPLE rays' unit directions, and the
+    mean's length (1 when they are all the same, small when they spread)."""
+    step = max(1, d.shape[0] // SAMPLE)
+    sx = sy = sz = 0.0
+    for i in range(0, d.shape[0], step):
+        x, y, z = np.float64(d[i, 0]), np.float64(d[i, 1]), np.float64(d[i, 2])
+        n = math.sqrt(x * x + y * y + z * z)
+        sx, sy, sz = sx + x / n, sy + y / n, sz + z / n
+    length = math.sqrt(sx * sx + sy * sy + sz * sz)
+    frame = np.zeros(FRAME)
+    if not length > 0.0:
+        return frame, 0.0
+    w = np.array([sx, sy, sz]) / length
+    helper = np.zeros(3)
+    helper[np.argmin(np.abs(w))] = 1.0
+    e1 = np.cross(w, helper)
+    e1 /= math.sqrt(e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2])
+    frame[0:3], frame[3:6], frame[6:9] = w, e1, np.cross(w, e1)
+    return frame, length / len(range(0, d.shape[0], step))
+
+
+@numba.njit(cache=True, parallel=True, fastmath={"nnan", "nsz"})
+def _view(d, frame):
+    """The least u, v, most u, v over the rays and whether every ray lies within SPREAD of w."""
+    blocks = (d.shape[0] + BLOCK - 1) // BLOCK
+    out = np.empty((blocks, 5))
+    for b in numba.prange(blocks):
+        lo_u = lo_v = np.inf
+        hi_u = hi_v = -np.inf
+        wide = False
+        for i in range(b * BLOCK, min(d.shape[0], b * BLOCK + BLOCK)):
+            x, y, z = np.float64(d[i, 0]), np.float64(d[i, 1]), np.float64(d[i, 2])
+            depth = x * frame[0] + y * frame[1] + z * frame[2]
+            inverse = 1.0 / depth
+            u = (x * frame[3] + y * frame[4] + z * frame[5]) * inverse
+            v = (x * frame[6] + y * frame[7] + z * frame[8]) * inverse
+            lo_u, hi_u, lo_v, hi_v = min(lo_u, u), max(hi_u, u), min(lo_v, v), max(hi_v, v)
+            wide |= not depth >= SPREAD * math.sqrt(x * x + y * y + z * z)
+        out[b] = lo_u, lo_v, hi_u, hi_v, 1.0 if wide else 0.0
+    return _widened(out)
+
+
+@numba.njit(cache=True)
+def _widened(out):
+    """The view of the blocks' bounds, widened past their rounding (the projection here rounds differently from
+    ``projected``), and whether every ray lies within SPREAD of w."""
+    view = np.empty(4)
+    for q in range(2):
+        lo, hi = out[:, q].min(), out[:, q + 2].max()
+        view[q], view[q + 2] = lo - WIDEN * (1.0 + abs(lo)), hi + WIDEN * (1.0 + abs(hi))
+    return view, not out[:, 4].any()
+
+
+@numba.njit(cache=True, inline="always")
+def _interval(X, Z, r, q, inverse_q, pad):
+    """The widened [lo, hi] of X/Z over the sphere's tangent planes through o (q = Z² − r² > 0)."""
+    root = r * math.sqrt(X * X + q)
+    lo, hi = (X * Z - root) * inverse_q, (X * Z + root) * inverse_q
+    pad += WIDEN * (abs(lo) + abs(hi))
+    return lo - pad, hi + pad
+
+
+@numba.njit(cache=True, parallel=True)
+def _boxes(o, centers, radii, frame):
+    """Per sphere: its kind (0 listed nowhere, 1 in every cell, 2 in its box), its box (u lo, u hi, v lo, v hi)
+    and the float32 lower bound of its distance from o. Branch-free, so that it vectorises."""
+    m = centers.shape[0]
+    kind, box, near = np.empty(m, np.int8), np.empty((4, m)), np.empty(m, np.float32)
+    ox, oy, oz = np.float64(o[0]), np.float64(o[1]), np.float64(o[2])
+    w0, w1, w2, a0, a1, a2, b0, b1, b2 = frame[0], frame[1], frame[2], frame[3], frame[4], frame[5], frame[6], \
+        frame[7], frame[8]  # locals: the stores below cannot alias them
+    for b in numba.prange((m + BLOCK - 1) // BLOCK):
+        for j in range(b * BLOCK, min(m, b * BLOCK + BLOCK)):
+            fx, fy, fz = np.float64(centers[j, 0]) - ox, np.float64(centers[j, 1]) - oy, np.float64(centers[j, 2]) - oz
+            r = np.float64(radii[j])
+            norm = math.sqrt(fx * fx + fy * fy + fz * fz)
+            bound = norm - r - KEY_SLACK * (norm + r)
+            near[j] = np.float32(min(bound, LARGEST32) * (1.0 - 2.0**-22)) if bound > TINY else np.float32(0.0)
+            Z, X, Y = fx * w0 + fy * w1 + fz * w2, fx * a0 + fy * a1 + fz * a2, fx * b0 + fy * b1 + fz * b2
+            everywhere = norm <= r * (1.0 + WIDEN) or r >= GLOBAL * Z
+            kind[j] = 0 if Z < -r * (1.0 + WIDEN) - WIDEN * norm else 1 if everywhere else 2
+            q = max(Z * Z - r * r, TINY)
+            inverse_q = 1.0 / q
+            pad = WIDEN * (abs(X) + abs(Y) + abs(Z) + r) * Z * inverse_q  # ≥ WIDEN(|X| + |Y| + |Z| + r) / Z
+            box[0, j], box[1, j] = _interval(X, Z, r, q, inverse_q, pad)
+            box[2, j], box[3, j] = _interval(Y, Z, r, q, inverse_q, pad)
+    return kind, box, near
+
+
+@numba.njit(cache=True, parallel=True)
+def _statistics(kind, box, view):
+    """Spheres listed everywhere, boxed spheres in view, and their clipped widths summed along u, along v and as
+    products: what the entries of any cell size follow from."""
+    listed = boxed = 0
+    width = height = area = 0.0
+    for j in numba.prange(kind.shape[0]):
+        w = min(box[1, j], view[2]) - max(box[0, j], view[0])
+        h = min(box[3, j], view[3]) - max(box[2, j], view[1])
+        seen = kind[j] == 2 and w >= 0.0 and h >= 0.0
+        listed += kind[j] == 1
+        boxed += seen
+        width += w if seen else 0.0
+        height += h if seen else 0.0
+        area += w * h if seen else 0.0
+    return listed, boxed, width, height, area
+
+
+@numba.njit(cache=True)
+def _cells(rays, listed, boxed, width, height, area, extent):
+    """(cells along u, along v) minimising the cost model over cell sizes in steps of √2, and the entries a ray
+    reads on average."""
+    best, shape = np.inf, (1, 1, np.inf)
+    for k in range(-24, 5):
+        per_unit = math.sqrt(rays * 2.0 ** (k / 2) / (extent[0] * extent[1]))
+        gu = max(1, min(MAX_CELLS, math.ceil(extent[0] * per_unit)))
+        gv = max(1, min(MAX_CELLS, math.ceil(extent[1] * per_unit)))
+        if gu * gv > MAX_CELLS:
+            continue
+        su, sv = gu / extent[0], gv / extent[1]
+        entries = area * su * sv + width * su + height * sv + boxed + listed * gu * gv
+        reads = entries / (gu * gv)
+        cost = BUILD * entries + READ * rays * reads + CELL * gu * gv
+        if cost < best:
+            best, shape = cost, (gu, gv, reads)
+    return shape
+
+
+@numba.njit(cache=True, parallel=True)
+def _spans(kind, box, frame, view):
+    """Per sphere its cells' columns [u₀, u₁) and rows [v₀, v₁) (all 0 where it is listed nowhere or everywhere),
+    and each cell's entries (the listed-everywhere spheres included), from a 2-D difference array."""
+    gu, gv, m = int(frame[13]), int(frame[14]), kind.shape[0]
+    span = np.empty((4, m), np.int32)
+    for b in numba.prange((m + BLOCK - 1) // BLOCK):
+        for j in range(b * BLOCK, min(m, b * BLOCK + BLOCK)):
+            seen = kind[j] == 2 and box[0, j] <= view[2] and box[1, j] >= view[0] and box[2, j] <= view[3] and \
+                box[3, j] >= view[1]
+            span[0, j] = column(box[0, j], frame[9], frame[11], gu) if seen else 0
+            span[1, j] = column(box[1, j], frame[9], frame[11], gu) + 1 if seen else 0
+            span[2, j] = column(box[2, j], frame[10], frame[12], gv) if seen else 0
+            span[3, j] = column(box[3, j], frame[10], frame[12], gv) + 1 if seen else 0
+    cover = np.zeros((gv + 1, gu + 1), np.int64)
+    listed = 0
+    for j in range(m):
+        listed += kind[j] == 1
+        if span[1, j]:
+            cover[span[2, j], span[0, j]] += 1
+            cover[span[2, j], span[1, j]] -= 1
+            cover[span[3, j], span[0, j]] -= 1
+            cover[span[3, j], span[1, j]] += 1
+    start = np.empty(gu * gv + 1, np.int64)
+    start[0] = 0
+    for v in range(gv):
+        row = 0
+        for u in range(gu):
+            if v:
+                cover[v, u] += cover[v - 1, u]
+            row += cover[v, u]
+            start[v * gu + u + 1] = start[v * gu + u] + row + listed
+    return span, start
+
+
+@numba.njit(cache=True, parallel=True)
+def _entries(kind, span, near, start, gu, bands):
+    """The entries cell by cell, in sphere order: (sphere, float32 bits of its distance bound); ``bands`` parallel
+    tasks, each writing the cells of its band of rows."""
+    cells = start.shape[0] - 1
+    gv = cells // gu
+    sphere, bits = np.empty(start[cells], np.int32), np.empty(start[cells], np.int32)
+    key = near.view(np.int32)
+    for band in numba.prange(bands):
+        top, bottom = band * gv // bands, (band + 1) * gv // bands
+        at = start[top * gu:bottom * gu].copy()
+        for j in range(kind.shape[0]):
+            if kind[j] == 1:
+                u0, u1, v0, v1 = 0, gu, top, bottom
+            else:
+                u0, u1, v0, v1 = span[0, j], span[1, j], max(span[2, j], top), min(span[3, j], bottom)
+            for v in range(v0, v1):
+                for c in range((v - top) * gu + u0, (v - top) * gu + u1):
+                    sphere[at[c]], bits[at[c]] = j, key[j]
+                    at[c] += 1
+    return sphere, bits
+
+
+@numba.njit(cache=True, parallel=True)
+def _nearest_first(start, sphere, bits):
+    """Each cell's entries ordered by distance bound (the bits of a float ≥ 0 order as its value), in place:
+    insertion sort for a short list, a stable merge sort for a long one."""
+    for c in numba.prange(start.shape[0] - 1):
+        a, b = start[c], start[c + 1]
+        if b - a > SHORT:
+            order = np.argsort(bits[a:b], kind="mergesort")
+            sphere[a:b], bits[a:b] = sphere[a:b][order], bits[a:b][order]
+            continue
+        for e in range(a + 1, b):
+            j, k = sphere[e], bits[e]
+            f = e
+            while f > a and bits[f - 1] > k:
+                sphere[f], bits[f] = sphere[f - 1], bits[f - 1]
+                f -= 1
+            sphere[f], bits[f] = j, k
+
+
+def build(o, d, centers, radii):
+    """The grid of rays d (N, 3) from the shared origin o (3,) over the spheres, or None where the tree is the
+    better choice (fewer than RAYS_FROM rays or one per SPHERES_PER_RAY spheres, rays spreading past SPREAD, an
+    expected READS entries per ray or more)."""
+    if len(d) < max(RAYS_FROM, len(radii) / SPHERES_PER_RAY):
+        return None
+    frame, length = _frame(d)
+    if not length > SPREAD:
+        return None
+    view, narrow = _view(d, frame)
+    if not narrow:
+        return None
+    extent = np.maximum(view[2:] - view[:2], WIDEN * (1.0 + np.abs(view[:2]) + np.abs(view[2:])))
+    kind, box, near = _boxes(o, centers, radii, frame)
+    listed, boxed, width, height, area = _statistics(kind, box, view)
+    gu, gv, reads = _cells(len(d), listed, boxed, width, height, area, extent)
+    if reads >= READS or reads * gu * gv > ENTRIES * (len(d) + len(radii)):
+        return None
+    frame[9:] = view[0], view[1], gu / extent[0], gv / extent[1], gu, gv
+    span, start = _spans(kind, box, frame, view)
+    if start[-1] > SORTED_UPTO * len(d):
+        near = np.zeros_like(near)  # unsorted, every bound 0: a ray reads its whole list
+    sphere, bits = _entries(kind, span, near, start, gu, min(gv, 2 * numba.get_num_threads()))
+    if near.any():
+        _nearest_first(start, sphere, bits)
+    return Grid(frame, start, sphere, bits.view(np.float32))

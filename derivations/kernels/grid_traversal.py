@@ -1,0 +1,108 @@
+"""The closest hit through a direction_grid.Grid: each ray from the shared origin reads its cell's spheres nearest
+first, and stops at the first whose distance bound lies beyond its best t.
+
+A template (template.py), bound per kernel beside closest_hit.py's loops, whose sphere test it shares: the same
+rejection tests, roots and programs, so a ray's closest hit is the brute force's (ties between spheres at the
+same t go to the lower index, as brute force gives them). A sphere is skipped only where the ray cannot reach it:
+outside its cone, or with ‖f‖ − r > t·‖d‖ for a t no later than the ray's best. Blocks of GRID_BLOCK rays are
+dealt to GRID_TASKS parallel tasks in turn; each ray's answer depends on that ray alone."""
+
+import math
+
+import numba
+import numpy as np
+
+from .closest_hit import (
+    COLUMNS,
+    F1,
+    F2,
+    F3,
+    C,
+    E,
+    K,
+    direction,
+    margin_of,
+    own_quantities,
+    rejected,
+    results,
+    roots_shared,
+    sphere_table,
+    surely_hit,
+    table_row,
+)
+from .grid_cells import cell_of
+from .simd import prefer_512
+from .template import template
+
+GRID_BLOCK = 64  # rays per block dealt to a task: neighbours in an image, so mostly one cell's spheres
+GRID_TASKS = 64  # parallel tasks, each taking every GRID_TASKS-th block
+LAZY_FROM = 4  # spheres per ray of a query from which a task computes a table row where a ray needs it
+SLOTS = 256  # such a task's cache of table rows, by sphere index modulo SLOTS
+REACH = 1.0 + 2.0**-20  # ‖d‖'s widening: its float rounding and the t's 0.52 ULP stay inside it
+
+# Bound per kernel (template.bind).
+W = ROBUST = None
+
+
+@template(_nrt=False)
+def grid_task(o, d, centers, radii, frame, start, sphere, near, lo, hi, ranged, hit_only, task, tasks, lazy, F, held,
+              best_t, index):
+    """One parallel task of ``closest_grid``, without Numba's reference counting (its caller holds every array):
+    F is the sphere table, or (lazy) holds the rows of the spheres in ``held`` (−1: none)."""
+    prefer_512()
+    n = d.shape[0]
+    for block in range(task, (n + GRID_BLOCK - 1) // GRID_BLOCK, tasks):
+        for i in range(block * GRID_BLOCK, min(n, block * GRID_BLOCK + GRID_BLOCK)):
+            dx, dy, dz, a = direction(d, i)
+            cell = cell_of(frame, np.float64(d[i, 0]), np.float64(d[i, 1]), np.float64(d[i, 2]))
+            reach = math.sqrt(np.float64(a)) * REACH
+            norm_d = math.sqrt(a) if hit_only else W(0.0)
+            best, chosen = hi, -1
+            for e in range(start[cell], start[cell + 1]):
+                if np.float64(near[e]) > np.float64(best) * reach:
+                    break
+                j = sphere[e]
+                if lazy:
+                    fx, fy, fz, C_j, K_j, E_j, C_margin = own_quantities(o, 0, centers, radii, j)
+                else:
+                    fx, fy, fz, C_j, K_j, E_j = F[j, F1], F[j, F2], F[j, F3], F[j, C], F[j, K], F[j, E]
+                    C_margin = W(0.0) if ROBUST else K_j
+                h = dx * fx + dy * fy + dz * fz
+                disc = h * h - a * C_j
+                margin = margin_of(a, K_j)
+                if rejected(h, disc, a, margin, best, lo):
+                    continue
+                if surely_hit(hit_only, ranged, disc, margin, C_j, C_margin, h, norm_d, E_j):
+                    chosen = j
+                    break
+                row = j % SLOTS if lazy else j
+                if lazy and held[row] != j:
+                    table_row(o, centers, radii, j, F, row)
+                    held[row] = j
+                t_near, t_far = roots_shared(o, dx, dy, dz, centers, radii, F, row, j, lo)
+                t = t_near if t_near >= lo else t_far
+                if t >= lo and t <= best and (chosen < 0 or t < best or j < chosen):
+                    best, chosen = t, j
+                    if hit_only:
+                        break
+            index[i] = chosen
+            if chosen >= 0 and not hit_only:
+                best_t[i] = best
+
+
+@template(parallel=True)
+def closest_grid(o, d, centers, radii, t_min, t_max, hit_only, frame, start, sphere, near):
+    """(best_t, index) per ray from the shared origin o[0] through the grid's arrays; blocks of rays dealt to
+    GRID_TASKS tasks on Numba's threads. The sphere table is computed once, or where the query has LAZY_FROM
+    spheres per ray or more, a row by each task where a ray of it first needs that sphere's roots."""
+    n = d.shape[0]
+    best_t, index, lo, hi, ranged = results(n, t_min, t_max)
+    lazy = centers.shape[0] >= LAZY_FROM * n
+    table = np.empty((0, COLUMNS), W) if lazy else sphere_table(o, centers, radii)
+    tasks = min((n + GRID_BLOCK - 1) // GRID_BLOCK, GRID_TASKS)
+    for task in numba.prange(tasks):
+        F = np.empty((SLOTS, COLUMNS), W) if lazy else table
+        held = np.full(SLOTS if lazy else 0, -1, np.int64)
+        grid_task(o, d, centers, radii, frame, start, sphere, near, lo, hi, ranged, hit_only, task, tasks, lazy, F,
+                  held, best_t, index)
+    return best_t, index

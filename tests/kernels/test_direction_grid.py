@@ -1,0 +1,181 @@
+"""From a shared origin the direction grid gives brute force's closest hits (same index, same t) on random and
+degenerate scenes, in every query; it declines the queries it would serve badly."""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from derivations.kernels import direction_grid
+from derivations.kernels import scene as scene_module
+from derivations.kernels.scene import Scene
+
+from .test_bvh import SCENES, _cloud, _weekend
+
+pytestmark = pytest.mark.numba
+
+
+def _brute(centers, radii, monkeypatch):
+    """The same scene without a tree (so without a grid)."""
+    with monkeypatch.context() as patch:
+        patch.setattr(scene_module, "BVH_FROM", 10**9)
+        return Scene(centers, radii)
+
+
+@pytest.fixture(autouse=True)
+def _trees_from_two_spheres(monkeypatch):
+    """Every scene of these tests (2 spheres or more) builds its tree, so a shared-origin query may take the grid."""
+    monkeypatch.setattr(scene_module, "BVH_FROM", 2)
+
+
+def _camera(n, seed=0, origin=(0.0, 0.5, -12.0), towards=(0.0, 0.0, 1.0), spread=0.3):
+    """n directions from origin within a cone around ``towards`` (a pinhole camera's, jittered), tilted at random."""
+    rng = np.random.default_rng(seed)
+    axis = np.asarray(towards, float) / np.linalg.norm(towards)
+    helper = np.eye(3)[np.argmin(np.abs(axis))]
+    e1 = np.cross(axis, helper) / np.linalg.norm(np.cross(axis, helper))
+    lateral = rng.uniform(-spread, spread, (n, 2))
+    d = axis + lateral[:, :1] * e1 + lateral[:, 1:] * np.cross(axis, e1)
+    return np.asarray(origin, float), d * rng.uniform(0.5, 2.0, (n, 1))  # not unit: the grid must not care
+
+
+def _same(a, b, need):
+    if need == ("hit",):
+        return np.array_equal(a.hit, b.hit)
+    return np.array_equal(a.index, b.index) and np.array_equal(a.t, b.t)
+
+
+def _agree(grid_scene, brute, o, d, windows=((0.0, np.inf), (11.0, 13.5), (0.0, 12.0))):
+    """The grid is built for this query, and every query agrees with brute force."""
+    assert direction_grid.build(o, d, grid_scene.centers.astype(d.dtype), grid_scene.radii.astype(d.dtype))
+    for need in (("t", "index"), ("hit",)):
+        for t_min, t_max in windows:
+            a = grid_scene.intersect(o, d, need=need, t_min=t_min, t_max=t_max)
+            b = brute.intersect(o, d, need=need, t_min=t_min, t_max=t_max)
+            assert _same(a, b, need), (need, t_min, t_max)
+
+
+def _around(m=120, seed=2):
+    """Spheres on every side of the origin (0, 0.5, −12): behind it, beside it across the plane through it, and
+    holding it."""
+    rng = np.random.default_rng(seed)
+    centers = np.asarray([0.0, 0.5, -12.0]) + rng.uniform(-6, 6, (m, 3))
+    radii = rng.uniform(0.1, 1.5, m)
+    radii[:5] = np.linalg.norm(centers[:5] - [0.0, 0.5, -12.0], axis=1) + rng.uniform(0.1, 2.0, 5)  # origin inside
+    return centers, radii
+
+
+GRID_SCENES = {**SCENES, "around the origin": _around}
+
+
+@pytest.mark.parametrize("name", GRID_SCENES)
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+def test_the_grid_gives_brute_forces_hits(name, dtype, monkeypatch):
+    centers, radii = (x.astype(dtype) for x in GRID_SCENES[name]())
+    grid_scene, brute = Scene(centers, radii), _brute(centers, radii, monkeypatch)
+    o, d = (x.astype(dtype) for x in _camera(3000, origin=(0.0, 1.5, -12.0) if name == "one huge sphere"
+                                             else (0.0, 0.5, -12.0)))
+    _agree(grid_scene, brute, o, d)
+    assert 0.01 < np.mean(grid_scene.intersect(o, d).index >= 0)  # the scene is in view
+
+
+@settings(max_examples=25, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), m=st.integers(64, 400), spread=st.floats(0.01, 2.0),
+       dtype=st.sampled_from([np.float32, np.float64]))
+def test_random_cameras_on_random_clouds(seed, m, spread, dtype):
+    """Any camera (origin, axis, field of view up to about 127°, directions of any length) on any cloud."""
+    rng = np.random.default_rng(seed)
+    centers, radii = rng.uniform(-4, 4, (m, 3)), rng.uniform(0.01, 0.8, m) ** 2
+    with pytest.MonkeyPatch.context() as patch:
+        brute = _brute(centers.astype(dtype), radii.astype(dtype), patch)
+    o, d = _camera(1100, seed=seed % 1000, origin=rng.uniform(-6, 6, 3), towards=rng.normal(size=3), spread=spread)
+    _agree(Scene(centers.astype(dtype), radii.astype(dtype)), brute, o.astype(dtype), d.astype(dtype),
+           windows=((0.0, np.inf), (1.0, 4.0)))
+
+
+def _edge_and_centre_rays(o, centers, radii, per_sphere=24, seed=0):
+    """Per sphere: rays at its silhouette (just inside it, all round) and one at its centre, where the grid's
+    boxes and distance bounds are tight."""
+    rng = np.random.default_rng(seed)
+    f = centers - o
+    helper = np.where(np.abs(f[:, :1]) < np.abs(f[:, 1:2]), [[1.0, 0.0, 0.0]], [[0.0, 1.0, 0.0]])
+    e1 = np.cross(f, helper)
+    e1 /= np.linalg.norm(e1, axis=1, keepdims=True)
+    e2 = np.cross(f / np.linalg.norm(f, axis=1, keepdims=True), e1)
+    angle = rng.uniform(0, 2 * np.pi, (len(f), per_sphere, 1))
+    norm = np.linalg.norm(f, axis=1)[:, None, None]
+    r = radii[:, None, None]
+    # the tangent point seen from o lies r²/‖f‖ nearer than the centre, r√(‖f‖² − r²)/‖f‖ off the axis
+    along, off = norm - r * r / norm, r * np.sqrt(norm**2 - r * r) / norm * (1 - 1e-7)
+    unit_f = (f / np.linalg.norm(f, axis=1, keepdims=True))[:, None, :]
+    edge = unit_f * along + off * (np.cos(angle) * e1[:, None, :] + np.sin(angle) * e2[:, None, :])
+    return np.vstack([edge.reshape(-1, 3), f])
+
+
+def test_every_sphere_a_ray_hits_is_listed_in_its_cell_below_its_distance():
+    """The grid's promise, pair by pair: a sphere a ray meets at t ≥ 0 is in that ray's cell, with a distance
+    bound ≤ t·‖d‖, for rays grazing every silhouette and rays at every centre."""
+    from derivations.kernels.grid_cells import cell_of
+    from derivations.kernels.scene import roots
+
+    centers, radii = _cloud(150, seed=9)
+    o = np.array([0.3, 0.2, -9.0])
+    d = _edge_and_centre_rays(o, centers, radii)
+    grid = direction_grid.build(o, d, centers, radii)
+    assert grid is not None
+    t_near, t_far = roots(o, d[:, None, :], centers[None], radii[None])
+    t = np.where(t_near >= 0, t_near, t_far)
+    met = np.argwhere(t >= 0)
+    assert len(met) > len(d)  # every silhouette ray meets its sphere, some meet others
+    norm = np.linalg.norm(d, axis=1)
+    for i, j in met:
+        cell = cell_of(grid.frame, *d[i])
+        listed = grid.sphere[grid.start[cell]:grid.start[cell + 1]]
+        assert j in listed, (i, j)
+        assert grid.near[grid.start[cell] + np.flatnonzero(listed == j)[0]] <= t[i, j] * norm[i], (i, j)
+
+
+def test_ties_go_to_the_lowest_index():
+    """Two copies of one sphere among others: the lower index, as brute force, whichever the grid lists first."""
+    centers, radii = _cloud(200, seed=4)
+    centers[150], radii[150] = centers[7], radii[7]
+    o = np.array([0.0, 0.5, -12.0])
+    d = (centers[7] - o) + np.random.default_rng(1).uniform(-0.05, 0.05, (1100, 3))
+    hits = Scene(centers, radii).intersect(o, d)
+    assert direction_grid.build(o, d, centers, radii) and not np.any(hits.index == 150)
+    assert np.mean(hits.index == 7) > 0.5
+
+
+def test_queries_it_would_serve_badly_get_no_grid():
+    """Rays all around the origin, lists a ray would read whole (many wide spheres in front), too few rays to pay
+    for the build: the tree."""
+    centers, radii = _cloud(300)
+    rng = np.random.default_rng(3)
+    o = np.array([0.0, 0.5, -12.0])
+    assert direction_grid.build(o, rng.normal(size=(2000, 3)), centers, radii) is None
+    _, d = _camera(2000, origin=o)
+    assert direction_grid.build(o, d, centers, radii) is not None
+    assert direction_grid.build(o, d[:1000], centers, radii) is None
+    many = _cloud(16 * 2000, seed=5)
+    assert direction_grid.build(o, d, *many) is None
+    wide = np.tile([0.0, 0.5, 0.0], (300, 1)) + rng.uniform(-1e-3, 1e-3, (300, 3)), np.full(300, 6.0)
+    assert direction_grid.build(o, d, *wide) is None
+
+
+def test_every_thread_count_gives_the_same_hits():
+    import numba
+
+    centers, radii = _weekend(seed=3)
+    scene = Scene(centers, radii)
+    o, d = _camera(20000, seed=6, origin=(0.0, 1.5, -12.0))
+    before = numba.get_num_threads()
+    try:
+        answers = []
+        for threads in sorted({1, min(2, numba.config.NUMBA_NUM_THREADS), numba.config.NUMBA_NUM_THREADS}):
+            numba.set_num_threads(threads)
+            answers.append([getattr(scene.intersect(o, d, need=need), field)
+                            for need, field in ((("t", "index"), "t"), (("t", "index"), "index"), (("hit",), "hit"))])
+    finally:
+        numba.set_num_threads(before)
+    for other in answers[1:]:
+        assert all(np.array_equal(a, b) for a, b in zip(answers[0], other))

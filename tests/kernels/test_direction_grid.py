@@ -10,16 +10,9 @@ from derivations.kernels import direction_grid
 from derivations.kernels import scene as scene_module
 from derivations.kernels.scene import Scene
 
-from .test_bvh import SCENES, _cloud, _weekend
+from .test_bvh import SCENES, _brute, _cloud, _same, _weekend
 
 pytestmark = pytest.mark.numba
-
-
-def _brute(centers, radii, monkeypatch):
-    """The same scene without a tree (so without a grid)."""
-    with monkeypatch.context() as patch:
-        patch.setattr(scene_module, "BVH_FROM", 10**9)
-        return Scene(centers, radii)
 
 
 @pytest.fixture(autouse=True)
@@ -37,12 +30,6 @@ def _camera(n, seed=0, origin=(0.0, 0.5, -12.0), towards=(0.0, 0.0, 1.0), spread
     lateral = rng.uniform(-spread, spread, (n, 2))
     d = axis + lateral[:, :1] * e1 + lateral[:, 1:] * np.cross(axis, e1)
     return np.asarray(origin, float), d * rng.uniform(0.5, 2.0, (n, 1))  # not unit: the grid must not care
-
-
-def _same(a, b, need):
-    if need == ("hit",):
-        return np.array_equal(a.hit, b.hit)
-    return np.array_equal(a.index, b.index) and np.array_equal(a.t, b.t)
 
 
 def _agree(grid_scene, brute, o, d, windows=((0.0, np.inf), (11.0, 13.5), (0.0, 12.0))):

@@ -6,9 +6,9 @@ d ↦ (u, v) = (d·e₁, d·e₂) / (d·w), which keeps a pinhole camera's image
 depth Z = f·w > r/GLOBAL projects onto an ellipse whose bounding box is exact: the planes through o that hold e₂
 and touch the sphere are u = (XZ ± r√(X² + Z² − r²)) / (Z² − r²) (and likewise v with Y), widened past their
 rounding. A sphere the origin is inside, or too wide or too near the plane Z = 0 for that box, is listed in every
-cell; one wholly behind it in none. Each entry carries a lower bound of its sphere's distance ‖f‖ − r, and the
-lists are ordered by it (sorted cell by cell), so a ray stops at the first entry beyond its best
-t. The cell size minimises a cost model (entries built, entries a ray reads, cells); a query whose rays spread
+cell; one wholly behind it in none. Each entry carries a lower bound of its sphere's distance ‖f‖ − r (for a
+sphere in every cell, of the nearest root over the cell's directions: a ground seen ahead lies far off), and the
+lists are ordered by it (sorted cell by cell), so a ray stops at the first entry beyond its best t. The cell size minimises a cost model (entries built, entries a ray reads, cells); a query whose rays spread
 too wide, or whose rays would read more than READS entries each, gets no grid (the tree takes it), and so does
 a query too small to pay for the grid's build."""
 
@@ -35,6 +35,10 @@ LARGEST32 = float(np.finfo(np.float32).max)
 TINY = 2.0**-100  # a distance bound below it is 0 (so that rounding it to float32 stays below it)
 BUILD, READ, CELL = 1.0, 1.0, 0.5  # the cost model's weights: an entry built, an entry read, a cell
 FRAME = 15  # the frame row: w, e₁, e₂, u₀, v₀, cells per unit along u and v, cells along u and v
+CELL_PAD = 2.0**-16  # relative widening of a cell's rectangle, past the rounding of a ray's coordinates
+COS_SLACK = 2.0**-40  # raising of a cell's greatest cos θ and of the root's argument, past their rounding
+CELL_SLACK = 2.0**-28  # relative lowering of a cell's distance bound, past its rounding
+CLEAR = 2.0**-20  # a sphere with ‖f‖ − r at most CLEAR·(‖f‖ + r) keeps its one bound ‖f‖ − r in every cell
 ENTRIES = 8  # entries a grid may hold per ray and sphere of its query
 RAYS_FROM = 1024  # rays from which a query may take a grid: its O(M) build is paid once per query,
 SPHERES_PER_RAY = 8  # and at most this many spheres per ray
@@ -106,6 +110,12 @@ def _widened(out):
 
 
 @numba.njit(cache=True, inline="always")
+def _below32(bound):
+    """A float32 at most the distance bound (0 for one below TINY, the largest float32 for one above it)."""
+    return np.float32(min(bound, LARGEST32) * (1.0 - 2.0**-22)) if bound > TINY else np.float32(0.0)
+
+
+@numba.njit(cache=True, inline="always")
 def _interval(X, Z, r, q, inverse_q, pad):
     """The widened [lo, hi] of X/Z over the sphere's tangent planes through o (q = Z² − r² > 0)."""
     root = r * math.sqrt(X * X + q)
@@ -129,7 +139,7 @@ def _boxes(o, centers, radii, frame):
             r = np.float64(radii[j])
             norm = math.sqrt(fx * fx + fy * fy + fz * fz)
             bound = norm - r - KEY_SLACK * (norm + r)
-            near[j] = np.float32(min(bound, LARGEST32) * (1.0 - 2.0**-22)) if bound > TINY else np.float32(0.0)
+            near[j] = _below32(bound)
             Z, X, Y = fx * w0 + fy * w1 + fz * w2, fx * a0 + fy * a1 + fz * a2, fx * b0 + fy * b1 + fz * b2
             everywhere = norm <= r * (1.0 + WIDEN) or r >= GLOBAL * Z
             kind[j] = 0 if Z < -r * (1.0 + WIDEN) - WIDEN * norm else 1 if everywhere else 2
@@ -214,27 +224,58 @@ def _spans(kind, box, frame, view):
     return span, start
 
 
+@numba.njit(cache=True, inline="always")
+def _cell_bound(frame, cu, cv, X, Y, Z, norm, r):
+    """A lower bound of the distance from o at which a ray through cell (cu, cv) meets the sphere with
+    f = (X, Y, Z) in the frame, ‖f‖ = norm, o clear outside it: the near root t = (‖f‖² − r²) / (‖f‖ cos θ +
+    √(r² − ‖f‖² sin² θ)) falls as cos θ rises, at most the cell's greatest cos θ to f."""
+    ua, ub = frame[9] + cu / frame[11], frame[9] + (cu + 1) / frame[11]
+    va, vb = frame[10] + cv / frame[12], frame[10] + (cv + 1) / frame[12]
+    pad_u, pad_v = CELL_PAD * (1.0 + abs(ua) + abs(ub)), CELL_PAD * (1.0 + abs(va) + abs(vb))
+    ua, ub, va, vb = ua - pad_u, ub + pad_u, va - pad_v, vb + pad_v
+    top = Z + max(ua * X, ub * X) + max(va * Y, vb * Y)  # f·(w + u e₁ + v e₂) is linear: greatest at a corner
+    if not top > 0.0:
+        return np.inf  # every ray of the cell heads away from the centre: none meets the sphere
+    nu = 0.0 if ua <= 0.0 <= ub else min(abs(ua), abs(ub))
+    nv = 0.0 if va <= 0.0 <= vb else min(abs(va), abs(vb))
+    cos = min(1.0, top / (norm * math.sqrt(1.0 + nu * nu + nv * nv)) * (1.0 + COS_SLACK) + COS_SLACK)
+    rest = max(r * r - norm * norm * (1.0 - cos * cos) + COS_SLACK * (r * r + norm * norm), 0.0)
+    return (norm - r) * (norm + r) / (norm * cos + math.sqrt(rest)) * (1.0 - CELL_SLACK)
+
+
 @numba.njit(cache=True, parallel=True)
-def _entries(kind, span, near, start, gu, bands):
-    """The entries cell by cell, in sphere order: (sphere, float32 bits of its distance bound); ``bands`` parallel
-    tasks, each writing the cells of its band of rows."""
-    cells = start.shape[0] - 1
+def _entries(o, centers, radii, kind, span, near, start, frame, bands):
+    """The entries cell by cell, in sphere order: (sphere, float32 distance bound); ``bands`` parallel
+    tasks, each writing the cells of its band of rows. A sphere listed in every cell carries each cell's own bound
+    (``_cell_bound``) where the bounds are kept (some is > 0) and its surface lies clear of o."""
+    cells, gu = start.shape[0] - 1, int(frame[13])
     gv = cells // gu
-    sphere, bits = np.empty(start[cells], np.int32), np.empty(start[cells], np.int32)
-    key = near.view(np.int32)
+    sphere, bound = np.empty(start[cells], np.int32), np.empty(start[cells], np.float32)
+    per_cell = near.any()
     for band in numba.prange(bands):
         top, bottom = band * gv // bands, (band + 1) * gv // bands
         at = start[top * gu:bottom * gu].copy()
         for j in range(kind.shape[0]):
             if kind[j] == 1:
-                u0, u1, v0, v1 = 0, gu, top, bottom
-            else:
-                u0, u1, v0, v1 = span[0, j], span[1, j], max(span[2, j], top), min(span[3, j], bottom)
-            for v in range(v0, v1):
-                for c in range((v - top) * gu + u0, (v - top) * gu + u1):
-                    sphere[at[c]], bits[at[c]] = j, key[j]
+                fx, fy, fz = np.float64(centers[j, 0]) - o[0], np.float64(centers[j, 1]) - o[1], \
+                    np.float64(centers[j, 2]) - o[2]
+                Z = fx * frame[0] + fy * frame[1] + fz * frame[2]
+                X, Y = fx * frame[3] + fy * frame[4] + fz * frame[5], fx * frame[6] + fy * frame[7] + fz * frame[8]
+                norm, r = math.sqrt(fx * fx + fy * fy + fz * fz), np.float64(radii[j])
+                own = per_cell and norm - r > CLEAR * (norm + r)
+                for v in range(top, bottom):
+                    for u in range(gu):
+                        c = (v - top) * gu + u
+                        sphere[at[c]] = j
+                        bound[at[c]] = _below32(max(_cell_bound(frame, u, v, X, Y, Z, norm, r), near[j])) if own \
+                            else near[j]
+                        at[c] += 1
+                continue
+            for v in range(max(span[2, j], top), min(span[3, j], bottom)):
+                for c in range((v - top) * gu + span[0, j], (v - top) * gu + span[1, j]):
+                    sphere[at[c]], bound[at[c]] = j, near[j]
                     at[c] += 1
-    return sphere, bits
+    return sphere, bound
 
 
 @numba.njit(cache=True, parallel=True)
@@ -278,7 +319,7 @@ def build(o, d, centers, radii):
     span, start = _spans(kind, box, frame, view)
     if start[-1] > SORTED_UPTO * len(d):
         near = np.zeros_like(near)  # unsorted, every bound 0: a ray reads its whole list
-    sphere, bits = _entries(kind, span, near, start, gu, min(gv, 2 * numba.get_num_threads()))
+    sphere, bound = _entries(o, centers, radii, kind, span, near, start, frame, min(gv, 2 * numba.get_num_threads()))
     if near.any():
-        _nearest_first(start, sphere, bits)
-    return Grid(frame, start, sphere, bits.view(np.float32))
+        _nearest_first(start, sphere, bound.view(np.int32))
+    return Grid(frame, start, sphere, bound)

@@ -122,6 +122,37 @@ def test_every_sphere_a_ray_hits_is_listed_in_its_cell_below_its_distance():
         assert grid.near[grid.start[cell] + np.flatnonzero(listed == j)[0]] <= t[i, j] * norm[i], (i, j)
 
 
+def test_a_sphere_in_every_cell_is_bounded_cell_by_cell():
+    """A sphere too wide to box (a ground of radius 1000 under the camera) is listed in every cell with that cell's
+    own distance bound: rays just inside every corner of every cell meet it no nearer than their cell's bound."""
+    from derivations.kernels.grid_cells import cell_of
+    from derivations.kernels.scene import roots
+
+    centers, radii = _weekend()
+    o, d = _camera(3000, origin=(0.0, 1.5, -12.0), towards=(0.0, -0.3, 1.0))
+    grid = direction_grid.build(o, d, centers, radii)
+    frame = grid.frame
+    gu, gv = int(frame[13]), int(frame[14])
+    cells = np.arange(gu * gv)
+    ground = np.flatnonzero(grid.sphere == 0)
+    assert np.array_equal(np.searchsorted(grid.start, ground, side="right") - 1, cells)  # in every cell, once
+    nearest = np.linalg.norm(centers[0] - o) - radii[0]
+    assert np.sum(grid.near[ground] > 2 * nearest) > len(cells) / 2  # its bounds are the cells' own
+    corners = []
+    for du, dv in ((1e-9, 1e-9), (1 - 1e-9, 1e-9), (1e-9, 1 - 1e-9), (1 - 1e-9, 1 - 1e-9)):
+        u = frame[9] + (cells % gu + du) / frame[11]
+        v = frame[10] + (cells // gu + dv) / frame[12]
+        corners.append(frame[0:3] + u[:, None] * frame[3:6] + v[:, None] * frame[6:9])
+    rays = np.vstack(corners)
+    t_near, t_far = roots(o, rays, centers[0], radii[0])
+    met = np.flatnonzero(t_near >= 0)
+    assert len(met) > len(rays) / 4
+    for i in met:
+        cell = cell_of(frame, *rays[i])
+        assert cell == cells[i % len(cells)]
+        assert grid.near[ground[cell]] <= t_near[i] * np.linalg.norm(rays[i]), i
+
+
 def test_ties_go_to_the_lowest_index():
     """Two copies of one sphere among others: the lower index, as brute force, whichever the grid lists first."""
     centers, radii = _cloud(200, seed=4)

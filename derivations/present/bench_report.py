@@ -31,9 +31,11 @@ def _rows(result):
 def _closest_rows(result):
     """The closest-hit table: ns/ray of each contender per sphere count."""
     names = list(dict.fromkeys(k for row in result["closest_hit"] for k in row["ns_per_ray"]))
-    lines = [("spheres", "rays", *(f"{n} ns/ray" for n in names), "index agreement", "hit fraction")]
+    lines = [("spheres", "rays", "brute-force rays", *(f"{n} ns/ray" for n in names), "index agreement",
+              "hit fraction")]
     for row in result["closest_hit"]:
-        lines.append((str(row["spheres"]), str(row["rays"]), *(f"{row['ns_per_ray'][n]:.2f}" for n in names),
+        lines.append((str(row["spheres"]), str(row["rays"]), str(row["brute_force_rays"]),
+                      *(f"{row['ns_per_ray'][n]:.2f}" for n in names),
                       f"{row['index_agreement']:.6f}", f"{row['hit_fraction']:.3f}"))
     return lines
 

@@ -74,6 +74,7 @@ def test_tiny_run_reports_the_issue_ratios_and_closest_hits(tiny_result):
     assert all(value > 0 for value in ratios.values())
     for row in tiny_result["closest_hit"]:
         assert row["index_agreement"] > 0.99 and set(row["ns_per_ray"]) >= {"ours t+index", "ours hit only"}
+        assert 1 <= row["brute_force_rays"] <= row["rays"] == TINY.camera_rays
     regimes = {(row["regime"], row["method"]) for row in tiny_result["stress"]}
     assert ("secondary", "robust closest hit") in regimes and ("grazing", "textbook") in regimes
     assert [row["tree"] for row in tiny_result["closest_hit"]] == [False, False, True]

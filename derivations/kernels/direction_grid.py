@@ -8,9 +8,10 @@ and touch the sphere are u = (XZ ± r√(X² + Z² − r²)) / (Z² − r²) (an
 rounding. A sphere the origin is inside, or too wide or too near the plane Z = 0 for that box, is listed in every
 cell; one wholly behind it in none. Each entry carries a lower bound of its sphere's distance ‖f‖ − r (for a
 sphere in every cell, of the nearest root over the cell's directions: a ground seen ahead lies far off), and the
-lists are ordered by it (sorted cell by cell), so a ray stops at the first entry beyond its best t. The cell size minimises a cost model (entries built, entries a ray reads, cells); a query whose rays spread
-too wide, or whose rays would read more than READS entries each, gets no grid (the tree takes it), and so does
-a query too small to pay for the grid's build."""
+lists are ordered by it (sorted cell by cell), so a ray stops at the first entry beyond its best t. The cell
+size minimises a cost model (entries built, entries a ray reads, cells); a query whose rays spread too wide, or
+whose rays would read more than READS entries each, gets no grid (the tree takes it), and so does a query too
+small to pay for the grid's build."""
 
 import math
 from typing import NamedTuple

@@ -1,5 +1,5 @@
 """Validation scans over an input array's bits (all finite? an all-zero 3-vector?): one vectorised pass each,
-integer max/min reductions instead of NumPy's boolean temporaries."""
+in blocks on Numba's threads, integer or/min reductions instead of NumPy's boolean temporaries."""
 
 import numba
 import numpy as np
@@ -8,20 +8,31 @@ _MASKS = {4: (np.uint32(0x7F800000), np.uint32(0x7FFFFFFF), np.uint32(1 << 23)),
           8: (np.uint64(0x7FF0000000000000), np.uint64(0x7FFFFFFFFFFFFFFF), np.uint64(1 << 52))}
 
 
-@numba.njit(cache=True)
+BLOCK = 1 << 16  # values (rows) per parallel block
+
+
+@numba.njit(cache=True, parallel=True)
 def _any_exponent_full(bits, exponent, unit, magnitude):
-    carry = exponent ^ exponent  # 0 of the same unsigned type
-    for i in range(bits.shape[0]):
-        carry |= (bits[i] & exponent) + unit  # carries into the sign bit exactly when the exponent is all ones
-    return carry > magnitude
+    n = bits.shape[0]
+    carry = np.zeros((n + BLOCK - 1) // BLOCK, bits.dtype)
+    for b in numba.prange(carry.shape[0]):
+        c = exponent ^ exponent  # 0 of the same unsigned type
+        for i in range(b * BLOCK, min(n, b * BLOCK + BLOCK)):
+            c |= (bits[i] & exponent) + unit  # carries into the sign bit exactly when the exponent is all ones
+        carry[b] = c
+    return carry.size > 0 and carry.max() > magnitude
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, parallel=True)
 def _smallest_row(bits, magnitude):
-    lowest = magnitude
-    for i in range(bits.shape[0] // 3):  # flat rows: a constant stride, so the loop vectorises
-        lowest = min(lowest, (bits[3 * i] | bits[3 * i + 1] | bits[3 * i + 2]) & magnitude)
-    return lowest
+    rows = bits.shape[0] // 3
+    lowest = np.empty((rows + BLOCK - 1) // BLOCK, bits.dtype)
+    for b in numba.prange(lowest.shape[0]):
+        low = magnitude
+        for i in range(b * BLOCK, min(rows, b * BLOCK + BLOCK)):  # flat rows: a constant stride, so it vectorises
+            low = min(low, (bits[3 * i] | bits[3 * i + 1] | bits[3 * i + 2]) & magnitude)
+        lowest[b] = low
+    return lowest.min() if lowest.size else magnitude
 
 
 def _bits(array):

@@ -19,11 +19,13 @@ from typing import NamedTuple
 import numba
 import numpy as np
 
+from .float_keys import key32, value32
 from .grid_cells import column
 
 SPREAD = 0.17  # the least d·w/‖d‖ of a ray (about 80° from the mean direction): a wider query gets no grid
 GLOBAL = 0.9  # a sphere with r ≥ GLOBAL·Z is listed in every cell
 WIDEN = 2.0**-24  # relative widening of a sphere's projected interval, far past its float64 rounding
+VIEW32_PAD = 2.0**-14  # widening of the rays' view computed in float32, past its rounding (≤ 2⁻¹⁸(1 + |u|))
 KEY_SLACK = 2.0**-40  # relative lowering of a sphere's distance bound ‖f‖ − r, past its rounding
 READS = 256  # entries a ray may read on average (a list ends where its spheres lie beyond the hit) before the
 # grid is judged worse than the tree
@@ -108,6 +110,37 @@ def _widened(out):
         lo, hi = out[:, q].min(), out[:, q + 2].max()
         view[q], view[q + 2] = lo - WIDEN * (1.0 + abs(lo)), hi + WIDEN * (1.0 + abs(hi))
     return view, not out[:, 4].any()
+
+
+@numba.njit(cache=True, parallel=True)
+def _view32(d, frame):
+    """``_view`` of float32 rays flattened to (3N,), in float32 (twice ``_view``'s speed: the min and max are
+    integer reductions, which vectorise), widened by VIEW32_PAD past its rounding; None where a ray's ‖d‖² lies
+    outside [2⁻⁹⁶, 2⁹⁶] (``_view`` then decides) or some ray lies beyond SPREAD."""
+    n = d.shape[0] // 3
+    blocks = (n + BLOCK - 1) // BLOCK
+    out = np.empty((blocks, 5), np.int32)
+    f = frame[:9].astype(np.float32)
+    spread, least, most = np.float32(SPREAD * SPREAD), np.float32(2.0**-96), np.float32(2.0**96)
+    for b in numba.prange(blocks):
+        lo_u = lo_v = np.int32(0x7FFFFFFF)
+        hi_u = hi_v = np.int32(-0x7FFFFFFF - 1)
+        odd = np.int32(0)
+        for i in range(b * BLOCK, min(n, b * BLOCK + BLOCK)):
+            x, y, z = d[3 * i], d[3 * i + 1], d[3 * i + 2]
+            depth, a = x * f[0] + y * f[1] + z * f[2], x * x + y * y + z * z
+            inverse = np.float32(1.0) / depth
+            u, v = key32((x * f[3] + y * f[4] + z * f[5]) * inverse), key32((x * f[6] + y * f[7] + z * f[8]) * inverse)
+            lo_u, hi_u, lo_v, hi_v = min(lo_u, u), max(hi_u, u), min(lo_v, v), max(hi_v, v)
+            odd |= np.int32((depth < 0) | (depth * depth < spread * a) | ~(a >= least) | ~(a <= most))
+        out[b, 0], out[b, 1], out[b, 2], out[b, 3], out[b, 4] = lo_u, lo_v, hi_u, hi_v, odd
+    if out[:, 4].any():
+        return None
+    view = np.empty(4)
+    for q in range(2):
+        lo, hi = np.float64(value32(out[:, q].min())), np.float64(value32(out[:, q + 2].max()))
+        view[q], view[q + 2] = lo - VIEW32_PAD * (1.0 + abs(lo)), hi + VIEW32_PAD * (1.0 + abs(hi))
+    return view
 
 
 @numba.njit(cache=True, inline="always")
@@ -307,9 +340,11 @@ def build(o, d, centers, radii):
     frame, length = _frame(d)
     if not length > SPREAD:
         return None
-    view, narrow = _view(d, frame)
-    if not narrow:
-        return None
+    view = _view32(d.reshape(-1), frame) if d.dtype == np.float32 and d.flags.c_contiguous else None
+    if view is None:
+        view, narrow = _view(d, frame)
+        if not narrow:
+            return None
     extent = np.maximum(view[2:] - view[:2], WIDEN * (1.0 + np.abs(view[:2]) + np.abs(view[2:])))
     kind, box, near = _boxes(o, centers, radii, frame)
     listed, boxed, width, height, area = _statistics(kind, box, view)

@@ -153,6 +153,24 @@ def test_a_sphere_in_every_cell_is_bounded_cell_by_cell():
         assert grid.near[ground[cell]] <= t_near[i] * np.linalg.norm(rays[i]), i
 
 
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+@pytest.mark.parametrize("scale", [1.0, 1e-20, 1e18])
+def test_the_view_holds_every_rays_cell_coordinates(dtype, scale, monkeypatch):
+    """The grid's rectangle of directions holds every ray's (u, v) as the traversal computes them, for float32
+    rays (measured in float32, widened) and float64 ones, of every length; and the answers are brute force's."""
+    from derivations.kernels.grid_cells import projected
+
+    centers, radii = (x.astype(dtype) for x in _cloud(300))
+    o, d = (x.astype(dtype) for x in _camera(3000, seed=4, spread=0.4))
+    d = d * dtype(scale)
+    grid = direction_grid.build(o, d, centers, radii)
+    frame = grid.frame
+    for x, y, z in d.astype(np.float64):
+        u, v, _ = projected(frame, x, y, z)
+        assert frame[9] <= u <= frame[9] + frame[13] / frame[11] and frame[10] <= v <= frame[10] + frame[14] / frame[12]
+    _agree(Scene(centers, radii), _brute(centers, radii, monkeypatch), o, d, windows=((0.0, np.inf),))
+
+
 def test_ties_go_to_the_lowest_index():
     """Two copies of one sphere among others: the lower index, as brute force, whichever the grid lists first."""
     centers, radii = _cloud(200, seed=4)

@@ -160,37 +160,37 @@ def _jittered(origin, rays, spread=0.05, seed=1):
 
 def _closest_hit(config, progress, mitsuba_missing):
     """Rows for M spheres on the camera frustum: ours (t+index, hit only; all threads) and Mitsuba on the same
-    camera_rays rays at every M, the Numba brute force on the first of them (BRUTE_WORK pairs at most), seconds per
-    query; ours and the brute force again with an origin per ray; the scene's build time."""
+    camera_rays rays at every M, the Numba brute force on an even sample of them (BRUTE_WORK pairs at most),
+    seconds per query; ours and the brute force again with an origin per ray; the scene's build time."""
     from ..kernels.scene import Scene
 
     rows = []
     for spheres in config.spheres:
         origin, directions, centers, radii = _camera(config.camera_rays, spheres, np.float32)
         own = _jittered(origin, len(directions))
-        few = int(min(config.camera_rays, max(10_000, BRUTE_WORK / spheres)))  # the brute force's rays
+        step = int(np.ceil(config.camera_rays / max(10_000, BRUTE_WORK / spheres)))
+        sample, own_sample = directions[::step].copy(), own[::step].copy()  # the brute force's rays
         start = time.perf_counter()
         scene = Scene(centers, radii)
         build = time.perf_counter() - start
         functions = {
             "ours t+index": partial(scene.intersect, origin, directions, need=("t", "index")),
             "ours hit only": partial(scene.intersect, origin, directions, need=("hit",)),
-            "numba brute force (hand-written)": partial(baselines.numba_closest_hit, origin, directions[:few],
-                                                        centers, radii),
+            "numba brute force (hand-written)": partial(baselines.numba_closest_hit, origin, sample, centers, radii),
             "ours t+index, origin per ray": partial(scene.intersect, own, directions, need=("t", "index")),
-            "numba brute force, origin per ray": partial(baselines.numba_closest_hit, own[:few], directions[:few],
-                                                         centers, radii),
+            "numba brute force, origin per ray": partial(baselines.numba_closest_hit, own_sample, sample, centers,
+                                                         radii),
         }
         if mitsuba_missing is None:
             functions["mitsuba 3 llvm"] = mitsuba_peer.closest_hit_timer(origin, directions, centers, radii)
         times = blocks(functions, config.repeats, lambda what, m=spheres: progress(f"closest hit M={m}: {what}"))
-        ours = scene.intersect(origin, directions[:few], need=("t", "index"))
-        _, index_ref = baselines.numba_closest_hit(origin, directions[:few], centers, radii)
-        rows.append({"spheres": spheres, "rays": config.camera_rays, "brute_force_rays": few, "build_seconds": build,
-                     "tree": scene.tree is not None, "seconds": times,
-                     "ns_per_ray": {k: v / (few if "brute" in k else config.camera_rays) * 1e9
+        ours = scene.intersect(origin, directions, need=("t", "index")).index[::step]
+        _, index_ref = baselines.numba_closest_hit(origin, sample, centers, radii)
+        rows.append({"spheres": spheres, "rays": config.camera_rays, "brute_force_rays": len(sample),
+                     "build_seconds": build, "tree": scene.tree is not None, "seconds": times,
+                     "ns_per_ray": {k: v / (len(sample) if "brute" in k else config.camera_rays) * 1e9
                                     for k, v in times.items()},
-                     "index_agreement": float(np.mean(ours.index == index_ref)),
+                     "index_agreement": float(np.mean(ours == index_ref)),
                      "hit_fraction": float(np.mean(index_ref >= 0))})
     return rows
 

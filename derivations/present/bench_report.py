@@ -176,7 +176,8 @@ def markdown(result, plot_path=None):
             "## Closest hit (float32): one camera origin, and an origin per ray", "",
             "Ours is `Scene.intersect` (method robust) from 64 spheres: from the one camera origin a grid over the "
             "rays' directions built per query (each ray reads its cell's spheres, nearest first), from an origin per "
-            "ray a tree walked by packets of 16 rays; the brute force tests every sphere for every ray; Mitsuba "
+            "ray a tree walked by packets of 16 rays; the brute force tests every sphere for every ray of an even "
+            "sample of the rays (2·10⁸ ray–sphere pairs at most), on which the index agreement is taken; Mitsuba "
             "traverses Embree's tree (`llvm_ad_rgb`). Each contender "
             "is timed in a block of its own after a pause (median of the repeats, the better of two rounds): timed "
             "call by call in turn, one contender's thread pool still spins on the cores while the other runs. "
@@ -186,7 +187,8 @@ def markdown(result, plot_path=None):
     if "weekend" in result:
         out += ["## Closest hit on a One-Weekend-like scene (float32)", "",
                 "A ground sphere of radius 1000, ~480 spheres of radius 0.2 and three of radius 1, through its "
-                "camera; ours through the query's direction grid (the ground listed in every cell), by brute force, "
+                "camera; ours through the query's direction grid (the ground listed in every cell, under each cell's "
+                "own distance bound), by brute force, "
                 "and Mitsuba.",
                 "", markdown_table(_weekend_rows(result)), ""]
         if plot_path:

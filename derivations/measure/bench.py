@@ -152,6 +152,15 @@ def _camera(rays, spheres, dtype, seed=0):
     return tuple(np.ascontiguousarray(a, dtype=dtype) for a in (origin, directions, centers, radii))
 
 
+def _by_brute_force(centers, radii):
+    """The scene of these spheres answered by brute force (robust, every sphere): what ours must give."""
+    from ..kernels.scene import Scene
+
+    scene = Scene(centers, radii)
+    scene.tree = None
+    return scene
+
+
 def _jittered(origin, rays, spread=0.05, seed=1):
     """An origin per ray: the camera origin moved by up to ±spread per axis, as a thin lens's rays start."""
     rng = np.random.default_rng(seed)
@@ -161,7 +170,8 @@ def _jittered(origin, rays, spread=0.05, seed=1):
 def _closest_hit(config, progress, mitsuba_missing):
     """Rows for M spheres on the camera frustum: ours (t+index, hit only; all threads) and Mitsuba on the same
     camera_rays rays at every M, the Numba brute force on an even sample of them (BRUTE_WORK pairs at most),
-    seconds per query; ours and the brute force again with an origin per ray; the scene's build time."""
+    seconds per query; ours and the brute force again with an origin per ray; the scene's build time; on the
+    sample, how often ours names the sphere our own brute force names."""
     from ..kernels.scene import Scene
 
     rows = []
@@ -185,7 +195,7 @@ def _closest_hit(config, progress, mitsuba_missing):
             functions["mitsuba 3 llvm"] = mitsuba_peer.closest_hit_timer(origin, directions, centers, radii)
         times = blocks(functions, config.repeats, lambda what, m=spheres: progress(f"closest hit M={m}: {what}"))
         ours = scene.intersect(origin, directions, need=("t", "index")).index[::step]
-        _, index_ref = baselines.numba_closest_hit(origin, sample, centers, radii)
+        index_ref = _by_brute_force(centers, radii).intersect(origin, sample, need=("index",)).index
         rows.append({"spheres": spheres, "rays": config.camera_rays, "brute_force_rays": len(sample),
                      "build_seconds": build, "tree": scene.tree is not None, "seconds": times,
                      "ns_per_ray": {k: v / (len(sample) if "brute" in k else config.camera_rays) * 1e9
@@ -196,8 +206,8 @@ def _closest_hit(config, progress, mitsuba_missing):
 
 
 def _weekend(config, progress, mitsuba_missing):
-    """The One-Weekend-like scene through its camera: ours (tree), ours by brute force, the hand-written brute
-    force and Mitsuba, seconds per query, and the build time."""
+    """The One-Weekend-like scene through its camera: ours (the query's grid), ours by brute force, the
+    hand-written brute force and Mitsuba, seconds per query, and the build time."""
     from ..kernels.scene import Scene
 
     centers, radii = (x.astype(np.float32) for x in weekend.spheres())
@@ -205,8 +215,7 @@ def _weekend(config, progress, mitsuba_missing):
     start = time.perf_counter()
     scene = Scene(centers, radii)
     build = time.perf_counter() - start
-    brute = Scene(centers, radii)
-    brute.tree = None  # the same scene, by brute force
+    brute = _by_brute_force(centers, radii)
     functions = {"ours t+index": partial(scene.intersect, origin, directions),
                  "ours hit only": partial(scene.intersect, origin, directions, need=("hit",)),
                  "ours by brute force": partial(brute.intersect, origin, directions),

@@ -114,7 +114,7 @@ def _widened(out):
 
 @numba.njit(cache=True, parallel=True)
 def _view32(d, frame):
-    """``_view`` of float32 rays flattened to (3N,), in float32 (twice ``_view``'s speed: the min and max are
+    """``_view`` of float32 rays flattened to (3N,), in float32 (a third of ``_view``'s time: the min and max are
     integer reductions, which vectorise), widened by VIEW32_PAD past its rounding; None where a ray's ‖d‖² lies
     outside [2⁻⁹⁶, 2⁹⁶] (``_view`` then decides) or some ray lies beyond SPREAD."""
     n = d.shape[0] // 3

@@ -11,15 +11,30 @@ _MASKS = {4: (np.uint32(0x7F800000), np.uint32(0x7FFFFFFF), np.uint32(1 << 23)),
 BLOCK = 1 << 16  # values (rows) per parallel block
 
 
+@numba.njit(cache=True)
+def _exponent_carry(bits, exponent, unit):
+    """The or of (bits & exponent) + unit over a block: past the magnitude exactly when some exponent is all ones."""
+    c = exponent ^ exponent  # 0 of the same unsigned type
+    for i in range(bits.shape[0]):
+        c |= (bits[i] & exponent) + unit
+    return c
+
+
+@numba.njit(cache=True)
+def _lowest_row(bits, magnitude):
+    """The least of a block of flat 3-vectors' or-ed magnitudes (0 exactly for a ±0 vector)."""
+    low = magnitude
+    for i in range(bits.shape[0] // 3):  # a constant stride, so it vectorises
+        low = min(low, (bits[3 * i] | bits[3 * i + 1] | bits[3 * i + 2]) & magnitude)
+    return low
+
+
 @numba.njit(cache=True, parallel=True)
 def _any_exponent_full(bits, exponent, unit, magnitude):
     n = bits.shape[0]
     carry = np.zeros((n + BLOCK - 1) // BLOCK, bits.dtype)
-    for b in numba.prange(carry.shape[0]):
-        c = exponent ^ exponent  # 0 of the same unsigned type
-        for i in range(b * BLOCK, min(n, b * BLOCK + BLOCK)):
-            c |= (bits[i] & exponent) + unit  # carries into the sign bit exactly when the exponent is all ones
-        carry[b] = c
+    for b in numba.prange(carry.shape[0]):  # the block's loop in its own function: a prange body's does not vectorise
+        carry[b] = _exponent_carry(bits[b * BLOCK:min(n, b * BLOCK + BLOCK)], exponent, unit)
     return carry.size > 0 and carry.max() > magnitude
 
 
@@ -28,10 +43,7 @@ def _smallest_row(bits, magnitude):
     rows = bits.shape[0] // 3
     lowest = np.empty((rows + BLOCK - 1) // BLOCK, bits.dtype)
     for b in numba.prange(lowest.shape[0]):
-        low = magnitude
-        for i in range(b * BLOCK, min(rows, b * BLOCK + BLOCK)):  # flat rows: a constant stride, so it vectorises
-            low = min(low, (bits[3 * i] | bits[3 * i + 1] | bits[3 * i + 2]) & magnitude)
-        lowest[b] = low
+        lowest[b] = _lowest_row(bits[3 * b * BLOCK:3 * min(rows, b * BLOCK + BLOCK)], magnitude)
     return lowest.min() if lowest.size else magnitude
 
 

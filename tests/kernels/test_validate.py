@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from derivations.kernels.validate import all_finite, has_zero_vector
+from derivations.kernels.validate import BLOCK, all_finite, has_zero_vector
 
 pytestmark = pytest.mark.numba
 
@@ -29,3 +29,16 @@ def test_zero_vectors_are_rows_of_signed_zeros_only(dtype):
     assert not has_zero_vector(values)
     values[40] = (0.0, -0.0, 0.0)
     assert has_zero_vector(values) and has_zero_vector(values[::2])
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+def test_every_block_of_the_scans_is_read_to_its_last_value(dtype):
+    rows = 2 * BLOCK + 7  # three blocks of rows; the flat values span five blocks
+    for row in (0, BLOCK - 1, BLOCK, 2 * BLOCK - 1, rows - 1):
+        values = np.ones((rows, 3), dtype)
+        values[row] = 0.0
+        assert has_zero_vector(values) and all_finite(values)
+        for column in range(3):
+            values[row] = 1.0
+            values[row, column] = np.nan
+            assert not all_finite(values) and not has_zero_vector(values)

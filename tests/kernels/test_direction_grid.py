@@ -6,7 +6,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from derivations.kernels import direction_grid
+from derivations.kernels import direction_grid, grid_packets
 from derivations.kernels import scene as scene_module
 from derivations.kernels.scene import Scene
 
@@ -19,6 +19,12 @@ pytestmark = pytest.mark.numba
 def _trees_from_two_spheres(monkeypatch):
     """Every scene of these tests (2 spheres or more) builds its tree, so a shared-origin query may take the grid."""
     monkeypatch.setattr(scene_module, "BVH_FROM", 2)
+
+
+def _walk(patch, cell_by_cell):
+    """Every closest-hit query through a grid goes cell by cell (grid_packets), or none does."""
+    patch.setattr(grid_packets, "PACKET_FROM", 0 if cell_by_cell else np.inf)
+    patch.setattr(grid_packets, "ENTRIES_FROM", 0)
 
 
 def _camera(n, seed=0, origin=(0.0, 0.5, -12.0), towards=(0.0, 0.0, 1.0), spread=0.3):
@@ -57,7 +63,9 @@ GRID_SCENES = {**SCENES, "around the origin": _around}
 
 @pytest.mark.parametrize("name", GRID_SCENES)
 @pytest.mark.parametrize("dtype", [np.float32, np.float64])
-def test_the_grid_gives_brute_forces_hits(name, dtype, monkeypatch):
+@pytest.mark.parametrize("cell_by_cell", [False, True])
+def test_the_grid_gives_brute_forces_hits(name, dtype, cell_by_cell, monkeypatch):
+    _walk(monkeypatch, cell_by_cell)
     centers, radii = (x.astype(dtype) for x in GRID_SCENES[name]())
     grid_scene, brute = Scene(centers, radii), _brute(centers, radii, monkeypatch)
     o, d = (x.astype(dtype) for x in _camera(3000, origin=(0.0, 1.5, -12.0) if name == "one huge sphere"
@@ -68,16 +76,19 @@ def test_the_grid_gives_brute_forces_hits(name, dtype, monkeypatch):
 
 @settings(max_examples=25, deadline=None)
 @given(seed=st.integers(0, 2**32 - 1), m=st.integers(64, 400), spread=st.floats(0.01, 2.0),
-       dtype=st.sampled_from([np.float32, np.float64]))
-def test_random_cameras_on_random_clouds(seed, m, spread, dtype):
-    """Any camera (origin, axis, field of view up to about 127°, directions of any length) on any cloud."""
+       dtype=st.sampled_from([np.float32, np.float64]), cell_by_cell=st.booleans())
+def test_random_cameras_on_random_clouds(seed, m, spread, dtype, cell_by_cell):
+    """Any camera (origin, axis, field of view up to about 127°, directions of any length) on any cloud, ray by ray
+    or cell by cell."""
     rng = np.random.default_rng(seed)
     centers, radii = rng.uniform(-4, 4, (m, 3)), rng.uniform(0.01, 0.8, m) ** 2
     with pytest.MonkeyPatch.context() as patch:
         brute = _brute(centers.astype(dtype), radii.astype(dtype), patch)
     o, d = _camera(1100, seed=seed % 1000, origin=rng.uniform(-6, 6, 3), towards=rng.normal(size=3), spread=spread)
-    _agree(Scene(centers.astype(dtype), radii.astype(dtype)), brute, o.astype(dtype), d.astype(dtype),
-           windows=((0.0, np.inf), (1.0, 4.0)))
+    with pytest.MonkeyPatch.context() as patch:
+        _walk(patch, cell_by_cell)
+        _agree(Scene(centers.astype(dtype), radii.astype(dtype)), brute, o.astype(dtype), d.astype(dtype),
+               windows=((0.0, np.inf), (1.0, 4.0)))
 
 
 def _edge_and_centre_rays(o, centers, radii, per_sphere=24, seed=0):
@@ -182,6 +193,22 @@ def test_ties_go_to_the_lowest_index():
     assert np.mean(hits.index == 7) > 0.5
 
 
+@pytest.mark.parametrize("cell_by_cell", [False, True])
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+def test_a_tie_behind_a_nearer_bound_goes_to_the_lower_index(cell_by_cell, dtype, monkeypatch):
+    """Sphere 1 lists first (its bound ‖f‖ − r = √153 − 5 < 8) but the ray along z meets both at t = 8 exactly:
+    sphere 0's, as brute force gives it."""
+    _walk(monkeypatch, cell_by_cell)
+    centers, radii = np.array([[0.0, 0.0, 10.0], [0.0, 3.0, 12.0]], dtype), np.array([2.0, 5.0], dtype)
+    rng = np.random.default_rng(2)
+    d = np.vstack([[0.0, 0.0, 1.0], [0.0, 0.0, 1.0] + rng.uniform(-0.3, 0.3, (2000, 3))]).astype(dtype)
+    o = np.zeros(3, dtype)
+    assert direction_grid.build(o, d, centers, radii)
+    hits = Scene(centers, radii).intersect(o, d)
+    assert hits.index[0] == 0 and hits.t[0] == 8.0
+    assert _same(hits, _brute(centers, radii, monkeypatch).intersect(o, d), ("t", "index"))
+
+
 def test_queries_it_would_serve_badly_get_no_grid():
     """Rays all around the origin, lists a ray would read whole (many wide spheres in front), too few rays to pay
     for the build: the tree."""
@@ -204,6 +231,8 @@ def test_every_thread_count_gives_the_same_hits():
     centers, radii = _weekend(seed=3)
     scene = Scene(centers, radii)
     o, d = _camera(20000, seed=6, origin=(0.0, 1.5, -12.0))
+    grid = direction_grid.build(o, d, centers, radii)
+    assert grid_packets.suits(len(d), len(radii), grid, False)  # this query goes cell by cell (its hit-only ray by ray)
     before = numba.get_num_threads()
     try:
         answers = []

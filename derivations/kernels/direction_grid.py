@@ -21,6 +21,7 @@ import numpy as np
 
 from .float_keys import key32, value32
 from .grid_cells import column
+from .simd import prefer_512
 
 SPREAD = 0.17  # the least d·w/‖d‖ of a ray (about 80° from the mean direction): a wider query gets no grid
 GLOBAL = 0.9  # a sphere with r ≥ GLOBAL·Z is listed in every cell
@@ -112,28 +113,38 @@ def _widened(out):
     return view, not out[:, 4].any()
 
 
-@numba.njit(cache=True, parallel=True)
+@numba.njit(cache=True, error_model="numpy")
+def _view32_block(d, f):
+    """Over a block of flat float32 rays, in the frame's float32 copy f: the keys of the least u, v and most u, v,
+    and 1 where some ray's ‖d‖² lies outside [2⁻⁹⁶, 2⁹⁶] or beyond SPREAD (else 0)."""
+    prefer_512()
+    f0, f1, f2, f3, f4, f5, f6, f7, f8 = f[0], f[1], f[2], f[3], f[4], f[5], f[6], f[7], f[8]  # not reloaded
+    spread, least, most = np.float32(SPREAD * SPREAD), np.float32(2.0**-96), np.float32(2.0**96)
+    lo_u = lo_v = np.int32(0x7FFFFFFF)
+    hi_u = hi_v = np.int32(-0x7FFFFFFF - 1)
+    odd = np.int32(0)
+    for i in range(d.shape[0] // 3):
+        x, y, z = d[3 * i], d[3 * i + 1], d[3 * i + 2]
+        depth, a = x * f0 + y * f1 + z * f2, x * x + y * y + z * z
+        inverse = np.float32(1.0) / depth
+        u, v = key32((x * f3 + y * f4 + z * f5) * inverse), key32((x * f6 + y * f7 + z * f8) * inverse)
+        lo_u, hi_u, lo_v, hi_v = min(lo_u, u), max(hi_u, u), min(lo_v, v), max(hi_v, v)
+        odd |= np.int32((depth < 0) | (depth * depth < spread * a) | ~(a >= least) | ~(a <= most))
+    return lo_u, lo_v, hi_u, hi_v, odd
+
+
+@numba.njit(cache=True, parallel=True, error_model="numpy")
 def _view32(d, frame):
-    """``_view`` of float32 rays flattened to (3N,), in float32 (a third of ``_view``'s time: the min and max are
-    integer reductions, which vectorise), widened by VIEW32_PAD past its rounding; None where a ray's ‖d‖² lies
-    outside [2⁻⁹⁶, 2⁹⁶] (``_view`` then decides) or some ray lies beyond SPREAD."""
+    """``_view`` of float32 rays flattened to (3N,), in float32 (the min and max are integer reductions, which
+    vectorise), widened by VIEW32_PAD past its rounding; None where a ray's ‖d‖² lies outside [2⁻⁹⁶, 2⁹⁶]
+    (``_view`` then decides) or some ray lies beyond SPREAD."""
     n = d.shape[0] // 3
     blocks = (n + BLOCK - 1) // BLOCK
     out = np.empty((blocks, 5), np.int32)
     f = frame[:9].astype(np.float32)
-    spread, least, most = np.float32(SPREAD * SPREAD), np.float32(2.0**-96), np.float32(2.0**96)
-    for b in numba.prange(blocks):
-        lo_u = lo_v = np.int32(0x7FFFFFFF)
-        hi_u = hi_v = np.int32(-0x7FFFFFFF - 1)
-        odd = np.int32(0)
-        for i in range(b * BLOCK, min(n, b * BLOCK + BLOCK)):
-            x, y, z = d[3 * i], d[3 * i + 1], d[3 * i + 2]
-            depth, a = x * f[0] + y * f[1] + z * f[2], x * x + y * y + z * z
-            inverse = np.float32(1.0) / depth
-            u, v = key32((x * f[3] + y * f[4] + z * f[5]) * inverse), key32((x * f[6] + y * f[7] + z * f[8]) * inverse)
-            lo_u, hi_u, lo_v, hi_v = min(lo_u, u), max(hi_u, u), min(lo_v, v), max(hi_v, v)
-            odd |= np.int32((depth < 0) | (depth * depth < spread * a) | ~(a >= least) | ~(a <= most))
-        out[b, 0], out[b, 1], out[b, 2], out[b, 3], out[b, 4] = lo_u, lo_v, hi_u, hi_v, odd
+    for b in numba.prange(blocks):  # each block's loop in its own function: a prange body's does not vectorise
+        out[b, 0], out[b, 1], out[b, 2], out[b, 3], out[b, 4] = _view32_block(
+            d[3 * b * BLOCK:3 * min(n, b * BLOCK + BLOCK)], f)
     if out[:, 4].any():
         return None
     view = np.empty(4)

@@ -34,7 +34,7 @@ COLUMNS = 12
 
 # Bound per kernel (template.bind): the generated module's programs and types, and the kernel's constants.
 T = W = None
-fast = precise = scalar = sphere = hoisted = hoisted_near = None
+fast = middle = precise = scalar = sphere = hoisted = hoisted_near = None
 ROBUST = UNIT = None
 
 
@@ -112,11 +112,20 @@ def roots_shared(o, dx, dy, dz, centers, radii, F, row, j, lo):
         res = hoisted(dx, dy, dz, F[row, F1], F[row, F1_LO], F[row, F2], F[row, F2_LO], F[row, F3], F[row, F3_LO],
                       F[row, C_HI], F[row, C_LO], F[row, S_C])
         if not res[2]:
-            x = full_inputs(o, 0, dx, dy, dz, centers, j, radii)
-            res = precise(x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8], x[9])
+            return flagged_roots(full_inputs(o, 0, dx, dy, dz, centers, j, radii))
         return res[0], res[1]
     x = full_inputs(o, 0, dx, dy, dz, centers, j, radii)
     res = scalar(x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8], x[9])
+    return res[0], res[1]
+
+
+@template()
+def flagged_roots(x):
+    """(t_near, t_far) of program inputs x whose first program's bound flagged them: robust's middle program, and
+    where it still flags them the precise one, as the row loops take flagged lanes (called, not inlined)."""
+    res = middle(x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8], x[9])
+    if not res[2]:
+        res = precise(x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8], x[9])
     return res[0], res[1]
 
 
@@ -127,7 +136,7 @@ def roots_own(o, k, dx, dy, dz, centers, radii, j):
     if ROBUST:
         res = fast(x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8], x[9])
         if not res[2]:
-            res = precise(x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8], x[9])
+            return flagged_roots(x)
         return res[0], res[1]
     res = scalar(x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8], x[9])
     return res[0], res[1]

@@ -166,8 +166,7 @@ def suits(rays, spheres, grid, hit_only):
 @template(parallel=True)
 def closest_packets(o, d, flat, centers, radii, t_min, t_max, frame, start, sphere, near):
     """``closest_grid``'s (best_t, index) for a query that ``suits`` (flat: d's rows, C-contiguous, (3n,)): the rays
-    sorted by cell, then runs of cells
-    dealt to PACKET_TASKS tasks on Numba's threads."""
+    sorted by cell, then runs of cells dealt to PACKET_TASKS tasks on Numba's threads."""
     best_t, index, lo, hi, _ = results(d.shape[0], t_min, t_max)
     F = sphere_table(o, centers, radii)
     order, begin = by_cell(flat, frame, start.shape[0] - 1)

@@ -1,11 +1,12 @@
-"""The closest hit through a direction_grid.Grid cell by cell: the rays sorted by cell, then each cell's spheres
-tested against all of its rays at once, a vectorised pass per sphere.
+"""The closest hit through a direction_grid.Grid cell by cell: each block of rays sorted by cell, then each cell's
+spheres tested against all of its rays at once, a vectorised pass per sphere.
 
 A template (template.py), bound per kernel beside grid_traversal.py, for a query whose cells hold many rays each:
 each ray goes through the same tests, roots and order as in ``grid_traversal.grid_task`` (its cell's list nearest
 first, up to the first entry whose distance bound lies beyond its best t), so its answer is the same; lanes whose
 near root is not certain, or lies before t_min, take the scalar ``entry_root`` after the pass. The sort is a
-counting sort that keeps the rays' order within a cell; every ray's answer depends on that ray alone."""
+counting sort that keeps the rays' order within a cell; every ray's answer depends on that ray alone, not on the
+block, packet or thread it shares."""
 
 import math
 
@@ -35,12 +36,13 @@ from .grid_traversal import LAZY_FROM, REACH, entry_root
 from .simd import prefer_512
 from .template import template
 
-PACKET = 64  # rays of one cell tested at once
+PACKET = 64  # lanes of one cell tested at once
+LANES = 8  # float64 lanes of an AVX-512 register: each cell's lanes are padded to a multiple
 PACKET_FROM = 8  # rays per cell on average from which a query may go cell by cell,
 ENTRIES_FROM = 1  # and entries per cell
-PACKET_TASKS = 64  # parallel tasks, each taking every PACKET_TASKS-th run of cells
-RUN = 16  # cells per run dealt to a task
-SORT_TASKS = 8  # parallel tasks of the counting sort, each over its share of the rays
+BLOCK = 16384  # rays sorted by cell together: a block's rays, order and answers stay in the core's cache
+PACKET_TASKS = 16  # parallel tasks, each taking every PACKET_TASKS-th block
+RUN = 16  # cells whose rays are gathered into the scratch lanes together
 
 # Bound per kernel (template.bind).
 W = hoisted_near = None
@@ -57,101 +59,139 @@ def cells_of(flat, frame, cell):
         cell[i] = cell_of(f, np.float64(flat[3 * i]), np.float64(flat[3 * i + 1]), np.float64(flat[3 * i + 2]))
 
 
-@template(parallel=True)
-def by_cell(flat, frame, cells):
-    """(the indices of rays flat (3n,) sorted by cell, keeping their order within one; the cells' first positions,
-    cells + 1)."""
-    n = flat.shape[0] // 3
-    cell = np.empty(n, np.int32)
-    share = (n + SORT_TASKS - 1) // SORT_TASKS
-    count = np.zeros((cells, SORT_TASKS), np.int32)  # a cell's counts side by side: the prefix reads in order
-    for task in numba.prange(SORT_TASKS):
-        first, last = task * share, min(n, task * share + share)
-        cells_of(flat[3 * first:3 * last], frame, cell[first:last])
-        for i in range(first, last):
-            count[cell[i], task] += 1
-    begin = np.empty(cells + 1, np.int64)
-    at = 0
-    for c in range(cells):  # each task's run of a cell follows the earlier tasks' runs: the rays' order
-        begin[c] = at
-        for task in range(SORT_TASKS):
-            at, count[c, task] = at + count[c, task], at
-    begin[cells] = at
-    order = np.empty(n, np.int32)
-    for task in numba.prange(SORT_TASKS):
-        first, last = task * share, min(n, task * share + share)
-        while first < last:  # runs of neighbouring rays in one cell, as an image's rows give them
-            c, end = cell[first], first + 1
-            while end < last and cell[end] == c:
-                end += 1
-            at = count[c, task]
-            for q in range(end - first):
-                order[at + q] = first + q
-            count[c, task] = at + end - first
-            first = end
-    return order, begin
+@template(_nrt=False)
+def by_cell(flat, frame, cell, begin, fill, order):
+    """Sorts a block's rays (flat rows (3k,)) by cell, keeping their order within one: its cells lie in the
+    returned range, cell c's rays are order[begin[c]:begin[c + 1]] (indices in the block). cell (k,), fill and
+    order (k,) are scratch; begin and fill are read and written only within the range."""
+    k = flat.shape[0] // 3
+    cells_of(flat, frame, cell[:k])
+    lowest, highest = cell[0], cell[0]
+    for i in range(k):
+        lowest, highest = min(lowest, cell[i]), max(highest, cell[i])
+    for c in range(lowest, highest + 2):
+        begin[c] = 0
+    for i in range(k):
+        begin[np.uint64(cell[i]) + np.uint64(1)] += 1  # unsigned: no negative-index wraparound
+    for c in range(lowest, highest + 1):
+        begin[c + 1] += begin[c]
+        fill[c] = begin[c]
+    first = 0
+    while first < k:  # runs of neighbouring rays in one cell, as an image's rows give them
+        c, end = np.uint64(cell[first]), first + 1
+        while end < k and cell[end] == cell[first]:
+            end += 1
+        run = order[fill[c]:fill[c] + end - first]
+        for q in range(end - first):
+            run[q] = first + q
+        fill[c] += end - first
+        first = end
+    return lowest, highest + 1
 
 
 @template(_nrt=False)
-def packet_pass(F, j, bound, dx, dy, dz, a, reach, best, chosen, flag, k, lo):
-    """Sphere j's entry (distance bound ``bound``) against the packet's k rays, branch-free: a lane still open
-    whose near root is certain and ≥ lo takes it as the brute force would; a lane still open whose roots decide
-    otherwise is flagged. Whether some lane is flagged, and the packet's greatest best·reach after the pass."""
+def packet(o, centers, radii, F, held, sphere, near, e0, e1, dx, dy, dz, a, reach, best, chosen, flag, first, last,
+           lo):
+    """The packet's lanes first..last through a cell's entries e0..e1 nearest first, until the next entry's
+    distance bound lies beyond every lane's best·reach. Each entry's pass is branch-free across the lanes: a lane
+    still open whose near root is certain and ≥ lo takes it as the brute force would; a lane still open whose
+    roots decide otherwise is flagged, and takes the scalar ``entry_root`` after the pass."""
     prefer_512()
-    fx, fx_lo, fy, fy_lo, fz, fz_lo = F[j, F1], F[j, F1_LO], F[j, F2], F[j, F2_LO], F[j, F3], F[j, F3_LO]
-    c_hi, c_lo, s_c, C_j, K_j = F[j, C_HI], F[j, C_LO], F[j, S_C], F[j, C], F[j, K]
-    flagged = False
-    most = key(0.0)  # of the greatest best·reach: an integer max vectorises where a float one does not
-    for q in range(k):
-        h = dx[q] * fx + dy[q] * fy + dz[q] * fz
-        disc = h * h - a[q] * C_j
-        keep = kept(not bound > best[q] * reach[q], h, disc, a[q], margin_of(a[q], K_j), best[q], lo)
-        near = hoisted_near(dx[q], dy[q], dz[q], fx, fx_lo, fy, fy_lo, fz, fz_lo, c_hi, c_lo, s_c)
-        t, certain = near[0], near[1] & (near[0] >= lo)
-        better = keep & certain & (t <= best[q]) & ((chosen[q] < 0) | (t < best[q]) | (j < chosen[q]))
-        best[q] = t if better else best[q]
-        chosen[q] = j if better else chosen[q]
-        flag[q] = keep & ~certain
-        flagged |= flag[q]
-        most = max(most, key(best[q] * reach[q]))
-    return flagged, value(most)
+    dx, dy, dz, a, reach = dx[first:last], dy[first:last], dz[first:last], a[first:last], reach[first:last]
+    best, chosen, flag = best[first:last], chosen[first:last], flag[first:last]  # lanes from 0: no wraparound
+    reach_most = np.inf
+    for e in range(e0, e1):
+        bound = np.float64(near[e])
+        if bound > reach_most:
+            break
+        j = sphere[e]
+        fx, fx_lo, fy, fy_lo, fz, fz_lo = F[j, F1], F[j, F1_LO], F[j, F2], F[j, F2_LO], F[j, F3], F[j, F3_LO]
+        c_hi, c_lo, s_c, C_j, K_j = F[j, C_HI], F[j, C_LO], F[j, S_C], F[j, C], F[j, K]
+        flagged = False
+        most = key(0.0)  # of the greatest best·reach: an integer max vectorises where a float one does not
+        for q in range(dx.shape[0]):
+            h = dx[q] * fx + dy[q] * fy + dz[q] * fz
+            disc = h * h - a[q] * C_j
+            keep = kept(not bound > best[q] * reach[q], h, disc, a[q], margin_of(a[q], K_j), best[q], lo)
+            near_root = hoisted_near(dx[q], dy[q], dz[q], fx, fx_lo, fy, fy_lo, fz, fz_lo, c_hi, c_lo, s_c)
+            t, certain = near_root[0], near_root[1] & (near_root[0] >= lo)
+            better = keep & certain & (t <= best[q]) & ((chosen[q] < 0) | (t < best[q]) | (j < chosen[q]))
+            b = t if better else best[q]  # in a register: a reload after the masked store would stall
+            best[q] = b
+            chosen[q] = j if better else chosen[q]
+            flag[q] = keep & ~certain
+            flagged |= flag[q]
+            most = max(most, key(b * reach[q]))
+        reach_most = value(most)
+        if flagged:
+            for q in range(dx.shape[0]):
+                if flag[q]:
+                    t = entry_root(o, centers, radii, F, False, held, j, dx[q], dy[q], dz[q], lo)
+                    if t >= lo and t <= best[q] and (chosen[q] < 0 or t < best[q] or j < chosen[q]):
+                        best[q], chosen[q] = t, j  # reach_most stays an upper bound
 
 
 @template(_nrt=False)
-def packet_task(o, d, centers, radii, F, start, sphere, near, order, begin, lo, hi, task, tasks, dx, dy, dz, a,
-                reach, best, chosen, flag, held, best_t, index):
-    """One parallel task of ``closest_packets``: its runs of cells, each cell's rays in packets of PACKET, each
-    packet through its cell's entries nearest first until every lane's best t lies before the next bound."""
-    cells = begin.shape[0] - 1
-    for run in range(task, (cells + RUN - 1) // RUN, tasks):
-        for c in range(run * RUN, min(cells, run * RUN + RUN)):
-            for first in range(begin[c], begin[c + 1], PACKET):
-                k = min(PACKET, begin[c + 1] - first)
-                for q in range(k):
-                    i = order[first + q]
-                    dx[q], dy[q], dz[q] = W(d[i, 0]), W(d[i, 1]), W(d[i, 2])
-                    a[q] = dx[q] * dx[q] + dy[q] * dy[q] + dz[q] * dz[q]
-                    reach[q] = math.sqrt(np.float64(a[q])) * REACH
-                    best[q], chosen[q] = hi, -1
-                reach_most = np.inf
-                for e in range(start[c], start[c + 1]):
-                    bound = np.float64(near[e])
-                    if bound > reach_most:
-                        break
-                    j = sphere[e]
-                    flagged, reach_most = packet_pass(F, j, bound, dx, dy, dz, a, reach, best, chosen, flag, k, lo)
-                    if not flagged:
-                        continue
-                    for q in range(k):
-                        if flag[q]:
-                            t = entry_root(o, centers, radii, F, False, held, j, dx[q], dy[q], dz[q], lo)
-                            if t >= lo and t <= best[q] and (chosen[q] < 0 or t < best[q] or j < chosen[q]):
-                                best[q], chosen[q] = t, j  # reach_most stays an upper bound
-                for q in range(k):
-                    i = order[first + q]
-                    index[i] = chosen[q]
-                    if chosen[q] >= 0:
-                        best_t[i] = best[q]
+def packet_gather(flat, order, begin, c0, c1, hi, at, dx, dy, dz, a, reach, best, chosen):
+    """The scratch lanes of cells c0..c1's sorted rays (flat rows): cell c's from at[c - c0], a multiple of LANES,
+    padded to the next with lanes that are never open (best = -∞); then ‖d‖², ‖d‖·REACH, best = hi and
+    chosen = -1 in a loop of their own, which vectorises."""
+    prefer_512()
+    p = 0
+    for c in range(c0, c1):
+        at[c - c0] = p
+        rays = order[begin[c]:begin[c + 1]]
+        x, y, z = dx[p:], dy[p:], dz[p:]
+        for q in range(rays.shape[0]):
+            i = np.uint64(rays[q])  # unsigned: no negative-index wraparound in the loads
+            x[q] = W(flat[np.uint64(3) * i])
+            y[q] = W(flat[np.uint64(3) * i + np.uint64(1)])
+            z[q] = W(flat[np.uint64(3) * i + np.uint64(2)])
+        for q in range(rays.shape[0], (rays.shape[0] + LANES - 1) // LANES * LANES):
+            x[q], y[q], z[q] = W(1.0), W(1.0), W(1.0)
+        p += (rays.shape[0] + LANES - 1) // LANES * LANES
+    at[c1 - c0] = p
+    for q in range(p):
+        a[q] = dx[q] * dx[q] + dy[q] * dy[q] + dz[q] * dz[q]
+        reach[q] = math.sqrt(np.float64(a[q])) * REACH
+        best[q], chosen[q] = hi, -1
+    for c in range(c0, c1):
+        for q in range(at[c - c0] + begin[c + 1] - begin[c], at[c - c0 + 1]):
+            best[q] = -np.inf
+
+
+@template(_nrt=False)
+def packet_scatter(order, begin, c0, c1, at, best, chosen, best_t, index):
+    """The answers of cells c0..c1's scratch lanes back to their rays (a miss keeps best_t = ∞)."""
+    prefer_512()
+    for c in range(c0, c1):
+        rays = order[begin[c]:begin[c + 1]]
+        b, k = best[at[c - c0]:], chosen[at[c - c0]:]
+        for q in range(rays.shape[0]):
+            i = np.uint64(rays[q])
+            index[i] = k[q]
+            best_t[i] = b[q] if k[q] >= 0 else np.inf
+
+
+@template(_nrt=False)
+def packet_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, task, tasks, cell, begin, fill,
+                order, at, dx, dy, dz, a, reach, best, chosen, flag, held, best_t, index):
+    """One parallel task of ``closest_packets``: its blocks of BLOCK rays, each sorted by cell, its cells in runs
+    of RUN gathered into the scratch lanes, each cell's lanes in packets of PACKET, each packet through its cell's
+    entries nearest first until every lane's best t lies before the next bound."""
+    n = flat.shape[0] // 3
+    for block in range(task, (n + BLOCK - 1) // BLOCK, tasks):
+        r0, r1 = block * BLOCK, min(n, block * BLOCK + BLOCK)
+        rays = flat[3 * r0:3 * r1]
+        lowest, beyond = by_cell(rays, frame, cell, begin, fill, order)
+        for c0 in range(lowest, beyond, RUN):
+            c1 = min(beyond, c0 + RUN)
+            packet_gather(rays, order, begin, c0, c1, hi, at, dx, dy, dz, a, reach, best, chosen)
+            for c in range(c0, c1):
+                for first in range(at[c - c0], at[c - c0 + 1], PACKET):
+                    packet(o, centers, radii, F, held, sphere, near, start[c], start[c + 1], dx, dy, dz, a, reach,
+                           best, chosen, flag, first, min(first + PACKET, at[c - c0 + 1]), lo)
+            packet_scatter(order, begin, c0, c1, at, best, chosen, best_t[r0:r1], index[r0:r1])
 
 
 def suits(rays, spheres, grid, hit_only):
@@ -164,17 +204,23 @@ def suits(rays, spheres, grid, hit_only):
 
 
 @template(parallel=True)
-def closest_packets(o, d, flat, centers, radii, t_min, t_max, frame, start, sphere, near):
-    """``closest_grid``'s (best_t, index) for a query that ``suits`` (flat: d's rows, C-contiguous, (3n,)): the rays
-    sorted by cell, then runs of cells dealt to PACKET_TASKS tasks on Numba's threads."""
-    best_t, index, lo, hi, _ = results(d.shape[0], t_min, t_max)
+def closest_packets(o, flat, centers, radii, t_min, t_max, frame, start, sphere, near):
+    """``closest_grid``'s (best_t, index) for a query that ``suits``, its rays given as flat rows (3n,): blocks of
+    rays dealt to PACKET_TASKS tasks on Numba's threads, each block sorted by cell and its cells' rays tested
+    together."""
+    n = flat.shape[0] // 3
+    best_t, index, lo, hi, _ = results(n, t_min, t_max)
     F = sphere_table(o, centers, radii)
-    order, begin = by_cell(flat, frame, start.shape[0] - 1)
-    tasks = min((start.shape[0] - 1 + RUN - 1) // RUN, PACKET_TASKS)
+    cells, k = start.shape[0] - 1, min(n, BLOCK)
+    most = k + (LANES - 1) * RUN  # lanes of a run of cells, each cell's padded to a multiple of LANES
+    tasks = min((n + BLOCK - 1) // BLOCK, PACKET_TASKS)
     for task in numba.prange(tasks):
-        dx, dy, dz, a, reach = np.empty(PACKET, W), np.empty(PACKET, W), np.empty(PACKET, W), np.empty(PACKET, W), \
-            np.empty(PACKET)
-        best, chosen, flag = np.empty(PACKET, W), np.empty(PACKET, np.int64), np.empty(PACKET, np.bool_)
-        packet_task(o, d, centers, radii, F, start, sphere, near, order, begin, lo, hi, task, tasks, dx, dy, dz, a,
-                    reach, best, chosen, flag, np.empty(0, np.int64), best_t, index)
+        cell, order, begin, fill = np.empty(k, np.int32), np.empty(k, np.int32), np.empty(cells + 1, np.int64), \
+            np.empty(cells, np.int64)
+        dx, dy, dz, a, reach = np.empty(most, W), np.empty(most, W), np.empty(most, W), np.empty(most, W), \
+            np.empty(most)
+        best, chosen, flag = np.empty(most, W), np.empty(most, np.int64), np.empty(most, np.bool_)
+        packet_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, task, tasks, cell, begin, fill,
+                    order, np.empty(RUN + 1, np.int64), dx, dy, dz, a, reach, best, chosen, flag,
+                    np.empty(0, np.int64), best_t, index)
     return best_t, index

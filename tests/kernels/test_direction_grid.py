@@ -165,6 +165,26 @@ def test_a_sphere_in_every_cell_is_bounded_cell_by_cell():
 
 
 @pytest.mark.parametrize("dtype", [np.float32, np.float64])
+def test_a_cameras_rays_over_several_blocks_get_brute_forces_hits(dtype, monkeypatch):
+    """A camera's rays row by row over more than two blocks, the last one partial: cell by cell, each block sorted
+    on its own (block boundaries split cells across blocks), gives brute force's hits."""
+    _walk(monkeypatch, True)
+    centers, radii = (x.astype(dtype) for x in _weekend())
+    width = 211
+    height = (2 * grid_packets.BLOCK + 999) // width + 1
+    v, u = np.meshgrid(np.linspace(0.15, -0.35, height), np.linspace(-0.4, 0.4, width), indexing="ij")
+    o = np.array([0.0, 1.5, -12.0], dtype)
+    d = np.stack([u.ravel(), v.ravel(), np.ones(u.size)], axis=1).astype(dtype)
+    assert len(d) > 2 * grid_packets.BLOCK and len(d) % grid_packets.BLOCK
+    scene, brute = Scene(centers, radii), _brute(centers, radii, monkeypatch)
+    grid = direction_grid.build(o, d, centers, radii)
+    assert grid_packets.suits(len(d), len(radii), grid, False)
+    a, b = scene.intersect(o, d), brute.intersect(o, d)
+    assert _same(a, b, ("t", "index"))
+    assert 0.2 < np.mean(a.index == 0) < 0.9 and np.mean(a.index > 0) > 0.05  # the ground and spheres in view
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
 @pytest.mark.parametrize("scale", [1.0, 1e-20, 1e18])
 def test_the_view_holds_every_rays_cell_coordinates(dtype, scale, monkeypatch):
     """The grid's rectangle of directions holds every ray's (u, v) as the traversal computes them, for float32

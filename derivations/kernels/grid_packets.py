@@ -60,32 +60,35 @@ def cells_of(flat, frame, cell):
 
 
 @template(_nrt=False)
-def by_cell(flat, frame, cell, begin, fill, order):
+def by_cell(flat, frame, cell, run, begin, fill, order):
     """Sorts a block's rays (flat rows (3k,)) by cell, keeping their order within one: its cells lie in the
-    returned range, cell c's rays are order[begin[c]:begin[c + 1]] (indices in the block). cell (k,), fill and
-    order (k,) are scratch; begin and fill are read and written only within the range."""
+    returned range, cell c's rays are order[begin[c]:begin[c + 1]] (indices in the block). cell (k,), run (k + 1,),
+    fill and order (k,) are scratch; begin and fill are read and written only within the range."""
     k = flat.shape[0] // 3
     cells_of(flat, frame, cell[:k])
     lowest, highest = cell[0], cell[0]
     for i in range(k):
         lowest, highest = min(lowest, cell[i]), max(highest, cell[i])
+    runs = 1  # runs of neighbouring rays in one cell (as an image's rows give them), from run[r] to run[r + 1]
+    run[0] = 0
+    for i in range(1, k):
+        run[runs] = i  # branch-free: always stored, counted where the cell changes
+        runs += cell[i] != cell[i - 1]
+    run[runs] = k
     for c in range(lowest, highest + 2):
         begin[c] = 0
-    for i in range(k):
-        begin[np.uint64(cell[i]) + np.uint64(1)] += 1  # unsigned: no negative-index wraparound
+    for r in range(runs):  # a count per run: no chain of increments to one cell's count ray after ray
+        begin[np.uint64(cell[run[r]]) + np.uint64(1)] += run[r + 1] - run[r]  # unsigned: no wraparound
     for c in range(lowest, highest + 1):
         begin[c + 1] += begin[c]
         fill[c] = begin[c]
-    first = 0
-    while first < k:  # runs of neighbouring rays in one cell, as an image's rows give them
-        c, end = np.uint64(cell[first]), first + 1
-        while end < k and cell[end] == cell[first]:
-            end += 1
-        run = order[fill[c]:fill[c] + end - first]
+    for r in range(runs):
+        first, end = run[r], run[r + 1]
+        c = np.uint64(cell[first])
+        rays = order[fill[c]:fill[c] + end - first]
         for q in range(end - first):
-            run[q] = first + q
+            rays[q] = first + q
         fill[c] += end - first
-        first = end
     return lowest, highest + 1
 
 
@@ -174,8 +177,8 @@ def packet_scatter(order, begin, c0, c1, at, best, chosen, best_t, index):
 
 
 @template(_nrt=False)
-def packet_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, task, tasks, cell, begin, fill,
-                order, at, dx, dy, dz, a, reach, best, chosen, flag, held, best_t, index):
+def packet_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, task, tasks, cell, run, begin,
+                fill, order, at, dx, dy, dz, a, reach, best, chosen, flag, held, best_t, index):
     """One parallel task of ``closest_packets``: its blocks of BLOCK rays, each sorted by cell, its cells in runs
     of RUN gathered into the scratch lanes, each cell's lanes in packets of PACKET, each packet through its cell's
     entries nearest first until every lane's best t lies before the next bound."""
@@ -183,7 +186,7 @@ def packet_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, 
     for block in range(task, (n + BLOCK - 1) // BLOCK, tasks):
         r0, r1 = block * BLOCK, min(n, block * BLOCK + BLOCK)
         rays = flat[3 * r0:3 * r1]
-        lowest, beyond = by_cell(rays, frame, cell, begin, fill, order)
+        lowest, beyond = by_cell(rays, frame, cell, run, begin, fill, order)
         for c0 in range(lowest, beyond, RUN):
             c1 = min(beyond, c0 + RUN)
             packet_gather(rays, order, begin, c0, c1, hi, at, dx, dy, dz, a, reach, best, chosen)
@@ -215,12 +218,12 @@ def closest_packets(o, flat, centers, radii, t_min, t_max, frame, start, sphere,
     most = k + (LANES - 1) * RUN  # lanes of a run of cells, each cell's padded to a multiple of LANES
     tasks = min((n + BLOCK - 1) // BLOCK, PACKET_TASKS)
     for task in numba.prange(tasks):
-        cell, order, begin, fill = np.empty(k, np.int32), np.empty(k, np.int32), np.empty(cells + 1, np.int64), \
-            np.empty(cells, np.int64)
+        cell, run, order = np.empty(k, np.int32), np.empty(k + 1, np.int32), np.empty(k, np.int32)
+        begin, fill = np.empty(cells + 1, np.int64), np.empty(cells, np.int64)
         dx, dy, dz, a, reach = np.empty(most, W), np.empty(most, W), np.empty(most, W), np.empty(most, W), \
             np.empty(most)
         best, chosen, flag = np.empty(most, W), np.empty(most, np.int64), np.empty(most, np.bool_)
-        packet_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, task, tasks, cell, begin, fill,
-                    order, np.empty(RUN + 1, np.int64), dx, dy, dz, a, reach, best, chosen, flag,
+        packet_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, task, tasks, cell, run, begin,
+                    fill, order, np.empty(RUN + 1, np.int64), dx, dy, dz, a, reach, best, chosen, flag,
                     np.empty(0, np.int64), best_t, index)
     return best_t, index

@@ -21,7 +21,7 @@ from .simd import prefer_512
 from .template import template
 
 SWEEP = 256  # camera rays per block of the sweep: its per-ray state stays in L1
-TASKS = 64  # parallel tasks of a sweep, each taking every TASKS-th block: a thread's share spreads over the image
+SWEEP_TASKS = 64  # parallel tasks of a sweep, each taking every SWEEP_TASKS-th block: spread over the image
 SWEEP_FROM = 2  # spheres from which a shared origin's closest-t query sweeps (one sphere: ray by ray is faster)
 TABLE_BLOCK = 2048  # spheres per parallel block of the sphere table
 MARGIN = 2.0**-39  # relative error bound of Δ's rejection tests, times ‖f‖² + r²
@@ -272,7 +272,7 @@ def closest_sweep(o, d, centers, radii, t_min, t_max, hit_only):
     n = d.shape[0]
     best_t, index, lo, hi, ranged = results(n, t_min, t_max)
     F = sphere_table(o, centers, radii)
-    tasks = min((n + SWEEP - 1) // SWEEP, TASKS)
+    tasks = min((n + SWEEP - 1) // SWEEP, SWEEP_TASKS)
     for task in numba.prange(tasks):  # each task takes every tasks-th block, with its own buffers
         closest_sweep_task(o, d, centers, radii, F, best_t, index, lo, hi, ranged, hit_only, task, tasks)
     return best_t, index
@@ -336,13 +336,13 @@ def closest_own_origins(o, d, centers, radii, t_min, t_max, hit_only):
     prefer_512()
     n = d.shape[0]
     best_t, index, lo, hi, ranged = results(n, t_min, t_max)
-    tasks = min((n + SWEEP - 1) // SWEEP, TASKS)
+    tasks = min((n + SWEEP - 1) // SWEEP, SWEEP_TASKS)
     for task in numba.prange(tasks):  # each task takes every tasks-th block, with its own buffers
         closest_own_origins_task(o, d, centers, radii, best_t, index, lo, hi, ranged, hit_only, task, tasks)
     return best_t, index
 
 
-def loop(module, origins, spheres):
+def query_loop(module, origins, spheres):
     """The module's closest-hit function for a query: rays with an origin each sweep; from a shared origin a
     query on fewer than SWEEP_FROM spheres goes ray by ray, the rest sweeps."""
     if origins != 1:

@@ -151,7 +151,7 @@ class Kernel:
         if tree is not None:
             return self.module.closest_bvh(o, d, centers, radii, t_min, t_max, hit_only, tree.bounds,
                                            tree.child, tree.count, tree.order, tree.huge, tree.depth)
-        run = closest_hit.loop(self.module, o.shape[0], centers.shape[0])
+        run = closest_hit.query_loop(self.module, o.shape[0], centers.shape[0])
         return run(o, d, centers, radii, t_min, t_max, hit_only)
 
     def first_pass(self, o, d, c, r):

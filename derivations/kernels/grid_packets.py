@@ -36,8 +36,8 @@ from .grid_traversal import LAZY_FROM, REACH, entry_root
 from .simd import prefer_512
 from .template import template
 
-PACKET = 64  # lanes of one cell tested at once
-LANES = 8  # float64 lanes of an AVX-512 register: each cell's lanes are padded to a multiple
+CELL_PACKET = 64  # lanes of one cell tested at once
+REGISTER = 8  # float64 lanes of an AVX-512 register: each cell's lanes are padded to a multiple
 PACKET_FROM = 8  # rays per cell on average from which a query may go cell by cell,
 ENTRIES_FROM = 1  # and entries per cell
 BLOCK = 16384  # rays sorted by cell together: a block's rays, order and answers stay in the core's cache
@@ -136,7 +136,7 @@ def packet(o, centers, radii, F, held, sphere, near, e0, e1, dx, dy, dz, a, reac
 
 @template(_nrt=False)
 def packet_gather(flat, order, begin, c0, c1, hi, at, dx, dy, dz, a, reach, best, chosen):
-    """The scratch lanes of cells c0..c1's sorted rays (flat rows): cell c's from at[c - c0], a multiple of LANES,
+    """The scratch lanes of cells c0..c1's sorted rays (flat rows): cell c's from at[c - c0], a multiple of REGISTER,
     padded to the next with lanes that are never open (best = -∞); then ‖d‖², ‖d‖·REACH, best = hi and
     chosen = -1 in a loop of their own, which vectorises."""
     prefer_512()
@@ -150,9 +150,9 @@ def packet_gather(flat, order, begin, c0, c1, hi, at, dx, dy, dz, a, reach, best
             x[q] = W(flat[np.uint64(3) * i])
             y[q] = W(flat[np.uint64(3) * i + np.uint64(1)])
             z[q] = W(flat[np.uint64(3) * i + np.uint64(2)])
-        for q in range(rays.shape[0], (rays.shape[0] + LANES - 1) // LANES * LANES):
+        for q in range(rays.shape[0], (rays.shape[0] + REGISTER - 1) // REGISTER * REGISTER):
             x[q], y[q], z[q] = W(1.0), W(1.0), W(1.0)
-        p += (rays.shape[0] + LANES - 1) // LANES * LANES
+        p += (rays.shape[0] + REGISTER - 1) // REGISTER * REGISTER
     at[c1 - c0] = p
     for q in range(p):
         a[q] = dx[q] * dx[q] + dy[q] * dy[q] + dz[q] * dz[q]
@@ -180,7 +180,7 @@ def packet_scatter(order, begin, c0, c1, at, best, chosen, best_t, index):
 def packet_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, task, tasks, cell, run, begin,
                 fill, order, at, dx, dy, dz, a, reach, best, chosen, flag, held, best_t, index):
     """One parallel task of ``closest_packets``: its blocks of BLOCK rays, each sorted by cell, its cells in runs
-    of RUN gathered into the scratch lanes, each cell's lanes in packets of PACKET, each packet through its cell's
+    of RUN gathered into the scratch lanes, each cell's lanes in packets of CELL_PACKET, each packet through its cell's
     entries nearest first until every lane's best t lies before the next bound."""
     n = flat.shape[0] // 3
     for block in range(task, (n + BLOCK - 1) // BLOCK, tasks):
@@ -191,9 +191,9 @@ def packet_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, 
             c1 = min(beyond, c0 + RUN)
             packet_gather(rays, order, begin, c0, c1, hi, at, dx, dy, dz, a, reach, best, chosen)
             for c in range(c0, c1):
-                for first in range(at[c - c0], at[c - c0 + 1], PACKET):
+                for first in range(at[c - c0], at[c - c0 + 1], CELL_PACKET):
                     packet(o, centers, radii, F, held, sphere, near, start[c], start[c + 1], dx, dy, dz, a, reach,
-                           best, chosen, flag, first, min(first + PACKET, at[c - c0 + 1]), lo)
+                           best, chosen, flag, first, min(first + CELL_PACKET, at[c - c0 + 1]), lo)
             packet_scatter(order, begin, c0, c1, at, best, chosen, best_t[r0:r1], index[r0:r1])
 
 
@@ -215,7 +215,7 @@ def closest_packets(o, flat, centers, radii, t_min, t_max, frame, start, sphere,
     best_t, index, lo, hi, _ = results(n, t_min, t_max)
     F = sphere_table(o, centers, radii)
     cells, k = start.shape[0] - 1, min(n, BLOCK)
-    most = k + (LANES - 1) * RUN  # lanes of a run of cells, each cell's padded to a multiple of LANES
+    most = k + (REGISTER - 1) * RUN  # lanes of a run of cells, each cell's padded to a multiple of REGISTER
     tasks = min((n + BLOCK - 1) // BLOCK, PACKET_TASKS)
     for task in numba.prange(tasks):
         cell, run, order = np.empty(k, np.int32), np.empty(k + 1, np.int32), np.empty(k, np.int32)

@@ -38,12 +38,26 @@ def fingerprint(modules):
     return hashlib.sha256("".join(inspect.getsource(m) for m in modules).encode()).hexdigest()[:16]
 
 
+def shared_scope(modules):
+    """The names the template modules define, in one scope: a name two of them give different values would
+    silently take the later module's value in the earlier's templates, so it raises ValueError."""
+    scope, owner = {}, {}
+    for module in modules:
+        for name, value in vars(module).items():
+            if name.startswith("__"):
+                continue
+            if name in scope and scope[name] is not value and not (
+                    isinstance(value, (int, float, str)) and type(value) is type(scope[name]) and value == scope[name]):
+                raise ValueError(f"template modules {owner[name]} and {module.__name__} both define {name!r} "
+                                 f"({scope[name]!r}, {value!r}): one scope binds them all")
+            scope[name], owner[name] = value, owner.get(name, module.__name__)
+    return scope
+
+
 def bind(namespace, modules):
     """Compile the templates of ``modules`` against ``namespace`` (a generated module's globals: its programs,
     types and constants); the compiled functions are added to ``namespace`` under the templates' names."""
-    scope = {}
-    for module in modules:
-        scope.update({k: v for k, v in vars(module).items() if not k.startswith("__")})
+    scope = shared_scope(modules)
     scope.update(namespace)
     compiled = {}
     for module in modules:

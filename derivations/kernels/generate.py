@@ -143,7 +143,7 @@ class Kernel:
         """Closest hit of each ray over all spheres (Numba, need t_near and t_far): (t, index); through ``grid``
         (a direction_grid.Grid of the query; cell by cell where grid_packets.suits it) or ``tree`` (a bvh.Tree of
         the spheres) when given, else brute force."""
-        if grid is not None and grid_packets.suits(d.shape[0], centers.shape[0], grid, hit_only):
+        if grid is not None and grid_packets.suits(d.shape[0], centers.shape[0], grid):
             flat = np.ascontiguousarray(d).reshape(-1)
             return self.module.closest_packets(o, flat, centers, radii, t_min, t_max, *grid)
         if grid is not None:

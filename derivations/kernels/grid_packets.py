@@ -197,13 +197,12 @@ def packet_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, 
             packet_scatter(order, begin, c0, c1, at, best, chosen, best_t[r0:r1], index[r0:r1])
 
 
-def suits(rays, spheres, grid, hit_only):
-    """Whether a query through the grid goes cell by cell: a closest-hit query (not hit-only) with PACKET_FROM
-    rays and ENTRIES_FROM entries per cell or more (rays that mostly meet a sphere; where most miss, the
-    ray-by-ray walk costs less than the sort), its sphere table computed whole."""
+def suits(rays, spheres, grid):
+    """Whether a query through the grid goes cell by cell: PACKET_FROM rays and ENTRIES_FROM entries per cell or
+    more (rays that mostly meet a sphere; where most miss, the ray-by-ray walk costs less than the sort), its sphere
+    table computed whole. A hit-only query gets its closest hit's index, whose sign is its answer."""
     cells = grid.start.shape[0] - 1
-    return not hit_only and rays >= PACKET_FROM * cells and grid.start[-1] >= ENTRIES_FROM * cells and \
-        spheres < LAZY_FROM * rays
+    return rays >= PACKET_FROM * cells and grid.start[-1] >= ENTRIES_FROM * cells and spheres < LAZY_FROM * rays
 
 
 @template(parallel=True)

@@ -178,7 +178,7 @@ def test_a_cameras_rays_over_several_blocks_get_brute_forces_hits(dtype, monkeyp
     assert len(d) > 2 * grid_packets.BLOCK and len(d) % grid_packets.BLOCK
     scene, brute = Scene(centers, radii), _brute(centers, radii, monkeypatch)
     grid = direction_grid.build(o, d, centers, radii)
-    assert grid_packets.suits(len(d), len(radii), grid, False)
+    assert grid_packets.suits(len(d), len(radii), grid)
     a, b = scene.intersect(o, d), brute.intersect(o, d)
     assert _same(a, b, ("t", "index"))
     assert 0.2 < np.mean(a.index == 0) < 0.9 and np.mean(a.index > 0) > 0.05  # the ground and spheres in view
@@ -252,7 +252,7 @@ def test_every_thread_count_gives_the_same_hits():
     scene = Scene(centers, radii)
     o, d = _camera(20000, seed=6, origin=(0.0, 1.5, -12.0))
     grid = direction_grid.build(o, d, centers, radii)
-    assert grid_packets.suits(len(d), len(radii), grid, False)  # this query goes cell by cell (its hit-only ray by ray)
+    assert grid_packets.suits(len(d), len(radii), grid)  # this query goes cell by cell
     before = numba.get_num_threads()
     try:
         answers = []

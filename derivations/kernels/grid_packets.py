@@ -62,8 +62,8 @@ def cells_of(flat, frame, cell):
 @template(_nrt=False)
 def by_cell(flat, frame, cell, run, begin, fill, order):
     """Sorts a block's rays (flat rows (3k,)) by cell, keeping their order within one: its cells lie in the
-    returned range, cell c's rays are order[begin[c]:begin[c + 1]] (indices in the block). cell (k,), run (k + 1,),
-    fill and order (k,) are scratch; begin and fill are read and written only within the range."""
+    returned range, cell c's rays are order[begin[c]:begin[c + 1]] (indices in the block). cell, order (k,) and
+    run (k + 1,) are scratch, and so is fill (cells,); begin (cells + 1,) and fill are touched only in the range."""
     k = flat.shape[0] // 3
     cells_of(flat, frame, cell[:k])
     lowest, highest = cell[0], cell[0]

@@ -145,7 +145,7 @@ class Kernel:
         the spheres) when given, else brute force."""
         if grid is not None and grid_packets.suits(d.shape[0], centers.shape[0], grid):
             flat = np.ascontiguousarray(d).reshape(-1)
-            return self.module.closest_packets(o, flat, centers, radii, t_min, t_max, *grid)
+            return self.module.closest_packets(o, flat, centers, radii, t_min, t_max, numba.get_num_threads(), *grid)
         if grid is not None:
             return self.module.closest_grid(o, d, centers, radii, t_min, t_max, hit_only, *grid)
         if tree is not None:

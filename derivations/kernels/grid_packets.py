@@ -38,14 +38,12 @@ from .template import template
 
 CELL_PACKET = 64  # lanes of one cell tested at once
 REGISTER = 8  # float64 lanes of an AVX-512 register: each cell's lanes are padded to a multiple
-PACKET_FROM = 8  # rays per cell on average from which a query may go cell by cell,
-ENTRIES_FROM = 1  # and entries per cell
+PACKET_FROM = 8  # rays per cell on average from which a query goes cell by cell
 BLOCK = 16384  # rays sorted by cell together: a block's rays, order and answers stay in the core's cache
-PACKET_TASKS = 16  # parallel tasks, each taking every PACKET_TASKS-th block
 RUN = 16  # cells whose rays are gathered into the scratch lanes together
 
 # Bound per kernel (template.bind).
-W = hoisted_near = None
+T = W = hoisted_near = None
 
 
 @template()
@@ -60,36 +58,40 @@ def cells_of(flat, frame, cell):
 
 
 @template(_nrt=False)
-def by_cell(flat, frame, cell, run, begin, fill, order):
-    """Sorts a block's rays (flat rows (3k,)) by cell, keeping their order within one: its cells lie in the
-    returned range, cell c's rays are order[begin[c]:begin[c + 1]] (indices in the block). cell, order (k,) and
-    run (k + 1,) are scratch, and so is fill (cells,); begin (cells + 1,) and fill are touched only in the range."""
+def by_cell(flat, frame, cell, run, count, cells, begin, order):
+    """Sorts a block's rays (flat rows (3k,)) by cell, keeping their order within one, and returns m, the number of
+    cells it meets: cells[g] (g < m, ascending) holds the rays order[begin[g]:begin[g + 1]] (indices in the block).
+    cell, cells, order (k,), run and begin (k + 1,) are scratch, and so is count (cells + 1,), touched only in the
+    block's range of cells."""
     k = flat.shape[0] // 3
     cells_of(flat, frame, cell[:k])
-    lowest, highest = cell[0], cell[0]
-    for i in range(k):
-        lowest, highest = min(lowest, cell[i]), max(highest, cell[i])
     runs = 1  # runs of neighbouring rays in one cell (as an image's rows give them), from run[r] to run[r + 1]
     run[0] = 0
     for i in range(1, k):
         run[runs] = i  # branch-free: always stored, counted where the cell changes
         runs += cell[i] != cell[i - 1]
     run[runs] = k
+    lowest, highest = cell[0], cell[0]
+    for r in range(runs):
+        lowest, highest = min(lowest, cell[run[r]]), max(highest, cell[run[r]])
     for c in range(lowest, highest + 2):
-        begin[c] = 0
+        count[c] = 0
     for r in range(runs):  # a count per run: no chain of increments to one cell's count ray after ray
-        begin[np.uint64(cell[run[r]]) + np.uint64(1)] += run[r + 1] - run[r]  # unsigned: no wraparound
-    for c in range(lowest, highest + 1):
-        begin[c + 1] += begin[c]
-        fill[c] = begin[c]
+        count[np.uint64(cell[run[r]]) + np.uint64(1)] += run[r + 1] - run[r]  # unsigned: no wraparound
+    m = 0
+    for c in range(lowest, highest + 1):  # the cells met, in a list: the rest of the range costs no more
+        cells[m], begin[m] = c, count[c]  # branch-free: always stored, counted where the cell has rays
+        m += count[c + 1] > 0
+        count[c + 1] += count[c]
+    begin[m] = k
     for r in range(runs):
         first, end = run[r], run[r + 1]
         c = np.uint64(cell[first])
-        rays = order[fill[c]:fill[c] + end - first]
+        rays = order[count[c]:count[c] + end - first]
         for q in range(end - first):
             rays[q] = first + q
-        fill[c] += end - first
-    return lowest, highest + 1
+        count[c] += end - first
+    return m
 
 
 @template(_nrt=False)
@@ -171,14 +173,14 @@ def packet_scatter(order, begin, c0, c1, at, best, chosen, best_t, index):
         rays = order[begin[c]:begin[c + 1]]
         b, k = best[at[c - c0]:], chosen[at[c - c0]:]
         for q in range(rays.shape[0]):
-            i = np.uint64(rays[q])
+            i, t = np.uint64(rays[q]), T(b[q])  # converted on both paths: a select, not a branch
             index[i] = k[q]
-            best_t[i] = b[q] if k[q] >= 0 else np.inf
+            best_t[i] = t if k[q] >= 0 else T(np.inf)
 
 
 @template(_nrt=False)
-def packet_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, task, tasks, cell, run, begin,
-                fill, order, at, dx, dy, dz, a, reach, best, chosen, flag, held, best_t, index):
+def packet_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, task, tasks, cell, run, count,
+                cells, begin, order, at, dx, dy, dz, a, reach, best, chosen, flag, held, best_t, index):
     """One parallel task of ``closest_packets``: its blocks of BLOCK rays, each sorted by cell, its cells in runs
     of RUN gathered into the scratch lanes, each cell's lanes in packets of CELL_PACKET, each packet through its cell's
     entries nearest first until every lane's best t lies before the next bound."""
@@ -186,43 +188,42 @@ def packet_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, 
     for block in range(task, (n + BLOCK - 1) // BLOCK, tasks):
         r0, r1 = block * BLOCK, min(n, block * BLOCK + BLOCK)
         rays = flat[3 * r0:3 * r1]
-        lowest, beyond = by_cell(rays, frame, cell, run, begin, fill, order)
-        for c0 in range(lowest, beyond, RUN):
-            c1 = min(beyond, c0 + RUN)
+        m = by_cell(rays, frame, cell, run, count, cells, begin, order)
+        for c0 in range(0, m, RUN):
+            c1 = min(m, c0 + RUN)
             packet_gather(rays, order, begin, c0, c1, hi, at, dx, dy, dz, a, reach, best, chosen)
-            for c in range(c0, c1):
-                for first in range(at[c - c0], at[c - c0 + 1], CELL_PACKET):
+            for g in range(c0, c1):
+                c = cells[g]
+                for lane in range(at[g - c0], at[g - c0 + 1], CELL_PACKET):
                     packet(o, centers, radii, F, held, sphere, near, start[c], start[c + 1], dx, dy, dz, a, reach,
-                           best, chosen, flag, first, min(first + CELL_PACKET, at[c - c0 + 1]), lo)
+                           best, chosen, flag, lane, min(lane + CELL_PACKET, at[g - c0 + 1]), lo)
             packet_scatter(order, begin, c0, c1, at, best, chosen, best_t[r0:r1], index[r0:r1])
 
 
 def suits(rays, spheres, grid):
-    """Whether a query through the grid goes cell by cell: PACKET_FROM rays and ENTRIES_FROM entries per cell or
-    more (rays that mostly meet a sphere; where most miss, the ray-by-ray walk costs less than the sort), its sphere
-    table computed whole. A hit-only query gets its closest hit's index, whose sign is its answer."""
-    cells = grid.start.shape[0] - 1
-    return rays >= PACKET_FROM * cells and grid.start[-1] >= ENTRIES_FROM * cells and spheres < LAZY_FROM * rays
+    """Whether a query through the grid goes cell by cell: PACKET_FROM rays per cell or more, its sphere table
+    computed whole. A hit-only query gets its closest hit's index, whose sign is its answer."""
+    return rays >= PACKET_FROM * (grid.start.shape[0] - 1) and spheres < LAZY_FROM * rays
 
 
 @template(parallel=True)
-def closest_packets(o, flat, centers, radii, t_min, t_max, frame, start, sphere, near):
+def closest_packets(o, flat, centers, radii, t_min, t_max, threads, frame, start, sphere, near):
     """``closest_grid``'s (best_t, index) for a query that ``suits``, its rays given as flat rows (3n,): blocks of
-    rays dealt to PACKET_TASKS tasks on Numba's threads, each block sorted by cell and its cells' rays tested
-    together."""
+    rays dealt in turn to a task per thread (neighbouring blocks, as an image's bands of sky and of spheres, to
+    different threads), each block sorted by cell and its cells' rays tested together."""
     n = flat.shape[0] // 3
     best_t, index, lo, hi, _ = results(n, t_min, t_max)
     F = sphere_table(o, centers, radii)
-    cells, k = start.shape[0] - 1, min(n, BLOCK)
+    all_cells, k = start.shape[0] - 1, min(n, BLOCK)
     most = k + (REGISTER - 1) * RUN  # lanes of a run of cells, each cell's padded to a multiple of REGISTER
-    tasks = min((n + BLOCK - 1) // BLOCK, PACKET_TASKS)
+    tasks = min((n + BLOCK - 1) // BLOCK, threads)
     for task in numba.prange(tasks):
         cell, run, order = np.empty(k, np.int32), np.empty(k + 1, np.int32), np.empty(k, np.int32)
-        begin, fill = np.empty(cells + 1, np.int64), np.empty(cells, np.int64)
+        count, cells, begin = np.empty(all_cells + 1, np.int64), np.empty(k, np.int32), np.empty(k + 1, np.int64)
         dx, dy, dz, a, reach = np.empty(most, W), np.empty(most, W), np.empty(most, W), np.empty(most, W), \
             np.empty(most)
         best, chosen, flag = np.empty(most, W), np.empty(most, np.int64), np.empty(most, np.bool_)
-        packet_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, task, tasks, cell, run, begin,
-                    fill, order, np.empty(RUN + 1, np.int64), dx, dy, dz, a, reach, best, chosen, flag,
+        packet_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, task, tasks, cell, run, count,
+                    cells, begin, order, np.empty(RUN + 1, np.int64), dx, dy, dz, a, reach, best, chosen, flag,
                     np.empty(0, np.int64), best_t, index)
     return best_t, index

@@ -24,7 +24,6 @@ def _trees_from_two_spheres(monkeypatch):
 def _walk(patch, cell_by_cell):
     """Every closest-hit query through a grid goes cell by cell (grid_packets), or none does."""
     patch.setattr(grid_packets, "PACKET_FROM", 0 if cell_by_cell else np.inf)
-    patch.setattr(grid_packets, "ENTRIES_FROM", 0)
 
 
 def _camera(n, seed=0, origin=(0.0, 0.5, -12.0), towards=(0.0, 0.0, 1.0), spread=0.3):
@@ -182,6 +181,37 @@ def test_a_cameras_rays_over_several_blocks_get_brute_forces_hits(dtype, monkeyp
     a, b = scene.intersect(o, d), brute.intersect(o, d)
     assert _same(a, b, ("t", "index"))
     assert 0.2 < np.mean(a.index == 0) < 0.9 and np.mean(a.index > 0) > 0.05  # the ground and spheres in view
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+def test_a_block_sorted_by_cell_lists_the_cells_it_meets_each_with_its_rays_in_order(dtype):
+    """by_cell lists the cells a block of rays meets, ascending and each once, each holding exactly its rays in
+    their order: for a band of a tilted camera's image rows, which crosses the grid's rows (the band's range of
+    cell indices far exceeds the cells it meets, and only those are listed)."""
+    from derivations.kernels.generate import kernel
+    from derivations.kernels.grid_cells import cell_of
+
+    by_cell = kernel("robust", "numba", dtype.__name__, ("t_near", "t_far")).module.by_cell
+    centers, radii = (x.astype(dtype) for x in _weekend())
+    o = np.array([0.0, 1.5, -12.0], dtype)
+    v, u = np.meshgrid(np.linspace(0.1, -0.3, 200), np.linspace(-0.4, 0.4, 256), indexing="ij")
+    spans = []
+    for tilt in (0.0, 0.6):
+        d = np.stack([u.ravel() * np.cos(tilt) - v.ravel() * np.sin(tilt),
+                      u.ravel() * np.sin(tilt) + v.ravel() * np.cos(tilt), np.ones(u.size)], axis=1).astype(dtype)
+        grid = direction_grid.build(o, d, centers, radii)
+        band = d[:12 * 256]  # the block: the image's first 12 rows
+        k = len(band)
+        cell, run, count = np.empty(k, np.int32), np.empty(k + 1, np.int32), np.empty(len(grid.start), np.int64)
+        cells, begin, order = np.empty(k, np.int32), np.empty(k + 1, np.int64), np.empty(k, np.int32)
+        m = by_cell(band.reshape(-1), grid.frame, cell, run, count, cells, begin, order)
+        expected = np.array([cell_of(grid.frame, *ray) for ray in band.astype(np.float64)])
+        met = np.unique(expected)
+        assert np.array_equal(cells[:m], met)
+        for g, c in enumerate(met):
+            assert np.array_equal(order[begin[g]:begin[g + 1]], np.flatnonzero(expected == c))
+        spans.append((met[-1] - met[0] + 1) / m)
+    assert min(spans) > 4  # the bands cross the grid's rows
 
 
 @pytest.mark.parametrize("dtype", [np.float32, np.float64])

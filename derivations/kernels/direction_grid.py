@@ -9,9 +9,9 @@ rounding. A sphere the origin is inside, or too wide or too near the plane Z = 0
 cell; one wholly behind it in none. Each entry carries a lower bound of its sphere's distance ‖f‖ − r (for a
 sphere in every cell, of the nearest root over the cell's directions: a ground seen ahead lies far off), and the
 lists are ordered by it (sorted cell by cell), so a ray stops at the first entry beyond its best t. The cell
-size minimises a cost model (entries built, entries a ray reads, cells); a query whose rays spread too wide, or
-whose rays would read more than READS entries each, gets no grid (the tree takes it), and so does a query too
-small to pay for the grid's build."""
+size minimises a cost model (entries built, entries read by a register of rays, cells); a query whose rays
+spread too wide, or whose rays would read more than READS entries each, gets no grid (the tree takes it), and so
+does a query too small to pay for the grid's build."""
 
 import math
 from typing import NamedTuple
@@ -21,6 +21,7 @@ import numpy as np
 
 from .float_keys import key32, value32
 from .grid_cells import column
+from .grid_packets import REGISTER
 from .simd import prefer_512
 
 SPREAD = 0.17  # the least d·w/‖d‖ of a ray (about 80° from the mean direction): a wider query gets no grid
@@ -37,7 +38,8 @@ SHORT = 32  # entries of a cell sorted by insertion; a longer list by merge sort
 SORTED_UPTO = 4  # entries per ray up to which the lists are sorted; past it sorting costs more than it saves
 LARGEST32 = float(np.finfo(np.float32).max)
 TINY = 2.0**-100  # a distance bound below it is 0 (so that rounding it to float32 stays below it)
-BUILD, READ, CELL = 1.0, 1.0, 0.5  # the cost model's weights: an entry built, an entry read, a cell
+BUILD, READ, CELL = 1.0, 2.0, 4.0  # the cost model's weights: an entry built, an entry read by a register of
+# lanes, a cell (its packets' call, gather and scatter); fitted to the query's measured time over cell sizes
 FRAME = 15  # the frame row: w, e₁, e₂, u₀, v₀, cells per unit along u and v, cells along u and v
 CELL_PAD = 2.0**-16  # relative widening of a cell's rectangle, past the rounding of a ray's coordinates
 COS_SLACK = 2.0**-40  # raising of a cell's greatest cos θ and of the root's argument, past their rounding
@@ -217,7 +219,7 @@ def _statistics(kind, box, view):
 @numba.njit(cache=True)
 def _cells(rays, listed, boxed, width, height, area, extent):
     """(cells along u, along v) minimising the cost model over cell sizes in steps of √2, and the entries a ray
-    reads on average."""
+    reads on average. A cell's rays are tested REGISTER lanes at a time, its last register about half full."""
     best, shape = np.inf, (1, 1, np.inf)
     for k in range(-24, 5):
         per_unit = math.sqrt(rays * 2.0 ** (k / 2) / (extent[0] * extent[1]))
@@ -228,7 +230,8 @@ def _cells(rays, listed, boxed, width, height, area, extent):
         su, sv = gu / extent[0], gv / extent[1]
         entries = area * su * sv + width * su + height * sv + boxed + listed * gu * gv
         reads = entries / (gu * gv)
-        cost = BUILD * entries + READ * rays * reads + CELL * gu * gv
+        registers = (rays + min(gu * gv, rays) * REGISTER / 2) / REGISTER
+        cost = BUILD * entries + READ * registers * reads + CELL * gu * gv
         if cost < best:
             best, shape = cost, (gu, gv, reads)
     return shape

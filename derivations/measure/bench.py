@@ -1,8 +1,9 @@
 """Run time against error: every method × backend × dtype beside hand-written baselines and Mitsuba 3.
 
 Speed is the median of interleaved repeats on the same rays (for the closest hit, where contenders run their own
-thread pools, of repeats in blocks after a pause), reported as ns/ray and as ratios to the baselines measured in
-the same run; error is the max ULP over every stress regime against exact roots.
+thread pools, and the front door's thread counts, of repeats in blocks after a pause), reported as ns/ray and as
+ratios to the baselines measured in the same run; error is the max ULP over every stress regime against exact
+roots.
 """
 
 import operator
@@ -232,7 +233,8 @@ def _weekend(config, progress, mitsuba_missing):
 
 def _front_door(config, progress):
     """roots() as a user calls it (float32 unit directions; one camera origin and sphere, or one each per ray)
-    against the hand-written Numba stable loop on the same rays as full arrays, at 1 thread and all threads."""
+    against the hand-written Numba stable loop on the same rays as full arrays, at 1 thread and all threads, each
+    in a block of its own (a call after a long single-threaded one finds the other threads asleep)."""
     import numba
 
     from ..kernels.scene import roots
@@ -258,7 +260,7 @@ def _front_door(config, progress):
                                                                          own_r),
                          "sympy.lambdify textbook, full arrays": partial(baselines.lambdify_textbook, full_o, d,
                                                                          full_c, full_r)}
-            times = medians(functions, config.repeats, lambda what, t=threads: progress(f"front door {t}t: {what}"))
+            times = blocks(functions, config.repeats, lambda what, t=threads: progress(f"front door {t}t: {what}"))
             rows.append({"threads": threads, "rays": n, "seconds": times,
                          "ns_per_ray": {k: v / n * 1e9 for k, v in times.items()}})
     finally:

@@ -197,7 +197,10 @@ def markdown(result, plot_path=None):
     if "front_door" in result:
         out += ["## Front door: `roots()` as a user calls it (float32, unit directions)", "",
                 "One camera origin and one sphere (shapes (3,), (3,), ()), or an origin and sphere per ray, against "
-                "the hand-written Numba loop of the stable form on the same rays as full arrays.", "",
+                "the hand-written Numba loop of the stable form on the same rays as full arrays. Each contender is "
+                "timed in a block of its own, calls back to back as a user's loop makes them: timed call by call "
+                "after `sympy.lambdify`'s single-threaded ~100 ms, each roots() call would first wake the idle "
+                "threads.", "",
                 markdown_table(_front_door_rows(result)), ""]
     if "skipped" in result["mitsuba"]:
         out += ["## Mitsuba 3", "", result["mitsuba"]["skipped"], ""]

@@ -40,8 +40,11 @@ def _array(name, value, vectors=False):
 
 def _checked(name, array, nonzero_rows=False, positive=False):
     """array, after a ValueError for NaN or infinity, (nonzero_rows) an all-zero 3-vector or (positive) a value ≤ 0."""
-    from .validate import all_finite, has_zero_vector  # Numba scans, imported with the kernels that need them
+    # Numba scans, imported with the kernels that need them
+    from .validate import all_finite, has_zero_vector, plainly_valid_vectors
 
+    if nonzero_rows and array.size and plainly_valid_vectors(array):
+        return array
     if array.size and not all_finite(array):
         raise ValueError(f"{name}: expected finite values, got NaN or infinity")
     if nonzero_rows and array.size and has_zero_vector(array):
@@ -179,8 +182,9 @@ class Scene:
             grid = build(o[0], d, centers, radii)
         with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
             t, index = run.closest(o, d, centers, radii, float(t_min), float(t_max), hit_only, self.tree, grid)
-        hit = index >= 0
-        fields = {"hit": hit, "t": t, "index": index}
+        fields = {"t": t, "index": index}
+        if {"hit", "point", "normal"} & set(need):
+            fields["hit"] = hit = index >= 0
         if {"point", "normal"} & set(need):
             with np.errstate(invalid="ignore", over="ignore"):
                 point = np.where(hit[:, None], o + np.where(hit, t, 0)[:, None] * d, np.nan)

@@ -1,5 +1,7 @@
-"""Validation scans over an input array's bits (all finite? an all-zero 3-vector?): one vectorised pass each,
-in blocks on Numba's threads, integer or/min reductions instead of NumPy's boolean temporaries."""
+"""Validation scans over an input array's bits (all finite? an all-zero 3-vector?) and over its 3-vectors'
+squared lengths (all plainly finite and nonzero?): one vectorised pass each, in blocks on Numba's threads from
+BLOCK values (a smaller array on this thread), integer or/min reductions instead of NumPy's boolean
+temporaries."""
 
 import numba
 import numpy as np
@@ -9,6 +11,7 @@ _MASKS = {4: (np.uint32(0x7F800000), np.uint32(0x7FFFFFFF), np.uint32(1 << 23)),
 
 
 BLOCK = 1 << 16  # values (rows) per parallel block
+LEAST, MOST = 2.0**-96, 2.0**96  # a 3-vector with ‖v‖² between them is finite and nonzero, in either float type
 
 
 @numba.njit(cache=True)
@@ -27,6 +30,26 @@ def _lowest_row(bits, magnitude):
     for i in range(bits.shape[0] // 3):  # a constant stride, so it vectorises
         low = min(low, (bits[3 * i] | bits[3 * i + 1] | bits[3 * i + 2]) & magnitude)
     return low
+
+
+@numba.njit(cache=True)
+def _odd_length(flat, least, most):
+    """1 where some 3-vector of a block of flat values has ‖v‖² outside [least, most] or NaN, else 0."""
+    odd = np.int32(0)
+    for i in range(flat.shape[0] // 3):  # a constant stride, so it vectorises
+        x, y, z = flat[3 * i], flat[3 * i + 1], flat[3 * i + 2]
+        a = x * x + y * y + z * z
+        odd |= np.int32(~(a >= least) | ~(a <= most))
+    return odd
+
+
+@numba.njit(cache=True, parallel=True)
+def _any_odd_length(flat, least, most):
+    rows = flat.shape[0] // 3
+    odd = np.empty((rows + BLOCK - 1) // BLOCK, np.int32)
+    for b in numba.prange(odd.shape[0]):
+        odd[b] = _odd_length(flat[3 * b * BLOCK:3 * min(rows, b * BLOCK + BLOCK)], least, most)
+    return odd.size > 0 and odd.max() > 0
 
 
 @numba.njit(cache=True, parallel=True)
@@ -55,10 +78,26 @@ def _bits(array):
 def all_finite(array):
     """No NaN or infinity in a float32/float64 array (an exponent of all ones is one)."""
     bits, exponent, magnitude, unit = _bits(array)
-    return not _any_exponent_full(bits.reshape(-1), exponent, unit, magnitude)
+    bits = bits.reshape(-1)
+    if bits.shape[0] <= BLOCK:
+        return not _exponent_carry(bits, exponent, unit) > magnitude
+    return not _any_exponent_full(bits, exponent, unit, magnitude)
 
 
 def has_zero_vector(array):
     """Some 3-vector (last axis) of a float32/float64 array is ±0 in every component."""
     bits, _, magnitude, _ = _bits(array)
-    return bool(_smallest_row(bits.reshape(-1), magnitude) == 0)
+    bits = bits.reshape(-1)
+    if bits.shape[0] <= 3 * BLOCK:
+        return bool(_lowest_row(bits, magnitude) == 0)
+    return bool(_smallest_row(bits, magnitude) == 0)
+
+
+def plainly_valid_vectors(array):
+    """Every 3-vector (last axis) of a float32/float64 array has ‖v‖² within [LEAST, MOST], so is finite and
+    nonzero: both checks in one pass (False says only that the exact scans must decide)."""
+    flat = np.ascontiguousarray(array).reshape(-1)
+    least, most = flat.dtype.type(LEAST), flat.dtype.type(MOST)
+    if flat.shape[0] <= 3 * BLOCK:
+        return not _odd_length(flat, least, most)
+    return not _any_odd_length(flat, least, most)

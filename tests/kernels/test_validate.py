@@ -2,8 +2,10 @@
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
-from derivations.kernels.validate import BLOCK, all_finite, has_zero_vector
+from derivations.kernels.validate import BLOCK, all_finite, has_zero_vector, plainly_valid_vectors
 
 pytestmark = pytest.mark.numba
 
@@ -42,3 +44,31 @@ def test_every_block_of_the_scans_is_read_to_its_last_value(dtype):
             values[row] = 1.0
             values[row, column] = np.nan
             assert not all_finite(values) and not has_zero_vector(values)
+
+
+_SPECIAL = [0.0, -0.0, np.nan, np.inf, -np.inf, 1e-30, 1e-45, 1e-300, 1e19, 1e30, 1e300, 1.0, -3.5]
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.sampled_from([np.float32, np.float64]), st.integers(1, 40),
+       st.lists(st.tuples(st.integers(0, 39), st.integers(0, 2), st.sampled_from(_SPECIAL)), max_size=6))
+def test_plainly_valid_vectors_are_finite_and_nonzero(dtype, rows, changes):
+    """The one-pass check never vouches for a NaN, an infinity or a zero vector, and vouches for ordinary ones."""
+    values = np.random.default_rng(rows).uniform(-2, 2, (rows, 3)).astype(dtype)
+    assert plainly_valid_vectors(values)
+    with np.errstate(over="ignore"):
+        for row, column, value in changes:
+            values[row % rows, column] = value
+    if plainly_valid_vectors(values):
+        assert all_finite(values) and not has_zero_vector(values)
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+def test_the_one_pass_check_reads_every_block_to_its_last_vector(dtype):
+    rows = 2 * BLOCK + 7
+    for row in (0, BLOCK - 1, BLOCK, 2 * BLOCK - 1, rows - 1):
+        for bad in (0.0, np.nan, np.inf):
+            values = np.ones((rows, 3), dtype)
+            values[row] = bad
+            assert not plainly_valid_vectors(values) and not plainly_valid_vectors(values[::-1])
+    assert plainly_valid_vectors(np.ones((rows, 3), dtype)[::2])

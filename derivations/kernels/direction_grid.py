@@ -69,7 +69,8 @@ def _frame(d):
     for i in range(0, d.shape[0], step):
         x, y, z = np.float64(d[i, 0]), np.float64(d[i, 1]), np.float64(d[i, 2])
         n = math.sqrt(x * x + y * y + z * z)
-        sx, sy, sz = sx + x / n, sy + y / n, sz + z / n
+        if n > 0.0:  # else left out (a ray too short to square, or not yet validated: NaN)
+            sx, sy, sz = sx + x / n, sy + y / n, sz + z / n
     length = math.sqrt(sx * sx + sy * sy + sz * sz)
     frame = np.zeros(FRAME)
     if not length > 0.0:
@@ -345,17 +346,25 @@ def _nearest_first(start, sphere, bits):
             sphere[f], bits[f] = j, k
 
 
-def build(o, d, centers, radii):
+def _checked(check, d):
+    """None, after check(d) where given."""
+    if check is not None:
+        check(d)
+
+
+def build(o, d, centers, radii, check=None):
     """The grid of rays d (N, 3) from the shared origin o (3,) over the spheres, or None where the tree is the
     better choice (fewer than RAYS_FROM rays or one per SPHERES_PER_RAY spheres, rays spreading past SPREAD, an
-    expected READS entries per ray or more)."""
+    expected READS entries per ray or more). ``check(d)``, when given, is called unless the float32 view pass
+    vouches for every ray (‖d‖² within [2⁻⁹⁶, 2⁹⁶]: finite and nonzero), before any pass that needs them so."""
     if len(d) < max(RAYS_FROM, len(radii) / SPHERES_PER_RAY):
-        return None
+        return _checked(check, d)
     frame, length = _frame(d)
     if not length > SPREAD:
-        return None
+        return _checked(check, d)
     view = _view32(d.reshape(-1), frame) if d.dtype == np.float32 and d.flags.c_contiguous else None
     if view is None:
+        _checked(check, d)
         view, narrow = _view(d, frame)
         if not narrow:
             return None

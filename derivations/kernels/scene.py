@@ -160,7 +160,7 @@ class Scene:
         need = (need,) if isinstance(need, str) else tuple(need)
         if not need or any(n not in FIELDS for n in need):
             raise ValueError(f"need: expected a non-empty subset of {', '.join(FIELDS)}, got {need!r}")
-        o, d = _vectors("origins", origins), _directions(directions)
+        o, d = _vectors("origins", origins), _array("directions", directions, vectors=True)
         if d.ndim != 2:
             raise ValueError(f"directions: expected shape (N, 3), got {d.shape}")
         if o.ndim == 1:
@@ -179,7 +179,9 @@ class Scene:
         if self.tree is not None and len(o) == 1 and method == "robust" and t_min >= 0:
             from .direction_grid import build
 
-            grid = build(o[0], d, centers, radii)
+            grid = build(o[0], d, centers, radii, check=_directions)  # checked there, or vouched for
+        else:
+            _directions(d)
         with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
             t, index = run.closest(o, d, centers, radii, float(t_min), float(t_max), hit_only, self.tree, grid)
         fields = {"t": t, "index": index}

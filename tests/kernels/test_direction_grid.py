@@ -275,6 +275,28 @@ def test_queries_it_would_serve_badly_get_no_grid():
     assert direction_grid.build(o, d, *wide) is None
 
 
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+@pytest.mark.parametrize("bad, message", [(np.nan, "expected finite"), (np.inf, "expected finite"),
+                                          (0.0, "expected nonzero"), (1e-30, None), (1e19, None)])
+@pytest.mark.parametrize("row", [0, 4999])
+def test_a_camera_query_checks_its_directions_as_it_builds_its_grid(dtype, bad, message, row, monkeypatch):
+    """A query large enough for a grid names a NaN, infinite or zero direction as any query does (its float32
+    view pass vouches for rays, else the exact scans decide), and takes a ray too short or too long to square."""
+    centers, radii = (x.astype(dtype) for x in _weekend())
+    o, d = _camera(5000, seed=2, origin=(0.0, 1.5, -12.0))
+    o, d = o.astype(dtype), d.astype(dtype)
+    assert direction_grid.build(o, d, centers, radii) is not None
+    d[row] = d[row] * bad if bad in (0.0, 1e-30, 1e19) else (1.0, bad, 1.0)
+    scene = Scene(centers, radii)
+    if message is None:
+        with np.errstate(over="ignore", under="ignore"):
+            hits = scene.intersect(o, d)
+        assert np.array_equal(hits.index, _brute(centers, radii, monkeypatch).intersect(o, d).index)
+    else:
+        with pytest.raises(ValueError, match=f"directions: {message}"):
+            scene.intersect(o, d)
+
+
 def test_every_thread_count_gives_the_same_hits():
     import numba
 

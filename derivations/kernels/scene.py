@@ -134,12 +134,15 @@ def _check_all(o, d, c, r):
 
 
 BVH_FROM = 64  # spheres from which a scene builds a bounding-volume hierarchy (fewer: brute force is faster)
+GRID_FROM, GRID_PAIRS = 8, 1 << 19  # with fewer spheres, a camera's query takes the grid from this many spheres
+# and rays × spheres (fewer: the sweep costs less than the grid's build)
 
 
 class Scene:
     """Spheres (centers (M, 3), radii (M,)) to intersect rays with, closest hit first; from BVH_FROM spheres
     through a bounding-volume hierarchy built here (bvh.py), or for a camera's query (one origin, rays within about
-    80° of their mean) through a grid over its directions built for it (direction_grid.py); else by brute force."""
+    80° of their mean; with fewer spheres, from GRID_FROM and GRID_PAIRS rays × spheres) through a grid over its
+    directions built for it (direction_grid.py); else by brute force."""
 
     def __init__(self, centers, radii):
         centers, radii = _vectors("centers", centers), _radii(radii)
@@ -148,6 +151,7 @@ class Scene:
                              f"got {centers.shape} and {radii.shape}")
         self.centers, self.radii = centers, radii
         self.tree = None
+        self.camera_grid = len(radii) >= GRID_FROM  # whether a camera's query may take a direction grid
         if len(radii) >= BVH_FROM:
             from .bvh import Tree
 
@@ -176,7 +180,8 @@ class Scene:
         hit_only = set(need) <= {"hit"}
         run = kernel(_method(method), "numba", dtype, ("t_near", "t_far"))
         grid = None
-        if self.tree is not None and len(o) == 1 and method == "robust" and t_min >= 0:
+        gridded = self.camera_grid and (self.tree is not None or len(d) * len(radii) >= GRID_PAIRS)
+        if gridded and len(o) == 1 and method == "robust" and t_min >= 0:
             from .direction_grid import build
 
             grid = build(o[0], d, centers, radii, check=_directions)  # checked there, or vouched for

@@ -158,7 +158,7 @@ def _by_brute_force(centers, radii):
     from ..kernels.scene import Scene
 
     scene = Scene(centers, radii)
-    scene.tree = None
+    scene.tree, scene.camera_grid = None, False
     return scene
 
 

@@ -174,9 +174,10 @@ def markdown(result, plot_path=None):
             "depends on the regime.", "",
             markdown_table(_regime_cost_rows(result)), "",
             "## Closest hit (float32): one camera origin, and an origin per ray", "",
-            "Ours is `Scene.intersect` (method robust) from 64 spheres: from the one camera origin a grid over the "
-            "rays' directions built per query (each ray reads its cell's spheres, nearest first), from an origin per "
-            "ray a tree walked by packets of 16 rays; the brute force tests every sphere for every ray of an even "
+            "Ours is `Scene.intersect` (method robust): from the one camera origin a grid over the rays' "
+            "directions built per query from 8 spheres (each cell's spheres tested nearest first against its rays "
+            "together), from an origin per ray from 64 spheres a tree walked by packets of 16 rays, else every "
+            "sphere swept; the brute force tests every sphere for every ray of an even "
             "sample of the rays (2·10⁸ ray–sphere pairs at most); the index agreement is ours against our own "
             "brute force (robust, every sphere) on that sample; Mitsuba "
             "traverses Embree's tree (`llvm_ad_rgb`). Each contender "

@@ -231,7 +231,7 @@ def time_against_error(result):
 
 def closest_hit_growth(result):
     """ns/ray of the closest hit against the number of spheres M (log–log) on the camera frustum, from ``bench``:
-    ours (from ``scene.BVH_FROM`` spheres the camera's direction grid), the brute force and Mitsuba 3 where it
+    ours (from ``scene.GRID_FROM`` spheres the camera's direction grid), the brute force and Mitsuba 3 where it
     ran; the One-Weekend-like scene as single points at its M."""
     rows = result["closest_hit"]
     names = [n for n in ("ours t+index", "numba brute force (hand-written)", "mitsuba 3 llvm")

@@ -13,9 +13,10 @@ pytestmark = pytest.mark.numba
 
 
 def _brute(centers, radii, monkeypatch):
-    """The same scene without a tree."""
+    """The same scene by brute force: no tree, no grid."""
     with monkeypatch.context() as patch:
         patch.setattr(scene_module, "BVH_FROM", 10**9)
+        patch.setattr(scene_module, "GRID_FROM", 10**9)
         return Scene(centers, radii)
 
 
@@ -24,7 +25,13 @@ def _trees_from_two_spheres(monkeypatch):
     """Every scene of these tests (2 spheres or more) builds its tree, and every query takes it (no direction grid:
     test_direction_grid.py tests that)."""
     monkeypatch.setattr(scene_module, "BVH_FROM", 2)
-    monkeypatch.setattr(direction_grid, "build", lambda *query: None)
+    monkeypatch.setattr(direction_grid, "build", _no_grid)
+
+
+def _no_grid(o, d, centers, radii, check=None):
+    """No direction grid for any query; the rays checked as build checks them."""
+    if check is not None:
+        check(d)
 
 
 def _rays(n, seed=0, origin=(0.0, 0.5, -12.0)):

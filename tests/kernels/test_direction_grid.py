@@ -297,6 +297,26 @@ def test_a_camera_query_checks_its_directions_as_it_builds_its_grid(dtype, bad, 
             scene.intersect(o, d)
 
 
+@pytest.mark.parametrize("spheres", [8, 16, 63])
+def test_a_camera_query_on_a_scene_without_a_tree_takes_the_grid_when_it_pays(spheres, monkeypatch):
+    """Below BVH_FROM spheres (no tree) a camera's query takes the grid from GRID_FROM spheres and GRID_PAIRS
+    rays × spheres, with brute force's hits; fewer rays sweep every sphere."""
+    monkeypatch.setattr(scene_module, "BVH_FROM", 64)
+    built = []
+    build = direction_grid.build
+    monkeypatch.setattr(direction_grid, "build", lambda *args, **kw: built.append(build(*args, **kw)) or built[-1])
+    centers, radii = _cloud(spheres, seed=spheres)
+    scene = Scene(centers, radii)
+    assert scene.tree is None
+    enough = -(-scene_module.GRID_PAIRS // spheres)
+    for n, grid in ((enough - 1, False), (enough, True)):
+        o, d = _camera(n, seed=3)
+        built.clear()
+        hits = scene.intersect(o, d)
+        assert (len(built) == 1 and built[0] is not None) == grid
+        assert _same(hits, _brute(centers, radii, monkeypatch).intersect(o, d), ("t", "index"))
+
+
 def test_every_thread_count_gives_the_same_hits():
     import numba
 

@@ -23,6 +23,7 @@ from .float_keys import key32, value32
 from .grid_cells import column
 from .grid_packets import REGISTER
 from .simd import prefer_512
+from .validate import LEAST, MOST
 
 SPREAD = 0.17  # the least d·w/‖d‖ of a ray (about 80° from the mean direction): a wider query gets no grid
 GLOBAL = 0.9  # a sphere with r ≥ GLOBAL·Z is listed in every cell
@@ -122,7 +123,7 @@ def _view32_block(d, f):
     and 1 where some ray's ‖d‖² lies outside [2⁻⁹⁶, 2⁹⁶] or beyond SPREAD (else 0)."""
     prefer_512()
     f0, f1, f2, f3, f4, f5, f6, f7, f8 = f[0], f[1], f[2], f[3], f[4], f[5], f[6], f[7], f[8]  # not reloaded
-    spread, least, most = np.float32(SPREAD * SPREAD), np.float32(2.0**-96), np.float32(2.0**96)
+    spread, least, most = np.float32(SPREAD * SPREAD), np.float32(LEAST), np.float32(MOST)
     lo_u = lo_v = np.int32(0x7FFFFFFF)
     hi_u = hi_v = np.int32(-0x7FFFFFFF - 1)
     odd = np.int32(0)

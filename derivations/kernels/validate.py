@@ -11,7 +11,8 @@ _MASKS = {4: (np.uint32(0x7F800000), np.uint32(0x7FFFFFFF), np.uint32(1 << 23)),
 
 
 BLOCK = 1 << 16  # values (rows) per parallel block
-LEAST, MOST = 2.0**-96, 2.0**96  # a 3-vector with ‖v‖² between them is finite and nonzero, in either float type
+LEAST, MOST = 2.0**-96, 2.0**96  # a 3-vector with ‖v‖² between them is finite and nonzero, in either float
+# type (the direction grid's float32 view pass flags rays by the same bounds, so that it may vouch for them)
 
 
 @numba.njit(cache=True)

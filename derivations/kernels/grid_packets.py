@@ -188,6 +188,9 @@ def packet_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, 
     for block in range(task, (n + BLOCK - 1) // BLOCK, tasks):
         r0, r1 = block * BLOCK, min(n, block * BLOCK + BLOCK)
         rays = flat[3 * r0:3 * r1]
+        t_out, i_out = best_t[r0:r1], index[r0:r1]
+        for q in range(r1 - r0):  # in order first, so that the scatter's stores find the lines in the cache
+            t_out[q], i_out[q] = T(np.inf), -1
         m = by_cell(rays, frame, cell, run, count, cells, begin, order)
         for c0 in range(0, m, RUN):
             c1 = min(m, c0 + RUN)

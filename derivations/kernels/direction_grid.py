@@ -126,15 +126,15 @@ def _view32_block(d, f):
     spread, least, most = np.float32(SPREAD * SPREAD), np.float32(LEAST), np.float32(MOST)
     lo_u = lo_v = np.int32(0x7FFFFFFF)
     hi_u = hi_v = np.int32(-0x7FFFFFFF - 1)
-    odd = np.int32(0)
+    odd = False  # a boolean OR: an int32 one is widened to 64-bit lanes, and the loop to half the width
     for i in range(d.shape[0] // 3):
         x, y, z = d[3 * i], d[3 * i + 1], d[3 * i + 2]
         depth, a = x * f0 + y * f1 + z * f2, x * x + y * y + z * z
         inverse = np.float32(1.0) / depth
         u, v = key32((x * f3 + y * f4 + z * f5) * inverse), key32((x * f6 + y * f7 + z * f8) * inverse)
         lo_u, hi_u, lo_v, hi_v = min(lo_u, u), max(hi_u, u), min(lo_v, v), max(hi_v, v)
-        odd |= np.int32((depth < 0) | (depth * depth < spread * a) | ~(a >= least) | ~(a <= most))
-    return lo_u, lo_v, hi_u, hi_v, odd
+        odd |= (depth < 0) | (depth * depth < spread * a) | ~(a >= least) | ~(a <= most)
+    return lo_u, lo_v, hi_u, hi_v, np.int32(odd)
 
 
 @numba.njit(cache=True, parallel=True, error_model="numpy")

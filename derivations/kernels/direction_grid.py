@@ -369,17 +369,27 @@ def build(o, d, centers, radii, check=None):
         view, narrow = _view(d, frame)
         if not narrow:
             return None
+    lists = _lists(o, centers, radii, frame, view, len(d), numba.get_num_threads())
+    return Grid(frame, *lists[1:]) if lists[0] else None
+
+
+@numba.njit(cache=True)
+def _lists(o, centers, radii, frame, view, rays, threads):
+    """(whether the grid pays, then its cells' first entries, the entries' spheres and bounds) for rays in the
+    view (least u, v, most u, v), the frame's cells filled in: every pass in one call, so that Python runs no
+    code between them."""
     extent = np.maximum(view[2:] - view[:2], WIDEN * (1.0 + np.abs(view[:2]) + np.abs(view[2:])))
     kind, box, near = _boxes(o, centers, radii, frame)
     listed, boxed, width, height, area = _statistics(kind, box, view)
-    gu, gv, reads = _cells(len(d), listed, boxed, width, height, area, extent)
-    if reads >= READS or reads * gu * gv > ENTRIES * (len(d) + len(radii)):
-        return None
-    frame[9:] = view[0], view[1], gu / extent[0], gv / extent[1], gu, gv
+    gu, gv, reads = _cells(rays, listed, boxed, width, height, area, extent)
+    if reads >= READS or reads * gu * gv > ENTRIES * (rays + radii.shape[0]):
+        return False, np.empty(0, np.int64), np.empty(0, np.int32), np.empty(0, np.float32)
+    frame[9], frame[10], frame[11], frame[12], frame[13], frame[14] = view[0], view[1], gu / extent[0], \
+        gv / extent[1], gu, gv
     span, start = _spans(kind, box, frame, view)
-    if start[-1] > SORTED_UPTO * len(d):
+    if start[-1] > SORTED_UPTO * rays:
         near = np.zeros_like(near)  # unsorted, every bound 0: a ray reads its whole list
-    sphere, bound = _entries(o, centers, radii, kind, span, near, start, frame, min(gv, 2 * numba.get_num_threads()))
+    sphere, bound = _entries(o, centers, radii, kind, span, near, start, frame, min(gv, 2 * threads))
     if near.any():
         _nearest_first(start, sphere, bound.view(np.int32))
-    return Grid(frame, start, sphere, bound)
+    return True, start, sphere, bound

@@ -39,7 +39,7 @@ from .template import template
 CELL_PACKET = 64  # lanes of one cell tested at once
 REGISTER = 8  # float64 lanes of an AVX-512 register: each cell's lanes are padded to a multiple
 PACKET_FROM = 8  # rays per cell on average from which a query goes cell by cell
-BLOCK = 16384  # rays sorted by cell together: a block's rays, order and answers stay in the core's cache
+BLOCK = 16384  # rays sorted by cell together, at most: a block's rays, order and answers stay in the core's cache
 RUN = 16  # cells whose rays are gathered into the scratch lanes together
 
 # Bound per kernel (template.bind).
@@ -179,14 +179,14 @@ def packet_scatter(order, begin, c0, c1, at, best, chosen, best_t, index):
 
 
 @template(_nrt=False)
-def packet_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, task, tasks, cell, run, count,
+def packet_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, task, tasks, size, cell, run, count,
                 cells, begin, order, at, dx, dy, dz, a, reach, best, chosen, flag, held, best_t, index):
-    """One parallel task of ``closest_packets``: its blocks of BLOCK rays, each sorted by cell, its cells in runs
+    """One parallel task of ``closest_packets``: its blocks of ``size`` rays, each sorted by cell, its cells in runs
     of RUN gathered into the scratch lanes, each cell's lanes in packets of CELL_PACKET, each packet through its cell's
     entries nearest first until every lane's best t lies before the next bound."""
     n = flat.shape[0] // 3
-    for block in range(task, (n + BLOCK - 1) // BLOCK, tasks):
-        r0, r1 = block * BLOCK, min(n, block * BLOCK + BLOCK)
+    for block in range(task, (n + size - 1) // size, tasks):
+        r0, r1 = block * size, min(n, block * size + size)
         rays = flat[3 * r0:3 * r1]
         t_out, i_out = best_t[r0:r1], index[r0:r1]
         for q in range(r1 - r0):  # in order first, so that the scatter's stores find the lines in the cache
@@ -212,21 +212,24 @@ def suits(rays, spheres, grid):
 @template(parallel=True)
 def closest_packets(o, flat, centers, radii, t_min, t_max, threads, frame, start, sphere, near):
     """``closest_grid``'s (best_t, index) for a query that ``suits``, its rays given as flat rows (3n,): blocks of
-    rays dealt in turn to a task per thread (neighbouring blocks, as an image's bands of sky and of spheres, to
-    different threads), each block sorted by cell and its cells' rays tested together."""
+    rays, as many per task and as many rays each as rounding allows, dealt in turn to a task per thread
+    (neighbouring blocks, as an image's bands of sky and of spheres, to different threads), each block sorted by
+    cell and its cells' rays tested together."""
     n = flat.shape[0] // 3
     best_t, index, lo, hi, _ = results(n, t_min, t_max)
     F = sphere_table(o, centers, radii)
-    all_cells, k = start.shape[0] - 1, min(n, BLOCK)
+    tasks = max(1, min((n + BLOCK - 1) // BLOCK, threads))
+    blocks = max(1, (n + BLOCK * tasks - 1) // (BLOCK * tasks)) * tasks  # a multiple of the tasks, so that each
+    size = max(1, (n + blocks - 1) // blocks)  # task takes as many rays as another, give or take one
+    all_cells, k = start.shape[0] - 1, size  # k: a block's rays
     most = k + (REGISTER - 1) * RUN  # lanes of a run of cells, each cell's padded to a multiple of REGISTER
-    tasks = min((n + BLOCK - 1) // BLOCK, threads)
     for task in numba.prange(tasks):
         cell, run, order = np.empty(k, np.int32), np.empty(k + 1, np.int32), np.empty(k, np.int32)
         count, cells, begin = np.empty(all_cells + 1, np.int64), np.empty(k, np.int32), np.empty(k + 1, np.int64)
         dx, dy, dz, a, reach = np.empty(most, W), np.empty(most, W), np.empty(most, W), np.empty(most, W), \
             np.empty(most)
         best, chosen, flag = np.empty(most, W), np.empty(most, np.int64), np.empty(most, np.bool_)
-        packet_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, task, tasks, cell, run, count,
+        packet_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, task, tasks, size, cell, run, count,
                     cells, begin, order, np.empty(RUN + 1, np.int64), dx, dy, dz, a, reach, best, chosen, flag,
                     np.empty(0, np.int64), best_t, index)
     return best_t, index

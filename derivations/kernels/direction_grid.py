@@ -27,7 +27,9 @@ from .validate import LEAST, MOST
 
 SPREAD = 0.17  # the least d·w/‖d‖ of a ray (about 80° from the mean direction): a wider query gets no grid
 GLOBAL = 0.9  # a sphere with r ≥ GLOBAL·Z is listed in every cell
-WIDEN = 2.0**-24  # relative widening of a sphere's projected interval, far past its float64 rounding
+WIDEN = 2.0**-16  # relative widening of a sphere's projected interval (by WIDEN·(1 + |lo| + |hi|) or more), past
+# its float64 rounding and past the cell coordinates of a float32 query (grid_packets.cells_of): ≤ 2⁻¹⁸(1 + |u|)
+# from its float32 projection (VIEW32_PAD's bound) and 2⁻¹⁹·⁵(1 + |u|) from the column's (grid_cells.column32)
 VIEW32_PAD = 2.0**-14  # widening of the rays' view computed in float32, past its rounding (≤ 2⁻¹⁸(1 + |u|))
 KEY_SLACK = 2.0**-40  # relative lowering of a sphere's distance bound ‖f‖ − r, past its rounding
 READS = 256  # entries a ray may read on average (a list ends where its spheres lie beyond the hit) before the
@@ -42,7 +44,7 @@ TINY = 2.0**-100  # a distance bound below it is 0 (so that rounding it to float
 BUILD, READ, CELL = 1.0, 2.0, 4.0  # the cost model's weights: an entry built, an entry read by a register of
 # lanes, a cell (its packets' call, gather and scatter); fitted to the query's measured time over cell sizes
 FRAME = 15  # the frame row: w, e₁, e₂, u₀, v₀, cells per unit along u and v, cells along u and v
-CELL_PAD = 2.0**-16  # relative widening of a cell's rectangle, past the rounding of a ray's coordinates
+CELL_PAD = 2.0**-14  # relative widening of a cell's rectangle, past the rounding of a ray's coordinates (WIDEN's)
 COS_SLACK = 2.0**-40  # raising of a cell's greatest cos θ and of the root's argument, past their rounding
 CELL_SLACK = 2.0**-28  # relative lowering of a cell's distance bound, past its rounding
 CLEAR = 2.0**-20  # a sphere with ‖f‖ − r at most CLEAR·(‖f‖ + r) keeps its one bound ‖f‖ − r in every cell
@@ -140,8 +142,8 @@ def _view32_block(d, f):
 @numba.njit(cache=True, parallel=True, error_model="numpy")
 def _view32(d, frame):
     """``_view`` of float32 rays flattened to (3N,), in float32 (the min and max are integer reductions, which
-    vectorise), widened by VIEW32_PAD past its rounding; None where a ray's ‖d‖² lies outside [2⁻⁹⁶, 2⁹⁶]
-    (``_view`` then decides) or some ray lies beyond SPREAD."""
+    vectorise), widened by VIEW32_PAD past its rounding; None where a ray's ‖d‖² lies outside [2⁻⁹⁶, 2⁹⁶] or
+    some ray lies beyond SPREAD (the query then gets no grid)."""
     n = d.shape[0] // 3
     blocks = (n + BLOCK - 1) // BLOCK
     out = np.empty((blocks, 5), np.int32)
@@ -356,15 +358,19 @@ def _checked(check, d):
 def build(o, d, centers, radii, check=None):
     """The grid of rays d (N, 3) from the shared origin o (3,) over the spheres, or None where the tree is the
     better choice (fewer than RAYS_FROM rays or one per SPHERES_PER_RAY spheres, rays spreading past SPREAD, an
-    expected READS entries per ray or more). ``check(d)``, when given, is called unless the float32 view pass
-    vouches for every ray (‖d‖² within [2⁻⁹⁶, 2⁹⁶]: finite and nonzero), before any pass that needs them so."""
+    expected READS entries per ray or more, float32 rays the float32 view pass does not vouch for). ``check(d)``,
+    when given, is called unless that pass vouches for every ray (‖d‖² within [2⁻⁹⁶, 2⁹⁶]: finite and nonzero),
+    before any pass that needs them so."""
     if len(d) < max(RAYS_FROM, len(radii) / SPHERES_PER_RAY):
         return _checked(check, d)
     frame, length = _frame(d)
     if not length > SPREAD:
         return _checked(check, d)
-    view = _view32(d.reshape(-1), frame) if d.dtype == np.float32 and d.flags.c_contiguous else None
-    if view is None:
+    if d.dtype == np.float32:  # its cells are taken in float32 (grid_packets.cells_of), on this pass's view alone
+        view = _view32(np.ascontiguousarray(d).reshape(-1), frame)
+        if view is None:
+            return _checked(check, d)
+    else:
         _checked(check, d)
         view, narrow = _view(d, frame)
         if not narrow:

@@ -2,6 +2,7 @@
 fall in (monotone in each coordinate, so an interval of coordinates maps onto an interval of cells)."""
 
 import numba
+import numpy as np
 
 
 @numba.njit(cache=True, inline="always")
@@ -17,6 +18,13 @@ def projected(frame, x, y, z):
 def column(x, origin, per_unit, cells):
     """The cell index of coordinate x along one axis, clamped to [0, cells): monotone in x."""
     return int(min(max((x - origin) * per_unit, 0.0), cells - 1.0))
+
+
+@numba.njit(cache=True, inline="always")
+def column32(x, origin, per_unit, cells):
+    """``column`` in float32 (every argument float32): monotone in x, within 2⁻¹⁹·⁵(1 + |x|) of the exact column's
+    edges for |x|, |origin| ≤ tan 80° (direction_grid.SPREAD's cone)."""
+    return np.int32(min(max((x - origin) * per_unit, np.float32(0.0)), cells - np.float32(1.0)))
 
 
 @numba.njit(cache=True, inline="always")

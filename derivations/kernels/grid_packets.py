@@ -31,7 +31,7 @@ from .closest_hit import (
     sphere_table,
 )
 from .float_keys import key, value
-from .grid_cells import cell_of
+from .grid_cells import cell_of, column32
 from .grid_traversal import LAZY_FROM, REACH, entry_root
 from .simd import prefer_512
 from .template import template
@@ -43,14 +43,27 @@ BLOCK = 16384  # rays sorted by cell together, at most: a block's rays, order an
 RUN = 16  # cells whose rays are gathered into the scratch lanes together
 
 # Bound per kernel (template.bind).
-T = W = hoisted_near = None
+T = W = hoisted_near = FLOAT32 = None
 
 
 @template()
 def cells_of(flat, frame, cell):
     """cell[i] of each ray of flat rows (3n,): a constant stride and the frame in registers, so that it
-    vectorises."""
+    vectorises. Float32 rays are projected in float32 as the grid's view pass projected them, 16 to a register
+    (direction_grid.WIDEN covers that rounding: the grid of a float32 query is built only on that pass's view)."""
     prefer_512()
+    if FLOAT32:
+        f0, f1, f2, f3, f4, f5, f6, f7, f8 = np.float32(frame[0]), np.float32(frame[1]), np.float32(frame[2]), \
+            np.float32(frame[3]), np.float32(frame[4]), np.float32(frame[5]), np.float32(frame[6]), \
+            np.float32(frame[7]), np.float32(frame[8])
+        u0, v0, su, sv = np.float32(frame[9]), np.float32(frame[10]), np.float32(frame[11]), np.float32(frame[12])
+        gu, gv = np.float32(frame[13]), np.float32(frame[14])
+        for i in range(flat.shape[0] // 3):
+            x, y, z = flat[3 * i], flat[3 * i + 1], flat[3 * i + 2]
+            inverse = np.float32(1.0) / (x * f0 + y * f1 + z * f2)
+            u, v = (x * f3 + y * f4 + z * f5) * inverse, (x * f6 + y * f7 + z * f8) * inverse
+            cell[i] = column32(u, u0, su, gu) + np.int32(gu) * column32(v, v0, sv, gv)
+        return
     f = (frame[0], frame[1], frame[2], frame[3], frame[4], frame[5], frame[6], frame[7], frame[8], frame[9],
          frame[10], frame[11], frame[12], frame[13], frame[14])  # a tuple: the stores to cell cannot alias it
     for i in range(flat.shape[0] // 3):

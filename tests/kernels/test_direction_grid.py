@@ -109,24 +109,30 @@ def _edge_and_centre_rays(o, centers, radii, per_sphere=24, seed=0):
     return np.vstack([edge.reshape(-1, 3), f])
 
 
-def test_every_sphere_a_ray_hits_is_listed_in_its_cell_below_its_distance():
-    """The grid's promise, pair by pair: a sphere a ray meets at t ≥ 0 is in that ray's cell, with a distance
-    bound ≤ t·‖d‖, for rays grazing every silhouette and rays at every centre."""
-    from derivations.kernels.grid_cells import cell_of
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+def test_every_sphere_a_ray_hits_is_listed_in_its_cell_below_its_distance(dtype):
+    """The grid's promise, pair by pair: a sphere a ray meets at t ≥ 0 is in that ray's cell (as the kernel takes
+    it: in float32 for float32 rays), with a distance bound ≤ t·‖d‖, for rays grazing every silhouette and rays at
+    every centre."""
+    from derivations.kernels.generate import kernel
     from derivations.kernels.scene import roots
 
-    centers, radii = _cloud(150, seed=9)
-    o = np.array([0.3, 0.2, -9.0])
-    d = _edge_and_centre_rays(o, centers, radii)
+    cells_of = kernel("robust", "numba", dtype.__name__, ("t_near", "t_far")).module.cells_of
+    centers, radii = (x.astype(dtype) for x in _cloud(150, seed=9))
+    o = np.array([0.3, 0.2, -9.0], dtype)
+    d = _edge_and_centre_rays(o.astype(np.float64), centers.astype(np.float64), radii.astype(np.float64))
+    d = d.astype(dtype)
     grid = direction_grid.build(o, d, centers, radii)
     assert grid is not None
     t_near, t_far = roots(o, d[:, None, :], centers[None], radii[None])
     t = np.where(t_near >= 0, t_near, t_far)
     met = np.argwhere(t >= 0)
-    assert len(met) > len(d)  # every silhouette ray meets its sphere, some meet others
-    norm = np.linalg.norm(d, axis=1)
+    assert len(met) > len(d) // 2  # most silhouette rays meet their sphere (in float32 some round outside it)
+    ray_cells = np.empty(len(d), np.int32)
+    cells_of(d.reshape(-1), grid.frame, ray_cells)
+    norm = np.linalg.norm(d.astype(np.float64), axis=1)
     for i, j in met:
-        cell = cell_of(grid.frame, *d[i])
+        cell = ray_cells[i]
         listed = grid.sphere[grid.start[cell]:grid.start[cell + 1]]
         assert j in listed, (i, j)
         assert grid.near[grid.start[cell] + np.flatnonzero(listed == j)[0]] <= t[i, j] * norm[i], (i, j)
@@ -191,7 +197,8 @@ def test_a_block_sorted_by_cell_lists_the_cells_it_meets_each_with_its_rays_in_o
     from derivations.kernels.generate import kernel
     from derivations.kernels.grid_cells import cell_of
 
-    by_cell = kernel("robust", "numba", dtype.__name__, ("t_near", "t_far")).module.by_cell
+    module = kernel("robust", "numba", dtype.__name__, ("t_near", "t_far")).module
+    by_cell, cells_of = module.by_cell, module.cells_of
     centers, radii = (x.astype(dtype) for x in _weekend())
     o = np.array([0.0, 1.5, -12.0], dtype)
     v, u = np.meshgrid(np.linspace(0.1, -0.3, 200), np.linspace(-0.4, 0.4, 256), indexing="ij")
@@ -205,7 +212,9 @@ def test_a_block_sorted_by_cell_lists_the_cells_it_meets_each_with_its_rays_in_o
         cell, run, count = np.empty(k, np.int32), np.empty(k + 1, np.int32), np.empty(len(grid.start), np.int64)
         cells, begin, order = np.empty(k, np.int32), np.empty(k + 1, np.int64), np.empty(k, np.int32)
         m = by_cell(band.reshape(-1), grid.frame, cell, run, count, cells, begin, order)
-        expected = np.array([cell_of(grid.frame, *ray) for ray in band.astype(np.float64)])
+        expected = np.empty(k, np.int32)
+        cells_of(band.reshape(-1), grid.frame, expected)
+        assert np.mean(expected == [cell_of(grid.frame, *ray) for ray in band.astype(np.float64)]) > 0.99
         met = np.unique(expected)
         assert np.array_equal(cells[:m], met)
         for g, c in enumerate(met):
@@ -217,19 +226,36 @@ def test_a_block_sorted_by_cell_lists_the_cells_it_meets_each_with_its_rays_in_o
 @pytest.mark.parametrize("dtype", [np.float32, np.float64])
 @pytest.mark.parametrize("scale", [1.0, 1e-20, 1e18])
 def test_the_view_holds_every_rays_cell_coordinates(dtype, scale, monkeypatch):
-    """The grid's rectangle of directions holds every ray's (u, v) as the traversal computes them, for float32
-    rays (measured in float32, widened) and float64 ones, of every length; and the answers are brute force's."""
+    """The grid's rectangle of directions holds every ray's (u, v) as the traversal computes them (in float64, and
+    for float32 rays in float32 too), for float32 rays (measured in float32, widened) of lengths in [2⁻⁴⁸, 2⁴⁸]
+    and float64 ones of every length; a float32 query of rays longer or shorter gets no grid. The answers are brute
+    force's."""
     from derivations.kernels.grid_cells import projected
 
     centers, radii = (x.astype(dtype) for x in _cloud(300))
     o, d = (x.astype(dtype) for x in _camera(3000, seed=4, spread=0.4))
     d = d * dtype(scale)
     grid = direction_grid.build(o, d, centers, radii)
-    frame = grid.frame
-    for x, y, z in d.astype(np.float64):
-        u, v, _ = projected(frame, x, y, z)
-        assert frame[9] <= u <= frame[9] + frame[13] / frame[11] and frame[10] <= v <= frame[10] + frame[14] / frame[12]
-    _agree(Scene(centers, radii), _brute(centers, radii, monkeypatch), o, d, windows=((0.0, np.inf),))
+    if dtype == np.float32 and scale != 1.0:
+        assert grid is None
+    else:
+        frame = grid.frame
+        inside = [frame[9], frame[9] + frame[13] / frame[11], frame[10], frame[10] + frame[14] / frame[12]]
+        for x, y, z in d.astype(np.float64):
+            u, v, _ = projected(frame, x, y, z)
+            assert inside[0] <= u <= inside[1] and inside[2] <= v <= inside[3]
+        if dtype == np.float32:
+            f = frame[:9].astype(np.float32)
+            x, y, z = d.T
+            inverse = np.float32(1.0) / (x * f[0] + y * f[1] + z * f[2])
+            u, v = (x * f[3] + y * f[4] + z * f[5]) * inverse, (x * f[6] + y * f[7] + z * f[8]) * inverse
+            assert np.all((inside[0] <= u) & (u <= inside[1]) & (inside[2] <= v) & (v <= inside[3]))
+    if grid is not None:
+        _agree(Scene(centers, radii), _brute(centers, radii, monkeypatch), o, d, windows=((0.0, np.inf),))
+        return
+    with np.errstate(over="ignore", under="ignore"):  # the tree takes it
+        hits, brute = Scene(centers, radii).intersect(o, d), _brute(centers, radii, monkeypatch).intersect(o, d)
+    assert _same(hits, brute, ("t", "index"))
 
 
 def test_ties_go_to_the_lowest_index():

@@ -29,7 +29,7 @@ SPREAD = 0.17  # the least d·w/‖d‖ of a ray (about 80° from the mean direc
 GLOBAL = 0.9  # a sphere with r ≥ GLOBAL·Z is listed in every cell
 WIDEN = 2.0**-16  # relative widening of a sphere's projected interval (by WIDEN·(1 + |lo| + |hi|) or more), past
 # its float64 rounding and past the cell coordinates of a float32 query (grid_packets.cells_of): ≤ 2⁻¹⁸(1 + |u|)
-# from its float32 projection (VIEW32_PAD's bound) and 2⁻¹⁹·⁵(1 + |u|) from the column's (grid_cells.column32)
+# from its float32 projection (VIEW32_PAD's bound) and 2⁻¹⁹·⁴(1 + |u|) from the column's (grid_cells.column32)
 VIEW32_PAD = 2.0**-14  # widening of the rays' view computed in float32, past its rounding (≤ 2⁻¹⁸(1 + |u|))
 KEY_SLACK = 2.0**-40  # relative lowering of a sphere's distance bound ‖f‖ − r, past its rounding
 READS = 256  # entries a ray may read on average (a list ends where its spheres lie beyond the hit) before the

@@ -22,7 +22,7 @@ def column(x, origin, per_unit, cells):
 
 @numba.njit(cache=True, inline="always")
 def column32(x, origin, per_unit, cells):
-    """``column`` in float32 (every argument float32): monotone in x, within 2⁻¹⁹·⁵(1 + |x|) of the exact column's
+    """``column`` in float32 (every argument float32): monotone in x, within 2⁻¹⁹·⁴(1 + |x|) of the exact column's
     edges for |x|, |origin| ≤ tan 80° (direction_grid.SPREAD's cone)."""
     return np.int32(min(max((x - origin) * per_unit, np.float32(0.0)), cells - np.float32(1.0)))
 

@@ -36,12 +36,12 @@ def _lowest_row(bits, magnitude):
 @numba.njit(cache=True)
 def _odd_length(flat, least, most):
     """1 where some 3-vector of a block of flat values has ‖v‖² outside [least, most] or NaN, else 0."""
-    odd = np.int32(0)
+    odd = False  # a boolean OR: an int32 one keeps 64-bit lanes, as in the direction grid's view pass
     for i in range(flat.shape[0] // 3):  # a constant stride, so it vectorises
         x, y, z = flat[3 * i], flat[3 * i + 1], flat[3 * i + 2]
         a = x * x + y * y + z * z
-        odd |= np.int32(~(a >= least) | ~(a <= most))
-    return odd
+        odd |= ~(a >= least) | ~(a <= most)
+    return np.int32(odd)
 
 
 @numba.njit(cache=True, parallel=True)

@@ -231,10 +231,11 @@ def _weekend(config, progress, mitsuba_missing):
             "ns_per_ray": {k: v / rays * 1e9 for k, v in times.items()}, "index_agreement": float(agree)}
 
 
-def _front_door(config, progress):
+def _front_door(config, progress, rounds=2):
     """roots() as a user calls it (float32 unit directions; one camera origin and sphere, or one each per ray)
     against the hand-written Numba stable loop on the same rays as full arrays, at 1 thread and all threads, each
-    in a block of its own (a call after a long single-threaded one finds the other threads asleep)."""
+    in a block of its own (a call after a long single-threaded one finds the other threads asleep); the thread
+    counts alternate round by round, so the host's drift falls on both alike, and each keeps its least median."""
     import numba
 
     from ..kernels.scene import roots
@@ -248,24 +249,27 @@ def _front_door(config, progress):
     own_o = (full_o + rng.uniform(-0.1, 0.1, (n, 3))).astype(np.float32)
     own_c = (full_c + rng.uniform(-0.1, 0.1, (n, 3))).astype(np.float32)
     own_r = (full_r * rng.uniform(0.9, 1.1, n)).astype(np.float32)
-    rows, before = [], numba.get_num_threads()
+    functions = {"roots() shared origin and sphere": partial(roots, o, d, c, r),
+                 "roots() per-ray origin and sphere": partial(roots, own_o, d, own_c, own_r),
+                 "numba stable (hand-written), full arrays": partial(baselines.numba_stable, full_o, d, full_c,
+                                                                     full_r),
+                 "numba stable (hand-written), per ray": partial(baselines.numba_stable, own_o, d, own_c, own_r),
+                 "sympy.lambdify textbook, full arrays": partial(baselines.lambdify_textbook, full_o, d, full_c,
+                                                                 full_r)}
+    counts, before = sorted({1, numba.config.NUMBA_NUM_THREADS}), numba.get_num_threads()
+    best = {threads: {} for threads in counts}
     try:
-        for threads in sorted({1, numba.config.NUMBA_NUM_THREADS}):
-            numba.set_num_threads(threads)
-            functions = {"roots() shared origin and sphere": partial(roots, o, d, c, r),
-                         "roots() per-ray origin and sphere": partial(roots, own_o, d, own_c, own_r),
-                         "numba stable (hand-written), full arrays": partial(baselines.numba_stable, full_o, d,
-                                                                             full_c, full_r),
-                         "numba stable (hand-written), per ray": partial(baselines.numba_stable, own_o, d, own_c,
-                                                                         own_r),
-                         "sympy.lambdify textbook, full arrays": partial(baselines.lambdify_textbook, full_o, d,
-                                                                         full_c, full_r)}
-            times = blocks(functions, config.repeats, lambda what, t=threads: progress(f"front door {t}t: {what}"))
-            rows.append({"threads": threads, "rays": n, "seconds": times,
-                         "ns_per_ray": {k: v / n * 1e9 for k, v in times.items()}})
+        for round_ in range(rounds):
+            for threads in counts:
+                numba.set_num_threads(threads)
+                times = blocks(functions, config.repeats, rounds=1, progress=lambda what, t=threads, k=round_:
+                               progress(f"front door round {k + 1}/{rounds}, {t}t: {what}"))
+                for name, seconds in times.items():
+                    best[threads][name] = min(best[threads].get(name, np.inf), seconds)
     finally:
         numba.set_num_threads(before)
-    return rows
+    return [{"threads": threads, "rays": n, "seconds": best[threads],
+             "ns_per_ray": {k: v / n * 1e9 for k, v in best[threads].items()}} for threads in counts]
 
 
 def _mitsuba_accuracy(config, robust):

@@ -201,7 +201,7 @@ def markdown(result, plot_path=None):
                 "the hand-written Numba loop of the stable form on the same rays as full arrays. Each contender is "
                 "timed in a block of its own, calls back to back as a user's loop makes them: timed call by call "
                 "after `sympy.lambdify`'s single-threaded ~100 ms, each roots() call would first wake the idle "
-                "threads.", "",
+                "threads. The thread counts alternate round by round, each keeping its least median.", "",
                 markdown_table(_front_door_rows(result)), ""]
     if "skipped" in result["mitsuba"]:
         out += ["## Mitsuba 3", "", result["mitsuba"]["skipped"], ""]

@@ -23,7 +23,18 @@ import sympy as sp
 from sympy.printing.pycode import PythonCodePrinter
 
 from ..sheet import formulations as fm
-from . import bvh, bvh_traversal, closest_hit, float_keys, grid_cells, grid_packets, grid_traversal, row_loops, template
+from . import (
+    bvh,
+    bvh_traversal,
+    closest_hit,
+    float_keys,
+    grid_cells,
+    grid_packets,
+    grid_traversal,
+    prefetch,
+    row_loops,
+    template,
+)
 from . import robust as rc
 
 NEEDS = ("hit", "t_near", "t_far")
@@ -33,7 +44,8 @@ BLOCK = 8192  # rows per NumPy block: the temporaries of one block stay in cache
 LANES = row_loops.LANES
 PARALLEL_FROM = 16_384  # rays from which the Numba loops run on all threads
 TEMPLATES = (row_loops, closest_hit, bvh_traversal, grid_traversal, grid_packets)
-COMPILED = (*TEMPLATES, bvh, float_keys, grid_cells)  # a kernel's source: the templates, WIDE, keys, cells
+COMPILED = (*TEMPLATES, bvh, float_keys, grid_cells, prefetch)  # a kernel's source: the templates, WIDE, keys, cells,
+# prefetching
 SHARED = ("o", "c", "r")  # inputs a kernel may take as one row for every ray
 CACHE = Path(os.environ.get("DERIVATIONS_CACHE", Path.home() / ".cache" / "derivations"))
 

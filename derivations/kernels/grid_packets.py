@@ -33,6 +33,7 @@ from .closest_hit import (
 from .float_keys import key, value
 from .grid_cells import cell_of, column32
 from .grid_traversal import LAZY_FROM, REACH, entry_root
+from .prefetch import prefetch_row
 from .simd import prefer_512
 from .template import template
 
@@ -41,6 +42,7 @@ REGISTER = 8  # float64 lanes of an AVX-512 register: each cell's lanes are padd
 PACKET_FROM = 8  # rays per cell on average from which a query goes cell by cell
 BLOCK = 16384  # rays sorted by cell together, at most: a block's rays, order and answers stay in the core's cache
 RUN = 16  # cells whose rays are gathered into the scratch lanes together
+AHEAD = 8  # entries of the next cell whose sphere-table rows are fetched ahead
 
 # Bound per kernel (template.bind).
 T = W = hoisted_near = FLOAT32 = None
@@ -210,6 +212,10 @@ def packet_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, 
             packet_gather(rays, order, begin, c0, c1, hi, at, dx, dy, dz, a, reach, best, chosen)
             for g in range(c0, c1):
                 c = cells[g]
+                if g + 1 < m:  # the next cell's rows of the table, read at random: fetched while this one runs
+                    following = cells[g + 1]
+                    for e in range(start[following], min(start[following + 1], start[following] + AHEAD)):
+                        prefetch_row(F, sphere[e])
                 for lane in range(at[g - c0], at[g - c0 + 1], CELL_PACKET):
                     packet(o, centers, radii, F, held, sphere, near, start[c], start[c + 1], dx, dy, dz, a, reach,
                            best, chosen, flag, lane, min(lane + CELL_PACKET, at[g - c0 + 1]), lo)

@@ -142,8 +142,8 @@ def _view32_block(d, f):
 @numba.njit(cache=True, parallel=True, error_model="numpy")
 def _view32(d, frame):
     """``_view`` of float32 rays flattened to (3N,), in float32 (the min and max are integer reductions, which
-    vectorise), widened by VIEW32_PAD past its rounding; None where a ray's ‖d‖² lies outside [2⁻⁹⁶, 2⁹⁶] or
-    some ray lies beyond SPREAD (the query then gets no grid)."""
+    vectorise), widened by VIEW32_PAD past its rounding, and whether it vouches for every ray: False where a ray's
+    ‖d‖² lies outside [2⁻⁹⁶, 2⁹⁶] or some ray lies beyond SPREAD (the query then gets no grid)."""
     n = d.shape[0] // 3
     blocks = (n + BLOCK - 1) // BLOCK
     out = np.empty((blocks, 5), np.int32)
@@ -151,13 +151,11 @@ def _view32(d, frame):
     for b in numba.prange(blocks):  # each block's loop in its own function: a prange body's does not vectorise
         out[b, 0], out[b, 1], out[b, 2], out[b, 3], out[b, 4] = _view32_block(
             d[3 * b * BLOCK:3 * min(n, b * BLOCK + BLOCK)], f)
-    if out[:, 4].any():
-        return None
     view = np.empty(4)
     for q in range(2):
         lo, hi = np.float64(value32(out[:, q].min())), np.float64(value32(out[:, q + 2].max()))
         view[q], view[q + 2] = lo - VIEW32_PAD * (1.0 + abs(lo)), hi + VIEW32_PAD * (1.0 + abs(hi))
-    return view
+    return view, not out[:, 4].any()
 
 
 @numba.njit(cache=True, inline="always")
@@ -363,20 +361,36 @@ def build(o, d, centers, radii, check=None):
     before any pass that needs them so."""
     if len(d) < max(RAYS_FROM, len(radii) / SPHERES_PER_RAY):
         return _checked(check, d)
-    frame, length = _frame(d)
-    if not length > SPREAD:
-        return _checked(check, d)
     if d.dtype == np.float32:  # its cells are taken in float32 (grid_packets.cells_of), on this pass's view alone
-        view = _view32(np.ascontiguousarray(d).reshape(-1), frame)
-        if view is None:
+        vouched, lists = _grid32(o, d, np.ascontiguousarray(d).reshape(-1), centers, radii, numba.get_num_threads())
+        if not vouched:
             return _checked(check, d)
-    else:
-        _checked(check, d)
-        view, narrow = _view(d, frame)
-        if not narrow:
-            return None
+        return Grid(*lists[1:]) if lists[0] else None
+    frame, length = _frame(d)
+    _checked(check, d)
+    if not length > SPREAD:
+        return None
+    view, narrow = _view(d, frame)
+    if not narrow:
+        return None
     lists = _lists(o, centers, radii, frame, view, len(d), numba.get_num_threads())
     return Grid(frame, *lists[1:]) if lists[0] else None
+
+
+@numba.njit(cache=True)
+def _grid32(o, d, flat, centers, radii, threads):
+    """``build``'s passes for float32 rays d (N, 3), also given flat (3N,), in one call (Python runs nothing
+    between them): whether the view pass vouched for every ray, then (whether the grid pays, its frame, first
+    entries, spheres and bounds)."""
+    frame, length = _frame(d)
+    none = False, frame, np.empty(0, np.int64), np.empty(0, np.int32), np.empty(0, np.float32)
+    if not length > SPREAD:
+        return False, none
+    view, vouched = _view32(flat, frame)
+    if not vouched:
+        return False, none
+    made, start, sphere, near = _lists(o, centers, radii, frame, view, d.shape[0], threads)
+    return True, (made, frame, start, sphere, near)
 
 
 @numba.njit(cache=True)

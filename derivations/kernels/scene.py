@@ -5,7 +5,7 @@ argument; float32 stays float32, float64 stays float64, integers become float64.
 generated kernels (kernels/generate.py).
 """
 
-from math import inf
+from math import inf, isfinite
 from typing import NamedTuple
 
 import numpy as np
@@ -13,6 +13,7 @@ import numpy as np
 from ..sheet.formulations import METHODS
 
 FIELDS = ("hit", "t", "index", "point", "normal")
+SMALL = 12  # values from which an array's finiteness is scanned in Numba
 
 
 class Hits(NamedTuple):
@@ -45,7 +46,11 @@ def _checked(name, array, nonzero_rows=False, positive=False):
 
     if nonzero_rows and array.size and plainly_valid_vectors(array):
         return array
-    if array.size and not all_finite(array):
+    if array.size <= SMALL:  # a camera origin, one sphere: in Python, cheaper than a call into Numba
+        finite = all(map(isfinite, array.ravel().tolist()))
+    else:
+        finite = all_finite(array)
+    if not finite:
         raise ValueError(f"{name}: expected finite values, got NaN or infinity")
     if nonzero_rows and array.size and has_zero_vector(array):
         raise ValueError(f"{name}: expected nonzero vectors, got a zero-length direction")
@@ -80,7 +85,7 @@ def _method(method):
 
 def _dtype(*arrays):
     """The common float type: float64 if any input is float64, else float32."""
-    return np.result_type(*(a.dtype for a in arrays)).name
+    return "float64" if any(a.dtype.itemsize == 8 for a in arrays) else "float32"
 
 
 def _rows(name, array, shape, dtype):
@@ -172,11 +177,10 @@ class Scene:
         if o.ndim != 2 or len(o) not in (1, len(d)):
             raise ValueError(f"origins: expected shape (3,) or ({len(d)}, 3) to match directions, "
                              f"got {np.shape(origins)}")
-        if not (np.isfinite(t_min) and t_max >= t_min and not np.isnan(t_max)):
+        if not (isfinite(t_min) and t_max >= t_min and t_max == t_max):
             raise ValueError(f"t_min, t_max: expected finite t_min ≤ t_max, got {t_min!r}, {t_max!r}")
         dtype = _dtype(o, d, self.centers, self.radii)
-        o, d = o.astype(dtype, copy=False), d.astype(dtype, copy=False)
-        centers, radii = self.centers.astype(dtype, copy=False), self.radii.astype(dtype, copy=False)
+        o, d, centers, radii = (a if a.dtype == dtype else a.astype(dtype) for a in (o, d, self.centers, self.radii))
         hit_only = set(need) <= {"hit"}
         run = kernel(_method(method), "numba", dtype, ("t_near", "t_far"))
         grid = None
@@ -187,8 +191,9 @@ class Scene:
             grid = build(o[0], d, centers, radii, check=_directions)  # checked there, or vouched for
         else:
             _directions(d)
-        with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-            t, index = run.closest(o, d, centers, radii, float(t_min), float(t_max), hit_only, self.tree, grid)
+        t, index = run.closest(o, d, centers, radii, float(t_min), float(t_max), hit_only, self.tree, grid)
+        if need == ("t", "index"):
+            return Hits(None, t, index, None, None)
         fields = {"t": t, "index": index}
         if {"hit", "point", "normal"} & set(need):
             fields["hit"] = hit = index >= 0

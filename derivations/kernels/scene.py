@@ -196,7 +196,9 @@ class Scene:
             return Hits(None, t, index, None, None)
         fields = {"t": t, "index": index}
         if {"hit", "point", "normal"} & set(need):
-            fields["hit"] = hit = index >= 0
+            from .hit_flags import hit_flags
+
+            fields["hit"] = hit = hit_flags(index)
         if {"point", "normal"} & set(need):
             with np.errstate(invalid="ignore", over="ignore"):
                 point = np.where(hit[:, None], o + np.where(hit, t, 0)[:, None] * d, np.nan)

@@ -50,7 +50,8 @@ def _bound(printer, need, hoisted):
     2⁻¹³⁵ S_c), E_a = ε a, and E_Δ = 2|b'|E_h + a E_c + |c| E_a + ε(b'² + a|c|) ≤ ε_Δ M with M = |b'| S_h + a S_c
     (hoisted: a(|c| + 2⁻⁴⁰ S_c); otherwise M ≤ b'² + 2a S_c, and E_h ≤ ε_h‖d‖‖f‖). With |Δ| ≥ 4 ε_Δ M the sign
     of Δ is certain; √Δ is then off by |Δ − Δ_exact|/(√Δ + √Δ_exact) ≤ E_Δ/√Δ, which 4 ε_Δ M ≤ τ/4 · |q| √Δ keeps
-    within τ/16 · |q|: a grazing ray (Δ ≪ b'², |q| ≥ |b'|) is certain long before Δ's own relative error is small.
+    within τ/16 · |q|: a grazing ray (Δ ≪ b'², |q| ≥ |b'|) is certain long before Δ's own relative error is small
+    (``plain``; ``fast`` asks E_Δ ≤ τΔ/4, so √Δ is off by at most τ/4 · √Δ ≤ τ/4 · |q|).
     With E_h ≤ τ|q|/4 and E_c ≤ τ|c|/2, q/a and c/q are within τ (the roundings add a few u ≪ τ).
     """
     h, a, C, disc = (printer.high(s) for s in (fm.half_b, fm.a, fm.C, fm.discriminant))
@@ -72,12 +73,15 @@ def _bound(printer, need, hoisted):
     M = printer.single("M", M).name
     if need == ("hit",):
         verdict = f"abs({disc}) > {errors['discriminant']!r} * {M}"
-    else:
+    elif printer.mode == "plain":
         certain = f"abs({disc}) >= {4 * errors['discriminant']!r} * {M}"
         q, root = printer.high(fm.q), printer.high(fm.root)
         root_ok = f"{M} <= {tol / 16 / errors['discriminant']!r} * (abs({q}) * {root})"
         verdict = printer.all_of(certain, printer.any_of(f"{disc} < 0.0",
                                                          printer.all_of(root_ok, printer.all_of(h_ok, c_ok))))
+    else:  # fast: Δ within τ/4 of itself (fails only for Δ < 2⁻³⁴ b'²), which costs its pairs fewer operations
+        certain = f"abs({disc}) >= {4 / tol * errors['discriminant']!r} * {M}"
+        verdict = printer.all_of(certain, printer.any_of(f"{disc} < 0.0", printer.all_of(h_ok, c_ok)))
     if printer.mode == "fast":  # float64 inputs: the bound holds only where nothing over- or underflows
         verdict = printer.all_of(_in_range(printer, a, "S_c" if hoisted else S_c), verdict)
     printer.emit("verdict", verdict)

@@ -13,7 +13,7 @@ import numpy as np
 from ..sheet.formulations import METHODS
 
 FIELDS = ("hit", "t", "index", "point", "normal")
-SMALL = 12  # values from which an array's finiteness is scanned in Numba
+SMALL = 12  # values up to which an array's finiteness is checked in Python (more: scanned in Numba)
 
 
 class Hits(NamedTuple):

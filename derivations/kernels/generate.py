@@ -44,8 +44,7 @@ BLOCK = 8192  # rows per NumPy block: the temporaries of one block stay in cache
 LANES = row_loops.LANES
 PARALLEL_FROM = 16_384  # rays from which the Numba loops run on all threads
 TEMPLATES = (row_loops, closest_hit, bvh_traversal, grid_traversal, grid_packets)
-COMPILED = (*TEMPLATES, bvh, float_keys, grid_cells, prefetch)  # a kernel's source: the templates, WIDE, keys, cells,
-# prefetching
+COMPILED = (*TEMPLATES, bvh, float_keys, grid_cells, prefetch)  # a kernel's source: templates, WIDE, keys, cells, hints
 SHARED = ("o", "c", "r")  # inputs a kernel may take as one row for every ray
 CACHE = Path(os.environ.get("DERIVATIONS_CACHE", Path.home() / ".cache" / "derivations"))
 

@@ -1,5 +1,5 @@
 """``hit_flags(index)``: index ≥ 0 of a closest-hit query's answers (-1: no hit), on Numba's threads from
-PARALLEL_FROM rays; an 8-byte index read once by every core instead of by one."""
+PARALLEL_FROM rays, each reading its blocks of the 8-byte index (NumPy's ``index >= 0`` reads it on one core)."""
 
 import numba
 import numpy as np

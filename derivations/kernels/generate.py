@@ -151,19 +151,22 @@ class Kernel:
         return tuple(outputs[NEEDS.index(n)] for n in self.need)
 
     def closest(self, o, d, centers, radii, t_min, t_max, hit_only, tree=None, grid=None):
-        """Closest hit of each ray over all spheres (Numba, need t_near and t_far): (t, index); through ``grid``
-        (a direction_grid.Grid of the query; cell by cell where grid_packets.suits it) or ``tree`` (a bvh.Tree of
-        the spheres) when given, else brute force."""
+        """Closest hit of each ray over all spheres (Numba, need t_near and t_far): (t, index, hit), hit None but
+        where a hit-only query went cell by cell (then t and index are empty); through ``grid`` (a
+        direction_grid.Grid of the query; cell by cell where grid_packets.suits it) or ``tree`` (a bvh.Tree of the
+        spheres) when given, else brute force. A hit-only query's index is a sphere hit, not the closest."""
         if grid is not None and grid_packets.suits(d.shape[0], centers.shape[0], grid):
             flat = np.ascontiguousarray(d).reshape(-1)
-            return self.module.closest_packets(o, flat, centers, radii, t_min, t_max, numba.get_num_threads(), *grid)
+            t, index, hit = self.module.closest_packets(o, flat, centers, radii, t_min, t_max, hit_only,
+                                                        numba.get_num_threads(), *grid)
+            return t, index, hit if hit_only else None
         if grid is not None:
-            return self.module.closest_grid(o, d, centers, radii, t_min, t_max, hit_only, *grid)
+            return (*self.module.closest_grid(o, d, centers, radii, t_min, t_max, hit_only, *grid), None)
         if tree is not None:
-            return self.module.closest_bvh(o, d, centers, radii, t_min, t_max, hit_only, tree.bounds,
-                                           tree.child, tree.count, tree.order, tree.huge, tree.depth)
+            return (*self.module.closest_bvh(o, d, centers, radii, t_min, t_max, hit_only, tree.bounds,
+                                             tree.child, tree.count, tree.order, tree.huge, tree.depth), None)
         run = closest_hit.query_loop(self.module, o.shape[0], centers.shape[0])
-        return run(o, d, centers, radii, t_min, t_max, hit_only)
+        return (*run(o, d, centers, radii, t_min, t_max, hit_only), None)
 
     def first_pass(self, o, d, c, r):
         """robust only: the fast pass alone, (*outputs, verdict); lanes with verdict False are what loop redoes."""

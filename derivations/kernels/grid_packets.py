@@ -27,7 +27,6 @@ from .closest_hit import (
     K,
     kept,
     margin_of,
-    results,
     sphere_table,
 )
 from .float_keys import key, value
@@ -111,11 +110,12 @@ def by_cell(flat, frame, cell, run, count, cells, begin, order):
 
 @template(_nrt=False)
 def packet(o, centers, radii, F, held, sphere, near, e0, e1, dx, dy, dz, a, reach, best, chosen, flag, first, last,
-           lo):
+           lo, hit_only):
     """The packet's lanes first..last through a cell's entries e0..e1 nearest first, until the next entry's
     distance bound lies beyond every lane's best·reach. Each entry's pass is branch-free across the lanes: a lane
     still open whose near root is certain and ≥ lo takes it as the brute force would; a lane still open whose
-    roots decide otherwise is flagged, and takes the scalar ``entry_root`` after the pass."""
+    roots decide otherwise is flagged, and takes the scalar ``entry_root`` after the pass. ``hit_only``: after
+    each entry's passes, a lane with a hit closes (best = −∞)."""
     prefer_512()
     dx, dy, dz, a, reach = dx[first:last], dy[first:last], dz[first:last], a[first:last], reach[first:last]
     best, chosen, flag = best[first:last], chosen[first:last], flag[first:last]  # lanes from 0: no wraparound
@@ -149,6 +149,13 @@ def packet(o, centers, radii, F, held, sphere, near, e0, e1, dx, dy, dz, a, reac
                     t = entry_root(o, centers, radii, F, False, held, j, dx[q], dy[q], dz[q], lo)
                     if t >= lo and t <= best[q] and (chosen[q] < 0 or t < best[q] or j < chosen[q]):
                         best[q], chosen[q] = t, j  # reach_most stays an upper bound
+        if hit_only:  # a pass of its own: the closest-hit query's pass stays as it is
+            most = key(-np.inf)
+            for q in range(dx.shape[0]):
+                b = -np.inf if chosen[q] >= 0 else best[q]
+                best[q] = b
+                most = max(most, key(b * reach[q]))
+            reach_most = value(most)
 
 
 @template(_nrt=False)
@@ -181,12 +188,17 @@ def packet_gather(flat, order, begin, c0, c1, hi, at, dx, dy, dz, a, reach, best
 
 
 @template(_nrt=False)
-def packet_scatter(order, begin, c0, c1, at, best, chosen, best_t, index):
-    """The answers of cells c0..c1's scratch lanes back to their rays (a miss keeps best_t = ∞)."""
+def packet_scatter(order, begin, c0, c1, at, best, chosen, best_t, index, hit):
+    """The answers of cells c0..c1's scratch lanes back to their rays (a miss keeps best_t = ∞); a hit-only
+    query's (hit given, best_t and index empty) as hit flags alone."""
     prefer_512()
     for c in range(c0, c1):
         rays = order[begin[c]:begin[c + 1]]
         b, k = best[at[c - c0]:], chosen[at[c - c0]:]
+        if hit.shape[0]:
+            for q in range(rays.shape[0]):
+                hit[np.uint64(rays[q])] = k[q] >= 0
+            continue
         for q in range(rays.shape[0]):
             i, t = np.uint64(rays[q]), T(b[q])  # converted on both paths: a select, not a branch
             index[i] = k[q]
@@ -195,16 +207,17 @@ def packet_scatter(order, begin, c0, c1, at, best, chosen, best_t, index):
 
 @template(_nrt=False)
 def packet_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, task, tasks, size, cell, run, count,
-                cells, begin, order, at, dx, dy, dz, a, reach, best, chosen, flag, held, best_t, index):
+                cells, begin, order, at, dx, dy, dz, a, reach, best, chosen, flag, held, best_t, index, hit):
     """One parallel task of ``closest_packets``: its blocks of ``size`` rays, each sorted by cell, its cells in runs
     of RUN gathered into the scratch lanes, each cell's lanes in packets of CELL_PACKET, each packet through its cell's
-    entries nearest first until every lane's best t lies before the next bound."""
-    n = flat.shape[0] // 3
+    entries nearest first until every lane's best t lies before the next bound (hit-only, hit given: until each
+    lane's first hit)."""
+    n, hit_only = flat.shape[0] // 3, hit.shape[0] > 0
     for block in range(task, (n + size - 1) // size, tasks):
         r0, r1 = block * size, min(n, block * size + size)
         rays = flat[3 * r0:3 * r1]
-        t_out, i_out = best_t[r0:r1], index[r0:r1]
-        for q in range(r1 - r0):  # in order first, so that the scatter's stores find the lines in the cache
+        t_out, i_out, h_out = best_t[r0:r1], index[r0:r1], hit[r0:r1]  # the ones not asked for: empty
+        for q in range(t_out.shape[0]):  # in order first, so that the scatter's stores find the lines in the cache
             t_out[q], i_out[q] = T(np.inf), -1
         m = by_cell(rays, frame, cell, run, count, cells, begin, order)
         for c0 in range(0, m, RUN):
@@ -218,24 +231,25 @@ def packet_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, 
                         prefetch_row(F, sphere[e])
                 for lane in range(at[g - c0], at[g - c0 + 1], CELL_PACKET):
                     packet(o, centers, radii, F, held, sphere, near, start[c], start[c + 1], dx, dy, dz, a, reach,
-                           best, chosen, flag, lane, min(lane + CELL_PACKET, at[g - c0 + 1]), lo)
-            packet_scatter(order, begin, c0, c1, at, best, chosen, best_t[r0:r1], index[r0:r1])
+                           best, chosen, flag, lane, min(lane + CELL_PACKET, at[g - c0 + 1]), lo, hit_only)
+            packet_scatter(order, begin, c0, c1, at, best, chosen, t_out, i_out, h_out)
 
 
 def suits(rays, spheres, grid):
     """Whether a query through the grid goes cell by cell: PACKET_FROM rays per cell or more, its sphere table
-    computed whole. A hit-only query gets its closest hit's index, whose sign is its answer."""
+    computed whole."""
     return rays >= PACKET_FROM * (grid.start.shape[0] - 1) and spheres < LAZY_FROM * rays
 
 
 @template(parallel=True)
-def closest_packets(o, flat, centers, radii, t_min, t_max, threads, frame, start, sphere, near):
-    """``closest_grid``'s (best_t, index) for a query that ``suits``, its rays given as flat rows (3n,): blocks of
-    rays, as many per task and as many rays each as rounding allows, dealt in turn to a task per thread
-    (neighbouring blocks, as an image's bands of sky and of spheres, to different threads), each block sorted by
-    cell and its cells' rays tested together."""
-    n = flat.shape[0] // 3
-    best_t, index, lo, hi, _ = results(n, t_min, t_max)
+def closest_packets(o, flat, centers, radii, t_min, t_max, hit_only, threads, frame, start, sphere, near):
+    """``closest_grid``'s (best_t, index, hit) for a query that ``suits``, its rays given as flat rows (3n,): hit
+    empty, or hit-only, hit alone (best_t and index empty). Blocks of rays, as many per task and as many rays each
+    as rounding allows, dealt in turn to a task per thread (neighbouring blocks, as an image's bands of sky and of
+    spheres, to different threads), each block sorted by cell and its cells' rays tested together."""
+    n, lo, hi = flat.shape[0] // 3, W(t_min), W(t_max)
+    best_t, index = np.empty(n * (1 - hit_only), T), np.empty(n * (1 - hit_only), np.int64)
+    hit = np.empty(n * hit_only, np.bool_)
     F = sphere_table(o, centers, radii)
     tasks = max(1, min((n + BLOCK - 1) // BLOCK, threads))
     blocks = max(1, (n + BLOCK * tasks - 1) // (BLOCK * tasks)) * tasks  # a multiple of the tasks, so that each
@@ -250,5 +264,5 @@ def closest_packets(o, flat, centers, radii, t_min, t_max, threads, frame, start
         best, chosen, flag = np.empty(most, W), np.empty(most, np.int64), np.empty(most, np.bool_)
         packet_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, task, tasks, size, cell, run, count,
                     cells, begin, order, np.empty(RUN + 1, np.int64), dx, dy, dz, a, reach, best, chosen, flag,
-                    np.empty(0, np.int64), best_t, index)
-    return best_t, index
+                    np.empty(0, np.int64), best_t, index, hit)
+    return best_t, index, hit

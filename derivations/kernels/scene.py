@@ -191,14 +191,15 @@ class Scene:
             grid = build(o[0], d, centers, radii, check=_directions)  # checked there, or vouched for
         else:
             _directions(d)
-        t, index = run.closest(o, d, centers, radii, float(t_min), float(t_max), hit_only, self.tree, grid)
+        t, index, hit = run.closest(o, d, centers, radii, float(t_min), float(t_max), hit_only, self.tree, grid)
         if need == ("t", "index"):
             return Hits(None, t, index, None, None)
         fields = {"t": t, "index": index}
-        if {"hit", "point", "normal"} & set(need):
+        if hit is None and {"hit", "point", "normal"} & set(need):
             from .hit_flags import hit_flags
 
-            fields["hit"] = hit = hit_flags(index)
+            hit = hit_flags(index)
+        fields["hit"] = hit
         if {"point", "normal"} & set(need):
             with np.errstate(invalid="ignore", over="ignore"):
                 point = np.where(hit[:, None], o + np.where(hit, t, 0)[:, None] * d, np.nan)

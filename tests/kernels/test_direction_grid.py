@@ -186,6 +186,7 @@ def test_a_cameras_rays_over_several_blocks_get_brute_forces_hits(dtype, monkeyp
     assert grid_packets.suits(len(d), len(radii), grid)
     a, b = scene.intersect(o, d), brute.intersect(o, d)
     assert _same(a, b, ("t", "index"))
+    assert np.array_equal(scene.intersect(o, d, need=("hit",)).hit, b.index >= 0)
     assert 0.2 < np.mean(a.index == 0) < 0.9 and np.mean(a.index > 0) > 0.05  # the ground and spheres in view
 
 

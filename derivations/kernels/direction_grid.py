@@ -240,9 +240,10 @@ def _cells(rays, listed, boxed, width, height, area, extent):
 
 
 @numba.njit(cache=True, parallel=True)
-def _spans(kind, box, frame, view):
+def _spans(o, centers, radii, kind, box, frame, view):
     """Per sphere its cells' columns [u₀, u₁) and rows [v₀, v₁) (all 0 where it is listed nowhere or everywhere),
-    and each cell's entries (the listed-everywhere spheres included), from a 2-D difference array."""
+    and each cell's entries, from a 2-D difference array; a sphere listed everywhere counts in each cell that
+    ``_reaches``."""
     gu, gv, m = int(frame[13]), int(frame[14]), kind.shape[0]
     span = np.empty((4, m), np.int32)
     for b in numba.prange((m + BLOCK - 1) // BLOCK):
@@ -253,10 +254,11 @@ def _spans(kind, box, frame, view):
             span[1, j] = column(box[1, j], frame[9], frame[11], gu) + 1 if seen else 0
             span[2, j] = column(box[2, j], frame[10], frame[12], gv) if seen else 0
             span[3, j] = column(box[3, j], frame[10], frame[12], gv) + 1 if seen else 0
-    cover = np.zeros((gv + 1, gu + 1), np.int64)
-    listed = 0
+    cover, everywhere = np.zeros((gv + 1, gu + 1), np.int64), np.zeros(gu * gv, np.int64)
     for j in range(m):
-        listed += kind[j] == 1
+        if kind[j] == 1:
+            for c in range(gu * gv):
+                everywhere[c] += _reaches(o, centers, radii, frame, j, c % gu, c // gu)
         if span[1, j]:
             cover[span[2, j], span[0, j]] += 1
             cover[span[2, j], span[1, j]] -= 1
@@ -270,15 +272,35 @@ def _spans(kind, box, frame, view):
             if v:
                 cover[v, u] += cover[v - 1, u]
             row += cover[v, u]
-            start[v * gu + u + 1] = start[v * gu + u] + row + listed
+            start[v * gu + u + 1] = start[v * gu + u] + row + everywhere[v * gu + u]
     return span, start
+
+
+@numba.njit(cache=True, inline="always")
+def _sphere_in_frame(o, centers, radii, frame, j):
+    """Sphere j seen from o in the frame: f = o − c's coordinates (X, Y, Z), ‖f‖, r, and whether o lies clear
+    outside it (‖f‖ − r > CLEAR·(‖f‖ + r))."""
+    fx, fy, fz = np.float64(centers[j, 0]) - o[0], np.float64(centers[j, 1]) - o[1], np.float64(centers[j, 2]) - o[2]
+    Z = fx * frame[0] + fy * frame[1] + fz * frame[2]
+    X, Y = fx * frame[3] + fy * frame[4] + fz * frame[5], fx * frame[6] + fy * frame[7] + fz * frame[8]
+    norm, r = math.sqrt(fx * fx + fy * fy + fz * fz), np.float64(radii[j])
+    return X, Y, Z, norm, r, norm - r > CLEAR * (norm + r)
+
+
+@numba.njit(cache=True, inline="always")
+def _reaches(o, centers, radii, frame, j, cu, cv):
+    """Whether a ray through cell (cu, cv) may meet sphere j (listed everywhere): always where o is not clear
+    outside it; else unless ``_cell_bound`` finds that none does."""
+    X, Y, Z, norm, r, clear = _sphere_in_frame(o, centers, radii, frame, j)
+    return not clear or _cell_bound(frame, cu, cv, X, Y, Z, norm, r) < np.inf
 
 
 @numba.njit(cache=True, inline="always")
 def _cell_bound(frame, cu, cv, X, Y, Z, norm, r):
     """A lower bound of the distance from o at which a ray through cell (cu, cv) meets the sphere with
-    f = (X, Y, Z) in the frame, ‖f‖ = norm, o clear outside it: the near root t = (‖f‖² − r²) / (‖f‖ cos θ +
-    √(r² − ‖f‖² sin² θ)) falls as cos θ rises, at most the cell's greatest cos θ to f."""
+    f = (X, Y, Z) in the frame, ‖f‖ = norm, o clear outside it, or ∞ where none does: the near root
+    t = (‖f‖² − r²) / (‖f‖ cos θ + √(r² − ‖f‖² sin² θ)) falls as cos θ rises, at most the cell's greatest cos θ to
+    f, and the ray misses where r² − ‖f‖² sin² θ < 0 even at that cos θ."""
     ua, ub = frame[9] + cu / frame[11], frame[9] + (cu + 1) / frame[11]
     va, vb = frame[10] + cv / frame[12], frame[10] + (cv + 1) / frame[12]
     pad_u, pad_v = CELL_PAD * (1.0 + abs(ua) + abs(ub)), CELL_PAD * (1.0 + abs(va) + abs(vb))
@@ -289,7 +311,9 @@ def _cell_bound(frame, cu, cv, X, Y, Z, norm, r):
     nu = 0.0 if ua <= 0.0 <= ub else min(abs(ua), abs(ub))
     nv = 0.0 if va <= 0.0 <= vb else min(abs(va), abs(vb))
     cos = min(1.0, top / (norm * math.sqrt(1.0 + nu * nu + nv * nv)) * (1.0 + COS_SLACK) + COS_SLACK)
-    rest = max(r * r - norm * norm * (1.0 - cos * cos) + COS_SLACK * (r * r + norm * norm), 0.0)
+    rest = r * r - norm * norm * (1.0 - cos * cos) + COS_SLACK * (r * r + norm * norm)
+    if rest < 0.0:
+        return np.inf  # even the cell's nearest direction to f passes outside the sphere
     return (norm - r) * (norm + r) / (norm * cos + math.sqrt(rest)) * (1.0 - CELL_SLACK)
 
 
@@ -297,7 +321,8 @@ def _cell_bound(frame, cu, cv, X, Y, Z, norm, r):
 def _entries(o, centers, radii, kind, span, near, start, frame, bands):
     """The entries cell by cell, in sphere order: (sphere, float32 distance bound); ``bands`` parallel
     tasks, each writing the cells of its band of rows. A sphere listed in every cell carries each cell's own bound
-    (``_cell_bound``) where the bounds are kept (some is > 0) and its surface lies clear of o."""
+    (``_cell_bound``) where the bounds are kept (some is > 0) and its surface lies clear of o, and is left out of
+    the cells that it does not ``_reaches``, as ``_spans`` counted them."""
     cells, gu = start.shape[0] - 1, int(frame[13])
     gv = cells // gu
     sphere, bound = np.empty(start[cells], np.int32), np.empty(start[cells], np.float32)
@@ -307,18 +332,15 @@ def _entries(o, centers, radii, kind, span, near, start, frame, bands):
         at = start[top * gu:bottom * gu].copy()
         for j in range(kind.shape[0]):
             if kind[j] == 1:
-                fx, fy, fz = np.float64(centers[j, 0]) - o[0], np.float64(centers[j, 1]) - o[1], \
-                    np.float64(centers[j, 2]) - o[2]
-                Z = fx * frame[0] + fy * frame[1] + fz * frame[2]
-                X, Y = fx * frame[3] + fy * frame[4] + fz * frame[5], fx * frame[6] + fy * frame[7] + fz * frame[8]
-                norm, r = math.sqrt(fx * fx + fy * fy + fz * fz), np.float64(radii[j])
-                own = per_cell and norm - r > CLEAR * (norm + r)
+                X, Y, Z, norm, r, clear = _sphere_in_frame(o, centers, radii, frame, j)
                 for v in range(top, bottom):
                     for u in range(gu):
+                        if not _reaches(o, centers, radii, frame, j, u, v):
+                            continue
                         c = (v - top) * gu + u
                         sphere[at[c]] = j
-                        bound[at[c]] = _below32(max(_cell_bound(frame, u, v, X, Y, Z, norm, r), near[j])) if own \
-                            else near[j]
+                        bound[at[c]] = _below32(max(_cell_bound(frame, u, v, X, Y, Z, norm, r), near[j])) \
+                            if per_cell and clear else near[j]
                         at[c] += 1
                 continue
             for v in range(max(span[2, j], top), min(span[3, j], bottom)):
@@ -406,7 +428,7 @@ def _lists(o, centers, radii, frame, view, rays, threads):
         return False, np.empty(0, np.int64), np.empty(0, np.int32), np.empty(0, np.float32)
     frame[9], frame[10], frame[11], frame[12], frame[13], frame[14] = view[0], view[1], gu / extent[0], \
         gv / extent[1], gu, gv
-    span, start = _spans(kind, box, frame, view)
+    span, start = _spans(o, centers, radii, kind, box, frame, view)
     if start[-1] > SORTED_UPTO * rays:
         near = np.zeros_like(near)  # unsorted, every bound 0: a ray reads its whole list
     sphere, bound = _entries(o, centers, radii, kind, span, near, start, frame, min(gv, 2 * threads))

@@ -72,9 +72,10 @@ def cells_of(flat, frame, cell):
 
 
 @template(_nrt=False)
-def by_cell(flat, frame, cell, run, count, cells, begin, order):
+def by_cell(flat, frame, start, cell, run, count, cells, begin, order):
     """Sorts a block's rays (flat rows (3k,)) by cell, keeping their order within one, and returns m, the number of
-    cells it meets: cells[g] (g < m, ascending) holds the rays order[begin[g]:begin[g + 1]] (indices in the block).
+    cells it meets whose list (start) holds a sphere: cells[g] (g < m, ascending) holds the rays
+    order[begin[g]:begin[g + 1]] (indices in the block); a ray whose cell lists none misses, and is left out.
     cell, cells, order (k,), run and begin (k + 1,) are scratch, and so is count (cells + 1,), touched only in the
     block's range of cells."""
     k = flat.shape[0] // 3
@@ -92,15 +93,19 @@ def by_cell(flat, frame, cell, run, count, cells, begin, order):
         count[c] = 0
     for r in range(runs):  # a count per run: no chain of increments to one cell's count ray after ray
         count[np.uint64(cell[run[r]]) + np.uint64(1)] += run[r + 1] - run[r]  # unsigned: no wraparound
-    m = 0
+    m = total = 0
     for c in range(lowest, highest + 1):  # the cells met, in a list: the rest of the range costs no more
-        cells[m], begin[m] = c, count[c]  # branch-free: always stored, counted where the cell has rays
-        m += count[c + 1] > 0
-        count[c + 1] += count[c]
-    begin[m] = k
+        rays_in = count[c + 1] * (start[c + 1] > start[c])  # none where the cell lists no sphere
+        cells[m], begin[m] = c, total  # branch-free: always stored, counted where the cell has rays
+        m += rays_in > 0
+        count[c] = total if rays_in > 0 else -1  # where its rays go (−1: nowhere); count[c + 1] is read first
+        total += rays_in
+    begin[m] = total
     for r in range(runs):
         first, end = run[r], run[r + 1]
         c = np.uint64(cell[first])
+        if count[c] < 0:
+            continue
         rays = order[count[c]:count[c] + end - first]
         for q in range(end - first):
             rays[q] = first + q
@@ -217,9 +222,11 @@ def packet_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, 
         r0, r1 = block * size, min(n, block * size + size)
         rays = flat[3 * r0:3 * r1]
         t_out, i_out, h_out = best_t[r0:r1], index[r0:r1], hit[r0:r1]  # the ones not asked for: empty
-        for q in range(t_out.shape[0]):  # in order first, so that the scatter's stores find the lines in the cache
-            t_out[q], i_out[q] = T(np.inf), -1
-        m = by_cell(rays, frame, cell, run, count, cells, begin, order)
+        for q in range(t_out.shape[0]):  # in order first (a ray in a cell without spheres keeps its miss), so
+            t_out[q], i_out[q] = T(np.inf), -1  # that the scatter's stores find the lines in the cache
+        for q in range(h_out.shape[0]):
+            h_out[q] = False
+        m = by_cell(rays, frame, start, cell, run, count, cells, begin, order)
         for c0 in range(0, m, RUN):
             c1 = min(m, c0 + RUN)
             packet_gather(rays, order, begin, c0, c1, hi, at, dx, dy, dz, a, reach, best, chosen)

@@ -194,7 +194,8 @@ def test_a_cameras_rays_over_several_blocks_get_brute_forces_hits(dtype, monkeyp
 def test_a_block_sorted_by_cell_lists_the_cells_it_meets_each_with_its_rays_in_order(dtype):
     """by_cell lists the cells a block of rays meets, ascending and each once, each holding exactly its rays in
     their order: for a band of a tilted camera's image rows, which crosses the grid's rows (the band's range of
-    cell indices far exceeds the cells it meets, and only those are listed)."""
+    cell indices far exceeds the cells it meets, and only those are listed); a cell whose list is empty is left
+    out, and so are its rays."""
     from derivations.kernels.generate import kernel
     from derivations.kernels.grid_cells import cell_of
 
@@ -212,15 +213,19 @@ def test_a_block_sorted_by_cell_lists_the_cells_it_meets_each_with_its_rays_in_o
         k = len(band)
         cell, run, count = np.empty(k, np.int32), np.empty(k + 1, np.int32), np.empty(len(grid.start), np.int64)
         cells, begin, order = np.empty(k, np.int32), np.empty(k + 1, np.int64), np.empty(k, np.int32)
-        m = by_cell(band.reshape(-1), grid.frame, cell, run, count, cells, begin, order)
         expected = np.empty(k, np.int32)
         cells_of(band.reshape(-1), grid.frame, expected)
         assert np.mean(expected == [cell_of(grid.frame, *ray) for ray in band.astype(np.float64)]) > 0.99
-        met = np.unique(expected)
-        assert np.array_equal(cells[:m], met)
-        for g, c in enumerate(met):
-            assert np.array_equal(order[begin[g]:begin[g + 1]], np.flatnonzero(expected == c))
-        spans.append((met[-1] - met[0] + 1) / m)
+        every_third_empty = np.concatenate([[0], np.cumsum(np.arange(len(grid.start) - 1) % 3 != 0)])
+        for start in (grid.start, every_third_empty):
+            m = by_cell(band.reshape(-1), grid.frame, start, cell, run, count, cells, begin, order)
+            met = np.unique(expected)
+            met = met[start[met + 1] > start[met]]
+            assert np.array_equal(cells[:m], met) and len(met) > 10
+            for g, c in enumerate(met):
+                assert np.array_equal(order[begin[g]:begin[g + 1]], np.flatnonzero(expected == c))
+            assert begin[m] == np.isin(expected, met).sum()
+            spans.append((met[-1] - met[0] + 1) / m)
     assert min(spans) > 4  # the bands cross the grid's rows
 
 

@@ -34,20 +34,51 @@ COLUMNS = 12
 
 # Bound per kernel (template.bind): the generated module's programs and types, and the kernel's constants.
 T = W = None
-fast = middle = precise = scalar = sphere = hoisted = hoisted_near = None
+fast = middle = precise = scalar = sphere = sphere_lanes = hoisted = hoisted_near = None
 ROBUST = UNIT = None
 
 
 @template(inline="always")
 def sphere_table(o, centers, radii):
     """Per sphere, from the shared origin o[0], its ``table_row``: rows in blocks of TABLE_BLOCK on Numba's
-    threads."""
+    threads, each block by ``table_block``."""
     m = centers.shape[0]
     F = np.empty((m, COLUMNS), W)
+    rows, flat = F.reshape(-1), np.ascontiguousarray(centers).reshape(-1)
     for block in numba.prange((m + TABLE_BLOCK - 1) // TABLE_BLOCK):
-        for j in range(block * TABLE_BLOCK, min(m, block * TABLE_BLOCK + TABLE_BLOCK)):
-            table_row(o, centers, radii, j, F, j)
+        first, last = block * TABLE_BLOCK, min(m, block * TABLE_BLOCK + TABLE_BLOCK)
+        table_block(o, flat[3 * first:3 * last], radii[first:last], rows[COLUMNS * first:COLUMNS * last])
     return F
+
+
+@template()
+def table_block(o, flat, radii, rows):
+    """``table_row``'s row of each sphere j of the views given (from 0; centres as flat rows (3k,)) into
+    rows[COLUMNS·j:COLUMNS·(j + 1)]: the sphere program inlined (``sphere_lanes``, the same as ``sphere``) and
+    every stride a constant, so that the loop vectorises across spheres."""
+    prefer_512()
+    o1, o2, o3 = W(o[0, 0]), W(o[0, 1]), W(o[0, 2])
+    for j in range(radii.shape[0]):
+        if ROBUST:
+            out = sphere_lanes(o1, o2, o3, W(flat[3 * j]), W(flat[3 * j + 1]), W(flat[3 * j + 2]), W(radii[j]))
+            f = out[0], out[1], out[2], out[3], out[4], out[5]
+            c_hi, c_lo, S = out[6], out[7], out[8]
+        else:
+            fx, fy, fz = o1 - W(flat[3 * j]), o2 - W(flat[3 * j + 1]), o3 - W(flat[3 * j + 2])
+            f = fx, W(0.0), fy, W(0.0), fz, W(0.0)
+            ff, rr = fx * fx + fy * fy + fz * fz, W(radii[j]) * W(radii[j])
+            c_hi, c_lo, S = ff - rr, W(0.0), ff + rr
+        at = np.uint64(COLUMNS) * np.uint64(j)  # unsigned: no wraparound (a view of the row stops the vectoriser)
+        put(rows, at, F1, f[0]), put(rows, at, F1_LO, f[1]), put(rows, at, F2, f[2]), put(rows, at, F2_LO, f[3])
+        put(rows, at, F3, f[4]), put(rows, at, F3_LO, f[5]), put(rows, at, C_HI, c_hi), put(rows, at, C_LO, c_lo)
+        put(rows, at, S_C, S), put(rows, at, K, scaled(S)), put(rows, at, C, c_hi + c_lo)
+        put(rows, at, E, W(EXTENT) * math.sqrt(S))
+
+
+@template(inline="always")
+def put(rows, at, column, x):
+    """rows[at + column] = x, at unsigned."""
+    rows[at + np.uint64(column)] = x
 
 
 @template(inline="always")

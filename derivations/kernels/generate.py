@@ -217,8 +217,9 @@ def constants(method, need, unit, dtype, shared=()):
 
 def programs(method, need, unit, dtype):
     """The straight-line programs a kernel's loops call, as (decorator, source) pairs: ``scalar`` for the plain
-    methods; robust's ``fast``, ``middle`` and ``precise`` (and, for the closest hit, ``sphere``, ``hoisted``,
-    ``hoisted_near``). ``jit`` programs are inlined into the loops (vectorised), ``rare`` ones called."""
+    methods; robust's ``fast``, ``middle`` and ``precise`` (and, for the closest hit, ``sphere``, ``sphere_lanes``
+    (the same, inlined into the sphere table's loop), ``hoisted``, ``hoisted_near``). ``jit`` programs are inlined
+    into the loops (vectorised), ``rare`` ones called."""
     if method != "robust":
         return [("jit", _scalar_source("scalar", specialised(method, need, unit).values()))]
     mode = "plain" if dtype == "float32" else "fast"
@@ -229,7 +230,8 @@ def programs(method, need, unit, dtype):
     out = [("jit", rc.source("fast", mode, need, unit)), ("jit", middle),
            ("rare", rc.extreme_source("precise", need, unit))]  # lane by lane, rescaled: any finite ray
     if need == ("t_near", "t_far"):
-        out += [("rare", rc.sphere_source("sphere")), ("rare", rc.hoisted_source("hoisted", mode, unit)),
+        out += [("rare", rc.sphere_source("sphere")), ("jit", rc.sphere_source("sphere_lanes")),
+                ("rare", rc.hoisted_source("hoisted", mode, unit)),
                 ("jit", rc.hoisted_source("hoisted_near", mode, unit, ("t_near",)))]
     return out
 

@@ -119,3 +119,25 @@ def numba_closest_hit(origins, directions, centers, radii, t_min=0.0, t_max=np.i
     index = np.empty(len(directions), dtype=np.int64)
     closest_hit_loop(np.atleast_2d(origins), directions, centers, radii, dtype(t_min), dtype(t_max), t, index)
     return t, index
+
+
+@cache
+def _stream_kernel():
+    """The bare parallel pass of ``stream``, compiled once per process."""
+    import numba
+
+    @numba.njit(cache=True, parallel=True)
+    def stream_loop(d):
+        near, far = np.empty(d.shape[0], d.dtype), np.empty(d.shape[0], d.dtype)
+        for i in numba.prange(d.shape[0]):
+            s = d[i, 0] + d[i, 1] * d[i, 2]
+            near[i], far[i] = s, -s
+        return near, far
+
+    return stream_loop
+
+
+def stream(directions):
+    """Reads each direction (N, 3) and writes two floats per ray on Numba's threads, and nothing else: the memory
+    traffic of a roots() call with a shared origin and sphere, so its thread scaling is this machine's ceiling."""
+    return _stream_kernel()(directions)

@@ -2,8 +2,8 @@
 
 Speed is the median of interleaved repeats on the same rays (for the closest hit, where contenders run their own
 thread pools, and the front door's thread counts, of repeats in blocks after a pause), reported as ns/ray and as
-ratios to the baselines measured in the same run; error is the max ULP over every stress regime against exact
-roots.
+ratios to the baselines measured in the same run (between blocks, the median of the round-by-round ratios); error
+is the max ULP over every stress regime against exact roots.
 """
 
 import operator
@@ -19,7 +19,7 @@ from .exact import exact_roots
 from .metrics import compare_first_hit, first_hit, max_ulp
 from .regimes import REGIMES, generate
 from .stress_table import DTYPES, Progress, measure, measure_closest
-from .timing import blocks, medians
+from .timing import block_rounds, medians, paired_ratio
 
 
 @dataclass(frozen=True)
@@ -32,14 +32,17 @@ class Config:
     camera_rays: int  # rays for the closest-hit query
     spheres: tuple = (1, 16, 256, 4096, 65536)
     weekend_width: int = 600  # pixels across the One-Weekend-like scene's image (3:2)
+    rounds: int = 4  # rounds of blocks (closest hit, front door): a ratio between blocks is their rounds' median
 
 
 FULL = Config(rays=2_000_000, repeats=7, stress_rays=5_000, camera_rays=1_000_000)
-QUICK = Config(rays=200_000, repeats=3, stress_rays=500, camera_rays=100_000, weekend_width=300)
+QUICK = Config(rays=200_000, repeats=3, stress_rays=500, camera_rays=100_000, weekend_width=300, rounds=2)
+GROWTH = (256, 65536)  # the sphere counts whose ns/ray the growth target compares
 BRUTE_WORK = 2e8  # ray-sphere pairs at most per brute-force query: its rays are cut to this over M
 BASELINE_NUMPY = "numpy textbook (hand-written)"
 BASELINE_LAMBDIFY = "sympy.lambdify textbook"
 BASELINE_NUMBA = "numba stable (hand-written)"
+STREAM = "stream (read d, write two floats; hand-written numba)"
 _COMPARE = {">=": operator.ge, "<=": operator.le, "<": operator.lt}
 # The targets for the ratios of _ratios(): (name, comparison, bound).
 TARGETS = (
@@ -58,6 +61,9 @@ TARGETS = (
     ("closest hit: ns/ray at M=65536 / at M=256 (growth)", "<=", 4.0),
     ("Scene construction of 65536 spheres (seconds)", "<=", 2.0),
 )
+# A target's ceiling on this machine, measured beside it: the ratio that bounds it.
+CEILINGS = {"front door: roots() shared, all threads / 1 thread (throughput)":
+            "front door: stream ceiling, all threads / 1 thread (throughput)"}
 
 
 @dataclass(frozen=True)
@@ -171,11 +177,12 @@ def _jittered(origin, rays, spread=0.05, seed=1):
 def _closest_hit(config, progress, mitsuba_missing):
     """Rows for M spheres on the camera frustum: ours (t+index, hit only; all threads) and Mitsuba on the same
     camera_rays rays at every M, the Numba brute force on an even sample of them (BRUTE_WORK pairs at most),
-    seconds per query; ours and the brute force again with an origin per ray; the scene's build time; on the
-    sample, how often ours names the sphere our own brute force names."""
+    seconds per query (the least of the rounds' medians, and each round's); ours and the brute force again with an
+    origin per ray; the scene's build time; on the sample, how often ours names the sphere our own brute force
+    names. And ours (t+index) at the GROWTH sphere counts, to be timed again side by side."""
     from ..kernels.scene import Scene
 
-    rows = []
+    rows, growth = [], {}
     for spheres in config.spheres:
         origin, directions, centers, radii = _camera(config.camera_rays, spheres, np.float32)
         own = _jittered(origin, len(directions))
@@ -194,16 +201,31 @@ def _closest_hit(config, progress, mitsuba_missing):
         }
         if mitsuba_missing is None:
             functions["mitsuba 3 llvm"] = mitsuba_peer.closest_hit_timer(origin, directions, centers, radii)
-        times = blocks(functions, config.repeats, lambda what, m=spheres: progress(f"closest hit M={m}: {what}"))
+        rounds = block_rounds(functions, config.repeats, lambda what, m=spheres: progress(f"closest hit M={m}: {what}"),
+                              rounds=config.rounds)
+        times = {name: min(values) for name, values in rounds.items()}
+        if spheres in GROWTH:
+            growth[spheres] = functions["ours t+index"]
         ours = scene.intersect(origin, directions, need=("t", "index")).index[::step]
         index_ref = _by_brute_force(centers, radii).intersect(origin, sample, need=("index",)).index
         rows.append({"spheres": spheres, "rays": config.camera_rays, "brute_force_rays": len(sample),
-                     "build_seconds": build, "tree": scene.tree is not None, "seconds": times,
+                     "build_seconds": build, "tree": scene.tree is not None, "seconds": times, "rounds": rounds,
                      "ns_per_ray": {k: v / (len(sample) if "brute" in k else config.camera_rays) * 1e9
                                     for k, v in times.items()},
                      "index_agreement": float(np.mean(ours == index_ref)),
                      "hit_fraction": float(np.mean(index_ref >= 0))})
-    return rows
+    return rows, growth
+
+
+def _growth(queries, config, progress):
+    """The GROWTH sphere counts' queries (the same camera rays) timed again, block by block in turn: their round
+    times, and the median of the round-by-round ratios, last over first."""
+    if set(queries) != set(GROWTH):
+        return None
+    rounds = block_rounds({str(m): queries[m] for m in GROWTH}, config.repeats,
+                          lambda what: progress(f"growth: {what}"), rounds=2 * config.rounds)
+    return {"spheres": list(GROWTH), "rounds": rounds,
+            "ratio": paired_ratio(rounds[str(GROWTH[1])], rounds[str(GROWTH[0])])}
 
 
 def _weekend(config, progress, mitsuba_missing):
@@ -224,18 +246,22 @@ def _weekend(config, progress, mitsuba_missing):
                                                              centers, radii)}
     if mitsuba_missing is None:
         functions["mitsuba 3 llvm"] = mitsuba_peer.closest_hit_timer(origin, directions, centers, radii)
-    times = blocks(functions, config.repeats, lambda what: progress(f"One Weekend: {what}"))
+    rounds = block_rounds(functions, config.repeats, lambda what: progress(f"One Weekend: {what}"),
+                          rounds=config.rounds)
+    times = {name: min(values) for name, values in rounds.items()}
     rays = len(directions)
     agree = np.mean(scene.intersect(origin, directions).index == brute.intersect(origin, directions).index)
-    return {"spheres": len(radii), "rays": rays, "build_seconds": build, "seconds": times,
+    return {"spheres": len(radii), "rays": rays, "build_seconds": build, "seconds": times, "rounds": rounds,
             "ns_per_ray": {k: v / rays * 1e9 for k, v in times.items()}, "index_agreement": float(agree)}
 
 
-def _front_door(config, progress, rounds=2):
+def _front_door(config, progress):
     """roots() as a user calls it (float32 unit directions; one camera origin and sphere, or one each per ray)
-    against the hand-written Numba stable loop on the same rays as full arrays, at 1 thread and all threads, each
-    in a block of its own (a call after a long single-threaded one finds the other threads asleep); the thread
-    counts alternate round by round, so the host's drift falls on both alike, and each keeps its least median."""
+    against the hand-written Numba stable loop on the same rays as full arrays, and the bare stream of the same
+    memory traffic (baselines.stream), at 1 thread and all threads, each in a block of its own (a call after a long
+    single-threaded one finds the other threads asleep). Each contender's blocks at the two thread counts follow
+    one another, in turn first, round by round: a row per count with the least of its round medians, and each
+    round's."""
     import numba
 
     from ..kernels.scene import roots
@@ -255,20 +281,22 @@ def _front_door(config, progress, rounds=2):
                                                                      full_r),
                  "numba stable (hand-written), per ray": partial(baselines.numba_stable, own_o, d, own_c, own_r),
                  "sympy.lambdify textbook, full arrays": partial(baselines.lambdify_textbook, full_o, d, full_c,
-                                                                 full_r)}
+                                                                 full_r),
+                 STREAM: partial(baselines.stream, d)}
     counts, before = sorted({1, numba.config.NUMBA_NUM_THREADS}), numba.get_num_threads()
-    best = {threads: {} for threads in counts}
+    rounds = {threads: {name: [] for name in functions} for threads in counts}
     try:
-        for round_ in range(rounds):
-            for threads in counts:
-                numba.set_num_threads(threads)
-                times = blocks(functions, config.repeats, rounds=1, progress=lambda what, t=threads, k=round_:
-                               progress(f"front door round {k + 1}/{rounds}, {t}t: {what}"))
-                for name, seconds in times.items():
-                    best[threads][name] = min(best[threads].get(name, np.inf), seconds)
+        for round_ in range(config.rounds):
+            for name, function in functions.items():
+                for threads in counts if round_ % 2 == 0 else counts[::-1]:
+                    numba.set_num_threads(threads)
+                    (seconds,) = block_rounds({name: function}, config.repeats, rounds=1)[name]
+                    rounds[threads][name].append(seconds)
+                progress(f"front door round {round_ + 1}/{config.rounds}: {name}")
     finally:
         numba.set_num_threads(before)
-    return [{"threads": threads, "rays": n, "seconds": best[threads],
+    best = {threads: {name: min(values) for name, values in rounds[threads].items()} for threads in counts}
+    return [{"threads": threads, "rays": n, "seconds": best[threads], "rounds": rounds[threads],
              "ns_per_ray": {k: v / n * 1e9 for k, v in best[threads].items()}} for threads in counts]
 
 
@@ -284,8 +312,10 @@ def _mitsuba_accuracy(config, robust):
     return rows
 
 
-def _ratios(seconds, closest, front=(), weekend_row=None):
-    """The ratios that have targets, from this run: throughput ratios (>1: ours faster) and cost ratios."""
+def _ratios(seconds, closest, front=(), weekend_row=None, growth=None):
+    """The ratios that have targets, from this run: throughput ratios (>1: ours faster) and cost ratios; those
+    between contenders timed in blocks (Mitsuba, thread counts, sphere counts) are medians of round-by-round
+    ratios."""
     def at(method, backend, dtype):
         return seconds[f"{method} [{backend}] {dtype}"]
 
@@ -305,16 +335,17 @@ def _ratios(seconds, closest, front=(), weekend_row=None):
         out[f"closest hit M={row['spheres']}: hit-only / t query (cost)"] = s["ours hit only"] / s["ours t+index"]
         if "mitsuba 3 llvm" in s:
             name = f"closest hit M={row['spheres']}: ours / mitsuba 3 (throughput)"
-            out[name] = s["mitsuba 3 llvm"] / s["ours t+index"]
+            out[name] = paired_ratio(row["rounds"]["mitsuba 3 llvm"], row["rounds"]["ours t+index"])
         if row["spheres"] == 65536:
             out["Scene construction of 65536 spheres (seconds)"] = row["build_seconds"]
-    per_ray = {row["spheres"]: row["ns_per_ray"]["ours t+index"] for row in closest}
-    if 256 in per_ray and 65536 in per_ray:
-        out["closest hit: ns/ray at M=65536 / at M=256 (growth)"] = per_ray[65536] / per_ray[256]
+    if growth is not None:
+        out["closest hit: ns/ray at M=65536 / at M=256 (growth)"] = growth["ratio"]
     if weekend_row and "mitsuba 3 llvm" in weekend_row["seconds"]:
-        s = weekend_row["seconds"]
-        out["closest hit, One Weekend: ours / mitsuba 3 (throughput)"] = s["mitsuba 3 llvm"] / s["ours t+index"]
+        s = weekend_row["rounds"]
+        out["closest hit, One Weekend: ours / mitsuba 3 (throughput)"] = paired_ratio(s["mitsuba 3 llvm"],
+                                                                                        s["ours t+index"])
     by_threads = {row["threads"]: row["seconds"] for row in front}
+    rounds = {row["threads"]: row["rounds"] for row in front}
     if 1 in by_threads:
         one = by_threads[1]
         hand = one["numba stable (hand-written), full arrays"]
@@ -322,17 +353,17 @@ def _ratios(seconds, closest, front=(), weekend_row=None):
             hand / one["roots() shared origin and sphere"])
         out["front door, 1 thread: roots() per-ray origin and sphere / hand-written numba stable (throughput)"] = (
             one["numba stable (hand-written), per ray"] / one["roots() per-ray origin and sphere"])
-        most = by_threads[max(by_threads)]
         if max(by_threads) > 1:
-            out["front door: roots() shared, all threads / 1 thread (throughput)"] = (
-                one["roots() shared origin and sphere"] / most["roots() shared origin and sphere"])
+            for name, label in (("roots() shared origin and sphere", "roots() shared"), (STREAM, "stream ceiling")):
+                out[f"front door: {label}, all threads / 1 thread (throughput)"] = paired_ratio(
+                    rounds[1][name], rounds[max(rounds)][name])
     return out
 
 
 def _targets(ratios):
-    """Each target with this run's value and whether it is met."""
+    """Each target with this run's value, whether it is met, and the value of its ceiling (CEILINGS) or None."""
     return [{"name": name, "value": ratios[name], "comparison": comparison, "bound": bound,
-             "met": bool(_COMPARE[comparison](ratios[name], bound))}
+             "met": bool(_COMPARE[comparison](ratios[name], bound)), "ceiling": ratios.get(CEILINGS.get(name))}
             for name, comparison, bound in TARGETS if name in ratios]
 
 
@@ -353,16 +384,19 @@ def measure_all(config, quiet=False):
               "vs_numpy_textbook": seconds[f"{BASELINE_NUMPY} [baseline] {e.dtype}"] / seconds[e.name],
               "pareto": e.name in front, **errors[e.name]} for e in all_entries]
     regime_costs = _regime_costs(config, progress)
-    closest = _closest_hit(config, progress, missing)
+    closest, growth_queries = _closest_hit(config, progress, missing)
+    growth = _growth(growth_queries, config, progress)
+    del growth_queries
     weekend_row = _weekend(config, progress, missing)
     front = _front_door(config, progress)
     shown = {e.name: e.method for e in all_entries if e.backend in ("numba", "baseline")}
     stress = [{**row, "method": shown[row["method"]]} for row in stress_rows if row["method"] in shown]
     progress("robust's closest hit (Scene.intersect) in every regime")
     stress += measure_closest(rays=config.stress_rays, quiet=quiet)
-    ratios = _ratios(seconds, closest, front, weekend_row)
+    ratios = _ratios(seconds, closest, front, weekend_row, growth)
     result = {"machine": machine.describe(), "config": config.__dict__, "throughput": table,
-              "ratios": ratios, "targets": _targets(ratios), "closest_hit": closest, "weekend": weekend_row,
+              "ratios": ratios, "targets": _targets(ratios), "closest_hit": closest, "growth": growth,
+              "weekend": weekend_row,
               "front_door": front, "stress": stress, "regime_costs": regime_costs}
     if missing is None:
         progress("Mitsuba 3 first-hit accuracy, one sphere per ray")

@@ -32,16 +32,16 @@ def medians(functions, repeats, progress=None):
 PAUSE = 0.2  # seconds idle before a block: long enough for a thread pool's workers (OpenMP's, Dr.Jit's) to sleep
 
 
-def blocks(functions, repeats, progress=None, rounds=2, pause=PAUSE):
-    """Median wall time (s) of each zero-argument function, timed in a block of its own: a pause, a warm-up call,
-    ``repeats`` calls; ``rounds`` rounds over all the functions, the least of each function's medians kept.
+def block_rounds(functions, repeats, progress=None, rounds=2, pause=PAUSE):
+    """Wall times (s) of each zero-argument function, timed in a block of its own: a pause, a warm-up call,
+    ``repeats`` calls; ``rounds`` rounds over all the functions: {name: [the block's median, each round]}.
 
     For contenders that run on their own thread pools: interleaved call by call, one pool's workers still spin
     on the cores while the other's run, and each is timed slower than it is.
     """
     if repeats < 1 or rounds < 1:
         raise ValueError(f"repeats, rounds: expected positive integers, got {repeats}, {rounds}")
-    best = {}
+    out = {name: [] for name in functions}
     for round_ in range(rounds):
         for name, function in functions.items():
             if progress is not None:
@@ -53,5 +53,20 @@ def blocks(functions, repeats, progress=None, rounds=2, pause=PAUSE):
                 start = time.perf_counter()
                 function()
                 times.append(time.perf_counter() - start)
-            best[name] = min(best.get(name, np.inf), float(np.median(times)))
-    return best
+            out[name].append(float(np.median(times)))
+    return out
+
+
+def blocks(functions, repeats, progress=None, rounds=2, pause=PAUSE):
+    """Median wall time (s) of each zero-argument function, timed as ``block_rounds`` times it: the least of each
+    function's round medians."""
+    return {name: min(values) for name, values in block_rounds(functions, repeats, progress, rounds, pause).items()}
+
+
+def paired_ratio(numerator, denominator):
+    """The median of the round-by-round ratios of two functions' round times, each pair timed one block after the
+    other: the host's drift over a run falls on both of a pair alike, and a noisy round counts once."""
+    if len(numerator) != len(denominator) or not len(numerator):
+        raise ValueError(f"numerator, denominator: expected round times of the same nonzero count, got "
+                         f"{len(numerator)} and {len(denominator)}")
+    return float(np.median(np.asarray(numerator) / np.asarray(denominator)))

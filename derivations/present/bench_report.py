@@ -49,6 +49,19 @@ def _front_door_rows(result):
     return lines
 
 
+def _growth_lines(result):
+    """The growth target's own measurement: its two queries timed block by block in turn."""
+    growth = result.get("growth")
+    if not growth:
+        return []
+    low, high = growth["spheres"]
+    times = {m: sorted(growth["rounds"][str(m)]) for m in (low, high)}
+    return [f"Growth: ours at M = {high} and M = {low} on the same rays, timed again block by block in turn over "
+            f"{len(times[low])} rounds: the median of the round-by-round ratios {growth['ratio']:.2f} (round "
+            f"medians {1e3 * times[high][0]:.1f}–{1e3 * times[high][-1]:.1f} ms and "
+            f"{1e3 * times[low][0]:.1f}–{1e3 * times[low][-1]:.1f} ms).", ""]
+
+
 def _weekend_rows(result):
     """The One-Weekend-like scene: ns/ray of each contender, and the build time."""
     row = result["weekend"]
@@ -99,8 +112,9 @@ def verdicts(result):
               if row["dtype"] == dtype and row["method"] == "robust" and row["pareto"]]
         lines.append(f"robust on the Pareto front, {dtype}: " + (", ".join(on) if on else "NO"))
     for t in result["targets"]:
+        ceiling = "" if t.get("ceiling") is None else f"; this machine's ceiling in this run: {t['ceiling']:.2f}"
         lines.append(f"{t['name']}: {t['value']:.2f} (target {t['comparison']} {t['bound']:g}: "
-                     f"{'met' if t['met'] else 'NOT met'})")
+                     f"{'met' if t['met'] else 'NOT met'}{ceiling})")
     if "accuracy" in result["mitsuba"]:
         worse = [row["regime"] for row in result["mitsuba"]["accuracy"] if not _ours_no_worse(row)]
         lines.append("robust's first-hit error ≤ Mitsuba 3's in every regime (float32): "
@@ -181,11 +195,12 @@ def markdown(result, plot_path=None):
             "sample of the rays (2·10⁸ ray–sphere pairs at most); the index agreement is ours against our own "
             "brute force (robust, every sphere) on that sample; Mitsuba "
             "traverses Embree's tree (`llvm_ad_rgb`). Each contender "
-            "is timed in a block of its own after a pause (median of the repeats, the better of two rounds): timed "
+            "is timed in a block of its own after a pause (median of the repeats; the least of the rounds' medians "
+            "here, and each ratio against Mitsuba the median of the round-by-round ratios): timed "
             "call by call in turn, one contender's thread pool still spins on the cores while the other runs. "
             "The columns *origin per ray* repeat ours and the brute force with the camera origin moved by up to "
             "±0.05 per axis for each ray (as from a thin lens): no per-sphere work can be shared then.",
-            "", markdown_table(_closest_rows(result)), ""]
+            "", markdown_table(_closest_rows(result)), "", *_growth_lines(result)]
     if "weekend" in result:
         out += ["## Closest hit on a One-Weekend-like scene (float32)", "",
                 "A ground sphere of radius 1000, ~480 spheres of radius 0.2 and three of radius 1, through its "
@@ -201,7 +216,11 @@ def markdown(result, plot_path=None):
                 "the hand-written Numba loop of the stable form on the same rays as full arrays. Each contender is "
                 "timed in a block of its own, calls back to back as a user's loop makes them: timed call by call "
                 "after `sympy.lambdify`'s single-threaded ~100 ms, each roots() call would first wake the idle "
-                "threads. The thread counts alternate round by round, each keeping its least median.", "",
+                "threads. Each contender's blocks at the two thread counts follow one another (in turn first, round by "
+                "round); the table keeps each count's least median, and the ratio between the counts is the "
+                "median of the round-by-round ratios. The stream reads the directions and writes two floats per "
+                "ray on every thread, and nothing else: roots()'s memory traffic, so its scaling is this "
+                "machine's ceiling.", "",
                 markdown_table(_front_door_rows(result)), ""]
     if "skipped" in result["mitsuba"]:
         out += ["## Mitsuba 3", "", result["mitsuba"]["skipped"], ""]

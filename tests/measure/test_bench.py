@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from derivations.measure import bench
-from derivations.measure.timing import blocks, medians
+from derivations.measure.timing import block_rounds, blocks, medians, paired_ratio
 
 pytestmark = pytest.mark.numba
 
@@ -34,6 +34,34 @@ def test_blocks_time_each_function_alone_and_keep_its_best_round():
         blocks({}, 1, rounds=0)
 
 
+def test_block_rounds_keep_each_rounds_median_in_order():
+    calls = []
+    result = block_rounds({"a": lambda: calls.append("a"), "b": lambda: calls.append("b")}, repeats=2, rounds=3,
+                          pause=0)
+    assert calls == (["a"] * 3 + ["b"] * 3) * 3
+    assert set(result) == {"a", "b"} and all(len(v) == 3 and min(v) >= 0 for v in result.values())
+
+
+def test_a_paired_ratio_is_the_median_of_the_rounds_ratios():
+    assert paired_ratio([2.0, 9.0, 3.0], [1.0, 1.0, 3.0]) == 2.0  # a noisy round (9) counts once
+    assert paired_ratio([4.0, 1.0], [2.0, 1.0]) == 1.5
+    with pytest.raises(ValueError, match="numerator, denominator: expected round times of the same nonzero count"):
+        paired_ratio([1.0], [1.0, 2.0])
+    with pytest.raises(ValueError, match="got 0 and 0"):
+        paired_ratio([], [])
+
+
+def test_growth_times_its_two_queries_in_turn():
+    calls = []
+    queries = {m: (lambda m=m: calls.append(m)) for m in bench.GROWTH}
+    growth = bench._growth(queries, TINY, lambda what: None)
+    low, high = bench.GROWTH
+    assert calls == ([low] * (TINY.repeats + 1) + [high] * (TINY.repeats + 1)) * (2 * TINY.rounds)
+    assert growth["spheres"] == [low, high] and len(growth["rounds"][str(high)]) == 2 * TINY.rounds
+    assert growth["ratio"] == paired_ratio(growth["rounds"][str(high)], growth["rounds"][str(low)])
+    assert bench._growth({low: queries[low]}, TINY, lambda what: None) is None  # a run without both counts
+
+
 def test_camera_rays_are_tilted_unit_and_see_the_spheres():
     origin, directions, centers, radii = bench._camera(10_000, 16, np.float32)
     assert origin.shape == (3,) and directions.shape == (10_000, 3) and centers.shape == (16, 3)
@@ -45,7 +73,8 @@ def test_camera_rays_are_tilted_unit_and_see_the_spheres():
     assert 0.05 < np.mean(index >= 0) < 0.95 and len(set(index[index >= 0])) > 8
 
 
-TINY = bench.Config(rays=2_000, repeats=1, stress_rays=30, camera_rays=2_000, spheres=(1, 4, 500), weekend_width=60)
+TINY = bench.Config(rays=2_000, repeats=1, stress_rays=30, camera_rays=2_000, spheres=(1, 4, 500), weekend_width=60,
+                    rounds=1)
 
 
 @pytest.fixture(scope="module")
@@ -80,7 +109,13 @@ def test_tiny_run_reports_the_issue_ratios_and_closest_hits(tiny_result):
     assert [row["tree"] for row in tiny_result["closest_hit"]] == [False, False, True]
     assert tiny_result["weekend"]["index_agreement"] == 1.0 and tiny_result["weekend"]["spheres"] > 400
     for row in tiny_result["front_door"]:
-        assert set(row["ns_per_ray"]) >= {"roots() shared origin and sphere", "roots() per-ray origin and sphere"}
+        assert set(row["ns_per_ray"]) >= {"roots() shared origin and sphere", "roots() per-ray origin and sphere",
+                                          bench.STREAM}
+        assert all(len(v) == TINY.rounds for v in row["rounds"].values())
+    threads = "front door: roots() shared, all threads / 1 thread (throughput)"
+    if threads in ratios:  # more than one thread: the target shows its ceiling
+        target = next(t for t in tiny_result["targets"] if t["name"] == threads)
+        assert target["ceiling"] == ratios[bench.CEILINGS[threads]] > 0
     assert "front door, 1 thread: roots() shared origin and sphere / hand-written numba stable (throughput)" in ratios
     mitsuba = tiny_result["mitsuba"]
     assert "skipped" in mitsuba or len(mitsuba["accuracy"]) == 10

@@ -216,8 +216,9 @@ def test_a_block_sorted_by_cell_lists_the_cells_it_meets_each_with_its_rays_in_o
         expected = np.empty(k, np.int32)
         cells_of(band.reshape(-1), grid.frame, expected)
         assert np.mean(expected == [cell_of(grid.frame, *ray) for ray in band.astype(np.float64)]) > 0.99
+        none_empty = np.arange(len(grid.start))  # by_cell reads a cell's list only to see whether it is empty
         every_third_empty = np.concatenate([[0], np.cumsum(np.arange(len(grid.start) - 1) % 3 != 0)])
-        for start in (grid.start, every_third_empty):
+        for start in (none_empty, every_third_empty):
             m = by_cell(band.reshape(-1), grid.frame, start, cell, run, count, cells, begin, order)
             met = np.unique(expected)
             met = met[start[met + 1] > start[met]]

@@ -204,9 +204,8 @@ def markdown(result, plot_path=None):
     if "weekend" in result:
         out += ["## Closest hit on a One-Weekend-like scene (float32)", "",
                 "A ground sphere of radius 1000, ~480 spheres of radius 0.2 and three of radius 1, through its "
-                "camera; ours through the query's direction grid (the ground listed in every cell, under each cell's "
-                "own distance bound), by brute force, "
-                "and Mitsuba.",
+                "camera; ours through the query's direction grid (the ground listed in every cell its rays may reach, "
+                "under each cell's own distance bound), by brute force, and Mitsuba.",
                 "", markdown_table(_weekend_rows(result)), ""]
         if plot_path:
             out += [f"![closest hit: ns per ray against M]({_growth_path(plot_path).name})", ""]

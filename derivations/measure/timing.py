@@ -57,12 +57,6 @@ def block_rounds(functions, repeats, progress=None, rounds=2, pause=PAUSE):
     return out
 
 
-def blocks(functions, repeats, progress=None, rounds=2, pause=PAUSE):
-    """Median wall time (s) of each zero-argument function, timed as ``block_rounds`` times it: the least of each
-    function's round medians."""
-    return {name: min(values) for name, values in block_rounds(functions, repeats, progress, rounds, pause).items()}
-
-
 def paired_ratio(numerator, denominator):
     """The median of the round-by-round ratios of two functions' round times, each pair timed one block after the
     other: the host's drift over a run falls on both of a pair alike, and a noisy round counts once."""

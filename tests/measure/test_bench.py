@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from derivations.measure import bench
-from derivations.measure.timing import block_rounds, blocks, medians, paired_ratio
+from derivations.measure.timing import block_rounds, medians, paired_ratio
 
 pytestmark = pytest.mark.numba
 
@@ -25,21 +25,14 @@ def test_medians_warm_up_once_and_interleave():
         medians({}, 0)
 
 
-def test_blocks_time_each_function_alone_and_keep_its_best_round():
-    calls = []
-    result = blocks({"a": lambda: calls.append("a"), "b": lambda: calls.append("b")}, repeats=3, rounds=2, pause=0)
-    assert calls == (["a"] * 4 + ["b"] * 4) * 2
-    assert set(result) == {"a", "b"} and all(v >= 0 for v in result.values())
-    with pytest.raises(ValueError, match="repeats, rounds: expected positive integers"):
-        blocks({}, 1, rounds=0)
-
-
 def test_block_rounds_keep_each_rounds_median_in_order():
     calls = []
     result = block_rounds({"a": lambda: calls.append("a"), "b": lambda: calls.append("b")}, repeats=2, rounds=3,
                           pause=0)
     assert calls == (["a"] * 3 + ["b"] * 3) * 3
     assert set(result) == {"a", "b"} and all(len(v) == 3 and min(v) >= 0 for v in result.values())
+    with pytest.raises(ValueError, match="repeats, rounds: expected positive integers"):
+        block_rounds({}, 1, rounds=0)
 
 
 def test_a_paired_ratio_is_the_median_of_the_rounds_ratios():

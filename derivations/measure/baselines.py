@@ -139,5 +139,5 @@ def _stream_kernel():
 
 def stream(directions):
     """Reads each direction (N, 3) and writes two floats per ray on Numba's threads, and nothing else: the memory
-    traffic of a roots() call with a shared origin and sphere, so its thread scaling is this machine's ceiling."""
+    traffic of a roots() call with a shared origin and sphere, so its thread scaling is what the memory allows."""
     return _stream_kernel()(directions)

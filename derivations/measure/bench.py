@@ -61,9 +61,10 @@ TARGETS = (
     ("closest hit: ns/ray at M=65536 / at M=256 (growth)", "<=", 4.0),
     ("Scene construction of 65536 spheres (seconds)", "<=", 2.0),
 )
-# A target's ceiling on this machine, measured beside it: the ratio that bounds it.
-CEILINGS = {"front door: roots() shared, all threads / 1 thread (throughput)":
-            "front door: stream ceiling, all threads / 1 thread (throughput)"}
+# A ratio shown beside a target: what this machine allowed in the same run (a bare stream of the same memory
+# traffic scales as far as the memory lets it; roots() computes too, so it may scale further).
+BESIDE = {"front door: roots() shared, all threads / 1 thread (throughput)":
+          "front door: bare stream, all threads / 1 thread (throughput)"}
 
 
 @dataclass(frozen=True)
@@ -354,16 +355,16 @@ def _ratios(seconds, closest, front=(), weekend_row=None, growth=None):
         out["front door, 1 thread: roots() per-ray origin and sphere / hand-written numba stable (throughput)"] = (
             one["numba stable (hand-written), per ray"] / one["roots() per-ray origin and sphere"])
         if max(by_threads) > 1:
-            for name, label in (("roots() shared origin and sphere", "roots() shared"), (STREAM, "stream ceiling")):
+            for name, label in (("roots() shared origin and sphere", "roots() shared"), (STREAM, "bare stream")):
                 out[f"front door: {label}, all threads / 1 thread (throughput)"] = paired_ratio(
                     rounds[1][name], rounds[max(rounds)][name])
     return out
 
 
 def _targets(ratios):
-    """Each target with this run's value, whether it is met, and the value of its ceiling (CEILINGS) or None."""
+    """Each target with this run's value, whether it is met, and the value of the ratio BESIDE it or None."""
     return [{"name": name, "value": ratios[name], "comparison": comparison, "bound": bound,
-             "met": bool(_COMPARE[comparison](ratios[name], bound)), "ceiling": ratios.get(CEILINGS.get(name))}
+             "met": bool(_COMPARE[comparison](ratios[name], bound)), "beside": ratios.get(BESIDE.get(name))}
             for name, comparison, bound in TARGETS if name in ratios]
 
 

@@ -112,9 +112,9 @@ def verdicts(result):
               if row["dtype"] == dtype and row["method"] == "robust" and row["pareto"]]
         lines.append(f"robust on the Pareto front, {dtype}: " + (", ".join(on) if on else "NO"))
     for t in result["targets"]:
-        ceiling = "" if t.get("ceiling") is None else f"; this machine's ceiling in this run: {t['ceiling']:.2f}"
+        beside = "" if t.get("beside") is None else f"; a bare stream of the same traffic: {t['beside']:.2f}"
         lines.append(f"{t['name']}: {t['value']:.2f} (target {t['comparison']} {t['bound']:g}: "
-                     f"{'met' if t['met'] else 'NOT met'}{ceiling})")
+                     f"{'met' if t['met'] else 'NOT met'}{beside})")
     if "accuracy" in result["mitsuba"]:
         worse = [row["regime"] for row in result["mitsuba"]["accuracy"] if not _ours_no_worse(row)]
         lines.append("robust's first-hit error ≤ Mitsuba 3's in every regime (float32): "
@@ -218,8 +218,8 @@ def markdown(result, plot_path=None):
                 "threads. Each contender's blocks at the two thread counts follow one another (in turn first, round by "
                 "round); the table keeps each count's least median, and the ratio between the counts is the "
                 "median of the round-by-round ratios. The stream reads the directions and writes two floats per "
-                "ray on every thread, and nothing else: roots()'s memory traffic, so its scaling is this "
-                "machine's ceiling.", "",
+                "ray on every thread, and nothing else: roots()'s memory traffic, so its scaling is what this "
+                "machine's memory allowed in the run (roots() computes too, and may scale further).", "",
                 markdown_table(_front_door_rows(result)), ""]
     if "skipped" in result["mitsuba"]:
         out += ["## Mitsuba 3", "", result["mitsuba"]["skipped"], ""]

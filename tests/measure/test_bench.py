@@ -106,9 +106,9 @@ def test_tiny_run_reports_the_issue_ratios_and_closest_hits(tiny_result):
                                           bench.STREAM}
         assert all(len(v) == TINY.rounds for v in row["rounds"].values())
     threads = "front door: roots() shared, all threads / 1 thread (throughput)"
-    if threads in ratios:  # more than one thread: the target shows its ceiling
+    if threads in ratios:  # more than one thread: the target shows the bare stream's scaling beside it
         target = next(t for t in tiny_result["targets"] if t["name"] == threads)
-        assert target["ceiling"] == ratios[bench.CEILINGS[threads]] > 0
+        assert target["beside"] == ratios[bench.BESIDE[threads]] > 0
     assert "front door, 1 thread: roots() shared origin and sphere / hand-written numba stable (throughput)" in ratios
     mitsuba = tiny_result["mitsuba"]
     assert "skipped" in mitsuba or len(mitsuba["accuracy"]) == 10

@@ -59,48 +59,45 @@ def table_block(o, flat, radii, rows):
     prefer_512()
     o1, o2, o3 = W(o[0, 0]), W(o[0, 1]), W(o[0, 2])
     for j in range(radii.shape[0]):
+        c1, c2, c3, r = W(flat[3 * j]), W(flat[3 * j + 1]), W(flat[3 * j + 2]), W(radii[j])
         if ROBUST:
-            out = sphere_lanes(o1, o2, o3, W(flat[3 * j]), W(flat[3 * j + 1]), W(flat[3 * j + 2]), W(radii[j]))
-            f = out[0], out[1], out[2], out[3], out[4], out[5]
-            c_hi, c_lo, S = out[6], out[7], out[8]
+            values = row_values(sphere_lanes(o1, o2, o3, c1, c2, c3, r))
         else:
-            fx, fy, fz = o1 - W(flat[3 * j]), o2 - W(flat[3 * j + 1]), o3 - W(flat[3 * j + 2])
-            f = fx, W(0.0), fy, W(0.0), fz, W(0.0)
-            ff, rr = fx * fx + fy * fy + fz * fz, W(radii[j]) * W(radii[j])
-            c_hi, c_lo, S = ff - rr, W(0.0), ff + rr
+            values = row_values(plain_sphere(o1, o2, o3, c1, c2, c3, r))
         at = np.uint64(COLUMNS) * np.uint64(j)  # unsigned: no wraparound (a view of the row stops the vectoriser)
-        put(rows, at, F1, f[0]), put(rows, at, F1_LO, f[1]), put(rows, at, F2, f[2]), put(rows, at, F2_LO, f[3])
-        put(rows, at, F3, f[4]), put(rows, at, F3_LO, f[5]), put(rows, at, C_HI, c_hi), put(rows, at, C_LO, c_lo)
-        put(rows, at, S_C, S), put(rows, at, K, scaled(S)), put(rows, at, C, c_hi + c_lo)
-        put(rows, at, E, W(EXTENT) * math.sqrt(S))
-
-
-@template(inline="always")
-def put(rows, at, column, x):
-    """rows[at + column] = x, at unsigned."""
-    rows[at + np.uint64(column)] = x
+        for q in range(COLUMNS):
+            rows[at + np.uint64(q)] = values[q]
 
 
 @template(inline="always")
 def table_row(o, centers, radii, j, F, row):
-    """F[row] for sphere j from the shared origin o[0]: f = o − c (hi, lo), c (hi, lo), S_c = ‖f‖² + r²,
-    K = scaled(S_c), C = c rounded, E = EXTENT·√S_c."""
+    """F[row] for sphere j from the shared origin o[0]: ``row_values`` of its sphere program's outputs."""
+    o1, o2, o3 = W(o[0, 0]), W(o[0, 1]), W(o[0, 2])
+    c1, c2, c3, r = W(centers[j, 0]), W(centers[j, 1]), W(centers[j, 2]), W(radii[j])
     if ROBUST:
-        out = sphere(W(o[0, 0]), W(o[0, 1]), W(o[0, 2]), W(centers[j, 0]), W(centers[j, 1]), W(centers[j, 2]),
-                     W(radii[j]))
-        for q in range(S_C + 1):
-            F[row, q] = out[q]
+        values = row_values(sphere(o1, o2, o3, c1, c2, c3, r))
     else:
-        for q in range(3):
-            F[row, F1 + 2 * q] = W(o[0, q]) - W(centers[j, q])
-            F[row, F1_LO + 2 * q] = W(0.0)
-        F[row, C_LO] = W(0.0)
-        ff = F[row, F1] * F[row, F1] + F[row, F2] * F[row, F2] + F[row, F3] * F[row, F3]
-        rr = W(radii[j]) * W(radii[j])
-        F[row, C_HI], F[row, S_C] = ff - rr, ff + rr
-    F[row, K] = scaled(F[row, S_C])
-    F[row, C] = F[row, C_HI] + F[row, C_LO]
-    F[row, E] = W(EXTENT) * math.sqrt(F[row, S_C])
+        values = row_values(plain_sphere(o1, o2, o3, c1, c2, c3, r))
+    for q in range(COLUMNS):
+        F[row, q] = values[q]
+
+
+@template(inline="always")
+def plain_sphere(o1, o2, o3, c1, c2, c3, r):
+    """The sphere program's outputs (robust.SPHERE_ARGS) for a plain method, in its working type alone: f = o − c
+    and c = ‖f‖² − r², every low part 0."""
+    fx, fy, fz = o1 - c1, o2 - c2, o3 - c3
+    ff, rr = fx * fx + fy * fy + fz * fz, r * r
+    return fx, W(0.0), fy, W(0.0), fz, W(0.0), ff - rr, W(0.0), ff + rr
+
+
+@template(inline="always")
+def row_values(out):
+    """A sphere's table row from its sphere program's outputs (robust.SPHERE_ARGS, the columns F1 .. S_C), then
+    K = scaled(S_c), C = c rounded, E = EXTENT·√S_c."""
+    S = out[S_C]
+    return (out[0], out[1], out[2], out[3], out[4], out[5], out[6], out[7], S, scaled(S), out[C_HI] + out[C_LO],
+            W(EXTENT) * math.sqrt(S))
 
 
 @template(inline="always")

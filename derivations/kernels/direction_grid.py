@@ -257,8 +257,9 @@ def _spans(o, centers, radii, kind, box, frame, view):
     cover, everywhere = np.zeros((gv + 1, gu + 1), np.int64), np.zeros(gu * gv, np.int64)
     for j in range(m):
         if kind[j] == 1:
+            seen = _sphere_in_frame(o, centers, radii, frame, j)
             for c in range(gu * gv):
-                everywhere[c] += _reaches(o, centers, radii, frame, j, c % gu, c // gu)
+                everywhere[c] += _reaches(frame, c % gu, c // gu, seen)
         if span[1, j]:
             cover[span[2, j], span[0, j]] += 1
             cover[span[2, j], span[1, j]] -= 1
@@ -288,10 +289,10 @@ def _sphere_in_frame(o, centers, radii, frame, j):
 
 
 @numba.njit(cache=True, inline="always")
-def _reaches(o, centers, radii, frame, j, cu, cv):
-    """Whether a ray through cell (cu, cv) may meet sphere j (listed everywhere): always where o is not clear
-    outside it; else unless ``_cell_bound`` finds that none does."""
-    X, Y, Z, norm, r, clear = _sphere_in_frame(o, centers, radii, frame, j)
+def _reaches(frame, cu, cv, seen):
+    """Whether a ray through cell (cu, cv) may meet a sphere listed everywhere, ``seen`` as _sphere_in_frame gives
+    it: always where o is not clear outside it; else unless ``_cell_bound`` finds that none does."""
+    X, Y, Z, norm, r, clear = seen
     return not clear or _cell_bound(frame, cu, cv, X, Y, Z, norm, r) < np.inf
 
 
@@ -332,10 +333,11 @@ def _entries(o, centers, radii, kind, span, near, start, frame, bands):
         at = start[top * gu:bottom * gu].copy()
         for j in range(kind.shape[0]):
             if kind[j] == 1:
-                X, Y, Z, norm, r, clear = _sphere_in_frame(o, centers, radii, frame, j)
+                seen = _sphere_in_frame(o, centers, radii, frame, j)
+                X, Y, Z, norm, r, clear = seen
                 for v in range(top, bottom):
                     for u in range(gu):
-                        if not _reaches(o, centers, radii, frame, j, u, v):
+                        if not _reaches(frame, u, v, seen):
                             continue
                         c = (v - top) * gu + u
                         sphere[at[c]] = j

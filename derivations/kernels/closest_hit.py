@@ -51,6 +51,12 @@ def sphere_table(o, centers, radii):
     return F
 
 
+@template(parallel=True)
+def camera_table(o, centers, radii):
+    """``sphere_table`` on its own: for a caller that keeps it across the queries from one origin."""
+    return sphere_table(o, centers, radii)
+
+
 @template()
 def table_block(o, flat, radii, rows):
     """``table_row``'s row of each sphere j of the views given (from 0; centres as flat rows (3k,)) into

@@ -43,13 +43,14 @@ LARGEST32 = float(np.finfo(np.float32).max)
 TINY = 2.0**-100  # a distance bound below it is 0 (so that rounding it to float32 stays below it)
 BUILD, READ, CELL = 1.0, 2.0, 4.0  # the cost model's weights: an entry built, an entry read by a register of
 # lanes, a cell (its packets' call, gather and scatter); fitted to the query's measured time over cell sizes
-FRAME = 15  # the frame row: w, e₁, e₂, u₀, v₀, cells per unit along u and v, cells along u and v
+FRAME = 19  # the frame row: w, e₁, e₂, u₀, v₀, cells per unit along u and v, cells along u and v, then the
+# view the cells cover (least u, v, most u, v)
 CELL_PAD = 2.0**-14  # relative widening of a cell's rectangle, past the rounding of a ray's coordinates (WIDEN's)
 COS_SLACK = 2.0**-40  # raising of a cell's greatest cos θ and of the root's argument, past their rounding
 CELL_SLACK = 2.0**-28  # relative lowering of a cell's distance bound, past its rounding
 CLEAR = 2.0**-20  # a sphere with ‖f‖ − r at most CLEAR·(‖f‖ + r) keeps its one bound ‖f‖ − r in every cell
 ENTRIES = 8  # entries a grid may hold per ray and sphere of its query
-RAYS_FROM = 1024  # rays from which a query may take a grid: its O(M) build is paid once per query,
+RAYS_FROM = 1024  # rays from which a query may take a grid: its O(M) build is paid once per camera,
 SPHERES_PER_RAY = 8  # and at most this many spheres per ray
 
 
@@ -88,7 +89,7 @@ def _frame(d):
 
 
 @numba.njit(cache=True, parallel=True, fastmath={"nnan", "nsz"})
-def _view(d, frame):
+def view_pass(d, frame):
     """The least u, v, most u, v over the rays and whether every ray lies within SPREAD of w."""
     blocks = (d.shape[0] + BLOCK - 1) // BLOCK
     out = np.empty((blocks, 5))
@@ -140,8 +141,8 @@ def _view32_block(d, f):
 
 
 @numba.njit(cache=True, parallel=True, error_model="numpy")
-def _view32(d, frame):
-    """``_view`` of float32 rays flattened to (3N,), in float32 (the min and max are integer reductions, which
+def view_pass32(d, frame):
+    """``view_pass`` of float32 rays flattened to (3N,), in float32 (the min and max are integer reductions, which
     vectorise), widened by VIEW32_PAD past its rounding, and whether it vouches for every ray: False where a ray's
     ‖d‖² lies outside [2⁻⁹⁶, 2⁹⁶] or some ray lies beyond SPREAD (the query then gets no grid)."""
     n = d.shape[0] // 3
@@ -383,7 +384,7 @@ def build(o, d, centers, radii, check=None):
     expected READS entries per ray or more, float32 rays the float32 view pass does not vouch for). ``check(d)``,
     when given, is called unless that pass vouches for every ray (‖d‖² within [2⁻⁹⁶, 2⁹⁶]: finite and nonzero),
     before any pass that needs them so."""
-    if len(d) < max(RAYS_FROM, len(radii) / SPHERES_PER_RAY):
+    if declines(len(d), len(radii)):
         return _checked(check, d)
     if d.dtype == np.float32:  # its cells are taken in float32 (grid_packets.cells_of), on this pass's view alone
         vouched, lists = _grid32(o, d, np.ascontiguousarray(d).reshape(-1), centers, radii, numba.get_num_threads())
@@ -394,11 +395,16 @@ def build(o, d, centers, radii, check=None):
     _checked(check, d)
     if not length > SPREAD:
         return None
-    view, narrow = _view(d, frame)
+    view, narrow = view_pass(d, frame)
     if not narrow:
         return None
     lists = _lists(o, centers, radii, frame, view, len(d), numba.get_num_threads())
     return Grid(frame, *lists[1:]) if lists[0] else None
+
+
+def declines(rays, spheres):
+    """Whether a query is too small for a grid: fewer than RAYS_FROM rays or one per SPHERES_PER_RAY spheres."""
+    return rays < max(RAYS_FROM, spheres / SPHERES_PER_RAY)
 
 
 @numba.njit(cache=True)
@@ -410,7 +416,7 @@ def _grid32(o, d, flat, centers, radii, threads):
     none = False, frame, np.empty(0, np.int64), np.empty(0, np.int32), np.empty(0, np.float32)
     if not length > SPREAD:
         return False, none
-    view, vouched = _view32(flat, frame)
+    view, vouched = view_pass32(flat, frame)
     if not vouched:
         return False, none
     made, start, sphere, near = _lists(o, centers, radii, frame, view, d.shape[0], threads)
@@ -430,6 +436,7 @@ def _lists(o, centers, radii, frame, view, rays, threads):
         return False, np.empty(0, np.int64), np.empty(0, np.int32), np.empty(0, np.float32)
     frame[9], frame[10], frame[11], frame[12], frame[13], frame[14] = view[0], view[1], gu / extent[0], \
         gv / extent[1], gu, gv
+    frame[15:19] = view
     span, start = _spans(o, centers, radii, kind, box, frame, view)
     if start[-1] > SORTED_UPTO * rays:
         near = np.zeros_like(near)  # unsorted, every bound 0: a ray reads its whole list

@@ -150,23 +150,34 @@ class Kernel:
         """The needed outputs among the Numba loops' (hit, t_near, t_far)."""
         return tuple(outputs[NEEDS.index(n)] for n in self.need)
 
-    def closest(self, o, d, centers, radii, t_min, t_max, hit_only, tree=None, grid=None):
+    def closest(self, o, d, centers, radii, t_min, t_max, hit_only, tree=None, grid=None, table=None):
         """Closest hit of each ray over all spheres (Numba, need t_near and t_far): (t, index, hit), hit None but
         where a hit-only query went cell by cell (then t and index are empty); through ``grid`` (a
-        direction_grid.Grid of the query; cell by cell where grid_packets.suits it) or ``tree`` (a bvh.Tree of the
-        spheres) when given, else brute force. A hit-only query's index is a sphere hit, not the closest."""
+        direction_grid.Grid of the query; cell by cell where grid_packets.suits it) with ``table`` (this query's
+        ``camera_table``, made here when not given) or ``tree`` (a bvh.Tree of the spheres) when given, else
+        brute force. A hit-only query's index is a sphere hit, not the closest."""
+        if grid is not None:
+            table = self.camera_table(o, centers, radii, d.shape[0], table)
         if grid is not None and grid_packets.suits(d.shape[0], centers.shape[0], grid):
             flat = np.ascontiguousarray(d).reshape(-1)
-            t, index, hit = self.module.closest_packets(o, flat, centers, radii, t_min, t_max, hit_only,
+            t, index, hit = self.module.closest_packets(o, flat, centers, radii, table, t_min, t_max, hit_only,
                                                         numba.get_num_threads(), *grid)
             return t, index, hit if hit_only else None
         if grid is not None:
-            return (*self.module.closest_grid(o, d, centers, radii, t_min, t_max, hit_only, *grid), None)
+            return (*self.module.closest_grid(o, d, centers, radii, table, t_min, t_max, hit_only, *grid), None)
         if tree is not None:
             return (*self.module.closest_bvh(o, d, centers, radii, t_min, t_max, hit_only, tree.bounds,
                                              tree.child, tree.count, tree.order, tree.huge, tree.depth), None)
         run = closest_hit.query_loop(self.module, o.shape[0], centers.shape[0])
         return (*run(o, d, centers, radii, t_min, t_max, hit_only), None)
+
+    def camera_table(self, o, centers, radii, rays, table=None):
+        """The sphere table of the shared origin o (1, 3) for a query of ``rays`` rays through a grid: ``table``
+        where it is given and serves (a full one always does), else a new one; empty where the query has
+        grid_traversal.LAZY_FROM spheres per ray or more (its rows are then made where a ray needs them)."""
+        if centers.shape[0] >= grid_traversal.LAZY_FROM * rays:
+            return table if table is not None else np.empty((0, closest_hit.COLUMNS), self.module.W)
+        return table if table is not None and table.shape[0] else self.module.camera_table(o, centers, radii)
 
     def first_pass(self, o, d, c, r):
         """robust only: the fast pass alone, (*outputs, verdict); lanes with verdict False are what loop redoes."""

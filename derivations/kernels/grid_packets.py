@@ -27,7 +27,6 @@ from .closest_hit import (
     K,
     kept,
     margin_of,
-    sphere_table,
 )
 from .float_keys import key, value
 from .grid_cells import cell_of, column32
@@ -249,15 +248,15 @@ def suits(rays, spheres, grid):
 
 
 @template(parallel=True)
-def closest_packets(o, flat, centers, radii, t_min, t_max, hit_only, threads, frame, start, sphere, near):
-    """``closest_grid``'s (best_t, index, hit) for a query that ``suits``, its rays given as flat rows (3n,): hit
-    empty, or hit-only, hit alone (best_t and index empty). Blocks of rays, as many per task and as many rays each
-    as rounding allows, dealt in turn to a task per thread (neighbouring blocks, as an image's bands of sky and of
-    spheres, to different threads), each block sorted by cell and its cells' rays tested together."""
+def closest_packets(o, flat, centers, radii, F, t_min, t_max, hit_only, threads, frame, start, sphere, near):
+    """``closest_grid``'s (best_t, index, hit) for a query that ``suits``, through the sphere table F of the shared
+    origin (``camera_table``), its rays given as flat rows (3n,): hit empty, or hit-only, hit alone (best_t and
+    index empty). Blocks of rays, as many per task and as many rays each as rounding allows, dealt in turn to a
+    task per thread (neighbouring blocks, as an image's bands of sky and of spheres, to different threads), each
+    block sorted by cell and its cells' rays tested together."""
     n, lo, hi = flat.shape[0] // 3, W(t_min), W(t_max)
     best_t, index = np.empty(n * (1 - hit_only), T), np.empty(n * (1 - hit_only), np.int64)
     hit = np.empty(n * hit_only, np.bool_)
-    F = sphere_table(o, centers, radii)
     tasks = max(1, min((n + BLOCK - 1) // BLOCK, threads))
     blocks = max(1, (n + BLOCK * tasks - 1) // (BLOCK * tasks)) * tasks  # a multiple of the tasks, so that each
     size = max(1, (n + blocks - 1) // blocks)  # task takes as many rays as another, give or take one

@@ -26,7 +26,6 @@ from .closest_hit import (
     rejected,
     results,
     roots_shared,
-    sphere_table,
     surely_hit,
     table_row,
 )
@@ -140,14 +139,13 @@ def grid_task(o, d, centers, radii, frame, start, sphere, near, lo, hi, ranged, 
 
 
 @template(parallel=True)
-def closest_grid(o, d, centers, radii, t_min, t_max, hit_only, frame, start, sphere, near):
-    """(best_t, index) per ray from the shared origin o[0] through the grid's arrays; blocks of rays dealt to
-    GRID_TASKS tasks on Numba's threads. The sphere table is computed once, or where the query has LAZY_FROM
-    spheres per ray or more, a row by each task where a ray of it first needs that sphere's roots."""
+def closest_grid(o, d, centers, radii, table, t_min, t_max, hit_only, frame, start, sphere, near):
+    """(best_t, index) per ray from the shared origin o[0] through the grid's arrays and the sphere table of o
+    (``camera_table``); blocks of rays dealt to GRID_TASKS tasks on Numba's threads. An empty table (a query
+    with LAZY_FROM spheres per ray or more): each task computes a row where a ray of it first needs it."""
     n = d.shape[0]
     best_t, index, lo, hi, ranged = results(n, t_min, t_max)
-    lazy = centers.shape[0] >= LAZY_FROM * n
-    table = np.empty((0, COLUMNS), W) if lazy else sphere_table(o, centers, radii)
+    lazy = table.shape[0] == 0
     tasks = min((n + GRID_BLOCK - 1) // GRID_BLOCK, GRID_TASKS)
     for task in numba.prange(tasks):
         F = np.empty((SLOTS, COLUMNS), W) if lazy else table

@@ -147,7 +147,8 @@ class Scene:
     """Spheres (centers (M, 3), radii (M,)) to intersect rays with, closest hit first; from BVH_FROM spheres
     through a bounding-volume hierarchy built here (bvh.py), or for a camera's query (one origin, rays within about
     80° of their mean; with fewer spheres, from GRID_FROM and GRID_PAIRS rays × spheres) through a grid over its
-    directions built for it (direction_grid.py); else by brute force."""
+    directions built for it (direction_grid.py), kept for the next query from that origin whose rays it covers;
+    else by brute force. The spheres are read at construction: change them and make a new Scene."""
 
     def __init__(self, centers, radii):
         centers, radii = _vectors("centers", centers), _radii(radii)
@@ -155,7 +156,7 @@ class Scene:
             raise ValueError("centers, radii: expected shapes (M, 3) and (M,) with M ≥ 1, "
                              f"got {centers.shape} and {radii.shape}")
         self.centers, self.radii = centers, radii
-        self.tree = None
+        self.tree, self.camera = None, None
         self.camera_grid = len(radii) >= GRID_FROM  # whether a camera's query may take a direction grid
         if len(radii) >= BVH_FROM:
             from .bvh import Tree
@@ -183,15 +184,18 @@ class Scene:
         o, d, centers, radii = (a if a.dtype == dtype else a.astype(dtype) for a in (o, d, self.centers, self.radii))
         hit_only = set(need) <= {"hit"}
         run = kernel(_method(method), "numba", dtype, ("t_near", "t_far"))
-        grid = None
+        grid = table = None
         gridded = self.camera_grid and (self.tree is not None or len(d) * len(radii) >= GRID_PAIRS)
         if gridded and len(o) == 1 and method == "robust" and t_min >= 0:
-            from .direction_grid import build
+            from .camera import camera_of
 
-            grid = build(o[0], d, centers, radii, check=_directions)  # checked there, or vouched for
+            camera = camera_of(self.camera, run, o, d, centers, radii, check=_directions)
+            if camera is not None:  # kept for the next query from its origin
+                self.camera, grid, table = camera, camera.grid, camera.table
         else:
             _directions(d)
-        t, index, hit = run.closest(o, d, centers, radii, float(t_min), float(t_max), hit_only, self.tree, grid)
+        t, index, hit = run.closest(o, d, centers, radii, float(t_min), float(t_max), hit_only, self.tree, grid,
+                                    table)
         if need == ("t", "index"):
             return Hits(None, t, index, None, None)
         fields = {"t": t, "index": index}

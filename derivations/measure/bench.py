@@ -169,6 +169,12 @@ def _by_brute_force(centers, radii):
     return scene
 
 
+def _new_camera(scene, origin, directions):
+    """The query as its camera's first: the scene's grid and sphere table of the last camera dropped."""
+    scene.camera = None
+    return scene.intersect(origin, directions, need=("t", "index"))
+
+
 def _jittered(origin, rays, spread=0.05, seed=1):
     """An origin per ray: the camera origin moved by up to ±spread per axis, as a thin lens's rays start."""
     rng = np.random.default_rng(seed)
@@ -176,11 +182,12 @@ def _jittered(origin, rays, spread=0.05, seed=1):
 
 
 def _closest_hit(config, progress, mitsuba_missing):
-    """Rows for M spheres on the camera frustum: ours (t+index, hit only; all threads) and Mitsuba on the same
-    camera_rays rays at every M, the Numba brute force on an even sample of them (BRUTE_WORK pairs at most),
-    seconds per query (the least of the rounds' medians, and each round's); ours and the brute force again with an
-    origin per ray; the scene's build time; on the sample, how often ours names the sphere our own brute force
-    names. And ours (t+index) at the GROWTH sphere counts, to be timed again side by side."""
+    """Rows for M spheres on the camera frustum: ours (t+index, hit only, t+index as a new camera's first query;
+    all threads) and Mitsuba on the same camera_rays rays at every M, the Numba brute force on an even sample of
+    them (BRUTE_WORK pairs at most), seconds per query (the least of the rounds' medians, and each round's); ours
+    and the brute force again with an origin per ray; the scene's build time; on the sample, how often ours names
+    the sphere our own brute force names. And ours (t+index) at the GROWTH sphere counts, to be timed again
+    side by side."""
     from ..kernels.scene import Scene
 
     rows, growth = [], {}
@@ -195,6 +202,7 @@ def _closest_hit(config, progress, mitsuba_missing):
         functions = {
             "ours t+index": partial(scene.intersect, origin, directions, need=("t", "index")),
             "ours hit only": partial(scene.intersect, origin, directions, need=("hit",)),
+            "ours t+index, new camera": partial(_new_camera, scene, origin, directions),
             "numba brute force (hand-written)": partial(baselines.numba_closest_hit, origin, sample, centers, radii),
             "ours t+index, origin per ray": partial(scene.intersect, own, directions, need=("t", "index")),
             "numba brute force, origin per ray": partial(baselines.numba_closest_hit, own_sample, sample, centers,
@@ -230,8 +238,8 @@ def _growth(queries, config, progress):
 
 
 def _weekend(config, progress, mitsuba_missing):
-    """The One-Weekend-like scene through its camera: ours (the query's grid), ours by brute force, the
-    hand-written brute force and Mitsuba, seconds per query, and the build time."""
+    """The One-Weekend-like scene through its camera: ours (the camera's grid; and as a new camera's first
+    query), ours by brute force, the hand-written brute force and Mitsuba, seconds per query, and the build time."""
     from ..kernels.scene import Scene
 
     centers, radii = (x.astype(np.float32) for x in weekend.spheres())
@@ -242,6 +250,7 @@ def _weekend(config, progress, mitsuba_missing):
     brute = _by_brute_force(centers, radii)
     functions = {"ours t+index": partial(scene.intersect, origin, directions),
                  "ours hit only": partial(scene.intersect, origin, directions, need=("hit",)),
+                 "ours t+index, new camera": partial(_new_camera, scene, origin, directions),
                  "ours by brute force": partial(brute.intersect, origin, directions),
                  "numba brute force (hand-written)": partial(baselines.numba_closest_hit, origin, directions,
                                                              centers, radii)}

@@ -189,8 +189,10 @@ def markdown(result, plot_path=None):
             markdown_table(_regime_cost_rows(result)), "",
             "## Closest hit (float32): one camera origin, and an origin per ray", "",
             "Ours is `Scene.intersect` (method robust): from the one camera origin a grid over the rays' "
-            "directions built per query from 8 spheres (each cell's spheres tested nearest first against its rays "
-            "together), from an origin per ray from 64 spheres a tree walked by packets of 16 rays, else every "
+            "directions from 8 spheres (each cell's spheres tested nearest first against its rays together), "
+            "built with the sphere table of that origin for the camera's first query and kept for its next ones "
+            "whose rays it covers (the column *new camera* times every query as a camera's first), from an "
+            "origin per ray from 64 spheres a tree walked by packets of 16 rays, else every "
             "sphere swept; the brute force tests every sphere for every ray of an even "
             "sample of the rays (2·10⁸ ray–sphere pairs at most); the index agreement is ours against our own "
             "brute force (robust, every sphere) on that sample; Mitsuba "

@@ -1,0 +1,52 @@
+"""A scene's last camera: the direction grid and sphere table of a query from one origin, taken again by the next
+query from that origin whose rays the grid covers, so that its O(M) passes run once per camera, not per query."""
+
+from typing import NamedTuple
+
+import numpy as np
+
+from . import direction_grid
+
+
+class Camera(NamedTuple):
+    """What a query from one origin built: its key (dtype, origin's bytes), the grid over its rays' directions and
+    the sphere table of that origin (kernels/generate.Kernel.camera_table)."""
+
+    key: tuple
+    grid: object
+    table: object
+
+
+def rays_view(d, frame):
+    """The view of rays d (N, 3) in the frame, by the pass a build of their dtype takes, and whether that pass
+    vouches for every ray (within SPREAD of w; float32: ‖d‖² within [2⁻⁹⁶, 2⁹⁶])."""
+    if d.dtype == np.float32:
+        return direction_grid.view_pass32(np.ascontiguousarray(d).reshape(-1), frame)
+    return direction_grid.view_pass(d, frame)
+
+
+def covers(grid, d, check=None):
+    """Whether every ray of d lies in the view the grid's cells cover, by the view pass of the grid's own build;
+    ``check(d)``, when given, is called first unless that pass vouches for every ray."""
+    if d.dtype != np.float32 and check is not None:
+        check(d)
+    view, vouched = rays_view(d, grid.frame)
+    if not vouched:
+        if d.dtype == np.float32 and check is not None:
+            check(d)
+        return False
+    covered = grid.frame[15:19]
+    return bool(view[0] >= covered[0] and view[1] >= covered[1] and view[2] <= covered[2] and view[3] <= covered[3])
+
+
+def camera_of(last, kernel, o, d, centers, radii, check=None):
+    """The Camera of a query from the one origin o (1, 3) through ``kernel`` (robust, of the query's dtype), or None
+    where it takes no grid: ``last`` (a scene's last Camera, or None) where it is this origin's and dtype's and its
+    grid covers d, else a new one (direction_grid.build). d is checked by ``check`` there, or vouched for."""
+    key = (d.dtype.str, o.tobytes())
+    if last is not None and last.key == key and not direction_grid.declines(len(d), len(radii)):
+        if covers(last.grid, d, check):
+            return Camera(key, last.grid, kernel.camera_table(o, centers, radii, len(d), last.table))
+        check = None  # d is checked, or its view pass vouched for every ray's length
+    grid = direction_grid.build(o[0], d, centers, radii, check=check)
+    return None if grid is None else Camera(key, grid, kernel.camera_table(o, centers, radii, len(d)))

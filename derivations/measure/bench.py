@@ -43,6 +43,7 @@ BASELINE_NUMPY = "numpy textbook (hand-written)"
 BASELINE_LAMBDIFY = "sympy.lambdify textbook"
 BASELINE_NUMBA = "numba stable (hand-written)"
 STREAM = "stream (read d, write two floats; hand-written numba)"
+NEW_CAMERA = "ours t+index, new camera"  # each query as its camera's first: the scene's grid and table built again
 _COMPARE = {">=": operator.ge, "<=": operator.le, "<": operator.lt}
 # The targets for the ratios of _ratios(): (name, comparison, bound).
 TARGETS = (
@@ -61,10 +62,15 @@ TARGETS = (
     ("closest hit: ns/ray at M=65536 / at M=256 (growth)", "<=", 4.0),
     ("Scene construction of 65536 spheres (seconds)", "<=", 2.0),
 )
-# A ratio shown beside a target: what this machine allowed in the same run (a bare stream of the same memory
-# traffic scales as far as the memory lets it; roots() computes too, so it may scale further).
+# A ratio shown beside a target, and what it is: what this machine allowed in the same run (a bare stream of the
+# same memory traffic scales as far as the memory lets it; roots() computes too, so it may scale further), or the
+# same target for each query as its camera's first (the scene keeps a camera's grid and table for its next ones).
 BESIDE = {"front door: roots() shared, all threads / 1 thread (throughput)":
-          "front door: bare stream, all threads / 1 thread (throughput)"}
+          ("front door: bare stream, all threads / 1 thread (throughput)", "a bare stream of the same traffic"),
+          "closest hit: ns/ray at M=65536 / at M=256 (growth)":
+          ("closest hit, new camera: ns/ray at M=65536 / at M=256 (growth)", "each query as a new camera's"),
+          "closest hit, One Weekend: ours / mitsuba 3 (throughput)":
+          ("closest hit, One Weekend: ours as a new camera / mitsuba 3 (throughput)", "each query as a new camera's")}
 
 
 @dataclass(frozen=True)
@@ -202,7 +208,7 @@ def _closest_hit(config, progress, mitsuba_missing):
         functions = {
             "ours t+index": partial(scene.intersect, origin, directions, need=("t", "index")),
             "ours hit only": partial(scene.intersect, origin, directions, need=("hit",)),
-            "ours t+index, new camera": partial(_new_camera, scene, origin, directions),
+            NEW_CAMERA: partial(_new_camera, scene, origin, directions),
             "numba brute force (hand-written)": partial(baselines.numba_closest_hit, origin, sample, centers, radii),
             "ours t+index, origin per ray": partial(scene.intersect, own, directions, need=("t", "index")),
             "numba brute force, origin per ray": partial(baselines.numba_closest_hit, own_sample, sample, centers,
@@ -250,7 +256,7 @@ def _weekend(config, progress, mitsuba_missing):
     brute = _by_brute_force(centers, radii)
     functions = {"ours t+index": partial(scene.intersect, origin, directions),
                  "ours hit only": partial(scene.intersect, origin, directions, need=("hit",)),
-                 "ours t+index, new camera": partial(_new_camera, scene, origin, directions),
+                 NEW_CAMERA: partial(_new_camera, scene, origin, directions),
                  "ours by brute force": partial(brute.intersect, origin, directions),
                  "numba brute force (hand-written)": partial(baselines.numba_closest_hit, origin, directions,
                                                              centers, radii)}
@@ -350,10 +356,15 @@ def _ratios(seconds, closest, front=(), weekend_row=None, growth=None):
             out["Scene construction of 65536 spheres (seconds)"] = row["build_seconds"]
     if growth is not None:
         out["closest hit: ns/ray at M=65536 / at M=256 (growth)"] = growth["ratio"]
+    new = {row["spheres"]: row["seconds"][NEW_CAMERA] for row in closest if NEW_CAMERA in row["seconds"]}
+    if set(GROWTH) <= set(new):  # beside the growth: each query as its camera's first, grid and table built
+        out["closest hit, new camera: ns/ray at M=65536 / at M=256 (growth)"] = new[GROWTH[1]] / new[GROWTH[0]]
     if weekend_row and "mitsuba 3 llvm" in weekend_row["seconds"]:
         s = weekend_row["rounds"]
         out["closest hit, One Weekend: ours / mitsuba 3 (throughput)"] = paired_ratio(s["mitsuba 3 llvm"],
                                                                                         s["ours t+index"])
+        out["closest hit, One Weekend: ours as a new camera / mitsuba 3 (throughput)"] = paired_ratio(
+            s["mitsuba 3 llvm"], s[NEW_CAMERA])
     by_threads = {row["threads"]: row["seconds"] for row in front}
     rounds = {row["threads"]: row["rounds"] for row in front}
     if 1 in by_threads:
@@ -371,9 +382,11 @@ def _ratios(seconds, closest, front=(), weekend_row=None, growth=None):
 
 
 def _targets(ratios):
-    """Each target with this run's value, whether it is met, and the value of the ratio BESIDE it or None."""
+    """Each target with this run's value, whether it is met, and the value of the ratio BESIDE it and what that is
+    (or None)."""
     return [{"name": name, "value": ratios[name], "comparison": comparison, "bound": bound,
-             "met": bool(_COMPARE[comparison](ratios[name], bound)), "beside": ratios.get(BESIDE.get(name))}
+             "met": bool(_COMPARE[comparison](ratios[name], bound)),
+             "beside": ratios.get(BESIDE.get(name, ("",))[0]), "beside_label": BESIDE.get(name, (None, None))[1]}
             for name, comparison, bound in TARGETS if name in ratios]
 
 

@@ -112,7 +112,7 @@ def verdicts(result):
               if row["dtype"] == dtype and row["method"] == "robust" and row["pareto"]]
         lines.append(f"robust on the Pareto front, {dtype}: " + (", ".join(on) if on else "NO"))
     for t in result["targets"]:
-        beside = "" if t.get("beside") is None else f"; a bare stream of the same traffic: {t['beside']:.2f}"
+        beside = "" if t.get("beside") is None else f"; {t['beside_label']}: {t['beside']:.2f}"
         lines.append(f"{t['name']}: {t['value']:.2f} (target {t['comparison']} {t['bound']:g}: "
                      f"{'met' if t['met'] else 'NOT met'}{beside})")
     if "accuracy" in result["mitsuba"]:

@@ -95,7 +95,8 @@ def test_tiny_run_reports_the_issue_ratios_and_closest_hits(tiny_result):
     assert "closest hit M=4: hit-only / t query (cost)" in ratios
     assert all(value > 0 for value in ratios.values())
     for row in tiny_result["closest_hit"]:
-        assert row["index_agreement"] > 0.99 and set(row["ns_per_ray"]) >= {"ours t+index", "ours hit only"}
+        assert row["index_agreement"] > 0.99 and set(row["ns_per_ray"]) >= {"ours t+index", "ours hit only",
+                                                                              bench.NEW_CAMERA}
         assert 1 <= row["brute_force_rays"] <= row["rays"] == TINY.camera_rays
     regimes = {(row["regime"], row["method"]) for row in tiny_result["stress"]}
     assert ("secondary", "robust closest hit") in regimes and ("grazing", "textbook") in regimes
@@ -108,7 +109,8 @@ def test_tiny_run_reports_the_issue_ratios_and_closest_hits(tiny_result):
     threads = "front door: roots() shared, all threads / 1 thread (throughput)"
     if threads in ratios:  # more than one thread: the target shows the bare stream's scaling beside it
         target = next(t for t in tiny_result["targets"] if t["name"] == threads)
-        assert target["beside"] == ratios[bench.BESIDE[threads]] > 0
+        assert target["beside"] == ratios[bench.BESIDE[threads][0]] > 0
+        assert target["beside_label"] == "a bare stream of the same traffic"
     assert "front door, 1 thread: roots() shared origin and sphere / hand-written numba stable (throughput)" in ratios
     mitsuba = tiny_result["mitsuba"]
     assert "skipped" in mitsuba or len(mitsuba["accuracy"]) == 10

@@ -348,7 +348,8 @@ def _ratios(seconds, closest, front=(), weekend_row=None, growth=None):
         s = row["seconds"]
         out[f"closest hit M={row['spheres']}: ours / numba brute force (throughput)"] = (
             s["numba brute force (hand-written)"] / s["ours t+index"])
-        out[f"closest hit M={row['spheres']}: hit-only / t query (cost)"] = s["ours hit only"] / s["ours t+index"]
+        out[f"closest hit M={row['spheres']}: hit-only / t query (cost)"] = paired_ratio(
+            row["rounds"]["ours hit only"], row["rounds"]["ours t+index"])
         if "mitsuba 3 llvm" in s:
             name = f"closest hit M={row['spheres']}: ours / mitsuba 3 (throughput)"
             out[name] = paired_ratio(row["rounds"]["mitsuba 3 llvm"], row["rounds"]["ours t+index"])

@@ -358,7 +358,7 @@ def _ratios(seconds, closest, front=(), weekend_row=None, growth=None):
     if growth is not None:
         out["closest hit: ns/ray at M=65536 / at M=256 (growth)"] = growth["ratio"]
     new = {row["spheres"]: row["seconds"][NEW_CAMERA] for row in closest if NEW_CAMERA in row["seconds"]}
-    if set(GROWTH) <= set(new):  # beside the growth: each query as its camera's first, grid and table built
+    if set(GROWTH) <= set(new):  # beside the growth (least medians: their blocks are minutes apart)
         out["closest hit, new camera: ns/ray at M=65536 / at M=256 (growth)"] = new[GROWTH[1]] / new[GROWTH[0]]
     if weekend_row and "mitsuba 3 llvm" in weekend_row["seconds"]:
         s = weekend_row["rounds"]
@@ -385,10 +385,14 @@ def _ratios(seconds, closest, front=(), weekend_row=None, growth=None):
 def _targets(ratios):
     """Each target with this run's value, whether it is met, and the value of the ratio BESIDE it and what that is
     (or None)."""
-    return [{"name": name, "value": ratios[name], "comparison": comparison, "bound": bound,
-             "met": bool(_COMPARE[comparison](ratios[name], bound)),
-             "beside": ratios.get(BESIDE.get(name, ("",))[0]), "beside_label": BESIDE.get(name, (None, None))[1]}
-            for name, comparison, bound in TARGETS if name in ratios]
+    targets = []
+    for name, comparison, bound in TARGETS:
+        if name in ratios:
+            beside, label = BESIDE.get(name, (None, None))
+            targets.append({"name": name, "value": ratios[name], "comparison": comparison, "bound": bound,
+                            "met": bool(_COMPARE[comparison](ratios[name], bound)), "beside": ratios.get(beside),
+                            "beside_label": label})
+    return targets
 
 
 def measure_all(config, quiet=False):

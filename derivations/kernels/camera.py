@@ -17,20 +17,16 @@ class Camera(NamedTuple):
     table: object
 
 
-def rays_view(d, frame):
-    """The view of rays d (N, 3) in the frame, by the pass a build of their dtype takes, and whether that pass
-    vouches for every ray (within SPREAD of w; float32: ‖d‖² within [2⁻⁹⁶, 2⁹⁶])."""
-    if d.dtype == np.float32:
-        return direction_grid.view_pass32(np.ascontiguousarray(d).reshape(-1), frame)
-    return direction_grid.view_pass(d, frame)
-
-
 def covers(grid, d, check=None):
-    """Whether every ray of d lies in the view the grid's cells cover, by the view pass of the grid's own build;
-    ``check(d)``, when given, is called first unless that pass vouches for every ray."""
-    if d.dtype != np.float32 and check is not None:
-        check(d)
-    view, vouched = rays_view(d, grid.frame)
+    """Whether every ray of d lies in the view the grid's cells cover, by the view pass a build of d's dtype takes
+    (it vouches for every ray within SPREAD of w; float32: with ‖d‖² within [2⁻⁹⁶, 2⁹⁶]); ``check(d)``, when
+    given, is called first unless that pass vouches for every ray."""
+    if d.dtype == np.float32:
+        view, vouched = direction_grid.view_pass32(np.ascontiguousarray(d).reshape(-1), grid.frame)
+    else:
+        if check is not None:
+            check(d)
+        view, vouched = direction_grid.view_pass(d, grid.frame)
     if not vouched:
         if d.dtype == np.float32 and check is not None:
             check(d)

@@ -153,11 +153,9 @@ class Kernel:
     def closest(self, o, d, centers, radii, t_min, t_max, hit_only, tree=None, grid=None, table=None):
         """Closest hit of each ray over all spheres (Numba, need t_near and t_far): (t, index, hit), hit None but
         where a hit-only query went cell by cell (then t and index are empty); through ``grid`` (a
-        direction_grid.Grid of the query; cell by cell where grid_packets.suits it) with ``table`` (this query's
-        ``camera_table``, made here when not given) or ``tree`` (a bvh.Tree of the spheres) when given, else
-        brute force. A hit-only query's index is a sphere hit, not the closest."""
-        if grid is not None:
-            table = self.camera_table(o, centers, radii, d.shape[0], table)
+        direction_grid.Grid of the query; cell by cell where grid_packets.suits it) with ``table`` (its
+        ``camera_table``) or ``tree`` (a bvh.Tree of the spheres) when given, else brute force. A hit-only
+        query's index is a sphere hit, not the closest."""
         if grid is not None and grid_packets.suits(d.shape[0], centers.shape[0], grid):
             flat = np.ascontiguousarray(d).reshape(-1)
             t, index, hit = self.module.closest_packets(o, flat, centers, radii, table, t_min, t_max, hit_only,

@@ -81,7 +81,7 @@ def test_a_lazy_camera_gets_its_table_when_a_query_needs_one(monkeypatch):
 @pytest.mark.parametrize("bad, message", [(np.nan, "finite"), (0.0, "nonzero")])
 @pytest.mark.parametrize("dtype", [np.float32, np.float64])
 def test_a_query_that_would_take_the_last_grid_still_checks_its_directions(bad, message, dtype):
-    centers, radii = _weekend(seed=6)
+    centers, radii = (x.astype(dtype) for x in _weekend(seed=6))  # float64 spheres would make every query float64
     scene = Scene(centers, radii)
     o, d = (x.astype(dtype) for x in _camera(3000, seed=1, origin=(0.0, 1.5, -12.0)))
     scene.intersect(o, d)
@@ -98,6 +98,7 @@ def test_any_second_camera_from_the_origin_gets_brute_forces_hits(seed, spreads,
     else a grid of its own; either way brute force's hits."""
     centers, radii = _cloud(200, seed=seed)
     centers[:, 2] += 10.0
+    centers, radii = centers.astype(np.float32), radii.astype(np.float32)  # a float32 query, as a camera's
     with pytest.MonkeyPatch.context() as patch:
         patch.setattr(scene_module, "BVH_FROM", 2)
         scene, brute = Scene(centers, radii), _brute(centers, radii, patch)

@@ -18,20 +18,14 @@ wrong_dimension, incorrect, carried_forward (grading: it follows from the studen
 answer), undecided (equal at sample points but not proved: not accepted), invalid.
 """
 
-import re
-from dataclasses import replace
-
-import sympy as sp
-
-from . import guard
 from . import variant as variants
-from .build import BuildError, Equation, build, is_matrix
+from .build import is_matrix
 from .context import Context, context, names
 from .interpret import Interpreted, interpret
-from .judge import judge, result
-from .latex import looks_like_latex, parse_latex
 from .limits import DEFAULT, LimitError, Limits
-from .parse import ParseError, Vocabulary, parse
+from .parse import ParseError, Vocabulary
+from .run import parse_answer, run, unnamed
+from .teacher import teacher_context
 from .verdict import CODES, Verdict
 
 __all__ = ["check", "equivalent", "names", "Verdict", "Limits", "LimitError", "ParseError", "Context", "CODES",
@@ -56,7 +50,7 @@ def check(quantity, answer, *, variant=None, limits=DEFAULT):
             question = variants.question(quantity, variant)
         except ValueError as error:
             return Verdict.of("invalid", str(error), method="variant")
-    return _run(answer, question, _vocabulary(question), limits)
+    return run(answer, question, _vocabulary(question), limits)
 
 
 def read(quantity, answer, *, variant=None, limits=DEFAULT):
@@ -68,8 +62,8 @@ def read(quantity, answer, *, variant=None, limits=DEFAULT):
     if quantity == variants.CASE:
         return variants.case_read(answer, variant), ()
     question = context(quantity) if variant is None else variants.question(quantity, variant)
-    text, named = _unnamed(answer, question)
-    parsed = _parse(text, _vocabulary(question), limits)
+    text, named = unnamed(answer, question)
+    parsed = parse_answer(text, _vocabulary(question), limits)
     return interpret(parsed.tree), named + parsed.notes
 
 
@@ -84,132 +78,6 @@ def equivalent(student, teacher, *, assumptions=None, limits=DEFAULT):
     >>> equivalent("(x-1)*(x^2+x+1)", "x^3-1").correct
     True
     """
-    question = _teacher_context(teacher, assumptions or (), limits)
+    question = teacher_context(teacher, assumptions or (), limits)
     vocabulary = Vocabulary(frozenset(question.symbols), letters=True, vectors=is_matrix(question.expected))
-    return _run(student, question, vocabulary, limits)
-
-
-def _run(answer, question, vocabulary, limits):
-    """Parse within the limits, then judge in the guarded worker; every outcome is a Verdict."""
-    if not isinstance(answer, str):
-        return Verdict.of("invalid", f"the answer must be text, got {type(answer).__name__}", method="type")
-    shown = answer if len(answer) <= 200 else answer[:200] + "…"
-    text, named = _unnamed(answer, question)
-    try:
-        parsed = _parse(text, vocabulary, limits)
-    except LimitError as error:
-        return Verdict.of("invalid", f"{error} (limit: {error.limit})", method=f"limit: {error.limit}", answer=shown)
-    except ParseError as error:
-        return Verdict.of("invalid", str(error), method="syntax", answer=shown)
-    parsed, interpreted = replace(parsed, notes=named + parsed.notes), interpret(parsed.tree)
-    extra = {name: sp.Symbol(name, real=True) for name in parsed.names - set(question.names)}
-    if extra:  # a teacher's question admits single-letter names the teacher's answer does not use
-        question = replace(question, symbols={**question.symbols, **extra})
-    outcome, finished = guard.bounded(lambda: _judged(parsed, question), limits.seconds)
-    if outcome is None:
-        return Verdict.of("invalid", f"checking took longer than the time limit of {limits.seconds:g} s; "
-                                     "write the answer in a simpler form", exact=False,
-                          method="limit: seconds", answer=shown, notes=parsed.notes, interpreted=interpreted)
-    method = outcome["method"] + ("" if finished else "; the time limit stopped further checks")
-    return Verdict.of(outcome["code"], outcome["detail"], exact=outcome["exact"], method=method, answer=shown,
-                      latex=outcome["latex"], notes=parsed.notes, interpreted=interpreted)
-
-
-def _unnamed(text, question):
-    """``z = (1, …)`` answering z: the value after '=', noted; the name is blanked, so positions stay the same."""
-    name = question.name.partition(".")[2]
-    found = re.match(rf"\s*{re.escape(name)}\s*=(?!=)", text) if name and not question.equation else None
-    if found is None:
-        return text, ()
-    return " " * found.end() + text[found.end():], (f"read '{name} = …' as the value of {name}",)
-
-
-def _parse(text, vocabulary, limits):
-    if looks_like_latex(text):
-        return parse_latex(text, vocabulary, limits)
-    return parse(text, vocabulary, limits)
-
-
-def _judged(parsed, question):
-    """The judge's results; an error keeps the best result so far, or becomes an invalid one.
-
-    Numbers too large for SymPy to evaluate (OverflowError, MemoryError, RecursionError) are a limit;
-    anything else is an internal error, reported as such so that tests can find it.
-    """
-    best = None
-    try:
-        for best in judge(parsed, question):
-            yield best
-    except (OverflowError, MemoryError, RecursionError) as error:
-        if best is None:
-            yield result("invalid", "its numbers are too large to evaluate", exact=False,
-                         method=f"limit: size ({type(error).__name__})")
-    except Exception as error:  # noqa: BLE001 - a student's answer must never raise out of check
-        if best is None:
-            yield result("invalid", f"the answer could not be checked ({type(error).__name__})",
-                         exact=False, method=f"internal error: {type(error).__name__}: {str(error)[:200]}")
-
-
-def _teacher_context(teacher, assumptions, limits):
-    """A Context for a teacher's own question; errors here are the teacher's and raise ValueError."""
-    texts = [a for a in assumptions if isinstance(a, str)] + ([teacher] if isinstance(teacher, str) else [])
-    names_used = set()
-    parsed = {}
-    for text in texts:
-        try:
-            parsed[text] = _parse(text, Vocabulary(open=True, vectors=True), limits)
-        except (ParseError, LimitError) as error:
-            raise ValueError(f"teacher: could not read {text[:60]!r}: {error}") from None
-        names_used |= parsed[text].names
-    symbols = {name: sp.Symbol(name, real=True) for name in names_used}
-    expected = _teacher_value(teacher, parsed, symbols)
-    equations = [_teacher_equation(a, parsed, symbols) for a in assumptions]
-    symbols.update({str(s): s for e in (expected, *equations) for s in _symbols_of(e)})
-    equation = isinstance(expected, Equation)
-    if equation:
-        expected = expected.lhs - expected.rhs
-    unit = tuple(filter(None, (_unit_triple(e) for e in equations)))
-    return Context("teacher", expected, symbols, tuple(equations), equation, unit=unit,
-                   samplable=len(unit) == len(equations))
-
-
-def _teacher_value(teacher, parsed, symbols):
-    if isinstance(teacher, str):
-        try:
-            return build(parsed[teacher].tree, symbols).value
-        except BuildError as error:
-            raise ValueError(f"teacher: {error}") from None
-    if isinstance(teacher, bool) or not isinstance(teacher, (int, sp.Basic, sp.MatrixBase)):
-        raise ValueError(f"teacher: expected text or a SymPy expression, got {type(teacher).__name__}")
-    if isinstance(teacher, sp.Equality):
-        return Equation(teacher.lhs, teacher.rhs)
-    if isinstance(teacher, sp.MatrixBase):
-        return sp.ImmutableMatrix(teacher)
-    return sp.Integer(teacher) if isinstance(teacher, int) else teacher
-
-
-def _teacher_equation(assumption, parsed, symbols):
-    if isinstance(assumption, sp.Equality):
-        return assumption
-    if isinstance(assumption, str):
-        value = build(parsed[assumption].tree, symbols).value
-        if isinstance(value, Equation):
-            return sp.Eq(value.lhs, value.rhs, evaluate=False)
-    raise ValueError(f"assumptions: expected equations such as 'd1^2+d2^2+d3^2 = 1', got {assumption!r}")
-
-
-def _symbols_of(value):
-    if isinstance(value, Equation):
-        return value.lhs.free_symbols | value.rhs.free_symbols
-    return value.free_symbols
-
-
-def _unit_triple(equation):
-    """(a, b, c) when the assumption says a² + b² + c² = 1 (points can then satisfy it exactly)."""
-    difference = sp.expand(equation.lhs - equation.rhs)
-    squares = [term.base for term in sp.Add.make_args(difference + 1)
-               if term.is_Pow and term.exp == 2 and term.base.is_Symbol]
-    if len(squares) == 3 and sp.expand(sum(s**2 for s in squares) - 1 - difference) == 0:
-        return tuple(sorted(squares, key=str))
-    return None
-
+    return run(student, question, vocabulary, limits)

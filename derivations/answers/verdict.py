@@ -25,6 +25,12 @@ CODES = {  # code: (verdict, the sentence for the student)
 SCORES = {"correct": 1.0, "correct_unsimplified": 0.75, "carried_forward": 0.5}  # every other code scores 0
 
 
+
+def result(code, detail="", *, exact=True, method="", shown=""):
+    """A result as a plain dict (code, detail, exactness, decider, the answer as LaTeX)."""
+    return {"code": code, "detail": detail, "exact": exact, "method": method, "latex": shown}
+
+
 @dataclass(frozen=True)
 class Verdict:
     """A checked answer; ``assert check(q, a).correct`` is the nbgrader/otter idiom, and it renders in Jupyter.

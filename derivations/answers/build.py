@@ -6,7 +6,7 @@ from math import gcd
 
 import sympy as sp
 
-from .unparse import unparse
+from .interpret import unparse
 
 FUNCTIONS = {
     "sqrt": sp.sqrt, "cbrt": sp.cbrt, "root": sp.root, "abs": sp.Abs, "exp": sp.exp, "log": sp.log, "ln": sp.log,

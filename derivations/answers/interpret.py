@@ -1,4 +1,4 @@
-"""What an answer was read as, in the student's own structure: text, LaTeX and presentation MathML of the tree.
+"""The printers of a parse tree: what an answer was read as (text, LaTeX, MathML) and plain text for messages.
 
 The printers walk the parse tree, not a SymPy value, so ``(1+√2)/3`` stays (1 + √2)/3 (SymPy's normal form
 would be 1/3 + √2/3); parentheses appear where the tree needs them. Names and numbers come from the
@@ -9,13 +9,12 @@ import html
 import re
 from dataclasses import dataclass
 
-from .unparse import PRECEDENCE
-
 NAME = re.compile(r"([A-Za-z]+?)(\d*)")
 GREEK = {"pi": ("π", r"\pi")}
 FUNCTION_NAMES = {"asin": "arcsin", "acos": "arccos", "atan": "arctan", "ln": "ln"}
 SUPERSCRIPTS = str.maketrans("0123456789-", "⁰¹²³⁴⁵⁶⁷⁸⁹⁻")
 ATOMIC = 9  # the level of a node that never needs parentheses
+PRECEDENCE = {"eq": 0, "add": 1, "sub": 1, "mul": 2, "div": 2, "neg": 3, "pow": 4}
 
 
 @dataclass(frozen=True)
@@ -35,6 +34,13 @@ def interpret(tree):
     return Interpreted(_Text().show(tree), _Latex().show(tree),
                        '<math xmlns="http://www.w3.org/1998/Math/MathML" display="block">'
                        f"{_MathML().show(tree)}</math>")
+
+
+def unparse(node, most=60):
+    """Plain ASCII text for a tree, with the parentheses it needs (hints and messages quote it); shortened to about
+    ``most`` characters."""
+    text = _Plain().show(node)
+    return text if len(text) <= most else text[:most - 1] + "…"
 
 
 def _juxtaposed(left, right):
@@ -255,3 +261,47 @@ class _MathML(_Printer):
 
     def transposed(self, body):
         return f"<msup><mrow>{body}</mrow><mi mathvariant=\"sans-serif\">T</mi></msup>"
+
+
+class _Plain(_Printer):
+    """The answer language itself (``sqrt(2)``, ``x^2``, ``a*b``): what a student can type back."""
+
+    SPELLING = {"add": " + ", "sub": " - ", "eq": " = "}
+
+    def level(self, node):
+        return PRECEDENCE.get(node[0], ATOMIC)
+
+    def int(self, node):
+        return str(node[1])
+
+    dec = const = name = int
+
+    def infix(self, a, kind, b):
+        return a + self.SPELLING[kind] + b
+
+    def product(self, a, b, juxtaposed):
+        return a + "*" + b
+
+    def negative(self, a):
+        return "-" + a
+
+    def div(self, node):
+        return self.wrap(node[1], 2) + "/" + self.wrap(node[2], 3)
+
+    def power(self, base, exponent):
+        return base + "^" + self.wrap(exponent, PRECEDENCE["pow"])
+
+    def call(self, node):
+        return f"{node[1]}({', '.join(self.show(a) for a in node[2])})"
+
+    def T(self, node):
+        return self.wrap(node[1], PRECEDENCE["pow"] + 1) + "^T"
+
+    def vec(self, node):
+        return "[" + ", ".join(self.show(e) for e in node[1]) + "]"
+
+    def mat(self, node):
+        return "[" + ", ".join("[" + ", ".join(self.show(e) for e in row) + "]" for row in node[1]) + "]"
+
+    def parens(self, text):
+        return f"({text})"

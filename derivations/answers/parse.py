@@ -16,10 +16,10 @@ errors whose message shows both ways to write them.
 import re
 from dataclasses import dataclass, field
 
+from .interpret import unparse
 from .limits import DEFAULT, LimitError, measure
 from .tokens import ParseError, check_nesting, tokens
 from .unicode import spell
-from .unparse import unparse
 
 FUNCTIONS = {  # name: (fewest, most) arguments
     "sqrt": (1, 1), "cbrt": (1, 1), "root": (2, 2), "abs": (1, 1), "exp": (1, 1), "log": (1, 2), "ln": (1, 1),

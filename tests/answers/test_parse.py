@@ -6,10 +6,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from derivations.answers.interpret import unparse
 from derivations.answers.latex import parse_latex, to_plain
 from derivations.answers.limits import LimitError
 from derivations.answers.parse import ParseError, Vocabulary, parse
-from derivations.answers.unparse import unparse
 
 EX2 = Vocabulary(frozenset({"t", "r", "d1", "d2", "d3", "c1", "c2", "c3"}))
 X = Vocabulary(frozenset({"x", "y"}))

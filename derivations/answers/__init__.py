@@ -21,9 +21,10 @@ answer), undecided (equal at sample points but not proved: not accepted), invali
 from . import variant as variants
 from .build import is_matrix
 from .context import Context, context, names
+from .errors import ParseError
 from .interpret import Interpreted, interpret
 from .limits import DEFAULT, LimitError, Limits
-from .parse import ParseError, Vocabulary
+from .parse import Vocabulary
 from .run import parse_answer, run, unnamed
 from .teacher import teacher_context
 from .verdict import CODES, Verdict

@@ -16,9 +16,10 @@ errors whose message shows both ways to write them.
 import re
 from dataclasses import dataclass, field
 
+from .errors import ParseError
 from .interpret import unparse
 from .limits import DEFAULT, LimitError, measure
-from .tokens import ParseError, check_nesting, tokens
+from .tokens import check_nesting, tokens
 from .unicode import spell
 
 FUNCTIONS = {  # name: (fewest, most) arguments

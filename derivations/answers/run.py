@@ -6,11 +6,12 @@ from dataclasses import replace
 import sympy as sp
 
 from . import guard
+from .errors import ParseError
 from .interpret import interpret
 from .judge import judge, result
 from .latex import looks_like_latex, parse_latex
 from .limits import LimitError
-from .parse import ParseError, parse
+from .parse import parse
 from .verdict import Verdict
 
 

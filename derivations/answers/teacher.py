@@ -4,8 +4,9 @@ import sympy as sp
 
 from .build import BuildError, Equation, build
 from .context import Context
+from .errors import ParseError
 from .limits import LimitError
-from .parse import ParseError, Vocabulary
+from .parse import Vocabulary
 from .run import parse_answer
 
 

@@ -2,6 +2,7 @@
 
 import re
 
+from .errors import ParseError
 from .limits import DEFAULT, LimitError
 
 TOKEN = re.compile(r"""
@@ -11,10 +12,6 @@ TOKEN = re.compile(r"""
   | (?P<op>\*\*|[-+*/^()\[\],;=√∛⟨⟩])
 """, re.VERBOSE)
 OPENING, CLOSING = "([{⟨", ")]}⟩"
-
-
-class ParseError(ValueError):
-    """The answer is not in the answer language; the message says where and what was expected."""
 
 
 def check_nesting(text, limits=DEFAULT, origin=None):

@@ -13,6 +13,7 @@ FUNCTIONS = {
     "sin": sp.sin, "cos": sp.cos, "tan": sp.tan, "sec": sp.sec, "csc": sp.csc, "cot": sp.cot,
     "asin": sp.asin, "acos": sp.acos, "atan": sp.atan, "arcsin": sp.asin, "arccos": sp.acos, "arctan": sp.atan,
 }
+VECTOR_ALGEBRA = ("dot", "norm", "cross")
 CONSTANTS = {"pi": sp.pi, "e": sp.E}
 DECIMAL_DIGITS = 30
 
@@ -89,6 +90,8 @@ class _Builder:
             return self.transpose(self.visit(node[1]))
         if kind == "neg":
             return -self.visit(node[1])
+        if kind == "call" and node[1] in VECTOR_ALGEBRA:
+            return getattr(self, node[1])(*(self.visit(a) for a in node[2]))
         if kind == "call":
             args = [self.scalar(self.visit(a), f"the argument of {node[1]}") for a in node[2]]
             return FUNCTIONS[node[1]](*args)
@@ -108,6 +111,27 @@ class _Builder:
             raise BuildError("^T applies to a vector or matrix, not to a number")
         return value if value.shape[1] == 1 else value.T
 
+    @staticmethod
+    def dot(u, v):
+        """⟨u, v⟩ of two vectors of one shape."""
+        if not (is_matrix(u) and is_matrix(v) and u.shape == v.shape and 1 in u.shape):
+            raise BuildError(f"⟨u, v⟩ needs two vectors of one length, got {_shape(u)} and {_shape(v)}")
+        return sum((a * b for a, b in zip(u, v)), sp.S.Zero)
+
+    def norm(self, u):
+        """‖u‖ = √⟨u, u⟩ of a vector; of a number, its absolute value."""
+        if isinstance(u, Equation):
+            raise BuildError("‖…‖ holds a vector or a number, not an equation")
+        return sp.sqrt(self.dot(u, u)) if is_matrix(u) else sp.Abs(u)
+
+    def cross(self, u, v):
+        """u × v of two 3-vectors; between numbers, × is the product."""
+        if not (is_matrix(u) or is_matrix(v)):
+            return self.mul(u, v)
+        if not (is_matrix(u) and is_matrix(v) and u.shape == v.shape == (3, 1)):
+            raise BuildError(f"u × v needs two 3-vectors, got {_shape(u)} and {_shape(v)}")
+        return sp.ImmutableMatrix(u.cross(v))
+
     def add(self, a, b):
         if is_matrix(a) != is_matrix(b) or (is_matrix(a) and a.shape != b.shape):
             raise BuildError(f"cannot add {_shape(a)} and {_shape(b)}")
@@ -119,7 +143,8 @@ class _Builder:
     def mul(self, a, b):
         if is_matrix(a) and is_matrix(b):
             if a.shape[1] != b.shape[0]:
-                raise BuildError(f"cannot multiply {_shape(a)} by {_shape(b)}")
+                products = "; ⟨u, v⟩ is the inner product, u × v the cross product" if a.shape == b.shape else ""
+                raise BuildError(f"cannot multiply {_shape(a)} by {_shape(b)}{products}")
             return sp.ImmutableMatrix(a * b)
         return a * b
 

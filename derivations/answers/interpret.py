@@ -14,7 +14,8 @@ GREEK = {"pi": ("π", r"\pi")}
 FUNCTION_NAMES = {"asin": "arcsin", "acos": "arccos", "atan": "arctan", "ln": "ln"}
 SUPERSCRIPTS = str.maketrans("0123456789-", "⁰¹²³⁴⁵⁶⁷⁸⁹⁻")
 ATOMIC = 9  # the level of a node that never needs parentheses
-PRECEDENCE = {"eq": 0, "add": 1, "sub": 1, "mul": 2, "div": 2, "neg": 3, "pow": 4}
+PRECEDENCE = {"eq": 0, "add": 1, "sub": 1, "mul": 2, "div": 2, "cross": 2, "neg": 3, "pow": 4}
+VECTOR_ALGEBRA = ("dot", "norm", "cross")
 
 
 @dataclass(frozen=True)
@@ -43,6 +44,12 @@ def unparse(node, most=60):
     return text if len(text) <= most else text[:most - 1] + "…"
 
 
+def _binding(node):
+    """The precedence of a node; u × v binds like a product."""
+    key = "cross" if node[0] == "call" and node[1] == "cross" else node[0]
+    return PRECEDENCE.get(key, ATOMIC)
+
+
 def _juxtaposed(left, right):
     """2x, 2√2, 3(x + 1): a number before a name, root or group reads without a sign."""
     root = right[0] == "call" and right[1] in ("sqrt", "cbrt")
@@ -64,6 +71,10 @@ class _Printer:
             return self.negative(self.wrap(node[1], 3))
         if kind == "pow":
             return self.power(self.wrap(node[1], ATOMIC), node[2])
+        if kind == "call" and node[1] == "cross" and not isinstance(self, _Plain):
+            return self.product(self.wrap(node[2][0], 2), self.wrap(node[2][1], 3), None)
+        if kind == "call" and node[1] in ("dot", "norm") and not isinstance(self, _Plain):
+            return getattr(self, node[1])(*(self.show(a) for a in node[2]))
         return getattr(self, kind)(node)
 
     def wrap(self, node, level):
@@ -72,7 +83,7 @@ class _Printer:
 
     def level(self, node):
         """How tightly a node binds when printed (a fraction bar, a root or brackets group by themselves)."""
-        return ATOMIC - 1 if node[0] == "div" else PRECEDENCE.get(node[0], ATOMIC)
+        return ATOMIC - 1 if node[0] == "div" else _binding(node)
 
     def T(self, node):
         inner = node[1]
@@ -94,7 +105,7 @@ class _Text(_Printer):
         """a/b is written inline: it binds like a product; √2 without parentheses takes no exponent."""
         if node[0] == "call" and node[1] in ("sqrt", "cbrt") and node[2][0][0] in ("int", "name", "const"):
             return ATOMIC - 1
-        return PRECEDENCE.get(node[0], ATOMIC)
+        return _binding(node)
 
     def int(self, node):
         return str(node[1])
@@ -111,10 +122,16 @@ class _Text(_Printer):
         return a + {"add": " + ", "sub": " − ", "eq": " = "}[kind] + b
 
     def product(self, a, b, juxtaposed):
-        return a + ("" if juxtaposed else "·") + b
+        return a + ("" if juxtaposed else " × " if juxtaposed is None else "·") + b
 
     def negative(self, a):
         return "−" + a
+
+    def dot(self, u, v):
+        return f"⟨{u}, {v}⟩"
+
+    def norm(self, u):
+        return f"‖{u}‖"
 
     def div(self, node):
         """a/b inline; a denominator √3 needs no parentheses (ATOMIC − 1 is a root of an atom's level)."""
@@ -173,7 +190,13 @@ class _Latex(_Printer):
         return a + {"add": " + ", "sub": " - ", "eq": " = "}[kind] + b
 
     def product(self, a, b, juxtaposed):
-        return a + (" " if juxtaposed else r" \cdot ") + b
+        return a + (" " if juxtaposed else r" \times " if juxtaposed is None else r" \cdot ") + b
+
+    def dot(self, u, v):
+        return rf"\langle {u}, {v} \rangle"
+
+    def norm(self, u):
+        return rf"\lVert {u} \rVert"
 
     def negative(self, a):
         return "-" + a
@@ -229,7 +252,14 @@ class _MathML(_Printer):
         return f"<mrow>{a}<mo>{self.OPERATORS[kind]}</mo>{b}</mrow>"
 
     def product(self, a, b, juxtaposed):
-        return f"<mrow>{a}<mo>{'&#x2062;' if juxtaposed else '·'}</mo>{b}</mrow>"
+        sign = "×" if juxtaposed is None else "&#x2062;" if juxtaposed else "·"
+        return f"<mrow>{a}<mo>{sign}</mo>{b}</mrow>"
+
+    def dot(self, u, v):
+        return f"<mrow><mo>⟨</mo>{u}<mo>,</mo>{v}<mo>⟩</mo></mrow>"
+
+    def norm(self, u):
+        return f"<mrow><mo>‖</mo>{u}<mo>‖</mo></mrow>"
 
     def negative(self, a):
         return f"<mrow><mo>−</mo>{a}</mrow>"
@@ -269,7 +299,7 @@ class _Plain(_Printer):
     SPELLING = {"add": " + ", "sub": " - ", "eq": " = "}
 
     def level(self, node):
-        return PRECEDENCE.get(node[0], ATOMIC)
+        return _binding(node)
 
     def int(self, node):
         return str(node[1])

@@ -5,7 +5,9 @@ limit (length, nesting, nodes, literal size) is checked while reading, before an
 
 The tree's nodes are tuples: ``("int", n)``, ``("dec", text)``, ``("const", "pi" | "e")``, ``("name", s)``,
 ``("neg", a)``, ``("add" | "sub" | "mul" | "div" | "pow", a, b)``, ``("call", f, [args])``,
-``("vec", [entries])``, ``("mat", [[row], …])``, ``("T", a)`` (transpose) and ``("eq", lhs, rhs)``.
+``("vec", [entries])``, ``("mat", [[row], …])``, ``("T", a)`` (transpose) and ``("eq", lhs, rhs)``. With the
+vector algebra of a working (``Vocabulary.algebra``): ⟨u, v⟩ and ``dot(u, v)`` are ``("call", "dot", [u, v])``,
+‖u‖ and ``norm(u)`` are ``("call", "norm", [u])``, u × v and ``cross(u, v)`` are ``("call", "cross", [u, v])``.
 
 Students' liberties are accepted and each reading is noted: implicit products (``2x``), roots of the next
 atom (``sqrt 2``, ``√ 3``), tuples ``(a, b, c)`` and ``⟨a, b, c⟩`` as vectors where a vector is expected,
@@ -27,9 +29,11 @@ FUNCTIONS = {  # name: (fewest, most) arguments
     "sin": (1, 1), "cos": (1, 1), "tan": (1, 1), "sec": (1, 1), "csc": (1, 1), "cot": (1, 1),
     "asin": (1, 1), "acos": (1, 1), "atan": (1, 1), "arcsin": (1, 1), "arccos": (1, 1), "arctan": (1, 1),
 }
+VECTOR_FUNCTIONS = {"dot": (2, 2), "norm": (1, 1), "cross": (2, 2)}  # read only with Vocabulary.algebra
 CONSTANTS = ("pi", "e")
 ROOTS = {"√": "sqrt", "∛": "cbrt"}
 LETTER = re.compile(r"[A-Za-z]\d*")
+CROSS, BARS = "⨯", "‖"
 
 
 @dataclass(frozen=True)
@@ -45,12 +49,14 @@ class Parsed:
 class Vocabulary:
     """The names an answer may use: the question's symbols; ``letters`` adds every letter-and-digits name such
     as ``x`` or ``d1`` (for teachers' own questions); ``open`` lets any name but a function be a symbol (teachers);
-    ``vectors`` says the answer is a vector, so that ``(a, b, c)`` and ``⟨a, b, c⟩`` are read as one."""
+    ``vectors`` says the answer is a vector, so that ``(a, b, c)`` and ``⟨a, b, c⟩`` are read as one; ``algebra``
+    reads vector algebra (a student's working): ⟨u, v⟩, ‖u‖, u × v and dot, norm, cross."""
 
     symbols: frozenset = frozenset()
     open: bool = False
     letters: bool = False
     vectors: bool = False
+    algebra: bool = False
 
     def known(self, name):
         if name in self.symbols or name in CONSTANTS:
@@ -68,6 +74,8 @@ def parse(text, vocabulary=Vocabulary(), limits=DEFAULT, *, length=None):
     if len(text) > length:
         raise LimitError("length", f"the answer has {len(text)} characters, beyond the limit {length}")
     original = text
+    if vocabulary.algebra:  # × is the cross product here, not the product that spell reads it as
+        text = text.replace("×", CROSS)
     text, notes, origin = spell(text)
     check_nesting(text, limits, origin)
     found = list(tokens(text, limits, origin))
@@ -94,6 +102,7 @@ class _Reader:
         self.depth, self.count = 0, 0
         self.notes, self.names = [], set()
         self.bare_root = None  # the token index just after a root written without parentheses (√2, sqrt 2)
+        self.bars = 0  # how many ‖…‖ are open: inside one, ‖ closes it
 
     # tokens
     def peek(self, offset=0):
@@ -154,7 +163,10 @@ class _Reader:
         start = self.index
         node, divided = self.unary(), False
         while True:
-            if self.at("*", "/"):
+            if self.at(CROSS):
+                self.take()
+                node, divided = self.node("call", "cross", [node, self.unary()]), False
+            elif self.at("*", "/"):
                 op = self.take()[1]
                 node, divided = self.node("mul" if op == "*" else "div", node, self.unary()), op == "/"
             elif self.starts_operand():
@@ -167,7 +179,7 @@ class _Reader:
                 if self.bare_root == self.index:
                     root = self.source(self.index - 2, self.index)
                     self.notes.append(f"'{root}' read as '{unparse(node)}*{after[1]}'")
-                else:
+                elif not {before[1], after[1]} & {BARS, "⟨", "⟩"}:
                     self.notes.append(f"'{before[1]} {after[1]}' read as '{before[1]}*{after[1]}'")
                 node = self.node("mul", node, self.power())
             else:
@@ -182,6 +194,8 @@ class _Reader:
         token = self.peek()
         if token is None:
             return False
+        if token[1] == BARS:
+            return self.vocabulary.algebra and not self.bars
         return token[0] in ("number", "name") or (token[0] == "op" and token[1] in "([√∛⟨")
 
     def unary(self):
@@ -231,13 +245,15 @@ class _Reader:
             node = self.angled(position)
         elif value in ROOTS:
             node = self.root(ROOTS[value], position)
+        elif value == BARS and self.vocabulary.algebra and not self.bars:
+            node = self.norm(position)
         else:
             raise ParseError(f"unexpected {value!r} at position {position}")
         self.depth -= 1
         return node
 
     def name(self, value, position):
-        if value in FUNCTIONS:
+        if value in FUNCTIONS or (value in VECTOR_FUNCTIONS and self.vocabulary.algebra):
             return self.call(value, position)
         if self.vocabulary.known(value):
             return self.atom(value)
@@ -261,11 +277,11 @@ class _Reader:
         return self.node("name", name)
 
     def call(self, name, position):
-        if self.at("^", "**"):
+        if self.at("^", "**") and name in FUNCTIONS:
             return self.power_of_call(name, position)
         if not self.at("(") and name in ("sqrt", "cbrt"):
             return self.root(name, position)
-        if not self.at("(") and FUNCTIONS[name] == (1, 1):
+        if not self.at("(") and FUNCTIONS.get(name) == (1, 1):
             return self.of_next_atom(name, position)
         if not self.at("("):
             raise ParseError(f"{name} needs parentheses, as in {name}(x), at position {position}")
@@ -275,7 +291,7 @@ class _Reader:
             self.take()
             args.append(self.expr())
         self.expect(")")
-        fewest, most = FUNCTIONS[name]
+        fewest, most = FUNCTIONS.get(name) or VECTOR_FUNCTIONS[name]
         if not fewest <= len(args) <= most:
             expected = str(fewest) if fewest == most else f"{fewest} or {most}"
             raise ParseError(f"{name} takes {expected} argument(s), got {len(args)} at position {position}")
@@ -346,7 +362,19 @@ class _Reader:
             self.take()
             entries.append(self.expr())
         self.expect("⟩")
+        if self.vocabulary.algebra and len(entries) == 2:
+            return self.node("call", "dot", entries)
         return self.listed(entries, start, "⟨a, b, c⟩")
+
+    def norm(self, position):
+        """‖u‖, the norm: inside the bars a ‖ closes them (‖‖u‖v‖ would have two readings)."""
+        self.bars += 1
+        inner = self.expr()
+        self.bars -= 1
+        if not self.at(BARS):
+            raise ParseError(f"the norm opened at position {position} is not closed by ‖")
+        self.take()
+        return self.node("call", "norm", [inner])
 
     def listed(self, entries, start, form):
         """A vector written as a tuple, noted; an error where the answer is not a vector, or rows are nested."""

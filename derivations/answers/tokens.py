@@ -9,7 +9,7 @@ TOKEN = re.compile(r"""
     (?P<space>\s+)
   | (?P<number>(?:\d+\.\d*|\.\d+|\d+)(?:[eE][+-]?\d+)?)
   | (?P<name>[A-Za-z]+\d*)
-  | (?P<op>\*\*|[-+*/^()\[\],;=√∛⟨⟩])
+  | (?P<op>\*\*|[-+*/^()\[\],;=√∛⟨⟩‖⨯])
 """, re.VERBOSE)
 OPENING, CLOSING = "([{⟨", ")]}⟩"
 

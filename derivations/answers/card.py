@@ -47,3 +47,39 @@ def card(verdict):
     return (f'<div class="derivations-verdict" style="border-left:4px solid {COLOURS[v]};'
             f'background:{BACKGROUNDS[v]};color:#1f2328;padding:6px 10px;border-radius:4px">'
             + "".join(parts) + "</div>")
+
+
+STATUS = {"undecided": "invalid"}  # an undecided line is drawn like an unreadable one: amber, a question mark
+
+
+def working_card(working):
+    """The HTML card of a Working: one row per line (icon, the line as read or as typed, the feedback), then the
+    first wrong line; everything the student typed is escaped."""
+    rows = []
+    for line in working.lines:
+        v = line.verdict
+        shown = v.interpreted.text if v.interpreted is not None else line.text.strip()
+        colour = "#1f2328" if line.status == "correct" else COLOURS[STATUS.get(line.status, line.status)]
+        detail = "" if line.status == "correct" and line.line > 1 and not v.notes else html.escape(v.feedback)
+        if v.method and line.status == "correct":
+            detail = (detail + " " if detail else "") + f'<span style="opacity:.7">({html.escape(v.method)})</span>'
+        rows.append(f'<tr><td style="padding:2px 6px;color:#57606a;text-align:right">{line.line}</td>'
+                    f'<td style="padding:2px 6px">{icon(STATUS.get(line.status, line.status))}</td>'
+                    f'<td style="padding:2px 6px;white-space:nowrap"><span class="derivations-read">'
+                    f"{html.escape(shown)}</span></td>"
+                    f'<td style="padding:2px 6px;font-size:85%;color:{colour}">'
+                    f"{detail}</td></tr>")
+    if working.all_correct:
+        summary = "every line is correct"
+    elif working.first_wrong is not None:
+        summary = f"the first line not proved correct: line {working.first_wrong}"
+    else:
+        summary = "every line is correct, but the last line is not the value asked for"
+    if working.reaches is not None:
+        state = "is" if working.reaches else "is not"
+        summary += f"; the last line {state} the value of {html.escape(working.quantity)}"
+    verdict = "correct" if working.all_correct else "incorrect"
+    return (f'<div class="derivations-working" style="border-left:4px solid {COLOURS[verdict]};'
+            f'background:{BACKGROUNDS[verdict]};color:#1f2328;padding:6px 10px;border-radius:4px">'
+            f'<table style="border-collapse:collapse;background:transparent">{"".join(rows)}</table>'
+            f'<div style="margin-top:4px">{icon(verdict)} <strong>{summary}</strong></div></div>')

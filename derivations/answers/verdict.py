@@ -20,6 +20,12 @@ CODES = {  # code: (verdict, the sentence for the student)
     "undecided": ("incorrect", "Your answer could not be proved equal to the expected one, so it is not "
                                "accepted; ask your teacher to look at it."),
     "invalid": ("invalid", "The answer could not be read: {detail}."),
+    # the steps of a working (check_working)
+    "lost_root": ("incorrect", "A solution of the line before is lost{detail}."),
+    "gained_root": ("incorrect", "This line gains a solution that the line before does not have{detail}."),
+    "dropped_factor": ("incorrect", "A factor is lost{detail}."),
+    "assumption_not_given": ("incorrect", "This step holds only with {detail}, which is not given: state it on a line "
+                                          "'assume {detail}'."),
 }
 
 SCORES = {"correct": 1.0, "correct_unsimplified": 0.75, "carried_forward": 0.5}  # every other code scores 0

@@ -16,6 +16,8 @@ from . import sample
 from .prove import prove_equal
 
 POINTS = 8
+UNITS = ((1, 0, 0), (0, 1, 0), (sp.Rational(3, 5), sp.Rational(4, 5), 0), (0, 0, 1))
+VALUES = (1, 2, 3, -1, 5, -2, sp.Rational(1, 2), 4)
 
 
 def compare(before, after, relation, unknown, assumptions=(), unit=()):
@@ -139,7 +141,7 @@ def _counterexample(first, product, unknown, assumptions, unit):
     """("refuted", root, point): at an exact sample point that satisfies the assumptions, a real root of ``first``
     where ``product`` is exactly nonzero; None when the points show none."""
     symbols = set().union(*(p.free_symbols for p in first), product.free_symbols) - {unknown}
-    for point in sample.points(symbols, unit, count=POINTS):
+    for point in points(symbols, unit):
         if not all(sp.expand((a.lhs - a.rhs).xreplace(point)) == 0 for a in assumptions):
             continue
         for p in first:
@@ -148,6 +150,21 @@ def _counterexample(first, product, unknown, assumptions, unit):
                 if sample.exactly_nonzero(sp.expand(value)):
                     return ("refuted", root, point)
     return None
+
+
+def points(symbols, unit=()):
+    """Exact points, simple ones first (unit vectors such as (1, 0, 0), small integers) so that a counterexample
+    reads easily, then the seeded sample points; unit triples lie on the unit sphere, positive symbols are > 0."""
+    in_unit = [s for triple in unit for s in triple]
+    others = sorted(set(symbols) - set(in_unit), key=str)
+    simple = []
+    for k in range(POINTS):
+        point = {s: v for triple in unit for s, v in zip(triple, UNITS[k % len(UNITS)])}
+        for j, symbol in enumerate(others):
+            v = sp.S(VALUES[(k + 3 * j) % len(VALUES)])
+            point[symbol] = abs(v) if symbol.is_positive or symbol.is_nonnegative else v
+        simple.append(point)
+    return simple + sample.points(symbols, unit, count=POINTS)
 
 
 def _real_roots(expr, unknown):

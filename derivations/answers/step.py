@@ -121,7 +121,7 @@ def _points(before, after, lexicon, assumptions):
     """Exact sample points that satisfy the assumptions (unit vectors on the unit sphere)."""
     symbols = before.free_symbols | after.free_symbols
     chosen = []
-    for point in sample.points(symbols, lexicon.unit, count=6):
+    for point in equations.points(symbols, lexicon.unit):
         if all(sp.expand((a.lhs - a.rhs).xreplace(point)) == 0 for a in assumptions):
             chosen.append(point)
     return chosen

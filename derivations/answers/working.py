@@ -27,6 +27,7 @@ SENTENCES = {  # the feedback of a line where it differs from an answer's
     "undecided": "This step could not be proved or refuted, so it is not accepted; ask your teacher to look at it.",
     "wrong_sign": "A sign is wrong{detail}.",
     "incorrect": "Not correct{detail}.",
+    "invalid": "This line could not be read: {detail}.",
 }
 
 
@@ -290,4 +291,5 @@ def _invalid(number, row, detail, method, reading=None):
     shown = row if len(row) <= 200 else row[:200] + "…"
     verdict = Verdict.of("invalid", detail, method=method, answer=shown,
                          interpreted=reading.interpreted if reading is not None else None)
+    verdict = replace(verdict, feedback=SENTENCES["invalid"].format(detail=detail))
     return Line(number, row, reading.relation if reading is not None else "", verdict)

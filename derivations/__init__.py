@@ -2,10 +2,10 @@
 
 from .sheet.catalog import exercises
 
-__all__ = ["exercises", "roots", "Scene", "check", "equivalent", "variants"]
+__all__ = ["exercises", "roots", "Scene", "check", "check_working", "equivalent", "variants"]
 
 _LAZY = {"roots": "kernels.scene", "Scene": "kernels.scene", "Hits": "kernels.scene", "check": "answers",
-         "equivalent": "answers", "variants": "sheet.variants"}
+         "check_working": "answers", "equivalent": "answers", "variants": "sheet.variants"}
 
 
 def __getattr__(name):

@@ -209,6 +209,42 @@ def _add_equiv(commands):
     equiv.set_defaults(run=_equiv)
 
 
+def _working(args):
+    from .answers.working import check_working
+
+    try:
+        with open(args.file, encoding="utf-8") as stream:
+            text = stream.read()
+        working = check_working(text, exercise=args.name, variant=args.variant, assumptions=args.assume,
+                                quantity=args.quantity)
+    except (OSError, UnicodeDecodeError) as error:
+        print(f"derivations working: cannot read {args.file}: {error}", file=sys.stderr)
+        return 2
+    except ValueError as error:
+        print(f"derivations working: {error}", file=sys.stderr)
+        return 2
+    print(json.dumps(working.to_json(), ensure_ascii=False) if args.json else working)
+    return 0 if working.all_correct else 1
+
+
+def _add_working(commands):
+    working = commands.add_parser(
+        "working", help="check a student's working line by line",
+        description="FILE holds one step a line (plain text or LaTeX): the first an expression or an equation, then "
+                    "'= …' (equal to the line before), '⇔ …' or '<=> …' (the same real solutions), '⇒ …' or '=> …' "
+                    "(none gained), 'assume ‖d‖ = 1'. Exit status 0 when every line is correct, 1 when not.")
+    working.add_argument("file", metavar="FILE", help="the working, UTF-8 text")
+    working.add_argument("--exercise", dest="name", required=True, choices=("exercise1", "exercise2"),
+                         help="whose names the working uses (exercise1: x, y, A, z; exercise2: d, c, o, t, r, a, D)")
+    working.add_argument("--variant", metavar="ID", help="a variant's numbers (derivations variants)")
+    working.add_argument("--assume", action="append", metavar="EQ", help="an assumption, e.g. '‖d‖ = 1' (repeatable)")
+    working.add_argument("--quantity", metavar="Q", help="the last line must be this result, e.g. exercise2.t_far")
+    working.add_argument("--json", action="store_true",
+                         help='{"lines": [{"line", "text", "verdict", "code", "feedback", "method"}], "first_wrong", '
+                              '"all_correct", "reaches"}')
+    working.set_defaults(run=_working)
+
+
 def _serve(args):
     import secrets
     import sqlite3
@@ -344,8 +380,8 @@ def _add_grade(commands):
     grade.set_defaults(run=_grade)
 
 
-COMMANDS = (_add_verify, _add_render, _add_stress, _add_bench, _add_check, _add_equiv, _add_serve, _add_variants,
-            _add_grade)
+COMMANDS = (_add_verify, _add_render, _add_stress, _add_bench, _add_check, _add_equiv, _add_working, _add_serve,
+            _add_variants, _add_grade)
 
 
 def parser():

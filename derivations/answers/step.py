@@ -102,10 +102,10 @@ def _slip(before, after, assumptions, points):
     if _close(after, -before, points) and prove_equal(after, -before, assumptions).verified:
         return _result("wrong_sign", ": this line is the negative of the line before", method="proved equal to −(the "
                                                                                               "line before)")
-    for term in sp.Add.make_args(before)[:TERMS]:
+    terms = dict.fromkeys(sp.Add.make_args(before) + sp.Add.make_args(sp.expand(before)))
+    for term in list(terms)[:TERMS]:
         flipped = before - 2 * term
-        if len(sp.Add.make_args(before)) > 1 and _close(after, flipped, points) \
-                and prove_equal(after, flipped, assumptions).verified:
+        if len(terms) > 1 and _close(after, flipped, points) and prove_equal(after, flipped, assumptions).verified:
             return _result("wrong_sign", f": the sign of {text(term)} is flipped",
                            method="proved equal to the line before with one term's sign flipped")
     ratios = {sp.nsimplify(r) for r in (_ratio(before, after, p) for p in points[:3]) if r is not None}

@@ -50,6 +50,21 @@ def _binding(node):
     return PRECEDENCE.get(key, ATOMIC)
 
 
+def _has_norm(node):
+    """Whether a tree holds a norm anywhere (iterative: trees can be deep)."""
+    stack = [node]
+    while stack:
+        part = stack.pop()
+        if part[0] == "call" and part[1] == "norm":
+            return True
+        for child in part[1:]:
+            if isinstance(child, tuple):
+                stack.append(child)
+            elif isinstance(child, list):
+                stack.extend(c for item in child for c in (item if isinstance(item, list) else [item]))
+    return False
+
+
 def _juxtaposed(left, right):
     """2x, 2√2, 3(x + 1): a number before a name, root or group reads without a sign."""
     root = right[0] == "call" and right[1] in ("sqrt", "cbrt")
@@ -73,8 +88,11 @@ class _Printer:
             return self.power(self.wrap(node[1], ATOMIC), node[2])
         if kind == "call" and node[1] == "cross" and not isinstance(self, _Plain):
             return self.product(self.wrap(node[2][0], 2), self.wrap(node[2][1], 3), None)
-        if kind == "call" and node[1] in ("dot", "norm") and not isinstance(self, _Plain):
-            return getattr(self, node[1])(*(self.show(a) for a in node[2]))
+        if kind == "call" and node[1] == "norm" and not isinstance(self, _Plain):
+            inner = self.show(node[2][0])  # ‖(‖d‖ + 1)‖: bars inside bars would have two readings
+            return self.norm(self.parens(inner) if _has_norm(node[2][0]) else inner)
+        if kind == "call" and node[1] == "dot" and not isinstance(self, _Plain):
+            return self.dot(*(self.show(a) for a in node[2]))
         return getattr(self, kind)(node)
 
     def wrap(self, node, level):

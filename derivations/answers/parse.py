@@ -341,16 +341,20 @@ class _Reader:
         return self.node("mat", [r[1] for r in rows])
 
     def parenthesised(self, position):
-        """(x) is a group; (a, b, c) is a vector where the answer is one."""
-        start = self.index - 1
+        """(x) is a group; (a, b, c) is a vector where the answer is one. Inside, ‖ opens a norm again."""
+        start, bars = self.index - 1, self.bars
+        self.bars = 0
         first = self.expr()
+        self.bars = bars
         if not self.at(","):
             self.expect(")")
             return first
         entries = [first]
+        self.bars = 0
         while self.at(","):
             self.take()
             entries.append(self.expr())
+        self.bars = bars
         self.expect(")")
         return self.listed(entries, start, "(a, b, c)")
 

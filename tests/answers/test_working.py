@@ -34,7 +34,8 @@ def statuses(working):
     ("x × y\n= (1·1 − 0·1, 0·1 − √2·1, √2·1 − 1·1)\n= (1, −√2, √2 − 1)", "exercise1.z"),
     ("cross(x, y)\n= [1, -sqrt(2), sqrt(2) - 1]", "exercise1.z"),
     ("1/(3(√2 − 1))\n= (√2 + 1)/(3(√2 − 1)(√2 + 1))\n= (√2 + 1)/(3(2 − 1))\n= (1 + √2)/3", "exercise1.cos_angle"),
-    ("1/√(6 − 2√2)\n= √(6 − 2√2)/(6 − 2√2)\n= √(6 − 2√2)(6 + 2√2)/((6 − 2√2)(6 + 2√2))\n= √(6 − 2√2)(6 + 2√2)/28", None),
+    ("1/√(6 − 2√2)\n= √(6 − 2√2)/(6 − 2√2)\n= √(6 − 2√2)(6 + 2√2)/((6 − 2√2)(6 + 2√2))\n"
+     "= √(6 − 2√2)(6 + 2√2)/28", None),
 ])
 def test_the_sheets_own_exercise1_derivations_are_correct_line_by_line(text, quantity):
     working = check_working(text, exercise="exercise1", quantity=quantity)

@@ -60,9 +60,9 @@ def working_card(working):
         v = line.verdict
         shown = v.interpreted.text if v.interpreted is not None else line.text.strip()
         colour = "#1f2328" if line.status == "correct" else COLOURS[STATUS.get(line.status, line.status)]
-        detail = "" if line.status == "correct" and line.line > 1 and not v.notes else html.escape(v.feedback)
+        detail = html.escape(v.feedback)
         if v.method and line.status == "correct":
-            detail = (detail + " " if detail else "") + f'<span style="opacity:.7">({html.escape(v.method)})</span>'
+            detail += f' <span style="opacity:.7">({html.escape(v.method)})</span>'
         rows.append(f'<tr><td style="padding:2px 6px;color:#57606a;text-align:right">{line.line}</td>'
                     f'<td style="padding:2px 6px">{icon(STATUS.get(line.status, line.status))}</td>'
                     f'<td style="padding:2px 6px;white-space:nowrap"><span class="derivations-read">'

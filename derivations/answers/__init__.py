@@ -13,6 +13,8 @@ the feedback); ``1/2x``, ``√x²`` and ``cos^-1(x)`` have two readings and are 
 LaTeX: ``\frac``, ``\sqrt``, ``\cdot``, ``\left( \right)``, ``bmatrix`` …. ``read`` gives what an answer
 is read as (``Verdict.interpreted``: text, LaTeX, MathML) without checking it.
 
+``check_working(text, exercise=...)`` checks a student's working line by line (``working``).
+
 Feedback codes: correct, correct_unsimplified, approximate, not_normalized, wrong_sign, conjugate,
 wrong_dimension, incorrect, carried_forward (grading: it follows from the student's own earlier wrong
 answer), undecided (equal at sample points but not proved: not accepted), invalid.

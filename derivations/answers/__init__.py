@@ -30,10 +30,10 @@ from .parse import Vocabulary
 from .run import parse_answer, run, unnamed
 from .teacher import teacher_context
 from .verdict import CODES, Verdict
-from .working import Working, check_working
+from .working import Working, check_working, working_for
 
-__all__ = ["check", "check_working", "equivalent", "names", "Verdict", "Working", "Limits", "LimitError", "ParseError",
-           "Context", "CODES", "Interpreted", "read"]
+__all__ = ["check", "check_working", "working_for", "equivalent", "names", "Verdict", "Working", "Limits",
+           "LimitError", "ParseError", "Context", "CODES", "Interpreted", "read"]
 
 
 def check(quantity, answer, *, variant=None, limits=DEFAULT):

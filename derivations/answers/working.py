@@ -86,6 +86,26 @@ class Working:
         return {"lines": [line.to_json() for line in self.lines], "first_wrong": self.first_wrong,
                 "all_correct": self.all_correct, "reaches": self.reaches}
 
+    def summary(self):
+        """One line for a gradebook: the lines' verdicts by number, then the first wrong line's feedback."""
+        runs, start = [], None
+        for line in self.lines:
+            if line.status == "correct":
+                start = line.line if start is None else start
+                continue
+            if start is not None:
+                runs.append(_span(start, line.line - 1) + " correct")
+                start = None
+            runs.append(f"{line.line} {line.verdict.code}")
+        if start is not None:
+            runs.append(_span(start, self.lines[-1].line) + " correct")
+        text = f"working: {'; '.join(runs)}"
+        if self.first_wrong is not None:
+            text += f". Line {self.first_wrong}: {self.lines[self.first_wrong - 1].verdict.feedback}"
+        elif self.reaches is False:
+            text += f". The last line is not the value of {self.quantity}."
+        return text
+
     def __str__(self):
         marks = {"correct": "✓", "incorrect": "✗", "invalid": "?", "undecided": "~"}
         rows = [f"{line.line:>3} {marks[line.status]} {line.text.strip()[:70]}\n      "
@@ -156,6 +176,38 @@ def check_working(text, *, exercise, variant=None, assumptions=None, quantity=No
         reaches = before is not None and _bounded(lambda: _reached(before, question, lexicon, stated), limits).get(
             "code") == "correct"
     return Working(tuple(lines), reaches, quantity)
+
+
+def working_for(quantity, text, *, variant=None, assumptions=None, limits=LIMITS):
+    """The working of an answer to ``quantity`` (``exercise2.t_far``): checked in its exercise's names, its last
+    line to reach the quantity's value; what a gradebook's ``working`` column and the practice page call."""
+    return check_working(text, exercise=str(quantity).partition(".")[0], variant=variant, assumptions=assumptions,
+                         quantity=quantity, limits=limits)
+
+
+def preview(text, *, exercise, variant=None, limits=LIMITS):
+    """Each non-blank line as read (``{"line", "text", "interpreted": {text, latex, mathml} | None, "error"}``), by
+    parsing alone: fast enough for a live preview at each keystroke. ValueError names a bad exercise or variant."""
+    lexicon = lexicon_of(exercise, variant)
+    if not isinstance(text, str):
+        raise ParseError(f"working: expected text, got {type(text).__name__}")
+    if len(text) > SIZE:
+        raise LimitError("size", f"the working has {len(text)} characters, beyond the limit {SIZE}")
+    shown, first = [], True
+    for number, row in enumerate([row for row in text.splitlines() if row.strip()][:LINES], 1):
+        entry = {"line": number, "text": row, "interpreted": None, "error": None}
+        try:
+            reading = read(row, lexicon.vocabulary, limits, first=first)
+            entry["interpreted"] = reading.interpreted.to_json()
+            first = first and reading.relation == "assume"
+        except (ParseError, LimitError) as error:
+            entry["error"] = str(error)
+        shown.append(entry)
+    return shown
+
+
+def _span(first, last):
+    return f"{first}" if first == last else f"{first}–{last}"
 
 
 def _given(assumptions, lexicon, limits):

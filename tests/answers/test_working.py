@@ -195,3 +195,23 @@ def test_no_text_or_too_much_is_one_invalid_line(text):
     working = check_working(text, exercise="exercise1")
     assert isinstance(working, Working) and [line.status for line in working.lines] == ["invalid"]
     assert not working.all_correct and working.first_wrong == 1
+
+
+def test_a_gradebook_summary_names_each_line_and_the_first_wrong_ones_feedback():
+    from derivations.answers import working_for
+
+    working = working_for("exercise2.t_far", "(t − a)² = r² − D²\n⇔ t = a + √(r² − D²)\n⇔ t − a = √(r² − D²)")
+    assert working.reaches is True and working.first_wrong == 2
+    summary = working.summary()
+    assert summary.startswith("working: 1 correct; 2 lost_root; 3 correct. Line 2: A solution of the line before")
+    assert working_for("exercise2.t_near", ROOTS).summary() == "working: 1–4 correct"
+
+
+def test_the_preview_reads_each_line_without_judging_it():
+    from derivations.answers.working import preview
+
+    shown = preview("assume ‖d‖ = 1\n\n‖td − c‖²\n= ⟨td − c, td − c⟩ +\n⇔ t = a ± 1", exercise="exercise2")
+    assert [entry["line"] for entry in shown] == [1, 2, 3, 4]
+    assert shown[1]["interpreted"]["text"] == "‖t·d − c‖²" and "<math" in shown[1]["interpreted"]["mathml"]
+    assert shown[2]["interpreted"] is None and "ends too early" in shown[2]["error"]
+    assert shown[3]["interpreted"]["text"] == "⇔ t = a + 1 or t = a − 1"

@@ -108,7 +108,7 @@ def _slip(before, after, assumptions, points):
         if len(terms) > 1 and _close(after, flipped, points) and prove_equal(after, flipped, assumptions).verified:
             return _result("wrong_sign", f": the sign of {text(term)} is flipped",
                            method="proved equal to the line before with one term's sign flipped")
-    ratios = {sp.nsimplify(r) for r in (_ratio(before, after, p) for p in points[:3]) if r is not None}
+    ratios = {r for r in (_ratio(before, after, p) for p in points[:3]) if r is not None}
     if len(ratios) == 1:
         k = ratios.pop()
         if k.is_Rational and k not in (0, 1, -1) and prove_equal(before, k * after, assumptions).verified:
@@ -137,8 +137,7 @@ def _close(a, b, points):
 
 def _ratio(before, after, point):
     """before/after at a point, when both are exact rationals and after is not 0."""
-    b, a = sp.nsimplify(before.xreplace(point)), sp.nsimplify(after.xreplace(point))
-    b, a = sp.radsimp(b), sp.radsimp(a)
+    b, a = sp.radsimp(before.xreplace(point)), sp.radsimp(after.xreplace(point))
     if a.is_number and b.is_number and a != 0:
         ratio = sp.radsimp(b / a)
         return ratio if ratio.is_Rational else None

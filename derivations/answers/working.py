@@ -7,6 +7,8 @@ line not proved is ``first_wrong``. With a quantity, the last line must reach it
 
 from dataclasses import dataclass, replace
 
+import sympy as sp
+
 from . import guard
 from .build import BuildError, Equation, build
 from .card import working_card
@@ -145,11 +147,14 @@ def check_working(text, *, exercise, variant=None, assumptions=None, quantity=No
     for number, row in enumerate(rows[:LINES], 1):
         try:
             reading = read(row, lexicon.vocabulary, limits, first=before is None)
+        except ParseError as error:
+            unread = before is None and any(line.status == "invalid" for line in lines)
+            detail = str(error) if not (unread and str(error).startswith("the first line")) else \
+                "no line before it could be read, so there is nothing to compare it with"
+            lines.append(_invalid(number, row, detail, "syntax"))
+            continue
         except LimitError as error:
             lines.append(_invalid(number, row, f"{error} (limit: {error.limit})", f"limit: {error.limit}"))
-            continue
-        except ParseError as error:
-            lines.append(_invalid(number, row, str(error), "syntax"))
             continue
         if reading.kind == "sign":
             try:
@@ -223,7 +228,7 @@ def _given(assumptions, lexicon, limits):
             if reading.kind == "sign":
                 lexicon = lexicon.signed(*reading.sign)
                 continue
-            outcome = _bounded(lambda r=reading, x=lexicon: _assumed(r, x), limits)
+            outcome = _bounded(lambda r=reading, x=lexicon, e=tuple(readings): _assumed(r, x, e), limits)
         except (ParseError, LimitError, ValueError) as error:
             raise ValueError(f"assumptions: could not read {text[:60]!r}: {error}") from None
         if outcome["code"] != "correct":
@@ -261,7 +266,7 @@ def _judged(before, reading, lexicon, stated):
     try:
         names = lexicon.names
         if reading.relation == "assume":
-            yield from _assumed(reading, lexicon)
+            yield from _assumed(reading, lexicon, stated)
             return
         after = value(reading, names)
         if before is None:
@@ -276,13 +281,34 @@ def _judged(before, reading, lexicon, stated):
                "method": f"limit: size ({type(error).__name__})"}
 
 
-def _assumed(reading, lexicon):
+def _assumed(reading, lexicon, earlier=()):
+    """An assumption is about the exercise's symbols and does not contradict those before it (else every step would
+    follow from it)."""
     try:
-        assumption(reading, lexicon.names)
+        equation = assumption(reading, lexicon.names)
+        before = [assumption(r, lexicon.names) for r in earlier]
     except BuildError as error:
         yield {"code": "invalid", "detail": str(error), "exact": True, "method": "meaning"}
         return
+    if not (equation.lhs - equation.rhs).free_symbols:
+        yield {"code": "invalid", "detail": "an assumption is about the exercise's symbols, such as ‖d‖ = 1",
+               "exact": True, "method": "meaning"}
+        return
+    if _contradictory(before + [equation]):
+        yield {"code": "invalid", "detail": "it contradicts the assumptions before it (together no values satisfy "
+                                            "them)", "exact": True, "method": "Gröbner basis [1]"}
+        return
     yield {"code": "correct", "detail": "", "exact": True, "method": "a stated assumption"}
+
+
+def _contradictory(equations):
+    """The equations have no common complex solution: their Gröbner basis is [1]."""
+    relations = [sp.expand(e.lhs - e.rhs) for e in equations]
+    symbols = sorted(set().union(*(r.free_symbols for r in relations)), key=str)
+    try:
+        return list(sp.groebner(relations, *symbols).exprs) == [1]
+    except (sp.PolynomialError, sp.DomainError, ValueError):
+        return False
 
 
 def _reached(before, question, lexicon, stated):

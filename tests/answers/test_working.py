@@ -215,3 +215,17 @@ def test_the_preview_reads_each_line_without_judging_it():
     assert shown[1]["interpreted"]["text"] == "‖t·d − c‖²" and "<math" in shown[1]["interpreted"]["mathml"]
     assert shown[2]["interpreted"] is None and "ends too early" in shown[2]["error"]
     assert shown[3]["interpreted"]["text"] == "⇔ t = a + 1 or t = a − 1"
+
+
+@pytest.mark.parametrize("text", ["assume 0 = 1\n1\n= 2", "assume ‖d‖ = 1\nassume ‖d‖ = 2\n1\n= 2",
+                                  "assume t = 1\nassume t = 2\n1\n= 2"])
+def test_an_assumption_that_would_prove_everything_is_invalid(text):
+    working = check_working(text, exercise="exercise2")
+    assert working.lines[-1].status == "incorrect" and not working.all_correct
+    assert any(line.status == "invalid" and line.relation == "assume" for line in working.lines)
+
+
+def test_lines_after_an_unreadable_first_line_say_there_is_nothing_to_compare():
+    working = check_working("‖d‖ +\n= 1", exercise="exercise2")
+    assert [line.status for line in working.lines] == ["invalid", "invalid"]
+    assert "nothing to compare" in working.lines[1].verdict.feedback

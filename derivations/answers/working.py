@@ -148,9 +148,9 @@ def check_working(text, *, exercise, variant=None, assumptions=None, quantity=No
         try:
             reading = read(row, lexicon.vocabulary, limits, first=before is None)
         except ParseError as error:
-            unread = before is None and any(line.status == "invalid" for line in lines)
-            detail = str(error) if not (unread and str(error).startswith("the first line")) else \
-                "no line before it could be read, so there is nothing to compare it with"
+            detail = str(error)
+            if lines and detail.startswith("the first line"):  # the lines before were unreadable or assumptions
+                detail = "no line before it could be read, so there is nothing to compare it with"
             lines.append(_invalid(number, row, detail, "syntax"))
             continue
         except LimitError as error:

@@ -182,15 +182,15 @@ def _real_roots(expr, unknown):
 
 
 def _lost(before, after, unknown, lost):
-    """A lost solution: with the factor divided out when the line before is this one times a polynomial in t."""
+    """A lost solution; a factor divided out when the line before, as written, is a product with that factor."""
     _, root, point = lost
-    detail = f": t = {text(root)} solves the line before, not this one{at(point)}"
     quotient = sp.cancel(sp.Mul(*before) / sp.Mul(*after))
-    coefficients = polynomial(quotient, unknown) if not sp.fraction(quotient)[1].has(unknown) else None
-    if coefficients is not None and len(coefficients) > 1:
+    factors = [f for p in before for f in sp.Mul.make_args(p) if f.has(unknown)]
+    if quotient.has(unknown) and any(not sp.cancel(f / quotient).has(unknown) for f in factors):
         return _result("dropped_factor", f": dividing by {text(sp.factor(quotient))} loses t = {text(root)}"
                                          f"{at(point)}", method="an exact counterexample")
-    return _result("lost_root", detail, method="an exact counterexample")
+    return _result("lost_root", f": t = {text(root)} solves the line before, not this one{at(point)}",
+                   method="an exact counterexample")
 
 
 def at(point):

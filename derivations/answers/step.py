@@ -47,24 +47,28 @@ def judge_step(relation, before, after, lexicon, assumptions):
         yield from _chain(before[1], after[1], lexicon, assumptions)
         return
     if before[0] != "eqs" or after[0] != "eqs":
-        which = "this line" if before[0] == "eqs" else "the line before"
-        yield _result("invalid", f"{relation} compares equations, and {which} is an expression"
-                                 + (": use '='" if after[0] == "expr" else ""), method="meaning")
+        which = "the line before" if before[0] != "eqs" else "this line"
+        between = ": use '=' between expressions" if before[0] == after[0] == "expr" else ""
+        yield _result("invalid", f"{relation} compares equations, and {which} is an expression{between}",
+                      method="meaning")
         return
     if any(is_matrix(p) for p in before[1] + after[1]):
         yield _result("invalid", f"{relation} compares equations between numbers or expressions, not vectors",
                       method="meaning")
         return
     found = equations.compare(before[1], after[1], relation, lexicon.unknown, assumptions, lexicon.unit)
-    if found["code"] != "correct" and lexicon.implicit:
-        stated = {str(a) for a in assumptions}
-        missing = [(shown, eq) for shown, eq in lexicon.implicit if str(eq) not in stated]
-        if missing:
-            extra = tuple(assumptions) + tuple(eq for _, eq in missing)
-            if equations.compare(before[1], after[1], relation, lexicon.unknown, extra, lexicon.unit)["code"] \
-                    == "correct":
-                found = _unstated(missing)
     yield found
+    missing = _missing(lexicon, assumptions)
+    if found["code"] == "undecided" and missing:
+        extra = tuple(assumptions) + tuple(eq for _, eq in missing)
+        if equations.compare(before[1], after[1], relation, lexicon.unknown, extra, lexicon.unit)["code"] == "correct":
+            yield _unstated(missing)
+
+
+def _missing(lexicon, assumptions):
+    """The sheet's own assumptions (‖d‖ = 1) that are not among the given ones: (text, equation) pairs."""
+    stated = {str(a) for a in assumptions}
+    return [(shown, eq) for shown, eq in lexicon.implicit if str(eq) not in stated]
 
 
 def _chain(before, after, lexicon, assumptions):
@@ -80,8 +84,7 @@ def _chain(before, after, lexicon, assumptions):
         yield _result("correct", method=decision.method)
         return
     yield _result("undecided", exact=False, method=decision.method)
-    stated = {str(a) for a in assumptions}
-    missing = [(shown, eq) for shown, eq in lexicon.implicit if str(eq) not in stated]
+    missing = _missing(lexicon, assumptions)
     if missing and prove_equal(after, before, tuple(assumptions) + tuple(eq for _, eq in missing)).verified:
         yield _unstated(missing)
         return

@@ -10,6 +10,7 @@ import sympy as sp
 from ..proof.notation import text
 from . import equations, sample
 from .build import BuildError, Equation, build, is_matrix
+from .interpret import interpret
 from .prove import prove_equal
 
 TERMS = 12  # terms of the line before tried one by one for a flipped sign
@@ -35,8 +36,9 @@ def assumption(reading, names):
     return sp.Eq(sp.expand(lhs), rhs, evaluate=False)
 
 
-def judge_step(relation, before, after, lexicon, assumptions):
-    """Yield results for ``after`` (a built line) following ``before`` by ``relation``."""
+def judge_step(relation, before, after, lexicon, assumptions, written=None):
+    """Yield results for ``after`` (a built line) following ``before`` by ``relation``; ``written`` is the line
+    before's tree, where a slip is looked for in its written form."""
     if relation == "=":
         if before[0] == "eqs":
             if len(before[1]) != 1 or before[2] is None:
@@ -44,7 +46,8 @@ def judge_step(relation, before, after, lexicon, assumptions):
                               method="meaning")
                 return
             before = ("expr", before[2], None)
-        yield from _chain(before[1], after[1], lexicon, assumptions)
+            written = written[2] if written is not None and written[0] == "eq" else None
+        yield from _chain(before[1], after[1], lexicon, assumptions, written)
         return
     if before[0] != "eqs" or after[0] != "eqs":
         which = "the line before" if before[0] != "eqs" else "this line"
@@ -71,7 +74,7 @@ def _missing(lexicon, assumptions):
     return [(shown, eq) for shown, eq in lexicon.implicit if str(eq) not in stated]
 
 
-def _chain(before, after, lexicon, assumptions):
+def _chain(before, after, lexicon, assumptions, written):
     """``= after``: proved equal to the line before, or the slip named."""
     if isinstance(before, Equation) or isinstance(after, Equation):
         yield _result("invalid", "a line that starts with '=' holds one expression", method="meaning")
@@ -88,8 +91,8 @@ def _chain(before, after, lexicon, assumptions):
     if missing and prove_equal(after, before, tuple(assumptions) + tuple(eq for _, eq in missing)).verified:
         yield _unstated(missing)
         return
-    points = _points(before, after, lexicon, assumptions)
-    slip = _slip(before, after, assumptions, points)
+    points, names = _points(before, after, lexicon, assumptions), lexicon.names
+    slip = _slip(before, after, assumptions, points, written, names)
     if slip is not None:
         yield slip
         return
@@ -98,8 +101,9 @@ def _chain(before, after, lexicon, assumptions):
         yield refutation
 
 
-def _slip(before, after, assumptions, points):
-    """A wrong sign (of the whole line or of one term) or a constant factor lost or gained, proved exactly."""
+def _slip(before, after, assumptions, points, written, names):
+    """A wrong sign (of the whole line or of one term), a square expanded term by term, or a constant factor lost or
+    gained, proved exactly."""
     if is_matrix(before):
         return None
     if _close(after, -before, points) and prove_equal(after, -before, assumptions).verified:
@@ -111,6 +115,12 @@ def _slip(before, after, assumptions, points):
         if len(terms) > 1 and _close(after, flipped, points) and prove_equal(after, flipped, assumptions).verified:
             return _result("wrong_sign", f": the sign of {text(term)} is flipped",
                            method="proved equal to the line before with one term's sign flipped")
+    for square, termwise in _termwise(written):
+        value = build(termwise, names).value
+        if _close(after, value, points) and prove_equal(after, value, assumptions).verified:
+            return _result("wrong_square", f": {interpret(square).text} is not {interpret(_squares(square)).text}, "
+                                           "the cross terms are missing",
+                           method="proved equal to the line before with a square expanded term by term")
     ratios = {r for r in (_ratio(before, after, p) for p in points[:3]) if r is not None}
     if len(ratios) == 1:
         k = ratios.pop()
@@ -118,6 +128,52 @@ def _slip(before, after, assumptions, points):
             return _result("dropped_factor", f": the line before is {text(k)} times this one",
                            method="proved equal to a constant multiple of the line before")
     return None
+
+
+def _termwise(tree, most=TERMS):
+    """(square, tree with that square written as the sum of its terms' squares) for each (x ± y …)² in a tree."""
+    if tree is None:
+        return
+    stack, found = [tree], 0
+    while stack and found < most:
+        node = stack.pop()
+        if node[0] == "pow" and node[2] == ("int", 2) and node[1][0] in ("add", "sub"):
+            found += 1
+            yield node, _replaced(tree, node, _squares(node))
+        stack.extend(part for part in node[1:] if isinstance(part, tuple))
+        stack.extend(e for part in node[1:] if isinstance(part, list) for item in part
+                     for e in (item if isinstance(item, list) else [item]))
+
+
+def _squares(square):
+    """x² + y² + … for (x ± y ± …)²: the terms as written, each squared."""
+    terms, stack = [], [square[1]]
+    while stack:
+        part = stack.pop()
+        if part[0] in ("add", "sub"):
+            stack.extend((part[2], part[1]))
+        else:
+            terms.append(part)
+    total = ("pow", terms[0], ("int", 2))
+    for term in terms[1:]:
+        total = ("add", total, ("pow", term, ("int", 2)))
+    return total
+
+
+def _replaced(tree, old, new):
+    """The tree with the node ``old`` (by identity) replaced; the parse limits bound its depth."""
+    if tree is old:
+        return new
+    parts = []
+    for part in tree:
+        if isinstance(part, tuple):
+            parts.append(_replaced(part, old, new))
+        elif isinstance(part, list):
+            parts.append([[_replaced(e, old, new) for e in item] if isinstance(item, list)
+                          else _replaced(item, old, new) for item in part])
+        else:
+            parts.append(part)
+    return tuple(parts)
 
 
 def _points(before, after, lexicon, assumptions):

@@ -24,6 +24,7 @@ CODES = {  # code: (verdict, the sentence for the student)
     "lost_root": ("incorrect", "A solution of the line before is lost{detail}."),
     "gained_root": ("incorrect", "This line gains a solution that the line before does not have{detail}."),
     "dropped_factor": ("incorrect", "A factor is lost{detail}."),
+    "wrong_square": ("incorrect", "A square is expanded wrongly{detail}."),
     "assumption_not_given": ("incorrect", "This step holds only with {detail}, which is not given: state it on a line "
                                           "'assume {detail}'."),
 }

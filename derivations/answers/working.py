@@ -273,7 +273,8 @@ def _judged(before, reading, lexicon, stated):
             yield {"code": "correct", "detail": "", "exact": True, "method": "the first line"}
             return
         assumptions = tuple(assumption(r, names) for r in stated)
-        yield from judge_step(reading.relation, value(before, names), after, lexicon, assumptions)
+        written = before.trees[0] if len(before.trees) == 1 else None
+        yield from judge_step(reading.relation, value(before, names), after, lexicon, assumptions, written)
     except BuildError as error:
         yield {"code": "invalid", "detail": str(error), "exact": True, "method": "meaning"}
     except (OverflowError, MemoryError, RecursionError) as error:

@@ -89,7 +89,9 @@ def test_the_roots_in_other_syntax_are_correct(text):
     ("⟨z, z⟩\n= 6 − 2√2\n= 2√2 − 6", 3, "wrong_sign"),                       # the whole sign
     ("⟨z, z⟩\n= 1 + 2 + 3 − 2√2\n= 1 + 2 + 3 + 2√2", 3, "wrong_sign"),       # one term's sign
     ("⟨z, z⟩\n= 2(3 − √2)\n= 3 − √2", 3, "dropped_factor"),                  # a constant factor
-    ("⟨z, z⟩\n= 1 + 2 + (√2 − 1)²\n= 1 + 2 + 2 + 1", 3, "incorrect"),        # (a − b)² as a² + b²
+    ("⟨z, z⟩\n= 1 + 2 + (√2 − 1)²\n= 1 + 2 + 2 + 1", 3, "wrong_square"),     # (a − b)² as a² + b²
+    ("⟨z, z⟩\n= 1 + 2 + (√2 − 1)²\n= 1 + 2 + 2 + 1 − 3√2", 3, "incorrect"),  # wrong, and no slip it can name
+    ("(t − a)² − r²\n= t² + a² − r²", 2, "wrong_square"),
     ("t² − 2at + a² + D² − r² = 0\n⇔ (t − a)² = r² − D²\n⇔ t = a + √(r² − D²)", 3, "lost_root"),
     ("t² − 2at + a² + D² − r² = 0\n⇔ t = a ± √(r² + D²)", 2, "gained_root"),
     ("t(t − 2a) = 0\n⇔ t − 2a = 0", 2, "dropped_factor"),                    # a factor in t divided out

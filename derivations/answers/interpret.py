@@ -86,14 +86,19 @@ class _Printer:
             return self.negative(self.wrap(node[1], 3))
         if kind == "pow":
             return self.power(self.wrap(node[1], ATOMIC), node[2])
-        if kind == "call" and node[1] == "cross" and not isinstance(self, _Plain):
-            return self.product(self.wrap(node[2][0], 2), self.wrap(node[2][1], 3), None)
-        if kind == "call" and node[1] == "norm" and not isinstance(self, _Plain):
-            inner = self.show(node[2][0])  # ‖(‖d‖ + 1)‖: bars inside bars would have two readings
-            return self.norm(self.parens(inner) if _has_norm(node[2][0]) else inner)
-        if kind == "call" and node[1] == "dot" and not isinstance(self, _Plain):
-            return self.dot(*(self.show(a) for a in node[2]))
+        if kind == "call" and node[1] in VECTOR_ALGEBRA:
+            return self.algebra(node)
         return getattr(self, kind)(node)
+
+    def algebra(self, node):
+        """u × v, ‖u‖ and ⟨u, v⟩ in the sheet's notation."""
+        name, args = node[1], node[2]
+        if name == "cross":
+            return self.product(self.wrap(args[0], 2), self.wrap(args[1], 3), None)
+        if name == "norm":
+            inner = self.show(args[0])  # ‖(‖d‖ + 1)‖: bars inside bars would have two readings
+            return self.norm(self.parens(inner) if _has_norm(args[0]) else inner)
+        return self.dot(*(self.show(a) for a in args))
 
     def wrap(self, node, level):
         text = self.show(node)
@@ -317,12 +322,16 @@ class _Plain(_Printer):
     SPELLING = {"add": " + ", "sub": " - ", "eq": " = "}
 
     def level(self, node):
-        return _binding(node)
+        return ATOMIC if node[0] == "call" else _binding(node)
 
     def int(self, node):
         return str(node[1])
 
     dec = const = name = int
+
+    def algebra(self, node):
+        """dot(u, v), norm(u), cross(u, v): what a student can type."""
+        return self.call(node)
 
     def infix(self, a, kind, b):
         return a + self.SPELLING[kind] + b

@@ -1,9 +1,17 @@
 """A student's working, line by line: the sheet's derivations are correct, the slips are caught at their line."""
 
+from dataclasses import replace
+
 import pytest
 
-from derivations import check_working
-from derivations.answers.working import LINES, Working
+from derivations.answers.working import LIMITS, LINES, Working
+from derivations.answers.working import check_working as _check_working
+
+PATIENT = replace(LIMITS, seconds=30)  # a loaded test machine must not turn a proof into a time-out
+
+
+def check_working(text, **options):
+    return _check_working(text, limits=PATIENT, **options)
 
 EXPANSION = """\
 ‖td − c‖² − r²
@@ -202,11 +210,12 @@ def test_no_text_or_too_much_is_one_invalid_line(text):
 def test_a_gradebook_summary_names_each_line_and_the_first_wrong_ones_feedback():
     from derivations.answers import working_for
 
-    working = working_for("exercise2.t_far", "(t − a)² = r² − D²\n⇔ t = a + √(r² − D²)\n⇔ t − a = √(r² − D²)")
+    working = working_for("exercise2.t_far", "(t − a)² = r² − D²\n⇔ t = a + √(r² − D²)\n⇔ t − a = √(r² − D²)",
+                          limits=PATIENT)
     assert working.reaches is True and working.first_wrong == 2
     summary = working.summary()
     assert summary.startswith("working: 1 correct; 2 lost_root; 3 correct. Line 2: A solution of the line before")
-    assert working_for("exercise2.t_near", ROOTS).summary() == "working: 1–4 correct"
+    assert working_for("exercise2.t_near", ROOTS, limits=PATIENT).summary() == "working: 1–4 correct"
 
 
 def test_the_preview_reads_each_line_without_judging_it():
@@ -231,3 +240,15 @@ def test_lines_after_an_unreadable_first_line_say_there_is_nothing_to_compare():
     working = check_working("‖d‖ +\n= 1", exercise="exercise2")
     assert [line.status for line in working.lines] == ["invalid", "invalid"]
     assert "nothing to compare" in working.lines[1].verdict.feedback
+
+
+def test_check_working_is_exported_from_the_package():
+    import derivations
+
+    assert derivations.check_working is _check_working
+
+
+def test_a_line_cut_by_its_time_limit_is_undecided_never_passed():
+    working = _check_working(ROOTS, exercise="exercise2", limits=replace(LIMITS, seconds=1e-6))
+    assert [line.status for line in working.lines] == ["undecided"] * 4
+    assert all("time limit" in line.verdict.method for line in working.lines) and not working.all_correct

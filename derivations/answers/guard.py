@@ -4,18 +4,30 @@ A SymPy call cannot be interrupted by a flag, so the bound is enforced from outs
 result as it improves (length-prefixed pickles over a pipe); the parent keeps the last complete one and
 sends SIGKILL when the time is up. Where fork is unavailable the work runs in-process, bounded by the
 input limits alone.
+
+The child dies with its deadline whatever happens to the parent: it closes every descriptor it inherited
+but its pipe (a server's listening socket, the database, other children's pipes) before anything else, so
+it can never hold a port or a file after a crash; on Linux it asks for SIGKILL when its parent dies
+(``PR_SET_PDEATHSIG``: the forking thread waits in ``bounded`` until the child is gone, so the signal
+comes only from a real death); and ``RLIMIT_CPU`` stops it one second past its time even if nobody is left
+to send the kill.
 """
 
+import ctypes
+import functools
+import math
 import os
 import pickle
 import select
 import signal
 import struct
+import sys
 import time
 import warnings
 
 HEADER = struct.Struct("!Q")
 MEMORY = 2 << 30  # bytes of address space the child may add to what the parent had
+PR_SET_PDEATHSIG = 1
 
 
 def bounded(results, seconds):
@@ -28,12 +40,12 @@ def bounded(results, seconds):
     if not hasattr(os, "fork"):
         return _inline(results)
     read_end, write_end = os.pipe()
+    parent, on_parent_death = os.getpid(), _death_signal()
     with warnings.catch_warnings():  # 3.12+ warns on fork with threads; the child only computes and writes
         warnings.simplefilter("ignore", DeprecationWarning)
         pid = os.fork()
     if pid == 0:  # the child: compute, send, exit without running the parent's cleanup
-        os.close(read_end)
-        _child(results, write_end)
+        _child(results, write_end, seconds, parent, on_parent_death)
     os.close(write_end)
     try:
         return _collect(read_end, time.monotonic() + seconds)
@@ -56,10 +68,42 @@ def _inline(results):
     return last, True
 
 
-def _child(results, write_end):
+def _only(write_end):
+    """Close every inherited descriptor but 0, 1, 2 and the pipe, which becomes descriptor 3; returns 3."""
+    if write_end != 3:
+        os.dup2(write_end, 3, inheritable=False)
+    os.closerange(4, _highest_descriptor() + 1)
+    return 3
+
+
+def _highest_descriptor():
+    try:
+        return max(int(fd) for fd in os.listdir("/proc/self/fd"))
+    except (OSError, ValueError):
+        return os.sysconf("SC_OPEN_MAX") if hasattr(os, "sysconf") else 4096
+
+
+@functools.cache
+def _death_signal():
+    """prctl from libc on Linux (loaded once, before any fork), else None."""
+    if not sys.platform.startswith("linux"):
+        return None
+    try:
+        return ctypes.CDLL(None, use_errno=True).prctl
+    except (OSError, AttributeError):
+        return None
+
+
+def _child(results, write_end, seconds, parent, on_parent_death):
     """Runs in the forked child only; never returns."""
     status = 0
     try:
+        write_end = _only(write_end)
+        if on_parent_death is not None:
+            on_parent_death(PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
+        if os.getppid() != parent:  # the parent died before the signal was asked for
+            os._exit(1)
+        _limit_cpu(seconds)
         _limit_memory()
         for value in results():
             _send(write_end, value)
@@ -72,6 +116,17 @@ def _child(results, write_end):
             status = 1
     finally:
         os._exit(status)
+
+
+def _limit_cpu(seconds):
+    """SIGXCPU one second of CPU past the deadline, SIGKILL a second later: the bound without a parent."""
+    try:
+        import resource
+
+        soft = math.ceil(seconds) + 1
+        resource.setrlimit(resource.RLIMIT_CPU, (soft, soft + 1))
+    except (ImportError, OSError, ValueError):
+        pass
 
 
 def _limit_memory():

@@ -1,14 +1,13 @@
-"""Fuzzing: random strings and random expression trees never raise out of check and stay within the bound."""
+"""Fuzzing: random strings and random expression trees never raise out of check, and every SymPy step is guarded."""
 
-import time
+from unittest import mock
 
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from derivations.answers import Verdict, check, equivalent
+from derivations.answers import Verdict, check, equivalent, guard
 from derivations.answers.limits import DEFAULT
 
-BOUND = DEFAULT.seconds + 4.0  # generous: this catches a missing guard, it does not benchmark (see answers.bounds)
 ALPHABET = "0123456789 .+-*/^()[],;=tdcr123xyzeπ√∛sqrtcoinaplgbm\\{}&_−×·÷²³⁻¹ᵀ⟨⟩"
 QUANTITIES = ["exercise1.cos_angle", "exercise1.u", "exercise2.t_near", "exercise2.quadratic"]
 
@@ -40,13 +39,20 @@ FUZZ = settings(max_examples=60, suppress_health_check=[HealthCheck.too_slow])
 
 
 def _checked(quantity, answer):
-    started = time.monotonic()
-    verdict = check(quantity, answer)
-    elapsed = time.monotonic() - started
+    bounds, real = [], guard.bounded
+
+    def recorded(results, seconds):
+        bounds.append(seconds)
+        return real(results, seconds)
+
+    with mock.patch.object(guard, "bounded", recorded):
+        verdict = check(quantity, answer)
+    method = verdict.method
+    refused_unbuilt = method == "syntax" or method.startswith("limit:") and "seconds" not in method
+    assert bounds == ([] if refused_unbuilt else [DEFAULT.seconds]), (answer, method, bounds)  # SymPy work: guarded
     assert isinstance(verdict, Verdict)
     assert verdict.verdict in ("correct", "incorrect", "invalid")
     assert not verdict.method.startswith("internal error"), (answer, verdict.method)
-    assert elapsed < BOUND, (answer, elapsed)
     return verdict
 
 

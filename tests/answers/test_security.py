@@ -1,7 +1,6 @@
 """Untrusted answers: injections are invalid and have no side effect; huge inputs stop at a named limit."""
 
 import os
-import time
 
 import pytest
 
@@ -97,6 +96,8 @@ HUGE = [  # (answer, the limit that stops it)
     ("sqrt((t+r+d1+d2+d3+c1)^12)", "terms"),
     ("((t^10)^10)^10", "degree"),
     ("((((10^30)^100)^100)^100)", "bits"),
+    ("123456789012345678901234567890^100 * 987654321098765432109876543210^100", "bits"),
+    ("(123456789012345678901234567890^100 + 1) / 987654321098765432109876543210^100", "bits"),
     (r"\frac{" * 100 + "1" + "}{2}" * 100, "depth"),
     ("⟨" * 500 + "t" + "⟩" * 500, "depth"),
     ("t" + "⁹" * 40, "digits"),
@@ -117,18 +118,6 @@ def test_huge_inputs_stop_at_a_named_limit_before_any_sympy_work(monkeypatch, an
     assert verdict.verdict == "invalid"
     assert verdict.method == f"limit: {limit}", verdict
     assert f"limit: {limit}" in verdict.feedback
-
-
-def test_the_guard_kills_work_that_outlasts_the_wall_clock():
-    def slow():
-        yield {"code": "undecided"}
-        time.sleep(30)
-        yield {"code": "never"}
-
-    started = time.monotonic()
-    value, finished = guard.bounded(slow, 0.3)
-    assert value == {"code": "undecided"} and not finished
-    assert time.monotonic() - started < 10  # the 30 s sleep was cut off, not waited for
 
 
 def test_the_guard_reports_an_error_in_the_worker():

@@ -16,7 +16,8 @@ class Limits:
     root: int = 12              # q for a root x^(p/q) or root(x, q)
     degree: int = 100           # total degree after full expansion (upper bound)
     terms: int = 2000           # terms after full expansion (upper bound)
-    bits: int = 20000           # bits of an integer that constant arithmetic could produce (upper bound)
+    bits: int = 14000           # bits of an integer constant arithmetic could produce (upper bound); below the
+                                # 14 284 bits of Python's 4300-digit int-to-text limit, which would fail mid-check
     seconds: float = 0.8        # wall clock for building and deciding, enforced by killing a worker process
 
 

@@ -252,25 +252,40 @@ def _serve(args):
     try:
         import uvicorn
 
+        from .serve import connections
         from .serve.app import create_app
     except ImportError as error:
         print(f"derivations serve: needs the serve extra (pip install -e \".[serve]\"): {error}", file=sys.stderr)
         return 2
+    from .answers.printable import printable
+    from .serve.roster import RosterError, read_roster
+    from .serve.store import Unwritable
+
     given = args.teacher_token or os.environ.get("DERIVATIONS_TEACHER_TOKEN")
     token = given or secrets.token_urlsafe(18)
     try:
-        app = create_app(args.db, token, workers=args.workers)
+        roster = read_roster(args.roster) if args.roster else None
+        app = create_app(args.db, token, workers=args.workers, roster=roster)
+    except RosterError as error:
+        print(f"derivations serve: --roster: {error}", file=sys.stderr)
+        return 2
     except ValueError as error:
         print(f"derivations serve: {error}", file=sys.stderr)
         return 2
+    except Unwritable as error:
+        print(f"derivations serve: --db: {printable(args.db)!r} {error}", file=sys.stderr)
+        return 2
     except sqlite3.Error as error:
-        print(f"derivations serve: --db: cannot open {args.db!r} as an SQLite database: {error}", file=sys.stderr)
+        print(f"derivations serve: --db: cannot open {printable(args.db)!r} as an SQLite database: {error}",
+              file=sys.stderr)
         return 2
     where = f"http://{'[' + args.host + ']' if ':' in args.host else args.host}:{args.port}"
-    print(f"practice page: {where}/   attempts: {args.db}", flush=True)
+    print(f"practice page: {where}/   attempts: {printable(args.db)}", flush=True)
     if not given:
         print(f"teacher token: {token}   (teacher's page: {where}/teacher)", flush=True)
-    uvicorn.run(app, host=args.host, port=args.port, log_level="warning")
+    if roster is not None:
+        print(f"roster: {len(roster)} students from {printable(args.roster)}; checks need their codes", flush=True)
+    uvicorn.Server(connections.config(app, args.host, args.port)).run()
     return 0
 
 
@@ -283,12 +298,14 @@ def _add_serve(commands):
     serve.add_argument("--port", type=_count(1), default=8000, help="port (8000)")
     serve.add_argument("--db", default="attempts.sqlite3", help="SQLite file of the attempts (attempts.sqlite3)")
     serve.add_argument("--teacher-token", metavar="T",
-                       help="the teacher's token (default: $DERIVATIONS_TEACHER_TOKEN, else a random one, printed)")
+                       help="the teacher's token, at least 8 characters; prefer $DERIVATIONS_TEACHER_TOKEN, which "
+                            "stays out of the process list (default: that variable, else a random one, printed)")
     serve.add_argument("--workers", type=_count(1), metavar="N",
                        help="checks run at once, each in a guarded worker process (default: twice the cores)")
+    serve.add_argument("--roster", metavar="ROSTER.csv",
+                       help="columns student, code[, variant] (as 'derivations variants --roster' writes): checks "
+                            "then need a student's code and are stored under the roster's name and variant")
     serve.set_defaults(run=_serve)
-
-
 
 
 def _variants(args):

@@ -1,12 +1,17 @@
 """The practice page's ASGI app: preview and check answers, store every attempt, show them to the teacher.
 
-Every request body is bounded (64 KiB: 413), is declared ``application/json`` (415: a form on another site
-cannot post without the browser asking first), must be a JSON object (400) with the required string fields
-(422). Checks run in the answer checker's guarded workers, at most ``workers`` at a time, with at most
-``queue`` more waiting; beyond that the answer is 503 with Retry-After. A class types the same answers
-again and again: settled verdicts are remembered (the last ``remembered`` distinct answers), so a repeat
-is answered without a worker; verdicts cut short by the time limit are not remembered. Teacher endpoints need
-``Authorization: Bearer <token>`` (constant-time comparison; 401 otherwise).
+Nothing but I/O runs on the event loop: parsing, MathML, variant builds and judging run in the thread pool or
+in the answer checker's guarded workers. Checks and builds of a variant's questions share one gate: at most
+``workers`` at a time and ``queue`` more waiting, beyond which the answer is 503 with Retry-After. Built
+questions and settled verdicts are remembered (bounded, least recently used first out), so a class's repeats
+cost no SymPy; a repeat of the same attempt within REPEAT_SECONDS is stored once. Rates (``rates.Rates``) are
+per student and per client address; beyond them the answer is 429 with Retry-After.
+
+Every request body is bounded (64 KiB: 413, and BODY_SECONDS to arrive: 408), is declared ``application/json``
+(415: a form on another site cannot post without the browser asking first), must be a JSON object (400) with
+the required string fields, each within its length and valid text (422). With a roster, ``/api/check`` needs
+the student's ``code`` (401 otherwise) and stores the roster's name and variant. Teacher endpoints need
+``Authorization: Bearer <token>`` (constant-time comparison; 401, and 429 after repeated failures).
 """
 
 import asyncio
@@ -15,102 +20,180 @@ import functools
 import hmac
 import json
 import os
-from collections import OrderedDict
+import time
+from dataclasses import fields
 
 from starlette.applications import Starlette
 from starlette.concurrency import run_in_threadpool
-from starlette.responses import HTMLResponse, JSONResponse
+from starlette.responses import HTMLResponse, JSONResponse, Response, StreamingResponse
 from starlette.routing import Route
 
 from ..answers import check, names, read
 from ..answers.context import context
 from ..answers.limits import LimitError
 from ..answers.variant import CASE
-from . import page, teacher
-from .store import Attempts
+from . import export, page, teacher
+from .admission import Gate, Questions, Remembered, Repeats
+from .headers import SecurityHeaders
+from .rates import CLASSROOM, Buckets, Rates
+from .store import Attempts, Unwritable
 
 MAX_BODY = 64 * 1024
-TEXT_FIELD = 4096     # characters of one field; the answer's own limit is shorter and gives a parser message
-RETRY_AFTER = "2"
+BODY_SECONDS = 10
+# characters of each field; the answer's parser has a shorter limit of its own, with a message
+MOST = {"quantity": 100, "answer": 4096, "student": 100, "variant": 40, "code": 100}
+REPEAT_SECONDS = 60
 CASE_ABOUT = "secant, tangent or miss: needs your variant, since the sheet's own ray has no numbers"
+TOO_MANY = {"checks_per_student": "checks from this student", "checks_per_address": "checks from this address",
+            "previews_per_student": "previews from this student", "previews_per_address": "previews from this address",
+            "variants_per_address": "new variant ids from this address",
+            "failures_per_address": "wrong tokens or codes from this address"}
+STATIC = {"/page.js": (page.SCRIPT, "text/javascript"), "/page.css": (page.STYLE, "text/css"),
+          "/teacher.js": (teacher.SCRIPT, "text/javascript"), "/teacher.css": (teacher.STYLE, "text/css")}
 
 
 class Rejected(Exception):
-    """A request refused with a status and a JSON message."""
+    """A request refused with a status, a JSON message and any headers the status needs."""
 
-    def __init__(self, status, message):
+    def __init__(self, status, message, headers=None):
         super().__init__(message)
-        self.status, self.message = status, message
+        self.status, self.message, self.headers = status, message, headers
 
 
-def create_app(db, token, *, workers=None, queue=64, remembered=4096):
-    """The app storing attempts in the SQLite file ``db``; ``token`` opens the teacher's endpoints."""
+def create_app(db, token, *, workers=None, queue=64, remembered=4096, roster=None, rates=CLASSROOM,
+               clock=time.monotonic):
+    """The app storing attempts in the SQLite file ``db``; ``token`` opens the teacher's endpoints; ``roster`` is
+    {code: roster.Student} or None (practice: names as typed, attempts unverified)."""
     if not isinstance(token, str) or len(token) < 8:
         raise ValueError("token: expected a teacher token of at least 8 characters")
     attempts = Attempts(db)
     workers = workers or 2 * (os.cpu_count() or 1)
-    gate, verdicts = _Gate(workers, queue), _Remembered(remembered)
+    gate = Gate(workers, queue, busy=lambda n: Rejected(503, f"the checker is busy ({n} answers in line); try "
+                                                             "again in a moment", {"Retry-After": "2"}))
+    verdicts, repeats = Remembered(remembered), Repeats(REPEAT_SECONDS, remembered, clock)
+    limits = _Limits(rates, clock)
+    questions = Questions(gate, _question, remembered, fresh=lambda address: limits.allow("variants_per_address",
+                                                                                           address))
     quantities = names() + [CASE]
 
     @functools.cache
     def practice_page():
-        return page.html_page(_catalog(quantities))
+        return page.html_page(_catalog(quantities), roster=roster is not None)
 
     async def index(request):
         return HTMLResponse(practice_page())
 
+    async def static(request):
+        text, kind = STATIC[request.url.path]
+        return Response(text, media_type=f"{kind}; charset=utf-8")
+
+    def student_of(request, body, *, required):
+        """(name, variant, verified) for the request: the roster's, when there is one, else as the body claims."""
+        variant, student = _field(body, "variant", required=False), _field(body, "student", required=False)
+        code = _field(body, "code", required=False)
+        if roster is None:
+            return student, variant, False
+        if not code and not required:
+            return "", variant, False
+        address = _address(request)
+        limits.failing(address)
+        found = roster.get(code)
+        if found is None:
+            if code:
+                limits.failed(address)
+            raise Rejected(401, "code: " + ("unknown; check the code your teacher gave you" if code else
+                                            "this class needs the code your teacher gave you"))
+        return found.name, found.variant if found.variant is not None else variant, True
+
     async def preview(request):
+        limits.allow("previews_per_address", _address(request))
         body = await _body(request)
         quantity, answer = _field(body, "quantity", quantities), _field(body, "answer")
-        variant = _field(body, "variant", required=False)
-        _field(body, "student", required=False)
+        student, variant, _ = student_of(request, body, required=False)
+        if student:
+            limits.allow("previews_per_student", student)
+        reason = await questions.ready(quantity, variant or None, _address(request))
+        if reason is not None:
+            return JSONResponse({"interpreted": None, "message": reason})
         try:
-            shown, notes = read(quantity, answer, variant=variant or None)
+            shown, notes = await run_in_threadpool(read, quantity, answer, variant=variant or None)
         except (ValueError, LimitError) as error:  # ValueError: the parser's ParseError, or the variant's reason
             return JSONResponse({"interpreted": None, "message": str(error)})
         return JSONResponse({"interpreted": shown.to_json(), "notes": list(notes)})
 
     async def check_answer(request):
+        address = _address(request)
+        limits.allow("checks_per_address", address)
         body = await _body(request)
         quantity, answer = _field(body, "quantity", quantities), _field(body, "answer")
-        variant, student = _field(body, "variant", required=False), _field(body, "student", required=False)
+        student, variant, verified = student_of(request, body, required=True)
+        if student:
+            limits.allow("checks_per_student", student)
+        reason = await questions.ready(quantity, variant or None, address)
+        if reason is not None:  # a mistyped variant is the form's error, not an attempt
+            raise Rejected(422, reason)
         options = {"variant": variant or None}
         verdict = await verdicts.get((quantity, answer, variant), lambda: _checked(gate, quantity, answer, options))
         score = getattr(verdict, "score", None)  # Verdict.score, where the checker gives one
         result = {**verdict.to_json(), **({"score": score} if score is not None else {})}
-        attempt = await run_in_threadpool(
-            attempts.add, student=student, variant=variant, quantity=quantity, answer=answer,
-            verdict=verdict.verdict, code=verdict.code, score=score, feedback=verdict.feedback)
+        attempt = await repeats.get((student, variant, quantity, answer, verified), lambda: run_in_threadpool(
+            _stored, attempts, student=student, variant=variant, quantity=quantity, answer=answer,
+            verdict=verdict.verdict, code=verdict.code, score=score, feedback=verdict.feedback, verified=verified))
         interpreted = verdict.interpreted.to_json() if verdict.interpreted is not None else None
-        return JSONResponse({**result, "interpreted": interpreted, "attempt": attempt})
+        who = {"student": student, "variant": variant} if roster is not None else {}
+        return JSONResponse({**result, "interpreted": interpreted, "attempt": attempt, **who})
+
+    def authorised(request):
+        address = _address(request)
+        limits.failing(address)
+        if not _bearer_matches(request, token):
+            if "authorization" in request.headers:
+                limits.failed(address)
+            raise Rejected(401, "this endpoint needs the header Authorization: Bearer <teacher token>",
+                           {"WWW-Authenticate": "Bearer"})
 
     async def list_attempts(request):
-        _authorised(request, token)
-        limit = _limit(request.query_params.get("limit", "200"))
+        authorised(request)
+        limit = _whole(request.query_params.get("limit", "200"), "limit", 10_000)
+        before = request.query_params.get("before")
+        before = None if before is None else _whole(before, "before", 2**62)
         quantity = request.query_params.get("quantity") or None
-        rows = await run_in_threadpool(attempts.recent, limit, quantity)
+        if quantity is not None and quantity not in quantities:
+            raise Rejected(422, f"quantity: unknown quantity {quantity[:60]!r}")
+        rows = await run_in_threadpool(attempts.recent, limit, quantity, before)
         counts = await run_in_threadpool(attempts.counts)
-        return JSONResponse({"attempts": rows, "counts": counts})
+        older = rows[-1]["id"] if len(rows) == limit else None
+        return JSONResponse({"attempts": rows, "counts": counts, "older": older})
+
+    async def attempts_csv(request):
+        authorised(request)
+        return StreamingResponse(export.lines(attempts.every()), media_type="text/csv; charset=utf-8",
+                                 headers={"Content-Disposition": 'attachment; filename="attempts.csv"'})
 
     async def teacher_page(request):
-        if not _bearer_matches(request, token):
-            return HTMLResponse(teacher.sign_in(), status_code=401, headers={"WWW-Authenticate": "Bearer"})
-        rows = await run_in_threadpool(attempts.recent, 200)
+        try:
+            authorised(request)
+        except Rejected as error:
+            if error.status != 401:
+                raise
+            return HTMLResponse(teacher.sign_in(), status_code=401, headers=error.headers)
+        before = request.query_params.get("before")
+        before = None if before is None else _whole(before, "before", 2**62)
+        rows = await run_in_threadpool(attempts.recent, teacher.PAGE, None, before)
         counts = await run_in_threadpool(attempts.counts)
         total = await run_in_threadpool(attempts.total)
-        return HTMLResponse(teacher.page(rows, counts, total))
+        older = rows[-1]["id"] if len(rows) == teacher.PAGE else None
+        return HTMLResponse(teacher.page(rows, counts, total, older=older))
 
     async def rejected(request, error):
-        headers = {"Retry-After": RETRY_AFTER} if error.status == 503 else None
-        if error.status == 401:
-            headers = {"WWW-Authenticate": "Bearer"}
-        return JSONResponse({"error": error.message}, status_code=error.status, headers=headers)
+        return JSONResponse({"error": error.message}, status_code=error.status, headers=error.headers)
 
     async def failed(request, error):  # the last line: a bug becomes a JSON 500, and the server keeps running
         return JSONResponse({"error": f"internal error: {type(error).__name__}"}, status_code=500)
 
-    routes = [Route("/", index), Route("/api/preview", preview, methods=["POST"]),
-              Route("/api/check", check_answer, methods=["POST"]), Route("/api/attempts", list_attempts),
+    routes = [Route("/", index), *(Route(path, static) for path in STATIC),
+              Route("/api/preview", preview, methods=["POST"]), Route("/api/check", check_answer, methods=["POST"]),
+              Route("/api/attempts", list_attempts), Route("/api/attempts.csv", attempts_csv),
               Route("/teacher", teacher_page)]
 
     @contextlib.asynccontextmanager
@@ -120,30 +203,32 @@ def create_app(db, token, *, workers=None, queue=64, remembered=4096):
         yield
         attempts.close()
 
-    return Starlette(routes=routes, exception_handlers={Rejected: rejected, Exception: failed}, lifespan=lifespan)
+    app = Starlette(routes=routes, exception_handlers={Rejected: rejected, Exception: failed}, lifespan=lifespan)
+    app.router.redirect_slashes = False  # a redirect would be built from the request's Host header
+    return SecurityHeaders(app)
 
 
-class _Gate:
-    """At most ``workers`` checks at once and ``queue`` waiting; a request beyond both is refused at once (503)."""
+class _Limits:
+    """The Rates as buckets; ``allow`` raises the 429 itself."""
 
-    def __init__(self, workers, queue):
-        self.workers, self.bound = workers, workers + queue
-        self.semaphore, self.admitted = None, 0
+    def __init__(self, rates, clock):
+        self.buckets = {f.name: Buckets(getattr(rates, f.name), clock=clock) for f in fields(Rates)}
 
-    async def __aenter__(self):
-        if self.admitted >= self.bound:
-            raise Rejected(503, f"the checker is busy ({self.admitted} answers in line); try again in a moment")
-        self.semaphore = self.semaphore or asyncio.Semaphore(self.workers)
-        self.admitted += 1
-        try:
-            await self.semaphore.acquire()
-        except BaseException:
-            self.admitted -= 1
-            raise
+    def allow(self, name, key):
+        wait = self.buckets[name].take(key)
+        if wait:
+            raise Rejected(429, f"too many {TOO_MANY[name]}; try again in {wait} s", {"Retry-After": str(wait)})
 
-    async def __aexit__(self, *exc):
-        self.semaphore.release()
-        self.admitted -= 1
+    def failing(self, address):
+        """429 while the address has no failures left (even for the right token: guessing must stay slow)."""
+        bucket = self.buckets["failures_per_address"]
+        if bucket.level(address) < 1:
+            wait = max(1, round((1 - bucket.level(address)) / bucket.rate.per_second))
+            raise Rejected(429, f"too many {TOO_MANY['failures_per_address']}; try again in {wait} s",
+                           {"Retry-After": str(wait)})
+
+    def failed(self, address):
+        self.buckets["failures_per_address"].take(address)
 
 
 async def _checked(gate, quantity, answer, options):
@@ -155,32 +240,25 @@ async def _checked(gate, quantity, answer, options):
             raise Rejected(422, str(error)) from None
 
 
-class _Remembered:
-    """The verdicts of the last ``size`` distinct answers (those a rerun would give again: not time-limited);
-    an answer already being checked is waited for, not checked twice."""
+def _stored(attempts, **attempt):
+    """The new attempt's id; 503 when the database cannot take it (read-only, full, or removed)."""
+    try:
+        return attempts.add(**attempt)
+    except Unwritable as error:
+        raise Rejected(503, f"the attempt could not be saved (the attempts file {error}); tell your teacher",
+                       {"Retry-After": "30"}) from None
 
-    def __init__(self, size):
-        self.size, self.verdicts, self.running = size, OrderedDict(), {}
 
-    async def get(self, key, compute):
-        verdict = self.verdicts.get(key)
-        if verdict is not None:
-            self.verdicts.move_to_end(key)
-            return verdict
-        if key not in self.running:
-            task = self.running[key] = asyncio.ensure_future(compute())
-            task.add_done_callback(lambda done: self._settled(key, done))
-        return await asyncio.shield(self.running[key])
+def _question(quantity, variant):
+    """Build (and cache, in answers.variant) the question of ``quantity`` in ``variant``: None, or why there is none."""
+    from ..answers import variant as variants
+    from ..sheet.variants import variant as variant_of
 
-    def _settled(self, key, task):
-        self.running.pop(key, None)
-        if task.cancelled() or task.exception() is not None:
-            return
-        verdict = task.result()
-        if self.size and "time limit" not in verdict.method and "limit: seconds" not in verdict.method:
-            self.verdicts[key] = verdict
-            while len(self.verdicts) > self.size:
-                self.verdicts.popitem(last=False)
+    try:
+        variant_of(variant) if quantity == CASE else variants.question(quantity, variant)
+    except ValueError as error:
+        return str(error)
+    return None
 
 
 def _warm(quantities):
@@ -199,18 +277,26 @@ def _catalog(quantities):
     return list(grouped.items())
 
 
+def _address(request):
+    return request.client.host if request.client else "unknown"
+
+
 async def _body(request):
-    """The JSON object of a request, read to at most MAX_BODY bytes."""
+    """The JSON object of a request, read to at most MAX_BODY bytes within BODY_SECONDS."""
     if request.headers.get("content-type", "").partition(";")[0].strip().lower() != "application/json":
         raise Rejected(415, "send the body as JSON, with the header Content-Type: application/json")
     declared = request.headers.get("content-length")
-    if declared is not None and (not declared.isdigit() or int(declared) > MAX_BODY):
+    if declared is not None and (not (declared.isascii() and declared.isdigit()) or int(declared) > MAX_BODY):
         raise Rejected(413, f"the request body is larger than {MAX_BODY} bytes")
     data = bytearray()
-    async for chunk in request.stream():
-        data += chunk
-        if len(data) > MAX_BODY:
-            raise Rejected(413, f"the request body is larger than {MAX_BODY} bytes")
+    try:
+        async with asyncio.timeout(BODY_SECONDS):
+            async for chunk in request.stream():
+                data += chunk
+                if len(data) > MAX_BODY:
+                    raise Rejected(413, f"the request body is larger than {MAX_BODY} bytes")
+    except TimeoutError:
+        raise Rejected(408, f"the request body did not arrive within {BODY_SECONDS} s") from None
     try:
         body = json.loads(data.decode("utf-8"))
     except (UnicodeDecodeError, ValueError) as error:
@@ -223,7 +309,8 @@ async def _body(request):
 
 
 def _field(body, name, choices=None, *, required=True):
-    """A string field of the body: 422 when a required one is missing, is not text, or is not among ``choices``."""
+    """A string field of the body: 422 when a required one is missing, is not text (or not valid text: a lone
+    surrogate), is longer than MOST allows, or is not among ``choices``."""
     value = body.get(name)
     if value is None:
         if required:
@@ -231,8 +318,12 @@ def _field(body, name, choices=None, *, required=True):
         return ""
     if not isinstance(value, str):
         raise Rejected(422, f"{name}: expected a string, got {type(value).__name__}")
-    if len(value) > TEXT_FIELD:
-        raise Rejected(422, f"{name}: at most {TEXT_FIELD} characters, got {len(value)}")
+    if len(value) > MOST[name]:
+        raise Rejected(422, f"{name}: at most {MOST[name]} characters, got {len(value)}")
+    try:
+        value.encode("utf-8")
+    except UnicodeEncodeError:
+        raise Rejected(422, f"{name}: not valid text (a lone surrogate such as \\ud800)") from None
     if choices is not None and value not in choices:
         raise Rejected(422, f"{name}: unknown quantity {value[:60]!r}; one of {', '.join(choices)}")
     return value
@@ -243,12 +334,8 @@ def _bearer_matches(request, token):
     return scheme.lower() == "bearer" and hmac.compare_digest(given.strip().encode(), token.encode())
 
 
-def _authorised(request, token):
-    if not _bearer_matches(request, token):
-        raise Rejected(401, "this endpoint needs the header Authorization: Bearer <teacher token>")
-
-
-def _limit(text):
-    if not text.isdigit() or not 1 <= int(text) <= 10_000:
-        raise Rejected(422, f"limit: expected an integer from 1 to 10000, got {text[:20]!r}")
+def _whole(text, name, most):
+    """A query parameter that must be a whole number from 1 to ``most`` (ASCII digits only: '²' is not 2)."""
+    if not (text.isascii() and text.isdigit()) or not 1 <= int(text) <= most:
+        raise Rejected(422, f"{name}: expected an integer from 1 to {most}, got {text[:20]!r}")
     return int(text)

@@ -1,4 +1,9 @@
-"""The practice page: one self-contained HTML document (no CDN, no script library; browsers render MathML)."""
+"""The practice page: an HTML document with its script and style served beside it (no CDN, no script library;
+browsers render MathML), so that a Content-Security-Policy of 'self' holds with no inline code.
+
+Without a roster the page asks for a name and is practice only; with one it asks for the student's code
+once and keeps it in the browser (localStorage), and the server stores the attempt under the roster's name.
+"""
 
 import html
 
@@ -54,9 +59,11 @@ const $ = (id) => document.getElementById(id);
 const quantity = $("quantity"), answer = $("answer"), preview = $("preview-body"), verdict = $("verdict");
 let pending = null, sent = 0;
 function symbols() { $("symbols").textContent = quantity.selectedOptions[0].dataset.about; }
+const code = $("code"), KEPT = "derivations-code";
 function body() {
-  return JSON.stringify({quantity: quantity.value, answer: answer.value, variant: $("variant").value,
-                         student: $("student").value});
+  const fields = {quantity: quantity.value, answer: answer.value, variant: $("variant").value};
+  if (code) fields.code = code.value.trim(); else fields.student = $("student").value;
+  return JSON.stringify(fields);
 }
 async function post(path) {
   const response = await fetch(path, {method: "POST", headers: {"Content-Type": "application/json"}, body: body()});
@@ -94,7 +101,11 @@ async function submit(event) {
     const code = document.createElement("code"); code.textContent = more.length ? " · " + more.join(" · ") : "";
     head.append(mark, code);
     verdict.replaceChildren(head, line("feedback", data.feedback));
-    if (data.attempt) verdict.append(line("notes", "Attempt " + data.attempt + " saved."));
+    if (data.attempt) verdict.append(line("notes", "Attempt " + data.attempt + " saved"
+                                          + (code && data.student ? " for " + data.student + "." : ".")));
+    if (code && data.variant !== undefined && data.variant !== $("variant").value) {
+      $("variant").value = data.variant; needsVariant();
+    }
   } catch (error) { verdict.className = "box invalid"; verdict.replaceChildren(line("message", error.message)); }
   answer.focus();
 }
@@ -107,14 +118,18 @@ const later = () => { clearTimeout(pending); pending = setTimeout(showPreview, 1
 answer.addEventListener("input", later);
 $("variant").addEventListener("input", () => { needsVariant(); later(); });
 quantity.addEventListener("change", () => { symbols(); showPreview(); });
+if (code) {
+  code.value = localStorage.getItem(KEPT) || "";
+  code.addEventListener("change", () => { localStorage.setItem(KEPT, code.value.trim()); later(); });
+}
 $("practice").addEventListener("submit", submit);
 needsVariant(); symbols(); showPreview();
 """
 
 
-def html_page(catalog):
+def html_page(catalog, *, roster=False):
     """The page for ``catalog``: [(exercise, [(quantity, description)])]; a quantity in NEEDS_VARIANT is offered
-    only while the variant field is filled in."""
+    only while the variant field is filled in. With ``roster`` the page asks for a code instead of a name."""
     groups = []
     for exercise, quantities in catalog:
         options = "".join(
@@ -129,7 +144,7 @@ def html_page(catalog):
 <meta charset="utf-8">
 <meta name="viewport" content="width=device-width, initial-scale=1">
 <title>Practice: the worked sheet</title>
-<style>{STYLE}</style>
+<link rel="stylesheet" href="/page.css">
 </head>
 <body>
 <main>
@@ -143,10 +158,9 @@ def html_page(catalog):
     <p id="symbols" aria-live="polite"></p>
   </div>
   <div class="row">
-    <div class="field"><label for="student">Your name <span class="hint">(optional)</span></label>
-      <input id="student" name="student" maxlength="100" autocomplete="name"></div>
+    {_who(roster)}
     <div class="field"><label for="variant">Variant <span class="hint">(optional)</span></label>
-      <input id="variant" name="variant" maxlength="100" placeholder="as given by your teacher"></div>
+      <input id="variant" name="variant" maxlength="40" placeholder="as given by your teacher"></div>
   </div>
   <div class="field">
     <label for="answer">Your answer</label>
@@ -157,9 +171,20 @@ def html_page(catalog):
   <button type="submit">Check</button> <span class="hint">or press <kbd>Enter</kbd></span>
   <section class="box" id="verdict" aria-live="polite"><p class="notes">Your verdict appears here.</p></section>
 </form>
-<footer>Answers are read by a safe parser and decided exactly; each checked answer is saved for your teacher.</footer>
+<footer>Answers are read by a safe parser and decided exactly; each checked answer is saved for your teacher{
+    "" if roster else " (practice: names are not verified)"}.</footer>
 </main>
-<script>{SCRIPT}</script>
+<script src="/page.js"></script>
 </body>
 </html>
 """
+
+
+def _who(roster):
+    """The field that says who is answering: a name for practice, the roster's code in class."""
+    if roster:
+        return ('<div class="field"><label for="code">Your code <span class="hint">(from your teacher; kept on '
+                'this device)</span></label>\n      <input id="code" name="code" maxlength="100" '
+                'autocomplete="off" spellcheck="false" autocapitalize="off"></div>')
+    return ('<div class="field"><label for="student">Your name <span class="hint">(optional)</span></label>\n'
+            '      <input id="student" name="student" maxlength="100" autocomplete="name"></div>')

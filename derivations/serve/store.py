@@ -1,9 +1,14 @@
 """Attempts in SQLite: one row per checked answer, committed (WAL, synchronous=FULL) before the answer is sent.
 
+``verified`` is 1 when a roster code vouched for the student, 0 for a practice attempt under a typed name. The
+file must be writable when the server starts (a probe write, rolled back), and must still be the same file at
+each write: a database removed under a running server is an error, not attempts written to a deleted file.
+
 This is the only module that touches storage. A course that outgrows one machine replaces ``connect`` and
 the SQL placeholders here (``?`` becomes ``%s`` with psycopg) to point at PostgreSQL; nothing else changes.
 """
 
+import os
 import sqlite3
 import threading
 import time
@@ -19,10 +24,15 @@ CREATE TABLE IF NOT EXISTS attempts (
     verdict TEXT NOT NULL,
     code TEXT NOT NULL,
     score REAL,
-    feedback TEXT NOT NULL
+    feedback TEXT NOT NULL,
+    verified INTEGER NOT NULL DEFAULT 0
 )
 """
-COLUMNS = ("id", "at", "student", "variant", "quantity", "answer", "verdict", "code", "score", "feedback")
+COLUMNS = ("id", "at", "student", "variant", "quantity", "answer", "verdict", "code", "score", "feedback", "verified")
+
+
+class Unwritable(sqlite3.Error):
+    """The attempts file cannot be written (read-only, or removed while the server runs)."""
 
 
 def connect(path):
@@ -31,7 +41,27 @@ def connect(path):
     connection.execute("PRAGMA journal_mode=WAL")
     connection.execute("PRAGMA synchronous=FULL")
     connection.execute(SCHEMA)
+    if "verified" not in {row[1] for row in connection.execute("PRAGMA table_info(attempts)")}:
+        connection.execute("ALTER TABLE attempts ADD COLUMN verified INTEGER NOT NULL DEFAULT 0")
+    try:
+        _probe(connection)
+    except Unwritable:
+        connection.close()
+        raise
     return connection
+
+
+def _probe(connection):
+    """Write a row and roll it back: a read-only file fails here, at start, not at the first student's check."""
+    try:
+        connection.execute("BEGIN IMMEDIATE")
+        connection.execute("INSERT INTO attempts (at, student, variant, quantity, answer, verdict, code, feedback) "
+                           "VALUES (0, '', '', '', '', '', '', '')")
+    except sqlite3.Error as error:
+        raise Unwritable(f"cannot be written: {error}") from None
+    finally:
+        if connection.in_transaction:
+            connection.execute("ROLLBACK")
 
 
 class Attempts:
@@ -40,25 +70,46 @@ class Attempts:
     def __init__(self, path):
         self.path = path
         self.connection = connect(path)
+        self.file = _identity(path)
         self.lock = threading.Lock()
 
-    def add(self, *, student, variant, quantity, answer, verdict, code, score, feedback):
-        """Store one attempt and commit it; its id once the commit has returned."""
+    def add(self, *, student, variant, quantity, answer, verdict, code, score, feedback, verified=False):
+        """Store one attempt and commit it; its id once the commit has returned. Unwritable when it cannot be."""
         with self.lock:
-            cursor = self.connection.execute(
-                "INSERT INTO attempts (at, student, variant, quantity, answer, verdict, code, score, feedback) "
-                "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)",
-                (time.time(), student, variant, quantity, answer, verdict, code, score, feedback))
+            if _identity(self.path) != self.file:
+                raise Unwritable(f"{self.path} was removed or replaced while the server ran")
+            try:
+                cursor = self.connection.execute(
+                    "INSERT INTO attempts (at, student, variant, quantity, answer, verdict, code, score, feedback, "
+                    "verified) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                    (time.time(), student, variant, quantity, answer, verdict, code, score, feedback, int(verified)))
+            except sqlite3.Error as error:
+                raise Unwritable(f"cannot be written: {error}") from None
             return cursor.lastrowid  # autocommit mode: the INSERT is committed when execute returns
 
-    def recent(self, limit=200, quantity=None):
-        """The latest attempts, newest first, as dicts."""
-        where, parameters = ("WHERE quantity = ?", (quantity,)) if quantity else ("", ())
+    def recent(self, limit=200, quantity=None, before=None):
+        """The latest attempts (with ids below ``before``, when given), newest first, as dicts."""
+        clauses = [(clause, value) for clause, value in (("quantity = ?", quantity), ("id < ?", before))
+                   if value is not None]
+        where = ("WHERE " + " AND ".join(c for c, _ in clauses)) if clauses else ""
         with self.lock:
             rows = self.connection.execute(
                 f"SELECT {', '.join(COLUMNS)} FROM attempts {where} ORDER BY id DESC LIMIT ?",
-                (*parameters, limit)).fetchall()
+                (*(v for _, v in clauses), limit)).fetchall()
         return [dict(zip(COLUMNS, row)) for row in rows]
+
+    def every(self, batch=1000):
+        """Every attempt, oldest first, as dicts, read ``batch`` rows at a time (the lock is not held between)."""
+        after = 0
+        while True:
+            with self.lock:
+                rows = self.connection.execute(
+                    f"SELECT {', '.join(COLUMNS)} FROM attempts WHERE id > ? ORDER BY id LIMIT ?",
+                    (after, batch)).fetchall()
+            if not rows:
+                return
+            yield from (dict(zip(COLUMNS, row)) for row in rows)
+            after = rows[-1][0]
 
     def counts(self):
         """{quantity: {code: n}} over every attempt."""
@@ -78,3 +129,12 @@ class Attempts:
     def close(self):
         with self.lock:
             self.connection.close()
+
+
+def _identity(path):
+    """(device, inode) of the file at ``path``, None when there is none."""
+    try:
+        found = os.stat(path)
+    except OSError:
+        return None
+    return found.st_dev, found.st_ino

@@ -11,26 +11,56 @@ main { max-width: 72rem; margin: 0 auto; padding: 1.5rem 1rem; } h1 { font-size:
 table { border-collapse: collapse; width: 100%; background: #fff; font-size: .9rem; }
 th, td { border-bottom: 1px solid #e3e6eb; padding: .35rem .5rem; text-align: left; vertical-align: top; }
 td.answer { font-family: ui-monospace, monospace; word-break: break-all; } .legend span { margin-right: 1rem; }
-.legend i { display: inline-block; width: .8rem; height: .8rem; border-radius: 2px; margin-right: .3rem; }
 .scroll { overflow-x: auto; }
-svg { background: #fff; border: 1px solid #e3e6eb; border-radius: 8px; max-width: 100%; height: auto; }"""
+svg[role=img] { background: #fff; border: 1px solid #e3e6eb; border-radius: 8px; max-width: 100%; height: auto; }"""
+STYLE += """
+.pages a { margin-right: 1rem; } .actions { margin: .5rem 0 1rem; }
+.signin { font: 16px system-ui, sans-serif; max-width: 28rem; margin: 3rem auto; padding: 0 1rem; }
+.signin input, .signin button { font: inherit; padding: .5rem; } .signin input { width: 100%; margin: .5rem 0; }"""
+SCRIPT = """(() => {  // run again by the page it writes: everything stays inside this function
+const KEPT = "derivations-teacher";
+async function open(token) {
+  const response = await fetch(location.pathname + location.search, {headers: {Authorization: "Bearer " + token}});
+  if (!response.ok) return false;
+  const page = await response.text();
+  document.open(); document.write(page); document.close();
+  return true;
+}
+const form = document.getElementById("f");
+if (form) {
+  const kept = sessionStorage.getItem(KEPT);
+  if (kept) open(kept).then((ok) => { if (!ok) sessionStorage.removeItem(KEPT); });
+  form.addEventListener("submit", async (event) => {
+    event.preventDefault();
+    const token = document.getElementById("token").value;
+    sessionStorage.setItem(KEPT, token);
+    if (!(await open(token))) {
+      sessionStorage.removeItem(KEPT);
+      document.getElementById("e").textContent = "That token is not right.";
+    }
+  });
+}
+const download = document.getElementById("download");
+if (download) download.addEventListener("click", async (event) => {
+  event.preventDefault();
+  const token = sessionStorage.getItem(KEPT);
+  const response = await fetch("/api/attempts.csv", {headers: {Authorization: "Bearer " + token}});
+  if (!response.ok) { download.textContent = "Download failed: sign in again"; return; }
+  const link = document.createElement("a");
+  link.href = URL.createObjectURL(await response.blob());
+  link.download = "attempts.csv";
+  document.body.append(link); link.click(); link.remove();
+});
+})();
+"""
 SIGN_IN = """<!doctype html><html lang="en"><head><meta charset="utf-8">
 <meta name="viewport" content="width=device-width, initial-scale=1"><title>Teacher: sign in</title>
-<style>body { font: 16px system-ui, sans-serif; max-width: 28rem; margin: 3rem auto; padding: 0 1rem; }
-input, button { font: inherit; padding: .5rem; } input { width: 100%; margin: .5rem 0; }</style></head><body>
+<link rel="stylesheet" href="/teacher.css"></head><body class="signin">
 <h1>Teacher's view</h1><p>This page needs the teacher token (printed when the server started).</p>
 <form id="f"><label for="token">Token</label><input id="token" type="password" autocomplete="current-password">
 <button>Open</button></form><p id="e" role="alert"></p>
-<script>
-document.getElementById("f").addEventListener("submit", async (event) => {
-  event.preventDefault();
-  const token = document.getElementById("token").value;
-  const response = await fetch("/teacher", {headers: {Authorization: "Bearer " + token}});
-  if (!response.ok) { document.getElementById("e").textContent = "That token is not right."; return; }
-  const page = await response.text();
-  document.open(); document.write(page); document.close();
-});
-</script></body></html>"""
+<script src="/teacher.js"></script></body></html>"""
+PAGE = 100  # attempts on one page of the teacher's view
 
 
 def sign_in():
@@ -38,23 +68,29 @@ def sign_in():
     return SIGN_IN
 
 
-def page(rows, counts, total):
-    """The page: a stacked bar per quantity (codes in colour), then the latest attempts, newest first."""
+def page(rows, counts, total, *, older=None):
+    """The page: a stacked bar per quantity (codes in colour), then a page of attempts, newest first; ``older`` is
+    the id to page on from (None on the last page)."""
     codes = [code for code in COLOURS if any(code in by_code for by_code in counts.values())]
-    legend = "".join(f'<span><i style="background:{COLOURS[c]}"></i>{html_escape(c)}</span>' for c in codes)
+    legend = "".join(f'<span>{_swatch(COLOURS[c])}{html_escape(c)}</span>' for c in codes)
     lines = "".join(_row(row) for row in rows)
+    pages = '<a href="/teacher">Newest</a>' + (f'<a href="/teacher?before={older}">Older</a>' if older else "")
     return f"""<!doctype html><html lang="en"><head><meta charset="utf-8">
 <meta name="viewport" content="width=device-width, initial-scale=1"><title>Teacher: attempts</title>
-<style>{STYLE}</style></head><body><main>
+<link rel="stylesheet" href="/teacher.css"></head><body><main>
 <h1>Attempts ({total})</h1>
+<p class="actions"><a id="download" href="/api/attempts.csv" download="attempts.csv">Download every attempt (CSV,
+for derivations grade)</a></p>
 <h2>By quantity and feedback code</h2>
 {_plot(counts)}
 <p class="legend">{legend}</p>
-<h2>Latest {len(rows)}</h2>
+<h2>{len(rows)} attempts, newest first</h2>
+<p class="pages">{pages}</p>
 <div class="scroll"><table><thead>
 <tr><th>#</th><th>when (UTC)</th><th>student</th><th>variant</th><th>quantity</th><th>answer</th>
-<th>code</th><th>score</th><th>feedback</th></tr></thead><tbody>{lines}</tbody></table></div>
-</main></body></html>"""
+<th>code</th><th>score</th><th>feedback</th><th>verified</th></tr></thead><tbody>{lines}</tbody></table></div>
+<p class="pages">{pages}</p>
+</main><script src="/teacher.js"></script></body></html>"""
 
 
 def _plot(counts, width=720, bar=22, gap=8, label=190):
@@ -84,9 +120,14 @@ def _row(row):
     when = time.strftime("%Y-%m-%d %H:%M:%S", time.gmtime(row["at"]))
     score = "" if row["score"] is None else f"{row['score']:g}"
     cells = [str(row["id"]), when, row["student"], row["variant"], row["quantity"], row["answer"][:200], row["code"],
-             score, row["feedback"][:300]]
-    classes = ["", "", "", "", "", ' class="answer"', "", "", ""]
+             score, row["feedback"][:300], "✓" if row["verified"] else ""]
+    classes = ["", "", "", "", "", ' class="answer"', "", "", "", ""]
     return "<tr>" + "".join(f"<td{c}>{html_escape(v)}</td>" for c, v in zip(classes, cells)) + "</tr>"
+
+
+def _swatch(colour):
+    return (f'<svg width="12" height="12" aria-hidden="true"><rect width="12" height="12" rx="2" fill="{colour}"/>'
+            "</svg> ")
 
 
 def html_escape(text):

@@ -14,14 +14,17 @@ with warnings.catch_warnings():  # Starlette 1.x would rather drive its TestClie
     warnings.filterwarnings("ignore", "Using `httpx` with `starlette.testclient` is deprecated")
     from starlette.testclient import TestClient  # noqa: E402
 
-from derivations.serve.app import MAX_BODY, Rejected, _Gate, create_app  # noqa: E402
+from derivations.serve.admission import Gate  # noqa: E402
+from derivations.serve.app import MAX_BODY, Rejected, create_app  # noqa: E402
+from derivations.serve.rates import Rate, Rates  # noqa: E402
 
 TOKEN = "teacher-token-for-tests"
+OPEN = Rates(**{name: Rate(10**6, 10**6) for name in Rates.__dataclass_fields__})  # these tests are not about rates
 
 
 @pytest.fixture(scope="module")
 def client(tmp_path_factory):
-    app = create_app(str(tmp_path_factory.mktemp("serve") / "attempts.sqlite3"), TOKEN)
+    app = create_app(str(tmp_path_factory.mktemp("serve") / "attempts.sqlite3"), TOKEN, rates=OPEN)
     with TestClient(app, base_url="http://127.0.0.1") as client:
         yield client
 
@@ -143,22 +146,20 @@ def test_a_bug_is_a_json_500_and_the_next_request_is_served(tmp_path, monkeypatc
         raise RuntimeError("a bug")
 
     monkeypatch.setattr(served, "check", broken)
-    with TestClient(create_app(str(tmp_path / "a.sqlite3"), TOKEN), raise_server_exceptions=False) as fresh:
+    with TestClient(create_app(str(tmp_path / "a.sqlite3"), TOKEN, rates=OPEN), raise_server_exceptions=False) as fresh:
         response = fresh.post("/api/check", json={"quantity": "exercise1.cos_angle", "answer": "1"})
         assert response.status_code == 500 and response.json() == {"error": "internal error: RuntimeError"}
         assert fresh.post("/api/preview", json={"quantity": "exercise1.cos_angle", "answer": "1"}).status_code == 200
 
 
-def test_a_question_the_checker_refuses_is_422(tmp_path, monkeypatch):
-    import derivations.serve.app as served
-
-    def unknown_variant(*args, **kwargs):
-        raise ValueError("variant: no variant 'v9'")
-
-    monkeypatch.setattr(served, "check", unknown_variant)
-    with TestClient(create_app(str(tmp_path / "a.sqlite3"), TOKEN)) as fresh:
-        response = fresh.post("/api/check", json={"quantity": "exercise1.cos_angle", "answer": "1", "variant": "v9"})
-        assert response.status_code == 422 and response.json() == {"error": "variant: no variant 'v9'"}
+@pytest.mark.parametrize("variant, message", [("v9", "variant: expected an id SEED-NUMBER"),
+                                              ("2026-0 x", "variant: expected an id SEED-NUMBER")])
+def test_a_mistyped_variant_is_a_form_error_not_an_attempt(client, variant, message):
+    before = client.get("/api/attempts", headers={"Authorization": f"Bearer {TOKEN}"}).json()["attempts"]
+    response = client.post("/api/check", json={"quantity": "exercise1.cos_angle", "answer": "1", "variant": variant})
+    assert response.status_code == 422 and message in response.json()["error"]
+    after = client.get("/api/attempts", headers={"Authorization": f"Bearer {TOKEN}"}).json()["attempts"]
+    assert after[:1] == before[:1]
 
 
 @pytest.mark.parametrize("headers", [{}, {"Authorization": "Bearer wrong-token"}, {"Authorization": TOKEN},
@@ -186,7 +187,7 @@ def test_a_short_teacher_token_is_refused(tmp_path):
 
 def test_the_gate_refuses_beyond_its_queue_with_503():
     async def scenario():
-        gate, release, results = _Gate(workers=1, queue=1), asyncio.Event(), []
+        gate, release, results = Gate(1, 1, busy=lambda n: Rejected(503, f"{n} in line")), asyncio.Event(), []
 
         async def hold():
             async with gate:

@@ -1,0 +1,119 @@
+"""What the server lets in and remembers: the gate of checks and builds, built questions, verdicts, repeats.
+
+Each is bounded: the gate by ``workers`` running and ``queue`` waiting; the memories by a number of entries,
+the least recently used forgotten first. Work already under way for a key is waited for, never started twice.
+"""
+
+import asyncio
+from collections import OrderedDict
+
+from starlette.concurrency import run_in_threadpool
+
+
+class Gate:
+    """At most ``workers`` jobs at once and ``queue`` waiting; beyond both, ``busy(n)`` is raised at once."""
+
+    def __init__(self, workers, queue, busy):
+        self.workers, self.bound, self.busy = workers, workers + queue, busy
+        self.semaphore, self.admitted = None, 0
+
+    async def __aenter__(self):
+        if self.admitted >= self.bound:
+            raise self.busy(self.admitted)
+        self.semaphore = self.semaphore or asyncio.Semaphore(self.workers)
+        self.admitted += 1
+        try:
+            await self.semaphore.acquire()
+        except BaseException:
+            self.admitted -= 1
+            raise
+
+    async def __aexit__(self, *exc):
+        self.semaphore.release()
+        self.admitted -= 1
+
+
+class _Memory:
+    """Values by key, at most ``size`` of them; ``get`` computes a missing one once, however many ask."""
+
+    def __init__(self, size):
+        self.size, self.values, self.running = size, OrderedDict(), {}
+
+    async def get(self, key, compute):
+        if key in self.values:
+            self.values.move_to_end(key)
+            return self.values[key]
+        if key not in self.running:
+            task = self.running[key] = asyncio.ensure_future(compute())
+            task.add_done_callback(lambda done: self._settled(key, done))
+        return await asyncio.shield(self.running[key])
+
+    def _settled(self, key, task):
+        self.running.pop(key, None)
+        if task.cancelled() or task.exception() is not None or not self.keeps(task.result()):
+            return
+        self.put(key, task.result())
+
+    def put(self, key, value):
+        if self.size:
+            self.values[key] = value
+            self.values.move_to_end(key)
+            while len(self.values) > self.size:
+                self.values.popitem(last=False)
+
+    def keeps(self, value):
+        return True
+
+
+class Remembered(_Memory):
+    """Settled verdicts by (quantity, answer, variant): those a rerun would give again (not time-limited)."""
+
+    def keeps(self, verdict):
+        return "time limit" not in verdict.method and "limit: seconds" not in verdict.method
+
+
+class Repeats(_Memory):
+    """The attempt id stored for an attempt (student, variant, quantity, answer, verified) in the last ``window``
+    seconds: a repeat within it is answered with that id and not stored again."""
+
+    def __init__(self, window, size, clock):
+        super().__init__(size)
+        self.window, self.clock = window, clock
+
+    async def get(self, key, compute):
+        now = self.clock()
+        found = self.values.get(key)
+        if found is not None and now - found[1] > self.window:
+            del self.values[key]
+
+        async def stamped():
+            return await compute(), now
+
+        return (await super().get(key, stamped))[0]
+
+
+class Questions(_Memory):
+    """Whether each (quantity, variant) question exists, by key: None, or the reason there is none. A question not
+    built yet is built off the loop through ``gate``, as a check is; a variant id not seen before first calls
+    ``fresh(address)``, which raises when the address has asked for too many."""
+
+    def __init__(self, gate, build, size, fresh):
+        super().__init__(size)
+        self.gate, self.build, self.fresh, self.seen = gate, build, fresh, OrderedDict()
+
+    async def ready(self, quantity, variant, address):
+        if variant is None:
+            return None
+        key = (quantity, variant)
+        if key not in self.values and key not in self.running:
+            if variant not in self.seen:
+                self.fresh(address)
+            self.seen[variant] = True
+            self.seen.move_to_end(variant)
+            while len(self.seen) > self.size:
+                self.seen.popitem(last=False)
+        return await self.get(key, lambda: self._built(key))
+
+    async def _built(self, key):
+        async with self.gate:
+            return await run_in_threadpool(self.build, *key)

@@ -273,10 +273,10 @@ def _serve(args):
         print(f"derivations serve: {error}", file=sys.stderr)
         return 2
     except Unwritable as error:
-        print(f"derivations serve: --db: {printable(args.db)!r} {error}", file=sys.stderr)
+        print(f"derivations serve: --db: '{printable(args.db)}' {error}", file=sys.stderr)
         return 2
     except sqlite3.Error as error:
-        print(f"derivations serve: --db: cannot open {printable(args.db)!r} as an SQLite database: {error}",
+        print(f"derivations serve: --db: cannot open '{printable(args.db)}' as an SQLite database: {error}",
               file=sys.stderr)
         return 2
     where = f"http://{'[' + args.host + ']' if ':' in args.host else args.host}:{args.port}"

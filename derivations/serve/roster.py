@@ -36,7 +36,7 @@ def read_roster(path):
         with open(path, "rb") as stream:
             data = stream.read()
     except OSError as error:
-        raise RosterError(f"cannot read {printable(path)!r}: {error.strerror or error}") from None
+        raise RosterError(f"cannot read '{printable(path)}': {error.strerror or error}") from None
     try:
         text = data.decode("utf-8-sig")
     except UnicodeDecodeError as error:
@@ -49,7 +49,7 @@ def parse_roster(text):
     first = text.splitlines()[0] if text.strip() else ""
     delimiter = next((d for d in DELIMITERS if set(REQUIRED) <= set(_header(first, d))), None)
     if delimiter is None:
-        raise RosterError(f"expected a header with the columns student, code (and variant); got {printable(first)!r}")
+        raise RosterError(f"expected a header with the columns student, code (and variant); got '{printable(first)}'")
     try:
         rows = [row for row in csv.reader(io.StringIO(text, newline=""), delimiter=delimiter, strict=True) if row]
     except csv.Error as error:
@@ -65,7 +65,7 @@ def parse_roster(text):
         if len(code) > MOST or len(name) > MOST:
             raise RosterError(f"row {line}: a student or code longer than {MOST} characters")
         if code in students:
-            raise RosterError(f"row {line}: the code of {printable(name)!r} is also row {lines[code]}'s")
+            raise RosterError(f"row {line}: the code of '{printable(name)}' is also row {lines[code]}'s")
         variant = cells.get("variant")
         if variant:
             try:

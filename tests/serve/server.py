@@ -23,14 +23,14 @@ def free_port():
 class Server:
     """``derivations serve`` on 127.0.0.1 with the SQLite file ``db``; ``url`` once it answers."""
 
-    def __init__(self, db, port=None):
-        self.db, self.port = str(db), port or free_port()
+    def __init__(self, db, port=None, options=()):
+        self.db, self.port, self.options = str(db), port or free_port(), list(options)
         self.url = f"http://127.0.0.1:{self.port}"
         self.process = None
 
     def start(self, wait=60.0):
         command = [sys.executable, "-m", "derivations", "serve", "--port", str(self.port), "--db", self.db,
-                   "--teacher-token", TOKEN]
+                   "--teacher-token", TOKEN, *self.options]
         self.process = subprocess.Popen(command, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
                                         env={**os.environ, "PYTHONPATH": str(ROOT)})
         deadline = time.monotonic() + wait
@@ -44,6 +44,14 @@ class Server:
                 time.sleep(0.2)
         self.stop()
         raise RuntimeError(f"the server did not answer within {wait} s")
+
+    def workers(self):
+        """The pids of the server's child processes (its guarded workers) now."""
+        found = []
+        for task in os.listdir(f"/proc/{self.process.pid}/task"):
+            with open(f"/proc/{self.process.pid}/task/{task}/children") as children:
+                found += [int(pid) for pid in children.read().split()]
+        return found
 
     def kill(self):
         """SIGKILL: no shutdown handler runs."""
@@ -59,3 +67,18 @@ class Server:
                 self.kill()
         if self.process is not None and self.process.stderr:
             self.process.stderr.close()
+
+
+def client(url, k, **options):
+    """An httpx client from the loopback address 127.0.0.(k + 2): each simulated student has an address of its own."""
+    transport = httpx.HTTPTransport(local_address=f"127.0.0.{k + 2}")
+    return httpx.Client(base_url=url, transport=transport, **options)
+
+
+def alive(pid):
+    """True while ``pid`` runs (a zombie counts as dead)."""
+    try:
+        with open(f"/proc/{pid}/stat") as stat:
+            return stat.read().rpartition(")")[2].split()[0] != "Z"
+    except FileNotFoundError:
+        return False

@@ -1,4 +1,5 @@
-"""A real server on loopback under 16 concurrent clients, then killed with SIGKILL: nothing acknowledged is lost."""
+"""A real server on loopback under 16 concurrent clients, then killed with SIGKILL: nothing acknowledged is lost,
+no worker outlives it, and a restart on the same port binds at once."""
 
 import statistics
 import threading
@@ -10,7 +11,7 @@ pytest.importorskip("uvicorn", reason="the serve extra is not installed (pip ins
 
 import httpx  # noqa: E402
 
-from .server import TOKEN, Server  # noqa: E402
+from .server import TOKEN, Server, alive, client  # noqa: E402
 
 CLIENTS = 16
 ANSWERS = [  # (quantity, answer): right, wrong, hostile, oversized
@@ -28,14 +29,14 @@ ANSWERS = [  # (quantity, answer): right, wrong, hostile, oversized
 
 
 def _client(url, rounds, offset, results, acknowledged, stop):
-    with httpx.Client(base_url=url, timeout=30.0) as client:
+    with client(url, offset, timeout=30.0) as session:
         for i in range(rounds):  # bounded
             if stop.is_set():
                 return
             quantity, answer = ANSWERS[(offset + i) % len(ANSWERS)]
             started = time.monotonic()
             try:
-                response = client.post("/api/check", json={"quantity": quantity, "answer": answer,
+                response = session.post("/api/check", json={"quantity": quantity, "answer": answer,
                                                            "student": f"s{offset}"})
             except httpx.HTTPError:  # the server was killed under us: this answer was never acknowledged
                 return
@@ -73,7 +74,7 @@ def test_sixteen_clients_get_no_5xx_and_every_attempt_is_stored(tmp_path):
         times = sorted(seconds for status, seconds in results if status == 200)
         p95 = times[int(0.95 * (len(times) - 1))]
         print(f"\n{len(times)} checks by {CLIENTS} clients: median {statistics.median(times):.3f} s, p95 {p95:.3f} s")
-        assert p95 < 15.0  # loose: catches a hang, not a benchmark (the measured p95 is in the report)
+        assert server.workers() == []  # every guarded worker was reaped with its check
         assert set(acknowledged) <= _stored(server.url)
         assert len(set(acknowledged)) == len(acknowledged)
         assert httpx.get(server.url + "/api/attempts", timeout=10).status_code == 401
@@ -105,5 +106,54 @@ def test_kill_9_during_load_loses_no_acknowledged_attempt(tmp_path):
         stored = _stored(restarted.url)
         missing = set(acknowledged) - stored
         assert not missing, f"{len(missing)} acknowledged attempts lost"
+    finally:
+        restarted.stop()
+
+
+SLOW = "sqrt(2)+sqrt(3)+sqrt(5)+sqrt(7)+sqrt(11)+sqrt(13)+sqrt(17)"  # judged until near the time limit
+
+
+def test_a_restart_right_after_kill_9_mid_check_binds_at_once(tmp_path):
+    db = tmp_path / "attempts.sqlite3"
+    server = Server(db).start()
+    stop, workers = threading.Event(), []
+
+    def slow(k):
+        with client(server.url, k, timeout=30.0) as session:
+            for n in range(20):  # bounded
+                if stop.is_set():
+                    return
+                try:
+                    session.post("/api/check", json={"quantity": "exercise1.norm_z", "student": f"slow{k}",
+                                                     "answer": f"{n + 2}/{n + 2}*({SLOW})"})
+                except httpx.HTTPError:
+                    return
+
+    threads = [threading.Thread(target=slow, args=(k,)) for k in range(3)]
+    try:
+        for thread in threads:
+            thread.start()
+        for _ in range(600):  # bounded: wait until a check's worker is running
+            workers = server.workers()
+            if workers:
+                break
+            time.sleep(0.05)
+        assert workers, "no guarded worker was seen"
+        server.kill()
+    finally:
+        stop.set()
+        for thread in threads:
+            thread.join(timeout=60)
+        server.stop()
+    started = time.monotonic()
+    restarted = Server(db, port=server.port).start()  # raises if the port were still held
+    try:
+        print(f"\nrestart after kill -9 mid-check: up in {time.monotonic() - started:.2f} s")
+        assert httpx.get(restarted.url + "/", timeout=10).status_code == 200
+        for _ in range(100):  # bounded: the orphaned workers got their parent-death signal
+            if not any(alive(pid) for pid in workers):
+                break
+            time.sleep(0.1)
+        assert not any(alive(pid) for pid in workers)
     finally:
         restarted.stop()

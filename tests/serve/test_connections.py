@@ -1,0 +1,67 @@
+"""Connections to a real server on loopback: a silent one and a slow one are closed; headers on every answer."""
+
+import socket
+import time
+
+import pytest
+
+pytest.importorskip("uvicorn", reason="the serve extra is not installed (pip install -e '.[serve]')")
+
+import httpx  # noqa: E402
+
+from derivations.serve.connections import REQUEST_SECONDS  # noqa: E402
+from derivations.serve.headers import CSP  # noqa: E402
+
+from .server import Server  # noqa: E402
+
+WITHIN = 30  # seconds: the bound a classroom's server keeps for an idle connection
+
+
+@pytest.fixture(scope="module")
+def server(tmp_path_factory):
+    running = Server(tmp_path_factory.mktemp("connections") / "attempts.sqlite3").start()
+    yield running
+    running.stop()
+
+
+def _closed_by_server(connection, trickle=b""):
+    """True when the server closes ``connection`` within WITHIN seconds (bounded: one recv per second at most)."""
+    connection.settimeout(1.0)
+    deadline = time.monotonic() + WITHIN
+    while time.monotonic() < deadline:
+        try:
+            if trickle:
+                connection.sendall(trickle)
+            if connection.recv(1024) == b"":
+                return True
+        except TimeoutError:
+            continue
+        except (ConnectionResetError, BrokenPipeError):
+            return True
+    return False
+
+
+def test_a_connection_that_never_sends_a_request_is_closed(server):
+    with socket.create_connection(("127.0.0.1", server.port)) as connection:
+        assert _closed_by_server(connection)
+
+
+def test_headers_sent_a_byte_at_a_time_are_cut_off(server):
+    with socket.create_connection(("127.0.0.1", server.port)) as connection:
+        connection.sendall(b"GET / HTTP/1.1\r\nHost: 127.0.0.1\r\n")
+        assert _closed_by_server(connection, trickle=b"X")  # a header that never ends: one byte a second
+    assert REQUEST_SECONDS < WITHIN
+
+
+def test_a_keep_alive_connection_idle_after_its_answer_is_closed(server):
+    with socket.create_connection(("127.0.0.1", server.port)) as connection:
+        connection.sendall(b"GET /page.css HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n")
+        connection.settimeout(10)
+        assert connection.recv(65536).startswith(b"HTTP/1.1 200")
+        assert _closed_by_server(connection)
+
+
+def test_the_real_server_sends_the_security_headers(server):
+    response = httpx.get(server.url + "/", timeout=10)
+    assert response.headers["content-security-policy"] == CSP
+    assert response.headers["x-content-type-options"] == "nosniff" and "server" not in response.headers

@@ -1,4 +1,5 @@
-"""The practice page in real Chromium (Debian's chromium, driven by Playwright): live MathML preview, Enter checks."""
+"""The practice page in real Chromium (Debian's chromium, driven by Playwright): live MathML preview, Enter checks,
+the teacher's download, a roster's code remembered, and no Content-Security-Policy violation anywhere."""
 
 import shutil
 from pathlib import Path
@@ -8,26 +9,44 @@ import pytest
 pytest.importorskip("uvicorn", reason="the serve extra is not installed (pip install -e '.[serve]')")
 sync_api = pytest.importorskip("playwright.sync_api", reason="playwright is not installed (pip install playwright)")
 
-from .server import Server  # noqa: E402
+from .server import TOKEN, Server  # noqa: E402
 
 CHROMIUM = next((path for path in ("/usr/bin/chromium", "/usr/bin/chromium-browser", shutil.which("chromium") or "")
                  if path and Path(path).exists()), None)
 pytestmark = pytest.mark.skipif(CHROMIUM is None, reason="no Chromium at /usr/bin/chromium (apt-get install chromium)")
-WAIT = 20_000  # ms: each wait is bounded
+WAIT = 20_000  # ms: each wait is bounded; predicates are functions, which the page's CSP (no eval) allows
+
+
+VIOLATIONS = []  # console messages about the Content-Security-Policy, from every page of this module
+
+
+def _new_page(browser):
+    page = browser.new_page(viewport={"width": 1000, "height": 900})
+    page.on("console", lambda message: VIOLATIONS.append(message.text)
+            if "Content Security Policy" in message.text else None)
+    return page
 
 
 @pytest.fixture(scope="module")
-def page(tmp_path_factory):
-    server = Server(tmp_path_factory.mktemp("browser") / "attempts.sqlite3").start()
+def browser():
     with sync_api.sync_playwright() as playwright:
-        browser = playwright.chromium.launch(executable_path=CHROMIUM, args=["--no-sandbox"])
+        launched = playwright.chromium.launch(executable_path=CHROMIUM, args=["--no-sandbox", "--disable-gpu"])
         try:
-            page = browser.new_page(viewport={"width": 1000, "height": 900})
-            page.goto(server.url + "/", timeout=WAIT)
-            yield page
+            yield launched
         finally:
-            browser.close()
-            server.stop()
+            launched.close()
+
+
+@pytest.fixture(scope="module")
+def page(tmp_path_factory, browser):
+    server = Server(tmp_path_factory.mktemp("browser") / "attempts.sqlite3").start()
+    try:
+        page = _new_page(browser)
+        page.goto(server.url + "/", timeout=WAIT)
+        yield page
+        page.close()
+    finally:
+        server.stop()
 
 
 def _answer(page, text):
@@ -47,7 +66,7 @@ def test_typing_shows_the_mathml_preview_and_enter_says_correct(page):
 
 def test_the_conjugate_gets_its_feedback(page):
     _answer(page, "(1−√2)/3")
-    page.wait_for_function("document.querySelector('#preview math mo') && "
+    page.wait_for_function("() => document.querySelector('#preview math mo') && "
                            "document.querySelector('#preview').textContent.includes('−')", timeout=WAIT)
     page.click("button[type=submit]")
     page.wait_for_selector("#verdict.incorrect", timeout=WAIT)
@@ -58,7 +77,7 @@ def test_the_conjugate_gets_its_feedback(page):
 def test_the_verdict_names_its_code_only_when_it_says_more(page):
     _answer(page, "2")
     page.press("#answer", "Enter")
-    page.wait_for_function("document.querySelector('#verdict').textContent.includes('Not correct')", timeout=WAIT)
+    page.wait_for_function("() => document.querySelector('#verdict').textContent.includes('Not correct')", timeout=WAIT)
     head = page.inner_text("#verdict .mark") + page.inner_text("#verdict code")
     assert head.split() == ["✗", "incorrect", "·", "score", "0"], head
 
@@ -70,8 +89,6 @@ def test_an_unreadable_answer_shows_the_parsers_message_live(page):
 
 
 def test_the_teacher_signs_in_with_the_token_and_sees_the_attempts(page):
-    from .server import TOKEN
-
     root = page.url.rsplit("/", 1)[0]
     posted = page.request.post(root + "/api/check", data={"quantity": "exercise1.cos_angle", "answer": "(1+√2)/3"})
     assert posted.ok
@@ -80,6 +97,13 @@ def test_the_teacher_signs_in_with_the_token_and_sees_the_attempts(page):
     page.press("#token", "Enter")
     page.wait_for_selector("svg", timeout=WAIT)
     assert "Attempts (" in page.inner_text("h1") and "exercise1.cos_angle" in page.inner_text("table")
+    with page.expect_download(timeout=WAIT) as download:
+        page.click("#download")
+    assert download.value.suggested_filename == "attempts.csv"
+    with open(download.value.path(), encoding="utf-8-sig") as exported:
+        assert exported.readline().startswith("student,variant,quantity,answer,verdict,code,score,when")
+    page.goto(root + "/teacher", timeout=WAIT)  # signed in for the session: a link opens the page again
+    page.wait_for_selector("svg[role=img]", timeout=WAIT)
     page.goto(root + "/", timeout=WAIT)
 
 
@@ -106,3 +130,29 @@ def test_the_case_needs_a_variant(page):
     assert page.locator('#quantity option[value="exercise2.case"]').is_disabled()
     assert page.eval_on_selector("#quantity", "q => q.value") != "exercise2.case"
     page.select_option("#quantity", "exercise1.cos_angle")
+
+
+def test_with_a_roster_the_code_is_asked_once_and_remembered(tmp_path, browser):
+    roster = tmp_path / "roster.csv"
+    roster.write_text("student,code,variant\nAda Lovelace,k3x9-7q,2026-0\n", encoding="utf-8")
+    server = Server(tmp_path / "attempts.sqlite3", options=["--roster", str(roster)]).start()
+    try:
+        page = _new_page(browser)
+        page.goto(server.url + "/", timeout=WAIT)
+        page.fill("#code", "k3x9-7q")
+        page.dispatch_event("#code", "change")
+        page.select_option("#quantity", "exercise1.cos_angle")
+        _answer(page, "1")
+        page.press("#answer", "Enter")
+        page.wait_for_function("() => document.querySelector('#verdict').textContent.includes('Ada Lovelace')",
+                               timeout=WAIT)
+        assert page.input_value("#variant") == "2026-0"
+        page.reload(timeout=WAIT)
+        assert page.input_value("#code") == "k3x9-7q"
+        page.close()
+    finally:
+        server.stop()
+
+
+def test_no_page_broke_the_content_security_policy():
+    assert VIOLATIONS == []

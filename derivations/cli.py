@@ -285,6 +285,7 @@ def _serve(args):
         print(f"teacher token: {token}   (teacher's page: {where}/teacher)", flush=True)
     if roster is not None:
         print(f"roster: {len(roster)} students from {printable(args.roster)}; checks need their codes", flush=True)
+    sys.setswitchinterval(0.001)  # the event loop waits at most 1 ms (not 5) for the GIL a variant build holds
     uvicorn.Server(connections.config(app, args.host, args.port)).run()
     return 0
 

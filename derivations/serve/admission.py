@@ -18,19 +18,50 @@ class Gate:
         self.semaphore, self.admitted = None, 0
 
     async def __aenter__(self):
+        await self.enter()
+
+    async def __aexit__(self, *exc):
+        self.leave()
+
+    async def enter(self, lane=None):
+        """Admit a job or raise ``busy``; wait for the ``lane`` semaphore first, then for a worker."""
         if self.admitted >= self.bound:
             raise self.busy(self.admitted)
         self.semaphore = self.semaphore or asyncio.Semaphore(self.workers)
         self.admitted += 1
         try:
-            await self.semaphore.acquire()
+            if lane is not None:
+                await lane.acquire()
+            try:
+                await self.semaphore.acquire()
+            except BaseException:
+                if lane is not None:
+                    lane.release()
+                raise
         except BaseException:
             self.admitted -= 1
             raise
 
-    async def __aexit__(self, *exc):
+    def leave(self, lane=None):
         self.semaphore.release()
+        if lane is not None:
+            lane.release()
         self.admitted -= 1
+
+
+class Lane:
+    """A narrower way through ``gate``: at most ``width`` of its jobs at once, each counted in the gate's bound,
+    so that (say) variant builds never hold more than one of the checks' workers."""
+
+    def __init__(self, gate, width):
+        self.gate, self.width, self.semaphore = gate, width, None
+
+    async def __aenter__(self):
+        self.semaphore = self.semaphore or asyncio.Semaphore(self.width)
+        await self.gate.enter(self.semaphore)
+
+    async def __aexit__(self, *exc):
+        self.gate.leave(self.semaphore)
 
 
 class _Memory:
@@ -94,12 +125,13 @@ class Repeats(_Memory):
 
 class Questions(_Memory):
     """Whether each (quantity, variant) question exists, by key: None, or the reason there is none. A question not
-    built yet is built off the loop through ``gate``, as a check is; a variant id not seen before first calls
-    ``fresh(address)``, which raises when the address has asked for too many."""
+    built yet is built off the loop through ``gate``, as a check is, one build at a time (a build holds the GIL
+    for a sheet's worth of SymPy); a variant id not seen before first calls ``fresh(address)``, which raises when
+    the address has asked for too many."""
 
     def __init__(self, gate, build, size, fresh):
         super().__init__(size)
-        self.gate, self.build, self.fresh, self.seen = gate, build, fresh, OrderedDict()
+        self.gate, self.build, self.fresh, self.seen = Lane(gate, 1), build, fresh, OrderedDict()
 
     async def ready(self, quantity, variant, address):
         if variant is None:

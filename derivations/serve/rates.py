@@ -27,7 +27,7 @@ class Rates:
     checks_per_address: Rate = Rate(40, 2.0)        # a few students behind one address (a shared machine)
     previews_per_student: Rate = Rate(60, 5.0)      # the page previews 120 ms after each keystroke
     previews_per_address: Rate = Rate(120, 10.0)
-    variants_per_address: Rate = Rate(6, 1 / 20)    # variant ids not built before: each is a sheet's worth of SymPy
+    variants_per_address: Rate = Rate(3, 1 / 30)    # variant ids not built before: each is a sheet's worth of SymPy
     failures_per_address: Rate = Rate(10, 1 / 6)    # wrong teacher tokens and unknown roster codes
 
 

@@ -227,3 +227,33 @@ def test_random_json_bodies_never_get_a_5xx(client, path, body):
     response = client.post(path, content=json.dumps(body), headers={"Content-Type": "application/json"})
     assert response.status_code in (200, 400, 422), (body, response.text)
     assert isinstance(response.json(), dict)
+
+
+def test_a_lane_lets_one_build_through_at_a_time_within_the_gates_bound():
+    from derivations.serve.admission import Lane
+
+    async def scenario():
+        gate = Gate(3, 1, busy=lambda n: Rejected(503, f"{n} in line"))
+        lane, release, running, most = Lane(gate, 1), asyncio.Event(), [], []
+
+        async def build():
+            async with lane:
+                running.append(1)
+                most.append(len(running))
+                await release.wait()
+                running.pop()
+
+        builds = [asyncio.create_task(build()) for _ in range(3)]
+        await asyncio.sleep(0)
+        check_ran = False
+        async with gate:  # a check still gets a worker while builds wait in their lane
+            check_ran = True
+        with pytest.raises(Rejected):  # 3 builds admitted + this one = the bound of 4
+            async with gate:
+                async with gate:
+                    pass
+        release.set()
+        await asyncio.gather(*builds)
+        return check_ran, max(most), gate.admitted
+
+    assert asyncio.run(scenario()) == (True, 1, 0)

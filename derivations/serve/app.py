@@ -183,7 +183,7 @@ def create_app(db, token, *, workers=None, queue=64, remembered=4096, roster=Non
         counts = await run_in_threadpool(attempts.counts)
         total = await run_in_threadpool(attempts.total)
         older = rows[-1]["id"] if len(rows) == teacher.PAGE else None
-        return HTMLResponse(teacher.page(rows, counts, total, older=older))
+        return HTMLResponse(teacher.page(rows, counts, total, older=older, paged=before is not None))
 
     async def rejected(request, error):
         return JSONResponse({"error": error.message}, status_code=error.status, headers=error.headers)

@@ -3,6 +3,8 @@
 import html
 import time
 
+from ..answers.printable import printable
+
 COLOURS = {"correct": "#17803d", "correct_unsimplified": "#5cb176", "approximate": "#d4a017",
            "not_normalized": "#e07b39", "wrong_sign": "#c2410c", "conjugate": "#a855f7",
            "wrong_dimension": "#64748b", "incorrect": "#b42318", "undecided": "#0ea5e9", "invalid": "#9ca3af"}
@@ -68,13 +70,14 @@ def sign_in():
     return SIGN_IN
 
 
-def page(rows, counts, total, *, older=None):
+def page(rows, counts, total, *, older=None, paged=False):
     """The page: a stacked bar per quantity (codes in colour), then a page of attempts, newest first; ``older`` is
-    the id to page on from (None on the last page)."""
+    the id to page on from (None on the last page), ``paged`` whether this is a page past the newest."""
     codes = [code for code in COLOURS if any(code in by_code for by_code in counts.values())]
     legend = "".join(f'<span>{_swatch(COLOURS[c])}{html_escape(c)}</span>' for c in codes)
     lines = "".join(_row(row) for row in rows)
-    pages = '<a href="/teacher">Newest</a>' + (f'<a href="/teacher?before={older}">Older</a>' if older else "")
+    pages = ('<a href="/teacher">Newest</a>' if paged else "") + (
+        f'<a href="/teacher?before={older}">Older</a>' if older else "")
     return f"""<!doctype html><html lang="en"><head><meta charset="utf-8">
 <meta name="viewport" content="width=device-width, initial-scale=1"><title>Teacher: attempts</title>
 <link rel="stylesheet" href="/teacher.css"></head><body><main>
@@ -119,7 +122,8 @@ def _plot(counts, width=720, bar=22, gap=8, label=190):
 def _row(row):
     when = time.strftime("%Y-%m-%d %H:%M:%S", time.gmtime(row["at"]))
     score = "" if row["score"] is None else f"{row['score']:g}"
-    cells = [str(row["id"]), when, row["student"], row["variant"], row["quantity"], row["answer"][:200], row["code"],
+    cells = [str(row["id"]), when, printable(row["student"]), printable(row["variant"]), row["quantity"],
+             printable(row["answer"][:200]), row["code"],
              score, row["feedback"][:300], "✓" if row["verified"] else ""]
     classes = ["", "", "", "", "", ' class="answer"', "", "", "", ""]
     return "<tr>" + "".join(f"<td{c}>{html_escape(v)}</td>" for c, v in zip(classes, cells)) + "</tr>"

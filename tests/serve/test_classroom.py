@@ -231,3 +231,17 @@ def test_the_export_grades_back_to_the_verdicts_the_page_gave(tmp_path):
     header, submissions = parse_submissions(text)
     verdicts = grade(header, submissions, workers=1)
     assert [(v.verdict, v.code) for v in verdicts] == given
+
+
+def test_the_teacher_page_shows_a_page_of_attempts_and_links_the_older(tmp_path):
+    from derivations.serve import teacher
+
+    with _app(tmp_path) as client:
+        for n in range(teacher.PAGE + 5):  # the same answer: judged once, stored per student
+            client.post("/api/check", json={"quantity": RIGHT[0], "answer": RIGHT[1], "student": f"s{n}\x1b[2J"})
+        first = client.get("/teacher", headers=TEACHER).text
+        assert first.count("<tr>") - 1 == teacher.PAGE and "Newest</a>" not in first
+        older = first.split('href="/teacher?before=')[1].split('"')[0]
+        second = client.get(f"/teacher?before={older}", headers=TEACHER).text
+        assert second.count("<tr>") - 1 == 5 and "?before=" not in second and "Newest</a>" in second
+        assert "s0\\x1b[2J" in second and "\x1b" not in first + second  # names shown, never sent raw

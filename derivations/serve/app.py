@@ -87,14 +87,12 @@ def create_app(db, token, *, workers=None, queue=64, remembered=4096, roster=Non
         text, kind = STATIC[request.url.path]
         return Response(text, media_type=f"{kind}; charset=utf-8")
 
-    def student_of(request, body, *, required):
-        """(name, variant, verified) for the request: the roster's, when there is one, else as the body claims."""
+    def student_of(request, body):
+        """(name, variant, verified) of a check: the roster's, when there is one, else as the body claims."""
         variant, student = _field(body, "variant", required=False), _field(body, "student", required=False)
         code = _field(body, "code", required=False)
         if roster is None:
             return student, variant, False
-        if not code and not required:
-            return "", variant, False
         address = _address(request)
         limits.failing(address)
         found = roster.get(code)
@@ -105,11 +103,12 @@ def create_app(db, token, *, workers=None, queue=64, remembered=4096, roster=Non
                                             "this class needs the code your teacher gave you"))
         return found.name, found.variant if found.variant is not None else variant, True
 
-    async def preview(request):
+    async def preview(request):  # the roster plays no part: a preview must not tell a known code from an unknown
         limits.allow("previews_per_address", _address(request))
         body = await _body(request)
         quantity, answer = _field(body, "quantity", quantities), _field(body, "answer")
-        student, variant, _ = student_of(request, body, required=False)
+        variant, student = _field(body, "variant", required=False), _field(body, "student", required=False)
+        _field(body, "code", required=False)  # checked as every field is, and not used
         if student:
             limits.allow("previews_per_student", student)
         reason = await questions.ready(quantity, variant or None, _address(request))
@@ -126,7 +125,7 @@ def create_app(db, token, *, workers=None, queue=64, remembered=4096, roster=Non
         limits.allow("checks_per_address", address)
         body = await _body(request)
         quantity, answer = _field(body, "quantity", quantities), _field(body, "answer")
-        student, variant, verified = student_of(request, body, required=True)
+        student, variant, verified = student_of(request, body)
         if student:
             limits.allow("checks_per_student", student)
         reason = await questions.ready(quantity, variant or None, address)

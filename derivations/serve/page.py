@@ -59,7 +59,7 @@ const $ = (id) => document.getElementById(id);
 const quantity = $("quantity"), answer = $("answer"), preview = $("preview-body"), verdict = $("verdict");
 let pending = null, sent = 0;
 function symbols() { $("symbols").textContent = quantity.selectedOptions[0].dataset.about; }
-const code = $("code"), KEPT = "derivations-code";
+const code = $("code"), KEPT = "derivations-code", KEPT_VARIANT = "derivations-variant";
 function body() {
   const fields = {quantity: quantity.value, answer: answer.value, variant: $("variant").value};
   if (code) fields.code = code.value.trim(); else fields.student = $("student").value;
@@ -103,8 +103,9 @@ async function submit(event) {
     verdict.replaceChildren(head, line("feedback", data.feedback));
     if (data.attempt) verdict.append(line("notes", "Attempt " + data.attempt + " saved"
                                           + (code && data.student ? " for " + data.student + "." : ".")));
-    if (code && data.variant !== undefined && data.variant !== $("variant").value) {
-      $("variant").value = data.variant; needsVariant();
+    if (code && data.variant !== undefined) {  // the roster's variant, kept for the previews
+      localStorage.setItem(KEPT_VARIANT, data.variant);
+      if (data.variant !== $("variant").value) { $("variant").value = data.variant; needsVariant(); }
     }
   } catch (error) { verdict.className = "box invalid"; verdict.replaceChildren(line("message", error.message)); }
   answer.focus();
@@ -120,6 +121,7 @@ $("variant").addEventListener("input", () => { needsVariant(); later(); });
 quantity.addEventListener("change", () => { symbols(); showPreview(); });
 if (code) {
   code.value = localStorage.getItem(KEPT) || "";
+  $("variant").value = $("variant").value || localStorage.getItem(KEPT_VARIANT) || "";
   code.addEventListener("change", () => { localStorage.setItem(KEPT, code.value.trim()); later(); });
 }
 $("practice").addEventListener("submit", submit);

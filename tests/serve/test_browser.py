@@ -148,7 +148,7 @@ def test_with_a_roster_the_code_is_asked_once_and_remembered(tmp_path, browser):
                                timeout=WAIT)
         assert page.input_value("#variant") == "2026-0"
         page.reload(timeout=WAIT)
-        assert page.input_value("#code") == "k3x9-7q"
+        assert page.input_value("#code") == "k3x9-7q" and page.input_value("#variant") == "2026-0"
         page.close()
     finally:
         server.stop()

@@ -245,3 +245,13 @@ def test_the_teacher_page_shows_a_page_of_attempts_and_links_the_older(tmp_path)
         second = client.get(f"/teacher?before={older}", headers=TEACHER).text
         assert second.count("<tr>") - 1 == 5 and "?before=" not in second and "Newest</a>" in second
         assert "s0\\x1b[2J" in second and "\x1b" not in first + second  # names shown, never sent raw
+
+
+def test_a_preview_does_not_tell_a_known_code_from_an_unknown_one(tmp_path):
+    with _app(tmp_path, roster=ROSTER, rates=CLASSROOM) as client:
+        body = {"quantity": "exercise2.case", "answer": "tangent"}
+        shown = [client.post("/api/preview", json={**body, "code": code}).json() for code in ("k3x9", "nope", "")]
+        assert shown[0] == shown[1] == shown[2] and "depends on the numbers" in shown[0]["message"]
+        for n in range(CLASSROOM.failures_per_address.burst + 2):  # unknown codes in previews are not failures
+            assert client.post("/api/preview", json={**body, "code": f"guess{n}"}).status_code == 200
+        assert client.post("/api/check", json={**body, "code": "k3x9"}).status_code == 200

@@ -37,6 +37,24 @@ def test_a_short_token_from_the_environment_is_refused_too(tmp_path, capsys, mon
     assert "at least 8 characters" in capsys.readouterr().err
 
 
+def test_the_help_says_how_long_a_token_must_be_and_prefers_the_environment(capsys):
+    with pytest.raises(SystemExit):
+        main(["serve", "--help"])
+    shown = " ".join(capsys.readouterr().out.split())
+    assert "at least 8 characters" in shown and "prefer $DERIVATIONS_TEACHER_TOKEN" in shown and "--roster" in shown
+
+
+@pytest.mark.parametrize("text, message", [("name,code\nAda,abc\n", "expected a header with the columns"),
+                                           ("student,code\nAda,abc\nBo,abc\n", "row 3: the code of 'Bo'")])
+def test_a_bad_roster_is_refused_before_anything_listens(tmp_path, capsys, text, message):
+    roster = tmp_path / "roster.csv"
+    roster.write_text(text, encoding="utf-8")
+    assert main(["serve", "--teacher-token", "long-enough-token", "--db", str(tmp_path / "a.sqlite3"),
+                 "--roster", str(roster)]) == 2
+    error = capsys.readouterr().err
+    assert error.startswith("derivations serve: --roster: ") and message in error and error.count("\n") == 1
+
+
 def test_without_a_token_a_random_one_is_printed(tmp_path):
     port = free_port()
     command = [sys.executable, "-m", "derivations", "serve", "--port", str(port), "--db", str(tmp_path / "a.sqlite3")]

@@ -61,6 +61,14 @@ def test_a_keep_alive_connection_idle_after_its_answer_is_closed(server):
         assert _closed_by_server(connection)
 
 
+def test_a_body_that_never_arrives_is_408(server):
+    with socket.create_connection(("127.0.0.1", server.port)) as connection:
+        connection.sendall(b"POST /api/check HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
+                           b"Content-Length: 100\r\n\r\n{")
+        connection.settimeout(WITHIN)
+        assert connection.recv(65536).startswith(b"HTTP/1.1 408")
+
+
 def test_the_real_server_sends_the_security_headers(server):
     response = httpx.get(server.url + "/", timeout=10)
     assert response.headers["content-security-policy"] == CSP

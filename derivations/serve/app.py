@@ -29,9 +29,11 @@ from starlette.responses import HTMLResponse, JSONResponse, Response, StreamingR
 from starlette.routing import Route
 
 from ..answers import check, names, read
+from ..answers import variant as variants
 from ..answers.context import context
 from ..answers.limits import LimitError
 from ..answers.variant import CASE
+from ..sheet.variants import variant as variant_of
 from . import export, page, teacher
 from .admission import Gate, Questions, Remembered, Repeats
 from .headers import SecurityHeaders
@@ -220,9 +222,8 @@ class _Limits:
 
     def failing(self, address):
         """429 while the address has no failures left (even for the right token: guessing must stay slow)."""
-        bucket = self.buckets["failures_per_address"]
-        if bucket.level(address) < 1:
-            wait = max(1, round((1 - bucket.level(address)) / bucket.rate.per_second))
+        wait = self.buckets["failures_per_address"].wait(address)
+        if wait:
             raise Rejected(429, f"too many {TOO_MANY['failures_per_address']}; try again in {wait} s",
                            {"Retry-After": str(wait)})
 
@@ -250,9 +251,6 @@ def _stored(attempts, **attempt):
 
 def _question(quantity, variant):
     """Build (and cache, in answers.variant) the question of ``quantity`` in ``variant``: None, or why there is none."""
-    from ..answers import variant as variants
-    from ..sheet.variants import variant as variant_of
-
     try:
         variant_of(variant) if quantity == CASE else variants.question(quantity, variant)
     except ValueError as error:

@@ -43,14 +43,17 @@ class Buckets:
 
     def take(self, key):
         """Spend one request of ``key``'s bucket: 0 when there was one, else whole seconds until there is."""
-        tokens = self.level(key)
-        if tokens >= 1:
-            self._set(key, tokens - 1)
-            return 0
-        self._set(key, tokens)
-        return max(1, math.ceil((1 - tokens) / self.rate.per_second))
+        wait = self.wait(key)
+        tokens = self._level(key)
+        self._set(key, tokens if wait else tokens - 1)
+        return wait
 
-    def level(self, key):
+    def wait(self, key):
+        """0 when ``key`` has a request left now, else the whole seconds until it has (spending nothing)."""
+        tokens = self._level(key)
+        return 0 if tokens >= 1 else max(1, math.ceil((1 - tokens) / self.rate.per_second))
+
+    def _level(self, key):
         """The requests ``key`` has left now (a fractional count)."""
         now = self.clock()
         tokens, when = self.buckets.get(key, (self.rate.burst, now))

@@ -110,7 +110,7 @@ def test_kill_9_during_load_loses_no_acknowledged_attempt(tmp_path):
         restarted.stop()
 
 
-SLOW = "sqrt(2)+sqrt(3)+sqrt(5)+sqrt(7)+sqrt(11)+sqrt(13)+sqrt(17)"  # judged until near the time limit
+SLOW = "sqrt(6-2*sqrt(2))*cos(pi/17)^2 + sqrt(6-2*sqrt(2))*sin(pi/17)^2"  # unbounded, a proof of over 25 s
 
 
 def test_a_restart_right_after_kill_9_mid_check_binds_at_once(tmp_path):

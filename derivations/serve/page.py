@@ -59,10 +59,10 @@ const $ = (id) => document.getElementById(id);
 const quantity = $("quantity"), answer = $("answer"), preview = $("preview-body"), verdict = $("verdict");
 let pending = null, sent = 0;
 function symbols() { $("symbols").textContent = quantity.selectedOptions[0].dataset.about; }
-const code = $("code"), KEPT = "derivations-code", KEPT_VARIANT = "derivations-variant";
+const codeField = $("code"), KEPT = "derivations-code", KEPT_VARIANT = "derivations-variant";
 function body() {
   const fields = {quantity: quantity.value, answer: answer.value, variant: $("variant").value};
-  if (code) fields.code = code.value.trim(); else fields.student = $("student").value;
+  if (codeField) fields.code = codeField.value.trim(); else fields.student = $("student").value;
   return JSON.stringify(fields);
 }
 async function post(path) {
@@ -102,8 +102,8 @@ async function submit(event) {
     head.append(mark, code);
     verdict.replaceChildren(head, line("feedback", data.feedback));
     if (data.attempt) verdict.append(line("notes", "Attempt " + data.attempt + " saved"
-                                          + (code && data.student ? " for " + data.student + "." : ".")));
-    if (code && data.variant !== undefined) {  // the roster's variant, kept for the previews
+                                          + (codeField && data.student ? " for " + data.student + "." : ".")));
+    if (codeField && data.variant !== undefined) {  // the roster's variant, kept for the previews
       localStorage.setItem(KEPT_VARIANT, data.variant);
       if (data.variant !== $("variant").value) { $("variant").value = data.variant; needsVariant(); }
     }
@@ -119,10 +119,10 @@ const later = () => { clearTimeout(pending); pending = setTimeout(showPreview, 1
 answer.addEventListener("input", later);
 $("variant").addEventListener("input", () => { needsVariant(); later(); });
 quantity.addEventListener("change", () => { symbols(); showPreview(); });
-if (code) {
-  code.value = localStorage.getItem(KEPT) || "";
+if (codeField) {
+  codeField.value = localStorage.getItem(KEPT) || "";
   $("variant").value = $("variant").value || localStorage.getItem(KEPT_VARIANT) || "";
-  code.addEventListener("change", () => { localStorage.setItem(KEPT, code.value.trim()); later(); });
+  codeField.addEventListener("change", () => { localStorage.setItem(KEPT, codeField.value.trim()); later(); });
 }
 $("practice").addEventListener("submit", submit);
 needsVariant(); symbols(); showPreview();

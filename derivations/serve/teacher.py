@@ -1,4 +1,10 @@
-"""The teacher's page: counts by quantity and feedback code (as a bar plot in SVG) and the latest attempts."""
+"""The teacher's page: counts by quantity and feedback code (as a bar plot in SVG), the attempts a page at a time,
+and the download of every attempt.
+
+The sign-in form keeps the token for the browser session (sessionStorage), so that a link to an older page
+and the download, which need the Bearer header, work without asking again. Script and style are served files
+(``/teacher.js``, ``/teacher.css``), as the Content-Security-Policy asks.
+"""
 
 import html
 import time

@@ -2,8 +2,9 @@
 
 Columns ``student, variant, quantity, answer`` first (what ``grade`` reads), then what the page said: ``verdict,
 code, score, when`` (UTC, ISO 8601) and ``verified`` (1 when a roster code vouched for the student). Oldest first,
-as ``grade`` takes a student's later answer as their latest. Every cell goes through ``safe_cell``: a student's
-``=HYPERLINK(…)`` is text to a spreadsheet, and ``grade`` reads ``'-√2`` back as ``-√2``.
+as ``grade`` takes a student's later answer as their latest; UTF-8 with a byte-order mark, so that a spreadsheet
+shows √ as √. Every cell goes through ``safe_cell``: a student's ``=HYPERLINK(…)`` is text to a spreadsheet, and
+``grade`` reads ``'-√2`` back as ``-√2``.
 """
 
 import csv
@@ -17,7 +18,7 @@ COLUMNS = ("student", "variant", "quantity", "answer", "verdict", "code", "score
 
 def lines(attempts):
     """The CSV text of ``attempts`` (dicts as the store gives them), one line at a time, the header first."""
-    yield _line(COLUMNS)
+    yield "\ufeff" + _line(COLUMNS)
     for row in attempts:
         score = "" if row["score"] is None else f"{row['score']:g}"
         when = time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime(row["at"]))

@@ -223,6 +223,7 @@ def test_the_export_grades_back_to_the_verdicts_the_page_gave(tmp_path):
         response = client.get("/api/attempts.csv", headers=TEACHER)
         assert response.status_code == 200 and response.headers["content-type"].startswith("text/csv")
         assert client.get("/api/attempts.csv").status_code == 401
+    assert response.content.startswith("\ufeff".encode())  # a spreadsheet then reads the √ as UTF-8
     text = response.content.decode("utf-8-sig")
     rows = list(csv.reader(io.StringIO(text)))
     assert rows[0] == ["student", "variant", "quantity", "answer", "verdict", "code", "score", "when", "verified"]

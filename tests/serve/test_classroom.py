@@ -37,9 +37,9 @@ class Clock:
         return self.now
 
 
-def _app(tmp_path, **options):
+def _app(tmp_path, clock=None, **options):
     options.setdefault("rates", OPEN)
-    app = create_app(str(tmp_path / "attempts.sqlite3"), TOKEN, clock=Clock(), **options)
+    app = create_app(str(tmp_path / "attempts.sqlite3"), TOKEN, clock=clock or Clock(), **options)
     return TestClient(app, base_url="http://127.0.0.1", raise_server_exceptions=False)
 
 
@@ -65,6 +65,19 @@ def test_a_repeat_of_the_same_attempt_is_stored_once(tmp_path):
         ids = {client.post("/api/check", json=body).json()["attempt"] for _ in range(20)}
         other = client.post("/api/check", json={**body, "student": "bo"}).json()["attempt"]
         assert len(ids) == 1 and other not in ids and len(_stored(client)) == 2
+
+
+def test_the_same_attempt_after_the_window_is_stored_again(tmp_path):
+    from derivations.serve.app import REPEAT_SECONDS
+
+    clock = Clock()
+    with _app(tmp_path, clock=clock) as client:
+        body = {"quantity": RIGHT[0], "answer": RIGHT[1], "student": "ada"}
+        first = client.post("/api/check", json=body).json()["attempt"]
+        clock.now += REPEAT_SECONDS / 2
+        assert client.post("/api/check", json=body).json()["attempt"] == first
+        clock.now += REPEAT_SECONDS
+        assert client.post("/api/check", json=body).json()["attempt"] != first and len(_stored(client)) == 2
 
 
 def test_60_wrong_tokens_get_429_and_then_even_the_right_one_waits(tmp_path):

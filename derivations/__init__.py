@@ -4,7 +4,7 @@ from .sheet.catalog import exercises
 
 __all__ = ["exercises", "roots", "Scene", "check", "equivalent", "variants"]
 
-_LAZY = {"roots": "kernels.scene", "Scene": "kernels.scene", "Hits": "kernels.scene", "check": "answers",
+_LAZY = {"roots": "kernels.roots", "Scene": "scene", "Hits": "scene", "check": "answers",
          "equivalent": "answers", "variants": "sheet.variants"}
 
 

@@ -7,7 +7,7 @@ import pytest
 
 PACKAGE = Path(__file__).resolve().parents[1] / "derivations"
 # Lowest first. The top-level modules (__init__, __main__, cli) sit above every subpackage.
-LAYERS = ["proof", "sheet", "answers", "kernels", "measure", "present", "serve"]
+LAYERS = ["proof", "sheet", "answers", "kernels", "scene", "measure", "present", "serve"]
 TOP = len(LAYERS)
 MODULES = sorted(PACKAGE.rglob("*.py"))
 
@@ -35,7 +35,7 @@ def _imported(path):
 
 
 def test_every_subpackage_is_a_known_layer():
-    subpackages = {p.parent.name for p in MODULES if p.parent != PACKAGE}
+    subpackages = {p.relative_to(PACKAGE).parts[0] for p in MODULES if p.parent != PACKAGE}
     assert subpackages <= set(LAYERS), subpackages - set(LAYERS)
 
 

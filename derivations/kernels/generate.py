@@ -4,9 +4,10 @@
 (N, 3), (N, 3), (N, 3), (N,) (any strides) that returns the needed outputs. Specialisations: ``need`` picks
 outputs among hit (the sign of the discriminant: no square root), t_near and t_far (closest hit: no far root);
 ``unit=True`` declares ‖d‖ = 1 (a = d·d becomes 1). A Numba kernel is a generated module of straight-line
-programs printed from the cse'd expressions (robust's from robust.py) and the loop templates of row_loops.py and
-closest_hit.py bound to them (template.py), specialised by the compile-time constants the module sets; the
-module is written to an on-disk cache and compiled with Numba's cache, once per specialisation.
+programs printed from the cse'd expressions (robust's from robust/programs.py) and the loop templates of the
+modules it is given (row_loops.py by default; the scene passes its own) bound to them (template.py), specialised
+by the compile-time constants the module sets; the module is written to an on-disk cache and compiled with
+Numba's cache, once per specialisation.
 """
 
 import hashlib
@@ -23,19 +24,8 @@ import sympy as sp
 from sympy.printing.pycode import PythonCodePrinter
 
 from ..sheet import formulations as fm
-from . import (
-    bvh,
-    bvh_traversal,
-    closest_hit,
-    float_keys,
-    grid_cells,
-    grid_packets,
-    grid_traversal,
-    prefetch,
-    row_loops,
-    template,
-)
-from . import robust as rc
+from . import row_loops, template
+from .robust import programs as rc
 
 NEEDS = ("hit", "t_near", "t_far")
 BACKENDS = ("numpy", "numba")
@@ -43,8 +33,7 @@ ARGS = fm.INPUTS
 BLOCK = 8192  # rows per NumPy block: the temporaries of one block stay in cache
 LANES = row_loops.LANES
 PARALLEL_FROM = 16_384  # rays from which the Numba loops run on all threads
-TEMPLATES = (row_loops, closest_hit, bvh_traversal, grid_traversal, grid_packets)
-COMPILED = (*TEMPLATES, bvh, float_keys, grid_cells, prefetch)  # a kernel's source: templates, WIDE, keys, cells, hints
+ROW_LOOPS = ("derivations.kernels.row_loops",)  # the loop modules a roots kernel binds
 SHARED = ("o", "c", "r")  # inputs a kernel may take as one row for every ray
 CACHE = Path(os.environ.get("DERIVATIONS_CACHE", Path.home() / ".cache" / "derivations"))
 
@@ -150,33 +139,6 @@ class Kernel:
         """The needed outputs among the Numba loops' (hit, t_near, t_far)."""
         return tuple(outputs[NEEDS.index(n)] for n in self.need)
 
-    def closest(self, o, d, centers, radii, t_min, t_max, hit_only, tree=None, grid=None, table=None):
-        """Closest hit of each ray over all spheres (Numba, need t_near and t_far): (t, index, hit), hit None but
-        where a hit-only query went cell by cell (then t and index are empty); through ``grid`` (a
-        direction_grid.Grid of the query; cell by cell where grid_packets.suits it) with ``table`` (its
-        ``camera_table``) or ``tree`` (a bvh.Tree of the spheres) when given, else brute force. A hit-only
-        query's index is a sphere hit, not the closest."""
-        if grid is not None and grid_packets.suits(d.shape[0], centers.shape[0], grid):
-            flat = np.ascontiguousarray(d).reshape(-1)
-            t, index, hit = self.module.closest_packets(o, flat, centers, radii, table, t_min, t_max, hit_only,
-                                                        numba.get_num_threads(), *grid)
-            return t, index, hit if hit_only else None
-        if grid is not None:
-            return (*self.module.closest_grid(o, d, centers, radii, table, t_min, t_max, hit_only, *grid), None)
-        if tree is not None:
-            return (*self.module.closest_bvh(o, d, centers, radii, t_min, t_max, hit_only, tree.bounds,
-                                             tree.child, tree.count, tree.order, tree.huge, tree.depth), None)
-        run = closest_hit.query_loop(self.module, o.shape[0], centers.shape[0])
-        return (*run(o, d, centers, radii, t_min, t_max, hit_only), None)
-
-    def camera_table(self, o, centers, radii, rays, table=None):
-        """The sphere table of the shared origin o (1, 3) for a query of ``rays`` rays through a grid: ``table``
-        where it is given and serves (a full one always does), else a new one; empty where the query has
-        grid_traversal.LAZY_FROM spheres per ray or more (its rows are then made where a ray needs them)."""
-        if centers.shape[0] >= grid_traversal.LAZY_FROM * rays:
-            return table if table is not None else np.empty((0, closest_hit.COLUMNS), self.module.W)
-        return table if table is not None and table.shape[0] else self.module.camera_table(o, centers, radii)
-
     def first_pass(self, o, d, c, r):
         """robust only: the fast pass alone, (*outputs, verdict); lanes with verdict False are what loop redoes."""
         with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
@@ -214,7 +176,7 @@ def _module(source):
 
 
 def constants(method, need, unit, dtype, shared=()):
-    """The loops' compile-time constants for one specialisation (row_loops, closest_hit)."""
+    """The loops' compile-time constants for one specialisation."""
     at = {n: need.index(n) if n in need else 0 for n in NEEDS}
     hoisted = method == "robust" and need == ("t_near", "t_far") and set(shared) == set(SHARED)
     return {"ROBUST": method == "robust", "FLOAT32": dtype == "float32", "UNIT": unit, "HOISTED": hoisted,
@@ -245,32 +207,32 @@ def programs(method, need, unit, dtype):
     return out
 
 
-def module_source(method, need, unit, dtype, shared=()):
+def module_source(method, need, unit, dtype, shared=(), loops=ROW_LOOPS):
     """The generated module of one specialisation: imports, types, the loops' constants, the straight-line
-    programs, then the loop templates bound to them."""
+    programs, then the loop templates of the modules named in ``loops`` bound to them."""
     T = np.dtype(dtype).name
     what = f'{method} {T} need={"+".join(need)}{" unit" if unit else ""}{" shared=" * bool(shared)}{"".join(shared)}'
     header = [f'"""Kernel {what}: generated by '
               'derivations.kernels.generate."""',
               "import math  # noqa: F401", "", "import numba", "import numpy as np", "",
-              "from derivations.kernels import bvh_traversal, closest_hit, grid_packets, grid_traversal, row_loops",
-              "from derivations.kernels.eft_numba import fast_two_sum, two_prod, two_sum  # noqa: F401",
-              "from derivations.kernels.exact_discriminant import settled  # noqa: F401",
-              "from derivations.kernels.rescale import rescale, unscale  # noqa: F401",
-              "from derivations.kernels.template import bind", "",
+              "from derivations.kernels.robust.eft_numba import fast_two_sum, two_prod, two_sum  # noqa: F401",
+              "from derivations.kernels.robust.exact_discriminant import settled  # noqa: F401",
+              "from derivations.kernels.robust.rescale import rescale, unscale  # noqa: F401",
+              "from derivations.kernels.template import bind, loop_modules", "",
+              f"LOOPS = loop_modules({loops!r})",
               f"T = np.{T}", "W = np.float64" if method == "robust" else f"W = np.{T}",
               *(f"{name} = {value!r}" for name, value in constants(method, need, unit, T, shared).items()),
-              f"TEMPLATES = {template.fingerprint(COMPILED)!r}  # the loops' source: a change recompiles",
+              f"TEMPLATES = {template.fingerprint(loops)!r}  # the loops' source: a change recompiles",
               "jit = numba.njit(inline='always', cache=True, error_model='numpy')",
               "rare = numba.njit(cache=True, error_model='numpy')  # called, not inlined: compiled once"]
     parts = [f"@{decorator}\n{text}" for decorator, text in programs(method, need, unit, T)]
-    footer = "bind(globals(), (row_loops, closest_hit, bvh_traversal, grid_traversal, grid_packets))"
+    footer = "bind(globals(), LOOPS)"
     return "\n".join(header) + "\n\n\n" + "\n\n\n".join(parts) + "\n\n\n" + footer + "\n"
 
 
-def _numba_kernel(method, need, unit, dtype, shared):
+def _numba_kernel(method, need, unit, dtype, shared, loops):
     """The generated module of one specialisation, compiled via the cache."""
-    source = module_source(method, need, unit, dtype, shared)
+    source = module_source(method, need, unit, dtype, shared, loops)
     return source, _module(source)
 
 
@@ -282,10 +244,10 @@ class _Loop:
     first_pass: object = None
 
 
-def _numpy_kernel(method, need, unit, dtype, shared):
+def _numpy_kernel(method, need, unit, dtype, shared, loops):
     """sympy.lambdify with cse over arrays; robust: its fast program on blocks, the precise one on the lanes it
     flags."""
-    from . import eft_numpy as eft
+    from .robust import eft_numpy as eft
 
     exprs = specialised(method, need, unit)
     if method != "robust":
@@ -296,8 +258,8 @@ def _numpy_kernel(method, need, unit, dtype, shared):
             return tuple(np.asarray(x, np.bool_ if n == "hit" else dtype) for x, n in zip(outputs, need))
 
         return "lambdify(cse=True)", _Loop(run)
-    from .exact_discriminant import settled_arrays
-    from .rescale import rescale_arrays, unscale_arrays
+    from .robust.exact_discriminant import settled_arrays
+    from .robust.rescale import rescale_arrays, unscale_arrays
 
     namespace = {"np": np, "math": np, "abs": np.abs, "pick": np.where, "rescale": rescale_arrays,
                  "unscale": unscale_arrays, "settled": settled_arrays, **eft.NUMPY}
@@ -349,11 +311,13 @@ def _shared(shared, backend):
 
 
 @cache
-def kernel(method="robust", backend="numba", dtype="float64", need=("t_near", "t_far"), unit=False, shared=()):
+def kernel(method="robust", backend="numba", dtype="float64", need=("t_near", "t_far"), unit=False, shared=(),
+           loops=ROW_LOOPS):
     """The compiled kernel for one specialisation (cached per process; Numba's cache keeps it across processes).
 
     ``shared`` names the inputs among o, c, r that are one row for every ray (o of shape (3,), c (3,), r ()):
-    read once, never broadcast; with all three, robust computes f = o − c and c = ‖f‖² − r² once."""
+    read once, never broadcast; with all three, robust computes f = o − c and c = ‖f‖² − r² once. ``loops``
+    names the modules whose loop templates a Numba kernel binds (template.py): the row loops by default."""
     fm.formulation(method)
     if backend not in BACKENDS:
         raise ValueError(f"backend: expected one of {', '.join(BACKENDS)}, got {backend!r}")
@@ -363,5 +327,5 @@ def kernel(method="robust", backend="numba", dtype="float64", need=("t_near", "t
         raise TypeError(f"dtype: expected float32 or float64, got {dtype}")
     need = _need(need)
     build = _numba_kernel if backend == "numba" else _numpy_kernel
-    source, module = build(method, need, bool(unit), dtype, shared)
+    source, module = build(method, need, bool(unit), dtype, shared, tuple(loops))
     return Kernel(method, backend, dtype, need, bool(unit), count_ops(method, need, unit), source, module, shared)

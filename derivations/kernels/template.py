@@ -8,8 +8,11 @@ A bound template's code is filed under the generated module's path, so Numba cac
 """
 
 import hashlib
+import importlib
 import inspect
+import sys
 import types
+from importlib.metadata import version
 
 import numba
 
@@ -33,9 +36,41 @@ def templates(module):
             if inspect.isfunction(value) and hasattr(value, "numba_options") and value.__module__ == module.__name__}
 
 
-def fingerprint(modules):
-    """A digest of the template modules' source: a generated module that prints it is recompiled when they change."""
-    return hashlib.sha256("".join(inspect.getsource(m) for m in modules).encode()).hexdigest()[:16]
+def loop_modules(names):
+    """The modules of the dotted ``names``, imported: the loop modules a generated module binds."""
+    return tuple(map(importlib.import_module, names))
+
+
+def _home(value):
+    """The package module that defines ``value`` (a module, or a function, class or Numba function of one), or
+    None for anything else or outside the package."""
+    if isinstance(value, types.ModuleType):
+        name = value.__name__
+    else:
+        name = getattr(getattr(value, "py_func", value), "__module__", None)
+        if name is None and hasattr(value, "_defn"):  # a Numba intrinsic
+            name = value._defn.__module__
+    return sys.modules.get(name) if isinstance(name, str) and name.split(".")[0] == __package__.split(".")[0] else None
+
+
+def sources(names):
+    """The package modules a generated module runs: the named ones and, transitively, every package module whose
+    names one of them imports (found in its namespace), in a stable order."""
+    found, todo = {}, list(loop_modules(names))
+    while todo:
+        module = todo.pop()
+        if module.__name__ in found:
+            continue
+        found[module.__name__] = module
+        todo += filter(None, map(_home, vars(module).values()))
+    return [found[name] for name in sorted(found)]
+
+
+def fingerprint(names):
+    """A digest of the package's version and the source of every module ``sources(names)`` finds: a generated
+    module that prints it is recompiled when any of them changes, or the package is upgraded."""
+    text = version(__package__.split(".")[0]) + "".join(inspect.getsource(m) for m in sources(names))
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
 def shared_scope(modules):

@@ -168,7 +168,7 @@ def _camera(rays, spheres, dtype, seed=0):
 
 def _by_brute_force(centers, radii):
     """The scene of these spheres answered by brute force (robust, every sphere): what ours must give."""
-    from ..kernels.scene import Scene
+    from ..scene import Scene
 
     scene = Scene(centers, radii)
     scene.tree, scene.camera_grid = None, False
@@ -194,7 +194,7 @@ def _closest_hit(config, progress, mitsuba_missing):
     and the brute force again with an origin per ray; the scene's build time; on the sample, how often ours names
     the sphere our own brute force names. And ours (t+index) at the GROWTH sphere counts, to be timed again
     side by side."""
-    from ..kernels.scene import Scene
+    from ..scene import Scene
 
     rows, growth = [], {}
     for spheres in config.spheres:
@@ -246,7 +246,7 @@ def _growth(queries, config, progress):
 def _weekend(config, progress, mitsuba_missing):
     """The One-Weekend-like scene through its camera: ours (the camera's grid; and as a new camera's first
     query), ours by brute force, the hand-written brute force and Mitsuba, seconds per query, and the build time."""
-    from ..kernels.scene import Scene
+    from ..scene import Scene
 
     centers, radii = (x.astype(np.float32) for x in weekend.spheres())
     origin, directions = weekend.camera(config.weekend_width)
@@ -280,7 +280,7 @@ def _front_door(config, progress):
     round's."""
     import numba
 
-    from ..kernels.scene import roots
+    from ..kernels.roots import roots
 
     rng = np.random.default_rng(7)
     n = config.rays

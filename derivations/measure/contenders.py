@@ -18,7 +18,7 @@ def _kernel_call(method, backend, origins, directions, centers, radii):
 def ours(methods=METHODS, backend=None):
     """Our methods by name: through the public ``roots()`` (backend None), or one backend's kernels directly."""
     if backend is None:
-        from ..kernels.scene import roots
+        from ..kernels.roots import roots
 
         return {method: partial(roots, method=method) for method in methods}
     return {method: partial(_kernel_call, method, backend) for method in methods}

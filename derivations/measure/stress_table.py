@@ -56,7 +56,7 @@ def measure_closest(*, method="robust", regimes=tuple(REGIMES), dtypes=DTYPES, r
 
     Each ray is intersected with its own one-sphere Scene (t_min = 0), so the rays are the stress regimes' own.
     """
-    from ..kernels.scene import Scene
+    from ..scene import Scene
 
     progress = Progress("closest hit", len(regimes) * len(dtypes), quiet)
     rows = []

@@ -82,7 +82,7 @@ def camera_rays(distance, pixels=96, dtype=np.float32, fill=0.8):
 
 def shaded(method, distance, pixels=96, dtype=np.float32):
     """One distant sphere as ``Scene.intersect`` sees it: Lambert shading of the normals, NaN for a miss."""
-    from ..kernels.scene import Scene
+    from ..scene import Scene
 
     origin, directions, centers, radii = camera_rays(distance, pixels, dtype)
     hits = Scene(centers, radii).intersect(origin, directions, need=("hit", "normal"), method=method)
@@ -95,7 +95,7 @@ def _errors(methods, distance, pixels, dtype):
 
     NaN where the exact line misses and the method agrees; inf where the method gets hit or miss wrong.
     """
-    from ..kernels.scene import roots
+    from ..kernels.roots import roots
     from ..measure.exact import exact_roots
 
     origin, directions, centers, radii = camera_rays(distance, pixels, dtype)
@@ -261,8 +261,8 @@ def one_weekend(width=300, shading="normals", dtype=np.float32):
     sky's gradient."""
     from time import perf_counter
 
-    from ..kernels.scene import Scene
     from ..measure import weekend
+    from ..scene import Scene
 
     if shading not in ("normals", "diffuse"):
         raise ValueError(f"shading: expected 'normals' or 'diffuse', got {shading!r}")

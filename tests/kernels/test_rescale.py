@@ -9,7 +9,7 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from derivations.kernels.rescale import rescale, rescale_arrays, unscale, unscale_arrays
+from derivations.kernels.robust.rescale import rescale, rescale_arrays, unscale, unscale_arrays
 from derivations.measure.ulp import FORMATS, round_rational
 
 pytestmark = pytest.mark.numba

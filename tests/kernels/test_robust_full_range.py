@@ -10,10 +10,11 @@ import pytest
 from hypothesis import HealthCheck, assume, given, note, settings
 from hypothesis import strategies as st
 
-from derivations.kernels.scene import Scene, roots
+from derivations.kernels.roots import roots
 from derivations.measure.exact import exact_roots
 from derivations.measure.metrics import ROBUST_BOUND_ULPS
 from derivations.measure.ulp import is_normal
+from derivations.scene import Scene
 from tests.rays import unit as normalised
 
 pytestmark = pytest.mark.numba

@@ -5,10 +5,10 @@ import math
 import numpy as np
 import pytest
 
-from derivations.kernels import eft_numpy
-from derivations.kernels import robust as rc
-from derivations.kernels.exact_discriminant import settled, settled_arrays
-from derivations.kernels.robust_printer import NumbaPrinter, NumpyPrinter, Pair, Single, Term
+from derivations.kernels.robust import eft_numpy
+from derivations.kernels.robust import programs as rc
+from derivations.kernels.robust.exact_discriminant import settled, settled_arrays
+from derivations.kernels.robust.printer import NumbaPrinter, NumpyPrinter, Pair, Single, Term
 from derivations.measure.regimes import generate
 
 pytestmark = pytest.mark.numba

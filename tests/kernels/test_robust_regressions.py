@@ -4,9 +4,10 @@ broke."""
 import numpy as np
 import pytest
 
-from derivations.kernels.scene import Scene, roots
+from derivations.kernels.roots import roots
 from derivations.measure.exact import exact_roots
 from derivations.measure.metrics import ROBUST_BOUND_ULPS
+from derivations.scene import Scene
 
 pytestmark = pytest.mark.numba
 

@@ -6,7 +6,7 @@ import types
 import pytest
 
 from derivations.kernels import generate
-from derivations.kernels.template import shared_scope
+from derivations.kernels.template import loop_modules, shared_scope
 
 
 def _module(name, **values):
@@ -27,5 +27,5 @@ def test_the_same_value_or_object_in_two_modules_is_one_name():
 
 
 def test_the_kernels_template_modules_share_no_name_with_two_values():
-    scope = shared_scope(generate.TEMPLATES)
-    assert "closest_packets" in scope and "loop" in scope
+    scope = shared_scope(loop_modules(generate.ROW_LOOPS))
+    assert "loop" in scope and "loop_parallel" in scope

@@ -3,11 +3,12 @@
 import numpy as np
 import pytest
 
-from derivations.kernels import direction_grid
-from derivations.kernels import scene as scene_module
-from derivations.kernels.bvh import Tree
-from derivations.kernels.bvh_traversal import INVERSE32, NEAR32, PACKET, ROWS_PER_PACKET
-from derivations.kernels.scene import Scene
+from derivations.scene import Scene
+from derivations.scene import route as scene_module
+from derivations.scene.bvh.build import Tree
+from derivations.scene.bvh.traverse import INVERSE32, NEAR32, PACKET
+from derivations.scene.grid import build as direction_grid
+from derivations.scene.route import ROWS_PER_PACKET
 
 pytestmark = pytest.mark.numba
 

@@ -11,7 +11,7 @@ sphere in every cell, of the nearest root over the cell's directions: a ground s
 lists are ordered by it (sorted cell by cell), so a ray stops at the first entry beyond its best t. The cell
 size minimises a cost model (entries built, entries read by a register of rays, cells); a query whose rays
 spread too wide, or whose rays would read more than READS entries each, gets no grid (the tree takes it), and so
-does a query too small to pay for the grid's build."""
+does a query too small to pay for the grid's build (route.py)."""
 
 import math
 from typing import NamedTuple
@@ -19,17 +19,17 @@ from typing import NamedTuple
 import numba
 import numpy as np
 
-from .float_keys import key32, value32
-from .grid_cells import column
-from .grid_packets import REGISTER
-from .simd import prefer_512
-from .validate import LEAST, MOST
+from ...kernels.simd import prefer_512
+from ...kernels.validate import LEAST, MOST
+from ..float_keys import key32, value32
+from .cells import REGISTER
+from .frame import column
 
 SPREAD = 0.17  # the least d·w/‖d‖ of a ray (about 80° from the mean direction): a wider query gets no grid
 GLOBAL = 0.9  # a sphere with r ≥ GLOBAL·Z is listed in every cell
 WIDEN = 2.0**-16  # relative widening of a sphere's projected interval (by WIDEN·(1 + |lo| + |hi|) or more), past
-# its float64 rounding and past the cell coordinates of a float32 query (grid_packets.cells_of): ≤ 2⁻¹⁸(1 + |u|)
-# from its float32 projection (VIEW32_PAD's bound) and 2⁻¹⁹·⁴(1 + |u|) from the column's (grid_cells.column32)
+# its float64 rounding and past the cell coordinates of a float32 query (cells.cells_of): ≤ 2⁻¹⁸(1 + |u|)
+# from its float32 projection (VIEW32_PAD's bound) and 2⁻¹⁹·⁴(1 + |u|) from the column's (frame.column32)
 VIEW32_PAD = 2.0**-14  # widening of the rays' view computed in float32, past its rounding (≤ 2⁻¹⁸(1 + |u|))
 KEY_SLACK = 2.0**-40  # relative lowering of a sphere's distance bound ‖f‖ − r, past its rounding
 READS = 256  # entries a ray may read on average (a list ends where its spheres lie beyond the hit) before the
@@ -50,8 +50,6 @@ COS_SLACK = 2.0**-40  # raising of a cell's greatest cos θ and of the root's ar
 CELL_SLACK = 2.0**-28  # relative lowering of a cell's distance bound, past its rounding
 CLEAR = 2.0**-20  # a sphere with ‖f‖ − r at most CLEAR·(‖f‖ + r) keeps its one bound ‖f‖ − r in every cell
 ENTRIES = 8  # entries a grid may hold per ray and sphere of its query
-RAYS_FROM = 1024  # rays from which a query may take a grid: its O(M) build is paid once per camera,
-SPHERES_PER_RAY = 8  # and at most this many spheres per ray
 
 
 class Grid(NamedTuple):
@@ -380,13 +378,11 @@ def _checked(check, d):
 
 def build(o, d, centers, radii, check=None):
     """The grid of rays d (N, 3) from the shared origin o (3,) over the spheres, or None where the tree is the
-    better choice (fewer than RAYS_FROM rays or one per SPHERES_PER_RAY spheres, rays spreading past SPREAD, an
-    expected READS entries per ray or more, float32 rays the float32 view pass does not vouch for). ``check(d)``,
-    when given, is called unless that pass vouches for every ray (‖d‖² within [2⁻⁹⁶, 2⁹⁶]: finite and nonzero),
-    before any pass that needs them so."""
-    if declines(len(d), len(radii)):
-        return _checked(check, d)
-    if d.dtype == np.float32:  # its cells are taken in float32 (grid_packets.cells_of), on this pass's view alone
+    better choice (rays spreading past SPREAD, an expected READS entries per ray or more, float32 rays the float32
+    view pass does not vouch for; a query too small for a grid is route.py's to decline). ``check(d)``, when
+    given, is called unless that pass vouches for every ray (‖d‖² within [2⁻⁹⁶, 2⁹⁶]: finite and nonzero), before
+    any pass that needs them so."""
+    if d.dtype == np.float32:  # its cells are taken in float32 (cells.cells_of), on this pass's view alone
         vouched, lists = _grid32(o, d, np.ascontiguousarray(d).reshape(-1), centers, radii, numba.get_num_threads())
         if not vouched:
             return _checked(check, d)
@@ -400,11 +396,6 @@ def build(o, d, centers, radii, check=None):
         return None
     lists = _lists(o, centers, radii, frame, view, len(d), numba.get_num_threads())
     return Grid(frame, *lists[1:]) if lists[0] else None
-
-
-def declines(rays, spheres):
-    """Whether a query is too small for a grid: fewer than RAYS_FROM rays or one per SPHERES_PER_RAY spheres."""
-    return rays < max(RAYS_FROM, spheres / SPHERES_PER_RAY)
 
 
 @numba.njit(cache=True)

@@ -6,9 +6,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from derivations.kernels import scene as scene_module
-from derivations.kernels.camera import covers
-from derivations.kernels.scene import Scene
+from derivations.scene import Scene
+from derivations.scene import route as scene_module
+from derivations.scene.grid.camera import covers
 
 from .test_bvh import _brute, _cloud, _same, _weekend
 from .test_direction_grid import _camera, _walk

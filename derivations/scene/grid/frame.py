@@ -1,4 +1,4 @@
-"""The cells of a direction_grid.Grid: a direction's gnomonic coordinates in the grid's frame, and the cell they
+"""The cells of a grid (build.py): a direction's gnomonic coordinates in the grid's frame, and the cell they
 fall in (monotone in each coordinate, so an interval of coordinates maps onto an interval of cells)."""
 
 import numba
@@ -23,7 +23,7 @@ def column(x, origin, per_unit, cells):
 @numba.njit(cache=True, inline="always")
 def column32(x, origin, per_unit, cells):
     """``column`` in float32 (every argument float32): monotone in x, within 2⁻¹⁹·⁴(1 + |x|) of the exact column's
-    edges for |x|, |origin| ≤ tan 80° (direction_grid.SPREAD's cone)."""
+    edges for |x|, |origin| ≤ tan 80° (build.SPREAD's cone)."""
     return np.int32(min(max((x - origin) * per_unit, np.float32(0.0)), cells - np.float32(1.0)))
 
 

@@ -1,8 +1,8 @@
-"""The closest hit through a direction_grid.Grid cell by cell: each block of rays sorted by cell, then each cell's
+"""The closest hit through a grid (build.py) cell by cell: each block of rays sorted by cell, then each cell's
 spheres tested against all of its rays at once, a vectorised pass per sphere.
 
-A template (template.py), bound per kernel beside grid_traversal.py, for a query whose cells hold many rays each:
-each ray goes through the same tests, roots and order as in ``grid_traversal.grid_task`` (its cell's list nearest
+A template (template.py), bound per kernel beside rays.py, for a query whose cells hold many rays each:
+each ray goes through the same tests, roots and order as in ``rays.grid_task`` (its cell's list nearest
 first, up to the first entry whose distance bound lies beyond its best t), so its answer is the same; lanes whose
 near root is not certain, or lies before t_min, take the scalar ``entry_root`` after the pass. The sort is a
 counting sort that keeps the rays' order within a cell; every ray's answer depends on that ray alone, not on the
@@ -13,7 +13,11 @@ import math
 import numba
 import numpy as np
 
-from .closest_hit import (
+from ...kernels.simd import prefer_512
+from ...kernels.template import template
+from ..float_keys import key, value
+from ..prefetch import prefetch_row
+from ..sphere_test import (
     C_HI,
     C_LO,
     F1,
@@ -28,16 +32,11 @@ from .closest_hit import (
     kept,
     margin_of,
 )
-from .float_keys import key, value
-from .grid_cells import cell_of, column32
-from .grid_traversal import LAZY_FROM, REACH, entry_root
-from .prefetch import prefetch_row
-from .simd import prefer_512
-from .template import template
+from .frame import cell_of, column32
+from .rays import REACH, entry_root
 
 CELL_PACKET = 64  # lanes of one cell tested at once
 REGISTER = 8  # float64 lanes of an AVX-512 register: each cell's lanes are padded to a multiple
-PACKET_FROM = 8  # rays per cell on average from which a query goes cell by cell
 BLOCK = 16384  # rays sorted by cell together, at most: a block's rays, order and answers stay in the core's cache
 RUN = 16  # cells whose rays are gathered into the scratch lanes together
 AHEAD = 8  # entries of the next cell whose sphere-table rows are fetched ahead
@@ -50,7 +49,7 @@ T = W = hoisted_near = FLOAT32 = None
 def cells_of(flat, frame, cell):
     """cell[i] of each ray of flat rows (3n,): a constant stride and the frame in registers, so that it
     vectorises. Float32 rays are projected in float32 as the grid's view pass projected them, 16 to a register
-    (direction_grid.WIDEN covers that rounding: the grid of a float32 query is built only on that pass's view)."""
+    (build.WIDEN covers that rounding: the grid of a float32 query is built only on that pass's view)."""
     prefer_512()
     if FLOAT32:
         f0, f1, f2, f3, f4, f5, f6, f7, f8 = np.float32(frame[0]), np.float32(frame[1]), np.float32(frame[2]), \
@@ -239,12 +238,6 @@ def packet_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, 
                     packet(o, centers, radii, F, held, sphere, near, start[c], start[c + 1], dx, dy, dz, a, reach,
                            best, chosen, flag, lane, min(lane + CELL_PACKET, at[g - c0 + 1]), lo, hit_only)
             packet_scatter(order, begin, c0, c1, at, best, chosen, t_out, i_out, h_out)
-
-
-def suits(rays, spheres, grid):
-    """Whether a query through the grid goes cell by cell: PACKET_FROM rays per cell or more, its sphere table
-    computed whole."""
-    return rays >= PACKET_FROM * (grid.start.shape[0] - 1) and spheres < LAZY_FROM * rays
 
 
 @template(parallel=True)

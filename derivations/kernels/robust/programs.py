@@ -26,9 +26,9 @@ root passes the largest float, a subnormal root rounded once (rescale.unscale).
 
 import sympy as sp
 
-from ..sheet import formulations as fm
+from ...sheet import formulations as fm
 from .exact_discriminant import FLOOR, MARGIN
-from .robust_printer import PRINTERS, Pair, Single
+from .printer import PRINTERS, Pair, Single
 
 U = 2.0**-53  # unit roundoff of float64, the working type
 TOLERANCE = {"plain": 2.0**-25, "fast": 2.0**-56}  # relative error allowed before the final rounding

@@ -2,7 +2,7 @@ import numba
 import numpy as np
 import pytest
 
-from derivations.kernels import hit_flags as hf
+from derivations.scene import hit_flags as hf
 
 pytestmark = pytest.mark.numba
 

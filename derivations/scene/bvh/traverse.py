@@ -1,28 +1,31 @@
-"""The closest hit through a bvh.Tree, rays traced in packets: front to back, each ray's best t shrinking as it hits.
+"""The closest hit through a bvh Tree (build.py), rays traced in packets: front to back, each ray's best t shrinking as
+it hits.
 
-A template (template.py), bound per kernel beside closest_hit.py's loops, whose sphere test it shares: the same
-rejection tests, roots and programs, so a ray's closest hit is the brute force's (ties between spheres at the
-same t go to the lower index, as brute force gives them). PACKET rays walk the tree together: a node's boxes are
-tested slot by slot, each against every ray of the packet side by side in SIMD lanes; a box is entered when one
-of the rays still searching enters it before its own best t, and the boxes are taken nearest entry first. From a
-shared origin every box's plane offsets are computed once per query (``shared_planes``), in float32 and widened
-past the test's roundings, so a slab costs a ray two float32 multiplies and a node's slots are tested before any
-is pushed; the sphere table too, unless the scene has more spheres than the query's packets can use
-(ROWS_PER_PACKET each): then a row is computed where a packet tests its sphere. A leaf's
-spheres (and first the huge spheres outside the tree) get the rejection tests for all the packet's rays at once,
-the roots only for the rays they keep (a ray whose 1/d overflows, from a float64 subnormal component, would
-meet 0 · inf on a box's plane, and from a shared origin one whose 1/d lies outside INVERSE32 could leave the
-float32 range: such a ray tests every sphere instead). Packets are dealt to TASKS parallel tasks in turn
-(a thread's share of an image is spread over all of it, so sky and ground even out); each ray's answer depends
-on that ray alone."""
+A template (kernels/template.py), bound per kernel beside the brute force's loops, whose sphere test
+(sphere_test.py) it shares: the same rejection tests, roots and programs, so a ray's closest hit is the brute
+force's (ties between spheres at the same t go to the lower index, as brute force gives them). PACKET rays walk the
+tree together: a node's boxes are tested slot by slot, each against every ray of the packet side by side in SIMD
+lanes; a box is entered when one of the rays still searching enters it before its own best t, and the boxes are
+taken nearest entry first. From a shared origin every box's plane offsets are computed once per query
+(``shared_planes``), in float32 and widened past the test's roundings, so a slab costs a ray two float32 multiplies
+and a node's slots are tested before any is pushed; the sphere table too, unless the scene has more spheres than the
+query's packets can use (ROWS_PER_PACKET each): then a row is computed where a packet tests its sphere. A leaf's
+spheres (and first the huge spheres outside the tree) get the rejection tests for all the packet's rays at once, the
+roots only for the rays they keep (a ray whose 1/d overflows, from a float64 subnormal component, would meet 0 · inf
+on a box's plane, and from a shared origin one whose 1/d lies outside INVERSE32 could leave the float32 range: such
+a ray tests every sphere instead). Packets are dealt to TASKS parallel tasks in turn (a thread's share of an image
+is spread over all of it, so sky and ground even out); each ray's answer depends on that ray alone."""
 
 import math
 
 import numba
 import numpy as np
 
-from .bvh import WIDE
-from .closest_hit import (
+from ...kernels.simd import prefer_512
+from ...kernels.template import template
+from ..float_keys import LARGEST, LARGEST32, SMALLEST, down32, key, key32, up32, value, value32
+from ..route import ROWS_PER_PACKET
+from ..sphere_test import (
     C_HI,
     C_LO,
     COLUMNS,
@@ -49,9 +52,7 @@ from .closest_hit import (
     surely_hit,
     table_row,
 )
-from .float_keys import LARGEST, LARGEST32, SMALLEST, down32, key, key32, up32, value, value32
-from .simd import prefer_512
-from .template import template
+from .build import WIDE
 
 PACKET = 16  # rays that walk the tree together, one SIMD lane each
 TASKS = 256  # parallel tasks, each taking every TASKS-th packet
@@ -61,8 +62,6 @@ NEAR32 = 2.0**-60  # a shared origin's float32 plane offsets are moved outwards 
 FAR32 = 2.0**60  # ... and into [−FAR32, FAR32] or to ±inf, so their product with a 1/d in
 INVERSE32 = 2.0**-64, 2.0**64  # this range is a normal float32; a ray with a 1/d outside it tests every sphere
 FLOAT32_MAX = 3.4028234663852886e38
-ROWS_PER_PACKET = 4  # about the spheres a packet tests: a scene with more per packet of a query computes the rows
-# of its sphere table where they are used, not all of them first
 PARALLEL = 1e300  # the inverse of a zero direction component: finite, so 0 · it is 0, never NaN
 
 # Bound per kernel (template.bind): the generated module's types, constants and programs.

@@ -6,9 +6,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from derivations.kernels import direction_grid, grid_packets
-from derivations.kernels import scene as scene_module
-from derivations.kernels.scene import Scene
+from derivations.scene import Scene
+from derivations.scene import route as scene_module
+from derivations.scene.grid import build as direction_grid
+from derivations.scene.grid import cells as grid_packets
 
 from .test_bvh import SCENES, _brute, _cloud, _same, _weekend
 
@@ -23,7 +24,7 @@ def _trees_from_two_spheres(monkeypatch):
 
 def _walk(patch, cell_by_cell):
     """Every closest-hit query through a grid goes cell by cell (grid_packets), or none does."""
-    patch.setattr(grid_packets, "PACKET_FROM", 0 if cell_by_cell else np.inf)
+    patch.setattr(scene_module, "PACKET_FROM", 0 if cell_by_cell else np.inf)
 
 
 def _camera(n, seed=0, origin=(0.0, 0.5, -12.0), towards=(0.0, 0.0, 1.0), spread=0.3):
@@ -114,10 +115,10 @@ def test_every_sphere_a_ray_hits_is_listed_in_its_cell_below_its_distance(dtype)
     """The grid's promise, pair by pair: a sphere a ray meets at t ≥ 0 is in that ray's cell (as the kernel takes
     it: in float32 for float32 rays), with a distance bound ≤ t·‖d‖, for rays grazing every silhouette and rays at
     every centre."""
-    from derivations.kernels.generate import kernel
-    from derivations.kernels.scene import roots
+    from derivations.kernels.roots import roots
+    from derivations.scene.closest import scene_kernel
 
-    cells_of = kernel("robust", "numba", dtype.__name__, ("t_near", "t_far")).module.cells_of
+    cells_of = scene_kernel("robust", dtype.__name__).module.cells_of
     centers, radii = (x.astype(dtype) for x in _cloud(150, seed=9))
     o = np.array([0.3, 0.2, -9.0], dtype)
     d = _edge_and_centre_rays(o.astype(np.float64), centers.astype(np.float64), radii.astype(np.float64))
@@ -141,8 +142,8 @@ def test_every_sphere_a_ray_hits_is_listed_in_its_cell_below_its_distance(dtype)
 def test_a_sphere_in_every_cell_is_bounded_cell_by_cell():
     """A sphere too wide to box (a ground of radius 1000 under the camera) is listed in every cell with that cell's
     own distance bound: rays just inside every corner of every cell meet it no nearer than their cell's bound."""
-    from derivations.kernels.grid_cells import cell_of
-    from derivations.kernels.scene import roots
+    from derivations.kernels.roots import roots
+    from derivations.scene.grid.frame import cell_of
 
     centers, radii = _weekend()
     o, d = _camera(3000, origin=(0.0, 1.5, -12.0), towards=(0.0, -0.3, 1.0))
@@ -183,7 +184,7 @@ def test_a_cameras_rays_over_several_blocks_get_brute_forces_hits(dtype, monkeyp
     assert len(d) > 2 * grid_packets.BLOCK and len(d) % grid_packets.BLOCK
     scene, brute = Scene(centers, radii), _brute(centers, radii, monkeypatch)
     grid = direction_grid.build(o, d, centers, radii)
-    assert grid_packets.suits(len(d), len(radii), grid)
+    assert scene_module.choose(len(d), len(radii), shared=True, cells=len(grid.start) - 1) == scene_module.CELLS
     a, b = scene.intersect(o, d), brute.intersect(o, d)
     assert _same(a, b, ("t", "index"))
     assert np.array_equal(scene.intersect(o, d, need=("hit",)).hit, b.index >= 0)
@@ -196,10 +197,10 @@ def test_a_block_sorted_by_cell_lists_the_cells_it_meets_each_with_its_rays_in_o
     their order: for a band of a tilted camera's image rows, which crosses the grid's rows (the band's range of
     cell indices far exceeds the cells it meets, and only those are listed); a cell whose list is empty is left
     out, and so are its rays."""
-    from derivations.kernels.generate import kernel
-    from derivations.kernels.grid_cells import cell_of
+    from derivations.scene.closest import scene_kernel
+    from derivations.scene.grid.frame import cell_of
 
-    module = kernel("robust", "numba", dtype.__name__, ("t_near", "t_far")).module
+    module = scene_kernel("robust", dtype.__name__).module
     by_cell, cells_of = module.by_cell, module.cells_of
     centers, radii = (x.astype(dtype) for x in _weekend())
     o = np.array([0.0, 1.5, -12.0], dtype)
@@ -237,7 +238,7 @@ def test_the_view_holds_every_rays_cell_coordinates(dtype, scale, monkeypatch):
     for float32 rays in float32 too), for float32 rays (measured in float32, widened) of lengths in [2⁻⁴⁸, 2⁴⁸]
     and float64 ones of every length; a float32 query of rays longer or shorter gets no grid. The answers are brute
     force's."""
-    from derivations.kernels.grid_cells import projected
+    from derivations.scene.grid.frame import projected
 
     centers, radii = (x.astype(dtype) for x in _cloud(300))
     o, d = (x.astype(dtype) for x in _camera(3000, seed=4, spread=0.4))
@@ -301,7 +302,7 @@ def test_queries_it_would_serve_badly_get_no_grid():
     assert direction_grid.build(o, rng.normal(size=(2000, 3)), centers, radii) is None
     _, d = _camera(2000, origin=o)
     assert direction_grid.build(o, d, centers, radii) is not None
-    assert direction_grid.build(o, d[:1000], centers, radii) is None
+    assert scene_module.grid_declines(1000, len(radii))
     many = _cloud(16 * 2000, seed=5)
     assert direction_grid.build(o, d, *many) is None
     wide = np.tile([0.0, 0.5, 0.0], (300, 1)) + rng.uniform(-1e-3, 1e-3, (300, 3)), np.full(300, 6.0)
@@ -357,7 +358,8 @@ def test_every_thread_count_gives_the_same_hits():
     scene = Scene(centers, radii)
     o, d = _camera(20000, seed=6, origin=(0.0, 1.5, -12.0))
     grid = direction_grid.build(o, d, centers, radii)
-    assert grid_packets.suits(len(d), len(radii), grid)  # this query goes cell by cell
+    cells = len(grid.start) - 1
+    assert scene_module.choose(len(d), len(radii), shared=True, cells=cells) == scene_module.CELLS  # cell by cell
     before = numba.get_num_threads()
     try:
         answers = []

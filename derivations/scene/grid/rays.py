@@ -1,18 +1,21 @@
-"""The closest hit through a direction_grid.Grid: each ray from the shared origin reads its cell's spheres nearest
-first, and stops at the first whose distance bound lies beyond its best t.
+"""The closest hit through a grid (build.py): each ray from the shared origin reads its cell's spheres nearest first,
+and stops at the first whose distance bound lies beyond its best t.
 
-A template (template.py), bound per kernel beside closest_hit.py's loops, whose sphere test it shares: the same
-rejection tests, roots and programs, so a ray's closest hit is the brute force's (ties between spheres at the
-same t go to the lower index, as brute force gives them). A sphere is skipped only where the ray cannot reach it:
-outside its cone, or with its entry's distance bound beyond t·‖d‖ for a t no later than the ray's best. Blocks of
-GRID_BLOCK rays are dealt to GRID_TASKS parallel tasks in turn; each ray's answer depends on that ray alone."""
+A template (kernels/template.py), bound per kernel beside the brute force's loops, whose sphere test
+(sphere_test.py) it shares: the same rejection tests, roots and programs, so a ray's closest hit is the brute
+force's (ties between spheres at the same t go to the lower index, as brute force gives them). A sphere is skipped
+only where the ray cannot reach it: outside its cone, or with its entry's distance bound beyond t·‖d‖ for a t no
+later than the ray's best. Blocks of GRID_BLOCK rays are dealt to GRID_TASKS parallel tasks in turn; each ray's
+answer depends on that ray alone."""
 
 import math
 
 import numba
 import numpy as np
 
-from .closest_hit import (
+from ...kernels.simd import prefer_512
+from ...kernels.template import template
+from ..sphere_test import (
     COLUMNS,
     F1,
     F2,
@@ -29,13 +32,10 @@ from .closest_hit import (
     surely_hit,
     table_row,
 )
-from .grid_cells import cell_of
-from .simd import prefer_512
-from .template import template
+from .frame import cell_of
 
 GRID_BLOCK = 64  # rays per block dealt to a task: neighbours in an image, so mostly one cell's spheres
 GRID_TASKS = 64  # parallel tasks, each taking every GRID_TASKS-th block
-LAZY_FROM = 4  # spheres per ray of a query from which a task computes a table row where a ray needs it
 SLOTS = 256  # such a task's cache of table rows, by sphere index modulo SLOTS
 REACH = 1.0 + 2.0**-20  # ‖d‖'s widening: its float rounding and the t's 0.52 ULP stay inside it
 REJECTED, SURE, ROOTS = range(3)  # what a sphere is to a ray (entry_test)

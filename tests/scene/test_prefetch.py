@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 from numba.core.errors import TypingError
 
-from derivations.kernels.prefetch import prefetch_row
+from derivations.scene.prefetch import prefetch_row
 
 pytestmark = pytest.mark.numba
 

@@ -1,0 +1,41 @@
+"""The scene's generated kernel and the closest-hit query through it, by the route that route.choose gives."""
+
+import numba
+import numpy as np
+
+from ..kernels.generate import kernel
+from . import route as routes
+
+LOOPS = ("derivations.scene.sphere_test", "derivations.scene.brute_force", "derivations.scene.bvh.traverse",
+         "derivations.scene.grid.rays", "derivations.scene.grid.cells")  # the loop modules a scene kernel binds
+
+
+def scene_kernel(method, dtype):
+    """The Numba kernel of a scene's queries (t_near and t_far, the scene's loops bound): kernels/generate.py."""
+    return kernel(method, "numba", dtype, ("t_near", "t_far"), loops=LOOPS)
+
+
+def closest(run, o, d, centers, radii, t_min, t_max, hit_only, tree=None, camera=None, route=None):
+    """Closest hit of each ray over all spheres through the scene kernel ``run``: (t, index, hit), hit None but
+    where a hit-only query went cell by cell (then t and index are empty); through the ``camera``'s grid and
+    sphere table (grid/camera.py) or ``tree`` (a bvh Tree of the spheres) where route.choose takes them, else by
+    brute force. A hit-only query's index is a sphere hit, not the closest."""
+    grid = None if camera is None else camera.grid
+    taken = routes.choose(d.shape[0], centers.shape[0], shared=o.shape[0] == 1, tree=tree is not None,
+                          cells=None if grid is None else grid.start.shape[0] - 1, route=route)
+    module = run.module
+    if taken == routes.CELLS:
+        flat = np.ascontiguousarray(d).reshape(-1)
+        t, index, hit = module.closest_packets(o, flat, centers, radii, camera.table, t_min, t_max, hit_only,
+                                               numba.get_num_threads(), *grid)
+        return t, index, hit if hit_only else None
+    if taken == routes.GRID:
+        return (*module.closest_grid(o, d, centers, radii, camera.table, t_min, t_max, hit_only, *grid), None)
+    if taken == routes.BVH:
+        return (*module.closest_bvh(o, d, centers, radii, t_min, t_max, hit_only, tree.bounds, tree.child,
+                                    tree.count, tree.order, tree.huge, tree.depth), None)
+    if o.shape[0] != 1:
+        loop = module.closest_own_origins
+    else:
+        loop = module.closest_ray_by_ray if taken == routes.BRUTE_FORCE else module.closest_sweep
+    return (*loop(o, d, centers, radii, t_min, t_max, hit_only), None)

@@ -1,0 +1,74 @@
+"""The route of a closest-hit query: every threshold that picks one, and ``choose``, the one place that decides.
+
+Routes: BRUTE_FORCE (from a shared origin, ray by ray over every sphere), SWEEP (blocks of rays over every
+sphere; rays with an origin each always sweep), BVH (through the scene's tree), GRID (through a grid over a
+camera's directions, ray by ray) and CELLS (through that grid, cell by cell). Every route gives the same hits;
+a route forced where the query cannot take it (a grid for rays with an origin each, say) gives way to the next
+that it can, in that order: CELLS, GRID, BVH, then brute force.
+"""
+
+BRUTE_FORCE, SWEEP, BVH, GRID, CELLS = ROUTES = ("brute force", "sweep", "bvh", "grid", "cells")
+
+BVH_FROM = 64  # spheres from which a scene builds a bounding-volume hierarchy (fewer: brute force is faster)
+GRID_FROM = 8  # spheres from which a camera's query may take a direction grid,
+GRID_PAIRS = 1 << 19  # without a tree from this many rays × spheres (fewer: the sweep costs less than the build)
+GRID_RAYS_FROM = 1024  # rays from which a query may take a grid: its O(M) build is paid once per camera,
+SPHERES_PER_RAY = 8  # and at most this many spheres per ray
+SWEEP_FROM = 2  # spheres from which a shared origin's query sweeps (one sphere: ray by ray is faster)
+PACKET_FROM = 8  # rays per cell on average from which a query through a grid goes cell by cell
+LAZY_FROM = 4  # spheres per ray of a grid query from which its table rows are made where a ray needs them
+ROWS_PER_PACKET = 4  # about the spheres a BVH packet tests: a scene with more per packet of a query makes the
+# rows of its sphere table where they are used, not all of them first
+
+
+def _known(route):
+    """route, a ValueError unless it is None or one of ROUTES."""
+    if route is not None and route not in ROUTES:
+        raise ValueError(f"route: expected one of {', '.join(ROUTES)} or None, got {route!r}")
+    return route
+
+
+def builds_tree(spheres, route=None):
+    """Whether a scene of ``spheres`` spheres builds its tree (from BVH_FROM), or a query forced to BVH needs it."""
+    return spheres >= BVH_FROM if _known(route) is None else route == BVH
+
+
+def grid_declines(rays, spheres):
+    """Whether a query is too small for a grid: fewer than GRID_RAYS_FROM rays or one per SPHERES_PER_RAY
+    spheres."""
+    return rays < max(GRID_RAYS_FROM, spheres / SPHERES_PER_RAY)
+
+
+def tries_grid(rays, spheres, *, shared, robust, t_min, tree, route=None):
+    """Whether a query tries a direction grid (one origin, robust, t_min ≥ 0): from GRID_FROM spheres, with a
+    tree or GRID_PAIRS rays × spheres, and not ``grid_declines``; forced to GRID or CELLS, whatever its size."""
+    if not (shared and robust and t_min >= 0):
+        return False
+    if _known(route) is not None:
+        return route in (GRID, CELLS)
+    return spheres >= GRID_FROM and (tree or rays * spheres >= GRID_PAIRS) and not grid_declines(rays, spheres)
+
+
+def lazy_table(rays, spheres):
+    """Whether a grid query makes its sphere table's rows where a ray needs them: LAZY_FROM spheres per ray."""
+    return spheres >= LAZY_FROM * rays
+
+
+def choose(rays, spheres, *, shared, tree=False, cells=None, route=None):
+    """The route of a query of ``rays`` rays on ``spheres`` spheres, from one origin (``shared``) or one each,
+    with a tree or not, through a grid of ``cells`` cells (None: none was built): CELLS from PACKET_FROM rays per
+    cell with a whole sphere table, else GRID; else BVH; else SWEEP, or BRUTE_FORCE on fewer than SWEEP_FROM
+    spheres from one origin. ``route`` forces one where the query can take it (see the module)."""
+    forced = _known(route) is not None
+    if cells is not None and (not forced or route in (GRID, CELLS)):
+        whole = not lazy_table(rays, spheres)
+        if whole and (route == CELLS if forced else rays >= PACKET_FROM * cells):
+            return CELLS
+        return GRID
+    if tree and (not forced or route in (BVH, GRID, CELLS)):
+        return BVH
+    if not shared:
+        return SWEEP
+    if forced:
+        return BRUTE_FORCE if route == BRUTE_FORCE else SWEEP
+    return BRUTE_FORCE if spheres < SWEEP_FROM else SWEEP

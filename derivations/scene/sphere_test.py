@@ -1,0 +1,213 @@
+"""The sphere test every closest-hit loop shares: the sphere table of a shared origin, the rejection tests, the
+roots and the rule that accepts a root, so that every route gives brute force's hits.
+
+Templates (kernels/template.py), bound per kernel. From a shared origin the per-sphere quantities are computed
+once into a table (columns named below): f = o − c exact and c = ‖f‖² − r² precise (robust's ``sphere``
+program). A sphere costs no square root when it certainly misses, its near root certainly lies beyond the best t
+so far, or its far root certainly lies before t_min: tests on Δ with a margin a·MARGIN(‖f‖² + r²) ≥ its error.
+A hit-only query stops at the first sphere whose root in [t_min, t_max] is confirmed, or over [0, ∞) whose hit is
+sure from signs alone (index is then some sphere hit).
+"""
+
+import math
+
+import numba
+import numpy as np
+
+from ..kernels.robust.programs import HIGH, LOW
+from ..kernels.simd import prefer_512
+from ..kernels.template import template
+
+TABLE_BLOCK = 2048  # spheres per parallel block of the sphere table
+MARGIN = 2.0**-39  # relative error bound of Δ's rejection tests, times ‖f‖² + r²
+EXTENT = 2.0**-45  # of h's sign test, times √(‖f‖² + r²)
+FLOOR = 2.0**-1000  # the margins' absolute part: what underflow can cost (nothing in range: it rounds away)
+
+# The sphere table: robust's sphere program's outputs (robust.SPHERE_ARGS, in order), then three derived columns.
+F1, F1_LO, F2, F2_LO, F3, F3_LO, C_HI, C_LO, S_C, K, C, E = range(12)
+COLUMNS = 12
+
+# Bound per kernel (template.bind): the generated module's programs and types, and the kernel's constants.
+T = W = None
+fast = middle = precise = scalar = sphere = sphere_lanes = hoisted = hoisted_near = None
+ROBUST = UNIT = None
+
+
+@template(inline="always")
+def sphere_table(o, centers, radii):
+    """Per sphere, from the shared origin o[0], its ``table_row``: rows in blocks of TABLE_BLOCK on Numba's
+    threads, each block by ``table_block``."""
+    m = centers.shape[0]
+    F = np.empty((m, COLUMNS), W)
+    rows, flat = F.reshape(-1), np.ascontiguousarray(centers).reshape(-1)
+    for block in numba.prange((m + TABLE_BLOCK - 1) // TABLE_BLOCK):
+        first, last = block * TABLE_BLOCK, min(m, block * TABLE_BLOCK + TABLE_BLOCK)
+        table_block(o, flat[3 * first:3 * last], radii[first:last], rows[COLUMNS * first:COLUMNS * last])
+    return F
+
+
+@template(parallel=True)
+def camera_table(o, centers, radii):
+    """``sphere_table`` on its own: for a caller that keeps it across the queries from one origin."""
+    return sphere_table(o, centers, radii)
+
+
+@template()
+def table_block(o, flat, radii, rows):
+    """``table_row``'s row of each sphere j of the views given (from 0; centres as flat rows (3k,)) into
+    rows[COLUMNS·j:COLUMNS·(j + 1)]: the sphere program inlined (``sphere_lanes``, the same as ``sphere``) and
+    every stride a constant, so that the loop vectorises across spheres."""
+    prefer_512()
+    o1, o2, o3 = W(o[0, 0]), W(o[0, 1]), W(o[0, 2])
+    for j in range(radii.shape[0]):
+        c1, c2, c3, r = W(flat[3 * j]), W(flat[3 * j + 1]), W(flat[3 * j + 2]), W(radii[j])
+        if ROBUST:
+            values = row_values(sphere_lanes(o1, o2, o3, c1, c2, c3, r))
+        else:
+            values = row_values(plain_sphere(o1, o2, o3, c1, c2, c3, r))
+        at = np.uint64(COLUMNS) * np.uint64(j)  # unsigned: no wraparound (a view of the row stops the vectoriser)
+        for q in range(COLUMNS):
+            rows[at + np.uint64(q)] = values[q]
+
+
+@template(inline="always")
+def table_row(o, centers, radii, j, F, row):
+    """F[row] for sphere j from the shared origin o[0]: ``row_values`` of its sphere program's outputs."""
+    o1, o2, o3 = W(o[0, 0]), W(o[0, 1]), W(o[0, 2])
+    c1, c2, c3, r = W(centers[j, 0]), W(centers[j, 1]), W(centers[j, 2]), W(radii[j])
+    if ROBUST:
+        values = row_values(sphere(o1, o2, o3, c1, c2, c3, r))
+    else:
+        values = row_values(plain_sphere(o1, o2, o3, c1, c2, c3, r))
+    for q in range(COLUMNS):
+        F[row, q] = values[q]
+
+
+@template(inline="always")
+def plain_sphere(o1, o2, o3, c1, c2, c3, r):
+    """The sphere program's outputs (robust.SPHERE_ARGS) for a plain method, in its working type alone: f = o − c
+    and c = ‖f‖² − r², every low part 0."""
+    fx, fy, fz = o1 - c1, o2 - c2, o3 - c3
+    ff, rr = fx * fx + fy * fy + fz * fz, r * r
+    return fx, W(0.0), fy, W(0.0), fz, W(0.0), ff - rr, W(0.0), ff + rr
+
+
+@template(inline="always")
+def row_values(out):
+    """A sphere's table row from its sphere program's outputs (robust.SPHERE_ARGS, the columns F1 .. S_C), then
+    K = scaled(S_c), C = c rounded, E = EXTENT·√S_c."""
+    S = out[S_C]
+    return (out[0], out[1], out[2], out[3], out[4], out[5], out[6], out[7], S, scaled(S), out[C_HI] + out[C_LO],
+            W(EXTENT) * math.sqrt(S))
+
+
+@template(inline="always")
+def scaled(S):
+    """K = MARGIN·S, S = ‖f‖² + r²; inf where S is out of robust's range, so that no test rejects or confirms."""
+    return W(MARGIN) * S if W(LOW) <= S <= W(HIGH) else W(np.inf)
+
+
+@template(inline="always")
+def margin_of(a, K):
+    """The margin of Δ: robust's a·K plus what underflow can cost where a or K is tiny; 0 for a plain method."""
+    if ROBUST:
+        return (a + W(FLOOR)) * K + W(FLOOR)
+    return W(0.0)
+
+
+@template(inline="always")
+def direction(d, i):
+    """Ray i's direction in W and a = ‖d‖² (1 when declared unit)."""
+    dx, dy, dz = W(d[i, 0]), W(d[i, 1]), W(d[i, 2])
+    return dx, dy, dz, (W(1.0) if UNIT else dx * dx + dy * dy + dz * dz)
+
+
+@template(inline="always")
+def full_inputs(o, k, dx, dy, dz, centers, j, radii):
+    """The program inputs of ray (o[k], d) and sphere j."""
+    return (W(o[k, 0]), W(o[k, 1]), W(o[k, 2]), dx, dy, dz, W(centers[j, 0]), W(centers[j, 1]), W(centers[j, 2]),
+            W(radii[j]))
+
+
+@template(inline="always")
+def roots_shared(o, dx, dy, dz, centers, radii, F, row, j, lo):
+    """(t_near, t_far) of a ray from the shared origin on sphere j, from its row F[row] of the table (robust: the near
+    root alone when it is certain and ≥ lo; one division, no far root)."""
+    if ROBUST:
+        near = hoisted_near(dx, dy, dz, F[row, F1], F[row, F1_LO], F[row, F2], F[row, F2_LO], F[row, F3], F[row, F3_LO],
+                            F[row, C_HI], F[row, C_LO], F[row, S_C])
+        if near[1] and near[0] >= lo:
+            return near[0], near[0]
+        res = hoisted(dx, dy, dz, F[row, F1], F[row, F1_LO], F[row, F2], F[row, F2_LO], F[row, F3], F[row, F3_LO],
+                      F[row, C_HI], F[row, C_LO], F[row, S_C])
+        if not res[2]:
+            return flagged_roots(full_inputs(o, 0, dx, dy, dz, centers, j, radii))
+        return res[0], res[1]
+    x = full_inputs(o, 0, dx, dy, dz, centers, j, radii)
+    res = scalar(x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8], x[9])
+    return res[0], res[1]
+
+
+@template()
+def flagged_roots(x):
+    """(t_near, t_far) of program inputs x whose first program's bound flagged them: robust's middle program, and
+    where it still flags them the precise one, as the row loops take flagged lanes (called, not inlined)."""
+    res = middle(x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8], x[9])
+    if not res[2]:
+        res = precise(x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8], x[9])
+    return res[0], res[1]
+
+
+@template(inline="always")
+def roots_own(o, k, dx, dy, dz, centers, radii, j):
+    """(t_near, t_far) of a ray from its own origin o[k] on sphere j."""
+    x = full_inputs(o, k, dx, dy, dz, centers, j, radii)
+    if ROBUST:
+        res = fast(x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8], x[9])
+        if not res[2]:
+            return flagged_roots(x)
+        return res[0], res[1]
+    res = scalar(x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8], x[9])
+    return res[0], res[1]
+
+
+@template(inline="always")
+def own_quantities(o, k, centers, radii, j):
+    """f = o[k] − c, c = ‖f‖² − r², K, E and the margin on c's sign, for a ray from its own origin."""
+    fx, fy, fz = W(o[k, 0]) - W(centers[j, 0]), W(o[k, 1]) - W(centers[j, 1]), W(o[k, 2]) - W(centers[j, 2])
+    ff, rr = fx * fx + fy * fy + fz * fz, W(radii[j]) * W(radii[j])
+    K_j = scaled(ff + rr)
+    return fx, fy, fz, ff - rr, K_j, W(EXTENT) * math.sqrt(ff + rr), K_j
+
+
+@template(inline="always")
+def rejected(h, disc, a, margin, best, lo):
+    """The sphere certainly gives no root in [lo, best]: Δ < 0, the near root beyond best, or the far before lo."""
+    if disc < -margin:
+        return True
+    g = -h - a * best
+    if g > 0 and g * g > disc + margin:
+        return True
+    g = a * lo + h
+    return g > 0 and g * g > disc + margin
+
+
+@template(inline="always")
+def kept(open_, h, disc, a, margin, best, lo):
+    """``not rejected(...)`` for an open ray, branch-free (so that it vectorises across rays)."""
+    g, e = -h - a * best, a * lo + h
+    return open_ & ~(disc < -margin) & ~((g > 0) & (g * g > disc + margin)) & ~((e > 0) & (e * e > disc + margin))
+
+
+@template(inline="always")
+def surely_hit(hit_only, ranged, disc, margin, C_j, C_margin, h, norm_d, E_j):
+    """A hit-only query over [0, ∞) may stop here: t_far > 0 certainly (the origin is inside, or the ray heads to
+    the centre). Branch-free, so that it vectorises across rays."""
+    return hit_only & ranged & (disc > margin) & ((C_j < -C_margin) | (h < -norm_d * E_j))
+
+
+@template(inline="always")
+def results(n, t_min, t_max):
+    """best_t (inf), index (every loop writes every ray's), lo, hi and whether [lo, hi] is [0, ∞)."""
+    lo, hi = W(t_min), W(t_max)
+    return np.full(n, np.inf, T), np.empty(n, np.int64), lo, hi, lo == 0 and hi == np.inf

@@ -7,16 +7,18 @@ constants, so every branch on a constant is resolved at compile time and each ke
 A bound template's code is filed under the generated module's path, so Numba caches it per kernel on disk.
 """
 
+import ast
 import hashlib
 import importlib
+import importlib.util
 import inspect
-import sys
 import types
 from importlib.metadata import version
 
 import numba
 
 OPTIONS = {"cache": True, "error_model": "numpy"}
+PACKAGE = __package__.split(".")[0]
 
 
 def template(**options):
@@ -41,35 +43,44 @@ def loop_modules(names):
     return tuple(map(importlib.import_module, names))
 
 
-def _home(value):
-    """The package module that defines ``value`` (a module, or a function, class or Numba function of one), or
-    None for anything else or outside the package."""
-    if isinstance(value, types.ModuleType):
-        name = value.__name__
-    else:
-        name = getattr(getattr(value, "py_func", value), "__module__", None)
-        if name is None and hasattr(value, "_defn"):  # a Numba intrinsic
-            name = value._defn.__module__
-    return sys.modules.get(name) if isinstance(name, str) and name.split(".")[0] == __package__.split(".")[0] else None
+def _imports(module):
+    """The package modules ``module``'s source imports (lazily or not), and whether it imports Numba."""
+    found, numba_ = [], False
+    for node in ast.walk(ast.parse(inspect.getsource(module))):
+        if isinstance(node, ast.Import):
+            numba_ |= any(alias.name.split(".")[0] == "numba" for alias in node.names)
+            found += [alias.name for alias in node.names if alias.name.split(".")[0] == PACKAGE]
+        elif isinstance(node, ast.ImportFrom):
+            base = importlib.util.resolve_name("." * node.level + (node.module or ""), module.__package__) \
+                if node.level else node.module
+            numba_ |= base.split(".")[0] == "numba"
+            if base.split(".")[0] != PACKAGE:
+                continue
+            parent = importlib.import_module(base)
+            found += [f"{base}.{alias.name}" if isinstance(getattr(parent, alias.name, None), types.ModuleType)
+                      else base for alias in node.names]
+    return [importlib.import_module(name) for name in found], numba_
 
 
 def sources(names):
-    """The package modules a generated module runs: the named ones and, transitively, every package module whose
-    names one of them imports (found in its namespace), in a stable order."""
+    """The package modules a generated module runs: the named ones and every package module they import, followed
+    through the modules that import Numba (what runs compiled; a module without it, such as route.py's constants,
+    counts but is not followed), in a stable order."""
     found, todo = {}, list(loop_modules(names))
     while todo:
         module = todo.pop()
         if module.__name__ in found:
             continue
         found[module.__name__] = module
-        todo += filter(None, map(_home, vars(module).values()))
+        imported, compiled = _imports(module)
+        todo += imported if compiled or module.__name__ in names else []
     return [found[name] for name in sorted(found)]
 
 
 def fingerprint(names):
     """A digest of the package's version and the source of every module ``sources(names)`` finds: a generated
     module that prints it is recompiled when any of them changes, or the package is upgraded."""
-    text = version(__package__.split(".")[0]) + "".join(inspect.getsource(m) for m in sources(names))
+    text = version(PACKAGE) + "".join(inspect.getsource(m) for m in sources(names))
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 

@@ -6,8 +6,8 @@ import numpy as np
 from ..kernels.generate import kernel
 from . import route as routes
 
-LOOPS = ("derivations.scene.sphere_test", "derivations.scene.brute_force", "derivations.scene.bvh.traverse",
-         "derivations.scene.grid.rays", "derivations.scene.grid.cells")  # the loop modules a scene kernel binds
+LOOPS = ("derivations.scene.sphere_test", "derivations.scene.brute_force", "derivations.scene.bvh.slabs",
+         "derivations.scene.bvh.traverse", "derivations.scene.grid.rays", "derivations.scene.grid.cells")  # bound
 
 
 def scene_kernel(method, dtype):

@@ -6,7 +6,7 @@ import pytest
 from derivations.scene import Scene
 from derivations.scene import route as scene_module
 from derivations.scene.bvh.build import Tree
-from derivations.scene.bvh.traverse import INVERSE32, NEAR32, PACKET
+from derivations.scene.bvh.slabs import INVERSE32, NEAR32, PACKET
 from derivations.scene.grid import build as direction_grid
 from derivations.scene.route import ROWS_PER_PACKET
 

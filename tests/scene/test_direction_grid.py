@@ -10,6 +10,7 @@ from derivations.scene import Scene
 from derivations.scene import route as scene_module
 from derivations.scene.grid import build as direction_grid
 from derivations.scene.grid import cells as grid_packets
+from derivations.scene.grid import frame as F
 
 from .test_bvh import SCENES, _brute, _cloud, _same, _weekend
 
@@ -149,7 +150,7 @@ def test_a_sphere_in_every_cell_is_bounded_cell_by_cell():
     o, d = _camera(3000, origin=(0.0, 1.5, -12.0), towards=(0.0, -0.3, 1.0))
     grid = direction_grid.build(o, d, centers, radii)
     frame = grid.frame
-    gu, gv = int(frame[13]), int(frame[14])
+    gu, gv = int(frame[F.CELLS_U]), int(frame[F.CELLS_V])
     cells = np.arange(gu * gv)
     ground = np.flatnonzero(grid.sphere == 0)
     assert np.array_equal(np.searchsorted(grid.start, ground, side="right") - 1, cells)  # in every cell, once
@@ -157,9 +158,9 @@ def test_a_sphere_in_every_cell_is_bounded_cell_by_cell():
     assert np.sum(grid.near[ground] > 2 * nearest) > len(cells) / 2  # its bounds are the cells' own
     corners = []
     for du, dv in ((1e-9, 1e-9), (1 - 1e-9, 1e-9), (1e-9, 1 - 1e-9), (1 - 1e-9, 1 - 1e-9)):
-        u = frame[9] + (cells % gu + du) / frame[11]
-        v = frame[10] + (cells // gu + dv) / frame[12]
-        corners.append(frame[0:3] + u[:, None] * frame[3:6] + v[:, None] * frame[6:9])
+        u = frame[F.U0] + (cells % gu + du) / frame[F.PER_U]
+        v = frame[F.V0] + (cells // gu + dv) / frame[F.PER_V]
+        corners.append(frame[F.WX:F.WZ + 1] + u[:, None] * frame[F.E1X:F.E1Z + 1] + v[:, None] * frame[F.E2X:F.E2Z + 1])
     rays = np.vstack(corners)
     t_near, t_far = roots(o, rays, centers[0], radii[0])
     met = np.flatnonzero(t_near >= 0)
@@ -248,7 +249,8 @@ def test_the_view_holds_every_rays_cell_coordinates(dtype, scale, monkeypatch):
         assert grid is None
     else:
         frame = grid.frame
-        inside = [frame[9], frame[9] + frame[13] / frame[11], frame[10], frame[10] + frame[14] / frame[12]]
+        inside = [frame[F.U0], frame[F.U0] + frame[F.CELLS_U] / frame[F.PER_U],
+                  frame[F.V0], frame[F.V0] + frame[F.CELLS_V] / frame[F.PER_V]]
         for x, y, z in d.astype(np.float64):
             u, v, _ = projected(frame, x, y, z)
             assert inside[0] <= u <= inside[1] and inside[2] <= v <= inside[3]

@@ -19,23 +19,38 @@ from typing import NamedTuple
 import numba
 import numpy as np
 
-from ...kernels.simd import prefer_512
-from ...kernels.validate import LEAST, MOST
-from ..float_keys import key32, value32
 from .cells import REGISTER
-from .frame import column
+from .frame import (
+    CELLS_U,
+    CELLS_V,
+    E1X,
+    E1Y,
+    E1Z,
+    E2X,
+    E2Y,
+    E2Z,
+    LEAST_U,
+    MOST_V,
+    PASS_BLOCK,
+    PER_U,
+    PER_V,
+    PROJECTION_PAD,
+    SPREAD,
+    U0,
+    V0,
+    WX,
+    WY,
+    WZ,
+    column,
+    mean_frame,
+    view_pass,
+    view_pass32,
+)
 
-SPREAD = 0.17  # the least d·w/‖d‖ of a ray (about 80° from the mean direction): a wider query gets no grid
 GLOBAL = 0.9  # a sphere with r ≥ GLOBAL·Z is listed in every cell
-WIDEN = 2.0**-16  # relative widening of a sphere's projected interval (by WIDEN·(1 + |lo| + |hi|) or more), past
-# its float64 rounding and past the cell coordinates of a float32 query (cells.cells_of): ≤ 2⁻¹⁸(1 + |u|)
-# from its float32 projection (VIEW32_PAD's bound) and 2⁻¹⁹·⁴(1 + |u|) from the column's (frame.column32)
-VIEW32_PAD = 2.0**-14  # widening of the rays' view computed in float32, past its rounding (≤ 2⁻¹⁸(1 + |u|))
 KEY_SLACK = 2.0**-40  # relative lowering of a sphere's distance bound ‖f‖ − r, past its rounding
 READS = 256  # entries a ray may read on average (a list ends where its spheres lie beyond the hit) before the
 # grid is judged worse than the tree
-BLOCK = 4096  # rays or spheres per parallel block of the passes
-SAMPLE = 1024  # rays the mean direction is taken over (any axis serves: every ray's angle to it is checked)
 MAX_CELLS = 1 << 22
 SHORT = 32  # entries of a cell sorted by insertion; a longer list by merge sort
 SORTED_UPTO = 4  # entries per ray up to which the lists are sorted; past it sorting costs more than it saves
@@ -43,9 +58,7 @@ LARGEST32 = float(np.finfo(np.float32).max)
 TINY = 2.0**-100  # a distance bound below it is 0 (so that rounding it to float32 stays below it)
 BUILD, READ, CELL = 1.0, 2.0, 4.0  # the cost model's weights: an entry built, an entry read by a register of
 # lanes, a cell (its packets' call, gather and scatter); fitted to the query's measured time over cell sizes
-FRAME = 19  # the frame row: w, e₁, e₂, u₀, v₀, cells per unit along u and v, cells along u and v, then the
-# view the cells cover (least u, v, most u, v)
-CELL_PAD = 2.0**-14  # relative widening of a cell's rectangle, past the rounding of a ray's coordinates (WIDEN's)
+CELL_PAD = 2.0**-14  # relative widening of a cell's rectangle, past the rounding of a ray's coordinates
 COS_SLACK = 2.0**-40  # raising of a cell's greatest cos θ and of the root's argument, past their rounding
 CELL_SLACK = 2.0**-28  # relative lowering of a cell's distance bound, past its rounding
 CLEAR = 2.0**-20  # a sphere with ‖f‖ − r at most CLEAR·(‖f‖ + r) keeps its one bound ‖f‖ − r in every cell
@@ -62,101 +75,6 @@ class Grid(NamedTuple):
     near: np.ndarray
 
 
-@numba.njit(cache=True)
-def _frame(d):
-    """The frame row (w, e₁, e₂ set, the rest 0) with w the unit mean of SAMPLE rays' unit directions, and the
-    mean's length (1 when they are all the same, small when they spread)."""
-    step = max(1, d.shape[0] // SAMPLE)
-    sx = sy = sz = 0.0
-    for i in range(0, d.shape[0], step):
-        x, y, z = np.float64(d[i, 0]), np.float64(d[i, 1]), np.float64(d[i, 2])
-        n = math.sqrt(x * x + y * y + z * z)
-        if n > 0.0:  # else left out (a ray too short to square, or not yet validated: NaN)
-            sx, sy, sz = sx + x / n, sy + y / n, sz + z / n
-    length = math.sqrt(sx * sx + sy * sy + sz * sz)
-    frame = np.zeros(FRAME)
-    if not length > 0.0:
-        return frame, 0.0
-    w = np.array([sx, sy, sz]) / length
-    helper = np.zeros(3)
-    helper[np.argmin(np.abs(w))] = 1.0
-    e1 = np.cross(w, helper)
-    e1 /= math.sqrt(e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2])
-    frame[0:3], frame[3:6], frame[6:9] = w, e1, np.cross(w, e1)
-    return frame, length / len(range(0, d.shape[0], step))
-
-
-@numba.njit(cache=True, parallel=True, fastmath={"nnan", "nsz"})
-def view_pass(d, frame):
-    """The least u, v, most u, v over the rays and whether every ray lies within SPREAD of w."""
-    blocks = (d.shape[0] + BLOCK - 1) // BLOCK
-    out = np.empty((blocks, 5))
-    for b in numba.prange(blocks):
-        lo_u = lo_v = np.inf
-        hi_u = hi_v = -np.inf
-        wide = False
-        for i in range(b * BLOCK, min(d.shape[0], b * BLOCK + BLOCK)):
-            x, y, z = np.float64(d[i, 0]), np.float64(d[i, 1]), np.float64(d[i, 2])
-            depth = x * frame[0] + y * frame[1] + z * frame[2]
-            inverse = 1.0 / depth
-            u = (x * frame[3] + y * frame[4] + z * frame[5]) * inverse
-            v = (x * frame[6] + y * frame[7] + z * frame[8]) * inverse
-            lo_u, hi_u, lo_v, hi_v = min(lo_u, u), max(hi_u, u), min(lo_v, v), max(hi_v, v)
-            wide |= not depth >= SPREAD * math.sqrt(x * x + y * y + z * z)
-        out[b] = lo_u, lo_v, hi_u, hi_v, 1.0 if wide else 0.0
-    return _widened(out)
-
-
-@numba.njit(cache=True)
-def _widened(out):
-    """The view of the blocks' bounds, widened past their rounding (the projection here rounds differently from
-    ``projected``), and whether every ray lies within SPREAD of w."""
-    view = np.empty(4)
-    for q in range(2):
-        lo, hi = out[:, q].min(), out[:, q + 2].max()
-        view[q], view[q + 2] = lo - WIDEN * (1.0 + abs(lo)), hi + WIDEN * (1.0 + abs(hi))
-    return view, not out[:, 4].any()
-
-
-@numba.njit(cache=True, error_model="numpy")
-def _view32_block(d, f):
-    """Over a block of flat float32 rays, in the frame's float32 copy f: the keys of the least u, v and most u, v,
-    and 1 where some ray's ‖d‖² lies outside [2⁻⁹⁶, 2⁹⁶] or beyond SPREAD (else 0)."""
-    prefer_512()
-    f0, f1, f2, f3, f4, f5, f6, f7, f8 = f[0], f[1], f[2], f[3], f[4], f[5], f[6], f[7], f[8]  # not reloaded
-    spread, least, most = np.float32(SPREAD * SPREAD), np.float32(LEAST), np.float32(MOST)
-    lo_u = lo_v = np.int32(0x7FFFFFFF)
-    hi_u = hi_v = np.int32(-0x7FFFFFFF - 1)
-    odd = False  # a boolean OR: an int32 one is widened to 64-bit lanes, and the loop to half the width
-    for i in range(d.shape[0] // 3):
-        x, y, z = d[3 * i], d[3 * i + 1], d[3 * i + 2]
-        depth, a = x * f0 + y * f1 + z * f2, x * x + y * y + z * z
-        inverse = np.float32(1.0) / depth
-        u, v = key32((x * f3 + y * f4 + z * f5) * inverse), key32((x * f6 + y * f7 + z * f8) * inverse)
-        lo_u, hi_u, lo_v, hi_v = min(lo_u, u), max(hi_u, u), min(lo_v, v), max(hi_v, v)
-        odd |= (depth < 0) | (depth * depth < spread * a) | ~(a >= least) | ~(a <= most)
-    return lo_u, lo_v, hi_u, hi_v, np.int32(odd)
-
-
-@numba.njit(cache=True, parallel=True, error_model="numpy")
-def view_pass32(d, frame):
-    """``view_pass`` of float32 rays flattened to (3N,), in float32 (the min and max are integer reductions, which
-    vectorise), widened by VIEW32_PAD past its rounding, and whether it vouches for every ray: False where a ray's
-    ‖d‖² lies outside [2⁻⁹⁶, 2⁹⁶] or some ray lies beyond SPREAD (the query then gets no grid)."""
-    n = d.shape[0] // 3
-    blocks = (n + BLOCK - 1) // BLOCK
-    out = np.empty((blocks, 5), np.int32)
-    f = frame[:9].astype(np.float32)
-    for b in numba.prange(blocks):  # each block's loop in its own function: a prange body's does not vectorise
-        out[b, 0], out[b, 1], out[b, 2], out[b, 3], out[b, 4] = _view32_block(
-            d[3 * b * BLOCK:3 * min(n, b * BLOCK + BLOCK)], f)
-    view = np.empty(4)
-    for q in range(2):
-        lo, hi = np.float64(value32(out[:, q].min())), np.float64(value32(out[:, q + 2].max()))
-        view[q], view[q + 2] = lo - VIEW32_PAD * (1.0 + abs(lo)), hi + VIEW32_PAD * (1.0 + abs(hi))
-    return view, not out[:, 4].any()
-
-
 @numba.njit(cache=True, inline="always")
 def _below32(bound):
     """A float32 at most the distance bound (0 for one below TINY, the largest float32 for one above it)."""
@@ -168,7 +86,7 @@ def _interval(X, Z, r, q, inverse_q, pad):
     """The widened [lo, hi] of X/Z over the sphere's tangent planes through o (q = Z² − r² > 0)."""
     root = r * math.sqrt(X * X + q)
     lo, hi = (X * Z - root) * inverse_q, (X * Z + root) * inverse_q
-    pad += WIDEN * (abs(lo) + abs(hi))
+    pad += PROJECTION_PAD * (abs(lo) + abs(hi))
     return lo - pad, hi + pad
 
 
@@ -179,21 +97,21 @@ def _boxes(o, centers, radii, frame):
     m = centers.shape[0]
     kind, box, near = np.empty(m, np.int8), np.empty((4, m)), np.empty(m, np.float32)
     ox, oy, oz = np.float64(o[0]), np.float64(o[1]), np.float64(o[2])
-    w0, w1, w2, a0, a1, a2, b0, b1, b2 = frame[0], frame[1], frame[2], frame[3], frame[4], frame[5], frame[6], \
-        frame[7], frame[8]  # locals: the stores below cannot alias them
-    for b in numba.prange((m + BLOCK - 1) // BLOCK):
-        for j in range(b * BLOCK, min(m, b * BLOCK + BLOCK)):
+    w0, w1, w2 = frame[WX], frame[WY], frame[WZ]  # locals: the stores below cannot alias them
+    a0, a1, a2, b0, b1, b2 = frame[E1X], frame[E1Y], frame[E1Z], frame[E2X], frame[E2Y], frame[E2Z]
+    for b in numba.prange((m + PASS_BLOCK - 1) // PASS_BLOCK):
+        for j in range(b * PASS_BLOCK, min(m, b * PASS_BLOCK + PASS_BLOCK)):
             fx, fy, fz = np.float64(centers[j, 0]) - ox, np.float64(centers[j, 1]) - oy, np.float64(centers[j, 2]) - oz
             r = np.float64(radii[j])
             norm = math.sqrt(fx * fx + fy * fy + fz * fz)
             bound = norm - r - KEY_SLACK * (norm + r)
             near[j] = _below32(bound)
             Z, X, Y = fx * w0 + fy * w1 + fz * w2, fx * a0 + fy * a1 + fz * a2, fx * b0 + fy * b1 + fz * b2
-            everywhere = norm <= r * (1.0 + WIDEN) or r >= GLOBAL * Z
-            kind[j] = 0 if Z < -r * (1.0 + WIDEN) - WIDEN * norm else 1 if everywhere else 2
+            everywhere = norm <= r * (1.0 + PROJECTION_PAD) or r >= GLOBAL * Z
+            kind[j] = 0 if Z < -r * (1.0 + PROJECTION_PAD) - PROJECTION_PAD * norm else 1 if everywhere else 2
             q = max(Z * Z - r * r, TINY)
             inverse_q = 1.0 / q
-            pad = WIDEN * (abs(X) + abs(Y) + abs(Z) + r) * Z * inverse_q  # ≥ WIDEN(|X| + |Y| + |Z| + r) / Z
+            pad = PROJECTION_PAD * (abs(X) + abs(Y) + abs(Z) + r) * Z * inverse_q  # ≥ that over Z
             box[0, j], box[1, j] = _interval(X, Z, r, q, inverse_q, pad)
             box[2, j], box[3, j] = _interval(Y, Z, r, q, inverse_q, pad)
     return kind, box, near
@@ -243,16 +161,16 @@ def _spans(o, centers, radii, kind, box, frame, view):
     """Per sphere its cells' columns [u₀, u₁) and rows [v₀, v₁) (all 0 where it is listed nowhere or everywhere),
     and each cell's entries, from a 2-D difference array; a sphere listed everywhere counts in each cell that
     ``_reaches``."""
-    gu, gv, m = int(frame[13]), int(frame[14]), kind.shape[0]
+    gu, gv, m = int(frame[CELLS_U]), int(frame[CELLS_V]), kind.shape[0]
     span = np.empty((4, m), np.int32)
-    for b in numba.prange((m + BLOCK - 1) // BLOCK):
-        for j in range(b * BLOCK, min(m, b * BLOCK + BLOCK)):
+    for b in numba.prange((m + PASS_BLOCK - 1) // PASS_BLOCK):
+        for j in range(b * PASS_BLOCK, min(m, b * PASS_BLOCK + PASS_BLOCK)):
             seen = kind[j] == 2 and box[0, j] <= view[2] and box[1, j] >= view[0] and box[2, j] <= view[3] and \
                 box[3, j] >= view[1]
-            span[0, j] = column(box[0, j], frame[9], frame[11], gu) if seen else 0
-            span[1, j] = column(box[1, j], frame[9], frame[11], gu) + 1 if seen else 0
-            span[2, j] = column(box[2, j], frame[10], frame[12], gv) if seen else 0
-            span[3, j] = column(box[3, j], frame[10], frame[12], gv) + 1 if seen else 0
+            span[0, j] = column(box[0, j], frame[U0], frame[PER_U], gu) if seen else 0
+            span[1, j] = column(box[1, j], frame[U0], frame[PER_U], gu) + 1 if seen else 0
+            span[2, j] = column(box[2, j], frame[V0], frame[PER_V], gv) if seen else 0
+            span[3, j] = column(box[3, j], frame[V0], frame[PER_V], gv) + 1 if seen else 0
     cover, everywhere = np.zeros((gv + 1, gu + 1), np.int64), np.zeros(gu * gv, np.int64)
     for j in range(m):
         if kind[j] == 1:
@@ -281,8 +199,8 @@ def _sphere_in_frame(o, centers, radii, frame, j):
     """Sphere j seen from o in the frame: f = o − c's coordinates (X, Y, Z), ‖f‖, r, and whether o lies clear
     outside it (‖f‖ − r > CLEAR·(‖f‖ + r))."""
     fx, fy, fz = np.float64(centers[j, 0]) - o[0], np.float64(centers[j, 1]) - o[1], np.float64(centers[j, 2]) - o[2]
-    Z = fx * frame[0] + fy * frame[1] + fz * frame[2]
-    X, Y = fx * frame[3] + fy * frame[4] + fz * frame[5], fx * frame[6] + fy * frame[7] + fz * frame[8]
+    Z = fx * frame[WX] + fy * frame[WY] + fz * frame[WZ]
+    X, Y = fx * frame[E1X] + fy * frame[E1Y] + fz * frame[E1Z], fx * frame[E2X] + fy * frame[E2Y] + fz * frame[E2Z]
     norm, r = math.sqrt(fx * fx + fy * fy + fz * fz), np.float64(radii[j])
     return X, Y, Z, norm, r, norm - r > CLEAR * (norm + r)
 
@@ -301,8 +219,8 @@ def _cell_bound(frame, cu, cv, X, Y, Z, norm, r):
     f = (X, Y, Z) in the frame, ‖f‖ = norm, o clear outside it, or ∞ where none does: the near root
     t = (‖f‖² − r²) / (‖f‖ cos θ + √(r² − ‖f‖² sin² θ)) falls as cos θ rises, at most the cell's greatest cos θ to
     f, and the ray misses where r² − ‖f‖² sin² θ < 0 even at that cos θ."""
-    ua, ub = frame[9] + cu / frame[11], frame[9] + (cu + 1) / frame[11]
-    va, vb = frame[10] + cv / frame[12], frame[10] + (cv + 1) / frame[12]
+    ua, ub = frame[U0] + cu / frame[PER_U], frame[U0] + (cu + 1) / frame[PER_U]
+    va, vb = frame[V0] + cv / frame[PER_V], frame[V0] + (cv + 1) / frame[PER_V]
     pad_u, pad_v = CELL_PAD * (1.0 + abs(ua) + abs(ub)), CELL_PAD * (1.0 + abs(va) + abs(vb))
     ua, ub, va, vb = ua - pad_u, ub + pad_u, va - pad_v, vb + pad_v
     top = Z + max(ua * X, ub * X) + max(va * Y, vb * Y)  # f·(w + u e₁ + v e₂) is linear: greatest at a corner
@@ -323,7 +241,7 @@ def _entries(o, centers, radii, kind, span, near, start, frame, bands):
     tasks, each writing the cells of its band of rows. A sphere listed in every cell carries each cell's own bound
     (``_cell_bound``) where the bounds are kept (some is > 0) and its surface lies clear of o, and is left out of
     the cells that it does not ``_reaches``, as ``_spans`` counted them."""
-    cells, gu = start.shape[0] - 1, int(frame[13])
+    cells, gu = start.shape[0] - 1, int(frame[CELLS_U])
     gv = cells // gu
     sphere, bound = np.empty(start[cells], np.int32), np.empty(start[cells], np.float32)
     per_cell = near.any()
@@ -387,7 +305,7 @@ def build(o, d, centers, radii, check=None):
         if not vouched:
             return _checked(check, d)
         return Grid(*lists[1:]) if lists[0] else None
-    frame, length = _frame(d)
+    frame, length = mean_frame(d)
     _checked(check, d)
     if not length > SPREAD:
         return None
@@ -403,7 +321,7 @@ def _grid32(o, d, flat, centers, radii, threads):
     """``build``'s passes for float32 rays d (N, 3), also given flat (3N,), in one call (Python runs nothing
     between them): whether the view pass vouched for every ray, then (whether the grid pays, its frame, first
     entries, spheres and bounds)."""
-    frame, length = _frame(d)
+    frame, length = mean_frame(d)
     none = False, frame, np.empty(0, np.int64), np.empty(0, np.int32), np.empty(0, np.float32)
     if not length > SPREAD:
         return False, none
@@ -419,15 +337,15 @@ def _lists(o, centers, radii, frame, view, rays, threads):
     """(whether the grid pays, then its cells' first entries, the entries' spheres and bounds) for rays in the
     view (least u, v, most u, v), the frame's cells filled in: every pass in one call, so that Python runs no
     code between them."""
-    extent = np.maximum(view[2:] - view[:2], WIDEN * (1.0 + np.abs(view[:2]) + np.abs(view[2:])))
+    extent = np.maximum(view[2:] - view[:2], PROJECTION_PAD * (1.0 + np.abs(view[:2]) + np.abs(view[2:])))
     kind, box, near = _boxes(o, centers, radii, frame)
     listed, boxed, width, height, area = _statistics(kind, box, view)
     gu, gv, reads = _cells(rays, listed, boxed, width, height, area, extent)
     if reads >= READS or reads * gu * gv > ENTRIES * (rays + radii.shape[0]):
         return False, np.empty(0, np.int64), np.empty(0, np.int32), np.empty(0, np.float32)
-    frame[9], frame[10], frame[11], frame[12], frame[13], frame[14] = view[0], view[1], gu / extent[0], \
-        gv / extent[1], gu, gv
-    frame[15:19] = view
+    frame[U0], frame[V0], frame[PER_U], frame[PER_V] = view[0], view[1], gu / extent[0], gv / extent[1]
+    frame[CELLS_U], frame[CELLS_V] = gu, gv
+    frame[LEAST_U:MOST_V + 1] = view
     span, start = _spans(o, centers, radii, kind, box, frame, view)
     if start[-1] > SORTED_UPTO * rays:
         near = np.zeros_like(near)  # unsorted, every bound 0: a ray reads its whole list

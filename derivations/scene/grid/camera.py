@@ -7,6 +7,7 @@ import numpy as np
 
 from .. import route as routes
 from . import build as grid_build
+from .frame import LEAST_U, LEAST_V, MOST_U, MOST_V, view_pass, view_pass32
 
 
 class Camera(NamedTuple):
@@ -23,17 +24,18 @@ def covers(grid, d, check=None):
     (it vouches for every ray within SPREAD of w; float32: with ‖d‖² within [2⁻⁹⁶, 2⁹⁶]); ``check(d)``, when
     given, is called first unless that pass vouches for every ray."""
     if d.dtype == np.float32:
-        view, vouched = grid_build.view_pass32(np.ascontiguousarray(d).reshape(-1), grid.frame)
+        view, vouched = view_pass32(np.ascontiguousarray(d).reshape(-1), grid.frame)
     else:
         if check is not None:
             check(d)
-        view, vouched = grid_build.view_pass(d, grid.frame)
+        view, vouched = view_pass(d, grid.frame)
     if not vouched:
         if d.dtype == np.float32 and check is not None:
             check(d)
         return False
-    covered = grid.frame[15:19]
-    return bool(view[0] >= covered[0] and view[1] >= covered[1] and view[2] <= covered[2] and view[3] <= covered[3])
+    frame = grid.frame
+    return bool(view[0] >= frame[LEAST_U] and view[1] >= frame[LEAST_V] and view[2] <= frame[MOST_U]
+                and view[3] <= frame[MOST_V])
 
 
 def camera_table(kernel, o, centers, radii, rays, table=None):

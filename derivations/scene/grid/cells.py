@@ -9,6 +9,7 @@ counting sort that keeps the rays' order within a cell; every ray's answer depen
 block, packet or thread it shares."""
 
 import math
+from typing import NamedTuple
 
 import numba
 import numpy as np
@@ -32,7 +33,25 @@ from ..sphere_test import (
     kept,
     margin_of,
 )
-from .frame import cell_of, column32
+from .frame import (
+    CELLS_U,
+    CELLS_V,
+    E1X,
+    E1Y,
+    E1Z,
+    E2X,
+    E2Y,
+    E2Z,
+    PER_U,
+    PER_V,
+    U0,
+    V0,
+    WX,
+    WY,
+    WZ,
+    cell_of,
+    column32,
+)
 from .rays import REACH, entry_root
 
 CELL_PACKET = 64  # lanes of one cell tested at once
@@ -52,19 +71,21 @@ def cells_of(flat, frame, cell):
     (build.WIDEN covers that rounding: the grid of a float32 query is built only on that pass's view)."""
     prefer_512()
     if FLOAT32:
-        f0, f1, f2, f3, f4, f5, f6, f7, f8 = np.float32(frame[0]), np.float32(frame[1]), np.float32(frame[2]), \
-            np.float32(frame[3]), np.float32(frame[4]), np.float32(frame[5]), np.float32(frame[6]), \
-            np.float32(frame[7]), np.float32(frame[8])
-        u0, v0, su, sv = np.float32(frame[9]), np.float32(frame[10]), np.float32(frame[11]), np.float32(frame[12])
-        gu, gv = np.float32(frame[13]), np.float32(frame[14])
+        f0, f1, f2 = np.float32(frame[WX]), np.float32(frame[WY]), np.float32(frame[WZ])
+        f3, f4, f5 = np.float32(frame[E1X]), np.float32(frame[E1Y]), np.float32(frame[E1Z])
+        f6, f7, f8 = np.float32(frame[E2X]), np.float32(frame[E2Y]), np.float32(frame[E2Z])
+        u0, v0 = np.float32(frame[U0]), np.float32(frame[V0])
+        su, sv = np.float32(frame[PER_U]), np.float32(frame[PER_V])
+        gu, gv = np.float32(frame[CELLS_U]), np.float32(frame[CELLS_V])
         for i in range(flat.shape[0] // 3):
             x, y, z = flat[3 * i], flat[3 * i + 1], flat[3 * i + 2]
             inverse = np.float32(1.0) / (x * f0 + y * f1 + z * f2)
             u, v = (x * f3 + y * f4 + z * f5) * inverse, (x * f6 + y * f7 + z * f8) * inverse
             cell[i] = column32(u, u0, su, gu) + np.int32(gu) * column32(v, v0, sv, gv)
         return
-    f = (frame[0], frame[1], frame[2], frame[3], frame[4], frame[5], frame[6], frame[7], frame[8], frame[9],
-         frame[10], frame[11], frame[12], frame[13], frame[14])  # a tuple: the stores to cell cannot alias it
+    f = (frame[WX], frame[WY], frame[WZ], frame[E1X], frame[E1Y], frame[E1Z], frame[E2X], frame[E2Y], frame[E2Z],
+         frame[U0], frame[V0], frame[PER_U], frame[PER_V], frame[CELLS_U],
+         frame[CELLS_V])  # a tuple, its slots in frame order: the stores to cell cannot alias it
     for i in range(flat.shape[0] // 3):
         cell[i] = cell_of(f, np.float64(flat[3 * i]), np.float64(flat[3 * i + 1]), np.float64(flat[3 * i + 2]))
 
@@ -208,14 +229,51 @@ def packet_scatter(order, begin, c0, c1, at, best, chosen, best_t, index, hit):
             best_t[i] = t if k[q] >= 0 else T(np.inf)
 
 
+class CellScratch(NamedTuple):
+    """One task's scratch arrays: a block's cells, runs, counts, cells met, their first rays and its rays' order
+    (``by_cell``); a run of cells' first lanes and its lanes (``packet_gather``, ``packet``); table rows held."""
+
+    cell: np.ndarray
+    run: np.ndarray
+    count: np.ndarray
+    cells: np.ndarray
+    begin: np.ndarray
+    order: np.ndarray
+    at: np.ndarray
+    dx: np.ndarray
+    dy: np.ndarray
+    dz: np.ndarray
+    a: np.ndarray
+    reach: np.ndarray
+    best: np.ndarray
+    chosen: np.ndarray
+    flag: np.ndarray
+    held: np.ndarray
+
+
+@template()
+def cell_scratch(k, all_cells):
+    """A CellScratch for blocks of k rays through a grid of ``all_cells`` cells, allocated where Numba counts
+    references (``packet_task`` runs without): lanes for a run of cells, each cell's padded to a multiple of
+    REGISTER."""
+    most = k + (REGISTER - 1) * RUN
+    return CellScratch(np.empty(k, np.int32), np.empty(k + 1, np.int32), np.empty(all_cells + 1, np.int64),
+                       np.empty(k, np.int32), np.empty(k + 1, np.int64), np.empty(k, np.int32),
+                       np.empty(RUN + 1, np.int64), np.empty(most, W), np.empty(most, W), np.empty(most, W),
+                       np.empty(most, W), np.empty(most), np.empty(most, W), np.empty(most, np.int64),
+                       np.empty(most, np.bool_), np.empty(0, np.int64))
+
+
 @template(_nrt=False)
-def packet_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, task, tasks, size, cell, run, count,
-                cells, begin, order, at, dx, dy, dz, a, reach, best, chosen, flag, held, best_t, index, hit):
+def packet_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, task, tasks, size, work, best_t, index,
+                hit):
     """One parallel task of ``closest_packets``: its blocks of ``size`` rays, each sorted by cell, its cells in runs
-    of RUN gathered into the scratch lanes, each cell's lanes in packets of CELL_PACKET, each packet through its cell's
-    entries nearest first until every lane's best t lies before the next bound (hit-only, hit given: until each
-    lane's first hit)."""
+    of RUN gathered into the scratch lanes of ``work`` (a CellScratch), each cell's lanes in packets of CELL_PACKET,
+    each packet through its cell's entries nearest first until every lane's best t lies before the next bound
+    (hit-only, hit given: until each lane's first hit)."""
     n, hit_only = flat.shape[0] // 3, hit.shape[0] > 0
+    cells, begin, order, at = work.cells, work.begin, work.order, work.at
+    dx, dy, dz, a, reach, best, chosen = work.dx, work.dy, work.dz, work.a, work.reach, work.best, work.chosen
     for block in range(task, (n + size - 1) // size, tasks):
         r0, r1 = block * size, min(n, block * size + size)
         rays = flat[3 * r0:3 * r1]
@@ -224,7 +282,7 @@ def packet_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, 
             t_out[q], i_out[q] = T(np.inf), -1  # that the scatter's stores find the lines in the cache
         for q in range(h_out.shape[0]):
             h_out[q] = False
-        m = by_cell(rays, frame, start, cell, run, count, cells, begin, order)
+        m = by_cell(rays, frame, start, work.cell, work.run, work.count, cells, begin, order)
         for c0 in range(0, m, RUN):
             c1 = min(m, c0 + RUN)
             packet_gather(rays, order, begin, c0, c1, hi, at, dx, dy, dz, a, reach, best, chosen)
@@ -235,33 +293,25 @@ def packet_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, 
                     for e in range(start[following], min(start[following + 1], start[following] + AHEAD)):
                         prefetch_row(F, sphere[e])
                 for lane in range(at[g - c0], at[g - c0 + 1], CELL_PACKET):
-                    packet(o, centers, radii, F, held, sphere, near, start[c], start[c + 1], dx, dy, dz, a, reach,
-                           best, chosen, flag, lane, min(lane + CELL_PACKET, at[g - c0 + 1]), lo, hit_only)
+                    packet(o, centers, radii, F, work.held, sphere, near, start[c], start[c + 1], dx, dy, dz, a,
+                           reach, best, chosen, work.flag, lane, min(lane + CELL_PACKET, at[g - c0 + 1]), lo, hit_only)
             packet_scatter(order, begin, c0, c1, at, best, chosen, t_out, i_out, h_out)
 
 
 @template(parallel=True)
 def closest_packets(o, flat, centers, radii, F, t_min, t_max, hit_only, threads, frame, start, sphere, near):
-    """``closest_grid``'s (best_t, index, hit) for a query that ``suits``, through the sphere table F of the shared
-    origin (``camera_table``), its rays given as flat rows (3n,): hit empty, or hit-only, hit alone (best_t and
-    index empty). Blocks of rays, as many per task and as many rays each as rounding allows, dealt in turn to a
-    task per thread (neighbouring blocks, as an image's bands of sky and of spheres, to different threads), each
-    block sorted by cell and its cells' rays tested together."""
+    """``closest_grid``'s (best_t, index, hit) for a query that goes cell by cell (route.CELLS), through the sphere
+    table F of the shared origin (``camera_table``), its rays given as flat rows (3n,): hit empty, or hit-only, hit
+    alone (best_t and index empty). Blocks of rays, as many per task and as many rays each as rounding allows, dealt
+    in turn to a task per thread (neighbouring blocks, as an image's bands of sky and of spheres, to different
+    threads), each block sorted by cell and its cells' rays tested together."""
     n, lo, hi = flat.shape[0] // 3, W(t_min), W(t_max)
     best_t, index = np.empty(n * (1 - hit_only), T), np.empty(n * (1 - hit_only), np.int64)
     hit = np.empty(n * hit_only, np.bool_)
     tasks = max(1, min((n + BLOCK - 1) // BLOCK, threads))
     blocks = max(1, (n + BLOCK * tasks - 1) // (BLOCK * tasks)) * tasks  # a multiple of the tasks, so that each
     size = max(1, (n + blocks - 1) // blocks)  # task takes as many rays as another, give or take one
-    all_cells, k = start.shape[0] - 1, size  # k: a block's rays
-    most = k + (REGISTER - 1) * RUN  # lanes of a run of cells, each cell's padded to a multiple of REGISTER
     for task in numba.prange(tasks):
-        cell, run, order = np.empty(k, np.int32), np.empty(k + 1, np.int32), np.empty(k, np.int32)
-        count, cells, begin = np.empty(all_cells + 1, np.int64), np.empty(k, np.int32), np.empty(k + 1, np.int64)
-        dx, dy, dz, a, reach = np.empty(most, W), np.empty(most, W), np.empty(most, W), np.empty(most, W), \
-            np.empty(most)
-        best, chosen, flag = np.empty(most, W), np.empty(most, np.int64), np.empty(most, np.bool_)
-        packet_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, task, tasks, size, cell, run, count,
-                    cells, begin, order, np.empty(RUN + 1, np.int64), dx, dy, dz, a, reach, best, chosen, flag,
-                    np.empty(0, np.int64), best_t, index, hit)
+        packet_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, task, tasks, size,
+                    cell_scratch(size, start.shape[0] - 1), best_t, index, hit)
     return best_t, index, hit

@@ -14,12 +14,14 @@ import numpy as np
 from ..kernels.simd import prefer_512
 from ..kernels.template import template
 from .sphere_test import (
+    COLUMNS,
     F1,
     F2,
     F3,
     C,
     E,
     K,
+    better,
     direction,
     kept,
     margin_of,
@@ -63,7 +65,7 @@ def closest_ray_by_ray(o, d, centers, radii, t_min, t_max, hit_only):
                 break
             near, far = roots_shared(o, dx, dy, dz, centers, radii, F, j, j, lo)
             t = near if near >= lo else far
-            if t >= lo and t <= best and (chosen < 0 or t < best):
+            if better(t, j, lo, best, chosen):
                 best, chosen = t, j
                 if hit_only:
                     break
@@ -74,12 +76,14 @@ def closest_ray_by_ray(o, d, centers, radii, t_min, t_max, hit_only):
 
 
 @template()
-def closest_sweep_task(o, d, centers, radii, F, best_t, index, lo, hi, ranged, hit_only, task, tasks):
-    """One parallel task of ``closest_sweep``: every tasks-th block of SWEEP rays from block ``task``."""
+def sweep_task(o, d, centers, radii, F, best_t, index, lo, hi, ranged, hit_only, task, tasks):
+    """One parallel task of ``closest_sweep`` or ``closest_own_origins``: every tasks-th block of SWEEP rays from
+    block ``task``; from the shared origin o[0] through its sphere table F, else (o (N, 3), F empty) with each
+    sphere's quantities per ray."""
     prefer_512()
-    n, m = d.shape[0], centers.shape[0]
+    n, m, shared = d.shape[0], centers.shape[0], o.shape[0] == 1
     blocks = (n + SWEEP - 1) // SWEEP
-    DX, DY, DZ, A, NORM, BEST = [np.empty(SWEEP, W) for _ in range(6)]
+    DX, DY, DZ, A, NORM, BEST, OX, OY, OZ = [np.empty(SWEEP, W) for _ in range(9)]
     CHOSEN, OPEN, KEEP = np.empty(SWEEP, np.int64), np.empty(SWEEP, np.bool_), np.empty(SWEEP, np.bool_)
     for block in range(task, blocks, tasks):
         start = block * SWEEP
@@ -88,21 +92,38 @@ def closest_sweep_task(o, d, centers, radii, F, best_t, index, lo, hi, ranged, h
             DX[i], DY[i], DZ[i], A[i] = direction(d, start + i)
             NORM[i] = math.sqrt(A[i]) if hit_only else W(0.0)
             BEST[i], CHOSEN[i], OPEN[i] = hi, -1, True
+            if not shared:
+                OX[i], OY[i], OZ[i] = W(o[start + i, 0]), W(o[start + i, 1]), W(o[start + i, 2])
         for j in range(m):
-            fx, fy, fz, C_j, K_j, E_j = F[j, F1], F[j, F2], F[j, F3], F[j, C], F[j, K], F[j, E]
-            C_margin = W(0.0) if ROBUST else K_j
             anyone = False
-            for i in range(rays):  # branch-free: vectorised across the block's rays
-                h = DX[i] * fx + DY[i] * fy + DZ[i] * fz
-                disc = h * h - A[i] * C_j
-                keep = kept(OPEN[i], h, disc, A[i], margin_of(A[i], K_j), BEST[i], lo)
-                KEEP[i] = keep
-                anyone |= keep
+            if shared:
+                fx, fy, fz, C_j, K_j, E_j = F[j, F1], F[j, F2], F[j, F3], F[j, C], F[j, K], F[j, E]
+                C_margin = W(0.0) if ROBUST else K_j
+                for i in range(rays):  # branch-free: vectorised across the block's rays
+                    h = DX[i] * fx + DY[i] * fy + DZ[i] * fz
+                    disc = h * h - A[i] * C_j
+                    keep = kept(OPEN[i], h, disc, A[i], margin_of(A[i], K_j), BEST[i], lo)
+                    KEEP[i] = keep
+                    anyone |= keep
+            else:
+                cx, cy, cz = W(centers[j, 0]), W(centers[j, 1]), W(centers[j, 2])
+                rr = W(radii[j]) * W(radii[j])
+                for i in range(rays):  # branch-free: vectorised across the block's rays
+                    fx, fy, fz = OX[i] - cx, OY[i] - cy, OZ[i] - cz
+                    ff = fx * fx + fy * fy + fz * fz
+                    h = DX[i] * fx + DY[i] * fy + DZ[i] * fz
+                    disc = h * h - A[i] * (ff - rr)
+                    keep = kept(OPEN[i], h, disc, A[i], margin_of(A[i], scaled(ff + rr)), BEST[i], lo)
+                    KEEP[i] = keep
+                    anyone |= keep
             if not anyone:
                 continue
             for i in range(rays):
                 if not KEEP[i]:
                     continue
+                k = start + i
+                if not shared:
+                    fx, fy, fz, C_j, K_j, E_j, C_margin = own_quantities(o, k, centers, radii, j)
                 dx, dy, dz, a, norm_d, best = DX[i], DY[i], DZ[i], A[i], NORM[i], BEST[i]
                 h = dx * fx + dy * fy + dz * fz
                 disc = h * h - a * C_j
@@ -110,9 +131,12 @@ def closest_sweep_task(o, d, centers, radii, F, best_t, index, lo, hi, ranged, h
                 if surely_hit(hit_only, ranged, disc, margin, C_j, C_margin, h, norm_d, E_j):
                     CHOSEN[i], OPEN[i] = j, False
                     continue
-                near, far = roots_shared(o, dx, dy, dz, centers, radii, F, j, j, lo)
+                if shared:
+                    near, far = roots_shared(o, dx, dy, dz, centers, radii, F, j, j, lo)
+                else:
+                    near, far = roots_own(o, k, dx, dy, dz, centers, radii, j)
                 t = near if near >= lo else far
-                if t >= lo and t <= best and (CHOSEN[i] < 0 or t < best):
+                if better(t, j, lo, best, CHOSEN[i]):
                     BEST[i], CHOSEN[i], OPEN[i] = t, j, not hit_only
         for i in range(rays):
             index[start + i] = CHOSEN[i]
@@ -130,60 +154,8 @@ def closest_sweep(o, d, centers, radii, t_min, t_max, hit_only):
     F = sphere_table(o, centers, radii)
     tasks = min((n + SWEEP - 1) // SWEEP, SWEEP_TASKS)
     for task in numba.prange(tasks):  # each task takes every tasks-th block, with its own buffers
-        closest_sweep_task(o, d, centers, radii, F, best_t, index, lo, hi, ranged, hit_only, task, tasks)
+        sweep_task(o, d, centers, radii, F, best_t, index, lo, hi, ranged, hit_only, task, tasks)
     return best_t, index
-
-
-@template()
-def closest_own_origins_task(o, d, centers, radii, best_t, index, lo, hi, ranged, hit_only, task, tasks):
-    """One parallel task of ``closest_own_origins``: every tasks-th block of SWEEP rays from block ``task``."""
-    prefer_512()
-    n, m = d.shape[0], centers.shape[0]
-    blocks = (n + SWEEP - 1) // SWEEP
-    DX, DY, DZ, A, NORM, BEST, OX, OY, OZ = [np.empty(SWEEP, W) for _ in range(9)]
-    CHOSEN, OPEN, KEEP = np.empty(SWEEP, np.int64), np.empty(SWEEP, np.bool_), np.empty(SWEEP, np.bool_)
-    for block in range(task, blocks, tasks):
-        start = block * SWEEP
-        rays = min(SWEEP, n - start)
-        for i in range(rays):
-            DX[i], DY[i], DZ[i], A[i] = direction(d, start + i)
-            NORM[i] = math.sqrt(A[i]) if hit_only else W(0.0)
-            BEST[i], CHOSEN[i], OPEN[i] = hi, -1, True
-            OX[i], OY[i], OZ[i] = W(o[start + i, 0]), W(o[start + i, 1]), W(o[start + i, 2])
-        for j in range(m):
-            cx, cy, cz = W(centers[j, 0]), W(centers[j, 1]), W(centers[j, 2])
-            rr = W(radii[j]) * W(radii[j])
-            anyone = False
-            for i in range(rays):  # branch-free: vectorised across the block's rays
-                fx, fy, fz = OX[i] - cx, OY[i] - cy, OZ[i] - cz
-                ff = fx * fx + fy * fy + fz * fz
-                h = DX[i] * fx + DY[i] * fy + DZ[i] * fz
-                disc = h * h - A[i] * (ff - rr)
-                keep = kept(OPEN[i], h, disc, A[i], margin_of(A[i], scaled(ff + rr)), BEST[i], lo)
-                KEEP[i] = keep
-                anyone |= keep
-            if not anyone:
-                continue
-            for i in range(rays):
-                if not KEEP[i]:
-                    continue
-                k = start + i
-                fx, fy, fz, C_j, K_j, E_j, C_margin = own_quantities(o, k, centers, radii, j)
-                dx, dy, dz, a, norm_d, best = DX[i], DY[i], DZ[i], A[i], NORM[i], BEST[i]
-                h = dx * fx + dy * fy + dz * fz
-                disc = h * h - a * C_j
-                margin = margin_of(a, K_j)
-                if surely_hit(hit_only, ranged, disc, margin, C_j, C_margin, h, norm_d, E_j):
-                    CHOSEN[i], OPEN[i] = j, False
-                    continue
-                near, far = roots_own(o, k, dx, dy, dz, centers, radii, j)
-                t = near if near >= lo else far
-                if t >= lo and t <= best and (CHOSEN[i] < 0 or t < best):
-                    BEST[i], CHOSEN[i], OPEN[i] = t, j, not hit_only
-        for i in range(rays):
-            index[start + i] = CHOSEN[i]
-            if CHOSEN[i] >= 0 and not hit_only:
-                best_t[start + i] = BEST[i]
 
 
 @template(parallel=True)
@@ -192,7 +164,8 @@ def closest_own_origins(o, d, centers, radii, t_min, t_max, hit_only):
     prefer_512()
     n = d.shape[0]
     best_t, index, lo, hi, ranged = results(n, t_min, t_max)
+    F = np.empty((0, COLUMNS), W)
     tasks = min((n + SWEEP - 1) // SWEEP, SWEEP_TASKS)
     for task in numba.prange(tasks):  # each task takes every tasks-th block, with its own buffers
-        closest_own_origins_task(o, d, centers, radii, best_t, index, lo, hi, ranged, hit_only, task, tasks)
+        sweep_task(o, d, centers, radii, F, best_t, index, lo, hi, ranged, hit_only, task, tasks)
     return best_t, index

@@ -5,8 +5,9 @@ Templates (kernels/template.py), bound per kernel. From a shared origin the per-
 once into a table (columns named below): f = o − c exact and c = ‖f‖² − r² precise (robust's ``sphere``
 program). A sphere costs no square root when it certainly misses, its near root certainly lies beyond the best t
 so far, or its far root certainly lies before t_min: tests on Δ with a margin a·MARGIN(‖f‖² + r²) ≥ its error.
-A hit-only query stops at the first sphere whose root in [t_min, t_max] is confirmed, or over [0, ∞) whose hit is
-sure from signs alone (index is then some sphere hit).
+A root counts where ``better`` accepts it, the one rule every route takes. A hit-only query stops at the first
+sphere whose root in [t_min, t_max] is confirmed, or over [0, ∞) whose hit is sure from signs alone (index is then
+some sphere hit).
 """
 
 import math
@@ -204,6 +205,14 @@ def surely_hit(hit_only, ranged, disc, margin, C_j, C_margin, h, norm_d, E_j):
     """A hit-only query over [0, ∞) may stop here: t_far > 0 certainly (the origin is inside, or the ray heads to
     the centre). Branch-free, so that it vectorises across rays."""
     return hit_only & ranged & (disc > margin) & ((C_j < -C_margin) | (h < -norm_d * E_j))
+
+
+@template()
+def better(t, j, lo, best, chosen):
+    """Whether root t of sphere j is the closest hit so far: in [lo, best], and before best or, at the same t, of a
+    lower index than ``chosen`` (or none chosen, −1), so that the hit is brute force's in whatever order the
+    spheres come. Branch-free, so that it vectorises across rays; a plain function that LLVM inlines."""
+    return (t >= lo) & (t <= best) & ((chosen < 0) | (t < best) | (j < chosen))
 
 
 @template(inline="always")

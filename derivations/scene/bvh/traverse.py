@@ -40,6 +40,7 @@ from ..sphere_test import (
     C,
     E,
     K,
+    better,
     direction,
     kept,
     margin_of,
@@ -92,10 +93,10 @@ def settled_shared(F, row, j, DX, DY, DZ, A, NORM, BEST, CHOSEN, OPEN, KEEP, lo,
             near, certain = hoisted_near(DX[i], DY[i], DZ[i], F[row, F1], F[row, F1_LO], F[row, F2], F[row, F2_LO],
                                          F[row, F3], F[row, F3_LO], F[row, C_HI], F[row, C_LO], F[row, S_C])
             found = keep & ~sure & certain & (near >= lo)
-            better = found & (near <= BEST[i]) & ((CHOSEN[i] < 0) | (near < BEST[i]) | (j < CHOSEN[i]))
-            BEST[i] = near if better else BEST[i]
-            CHOSEN[i] = j if better | sure else CHOSEN[i]
-            OPEN[i] = OPEN[i] & ~sure & ~(better & hit_only)
+            accept = found & better(near, j, lo, BEST[i], CHOSEN[i])
+            BEST[i] = near if accept else BEST[i]
+            CHOSEN[i] = j if accept | sure else CHOSEN[i]
+            OPEN[i] = OPEN[i] & ~sure & ~(accept & hit_only)
             keep = keep & ~sure & ~found
         KEEP[i] = keep
         anyone |= keep
@@ -149,7 +150,7 @@ def sphere_for_packet(o, shared, F, ROW, lazy, centers, radii, j, start, DX, DY,
         else:
             near, far = roots_own(o, k, dx, dy, dz, centers, radii, j)
         t = near if near >= lo else far
-        if t >= lo and t <= best and (CHOSEN[i] < 0 or t < best or j < CHOSEN[i]):
+        if better(t, j, lo, best, CHOSEN[i]):
             BEST[i], CHOSEN[i], OPEN[i] = t, j, not hit_only
 
 

@@ -30,6 +30,7 @@ from ..sphere_test import (
     S_C,
     C,
     K,
+    better,
     kept,
     margin_of,
 )
@@ -159,10 +160,10 @@ def packet(o, centers, radii, F, held, sphere, near, e0, e1, dx, dy, dz, a, reac
             keep = kept(not bound > best[q] * reach[q], h, disc, a[q], margin_of(a[q], K_j), best[q], lo)
             near_root = hoisted_near(dx[q], dy[q], dz[q], fx, fx_lo, fy, fy_lo, fz, fz_lo, c_hi, c_lo, s_c)
             t, certain = near_root[0], near_root[1] & (near_root[0] >= lo)
-            better = keep & certain & (t <= best[q]) & ((chosen[q] < 0) | (t < best[q]) | (j < chosen[q]))
-            b = t if better else best[q]  # in a register: a reload after the masked store would stall
+            accept = keep & certain & better(t, j, lo, best[q], chosen[q])
+            b = t if accept else best[q]  # in a register: a reload after the masked store would stall
             best[q] = b
-            chosen[q] = j if better else chosen[q]
+            chosen[q] = j if accept else chosen[q]
             flag[q] = keep & ~certain
             flagged |= flag[q]
             most = max(most, key(b * reach[q]))
@@ -171,7 +172,7 @@ def packet(o, centers, radii, F, held, sphere, near, e0, e1, dx, dy, dz, a, reac
             for q in range(dx.shape[0]):
                 if flag[q]:
                     t = entry_root(o, centers, radii, F, False, held, j, dx[q], dy[q], dz[q], lo)
-                    if t >= lo and t <= best[q] and (chosen[q] < 0 or t < best[q] or j < chosen[q]):
+                    if better(t, j, lo, best[q], chosen[q]):
                         best[q], chosen[q] = t, j  # reach_most stays an upper bound
         if hit_only:  # a pass of its own: the closest-hit query's pass stays as it is
             most = key(-np.inf)

@@ -23,6 +23,7 @@ from ..sphere_test import (
     C,
     E,
     K,
+    better,
     direction,
     margin_of,
     own_quantities,
@@ -111,7 +112,7 @@ def grid_task(o, d, centers, radii, frame, start, sphere, near, lo, hi, ranged, 
             best, chosen = hi, -1 if e >= -1 else -2 - e
             if e >= 0:
                 t = found[q]
-                if t >= lo and t <= best:
+                if better(t, sphere[e], lo, best, chosen):
                     best, chosen = t, sphere[e]
             if e >= 0 and not (hit_only and chosen >= 0):
                 dx, dy, dz, a = direction(d, i)
@@ -129,7 +130,7 @@ def grid_task(o, d, centers, radii, frame, start, sphere, near, lo, hi, ranged, 
                         chosen = j
                         break
                     t = entry_root(o, centers, radii, F, lazy, held, j, dx, dy, dz, lo)
-                    if t >= lo and t <= best and (chosen < 0 or t < best or j < chosen):
+                    if better(t, j, lo, best, chosen):
                         best, chosen = t, j
                         if hit_only:
                             break

@@ -7,32 +7,32 @@ from derivations.scene import Scene
 from derivations.scene import route as scene_module
 from derivations.scene.bvh.build import Tree
 from derivations.scene.bvh.slabs import INVERSE32, NEAR32, PACKET
-from derivations.scene.grid import build as direction_grid
 from derivations.scene.route import ROWS_PER_PACKET
 
 pytestmark = pytest.mark.numba
 
 
-def _brute(centers, radii, monkeypatch):
+class Routed:
+    """A Scene whose every query is forced to one route (route.choose gives way where a query cannot take it)."""
+
+    def __init__(self, centers, radii, route):
+        self.scene, self.route = Scene(centers, radii), route
+
+    def __getattr__(self, name):
+        return getattr(self.scene, name)
+
+    def intersect(self, *args, **kwargs):
+        return self.scene.intersect(*args, route=self.route, **kwargs)
+
+
+def _brute(centers, radii):
     """The same scene by brute force: no tree, no grid."""
-    with monkeypatch.context() as patch:
-        patch.setattr(scene_module, "BVH_FROM", 10**9)
-        patch.setattr(scene_module, "GRID_FROM", 10**9)
-        return Scene(centers, radii)
+    return Routed(centers, radii, scene_module.SWEEP)
 
 
-@pytest.fixture(autouse=True)
-def _trees_from_two_spheres(monkeypatch):
-    """Every scene of these tests (2 spheres or more) builds its tree, and every query takes it (no direction grid:
-    test_direction_grid.py tests that)."""
-    monkeypatch.setattr(scene_module, "BVH_FROM", 2)
-    monkeypatch.setattr(direction_grid, "build", _no_grid)
-
-
-def _no_grid(o, d, centers, radii, check=None):
-    """No direction grid for any query; the rays checked as build checks them."""
-    if check is not None:
-        check(d)
+def _tree(centers, radii):
+    """The scene through its tree whatever its size and query (no grid: test_direction_grid.py tests that)."""
+    return Routed(centers, radii, scene_module.BVH)
 
 
 def _rays(n, seed=0, origin=(0.0, 0.5, -12.0)):
@@ -74,9 +74,9 @@ def _same(a, b, need):
 
 @pytest.mark.parametrize("name", SCENES)
 @pytest.mark.parametrize("dtype", [np.float32, np.float64])
-def test_the_tree_gives_brute_forces_hits(name, dtype, monkeypatch):
+def test_the_tree_gives_brute_forces_hits(name, dtype):
     centers, radii = (x.astype(dtype) for x in SCENES[name]())
-    tree_scene, brute = Scene(centers, radii), _brute(centers, radii, monkeypatch)
+    tree_scene, brute = _tree(centers, radii), _brute(centers, radii)
     assert tree_scene.tree is not None
     origin, d, own = (x.astype(dtype) for x in _rays(3000, origin=(0.0, 1.5, -12.0) if name == "one huge sphere"
                                                      else (0.0, 0.5, -12.0)))
@@ -91,13 +91,13 @@ def test_the_tree_gives_brute_forces_hits(name, dtype, monkeypatch):
 
 
 @pytest.mark.parametrize("dtype", [np.float32, np.float64])
-def test_rows_computed_where_tested_give_the_tables_hits(dtype, monkeypatch):
+def test_rows_computed_where_tested_give_the_tables_hits(dtype):
     """A query with fewer rays than the scene has spheres (per packet, ROWS_PER_PACKET) computes the sphere rows
     it uses where it uses them, instead of the whole table first: the same hits either way."""
     centers, radii = (x.astype(dtype) for x in _weekend(seed=1))
     centers, radii = np.vstack([centers, _cloud(2000, seed=7)[0]]).astype(dtype), np.concatenate(
         [radii, np.full(2000, 0.05)]).astype(dtype)
-    tree_scene, brute = Scene(centers, radii), _brute(centers, radii, monkeypatch)
+    tree_scene, brute = _tree(centers, radii), _brute(centers, radii)
     few, many = 2 * PACKET, PACKET * (len(radii) // ROWS_PER_PACKET + 1)
     assert len(radii) > ROWS_PER_PACKET * 2 and len(radii) < ROWS_PER_PACKET * many // PACKET
     origin, d, _ = (x.astype(dtype) for x in _rays(many, seed=8, origin=(0.0, 1.5, -12.0)))
@@ -128,11 +128,11 @@ def test_hit_only_agrees_with_the_t_query_from_inside_and_on_surfaces():
         assert np.array_equal(hit.hit, full.index >= 0)
 
 
-def test_a_subnormal_direction_from_a_box_plane_finds_its_sphere(monkeypatch):
+def test_a_subnormal_direction_from_a_box_plane_finds_its_sphere():
     """1/d overflows for a float64 subnormal component; from an origin on a box's plane the slab test would read
     0 · inf = NaN there and skip the box."""
     centers, radii = _cloud(200, seed=3)
-    tree_scene, brute = Scene(centers, radii), _brute(centers, radii, monkeypatch)
+    tree_scene, brute = _tree(centers, radii), _brute(centers, radii)
     origin = np.array([float(tree_scene.tree.bounds[0, 0, 0]), 0.25, -6.0])  # on the root's first box's low-x plane
     d = np.ldexp(centers - origin, -1070)  # towards every sphere's centre, every component subnormal
     assert np.all(np.abs(d) < 2.0**-1024)  # so 1/d overflows
@@ -145,12 +145,12 @@ def test_a_subnormal_direction_from_a_box_plane_finds_its_sphere(monkeypatch):
 
 
 @pytest.mark.parametrize("dtype", [np.float32, np.float64])
-def test_the_float32_slab_test_keeps_edge_rays_and_planes(dtype, monkeypatch):
+def test_the_float32_slab_test_keeps_edge_rays_and_planes(dtype):
     """From a shared origin the slab test runs in float32: rays with a zero component, with 1/d just inside and
     outside INVERSE32, from an origin on a box's plane or within NEAR32 of one, windows beyond float32's range."""
     centers, radii = _cloud(400, seed=5)
     centers, radii = centers.astype(dtype), radii.astype(dtype)
-    tree_scene, brute = Scene(centers, radii), _brute(centers, radii, monkeypatch)
+    tree_scene, brute = _tree(centers, radii), _brute(centers, radii)
     low_x = float(tree_scene.tree.bounds[0, 0, 0])
     towards = centers - [low_x, 0.25, -6.0]
     d = np.vstack([towards * [0, 1, 1], towards * [1, 0, 1], towards * [1, 1, 0]])  # every zero-component case
@@ -203,11 +203,11 @@ def test_each_inner_node_is_reached_once_and_its_box_holds_its_children():
 
 
 @pytest.mark.parametrize("tree", [True, False])
-def test_every_thread_count_gives_the_same_hits(tree, monkeypatch):
+def test_every_thread_count_gives_the_same_hits(tree):
     import numba
 
     centers, radii = _cloud(40, seed=5)
-    scene = Scene(centers, radii) if tree else _brute(centers, radii, monkeypatch)
+    scene = _tree(centers, radii) if tree else _brute(centers, radii)
     origin, d, own = _rays(5000, seed=6)
     before = numba.get_num_threads()
     try:

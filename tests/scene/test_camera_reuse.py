@@ -7,20 +7,13 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from derivations.scene import Scene
-from derivations.scene import route as scene_module
 from derivations.scene.grid.camera import covers
 
 from .test_bvh import _brute, _cloud, _same, _weekend
-from .test_direction_grid import _camera, _walk
+from .test_direction_grid import _camera, _grid
 
 pytestmark = pytest.mark.numba
 NEEDS = (("t", "index"), ("hit",))
-
-
-@pytest.fixture(autouse=True)
-def _trees_from_two_spheres(monkeypatch):
-    """Every scene of these tests builds its tree, so a shared-origin query may take the grid."""
-    monkeypatch.setattr(scene_module, "BVH_FROM", 2)
 
 
 def _answers_as_brute_force(scene, brute, o, d):
@@ -30,10 +23,9 @@ def _answers_as_brute_force(scene, brute, o, d):
 
 @pytest.mark.parametrize("cell_by_cell", [True, False])
 @pytest.mark.parametrize("dtype", [np.float32, np.float64])
-def test_a_query_inside_the_last_view_takes_its_grid_and_table(dtype, cell_by_cell, monkeypatch):
-    _walk(monkeypatch, cell_by_cell)
+def test_a_query_inside_the_last_view_takes_its_grid_and_table(dtype, cell_by_cell):
     centers, radii = (x.astype(dtype) for x in _weekend(seed=4))
-    scene, brute = Scene(centers, radii), _brute(centers, radii, monkeypatch)
+    scene, brute = _grid(centers, radii, cell_by_cell), _brute(centers, radii)
     o, wide = (x.astype(dtype) for x in _camera(3000, seed=1, origin=(0.0, 1.5, -12.0), spread=0.35))
     _, narrow = (x.astype(dtype) for x in _camera(5000, seed=2, origin=(0.0, 1.5, -12.0), spread=0.3))
     _answers_as_brute_force(scene, brute, o, wide)
@@ -44,9 +36,9 @@ def test_a_query_inside_the_last_view_takes_its_grid_and_table(dtype, cell_by_ce
 
 
 @pytest.mark.parametrize("dtype", [np.float32, np.float64])
-def test_rays_past_the_last_view_another_origin_or_dtype_get_their_own(dtype, monkeypatch):
+def test_rays_past_the_last_view_another_origin_or_dtype_get_their_own(dtype):
     centers, radii = (x.astype(dtype) for x in _weekend(seed=5))
-    scene, brute = Scene(centers, radii), _brute(centers, radii, monkeypatch)
+    scene, brute = Scene(centers, radii), _brute(centers, radii)
     o, narrow = (x.astype(dtype) for x in _camera(3000, seed=1, origin=(0.0, 1.5, -12.0), spread=0.2))
     _answers_as_brute_force(scene, brute, o, narrow)
     first = scene.camera
@@ -62,13 +54,12 @@ def test_rays_past_the_last_view_another_origin_or_dtype_get_their_own(dtype, mo
         assert scene.camera.key[0] == np.dtype(np.float64).str and scene.camera.grid is not second.grid
 
 
-def test_a_lazy_camera_gets_its_table_when_a_query_needs_one(monkeypatch):
+def test_a_lazy_camera_gets_its_table_when_a_query_needs_one():
     """A first query with LAZY_FROM spheres per ray or more keeps no table; a later one with many rays in the same
     view, cell by cell, makes it."""
-    _walk(monkeypatch, True)
     centers, radii = _cloud(4200, seed=7)
     centers[:, 2] += 12.0
-    scene, brute = Scene(centers, radii), _brute(centers, radii, monkeypatch)
+    scene, brute = _grid(centers, radii, True), _brute(centers, radii)
     o, few = _camera(1050, seed=3, spread=0.35)
     _, many = _camera(20000, seed=4, spread=0.3)
     _answers_as_brute_force(scene, brute, o, few)
@@ -99,15 +90,13 @@ def test_any_second_camera_from_the_origin_gets_brute_forces_hits(seed, spreads,
     centers, radii = _cloud(200, seed=seed)
     centers[:, 2] += 10.0
     centers, radii = centers.astype(np.float32), radii.astype(np.float32)  # a float32 query, as a camera's
-    with pytest.MonkeyPatch.context() as patch:
-        patch.setattr(scene_module, "BVH_FROM", 2)
-        scene, brute = Scene(centers, radii), _brute(centers, radii, patch)
-        o, first = _camera(1500, seed=seed, origin=(0.0, 0.0, 0.0), spread=spreads[0])
-        _, second = _camera(1500, seed=seed + 1, origin=(0.0, 0.0, 0.0), towards=(np.sin(turn), 0.0, np.cos(turn)),
-                            spread=spreads[1])
-        first, second = first.astype(np.float32), second.astype(np.float32)
-        scene.intersect(o, first)
-        kept = scene.camera
-        _answers_as_brute_force(scene, brute, o, second)
-        if kept is not None and scene.camera is not None and scene.camera.grid is kept.grid:
-            assert covers(kept.grid, second)
+    scene, brute = Scene(centers, radii), _brute(centers, radii)
+    o, first = _camera(1500, seed=seed, origin=(0.0, 0.0, 0.0), spread=spreads[0])
+    _, second = _camera(1500, seed=seed + 1, origin=(0.0, 0.0, 0.0), towards=(np.sin(turn), 0.0, np.cos(turn)),
+                        spread=spreads[1])
+    first, second = first.astype(np.float32), second.astype(np.float32)
+    scene.intersect(o, first)
+    kept = scene.camera
+    _answers_as_brute_force(scene, brute, o, second)
+    if kept is not None and scene.camera is not None and scene.camera.grid is kept.grid:
+        assert covers(kept.grid, second)

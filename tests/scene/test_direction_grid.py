@@ -12,20 +12,14 @@ from derivations.scene.grid import build as direction_grid
 from derivations.scene.grid import cells as grid_packets
 from derivations.scene.grid import frame as F
 
-from .test_bvh import SCENES, _brute, _cloud, _same, _weekend
+from .test_bvh import SCENES, Routed, _brute, _cloud, _same, _weekend
 
 pytestmark = pytest.mark.numba
 
 
-@pytest.fixture(autouse=True)
-def _trees_from_two_spheres(monkeypatch):
-    """Every scene of these tests (2 spheres or more) builds its tree, so a shared-origin query may take the grid."""
-    monkeypatch.setattr(scene_module, "BVH_FROM", 2)
-
-
-def _walk(patch, cell_by_cell):
-    """Every closest-hit query through a grid goes cell by cell (grid_packets), or none does."""
-    patch.setattr(scene_module, "PACKET_FROM", 0 if cell_by_cell else np.inf)
+def _grid(centers, radii, cell_by_cell):
+    """The scene whose every query from one origin takes a grid, of any size, cell by cell or ray by ray."""
+    return Routed(centers, radii, scene_module.CELLS if cell_by_cell else scene_module.GRID)
 
 
 def _camera(n, seed=0, origin=(0.0, 0.5, -12.0), towards=(0.0, 0.0, 1.0), spread=0.3):
@@ -65,10 +59,9 @@ GRID_SCENES = {**SCENES, "around the origin": _around}
 @pytest.mark.parametrize("name", GRID_SCENES)
 @pytest.mark.parametrize("dtype", [np.float32, np.float64])
 @pytest.mark.parametrize("cell_by_cell", [False, True])
-def test_the_grid_gives_brute_forces_hits(name, dtype, cell_by_cell, monkeypatch):
-    _walk(monkeypatch, cell_by_cell)
+def test_the_grid_gives_brute_forces_hits(name, dtype, cell_by_cell):
     centers, radii = (x.astype(dtype) for x in GRID_SCENES[name]())
-    grid_scene, brute = Scene(centers, radii), _brute(centers, radii, monkeypatch)
+    grid_scene, brute = _grid(centers, radii, cell_by_cell), _brute(centers, radii)
     o, d = (x.astype(dtype) for x in _camera(3000, origin=(0.0, 1.5, -12.0) if name == "one huge sphere"
                                              else (0.0, 0.5, -12.0)))
     _agree(grid_scene, brute, o, d)
@@ -83,13 +76,10 @@ def test_random_cameras_on_random_clouds(seed, m, spread, dtype, cell_by_cell):
     or cell by cell."""
     rng = np.random.default_rng(seed)
     centers, radii = rng.uniform(-4, 4, (m, 3)), rng.uniform(0.01, 0.8, m) ** 2
-    with pytest.MonkeyPatch.context() as patch:
-        brute = _brute(centers.astype(dtype), radii.astype(dtype), patch)
+    brute = _brute(centers.astype(dtype), radii.astype(dtype))
     o, d = _camera(1100, seed=seed % 1000, origin=rng.uniform(-6, 6, 3), towards=rng.normal(size=3), spread=spread)
-    with pytest.MonkeyPatch.context() as patch:
-        _walk(patch, cell_by_cell)
-        _agree(Scene(centers.astype(dtype), radii.astype(dtype)), brute, o.astype(dtype), d.astype(dtype),
-               windows=((0.0, np.inf), (1.0, 4.0)))
+    _agree(_grid(centers.astype(dtype), radii.astype(dtype), cell_by_cell), brute, o.astype(dtype), d.astype(dtype),
+           windows=((0.0, np.inf), (1.0, 4.0)))
 
 
 def _edge_and_centre_rays(o, centers, radii, per_sphere=24, seed=0):
@@ -172,10 +162,9 @@ def test_a_sphere_in_every_cell_is_bounded_cell_by_cell():
 
 
 @pytest.mark.parametrize("dtype", [np.float32, np.float64])
-def test_a_cameras_rays_over_several_blocks_get_brute_forces_hits(dtype, monkeypatch):
+def test_a_cameras_rays_over_several_blocks_get_brute_forces_hits(dtype):
     """A camera's rays row by row over more than two blocks, the last one partial: cell by cell, each block sorted
     on its own (block boundaries split cells across blocks), gives brute force's hits."""
-    _walk(monkeypatch, True)
     centers, radii = (x.astype(dtype) for x in _weekend())
     width = 211
     height = (2 * grid_packets.BLOCK + 999) // width + 1
@@ -183,7 +172,7 @@ def test_a_cameras_rays_over_several_blocks_get_brute_forces_hits(dtype, monkeyp
     o = np.array([0.0, 1.5, -12.0], dtype)
     d = np.stack([u.ravel(), v.ravel(), np.ones(u.size)], axis=1).astype(dtype)
     assert len(d) > 2 * grid_packets.BLOCK and len(d) % grid_packets.BLOCK
-    scene, brute = Scene(centers, radii), _brute(centers, radii, monkeypatch)
+    scene, brute = _grid(centers, radii, True), _brute(centers, radii)
     grid = direction_grid.build(o, d, centers, radii)
     assert scene_module.choose(len(d), len(radii), shared=True, cells=len(grid.start) - 1) == scene_module.CELLS
     a, b = scene.intersect(o, d), brute.intersect(o, d)
@@ -234,7 +223,7 @@ def test_a_block_sorted_by_cell_lists_the_cells_it_meets_each_with_its_rays_in_o
 
 @pytest.mark.parametrize("dtype", [np.float32, np.float64])
 @pytest.mark.parametrize("scale", [1.0, 1e-20, 1e18])
-def test_the_view_holds_every_rays_cell_coordinates(dtype, scale, monkeypatch):
+def test_the_view_holds_every_rays_cell_coordinates(dtype, scale):
     """The grid's rectangle of directions holds every ray's (u, v) as the traversal computes them (in float64, and
     for float32 rays in float32 too), for float32 rays (measured in float32, widened) of lengths in [2⁻⁴⁸, 2⁴⁸]
     and float64 ones of every length; a float32 query of rays longer or shorter gets no grid. The answers are brute
@@ -255,16 +244,17 @@ def test_the_view_holds_every_rays_cell_coordinates(dtype, scale, monkeypatch):
             u, v, _ = projected(frame, x, y, z)
             assert inside[0] <= u <= inside[1] and inside[2] <= v <= inside[3]
         if dtype == np.float32:
-            f = frame[:9].astype(np.float32)
+            f = frame.astype(np.float32)
             x, y, z = d.T
-            inverse = np.float32(1.0) / (x * f[0] + y * f[1] + z * f[2])
-            u, v = (x * f[3] + y * f[4] + z * f[5]) * inverse, (x * f[6] + y * f[7] + z * f[8]) * inverse
+            inverse = np.float32(1.0) / (x * f[F.WX] + y * f[F.WY] + z * f[F.WZ])
+            u = (x * f[F.E1X] + y * f[F.E1Y] + z * f[F.E1Z]) * inverse
+            v = (x * f[F.E2X] + y * f[F.E2Y] + z * f[F.E2Z]) * inverse
             assert np.all((inside[0] <= u) & (u <= inside[1]) & (inside[2] <= v) & (v <= inside[3]))
     if grid is not None:
-        _agree(Scene(centers, radii), _brute(centers, radii, monkeypatch), o, d, windows=((0.0, np.inf),))
+        _agree(Scene(centers, radii), _brute(centers, radii), o, d, windows=((0.0, np.inf),))
         return
     with np.errstate(over="ignore", under="ignore"):  # the tree takes it
-        hits, brute = Scene(centers, radii).intersect(o, d), _brute(centers, radii, monkeypatch).intersect(o, d)
+        hits, brute = Scene(centers, radii).intersect(o, d), _brute(centers, radii).intersect(o, d)
     assert _same(hits, brute, ("t", "index"))
 
 
@@ -281,18 +271,17 @@ def test_ties_go_to_the_lowest_index():
 
 @pytest.mark.parametrize("cell_by_cell", [False, True])
 @pytest.mark.parametrize("dtype", [np.float32, np.float64])
-def test_a_tie_behind_a_nearer_bound_goes_to_the_lower_index(cell_by_cell, dtype, monkeypatch):
+def test_a_tie_behind_a_nearer_bound_goes_to_the_lower_index(cell_by_cell, dtype):
     """Sphere 1 lists first (its bound ‖f‖ − r = √153 − 5 < 8) but the ray along z meets both at t = 8 exactly:
     sphere 0's, as brute force gives it."""
-    _walk(monkeypatch, cell_by_cell)
     centers, radii = np.array([[0.0, 0.0, 10.0], [0.0, 3.0, 12.0]], dtype), np.array([2.0, 5.0], dtype)
     rng = np.random.default_rng(2)
     d = np.vstack([[0.0, 0.0, 1.0], [0.0, 0.0, 1.0] + rng.uniform(-0.3, 0.3, (2000, 3))]).astype(dtype)
     o = np.zeros(3, dtype)
     assert direction_grid.build(o, d, centers, radii)
-    hits = Scene(centers, radii).intersect(o, d)
+    hits = _grid(centers, radii, cell_by_cell).intersect(o, d)
     assert hits.index[0] == 0 and hits.t[0] == 8.0
-    assert _same(hits, _brute(centers, radii, monkeypatch).intersect(o, d), ("t", "index"))
+    assert _same(hits, _brute(centers, radii).intersect(o, d), ("t", "index"))
 
 
 def test_queries_it_would_serve_badly_get_no_grid():
@@ -315,7 +304,7 @@ def test_queries_it_would_serve_badly_get_no_grid():
 @pytest.mark.parametrize("bad, message", [(np.nan, "expected finite"), (np.inf, "expected finite"),
                                           (0.0, "expected nonzero"), (1e-30, None), (1e19, None)])
 @pytest.mark.parametrize("row", [0, 4999])
-def test_a_camera_query_checks_its_directions_as_it_builds_its_grid(dtype, bad, message, row, monkeypatch):
+def test_a_camera_query_checks_its_directions_as_it_builds_its_grid(dtype, bad, message, row):
     """A query large enough for a grid names a NaN, infinite or zero direction as any query does (its float32
     view pass vouches for rays, else the exact scans decide), and takes a ray too short or too long to square."""
     centers, radii = (x.astype(dtype) for x in _weekend())
@@ -327,7 +316,7 @@ def test_a_camera_query_checks_its_directions_as_it_builds_its_grid(dtype, bad, 
     if message is None:
         with np.errstate(over="ignore", under="ignore"):
             hits = scene.intersect(o, d)
-        assert np.array_equal(hits.index, _brute(centers, radii, monkeypatch).intersect(o, d).index)
+        assert np.array_equal(hits.index, _brute(centers, radii).intersect(o, d).index)
     else:
         with pytest.raises(ValueError, match=f"directions: {message}"):
             scene.intersect(o, d)
@@ -337,7 +326,6 @@ def test_a_camera_query_checks_its_directions_as_it_builds_its_grid(dtype, bad, 
 def test_a_camera_query_on_a_scene_without_a_tree_takes_the_grid_when_it_pays(spheres, monkeypatch):
     """Below BVH_FROM spheres (no tree) a camera's query takes the grid from GRID_FROM spheres and GRID_PAIRS
     rays × spheres, with brute force's hits; fewer rays sweep every sphere."""
-    monkeypatch.setattr(scene_module, "BVH_FROM", 64)
     built = []
     build = direction_grid.build
     monkeypatch.setattr(direction_grid, "build", lambda *args, **kw: built.append(build(*args, **kw)) or built[-1])
@@ -350,7 +338,7 @@ def test_a_camera_query_on_a_scene_without_a_tree_takes_the_grid_when_it_pays(sp
         built.clear()
         hits = scene.intersect(o, d)
         assert (len(built) == 1 and built[0] is not None) == grid
-        assert _same(hits, _brute(centers, radii, monkeypatch).intersect(o, d), ("t", "index"))
+        assert _same(hits, _brute(centers, radii).intersect(o, d), ("t", "index"))
 
 
 def test_every_thread_count_gives_the_same_hits():

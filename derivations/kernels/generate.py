@@ -30,7 +30,7 @@ from .robust import programs as rc
 NEEDS = ("hit", "t_near", "t_far")
 BACKENDS = ("numpy", "numba")
 ARGS = fm.INPUTS
-BLOCK = 8192  # rows per NumPy block: the temporaries of one block stay in cache
+NUMPY_BLOCK = 8192  # rows per NumPy block: the temporaries of one block stay in cache
 LANES = row_loops.LANES
 PARALLEL_FROM = 16_384  # rays from which the Numba loops run on all threads
 ROW_LOOPS = ("derivations.kernels.row_loops",)  # the loop modules a roots kernel binds
@@ -278,8 +278,8 @@ def _numpy_kernel(method, need, unit, dtype, shared, loops):
         """The fast program on blocks of rows (temporaries stay in cache): outputs and the bound's verdict. A
         block is widened as three (B, 3) arrays, not ten columns: fewer, faster conversions."""
         results = [np.empty(len(r), kind) for kind in (*kinds, np.bool_)]
-        for start in range(0, len(r), BLOCK):
-            block = slice(start, start + BLOCK)
+        for start in range(0, len(r), NUMPY_BLOCK):
+            block = slice(start, start + NUMPY_BLOCK)
             wide = [*(x for v in (o, d, c) for x in np.asarray(v[block], np.float64).T),
                     np.asarray(r[block], np.float64)]
             for out, value in zip(results, fast(*wide)):

@@ -1,6 +1,6 @@
 """Validation scans over an input array's bits (all finite? an all-zero 3-vector?) and over its 3-vectors'
 squared lengths (all plainly finite and nonzero?): one vectorised pass each, in blocks on Numba's threads from
-BLOCK values (a smaller array on this thread), integer or/min reductions instead of NumPy's boolean
+SCAN_BLOCK values (a smaller array on this thread), integer or/min reductions instead of NumPy's boolean
 temporaries."""
 
 import numba
@@ -10,7 +10,7 @@ _MASKS = {4: (np.uint32(0x7F800000), np.uint32(0x7FFFFFFF), np.uint32(1 << 23)),
           8: (np.uint64(0x7FF0000000000000), np.uint64(0x7FFFFFFFFFFFFFFF), np.uint64(1 << 52))}
 
 
-BLOCK = 1 << 16  # values (rows) per parallel block
+SCAN_BLOCK = 1 << 16  # values (rows) per parallel block
 LEAST, MOST = 2.0**-96, 2.0**96  # a 3-vector with ‖v‖² between them is finite and nonzero, in either float
 # type (the direction grid's float32 view pass flags rays by the same bounds, so that it may vouch for them)
 
@@ -47,27 +47,27 @@ def _odd_length(flat, least, most):
 @numba.njit(cache=True, parallel=True)
 def _any_odd_length(flat, least, most):
     rows = flat.shape[0] // 3
-    odd = np.empty((rows + BLOCK - 1) // BLOCK, np.int32)
+    odd = np.empty((rows + SCAN_BLOCK - 1) // SCAN_BLOCK, np.int32)
     for b in numba.prange(odd.shape[0]):
-        odd[b] = _odd_length(flat[3 * b * BLOCK:3 * min(rows, b * BLOCK + BLOCK)], least, most)
+        odd[b] = _odd_length(flat[3 * b * SCAN_BLOCK:3 * min(rows, b * SCAN_BLOCK + SCAN_BLOCK)], least, most)
     return odd.size > 0 and odd.max() > 0
 
 
 @numba.njit(cache=True, parallel=True)
 def _any_exponent_full(bits, exponent, unit, magnitude):
     n = bits.shape[0]
-    carry = np.zeros((n + BLOCK - 1) // BLOCK, bits.dtype)
+    carry = np.zeros((n + SCAN_BLOCK - 1) // SCAN_BLOCK, bits.dtype)
     for b in numba.prange(carry.shape[0]):  # the block's loop in its own function: a prange body's does not vectorise
-        carry[b] = _exponent_carry(bits[b * BLOCK:min(n, b * BLOCK + BLOCK)], exponent, unit)
+        carry[b] = _exponent_carry(bits[b * SCAN_BLOCK:min(n, b * SCAN_BLOCK + SCAN_BLOCK)], exponent, unit)
     return carry.size > 0 and carry.max() > magnitude
 
 
 @numba.njit(cache=True, parallel=True)
 def _smallest_row(bits, magnitude):
     rows = bits.shape[0] // 3
-    lowest = np.empty((rows + BLOCK - 1) // BLOCK, bits.dtype)
+    lowest = np.empty((rows + SCAN_BLOCK - 1) // SCAN_BLOCK, bits.dtype)
     for b in numba.prange(lowest.shape[0]):
-        lowest[b] = _lowest_row(bits[3 * b * BLOCK:3 * min(rows, b * BLOCK + BLOCK)], magnitude)
+        lowest[b] = _lowest_row(bits[3 * b * SCAN_BLOCK:3 * min(rows, b * SCAN_BLOCK + SCAN_BLOCK)], magnitude)
     return lowest.min() if lowest.size else magnitude
 
 
@@ -80,7 +80,7 @@ def all_finite(array):
     """No NaN or infinity in a float32/float64 array (an exponent of all ones is one)."""
     bits, exponent, magnitude, unit = _bits(array)
     bits = bits.reshape(-1)
-    if bits.shape[0] <= BLOCK:
+    if bits.shape[0] <= SCAN_BLOCK:
         return not _exponent_carry(bits, exponent, unit) > magnitude
     return not _any_exponent_full(bits, exponent, unit, magnitude)
 
@@ -89,7 +89,7 @@ def has_zero_vector(array):
     """Some 3-vector (last axis) of a float32/float64 array is ±0 in every component."""
     bits, _, magnitude, _ = _bits(array)
     bits = bits.reshape(-1)
-    if bits.shape[0] <= 3 * BLOCK:
+    if bits.shape[0] <= 3 * SCAN_BLOCK:
         return bool(_lowest_row(bits, magnitude) == 0)
     return bool(_smallest_row(bits, magnitude) == 0)
 
@@ -99,6 +99,6 @@ def plainly_valid_vectors(array):
     nonzero: both checks in one pass (False says only that the exact scans must decide)."""
     flat = np.ascontiguousarray(array).reshape(-1)
     least, most = flat.dtype.type(LEAST), flat.dtype.type(MOST)
-    if flat.shape[0] <= 3 * BLOCK:
+    if flat.shape[0] <= 3 * SCAN_BLOCK:
         return not _odd_length(flat, least, most)
     return not _any_odd_length(flat, least, most)

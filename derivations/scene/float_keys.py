@@ -11,6 +11,7 @@ from numba.extending import intrinsic
 LARGEST = 0x7FFFFFFFFFFFFFFF  # above every float's key (+inf's included)
 SMALLEST = -0x7FFFFFFFFFFFFFFF - 1  # below every float's key (−inf's included)
 LARGEST32 = np.int32(0x7FFFFFFF)  # above every float32's key
+FLOAT32_MAX = float(np.finfo(np.float32).max)  # the largest float32, as a float
 
 
 def _bitcast(source, target, llvm_target):

@@ -5,7 +5,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from derivations.kernels.validate import BLOCK, all_finite, has_zero_vector, plainly_valid_vectors
+from derivations.kernels.validate import SCAN_BLOCK, all_finite, has_zero_vector, plainly_valid_vectors
 
 pytestmark = pytest.mark.numba
 
@@ -35,8 +35,8 @@ def test_zero_vectors_are_rows_of_signed_zeros_only(dtype):
 
 @pytest.mark.parametrize("dtype", [np.float32, np.float64])
 def test_every_block_of_the_scans_is_read_to_its_last_value(dtype):
-    rows = 2 * BLOCK + 7  # three blocks of rows; the flat values span five blocks
-    for row in (0, BLOCK - 1, BLOCK, 2 * BLOCK - 1, rows - 1):
+    rows = 2 * SCAN_BLOCK + 7  # three blocks of rows; the flat values span five blocks
+    for row in (0, SCAN_BLOCK - 1, SCAN_BLOCK, 2 * SCAN_BLOCK - 1, rows - 1):
         values = np.ones((rows, 3), dtype)
         values[row] = 0.0
         assert has_zero_vector(values) and all_finite(values)
@@ -65,8 +65,8 @@ def test_plainly_valid_vectors_are_finite_and_nonzero(dtype, rows, changes):
 
 @pytest.mark.parametrize("dtype", [np.float32, np.float64])
 def test_the_one_pass_check_reads_every_block_to_its_last_vector(dtype):
-    rows = 2 * BLOCK + 7
-    for row in (0, BLOCK - 1, BLOCK, 2 * BLOCK - 1, rows - 1):
+    rows = 2 * SCAN_BLOCK + 7
+    for row in (0, SCAN_BLOCK - 1, SCAN_BLOCK, 2 * SCAN_BLOCK - 1, rows - 1):
         for bad in (0.0, np.nan, np.inf):
             values = np.ones((rows, 3), dtype)
             values[row] = bad

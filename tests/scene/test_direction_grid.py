@@ -167,11 +167,11 @@ def test_a_cameras_rays_over_several_blocks_get_brute_forces_hits(dtype):
     on its own (block boundaries split cells across blocks), gives brute force's hits."""
     centers, radii = (x.astype(dtype) for x in _weekend())
     width = 211
-    height = (2 * grid_packets.BLOCK + 999) // width + 1
+    height = (2 * grid_packets.SORT_BLOCK + 999) // width + 1
     v, u = np.meshgrid(np.linspace(0.15, -0.35, height), np.linspace(-0.4, 0.4, width), indexing="ij")
     o = np.array([0.0, 1.5, -12.0], dtype)
     d = np.stack([u.ravel(), v.ravel(), np.ones(u.size)], axis=1).astype(dtype)
-    assert len(d) > 2 * grid_packets.BLOCK and len(d) % grid_packets.BLOCK
+    assert len(d) > 2 * grid_packets.SORT_BLOCK and len(d) % grid_packets.SORT_BLOCK
     scene, brute = _grid(centers, radii, True), _brute(centers, radii)
     grid = direction_grid.build(o, d, centers, radii)
     assert scene_module.choose(len(d), len(radii), shared=True, cells=len(grid.start) - 1) == scene_module.CELLS

@@ -7,7 +7,7 @@ from derivations.scene import hit_flags as hf
 pytestmark = pytest.mark.numba
 
 
-@pytest.mark.parametrize("n", [0, 1, hf.BLOCK + 3, hf.PARALLEL_FROM + hf.BLOCK // 2])
+@pytest.mark.parametrize("n", [0, 1, hf.FLAGS_BLOCK + 3, hf.FLAGS_PARALLEL_FROM + hf.FLAGS_BLOCK // 2])
 @pytest.mark.parametrize("threads", [1, 2])
 def test_hit_flags_are_index_at_least_zero_on_any_thread_count(n, threads):
     index = np.random.default_rng(n).integers(-1, 5, n).astype(np.int64)

@@ -21,7 +21,7 @@ MAX_LEAF = 4  # a leaf of up to this many spheres is kept when splitting costs m
 TRAVERSAL = 1.0  # SAH cost of a node visit, in sphere tests
 WIDE = 8  # children per node of the collapsed tree
 HUGE = 64.0  # radius / median radius above which a sphere stays out of the tree
-WIDEN = 2.0**-40  # relative widening of a sphere's box
+BOX_PAD = 2.0**-40  # relative widening of a sphere's box
 
 
 @dataclass(frozen=True)
@@ -42,7 +42,7 @@ class Tree:
         centers, radii = np.asarray(centers, np.float64), np.asarray(radii, np.float64)
         huge = radii > HUGE * np.median(radii)
         inside = np.flatnonzero(~huge)
-        spread = (np.abs(centers[inside]) + radii[inside, None]) * WIDEN
+        spread = (np.abs(centers[inside]) + radii[inside, None]) * BOX_PAD
         lo = centers[inside] - radii[inside, None] - spread
         hi = centers[inside] + radii[inside, None] + spread
         box, right, first, count, order = _build(lo, hi, centers[inside])

@@ -24,7 +24,7 @@ import numpy as np
 
 from ...kernels.simd import prefer_512
 from ...kernels.template import template
-from ..float_keys import LARGEST, LARGEST32, down32, value, value32
+from ..float_keys import FLOAT32_MAX, LARGEST, LARGEST32, down32, value, value32
 from ..route import ROWS_PER_PACKET
 from ..sphere_test import (
     C_HI,
@@ -67,7 +67,6 @@ from .slabs import (
 )
 
 TASKS = 256  # parallel tasks, each taking every TASKS-th packet
-FLOAT32_MAX = 3.4028234663852886e38
 
 # Bound per kernel (template.bind): the generated module's types, constants and programs.
 W = ROBUST = hoisted_near = None

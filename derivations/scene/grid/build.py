@@ -19,6 +19,7 @@ from typing import NamedTuple
 import numba
 import numpy as np
 
+from ..float_keys import FLOAT32_MAX
 from .cells import REGISTER
 from .frame import (
     CELLS_U,
@@ -54,7 +55,6 @@ READS = 256  # entries a ray may read on average (a list ends where its spheres 
 MAX_CELLS = 1 << 22
 SHORT = 32  # entries of a cell sorted by insertion; a longer list by merge sort
 SORTED_UPTO = 4  # entries per ray up to which the lists are sorted; past it sorting costs more than it saves
-LARGEST32 = float(np.finfo(np.float32).max)
 TINY = 2.0**-100  # a distance bound below it is 0 (so that rounding it to float32 stays below it)
 BUILD, READ, CELL = 1.0, 2.0, 4.0  # the cost model's weights: an entry built, an entry read by a register of
 # lanes, a cell (its packets' call, gather and scatter); fitted to the query's measured time over cell sizes
@@ -78,7 +78,7 @@ class Grid(NamedTuple):
 @numba.njit(cache=True, inline="always")
 def _below32(bound):
     """A float32 at most the distance bound (0 for one below TINY, the largest float32 for one above it)."""
-    return np.float32(min(bound, LARGEST32) * (1.0 - 2.0**-22)) if bound > TINY else np.float32(0.0)
+    return np.float32(min(bound, FLOAT32_MAX) * (1.0 - 2.0**-22)) if bound > TINY else np.float32(0.0)
 
 
 @numba.njit(cache=True, inline="always")

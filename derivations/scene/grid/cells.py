@@ -57,7 +57,7 @@ from .rays import REACH, entry_root
 
 CELL_PACKET = 64  # lanes of one cell tested at once
 REGISTER = 8  # float64 lanes of an AVX-512 register: each cell's lanes are padded to a multiple
-BLOCK = 16384  # rays sorted by cell together, at most: a block's rays, order and answers stay in the core's cache
+SORT_BLOCK = 16384  # rays sorted by cell together, at most: a block's rays, order and answers stay in the core's cache
 RUN = 16  # cells whose rays are gathered into the scratch lanes together
 AHEAD = 8  # entries of the next cell whose sphere-table rows are fetched ahead
 
@@ -69,7 +69,7 @@ T = W = hoisted_near = FLOAT32 = None
 def cells_of(flat, frame, cell):
     """cell[i] of each ray of flat rows (3n,): a constant stride and the frame in registers, so that it
     vectorises. Float32 rays are projected in float32 as the grid's view pass projected them, 16 to a register
-    (build.WIDEN covers that rounding: the grid of a float32 query is built only on that pass's view)."""
+    (frame.PROJECTION_PAD covers that rounding: the grid of a float32 query is built only on that pass's view)."""
     prefer_512()
     if FLOAT32:
         f0, f1, f2 = np.float32(frame[WX]), np.float32(frame[WY]), np.float32(frame[WZ])
@@ -309,9 +309,10 @@ def closest_packets(o, flat, centers, radii, F, t_min, t_max, hit_only, threads,
     n, lo, hi = flat.shape[0] // 3, W(t_min), W(t_max)
     best_t, index = np.empty(n * (1 - hit_only), T), np.empty(n * (1 - hit_only), np.int64)
     hit = np.empty(n * hit_only, np.bool_)
-    tasks = max(1, min((n + BLOCK - 1) // BLOCK, threads))
-    blocks = max(1, (n + BLOCK * tasks - 1) // (BLOCK * tasks)) * tasks  # a multiple of the tasks, so that each
-    size = max(1, (n + blocks - 1) // blocks)  # task takes as many rays as another, give or take one
+    tasks = max(1, min((n + SORT_BLOCK - 1) // SORT_BLOCK, threads))
+    # a multiple of the tasks, so that each task takes as many rays as another, give or take one
+    blocks = max(1, (n + SORT_BLOCK * tasks - 1) // (SORT_BLOCK * tasks)) * tasks
+    size = max(1, (n + blocks - 1) // blocks)
     for task in numba.prange(tasks):
         packet_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, task, tasks, size,
                     cell_scratch(size, start.shape[0] - 1), best_t, index, hit)

@@ -1,0 +1,44 @@
+"""The error-free transformations, Numba scalars and NumPy arrays alike, against exact rational arithmetic: the
+rounded result and its error sum to the exact sum or product."""
+
+from fractions import Fraction
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from derivations.kernels.robust import eft_numba, eft_numpy
+
+pytestmark = pytest.mark.numba
+
+# Far enough from overflow that a sum, product or Veltkamp split stays finite, and from underflow that a
+# product's error is a float (TwoProduct's exactness condition).
+ranged = st.floats(-2.0**500, 2.0**500, allow_subnormal=False).filter(lambda x: x == 0 or abs(x) >= 2.0**-400)
+NAMES = ("two_sum", "fast_two_sum", "two_prod")
+
+
+def _exact(name, a, b):
+    return Fraction(a) * Fraction(b) if name == "two_prod" else Fraction(a) + Fraction(b)
+
+
+@pytest.mark.parametrize("name", NAMES)
+@given(a=ranged, b=ranged)
+def test_the_result_and_its_error_are_the_exact_value(name, a, b):
+    if name == "fast_two_sum":  # Dekker's condition
+        a, b = (a, b) if abs(a) >= abs(b) else (b, a)
+    s, e = getattr(eft_numba, name)(a, b)
+    assert s == (a * b if name == "two_prod" else a + b)  # the rounded result
+    assert Fraction(s) + Fraction(e) == _exact(name, a, b)
+    assert abs(e) <= abs(s) * 2.0**-53  # the error is below half an ulp of the result
+
+
+@pytest.mark.parametrize("name", NAMES)
+@given(pairs=st.lists(st.tuples(ranged, ranged), min_size=1, max_size=20))
+def test_the_numpy_arrays_give_the_numba_scalars(name, pairs):
+    a, b = (np.array(x) for x in zip(*pairs))
+    if name == "fast_two_sum":
+        a, b = np.where(np.abs(a) >= np.abs(b), a, b), np.where(np.abs(a) >= np.abs(b), b, a)
+    s, e = getattr(eft_numpy, name)(a, b)
+    assert [(x, y) for x, y in zip(s.tolist(), e.tolist())] == [getattr(eft_numba, name)(x, y)
+                                                                  for x, y in zip(a.tolist(), b.tolist())]

@@ -6,6 +6,7 @@ from typing import NamedTuple
 import numpy as np
 
 from .. import route as routes
+from ..sphere_test import COLUMNS
 from . import build as grid_build
 from .frame import LEAST_U, LEAST_V, MOST_U, MOST_V, view_pass, view_pass32
 
@@ -43,7 +44,7 @@ def camera_table(kernel, o, centers, radii, rays, table=None):
     ``kernel``: ``table`` where it is given and serves (a full one always does), else a new one; empty where the
     query's rows are made where a ray needs them (route.lazy_table)."""
     if routes.lazy_table(rays, centers.shape[0]):
-        return table if table is not None else np.empty((0, kernel.module.COLUMNS), kernel.module.W)
+        return table if table is not None else np.empty((0, COLUMNS), kernel.module.W)
     return table if table is not None and table.shape[0] else kernel.module.camera_table(o, centers, radii)
 
 

@@ -10,6 +10,7 @@ import operator
 import time
 from dataclasses import dataclass
 from functools import partial
+from types import SimpleNamespace
 
 import numpy as np
 
@@ -169,10 +170,9 @@ def _camera(rays, spheres, dtype, seed=0):
 def _by_brute_force(centers, radii):
     """The scene of these spheres answered by brute force (robust, every sphere): what ours must give."""
     from ..scene import Scene
+    from ..scene.route import SWEEP
 
-    scene = Scene(centers, radii)
-    scene.tree, scene.camera_grid = None, False
-    return scene
+    return SimpleNamespace(intersect=partial(Scene(centers, radii).intersect, route=SWEEP))
 
 
 def _new_camera(scene, origin, directions):

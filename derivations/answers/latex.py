@@ -7,6 +7,7 @@ Accepted: ``\frac``, ``\dfrac``, ``\tfrac``, ``\sqrt``, ``\sqrt[n]``, ``\cdot``,
 """
 
 import re
+from dataclasses import replace
 
 from .limits import DEFAULT, LimitError
 from .parse import parse
@@ -21,6 +22,7 @@ FUNCTIONS = {r"\sin": "sin", r"\cos": "cos", r"\tan": "tan", r"\sec": "sec", r"\
              r"\log": "log"}
 FRACTIONS = (r"\frac", r"\dfrac", r"\tfrac")
 ENVIRONMENTS = ("bmatrix", "pmatrix", "matrix")
+JUXTAPOSED = re.compile(r"'(\S+) (\S+)' read as '\1\*\2'")  # 2\sqrt{2} is how LaTeX writes a product
 GROWTH = 8  # the plain text of a LaTeX answer is at most this many times longer than the LaTeX
 
 
@@ -29,11 +31,13 @@ def looks_like_latex(text):
 
 
 def parse_latex(text, vocabulary, limits=DEFAULT):
-    """Parse a LaTeX answer: check its length and nesting, rewrite it to plain text, parse that."""
+    """Parse a LaTeX answer: check its length and nesting, rewrite it to plain text, parse that; a product written
+    by juxtaposition (``2\\sqrt{2}``, ``2 x``) is LaTeX's own way of writing one, so it earns no note."""
     if len(text) > limits.length:
         raise LimitError("length", f"the answer has {len(text)} characters, beyond the limit {limits.length}")
     check_nesting(text, limits)
-    return parse(to_plain(text, limits), vocabulary, limits, length=GROWTH * limits.length)
+    parsed = parse(to_plain(text, limits), vocabulary, limits, length=GROWTH * limits.length)
+    return replace(parsed, notes=tuple(note for note in parsed.notes if not JUXTAPOSED.fullmatch(note)))
 
 
 def to_plain(text, limits=DEFAULT):

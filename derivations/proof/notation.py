@@ -4,8 +4,8 @@ import sympy as sp
 
 from .printer import latex, text
 
-__all__ = ["Cross", "Inner", "Norm", "components", "latex", "sheet_product", "sheet_quotient", "sheet_sum", "text",
-           "vector"]
+__all__ = ["Cross", "Inner", "Norm", "Reason", "components", "latex", "say", "sheet_product", "sheet_quotient",
+           "sheet_sum", "text", "vector"]
 
 
 def vector(name):
@@ -80,3 +80,17 @@ def sheet_quotient(numerator, denominator):
 def sheet_product(*factors):
     """A product kept as the sheet writes it, e.g. √2 · √2."""
     return sp.Mul(*factors, evaluate=False)
+
+
+class Reason(str):
+    """A step's reason: prose whose formulas were printed by ``text``, kept in ``formulas`` to be read back."""
+
+    formulas = ()
+
+
+def say(template, *formulas):
+    """A Reason from a template with one ``{}`` per formula, each printed by ``text``, e.g.
+    ``say("with ‖x‖ = {}", sp.sqrt(3))`` → 'with ‖x‖ = √3'."""
+    reason = Reason(template.format(*(text(f) for f in formulas)))
+    reason.formulas = tuple(formulas)
+    return reason

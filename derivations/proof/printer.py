@@ -11,7 +11,6 @@ import unicodedata
 
 import sympy as sp
 from sympy.printing.latex import LatexPrinter
-from sympy.printing.precedence import PRECEDENCE
 from sympy.printing.pretty.pretty_symbology import pretty_symbol
 from sympy.printing.str import StrPrinter
 
@@ -74,6 +73,28 @@ def _is_quotient(mul):
     return any(f.is_Pow and f.exp.is_negative for f in mul.args)
 
 
+def closed(base):
+    """True when a power's base reads as one thing without brackets: a name, a natural number, ⟨u, v⟩, ‖v‖ or a
+    function's call. Anything else (a product such as 2√3, a negative number, a fraction, a root) is bracketed."""
+    if isinstance(base, (sp.Symbol, sp.MatrixSymbol)) or (base.is_Integer and base >= 0):
+        return True
+    return isinstance(base, sp.Function) and not base.is_Pow
+
+
+def slashed(expr):
+    """True when ``expr`` prints with a slash at its top (2/3, 1/x, x/2): a factor before another is bracketed."""
+    if isinstance(expr, sp.Rational):
+        return not expr.is_Integer
+    if expr.is_Pow:
+        return expr.exp.is_negative is True
+    return isinstance(expr, (sp.Mul, sp.MatMul)) and any(slashed(f) for f in expr.args)
+
+
+def _inverted(power):
+    """b^n for a power b^−n, kept as written (1/(2√3)² stays over (2√3)², not 12)."""
+    return power.base if power.exp == -1 else sp.Pow(power.base, -power.exp, evaluate=False)
+
+
 def _is_numeric(expr):
     return not getattr(expr, "free_symbols", True) and not isinstance(expr, sp.MatrixExpr)
 
@@ -110,19 +131,23 @@ class _SheetPrinting:
     def _print_MatAdd(self, expr):
         return self._join_sum(terms_in_order(expr))
 
-    def _factor(self, factor, first):
-        """One factor of a written-out product: sums and (after the first) negative factors bracketed."""
+    slash_bracketed = False  # a fraction written with a slash is bracketed before another factor
+
+    def _factor(self, factor, first, last=True):
+        """One factor of a written-out product: sums, (after the first) negative factors and (before the last) a
+        slashed fraction bracketed."""
         body = self._print(factor)
-        if isinstance(factor, (sp.Add, sp.MatAdd)) or (not first and split_sign(factor)[0]):
+        if (isinstance(factor, (sp.Add, sp.MatAdd)) or (not first and split_sign(factor)[0])
+                or (self.slash_bracketed and not last and slashed(factor))):
             return self._bracket(body)
         return body
 
     def _written_product(self, factors):
         """A product as the sheet writes it out: a dot before a number and between two constants, else juxtaposed."""
-        out = self._factor(factors[0], True)
-        for left, right in zip(factors, factors[1:]):
+        out = self._factor(factors[0], True, len(factors) == 1)
+        for i, (left, right) in enumerate(zip(factors, factors[1:]), 2):
             dotted = right.is_Number or (_is_numeric(left) and _is_numeric(right))
-            out += self._product_separator(dotted) + self._factor(right, False)
+            out += self._product_separator(dotted) + self._factor(right, False, i == len(factors))
         return out
 
     def _print_Mul(self, expr):
@@ -167,6 +192,11 @@ class SheetLatexPrinter(_SheetPrinting, LatexPrinter):
             return LatexPrinter._print_Mul(self, expr)
         top = self._print(above[0]) if len(above) == 1 else self._written_product(above) if above else "1"
         return r"\frac{%s}{%s}" % (top, self._print(below[0]))
+
+    def _print_Pow(self, expr):
+        if expr.exp.is_Rational and expr.exp.is_negative and not isinstance(expr.base, sp.MatrixExpr):
+            return r"\frac{1}{%s}" % self._print(_inverted(expr))  # SymPy would hand it to _print_Mul as a product
+        return LatexPrinter._print_Pow(self, expr)
 
     def _canonical_matmul(self, expr):
         return " ".join(self._factor(f, i == 0) for i, f in enumerate(expr.args))
@@ -216,6 +246,7 @@ class SheetTextPrinter(_SheetPrinting, StrPrinter):
     """Unicode text close to the sheet: √, ², ⟨·,·⟩, ‖·‖, subscripts c₁, products juxtaposed or with a dot."""
 
     printmethod = "_sheet_text"
+    slash_bracketed = True
     minus = "−"
     _after_minus = ""
 
@@ -229,7 +260,7 @@ class SheetTextPrinter(_SheetPrinting, StrPrinter):
         numerator, denominator = [], []
         for factor in expr.as_ordered_factors():
             if factor.is_Pow and factor.exp.is_negative:
-                denominator.append(sp.Pow(factor.base, -factor.exp))
+                denominator.append(_inverted(factor))
             elif factor.is_Rational and factor.q != 1:
                 numerator += [sp.Integer(factor.p)] if factor.p != 1 else []
                 denominator.append(sp.Integer(factor.q))
@@ -240,12 +271,13 @@ class SheetTextPrinter(_SheetPrinting, StrPrinter):
 
     def _denominator(self, factors):
         bottom = self._text_product(factors)
-        return self._bracket(bottom) if len(factors) > 1 or isinstance(factors[0], sp.Mul) else bottom
+        bracketed = len(factors) > 1 or isinstance(factors[0], sp.Mul) or slashed(factors[0])
+        return self._bracket(bottom) if bracketed else bottom
 
     def _text_product(self, factors):
-        out = self._factor(factors[0], True)
-        for left, right in zip(factors, factors[1:]):
-            text = self._factor(right, False)
+        out = self._factor(factors[0], True, len(factors) == 1)
+        for i, (left, right) in enumerate(zip(factors, factors[1:]), 2):
+            text = self._factor(right, False, i == len(factors))
             joined = left.is_Number and not text[0].isdigit() or not text[0].isdigit() and not _is_numeric(left)
             out += ("" if joined else "·") + text
         return out
@@ -253,7 +285,7 @@ class SheetTextPrinter(_SheetPrinting, StrPrinter):
     def _canonical_matmul(self, expr):
         scalar, *rest = expr.args
         if scalar.is_Pow and scalar.exp.is_negative and rest:
-            return "%s/%s" % (self._text_product(rest), self._denominator([sp.Pow(scalar.base, -scalar.exp)]))
+            return "%s/%s" % (self._text_product(rest), self._denominator([_inverted(scalar)]))
         return self._text_product(list(expr.args))
 
     def _print_Symbol(self, expr):
@@ -275,14 +307,13 @@ class SheetTextPrinter(_SheetPrinting, StrPrinter):
             bare = base.is_Atom or type(base).__name__ in ("Inner", "Norm") or isinstance(base, sp.Symbol)
             root = "√" + inner if bare and not isinstance(base, sp.Rational) or base.is_Integer else "√(%s)" % inner
             return root if exp > 0 else "1/" + root
+        if exp == -1:
+            return "1/" + (self._print(base) if closed(base) else self._bracket(self._print(base)))
         if exp.is_Integer and exp.is_negative:
-            below = self._print(sp.Pow(base, -exp)) if exp != -1 else self.parenthesize(base, PRECEDENCE["Mul"])
-            return "1/" + below
-        if exp in SUPERSCRIPTS:
-            shown = self._print(base)
-            if base.is_Pow or not (base.is_Atom or type(base).__name__ in ("Inner", "Norm")):
-                shown = self._bracket(shown)
-            return shown + SUPERSCRIPTS[exp]
+            return "1/" + self._print(sp.Pow(base, -exp, evaluate=False))
+        if exp.is_Integer:
+            shown = self._print(base) if closed(base) else self._bracket(self._print(base))
+            return shown + SUPERSCRIPTS.get(int(exp), "^%s" % exp)
         return StrPrinter._print_Pow(self, expr, rational)
 
     def _print_Norm(self, expr):

@@ -4,7 +4,7 @@ from functools import lru_cache
 
 import sympy as sp
 
-from ..proof.notation import Cross, Inner, Norm, text, vector
+from ..proof.notation import Cross, Inner, Norm, say, text, vector
 from ..proof.notation import sheet_product as times
 from ..proof.notation import sheet_quotient as over
 from ..proof.notation import sheet_sum as plus
@@ -110,7 +110,7 @@ class _Values:
         self.norm_y = sp.sqrt(sp.expand(sum(e**2 for e in yv)))
         self.xy = [sp.expand(a * b) for a, b in zip(xv, yv)]
         self.inner_xy = sp.expand(sum(self.xy))
-        self.cos = self.inner_xy / (self.norm_x * self.norm_y)
+        self.cos = sp.factor_terms(self.inner_xy / (self.norm_x * self.norm_y))  # (1 + √2)/3, not 1/3 + √2/3
         self.z = sp.ImmutableMatrix([sp.expand(e) for e in xv.cross(yv)])
         self.zz = [t for e in self.z for t in _squared(e)]
         self.norm_z = sp.sqrt(sp.expand(sum(self.zz)))
@@ -132,16 +132,21 @@ def _bindings(v):
 
 
 def _norm_reason(v):
-    same = v.norm_x == v.norm_y
-    norms = f"‖x‖ = ‖y‖ = {plain(v.norm_x)}" if same else f"‖x‖ = {plain(v.norm_x)}, ‖y‖ = {plain(v.norm_y)}"
-    return f"cos∠(x, y) = ⟨x, y⟩ / (‖x‖ ‖y‖), with {norms}"
+    if v.norm_x == v.norm_y:
+        return say("cos∠(x, y) = ⟨x, y⟩ / (‖x‖ ‖y‖), with ‖x‖ = ‖y‖ = {}", v.norm_x)
+    return say("cos∠(x, y) = ⟨x, y⟩ / (‖x‖ ‖y‖), with ‖x‖ = {}, ‖y‖ = {}", v.norm_x, v.norm_y)
+
+
+def _squared_entry(value):
+    """An entry of z squared as the sheet writes it: (2 − √3)², (2√3)², 2²."""
+    return sp.Pow(written(value), 2, evaluate=False)
 
 
 def _squares_reason(v):
-    shown = [plain(written(e)) for e in v.z]
-    squares = " + ".join(f"({s})²" if (" " in s or s.startswith("−")) else f"{s}²" for s in shown)
-    sums = [f"({s})² = {plain(plus(*_squared(e)))}" for s, e in zip(shown, v.z) if len(terms(e)) > 1]
-    return squares + (", with " + ", ".join(sums) if sums else "")
+    squares = [_squared_entry(e) for e in v.z]
+    sums = [(_squared_entry(e), plus(*_squared(e))) for e in v.z if len(terms(e)) > 1]
+    template = "{}" + (", with " + ", ".join("{} = {}" for _ in sums) if sums else "")
+    return say(template, plus(*squares), *(f for pair in sums for f in pair))
 
 
 def _steps(v):

@@ -107,3 +107,7 @@ def test_any_values_decide_every_step(x, y, A):
 def test_bad_values_name_the_argument(kwargs, argument):
     with pytest.raises(ValueError, match=f"^{argument}: expected"):
         exercise1.derivation(**kwargs)
+
+
+def test_cos_angle_prints_as_one_fraction(ex1):
+    assert str(ex1.result("cos_angle")) == "(1 + sqrt(2))/3"

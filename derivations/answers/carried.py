@@ -58,26 +58,18 @@ def depends_on(quantity):
 
 
 def genuine(value, truth):
-    """An earlier answer worth carrying forward: a number (or vector) of the truth's shape, zero nowhere the
-    truth is nonzero, irrational where the truth is, and not 0s and ±1s standing in for something that is not."""
+    """An earlier answer worth carrying forward: a real number (or vector) of the truth's shape, not zero (later
+    steps divide by it or by its norm), and not 0s and ±1s standing in for something that is not; surds or not."""
     if is_matrix(value) != is_matrix(truth) or (is_matrix(value) and value.shape != truth.shape):
         return False
     entries = list(value) if is_matrix(value) else [value]
     expected = list(truth) if is_matrix(truth) else [truth]
     if any(not e.is_number or e.has(sp.Float, sp.zoo, sp.nan, sp.I) or e.is_real is False for e in entries):
         return False
-    if any(sp.expand(e) == 0 and sp.expand(t) != 0 for e, t in zip(entries, expected)):
-        return False
-    surds = any(_has_root(t) for t in expected)
-    if surds and not any(_has_root(e) for e in entries):
+    if all(sp.expand(e) == 0 for e in entries):
         return False
     trivial = {sp.Integer(-1), sp.S.Zero, sp.S.One}
     return not (all(e in trivial for e in entries) and not all(t in trivial for t in expected))
-
-
-def _has_root(value):
-    """True when the built expression ``value`` holds a root (a power with a fractional exponent)."""
-    return any(p.exp.is_Rational and not p.exp.is_Integer for p in value.atoms(sp.Pow))
 
 
 def _truths(quantities, variant):

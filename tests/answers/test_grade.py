@@ -142,3 +142,56 @@ def test_the_per_answer_time_bound_holds_for_every_row():
     verdicts = grade(header, rows, workers=1, limits=Limits(seconds=1e-6))
     assert [v.code for v in verdicts] == ["invalid", "invalid"]
     assert all("time limit" in v.feedback for v in verdicts)
+
+
+def ascii_matrix(text):
+    import sympy as sp
+
+    return sp.Matrix([int(e) for e in text.strip("[]").split(",")])
+
+
+def _codes(rows):
+    header, parsed = parse_submissions(_csv(rows))
+    return [v.code for v in grade(header, parsed, workers=1)]
+
+
+@pytest.mark.parametrize("earlier, later", [
+    (("exercise1.inner_xy", "2"), ("exercise1.cos_angle", "2/3")),                    # the √2 forgotten
+    (("exercise1.inner_xy", "-(1+sqrt(2))"), ("exercise1.cos_angle", "-(1+sqrt(2))/3")),  # a sign slip
+    (("exercise1.z", "[1, 2, 3]"), ("exercise1.z_hat", "[1, 2, 3]/sqrt(14)")),
+    (("exercise1.z", "[2, 2, 1]"), ("exercise1.norm_z", "3")),
+    (("exercise1.z", "[2, 2, 1]"), ("exercise1.u", "A[2, 2, 1]/3")),
+])
+def test_an_ordinary_slip_carries_forward(earlier, later):
+    if later[1].startswith("A"):  # A times their z over its norm, with the sheet's A
+        from derivations.sheet.exercise1 import A_value
+        from derivations.sheet.variants import ascii_text
+
+        later = (later[0], ascii_text(A_value * ascii_matrix(later[1][1:].partition("/")[0])) + "/3")
+    codes = _codes([("hal", "", *earlier), ("hal", "", *later)])
+    assert codes[0] not in ("correct", "invalid") and codes[1] == "carried_forward"
+
+
+def test_a_wrong_D_squared_carries_into_the_roots_of_a_variant():
+    import sympy as sp
+
+    from derivations.sheet.variants import ascii_text
+
+    v = variants(1, 5, cases=["secant"])[0]
+    a, D2 = v.d.dot(v.c - v.o), v.expected("exercise2.D_squared")
+    wrong = D2 + 1 if D2 + 1 < v.r**2 else D2 - 1
+    roots = [ascii_text(a - sp.sqrt(v.r**2 - wrong)), ascii_text(a + sp.sqrt(v.r**2 - wrong))]
+    rows = [("ivy", v.id, "exercise2.D_squared", ascii_text(wrong)),
+            ("ivy", v.id, "exercise2.t_near", roots[0]), ("ivy", v.id, "exercise2.t_far", roots[1])]
+    assert _codes(rows) == ["incorrect", "carried_forward", "carried_forward"]
+
+
+@pytest.mark.parametrize("rows", [
+    [("exercise1.z", "[0, 0, 0]"), ("exercise1.norm_z", "0")],
+    [("exercise1.z", "0"), ("exercise1.norm_z", "0")],
+    [("exercise1.inner_xy", "0"), ("exercise1.cos_angle", "0")],
+    [("exercise1.z", "[1, -1, 1]"), ("exercise1.norm_z", "sqrt(3)")],
+])
+def test_a_stock_answer_earns_nothing_forward(rows):
+    codes = _codes([("jo", "", *row) for row in rows])
+    assert codes[0] != "correct" and codes[1] == "incorrect"

@@ -77,9 +77,10 @@ def test_assert_correct_raises_with_the_feedback():
 @pytest.mark.parametrize("value, ok", [
     (sp.Matrix([1, -sp.sqrt(2), sp.sqrt(2) + 1]), True),
     (sp.Matrix([0, 0, 0]), False),                 # z = 0
-    (sp.Matrix([1, 0, 0]), False),                 # zeros where z has none
+    (sp.Matrix([1, 0, 0]), False),                 # 0s and 1s standing in for z
     (sp.Matrix([1, 1, 1]), False),                 # 0s and ±1s standing in for surds
-    (sp.Matrix([2, 3, 5]), False),                 # rational where z is not
+    (sp.Matrix([2, 3, 5]), True),                  # an ordinary slip: the surds forgotten
+    (sp.Matrix([1, 0, 3]), True),                  # a zero entry, but z ≠ 0: ‖z‖ can divide
     (sp.Matrix([1, 2]), False),                    # the wrong shape
     (sp.Symbol("x"), False),
 ])

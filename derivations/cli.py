@@ -355,7 +355,17 @@ def _add_variants(commands):
 
 
 def _grade(args):
-    from .answers.grade import MalformedFile, check_scores, grade, read_submissions, results_csv, summary
+    from .answers.grade import (
+        KNOWN,
+        MalformedFile,
+        check_scores,
+        grade,
+        read_fields,
+        read_submissions,
+        results_csv,
+        summary,
+    )
+    from .answers.gradebook import gradebook
     from .present.progress import bar
 
     try:
@@ -367,13 +377,17 @@ def _grade(args):
     with bar(len(rows), "grading") as tick:
         verdicts = grade(header, rows, workers=args.workers, scores=scores, progress=tick)
     table = results_csv(header, rows, verdicts)
+    book = gradebook(read_fields(header, rows), verdicts, KNOWN)
+    if args.gradebook:
+        with open(args.gradebook, "w", encoding="utf-8", newline="") as out:
+            out.write(book.csv())
     if args.out:
         with open(args.out, "w", encoding="utf-8", newline="") as out:
             out.write(table)
-        print(summary(header, rows, verdicts))
+        print(summary(header, rows, verdicts, book))
     else:
         sys.stdout.write(table)
-        print(summary(header, rows, verdicts), file=sys.stderr)
+        print(summary(header, rows, verdicts, book), file=sys.stderr)
     return 0
 
 
@@ -390,8 +404,11 @@ def _add_grade(commands):
         "grade", help="grade a class's answers from one CSV (student, variant, quantity, answer)",
         description="Every row is kept, in order, with verdict, code, score and feedback added; a later answer "
                     "that follows from the student's own wrong earlier one is carried_forward (partial credit).")
-    grade.add_argument("submissions", metavar="SUBMISSIONS.csv", help="columns student, variant, quantity, answer")
+    grade.add_argument("submissions", metavar="SUBMISSIONS.csv",
+                       help="columns student, variant, quantity, answer; comma, semicolon or tab separated")
     grade.add_argument("--out", metavar="RESULTS.csv", help="write the results here (default: standard output)")
+    grade.add_argument("--gradebook", metavar="BOOK.csv",
+                       help="write one row per student: a column per quantity graded, total, out_of")
     grade.add_argument("--workers", type=_count(1), default=None, help="processes judging answers (default: all cores)")
     grade.add_argument("--scores", metavar="FILE.json",
                        help='scores per quantity and code, e.g. {"*": {"carried_forward": 0.4}}')

@@ -1,7 +1,9 @@
 """Grading a class from one CSV: every row judged (in parallel), error carried forward, scores, a summary.
 
-Columns in: ``student, variant, quantity, answer`` (variant empty = the sheet); out: the same rows, in
-order, with ``verdict, code, score, feedback``. The CSV's text is untrusted: answers go only through the
+Columns in: ``student, variant, quantity, answer`` (variant empty = the sheet), separated by commas,
+semicolons or tabs as spreadsheets write them, a byte-order mark and CRLF line ends accepted; a quantity may be
+its short name (``cos_angle``) where that names one. Out: the same rows, in order, with ``verdict, code, score,
+feedback``, every cell written through ``safe_cell``. The CSV's text is untrusted: answers go only through the
 package's own parser, each row within the per-answer time limit of ``check``.
 """
 
@@ -12,12 +14,15 @@ import os
 from collections import Counter, defaultdict
 from dataclasses import replace
 
-from . import check
+from . import check, names
 from .carried import carried_forward, depends_on
 from .limits import DEFAULT
+from .spreadsheet import safe_cell, typed
+from .variant import CASE
 from .verdict import SCORES, Verdict
 
 COLUMNS = ("student", "variant", "quantity", "answer")
+DELIMITERS = (",", ";", "\t")
 ADDED = ("verdict", "code", "score", "feedback")
 MOST_FIELD = 1_000_000  # characters of one CSV field; a longer answer is one row's problem (Limits.length)
 
@@ -43,11 +48,12 @@ def read_submissions(path):
 
 
 def parse_submissions(text, name="submissions"):
-    """(header, rows) of CSV text; blank lines are skipped, every other row kept as read."""
+    """(header, rows) of CSV text, its delimiter sniffed from the header; blank lines skipped, other rows as read."""
     if "\x00" in text:
         raise MalformedFile(f"{name}: not CSV text (a NUL byte at offset {text.index(chr(0))})")
+    text = text.removeprefix("\ufeff")
     csv.field_size_limit(MOST_FIELD)
-    reader = csv.reader(io.StringIO(text, newline=""), strict=True)
+    reader = csv.reader(io.StringIO(text, newline=""), delimiter=delimiter(text), strict=True)
     try:
         lines = [row for row in reader if row]
     except csv.Error as error:
@@ -57,9 +63,41 @@ def parse_submissions(text, name="submissions"):
     header = [h.strip() for h in lines[0]]
     missing = [c for c in COLUMNS if c not in header]
     if missing:
-        shown = ", ".join(repr(h[:30]) for h in header[:8])
-        raise MalformedFile(f"{name}: missing column(s) {', '.join(missing)}; the header has: {shown}")
+        raise MalformedFile(f"{name}: missing column(s) {', '.join(missing)}; expected the columns "
+                            f"{', '.join(COLUMNS)} separated by commas, semicolons or tabs; the header is "
+                            f"{_shown(lines[0])}")
     return header, lines[1:]
+
+
+def _shown(header):
+    """A header row for a message: every cell, each at most 100 characters."""
+    return ", ".join(repr(h if len(h) <= 100 else h[:100] + "…") for h in header)
+
+
+def delimiter(text, columns=COLUMNS):
+    """The delimiter (comma, semicolon or tab) whose split of the first line holds every column; else the one
+    splitting it into the most cells, so the message about a missing column shows the header as split."""
+    first = next((line for line in text.splitlines() if line.strip()), "")
+
+    def cells(d):
+        return [c.strip() for c in next(csv.reader([first], delimiter=d), [])]
+
+    found = [d for d in DELIMITERS if all(c in cells(d) for c in columns)]
+    return found[0] if found else max(DELIMITERS, key=lambda d: len(cells(d)))
+
+
+KNOWN = tuple(names()) + (CASE,)
+
+
+def full_name(quantity, known=KNOWN):
+    """(the full quantity name, a reason it is not one or None): ``cos_angle`` → ``exercise1.cos_angle`` when
+    exactly one known quantity has that short name; an ambiguous short name names every candidate."""
+    if "." in quantity:
+        return quantity, None
+    found = [q for q in known if q.partition(".")[2] == quantity]
+    if len(found) > 1:
+        return quantity, f"the quantity {quantity!r} is ambiguous: write {' or '.join(found)}"
+    return (found[0], None) if found else (quantity, None)
 
 
 def _cell(header, row, column):
@@ -68,16 +106,20 @@ def _cell(header, row, column):
 
 
 def _fields(header, row):
-    """(student, variant, quantity, answer) of a row, and a reason it cannot be judged (or None)."""
-    student, variant, quantity, answer = (_cell(header, row, c) for c in COLUMNS)
+    """(student, variant, quantity, answer) of a row, and a reason it cannot be judged (or None); student and
+    answer as typed (a spreadsheet's guarding apostrophe off), quantity by its full name."""
+    student, variant, quantity, answer = (typed(_cell(header, row, c)) for c in COLUMNS)
     if len(row) != len(header):
         return (student, variant, quantity, answer), (f"this row has {len(row)} fields and the header {len(header)} "
                                                       "(an answer with a comma must be quoted)")
     if not quantity.strip():
         return (student, variant, quantity, answer), "no quantity given"
+    quantity, ambiguous = full_name(quantity.strip())
+    if ambiguous:
+        return (student, variant, quantity, answer), ambiguous
     if not answer.strip():
         return (student, variant, quantity, answer), "the answer is empty"
-    return (student.strip(), variant.strip(), quantity.strip(), answer), None
+    return (student.strip(), variant.strip(), quantity, answer), None
 
 
 def _judge(task):
@@ -179,34 +221,31 @@ def _carry_tasks(fields, verdicts, limits):
 
 
 def results_csv(header, rows, verdicts):
-    """RESULTS.csv text: each input row (padded to the header) with verdict, code, score and feedback."""
+    """RESULTS.csv text: each input row (padded to the header) with verdict, code, score and feedback, every cell
+    as typed, through ``safe_cell`` (a typed ``=…`` or ``-√2`` is text to a spreadsheet)."""
     out = io.StringIO()
     writer = csv.writer(out, lineterminator="\n")
-    writer.writerow(header + list(ADDED))
+    writer.writerow([safe_cell(typed(h)) for h in header] + list(ADDED))
     for row, v in zip(rows, verdicts):
-        cells = (row + [""] * len(header))[:len(header)]
-        writer.writerow(cells + [v.verdict, v.code, f"{v.score:g}", v.feedback])
+        cells = [safe_cell(typed(c)) for c in (row + [""] * len(header))[:len(header)]]
+        writer.writerow(cells + [v.verdict, v.code, f"{v.score:g}", safe_cell(v.feedback)])
     return out.getvalue()
 
 
-def summary(header, rows, verdicts):
-    """Per quantity, how many rows got each code (STACK's answer notes); per student, the total score.
-
-    A student's total counts the latest answer to each (variant, quantity).
-    """
+def summary(header, rows, verdicts, book):
+    """Per quantity, how many rows got each code (STACK's answer notes); per student, the gradebook's total out of
+    the quantities asked. Names are cut to 40 characters."""
     by_quantity = defaultdict(Counter)
-    latest = {}
-    for row, v in zip(rows, verdicts):
-        student, variant, quantity = (_cell(header, row, c).strip() for c in COLUMNS[:3])
-        by_quantity[quantity or "(none)"][v.code] += 1
-        latest[(student, variant, quantity)] = v.score
+    for (fields, _), v in zip((_fields(header, row) for row in rows), verdicts):
+        by_quantity[fields[2].strip() or "(none)"][v.code] += 1
     lines = ["rows by quantity and code:"]
     for quantity, codes in by_quantity.items():
         lines.append(f"  {quantity[:40]}: " + ", ".join(f"{code} {n}" for code, n in codes.most_common()))
-    totals, counts = defaultdict(float), Counter()
-    for (student, _, _), score in latest.items():
-        totals[student] += score
-        counts[student] += 1
-    lines.append("total score per student (latest answer to each quantity):")
-    lines.extend(f"  {student[:40] or '(no name)'}: {totals[student]:g} / {counts[student]}" for student in totals)
+    lines.append(f"total per student (latest answer to each of the {len(book.quantities)} quantities graded):")
+    lines.extend(f"  {row.student[:40] or '(no name)'}: {row.total:g} / {row.out_of}" for row in book.rows)
     return "\n".join(lines)
+
+
+def read_fields(header, rows):
+    """Each row's (student, variant, full quantity, answer) and the reason it cannot be judged, or None."""
+    return [_fields(header, row) for row in rows]

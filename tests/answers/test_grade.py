@@ -195,3 +195,58 @@ def test_a_wrong_D_squared_carries_into_the_roots_of_a_variant():
 def test_a_stock_answer_earns_nothing_forward(rows):
     codes = _codes([("jo", "", *row) for row in rows])
     assert codes[0] != "correct" and codes[1] == "incorrect"
+
+
+SPREADSHEET_ROWS = [("kim", "", "exercise1.cos_angle", "(1+sqrt(2))/3"), ("kim", "", "exercise1.z", "[1, 2; 3]"),
+                    ("lee", "", "exercise1.norm_x", "-sqrt(3)"), ("lee", "", "exercise1.angle", "acos((1+sqrt(2))/3)")]
+
+
+@pytest.mark.parametrize("delimiter, encoding, newline", [
+    (";", "utf-8", "\n"), ("\t", "utf-8", "\n"), (",", "utf-8-sig", "\r\n"), (";", "utf-8-sig", "\r\n"),
+])
+def test_semicolon_tab_and_excel_files_grade_like_comma_ones(tmp_path, delimiter, encoding, newline):
+    def written(delimiter, encoding, newline):
+        out = io.StringIO()
+        csv.writer(out, delimiter=delimiter, lineterminator=newline).writerows(
+            [("student", "variant", "quantity", "answer"), *SPREADSHEET_ROWS])
+        path = tmp_path / f"subs-{len(list(tmp_path.iterdir()))}.csv"
+        path.write_bytes(out.getvalue().encode(encoding))
+        return read_submissions(path)
+
+    comma = written(",", "utf-8", "\n")
+    other = written(delimiter, encoding, newline)
+    assert other == comma and other[1] == [list(r) for r in SPREADSHEET_ROWS]
+    assert [v.code for v in grade(*other, workers=1)] == [v.code for v in grade(*comma, workers=1)]
+
+
+def test_a_missing_column_echoes_the_whole_header():
+    with pytest.raises(MalformedFile) as error:
+        parse_submissions("student;variant;quantity;answers\nann;;exercise1.norm_x;sqrt(3)\n")
+    assert "'student', 'variant', 'quantity', 'answers'" in str(error.value)
+    assert "missing column(s) answer;" in str(error.value)
+
+
+def test_short_quantity_names_grade_as_the_full_ones():
+    short = [(s, v, q.partition(".")[2], a) for s, v, q, a in SPREADSHEET_ROWS]
+    assert _codes(short) == _codes(SPREADSHEET_ROWS)
+    assert "correct" in _codes(short)
+
+
+def test_an_ambiguous_short_name_names_both_quantities():
+    from derivations.answers.grade import full_name
+
+    name, problem = full_name("t", ("exercise1.t", "exercise2.t", "exercise2.u"))
+    assert "exercise1.t or exercise2.t" in problem
+    assert full_name("u", ("exercise1.t", "exercise2.u")) == ("exercise2.u", None)
+    assert full_name("exercise9.w", ()) == ("exercise9.w", None)
+
+
+def test_a_cell_a_spreadsheet_would_run_is_written_as_text_and_read_back_as_typed():
+    header, rows = parse_submissions(_csv([("=cmd()", "", "exercise1.z", "-[-1, sqrt(2), 1-sqrt(2)]"),
+                                           ("mo", "", "exercise1.norm_x", "'-sqrt(3)")]))
+    verdicts = grade(header, rows, workers=1)
+    assert [v.code for v in verdicts] == ["correct", "wrong_sign"]
+    written = list(csv.reader(io.StringIO(results_csv(header, rows, verdicts))))
+    assert written[1][0] == "'=cmd()" and written[1][3] == "'-[-1, sqrt(2), 1-sqrt(2)]"
+    again_header, again = parse_submissions(results_csv(header, rows, verdicts))
+    assert [v.code for v in grade(again_header, again, workers=1)] == [v.code for v in verdicts]

@@ -310,23 +310,32 @@ def _add_serve(commands):
 
 
 def _variants(args):
+    from .answers.grade import MalformedFile
+    from .present.roster import assign, read_names
     from .present.variant_files import write_variants
     from .sheet.variants import variants
 
+    if args.roster and not args.out:
+        print("derivations variants: --roster needs --out DIR (where roster.csv and the sheets go)", file=sys.stderr)
+        return 2
     try:
+        names = read_names(args.roster) if args.roster else None
         found = variants(args.count, args.seed, cases=args.cases)
-    except ValueError as error:
+    except (MalformedFile, ValueError) as error:
         print(f"derivations variants: {error}", file=sys.stderr)
         return 2
+    roster = assign(names, found) if names else None
     if args.out:
-        write_variants(found, args.seed, args.out)
+        write_variants(found, args.seed, args.out, roster)
     if args.json:
         print(json.dumps({"seed": args.seed, "variants": [v.to_json() for v in found]}, indent=2, ensure_ascii=False))
     else:
         for v in found:
             print(f"{'✓' if v.all_verified else '✗'} {v.id}: {v.note}")
         if args.out:
-            print(f"wrote {len(found)} handouts (markdown, LaTeX) and the answer key to {args.out}")
+            sheets = f"{len(roster)} students' question sheets and roster.csv" if roster else "question sheets"
+            print(f"wrote {len(found)} handouts (markdown, LaTeX), {sheets}, questions.tex (every sheet, one a page) "
+                  f"and the answer key to {args.out}")
     return 0
 
 
@@ -349,7 +358,12 @@ def _add_variants(commands):
     variants.add_argument("--seed", type=_count(0), required=True, help="the seed (an integer ≥ 0)")
     variants.add_argument("--cases", type=_cases, default=None, metavar="CASES",
                           help="exercise 2's cases that may occur, e.g. secant,tangent (default: all three)")
-    variants.add_argument("--out", metavar="DIR", help="write a handout per variant and the answer key to DIR")
+    variants.add_argument("--out", metavar="DIR",
+                          help="write per variant a question sheet and a handout (Markdown, LaTeX), questions.tex "
+                               "(every sheet, one a page) and the answer key to DIR")
+    variants.add_argument("--roster", metavar="NAMES.csv",
+                          help="a CSV with a student column: each student gets a variant in order and a fresh code, "
+                               "written to DIR/roster.csv (student, code, variant) and on their question sheet")
     variants.add_argument("--json", action="store_true", help='{"seed", "variants": [{"id", "note", …}]}')
     variants.set_defaults(run=_variants)
 

@@ -65,3 +65,30 @@ def test_a_malformed_file_exits_non_zero_with_one_line_and_no_traceback(tmp_path
                           timeout=120)
     assert done.returncode == 2 and done.stdout == ""
     assert done.stderr.count("\n") == 1 and "bad.csv: not UTF-8" in done.stderr and "Traceback" not in done.stderr
+
+
+def test_variants_with_a_roster_give_each_student_a_variant_and_a_fresh_code(tmp_path, capsys):
+    names = tmp_path / "names.csv"
+    names.write_bytes("id;student\r\n1;Ann\r\n2;=HYPERLINK(\"x\")\r\n3;\r\n4;José\r\n".encode("utf-8-sig"))
+    out = tmp_path / "sheets"
+    assert main(["variants", "--count", "2", "--seed", "3", "--roster", str(names), "--out", str(out)]) == 0
+    ids = [line.split(":")[0].split()[-1] for line in capsys.readouterr().out.splitlines()[:2]]
+    roster = list(csv.DictReader((out / "roster.csv").read_text(encoding="utf-8").splitlines()))
+    assert [r["student"] for r in roster] == ["Ann", "'=HYPERLINK(\"x\")", "José"]
+    assert [r["variant"] for r in roster] == [ids[0], ids[1], ids[0]]
+    codes = [r["code"] for r in roster]
+    assert len(set(codes)) == 3 and all(len(c) == 8 and c.isalnum() and not set(c) & set("0O1IL") for c in codes)
+    for k, r in enumerate(roster, 1):
+        sheet = (out / f"student-{k:03d}-{r['variant']}-questions.md").read_text(encoding="utf-8")
+        assert f"Your code: {r['code']}." in sheet
+    assert (out / "questions.tex").read_text(encoding="utf-8").count(r"\section*{Assignment 1") == 3
+    again = tmp_path / "again"
+    assert main(["variants", "--count", "2", "--seed", "3", "--roster", str(names), "--out", str(again)]) == 0
+    assert [r["code"] for r in csv.DictReader((again / "roster.csv").read_text(encoding="utf-8").splitlines())] != codes
+
+
+def test_a_roster_without_a_student_column_is_one_line(tmp_path, capsys):
+    names = tmp_path / "names.csv"
+    names.write_text("name\nAnn\n", encoding="utf-8")
+    assert main(["variants", "--count", "1", "--seed", "3", "--roster", str(names), "--out", str(tmp_path)]) == 2
+    assert "missing column(s) student" in capsys.readouterr().err

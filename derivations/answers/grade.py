@@ -31,8 +31,9 @@ class MalformedFile(ValueError):
     """The submissions file cannot be read as the expected CSV; the message is one line naming the problem."""
 
 
-def read_submissions(path):
-    """(header, rows) of a submissions CSV; MalformedFile when it is not UTF-8, not CSV or lacks a column."""
+def read_submissions(path, columns=COLUMNS):
+    """(header, rows) of a submissions CSV (or any CSV with these ``columns``); MalformedFile when it is not UTF-8,
+    not CSV or lacks a column."""
     name = os.path.basename(str(path))
     try:
         with open(path, "rb") as stream:
@@ -44,27 +45,27 @@ def read_submissions(path):
     except UnicodeDecodeError as error:
         where = f"byte 0x{data[error.start]:02x} at offset {error.start}"
         raise MalformedFile(f"{name}: not UTF-8 text ({where})") from None
-    return parse_submissions(text, name)
+    return parse_submissions(text, name, columns)
 
 
-def parse_submissions(text, name="submissions"):
+def parse_submissions(text, name="submissions", columns=COLUMNS):
     """(header, rows) of CSV text, its delimiter sniffed from the header; blank lines skipped, other rows as read."""
     if "\x00" in text:
         raise MalformedFile(f"{name}: not CSV text (a NUL byte at offset {text.index(chr(0))})")
     text = text.removeprefix("\ufeff")
     csv.field_size_limit(MOST_FIELD)
-    reader = csv.reader(io.StringIO(text, newline=""), delimiter=delimiter(text), strict=True)
+    reader = csv.reader(io.StringIO(text, newline=""), delimiter=delimiter(text, columns), strict=True)
     try:
         lines = [row for row in reader if row]
     except csv.Error as error:
         raise MalformedFile(f"{name}: not CSV at line {reader.line_num}: {error}") from None
     if not lines:
-        raise MalformedFile(f"{name}: empty; expected a header row {','.join(COLUMNS)}")
+        raise MalformedFile(f"{name}: empty; expected a header row {','.join(columns)}")
     header = [h.strip() for h in lines[0]]
-    missing = [c for c in COLUMNS if c not in header]
+    missing = [c for c in columns if c not in header]
     if missing:
         raise MalformedFile(f"{name}: missing column(s) {', '.join(missing)}; expected the columns "
-                            f"{', '.join(COLUMNS)} separated by commas, semicolons or tabs; the header is "
+                            f"{', '.join(columns)} separated by commas, semicolons or tabs; the header is "
                             f"{_shown(lines[0])}")
     return header, lines[1:]
 

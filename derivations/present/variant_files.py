@@ -1,30 +1,22 @@
-"""Files for a set of variants: per variant a question sheet and a worked handout (Markdown, LaTeX); an answer key."""
+"""Files for a set of variants: per variant a question sheet and a worked handout (Markdown, LaTeX); an answer key;
+with a roster, a question sheet per student and ``roster.csv``; every sheet of the class in one LaTeX file."""
 
 import csv
 import json
 from pathlib import Path
 
+from ..answers.spreadsheet import safe_cell
 from ..proof.printer import latex
 from ..sheet import catalog
 from . import handout as handouts
+from . import questions as sheets
+from .roster import roster_csv
 
 
 def _derivations(variant):
     """The variant's worked derivation: exercise 1 at its numbers, exercise 2 in general, then at its numbers."""
     exercises = variant.exercises()
     return [exercises["exercise1"], catalog.derivation("exercise2"), exercises["exercise2"]]
-
-
-def _numbers(variant):
-    return "\n".join(f"- ${name}$ = `{text}`" for name, text in variant.parameters.items())
-
-
-def questions(variant):
-    """The student's question sheet: their numbers and the quantities to answer, no answers."""
-    asked = "\n".join(f"- `{q}`" for q in variant.quantities())
-    return (f"# Assignment 1, variant {variant.id}\n\nYour numbers:\n\n{_numbers(variant)}\n\n"
-            f"Answer each of these (check one with `derivations check --variant {variant.id} QUANTITY ANSWER`):"
-            f"\n\n{asked}\n")
 
 
 def _preface(variant):
@@ -38,7 +30,7 @@ def _preface(variant):
         r"$\mathbf{o} = %s,\quad \mathbf{d} = %s,\quad \mathbf{c} = %s,\quad r = %s$"
         % (v["o"], v["d"], v["c"], v["r"]),
         r"and find the quadratic in $t$, its discriminant, $D^{2}$, the roots $t_{\mathrm{near}}$ and "
-        r"$t_{\mathrm{far}}$, and whether the ray is a secant, a tangent or misses the sphere.",
+        r"$t_{\mathrm{far}}$ if the ray meets the sphere, and whether the ray is a secant, a tangent or misses it.",
     ]
 
 
@@ -57,18 +49,30 @@ def handout_latex(variant, proofs=False):
                                    preface=_preface(variant))
 
 
-def write_variants(found, seed, directory):
-    """Write ``ID-questions.md``, ``ID.md`` and ``ID.tex`` per variant, and ``answer_key.json`` / ``.csv``."""
+def write_variants(found, seed, directory, roster=None):
+    """Write ``ID.md`` and ``ID.tex`` (the worked handout) per variant, ``answer_key.json`` / ``.csv`` and
+    ``questions.tex`` (every sheet, one a page). Without a roster: ``ID-questions.md`` / ``.tex`` per variant.
+    With ``roster`` (Entries): ``student-NNN-questions.md`` / ``.tex`` per student, with their name and code,
+    and ``roster.csv``."""
     out = Path(directory)
     out.mkdir(parents=True, exist_ok=True)
     for v in found:
-        (out / f"{v.id}-questions.md").write_text(questions(v), encoding="utf-8")
         (out / f"{v.id}.md").write_text(handout(v), encoding="utf-8")
         (out / f"{v.id}.tex").write_text(handout_latex(v), encoding="utf-8")
+    if roster is None:
+        named = [(f"{v.id}-questions", sheets.Sheet(v)) for v in found]
+    else:
+        named = [(f"student-{k:03d}-{e.variant.id}-questions", sheets.Sheet(e.variant, e.student, e.code))
+                 for k, e in enumerate(roster, 1)]
+        (out / "roster.csv").write_text(roster_csv(roster), encoding="utf-8")
+    for name, sheet in named:
+        (out / f"{name}.md").write_text(sheets.markdown(sheet), encoding="utf-8")
+        (out / f"{name}.tex").write_text(sheets.latex_document([sheet]), encoding="utf-8")
+    (out / "questions.tex").write_text(sheets.latex_document([sheet for _, sheet in named]), encoding="utf-8")
     key = {"seed": seed, "variants": [v.to_json() for v in found]}
     (out / "answer_key.json").write_text(json.dumps(key, indent=2, ensure_ascii=False) + "\n", encoding="utf-8")
     with open(out / "answer_key.csv", "w", encoding="utf-8", newline="") as stream:
         writer = csv.writer(stream, lineterminator="\n")
         writer.writerow(["variant", "quantity", "answer"])
-        writer.writerows([v.id, q, a] for v in found for q, a in v.answers.items())
+        writer.writerows([v.id, q, safe_cell(a)] for v in found for q, a in v.answers.items())
     return out

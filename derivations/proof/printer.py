@@ -158,6 +158,12 @@ class _SheetPrinting:
                 body = self._bracket(body)
             return self.minus + self._after_minus + body
         if not _canonical(expr) and not _is_quotient(expr):
+            coefficient, *rest = expr.args
+            if coefficient.is_Rational and not coefficient.is_Integer and rest:  # (1/3)(1 + √2) is (1 + √2)/3
+                top = rest if coefficient.p == 1 else [sp.Integer(coefficient.p), *rest]
+                numerator = top[0] if len(top) == 1 else sp.Mul(*top, evaluate=False)
+                return self._print(sp.Mul(numerator, sp.Pow(sp.Integer(coefficient.q), -1, evaluate=False),
+                                          evaluate=False))
             return self._written_product(list(expr.args))
         return self._canonical_mul(expr)
 

@@ -4,6 +4,10 @@ Sums keep the order they were written in; a sum SymPy built itself starts with a
 −1 + √2). A term's leading minus is pulled out through unevaluated products, so no ``+ −`` or ``(−1)·1``
 appears; the sheet's term-by-term products (√2·√2, 1·1) keep a dot, and a negative factor that is not first
 is bracketed. Multi-letter names are upright, ‖v‖ uses ``\\lVert \\rVert`` (MathJax mis-sizes ``\\left\\|``).
+
+What is printed reads back, by the package's own answer parser, as the expression printed: a power of anything but
+a name, a natural number, ⟨u, v⟩, ‖v‖ or a call is bracketed ((2√3)², (−2)², (2/3)²), and so is a slashed
+fraction before another factor ((2/3)b); a rational coefficient goes under its product ((1 + √2)/3).
 """
 
 import re
@@ -73,7 +77,7 @@ def _is_quotient(mul):
     return any(f.is_Pow and f.exp.is_negative for f in mul.args)
 
 
-def closed(base):
+def _closed(base):
     """True when a power's base reads as one thing without brackets: a name, a natural number, ⟨u, v⟩, ‖v‖ or a
     function's call. Anything else (a product such as 2√3, a negative number, a fraction, a root) is bracketed."""
     if isinstance(base, (sp.Symbol, sp.MatrixSymbol)) or (base.is_Integer and base >= 0):
@@ -81,13 +85,13 @@ def closed(base):
     return isinstance(base, sp.Function) and not base.is_Pow
 
 
-def slashed(expr):
+def _slashed(expr):
     """True when ``expr`` prints with a slash at its top (2/3, 1/x, x/2): a factor before another is bracketed."""
     if isinstance(expr, sp.Rational):
         return not expr.is_Integer
     if expr.is_Pow:
         return expr.exp.is_negative is True
-    return isinstance(expr, (sp.Mul, sp.MatMul)) and any(slashed(f) for f in expr.args)
+    return isinstance(expr, (sp.Mul, sp.MatMul)) and any(_slashed(f) for f in expr.args)
 
 
 def _inverted(power):
@@ -138,7 +142,7 @@ class _SheetPrinting:
         slashed fraction bracketed."""
         body = self._print(factor)
         if (isinstance(factor, (sp.Add, sp.MatAdd)) or (not first and split_sign(factor)[0])
-                or (self.slash_bracketed and not last and slashed(factor))):
+                or (self.slash_bracketed and not last and _slashed(factor))):
             return self._bracket(body)
         return body
 
@@ -277,7 +281,7 @@ class SheetTextPrinter(_SheetPrinting, StrPrinter):
 
     def _denominator(self, factors):
         bottom = self._text_product(factors)
-        bracketed = len(factors) > 1 or isinstance(factors[0], sp.Mul) or slashed(factors[0])
+        bracketed = len(factors) > 1 or isinstance(factors[0], sp.Mul) or _slashed(factors[0])
         return self._bracket(bottom) if bracketed else bottom
 
     def _text_product(self, factors):
@@ -314,11 +318,11 @@ class SheetTextPrinter(_SheetPrinting, StrPrinter):
             root = "√" + inner if bare and not isinstance(base, sp.Rational) or base.is_Integer else "√(%s)" % inner
             return root if exp > 0 else "1/" + root
         if exp == -1:
-            return "1/" + (self._print(base) if closed(base) else self._bracket(self._print(base)))
+            return "1/" + (self._print(base) if _closed(base) else self._bracket(self._print(base)))
         if exp.is_Integer and exp.is_negative:
             return "1/" + self._print(sp.Pow(base, -exp, evaluate=False))
         if exp.is_Integer:
-            shown = self._print(base) if closed(base) else self._bracket(self._print(base))
+            shown = self._print(base) if _closed(base) else self._bracket(self._print(base))
             return shown + SUPERSCRIPTS.get(int(exp), "^%s" % exp)
         return StrPrinter._print_Pow(self, expr, rational)
 

@@ -92,3 +92,10 @@ def test_a_roster_without_a_student_column_is_one_line(tmp_path, capsys):
     names.write_text("name\nAnn\n", encoding="utf-8")
     assert main(["variants", "--count", "1", "--seed", "3", "--roster", str(names), "--out", str(tmp_path)]) == 2
     assert "missing column(s) student" in capsys.readouterr().err
+
+
+def test_a_roster_with_no_names_is_one_line(tmp_path, capsys):
+    names = tmp_path / "names.csv"
+    names.write_text("student\n\n  \n", encoding="utf-8")
+    assert main(["variants", "--count", "1", "--seed", "3", "--roster", str(names), "--out", str(tmp_path)]) == 2
+    assert "names.csv: no names in its student column" in capsys.readouterr().err

@@ -65,7 +65,8 @@ def _exercise2(variant):
 def _parts(sheet):
     """(title, who, [(heading, paragraphs)]) of a sheet, every paragraph in statement form."""
     v = sheet.variant
-    who = f"Student: {sheet.student}. Your code: {sheet.code}." if sheet.student else ""
+    student = "".join(c for c in sheet.student if c.isprintable())  # one line, whatever the roster's cell held
+    who = f"Student: {student}. Your code: {sheet.code}." if student else ""
     exercises = v.exercises()
     return (f"Assignment 1, variant {v.id}", who,
             [(exercises["exercise1"].title, statement(exercises["exercise1"])),

@@ -7,6 +7,7 @@ look-alikes (no 0/O, 1/I/L), drawn by ``secrets``: 31⁸ ≈ 8.5 · 10¹¹ of th
 
 import csv
 import io
+import os
 import secrets
 from dataclasses import dataclass
 
@@ -33,7 +34,7 @@ def read_names(path):
     names = [typed(row[column]).strip() for row in rows if column < len(row)]
     names = [name for name in names if name]
     if not names:
-        raise MalformedFile(f"{path}: no names in its student column")
+        raise MalformedFile(f"{os.path.basename(str(path))}: no names in its student column")
     return names
 
 

@@ -56,3 +56,8 @@ def test_the_class_sheets_compile_clean_one_page_each(tmp_path, one_of_each):
     assert lualatex.problems(tmp_path, "questions", latex_document(sheets)) == []
     log = (tmp_path / "questions.log").read_text(encoding="utf-8", errors="replace")
     assert re.search(r"Output written on questions\.pdf \(3 pages", log)
+
+
+def test_a_name_with_a_line_break_stays_on_its_line(one_of_each):
+    text = markdown(Sheet(one_of_each[0], "Ann\n# Lee", "CODE"))
+    assert "**Student: Ann# Lee. Your code: CODE.**" in text and "\n# Lee" not in text

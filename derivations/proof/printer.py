@@ -135,23 +135,24 @@ class _SheetPrinting:
     def _print_MatAdd(self, expr):
         return self._join_sum(terms_in_order(expr))
 
-    slash_bracketed = False  # a fraction written with a slash is bracketed before another factor
+    slash_bracketed = False  # a fraction written with a slash is bracketed before a juxtaposed factor
 
-    def _factor(self, factor, first, last=True):
-        """One factor of a written-out product: sums, (after the first) negative factors and (before the last) a
-        slashed fraction bracketed."""
+    def _factor(self, factor, first, following=None):
+        """One factor of a written-out product: sums, (after the first) negative factors and a slashed fraction
+        that the next factor is juxtaposed to (``following`` is the separator after it: "" juxtaposes) bracketed."""
         body = self._print(factor)
         if (isinstance(factor, (sp.Add, sp.MatAdd)) or (not first and split_sign(factor)[0])
-                or (self.slash_bracketed and not last and _slashed(factor))):
+                or (self.slash_bracketed and following == "" and _slashed(factor))):
             return self._bracket(body)
         return body
 
     def _written_product(self, factors):
         """A product as the sheet writes it out: a dot before a number and between two constants, else juxtaposed."""
-        out = self._factor(factors[0], True, len(factors) == 1)
-        for i, (left, right) in enumerate(zip(factors, factors[1:]), 2):
-            dotted = right.is_Number or (_is_numeric(left) and _is_numeric(right))
-            out += self._product_separator(dotted) + self._factor(right, False, i == len(factors))
+        separators = [self._product_separator(right.is_Number or (_is_numeric(left) and _is_numeric(right)))
+                      for left, right in zip(factors, factors[1:])] + [None]
+        out = self._factor(factors[0], True, separators[0])
+        for right, before, after in zip(factors[1:], separators, separators[1:]):
+            out += before + self._factor(right, False, after)
         return out
 
     def _print_Mul(self, expr):
@@ -163,7 +164,8 @@ class _SheetPrinting:
             return self.minus + self._after_minus + body
         if not _canonical(expr) and not _is_quotient(expr):
             coefficient, *rest = expr.args
-            if coefficient.is_Rational and not coefficient.is_Integer and rest:  # (1/3)(1 + √2) is (1 + √2)/3
+            if coefficient.is_Rational and not coefficient.is_Integer and rest and not any(f.is_Number for f in rest):
+                # (1/3)(1 + √2) is (1 + √2)/3; the sheet's term-by-term 1/9 · 1/9 stays as written
                 top = rest if coefficient.p == 1 else [sp.Integer(coefficient.p), *rest]
                 numerator = top[0] if len(top) == 1 else sp.Mul(*top, evaluate=False)
                 return self._print(sp.Mul(numerator, sp.Pow(sp.Integer(coefficient.q), -1, evaluate=False),
@@ -285,11 +287,14 @@ class SheetTextPrinter(_SheetPrinting, StrPrinter):
         return self._bracket(bottom) if bracketed else bottom
 
     def _text_product(self, factors):
-        out = self._factor(factors[0], True, len(factors) == 1)
-        for i, (left, right) in enumerate(zip(factors, factors[1:]), 2):
-            text = self._factor(right, False, i == len(factors))
-            joined = left.is_Number and not text[0].isdigit() or not text[0].isdigit() and not _is_numeric(left)
-            out += ("" if joined else "·") + text
+        """Factors juxtaposed where that reads unambiguously (2√3, 2x), else with a dot; built from the right, since
+        a factor's brackets depend on what follows it."""
+        out = self._factor(factors[-1], len(factors) == 1)
+        for i in range(len(factors) - 2, -1, -1):
+            left = factors[i]
+            joined = left.is_Number and not out[0].isdigit() or not out[0].isdigit() and not _is_numeric(left)
+            separator = "" if joined else "·"
+            out = self._factor(left, i == 0, separator) + separator + out
         return out
 
     def _canonical_matmul(self, expr):

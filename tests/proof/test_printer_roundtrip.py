@@ -6,7 +6,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from derivations import exercises
-from derivations.proof.notation import Norm, Reason, sheet_product, sheet_quotient, sheet_sum, text, vector
+from derivations.proof.notation import Norm, Reason, latex, sheet_product, sheet_quotient, sheet_sum, text, vector
 from derivations.sheet.variants import variants
 from tests.proof.roundtrip import misread
 
@@ -66,6 +66,15 @@ def test_a_printed_vector_reads_back_as_itself(expr):
 ])
 def test_a_power_or_product_of_a_compound_is_bracketed(expr, shown):
     assert text(expr) == shown
+
+
+@pytest.mark.parametrize("expr, shown, tex", [
+    (sheet_product(sp.Rational(1, 9), sp.Rational(1, 9)), "1/9·1/9", r"\frac{1}{9} \cdot \frac{1}{9}"),
+    (sheet_product(sp.sqrt(2), sp.sqrt(2)), "√2·√2", r"\sqrt{2} \cdot \sqrt{2}"),
+    (sp.factor_terms((1 + sp.sqrt(2)) / 3), "(1 + √2)/3", r"\frac{1 + \sqrt{2}}{3}"),
+])
+def test_the_sheet_s_products_keep_their_written_form(expr, shown, tex):
+    assert (text(expr), latex(expr)) == (shown, tex)
 
 
 def _printed(derivations):

@@ -144,12 +144,6 @@ def test_the_per_answer_time_bound_holds_for_every_row():
     assert all("time limit" in v.feedback for v in verdicts)
 
 
-def ascii_matrix(text):
-    import sympy as sp
-
-    return sp.Matrix([int(e) for e in text.strip("[]").split(",")])
-
-
 def _codes(rows):
     header, parsed = parse_submissions(_csv(rows))
     return [v.code for v in grade(header, parsed, workers=1)]
@@ -160,16 +154,21 @@ def _codes(rows):
     (("exercise1.inner_xy", "-(1+sqrt(2))"), ("exercise1.cos_angle", "-(1+sqrt(2))/3")),  # a sign slip
     (("exercise1.z", "[1, 2, 3]"), ("exercise1.z_hat", "[1, 2, 3]/sqrt(14)")),
     (("exercise1.z", "[2, 2, 1]"), ("exercise1.norm_z", "3")),
-    (("exercise1.z", "[2, 2, 1]"), ("exercise1.u", "A[2, 2, 1]/3")),
 ])
 def test_an_ordinary_slip_carries_forward(earlier, later):
-    if later[1].startswith("A"):  # A times their z over its norm, with the sheet's A
-        from derivations.sheet.exercise1 import A_value
-        from derivations.sheet.variants import ascii_text
-
-        later = (later[0], ascii_text(A_value * ascii_matrix(later[1][1:].partition("/")[0])) + "/3")
     codes = _codes([("hal", "", *earlier), ("hal", "", *later)])
     assert codes[0] not in ("correct", "invalid") and codes[1] == "carried_forward"
+
+
+def test_u_from_a_wrong_z_carries_forward():
+    import sympy as sp
+
+    from derivations.sheet.exercise1 import A_value
+    from derivations.sheet.variants import ascii_text
+
+    z = sp.Matrix([2, 2, 1])  # ‖z‖ = 3
+    u = ascii_text(A_value * z) + "/3"
+    assert _codes([("hal", "", "exercise1.z", "[2, 2, 1]"), ("hal", "", "exercise1.u", u)])[1] == "carried_forward"
 
 
 def test_a_wrong_D_squared_carries_into_the_roots_of_a_variant():

@@ -147,12 +147,15 @@ class _SheetPrinting:
         return body
 
     def _written_product(self, factors):
-        """A product as the sheet writes it out: a dot before a number and between two constants, else juxtaposed."""
-        separators = [self._product_separator(right.is_Number or (_is_numeric(left) and _is_numeric(right)))
-                      for left, right in zip(factors, factors[1:])] + [None]
-        out = self._factor(factors[0], True, separators[0])
-        for right, before, after in zip(factors[1:], separators, separators[1:]):
-            out += before + self._factor(right, False, after)
+        """A product as the sheet writes it out: a dot before a number (or what prints with a leading digit) and
+        between two constants, else juxtaposed; built from the right, since a factor's brackets depend on what
+        follows it."""
+        out = self._factor(factors[-1], len(factors) == 1)
+        for i in range(len(factors) - 2, -1, -1):
+            left, right = factors[i], factors[i + 1]
+            dotted = right.is_Number or (_is_numeric(left) and _is_numeric(right)) or out[:1].isdigit()
+            separator = self._product_separator(dotted)
+            out = self._factor(left, i == 0, separator) + separator + out
         return out
 
     def _print_Mul(self, expr):

@@ -2,7 +2,7 @@
 
 import pytest
 import sympy as sp
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from derivations import exercises
@@ -47,11 +47,13 @@ vectors = st.one_of(
 )
 
 
+@settings(max_examples=500)  # cheap, and rarer trees (a power of a product) need the examples
 @given(expressions)
 def test_a_printed_expression_reads_back_as_itself(expr):
     assert misread(expr) == []
 
 
+@settings(max_examples=300)
 @given(vectors)
 def test_a_printed_vector_reads_back_as_itself(expr):
     assert misread(expr) == []

@@ -337,6 +337,9 @@ class SheetTextPrinter(_SheetPrinting, StrPrinter):
     def _print_Norm(self, expr):
         return "‖%s‖" % self._print(expr.args[0])
 
+    def _print_Abs(self, expr):
+        return "abs(%s)" % self._print(expr.args[0])  # as students type it, and as the answer parser reads it
+
     def _print_Inner(self, expr):
         return "⟨%s, %s⟩" % tuple(self._print(arg) for arg in expr.args)
 

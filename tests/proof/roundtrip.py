@@ -59,13 +59,13 @@ def opaque(expr, atoms):
 
 
 def _same(value, expected):
-    """Decided: the parsed value equals the expression printed (exact arithmetic, then the proof's deciders)."""
+    """Decided: the parsed value equals the expression printed (expansion, the proof's deciders, simplify)."""
     if is_matrix(expected) or is_matrix(value):
         return (is_matrix(expected) and is_matrix(value) and value.shape == expected.shape
                 and all(_same(a, b) for a, b in zip(value, expected)))
-    if sp.expand(value - expected) == 0:
+    if sp.expand(value - expected) == 0 or decide_equal(value, expected).verified:
         return True
-    return decide_equal(value, expected).verified
+    return sp.simplify(value - expected) == 0  # a radical identity in the symbols, by exact rewriting
 
 
 def misread(expr):

@@ -17,6 +17,7 @@ from dataclasses import replace
 from . import check, names
 from .carried import carried_forward, depends_on
 from .limits import DEFAULT
+from .printable import printable
 from .spreadsheet import safe_cell, typed
 from .variant import CASE
 from .verdict import SCORES, Verdict
@@ -235,15 +236,16 @@ def results_csv(header, rows, verdicts):
 
 def summary(header, rows, verdicts, book):
     """Per quantity, how many rows got each code (STACK's answer notes); per student, the gradebook's total out of
-    the quantities asked. Names are cut to 40 characters."""
+    the quantities asked. Names and quantities are cut to 40 characters and shown through ``printable``, so a
+    typed escape sequence cannot drive the teacher's terminal."""
     by_quantity = defaultdict(Counter)
     for (fields, _), v in zip((_fields(header, row) for row in rows), verdicts):
         by_quantity[fields[2].strip() or "(none)"][v.code] += 1
     lines = ["rows by quantity and code:"]
     for quantity, codes in by_quantity.items():
-        lines.append(f"  {quantity[:40]}: " + ", ".join(f"{code} {n}" for code, n in codes.most_common()))
+        lines.append(f"  {printable(quantity[:40])}: " + ", ".join(f"{code} {n}" for code, n in codes.most_common()))
     lines.append(f"total per student (latest answer to each of the {len(book.quantities)} quantities graded):")
-    lines.extend(f"  {row.student[:40] or '(no name)'}: {row.total:g} / {row.out_of}" for row in book.rows)
+    lines.extend(f"  {printable(row.student[:40]) or '(no name)'}: {row.total:g} / {row.out_of}" for row in book.rows)
     return "\n".join(lines)
 
 

@@ -76,3 +76,9 @@ def test_the_grade_command_writes_the_gradebook(tmp_path):
     book = list(csv.reader(io.StringIO((tmp_path / "g.csv").read_text(encoding="utf-8"))))
     assert book == [["student", "exercise1.cos_angle", "exercise1.z", "total", "out_of"], ["ann", "1", "0", "1", "2"]]
     assert "ann: 1 / 2" in done.stdout
+
+
+def test_the_summary_shows_a_name_s_control_characters_as_escapes():
+    header, rows, verdicts, book = _book([("\x1b[2Jeve\u202e", "", "exercise1.norm_x", "sqrt(3)")])
+    text = summary(header, rows, verdicts, book)
+    assert "\x1b" not in text and "\u202e" not in text and "  \\x1b[2Jeve\\u202e: 1 / 1" in text

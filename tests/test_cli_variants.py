@@ -99,3 +99,20 @@ def test_a_roster_with_no_names_is_one_line(tmp_path, capsys):
     names.write_text("student\n\n  \n", encoding="utf-8")
     assert main(["variants", "--count", "1", "--seed", "3", "--roster", str(names), "--out", str(tmp_path)]) == 2
     assert "names.csv: no names in its student column" in capsys.readouterr().err
+
+
+def test_a_roster_s_file_is_what_the_page_reads(tmp_path, capsys):
+    from derivations.serve.roster import read_roster
+
+    names = tmp_path / "names.csv"
+    names.write_text("student\n-Ann\nBo\n", encoding="utf-8")
+    assert main(["variants", "--count", "1", "--seed", "3", "--roster", str(names), "--out", str(tmp_path)]) == 0
+    found = read_roster(tmp_path / "roster.csv")
+    assert sorted(s.name for s in found.values()) == ["-Ann", "Bo"] and len({s.variant for s in found.values()}) == 1
+
+
+def test_a_roster_name_too_long_for_the_page_is_refused(tmp_path, capsys):
+    names = tmp_path / "names.csv"
+    names.write_text("student\n" + "A" * 101 + "\n", encoding="utf-8")
+    assert main(["variants", "--count", "1", "--seed", "3", "--roster", str(names), "--out", str(tmp_path)]) == 2
+    assert "longer than 100 characters" in capsys.readouterr().err

@@ -12,9 +12,11 @@ import secrets
 from dataclasses import dataclass
 
 from ..answers.grade import MalformedFile, read_submissions
+from ..answers.printable import printable
 from ..answers.spreadsheet import safe_cell, typed
 
 ALPHABET = "ABCDEFGHJKMNPQRSTUVWXYZ23456789"
+MOST_NAME = 100  # characters: what the page's roster reader takes
 LENGTH = 8
 
 
@@ -28,13 +30,17 @@ class Entry:
 
 
 def read_names(path):
-    """The non-blank names in the ``student`` column of a CSV (comma, semicolon or tab; BOM and CRLF accepted)."""
+    """The non-blank names in the ``student`` column of a CSV (comma, semicolon or tab; BOM and CRLF accepted), each
+    at most MOST_NAME characters."""
     header, rows = read_submissions(path, columns=("student",))
-    column = header.index("student")
+    column, file = header.index("student"), os.path.basename(str(path))
     names = [typed(row[column]).strip() for row in rows if column < len(row)]
     names = [name for name in names if name]
     if not names:
-        raise MalformedFile(f"{os.path.basename(str(path))}: no names in its student column")
+        raise MalformedFile(f"{file}: no names in its student column")
+    long = next((name for name in names if len(name) > MOST_NAME), None)
+    if long is not None:
+        raise MalformedFile(f"{file}: a name longer than {MOST_NAME} characters: {printable(long[:40])}…")
     return names
 
 

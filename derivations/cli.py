@@ -369,17 +369,7 @@ def _add_variants(commands):
 
 
 def _grade(args):
-    from .answers.grade import (
-        KNOWN,
-        MalformedFile,
-        check_scores,
-        grade,
-        read_fields,
-        read_submissions,
-        results_csv,
-        summary,
-    )
-    from .answers.gradebook import gradebook
+    from .answers.grade import MalformedFile, check_scores, grade, gradebook, read_submissions, results_csv, summary
     from .present.progress import bar
 
     try:
@@ -391,7 +381,7 @@ def _grade(args):
     with bar(len(rows), "grading") as tick:
         verdicts = grade(header, rows, workers=args.workers, scores=scores, progress=tick)
     table = results_csv(header, rows, verdicts)
-    book = gradebook(read_fields(header, rows), verdicts, KNOWN)
+    book = gradebook(header, rows, verdicts)
     if args.gradebook:
         with open(args.gradebook, "w", encoding="utf-8", newline="") as out:
             out.write(book.csv())

@@ -16,6 +16,7 @@ from dataclasses import replace
 
 from . import check, names
 from .carried import carried_forward, depends_on
+from .gradebook import gradebook as gradebook_of
 from .limits import DEFAULT
 from .printable import printable
 from .spreadsheet import safe_cell, typed
@@ -252,3 +253,8 @@ def summary(header, rows, verdicts, book):
 def read_fields(header, rows):
     """Each row's (student, variant, full quantity, answer) and the reason it cannot be judged, or None."""
     return [_fields(header, row) for row in rows]
+
+
+def gradebook(header, rows, verdicts):
+    """The class's Gradebook (``answers.gradebook``) of these rows and their verdicts, a column per known quantity."""
+    return gradebook_of(read_fields(header, rows), verdicts, KNOWN)

@@ -133,13 +133,21 @@ class Kernel:
         a sum of huge inputs overflowing, or a direction whose 1-norm underflows, also gives False)."""
         inputs = rows(o, d, c, r)
         with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-            *outputs, valid = self._loop(inputs[1].shape[0] // 3)(*inputs)
+            *outputs, valid, flagged, counts = self._loop(inputs[1].shape[0] // 3)(*inputs)
+            flagged_rows = int(counts.sum())
+            if flagged_rows:  # robust's later tiers: compiled on the first call that needs them
+                settle = self.module.settle_parallel if self._parallel(flagged_rows) else self.module.settle
+                settle(*inputs, *outputs, flagged, counts)
         return self._needed(outputs), bool(valid)
+
+    @staticmethod
+    def _parallel(n):
+        """Whether n rows are worth all of Numba's threads (from PARALLEL_FROM, with more than one thread)."""
+        return n >= PARALLEL_FROM and numba.get_num_threads() > 1
 
     def _loop(self, n):
         """The Numba loop for n rays: on all of Numba's threads from PARALLEL_FROM rays, else on this one."""
-        parallel = n >= PARALLEL_FROM and numba.get_num_threads() > 1
-        return self.module.loop_parallel if parallel else self.module.loop
+        return self.module.loop_parallel if self._parallel(n) else self.module.loop
 
     def _needed(self, outputs):
         """The needed outputs among the Numba loops' (hit, t_near, t_far)."""

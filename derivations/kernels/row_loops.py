@@ -3,10 +3,12 @@
 Templates (template.py), bound per kernel. Inputs are flat rows (generate.rows): element k of row i of o sits at
 ``OS·i + k``, so a shared origin (OS = 0) is read once and never copied; likewise the centre (CS) and radius (RS).
 Plain methods call ``scalar`` per row. ``robust``, per block of LANES rows: the branch-free ``fast`` program
-with the bound's verdict per lane, then the flagged lanes gathered and passed to ``middle`` (float32:
-compensated float64 judged against float32's tolerance; float64: precise, vectorised), and the lanes it still
-flags to ``precise``, lane by lane. ``loop_parallel`` runs chunks of CHUNK rows on Numba's threads; every row's
-result depends on that row alone, so it is the same for any thread count.
+with the bound's verdict per lane, the flagged rows listed; then, only where a call flagged any (``settle``, compiled
+on its first use, so that a first call on ordinary rays compiles the fast pass alone), the flagged rows gathered
+and passed to ``middle`` (float32: compensated float64 judged against float32's tolerance; float64: precise,
+vectorised), and the rows it still flags to ``precise``, lane by lane. ``loop_parallel`` and ``settle_parallel``
+run chunks of CHUNK rows on Numba's threads; every row's result depends on that row alone, so it is the same for
+any thread count.
 """
 
 import numba
@@ -140,16 +142,14 @@ def plain_rows(o, d, c, r, hit, near, far, first, last):
 
 
 @template()
-def robust_rows(o, d, c, r, hit, near, far, first, last):
-    """Rows first..last of robust, block by block: the fast pass, then the flagged lanes gathered and passed on;
-    whether every row is admissible."""
+def robust_rows(o, d, c, r, hit, near, far, first, last, flagged):
+    """Rows first..last of robust's fast pass, block by block; the rows its bound flags are listed from
+    flagged[first] on. Returns whether every row is admissible and how many rows were flagged."""
     s = shared_sphere(o, c, r)
     valid = True
     verdict = np.empty(LANES, np.bool_)  # one block's verdicts: they stay in cache
     words = verdict.view(np.uint64)
-    index = np.empty(LANES, np.int64)
-    go, gd, gc, gr = np.empty(3 * LANES, T), np.empty(3 * LANES, T), np.empty(3 * LANES, T), np.empty(LANES, T)
-    g_hit, g_near, g_far = outputs(LANES)
+    m = first
     for start in range(first, last, LANES):
         stop = min(start + LANES, last)
         verdict[stop - start:] = True  # a short last block: lanes past its end flag nothing
@@ -162,16 +162,28 @@ def robust_rows(o, d, c, r, hit, near, far, first, last):
             every &= words[w]
         if every == ALL_TRUE:
             continue
-        m = 0
         for i in range(start, stop):
             if not verdict[i - start]:
-                index[m] = i
+                flagged[m] = i
                 m += 1
-        middle_block(gather(o, go, OS, 3, index, m), gather(d, gd, 3, 3, index, m), gather(c, gc, CS, 3, index, m),
-                     gather(r, gr, RS, 1, index, m), g_hit[:m * NEED_HIT], g_near[:m * NEED_NEAR],
+    return valid, m - first
+
+
+@template()
+def settle_rows(o, d, c, r, hit, near, far, index):
+    """The rows ``index`` that robust's fast pass flagged, block by block: gathered and passed to ``middle``, and
+    what it still flags to ``precise``, lane by lane. Compiled only when a call first flags a row."""
+    verdict = np.empty(LANES, np.bool_)
+    go, gd, gc, gr = np.empty(3 * LANES, T), np.empty(3 * LANES, T), np.empty(3 * LANES, T), np.empty(LANES, T)
+    g_hit, g_near, g_far = outputs(LANES)
+    for start in range(0, index.shape[0], LANES):
+        block = index[start:min(start + LANES, index.shape[0])]
+        m = block.shape[0]
+        middle_block(gather(o, go, OS, 3, block, m), gather(d, gd, 3, 3, block, m), gather(c, gc, CS, 3, block, m),
+                     gather(r, gr, RS, 1, block, m), g_hit[:m * NEED_HIT], g_near[:m * NEED_NEAR],
                      g_far[:m * NEED_FAR], verdict[:m])
         for j in range(m):
-            i = index[j]
+            i = block[j]
             if verdict[j]:
                 if NEED_HIT:
                     hit[i] = g_hit[j]
@@ -182,38 +194,55 @@ def robust_rows(o, d, c, r, hit, near, far, first, last):
             else:  # what middle still flags (float32 only: float64's middle is precise): precise, lane by lane
                 x = row(o, d, c, r, i)
                 store(hit, near, far, i, precise(x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8], x[9]))
-    return valid
 
 
 @template(inline="always")
-def rows_range(o, d, c, r, hit, near, far, first, last):
-    """Rows first..last by the kernel's method; whether every one is admissible."""
+def rows_range(o, d, c, r, hit, near, far, first, last, flagged):
+    """Rows first..last by the kernel's method: whether every one is admissible, and how many robust flagged
+    (listed from flagged[first] on; a plain method flags none)."""
     if ROBUST:
-        return robust_rows(o, d, c, r, hit, near, far, first, last)
-    return plain_rows(o, d, c, r, hit, near, far, first, last)
+        return robust_rows(o, d, c, r, hit, near, far, first, last, flagged)
+    return plain_rows(o, d, c, r, hit, near, far, first, last), 0
 
 
 @template()
 def loop(o, d, c, r):
-    """(hit, t_near, t_far, valid) of every row on the calling thread; an output not needed has length 0, valid
-    says whether every row is admissible (finite, nonzero direction, positive radius)."""
+    """(hit, t_near, t_far, valid, flagged, counts) of every row on the calling thread; an output not needed has
+    length 0, valid says whether every row is admissible (finite, nonzero direction, positive radius); robust's
+    flagged rows are flagged[:counts[0]], for ``settle``."""
     n = d.shape[0] // 3
     hit, near, far = outputs(n)
-    valid = rows_range(o, d, c, r, hit, near, far, 0, n)
-    return hit, near, far, valid
+    flagged = np.empty(n if ROBUST else 0, np.int64)
+    valid, count = rows_range(o, d, c, r, hit, near, far, 0, n, flagged)
+    return hit, near, far, valid, flagged, np.full(1, count, np.int64)
 
 
 @template(parallel=True)
 def loop_parallel(o, d, c, r):
-    """``loop`` with chunks of CHUNK rows on Numba's threads."""
+    """``loop`` with chunks of CHUNK rows on Numba's threads: chunk k's flagged rows start at flagged[k·CHUNK]."""
     n = d.shape[0] // 3
     hit, near, far = outputs(n)
+    flagged = np.empty(n if ROBUST else 0, np.int64)
     chunks = (n + CHUNK - 1) // CHUNK
-    valid = np.empty(chunks, np.bool_)
+    valid, counts = np.empty(chunks, np.bool_), np.empty(chunks, np.int64)
     for chunk in numba.prange(chunks):
-        first = chunk * CHUNK
-        valid[chunk] = rows_range(o, d, c, r, hit, near, far, first, min(first + CHUNK, n))
-    return hit, near, far, valid.all()
+        first = np.int64(chunk) * CHUNK  # the same type in the loop and in its gufunc: one compile of the rows
+        valid[chunk], counts[chunk] = rows_range(o, d, c, r, hit, near, far, first, min(first + CHUNK, n), flagged)
+    return hit, near, far, valid.all(), flagged, counts
+
+
+@template()
+def settle(o, d, c, r, hit, near, far, flagged, counts):
+    """The flagged rows ``loop`` listed (chunk k's from flagged[k·CHUNK]) settled in place, on this thread."""
+    for k in range(counts.shape[0]):
+        settle_rows(o, d, c, r, hit, near, far, flagged[k * CHUNK:k * CHUNK + counts[k]])
+
+
+@template(parallel=True)
+def settle_parallel(o, d, c, r, hit, near, far, flagged, counts):
+    """``settle`` with the chunks on Numba's threads."""
+    for k in numba.prange(counts.shape[0]):
+        settle_rows(o, d, c, r, hit, near, far, flagged[k * CHUNK:k * CHUNK + counts[k]])
 
 
 @template()

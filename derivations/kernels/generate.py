@@ -24,7 +24,7 @@ import sympy as sp
 from sympy.printing.pycode import PythonCodePrinter
 
 from ..sheet import formulations as fm
-from . import row_loops, template
+from . import compile_notice, row_loops, template
 from .robust import programs as rc
 
 NEEDS = ("hit", "t_near", "t_far")
@@ -42,6 +42,7 @@ IMPORTS = {  # what a generated module imports from the package besides its loop
 }
 SHARED = ("o", "c", "r")  # inputs a kernel may take as one row for every ray
 CACHE = Path(os.environ.get("DERIVATIONS_CACHE", Path.home() / ".cache" / "derivations"))
+compile_notice.install(CACHE)
 
 
 def _need(need):
@@ -179,7 +180,7 @@ def _module(source):
         temporary = path.with_suffix(f".{os.getpid()}.tmp")
         temporary.write_text(source)
         os.replace(temporary, path)
-    name = f"derivations_kernel_{digest}"
+    name = f"{compile_notice.GENERATED}{digest}"
     if name in sys.modules:
         return sys.modules[name]
     spec = importlib.util.spec_from_file_location(name, path)

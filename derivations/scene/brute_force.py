@@ -154,7 +154,7 @@ def closest_sweep(o, d, centers, radii, t_min, t_max, hit_only):
     F = sphere_table(o, centers, radii)
     tasks = min((n + SWEEP - 1) // SWEEP, SWEEP_TASKS)
     for task in numba.prange(tasks):  # each task takes every tasks-th block, with its own buffers
-        sweep_task(o, d, centers, radii, F, best_t, index, lo, hi, ranged, hit_only, task, tasks)
+        sweep_task(o, d, centers, radii, F, best_t, index, lo, hi, ranged, hit_only, np.int64(task), tasks)
     return best_t, index
 
 
@@ -167,5 +167,5 @@ def closest_own_origins(o, d, centers, radii, t_min, t_max, hit_only):
     F = np.empty((0, COLUMNS), W)
     tasks = min((n + SWEEP - 1) // SWEEP, SWEEP_TASKS)
     for task in numba.prange(tasks):  # each task takes every tasks-th block, with its own buffers
-        sweep_task(o, d, centers, radii, F, best_t, index, lo, hi, ranged, hit_only, task, tasks)
+        sweep_task(o, d, centers, radii, F, best_t, index, lo, hi, ranged, hit_only, np.int64(task), tasks)
     return best_t, index

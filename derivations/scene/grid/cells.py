@@ -314,6 +314,6 @@ def closest_packets(o, flat, centers, radii, F, t_min, t_max, hit_only, threads,
     blocks = max(1, (n + SORT_BLOCK * tasks - 1) // (SORT_BLOCK * tasks)) * tasks
     size = max(1, (n + blocks - 1) // blocks)
     for task in numba.prange(tasks):
-        packet_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, task, tasks, size,
+        packet_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, np.int64(task), tasks, size,
                     cell_scratch(size, start.shape[0] - 1), best_t, index, hit)
     return best_t, index, hit

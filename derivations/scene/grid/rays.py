@@ -152,6 +152,6 @@ def closest_grid(o, d, centers, radii, table, t_min, t_max, hit_only, frame, sta
         F = np.empty((SLOTS, COLUMNS), W) if lazy else table
         held = np.full(SLOTS if lazy else 0, -1, np.int64)
         slot, found = np.empty((2, GRID_BLOCK), np.int64), np.empty(GRID_BLOCK, W)
-        grid_task(o, d, centers, radii, frame, start, sphere, near, lo, hi, ranged, hit_only, task, tasks, lazy, F,
-                  held, slot, found, best_t, index)
+        grid_task(o, d, centers, radii, frame, start, sphere, near, lo, hi, ranged, hit_only, np.int64(task), tasks,
+                  lazy, F, held, slot, found, best_t, index)
     return best_t, index

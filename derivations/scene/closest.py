@@ -32,7 +32,8 @@ def closest(run, o, d, centers, radii, t_min, t_max, hit_only, tree=None, camera
     if taken == routes.GRID:
         return (*module.closest_grid(o, d, centers, radii, camera.table, t_min, t_max, hit_only, *grid), None)
     if taken == routes.BVH:
-        return (*module.closest_bvh(o, d, centers, radii, t_min, t_max, hit_only, tree.bounds, tree.child,
+        loop = module.closest_bvh_shared if o.shape[0] == 1 else module.closest_bvh_own
+        return (*loop(o, d, centers, radii, t_min, t_max, hit_only, tree.bounds, tree.child,
                                     tree.count, tree.order, tree.huge, tree.depth), None)
     if o.shape[0] != 1:
         loop = module.closest_own_origins

@@ -153,6 +153,35 @@ def sphere_for_packet(o, shared, F, ROW, lazy, centers, radii, j, start, DX, DY,
             BEST[i], CHOSEN[i], OPEN[i] = t, j, not hit_only
 
 
+@template(_nrt=False)
+def shared_sphere_for_packet(o, F, ROW, lazy, centers, radii, j, start, DX, DY, DZ, A, NORM, OX, OY, OZ, BEST, CHOSEN,
+                             OPEN, KEEP, lo, ranged, hit_only):
+    """``sphere_for_packet`` from the shared origin: called, not inlined, so that a trace compiles it once, not once
+    per place it tests a sphere."""
+    sphere_for_packet(o, True, F, ROW, lazy, centers, radii, j, start, DX, DY, DZ, A, NORM, OX, OY, OZ, BEST, CHOSEN,
+                      OPEN, KEEP, lo, ranged, hit_only)
+
+
+@template(_nrt=False)
+def own_sphere_for_packet(o, F, ROW, lazy, centers, radii, j, start, DX, DY, DZ, A, NORM, OX, OY, OZ, BEST, CHOSEN,
+                          OPEN, KEEP, lo, ranged, hit_only):
+    """``sphere_for_packet`` for rays with an origin each, as ``shared_sphere_for_packet``."""
+    sphere_for_packet(o, False, F, ROW, lazy, centers, radii, j, start, DX, DY, DZ, A, NORM, OX, OY, OZ, BEST, CHOSEN,
+                      OPEN, KEEP, lo, ranged, hit_only)
+
+
+@template(inline="always")
+def packet_sphere(o, shared, F, ROW, lazy, centers, radii, j, start, DX, DY, DZ, A, NORM, OX, OY, OZ, BEST, CHOSEN,
+                  OPEN, KEEP, lo, ranged, hit_only):
+    """Sphere j for the packet, through the compiled test of its kind of origin."""
+    if shared:
+        shared_sphere_for_packet(o, F, ROW, lazy, centers, radii, j, start, DX, DY, DZ, A, NORM, OX, OY, OZ, BEST,
+                                 CHOSEN, OPEN, KEEP, lo, ranged, hit_only)
+    else:
+        own_sphere_for_packet(o, F, ROW, lazy, centers, radii, j, start, DX, DY, DZ, A, NORM, OX, OY, OZ, BEST,
+                              CHOSEN, OPEN, KEEP, lo, ranged, hit_only)
+
+
 class TraceScratch(NamedTuple):
     """One task's arrays for ``trace``: the node stack (nodes and their spheres) and entries, the packet's lanes
     (in W, float64 and float32), its chosen spheres and flags, a node's slot keys and a table row."""
@@ -181,8 +210,8 @@ def trace_scratch(depth):
 @template(inline="always")
 def trace(o, d, centers, radii, F, lazy, shared, lo, hi, ranged, hit_only, bounds, child, count, order, huge, work,
           task, tasks, best_t, index):
-    """One parallel task of ``closest_bvh``: every tasks-th packet of rays from packet ``task``, in the arrays of
-    ``work`` (a TraceScratch)."""
+    """One parallel task of ``closest_bvh_shared`` or ``closest_bvh_own``: every tasks-th packet of rays from packet
+    ``task``, in the arrays of ``work`` (a TraceScratch)."""
     n = d.shape[0]
     packets = (n + PACKET - 1) // PACKET
     nodes, entry, RAYS, RAYS64, RAYS32 = work.nodes, work.entry, work.rays, work.rays64, work.rays32
@@ -216,7 +245,7 @@ def trace(o, d, centers, radii, F, lazy, shared, lo, hi, ranged, hit_only, bound
             OPEN[i] &= ~SOLO[i]
             alone |= SOLO[i]
         for q in range(huge.shape[0]):
-            sphere_for_packet(o, shared, F, ROW, lazy, centers, radii, huge[q], start, DX, DY, DZ, A, NORM, OX, OY, OZ,
+            packet_sphere(o, shared, F, ROW, lazy, centers, radii, huge[q], start, DX, DY, DZ, A, NORM, OX, OY, OZ,
                               BEST, CHOSEN, OPEN, KEEP, lo, ranged, hit_only)
         farthest = farthest_best(BEST, OPEN)
         if shared:
@@ -232,7 +261,7 @@ def trace(o, d, centers, radii, F, lazy, shared, lo, hi, ranged, hit_only, bound
             node, spheres = stack[top], held[top]
             if spheres:  # a leaf
                 for p in range(node, node + spheres):
-                    sphere_for_packet(o, shared, F, ROW, lazy, centers, radii, order[p], start, DX, DY, DZ, A, NORM,
+                    packet_sphere(o, shared, F, ROW, lazy, centers, radii, order[p], start, DX, DY, DZ, A, NORM,
                                       OX, OY, OZ, BEST, CHOSEN, OPEN, KEEP, lo, ranged, hit_only)
                 farthest = farthest_best(BEST, OPEN)
                 if shared:
@@ -264,7 +293,7 @@ def trace(o, d, centers, radii, F, lazy, shared, lo, hi, ranged, hit_only, bound
             for i in range(PACKET):
                 OPEN[i] = SOLO[i]
             for j in range(centers.shape[0]):
-                sphere_for_packet(o, shared, F, ROW, lazy, centers, radii, j, start, DX, DY, DZ, A, NORM, OX, OY, OZ,
+                packet_sphere(o, shared, F, ROW, lazy, centers, radii, j, start, DX, DY, DZ, A, NORM, OX, OY, OZ,
                                   BEST, CHOSEN, OPEN, KEEP, lo, ranged, hit_only)
         for i in range(rays):
             index[start + i] = CHOSEN[i]
@@ -292,26 +321,31 @@ def trace_own(o, d, centers, radii, F, lo, hi, ranged, hit_only, bounds, child, 
 
 
 @template(parallel=True)
-def closest_bvh(o, d, centers, radii, t_min, t_max, hit_only, bounds, child, count, order, huge, depth):
-    """(best_t, index) per ray through the tree (bvh.Tree's arrays), the huge spheres first; packets of rays dealt
-    to TASKS tasks on Numba's threads."""
+def closest_bvh_shared(o, d, centers, radii, t_min, t_max, hit_only, bounds, child, count, order, huge, depth):
+    """(best_t, index) per ray from the shared origin o[0] through the tree (bvh.Tree's arrays), the huge spheres
+    first; packets of rays dealt to TASKS tasks on Numba's threads."""
     n = d.shape[0]
-    shared = o.shape[0] == 1
     best_t, index, lo, hi, ranged = results(n, t_min, t_max)
     packets = (n + PACKET - 1) // PACKET
-    lazy = shared and centers.shape[0] > ROWS_PER_PACKET * packets
-    if shared:
-        F = np.empty((0, COLUMNS), W) if lazy else sphere_table(o, centers, radii)
-        planes_ = shared_planes(o, bounds)
-    else:
-        F, planes_ = np.empty((0, COLUMNS), W), np.empty((0, 6, WIDE), np.float32)
+    lazy = centers.shape[0] > ROWS_PER_PACKET * packets
+    F = np.empty((0, COLUMNS), W) if lazy else sphere_table(o, centers, radii)
+    planes_ = shared_planes(o, bounds)
     tasks = min(packets, TASKS)
     for task in numba.prange(tasks):
-        work = trace_scratch(depth)
-        if shared:
-            trace_shared(o, d, centers, radii, F, lazy, lo, hi, ranged, hit_only, planes_, child, count, order, huge,
-                         work, task, tasks, best_t, index)
-        else:
-            trace_own(o, d, centers, radii, F, lo, hi, ranged, hit_only, bounds, child, count, order, huge, work,
-                      task, tasks, best_t, index)
+        trace_shared(o, d, centers, radii, F, lazy, lo, hi, ranged, hit_only, planes_, child, count, order, huge,
+                     trace_scratch(depth), np.int64(task), tasks, best_t, index)
+    return best_t, index
+
+
+@template(parallel=True)
+def closest_bvh_own(o, d, centers, radii, t_min, t_max, hit_only, bounds, child, count, order, huge, depth):
+    """``closest_bvh_shared`` for rays with an origin each (o of shape (N, 3))."""
+    n = d.shape[0]
+    best_t, index, lo, hi, ranged = results(n, t_min, t_max)
+    packets = (n + PACKET - 1) // PACKET
+    F = np.empty((0, COLUMNS), W)
+    tasks = min(packets, TASKS)
+    for task in numba.prange(tasks):
+        trace_own(o, d, centers, radii, F, lo, hi, ranged, hit_only, bounds, child, count, order, huge,
+                  trace_scratch(depth), np.int64(task), tasks, best_t, index)
     return best_t, index

@@ -1,4 +1,4 @@
-"""The command line: ``derivations [verify|render|check|equiv|stress|bench|serve|variants|grade] …``.
+"""The command line: ``derivations [verify|render|check|equiv|stress|bench|serve|variants|grade|warm] …``.
 
 No command means verify.
 """
@@ -143,6 +143,29 @@ def _add_bench(commands):
     bench.add_argument("--plot", metavar="FILE", help="write the time-against-error plot (PNG) to FILE")
     bench.add_argument("--markdown", metavar="FILE", help="write the published report (docs/benchmarks.md) to FILE")
     bench.set_defaults(run=_bench)
+
+
+def _warm(args):
+    import time
+
+    os.environ.setdefault("DERIVATIONS_COMPILE_NOTICE", "off")  # the bar says what is compiled
+    from .kernels.generate import CACHE
+    from .present.progress import bar
+    from .scene import warm
+
+    started, dtypes = time.perf_counter(), tuple(dict.fromkeys(args.dtype or warm.DTYPES))
+    with bar(len(warm.plan(dtypes)), "compiling kernels") as tick:
+        done = warm.warm(dtypes, progress=lambda label: tick(1))
+    print(f"{len(done)} kernels ready in {time.perf_counter() - started:.0f} s, kept in {CACHE}")
+    return 0
+
+
+def _add_warm(commands):
+    warm = commands.add_parser("warm", help="compile every kernel a course uses, once per machine (kept in the "
+                                            "kernel cache: DERIVATIONS_CACHE, default ~/.cache/derivations)")
+    warm.add_argument("--dtype", action="append", choices=("float32", "float64"),
+                      help="only this dtype (repeatable; default both)")
+    warm.set_defaults(run=_warm)
 
 
 def _print_verdict(verdict, as_json):
@@ -420,7 +443,7 @@ def _add_grade(commands):
 
 
 COMMANDS = (_add_verify, _add_render, _add_stress, _add_bench, _add_check, _add_equiv, _add_working, _add_serve,
-            _add_variants, _add_grade)
+            _add_variants, _add_grade, _add_warm)
 
 
 def parser():

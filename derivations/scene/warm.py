@@ -1,0 +1,75 @@
+"""Every kernel a course uses, compiled ahead: ``derivations warm`` runs each on a tiny input, once per machine.
+
+The README's and the notebooks' calls take these kernels: ``roots()`` for each method, from one origin and sphere
+and from one each, and ``Scene.intersect`` by every route (brute force and sweep of a small scene, its tree from
+one origin and from one each, a camera's grid ray by ray and cell by cell). A kernel is compiled on its first call
+and kept in the kernel cache (``DERIVATIONS_CACHE``, default ``~/.cache/derivations``), so a JupyterHub image or a
+CI cache step that runs this once makes every later first call a load.
+"""
+
+from functools import cache
+
+import numpy as np
+
+from ..kernels.roots import roots
+from ..sheet.formulations import METHODS
+from . import route as routes
+from .scene import Scene
+
+DTYPES = ("float32", "float64")
+SCENE_SPHERES = 100  # spheres of the scene whose tree and grid are warmed (a tree from route.BVH_FROM)
+CAMERA_RAYS = 1024  # rays of the warmed camera queries (a grid from route.GRID_RAYS_FROM)
+
+
+def _rays(count, dtype, seed):
+    """count directions within about 35° of +z and origins in front of the scene, seeded."""
+    rng = np.random.default_rng(seed)
+    d = np.column_stack([rng.uniform(-0.7, 0.7, (count, 2)), np.ones(count)]).astype(dtype)
+    return rng.normal(size=(count, 3)).astype(dtype) - [0, 0, 30], d
+
+
+def calls(dtype):
+    """(label, call) for one dtype: each call compiles (or loads) one kernel; the scenes are made by the first call
+    that needs them."""
+    rng = np.random.default_rng(0)
+    one = np.zeros(3, dtype), np.array([0, 0, 1], dtype), np.array([0, 0, 5], dtype), dtype(1)
+    own = tuple(np.broadcast_to(x, (4, *np.shape(x))).astype(dtype) for x in one)
+    centers = (rng.uniform(-10, 10, (SCENE_SPHERES, 3)) + [0, 0, 20]).astype(dtype)
+    radii = rng.uniform(0.2, 1, SCENE_SPHERES).astype(dtype)
+    small = cache(lambda: Scene(np.array([[0, 0, 5], [0, 1, 8]], dtype), np.array([1, 0.5], dtype)))
+    big = cache(lambda: Scene(centers, radii))
+    origins, directions = _rays(CAMERA_RAYS, dtype, 1)
+    camera = np.array([0, 0, -30], dtype)
+    out = []
+    for method in METHODS:
+        out += [(f"roots {method}, one origin and sphere", lambda m=method: roots(*one, method=m)),
+                (f"roots {method}, one each", lambda m=method: roots(*own, method=m))]
+    for route in (routes.BRUTE_FORCE, routes.SWEEP):
+        out.append((f"scene {route}", lambda r=route: small().intersect(one[0], directions[:4], route=r)))
+    out += [("scene, hit flags, points and normals",
+             lambda: small().intersect(one[0], directions[:4], need=("hit", "point", "normal"))),
+            ("scene, an origin per ray", lambda: small().intersect(origins[:4], directions[:4])),
+            ("scene bvh, one origin", lambda: big().intersect(camera, directions[:64], route=routes.BVH)),
+            ("scene bvh, an origin per ray", lambda: big().intersect(origins, directions, route=routes.BVH))]
+    for route in (routes.GRID, routes.CELLS):
+        out.append((f"scene {route}", lambda r=route: big().intersect(camera, directions, route=r)))
+    return [(f"{label} ({np.dtype(dtype).name})", call) for label, call in out]
+
+
+def plan(dtypes=DTYPES):
+    """Every course call for ``dtypes`` (float32, float64), in order: a ValueError naming a dtype not one of them."""
+    unknown = [d for d in dtypes if d not in DTYPES]
+    if unknown:
+        raise ValueError(f"dtypes: expected float32 or float64, got {', '.join(map(repr, unknown))}")
+    return [entry for dtype in dtypes for entry in calls(np.dtype(dtype).type)]
+
+
+def warm(dtypes=DTYPES, progress=None):
+    """Run every course call for ``dtypes``; ``progress(label)`` after each. Returns the labels run."""
+    done = []
+    for label, call in plan(dtypes):
+        call()
+        done.append(label)
+        if progress is not None:
+            progress(label)
+    return done

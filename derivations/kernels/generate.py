@@ -116,10 +116,15 @@ class Kernel:
     dtype: str
     need: tuple
     unit: bool
-    ops: int
     source: str
     module: object
     shared: tuple = ()
+
+    @property
+    def ops(self):
+        """Operations of the specialised kernel after cse (``count_ops``): SymPy work done when asked, not per
+        process that loads the kernel."""
+        return count_ops(self.method, self.need, self.unit)
 
     def __call__(self, o, d, c, r):
         if self.backend == "numpy":
@@ -348,4 +353,4 @@ def kernel(method="robust", backend="numba", dtype="float64", need=("t_near", "t
     need = _need(need)
     build = _numba_kernel if backend == "numba" else _numpy_kernel
     source, module = build(method, need, bool(unit), dtype, shared, tuple(loops))
-    return Kernel(method, backend, dtype, need, bool(unit), count_ops(method, need, unit), source, module, shared)
+    return Kernel(method, backend, dtype, need, bool(unit), source, module, shared)

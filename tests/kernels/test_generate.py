@@ -59,18 +59,19 @@ def test_robust_on_an_origin_on_the_surface_against_fractions():
         assert abs(residual) / slope <= 2 * Fraction(np.spacing(abs(t)))
 
 
-def test_specialised_kernels_match_the_general_one():
+@pytest.mark.parametrize("method", [m if m in ("textbook", "robust") else pytest.param(m, marks=pytest.mark.slow)
+                                    for m in METHODS])  # four kernels each: the default run compiles two methods'
+def test_specialised_kernels_match_the_general_one(method):
     o, d, c, r = _rays(300, "float64", seed=3)
     d = d / np.linalg.norm(d, axis=1, keepdims=True)
-    for method in METHODS:
-        hit, t_near, t_far = kernels.kernel(method, "numba", "float64", ("hit", "t_near", "t_far"))(o, d, c, r)
-        (hit_only,) = kernels.kernel(method, "numba", "float64", ("hit",))(o, d, c, r)
-        (near_only,) = kernels.kernel(method, "numba", "float64", ("t_near",))(o, d, c, r)
-        unit_near, unit_far = kernels.kernel(method, "numba", "float64", ("t_near", "t_far"), unit=True)(o, d, c, r)
-        assert np.array_equal(hit_only, hit)
-        np.testing.assert_allclose(near_only, t_near, rtol=1e-12)  # cse may order the roundings differently
-        np.testing.assert_allclose(unit_near, t_near, rtol=1e-12)
-        np.testing.assert_allclose(unit_far, t_far, rtol=1e-12)
+    hit, t_near, t_far = kernels.kernel(method, "numba", "float64", ("hit", "t_near", "t_far"))(o, d, c, r)
+    (hit_only,) = kernels.kernel(method, "numba", "float64", ("hit",))(o, d, c, r)
+    (near_only,) = kernels.kernel(method, "numba", "float64", ("t_near",))(o, d, c, r)
+    unit_near, unit_far = kernels.kernel(method, "numba", "float64", ("t_near", "t_far"), unit=True)(o, d, c, r)
+    assert np.array_equal(hit_only, hit)
+    np.testing.assert_allclose(near_only, t_near, rtol=1e-12)  # cse may order the roundings differently
+    np.testing.assert_allclose(unit_near, t_near, rtol=1e-12)
+    np.testing.assert_allclose(unit_far, t_far, rtol=1e-12)
 
 
 @pytest.mark.parametrize("method", METHODS)

@@ -269,48 +269,12 @@ def _add_working(commands):
 
 
 def _serve(args):
-    import secrets
-    import sqlite3
-
     try:
-        import uvicorn
-
-        from .serve import connections
-        from .serve.app import create_app
+        from .serve.launch import serve
     except ImportError as error:
         print(f"derivations serve: needs the serve extra (pip install -e \".[serve]\"): {error}", file=sys.stderr)
         return 2
-    from .answers.printable import printable
-    from .serve.roster import RosterError, read_roster
-    from .serve.store import Unwritable
-
-    given = args.teacher_token or os.environ.get("DERIVATIONS_TEACHER_TOKEN")
-    token = given or secrets.token_urlsafe(18)
-    try:
-        roster = read_roster(args.roster) if args.roster else None
-        app = create_app(args.db, token, workers=args.workers, roster=roster)
-    except RosterError as error:
-        print(f"derivations serve: --roster: {error}", file=sys.stderr)
-        return 2
-    except ValueError as error:
-        print(f"derivations serve: {error}", file=sys.stderr)
-        return 2
-    except Unwritable as error:
-        print(f"derivations serve: --db: '{printable(args.db)}' {error}", file=sys.stderr)
-        return 2
-    except sqlite3.Error as error:
-        print(f"derivations serve: --db: cannot open '{printable(args.db)}' as an SQLite database: {error}",
-              file=sys.stderr)
-        return 2
-    where = f"http://{'[' + args.host + ']' if ':' in args.host else args.host}:{args.port}"
-    print(f"practice page: {where}/   attempts: {printable(args.db)}", flush=True)
-    if not given:
-        print(f"teacher token: {token}   (teacher's page: {where}/teacher)", flush=True)
-    if roster is not None:
-        print(f"roster: {len(roster)} students from {printable(args.roster)}; checks need their codes", flush=True)
-    sys.setswitchinterval(0.001)  # the event loop waits at most 1 ms (not 5) for the GIL a variant build holds
-    uvicorn.Server(connections.config(app, args.host, args.port)).run()
-    return 0
+    return serve(args.host, args.port, args.db, args.teacher_token, args.workers, args.roster)
 
 
 def _add_serve(commands):

@@ -1,7 +1,9 @@
 """Attempts in SQLite: one row per checked answer, committed (WAL, synchronous=FULL) before the answer is sent.
 
-``verified`` is 1 when a roster code vouched for the student, 0 for a practice attempt under a typed name. The
-file must be writable when the server starts (a probe write, rolled back), and must still be the same file at
+``verified`` is 1 when a roster code vouched for the student, 0 for a practice attempt under a typed name;
+``working`` is the student's working as typed, NULL when the attempt had none. A database written before a column
+existed gains it at start (``ALTER TABLE``, inside a write transaction, so two servers starting on one file add it
+once). The file must be writable when the server starts (a probe write, rolled back), and must still be the same file at
 each write: a database removed under a running server is an error, not attempts written to a deleted file.
 
 This is the only module that touches storage. A course that outgrows one machine replaces ``connect`` and
@@ -25,10 +27,13 @@ CREATE TABLE IF NOT EXISTS attempts (
     code TEXT NOT NULL,
     score REAL,
     feedback TEXT NOT NULL,
-    verified INTEGER NOT NULL DEFAULT 0
+    verified INTEGER NOT NULL DEFAULT 0,
+    working TEXT
 )
 """
-COLUMNS = ("id", "at", "student", "variant", "quantity", "answer", "verdict", "code", "score", "feedback", "verified")
+COLUMNS = ("id", "at", "student", "variant", "quantity", "answer", "verdict", "code", "score", "feedback", "verified",
+           "working")
+ADDED = {"verified": "INTEGER NOT NULL DEFAULT 0", "working": "TEXT"}  # columns an older database may lack
 
 
 class Unwritable(sqlite3.Error):
@@ -40,15 +45,33 @@ def connect(path):
     connection = sqlite3.connect(path, check_same_thread=False, isolation_level=None, timeout=30)
     connection.execute("PRAGMA journal_mode=WAL")
     connection.execute("PRAGMA synchronous=FULL")
-    connection.execute(SCHEMA)
-    if "verified" not in {row[1] for row in connection.execute("PRAGMA table_info(attempts)")}:
-        connection.execute("ALTER TABLE attempts ADD COLUMN verified INTEGER NOT NULL DEFAULT 0")
     try:
+        connection.execute(SCHEMA)
+        _migrate(connection)
         _probe(connection)
     except Unwritable:
         connection.close()
         raise
     return connection
+
+
+def _migrate(connection):
+    """Add each of ADDED's columns the table lacks, checked and added in one write transaction."""
+    present = {row[1] for row in connection.execute("PRAGMA table_info(attempts)")}
+    if set(ADDED) <= present:
+        return
+    try:
+        connection.execute("BEGIN IMMEDIATE")
+        present = {row[1] for row in connection.execute("PRAGMA table_info(attempts)")}
+        for column, declared in ADDED.items():
+            if column not in present:
+                connection.execute(f"ALTER TABLE attempts ADD COLUMN {column} {declared}")
+        connection.execute("COMMIT")
+    except sqlite3.Error as error:
+        raise Unwritable(f"cannot be brought up to date: {error}") from None
+    finally:
+        if connection.in_transaction:
+            connection.execute("ROLLBACK")
 
 
 def _probe(connection):
@@ -73,7 +96,7 @@ class Attempts:
         self.file = _identity(path)
         self.lock = threading.Lock()
 
-    def add(self, *, student, variant, quantity, answer, verdict, code, score, feedback, verified=False):
+    def add(self, *, student, variant, quantity, answer, verdict, code, score, feedback, verified=False, working=None):
         """Store one attempt and commit it; its id once the commit has returned. Unwritable when it cannot be."""
         with self.lock:
             if _identity(self.path) != self.file:
@@ -81,8 +104,9 @@ class Attempts:
             try:
                 cursor = self.connection.execute(
                     "INSERT INTO attempts (at, student, variant, quantity, answer, verdict, code, score, feedback, "
-                    "verified) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
-                    (time.time(), student, variant, quantity, answer, verdict, code, score, feedback, int(verified)))
+                    "verified, working) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                    (time.time(), student, variant, quantity, answer, verdict, code, score, feedback, int(verified),
+                     working))
             except sqlite3.Error as error:
                 raise Unwritable(f"cannot be written: {error}") from None
             return cursor.lastrowid  # autocommit mode: the INSERT is committed when execute returns

@@ -239,7 +239,8 @@ def test_the_export_grades_back_to_the_verdicts_the_page_gave(tmp_path):
     assert response.content.startswith("\ufeff".encode())  # a spreadsheet then reads the √ as UTF-8
     text = response.content.decode("utf-8-sig")
     rows = list(csv.reader(io.StringIO(text)))
-    assert rows[0] == ["student", "variant", "quantity", "answer", "verdict", "code", "score", "when", "verified"]
+    assert rows[0] == ["student", "variant", "quantity", "answer", "verdict", "code", "score", "when", "verified",
+                       "working"]
     assert all(not cell.startswith(("=", "+", "-", "@")) for row in rows for cell in row)
     assert [tuple(row[4:6]) for row in rows[1:]] == given and {row[8] for row in rows[1:]} == {"0"}
     header, submissions = parse_submissions(text)

@@ -97,9 +97,16 @@ class _Memory:
 
 
 class Remembered(_Memory):
-    """Settled verdicts by (quantity, answer, variant): those a rerun would give again (not time-limited)."""
+    """Settled verdicts by (quantity, answer, variant): those a rerun would give again (not time-limited), or what
+    ``settled(value)`` says is settled."""
+
+    def __init__(self, size, settled=None):
+        super().__init__(size)
+        self.settled = settled
 
     def keeps(self, verdict):
+        if self.settled is not None:
+            return self.settled(verdict)
         return "time limit" not in verdict.method and "limit: seconds" not in verdict.method
 
 

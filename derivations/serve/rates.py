@@ -41,17 +41,19 @@ class Buckets:
         self.rate, self.keys, self.clock = rate, keys, clock
         self.buckets = OrderedDict()  # key -> (tokens, when)
 
-    def take(self, key):
-        """Spend one request of ``key``'s bucket: 0 when there was one, else whole seconds until there is."""
-        wait = self.wait(key)
+    def take(self, key, cost=1):
+        """Spend ``cost`` requests (at most the burst) of ``key``'s bucket: 0 when it had them, else whole seconds
+        until it has."""
+        cost = min(cost, self.rate.burst)
+        wait = self.wait(key, cost)
         tokens = self._level(key)
-        self._set(key, tokens if wait else tokens - 1)
+        self._set(key, tokens if wait else tokens - cost)
         return wait
 
-    def wait(self, key):
-        """0 when ``key`` has a request left now, else the whole seconds until it has (spending nothing)."""
+    def wait(self, key, cost=1):
+        """0 when ``key`` has ``cost`` requests left now, else the whole seconds until it has (spending nothing)."""
         tokens = self._level(key)
-        return 0 if tokens >= 1 else max(1, math.ceil((1 - tokens) / self.rate.per_second))
+        return 0 if tokens >= cost else max(1, math.ceil((cost - tokens) / self.rate.per_second))
 
     def _level(self, key):
         """The requests ``key`` has left now (a fractional count)."""

@@ -9,7 +9,8 @@ per student and per client address; beyond them the answer is 429 with Retry-Aft
 
 Every request body is bounded (64 KiB: 413, and BODY_SECONDS to arrive: 408), is declared ``application/json``
 (415: a form on another site cannot post without the browser asking first), must be a JSON object (400) with
-the required string fields, each within its length and valid text (422). With a roster, ``/api/check`` needs
+the required string fields, each within its length and valid text (422); a ``working`` within the checker's
+lines and their length (422, ``serve.working``). With a roster, ``/api/check`` needs
 the student's ``code`` (401 otherwise) and stores the roster's name and variant. Teacher endpoints need
 ``Authorization: Bearer <token>`` (constant-time comparison; 401, and 429 after repeated failures).
 """
@@ -33,8 +34,10 @@ from ..answers import variant as variants
 from ..answers.context import context
 from ..answers.limits import LimitError
 from ..answers.variant import CASE
+from ..answers.working import SIZE
 from ..sheet.variants import variant as variant_of
 from . import export, page, teacher
+from . import working as workings
 from .admission import Gate, Questions, Remembered, Repeats
 from .headers import SecurityHeaders
 from .rates import CLASSROOM, Buckets, Rates
@@ -43,8 +46,9 @@ from .store import Attempts, Unwritable
 MAX_BODY = 64 * 1024
 BODY_SECONDS = 10
 # characters of each field; the answer's parser has a shorter limit of its own, with a message
-MOST = {"quantity": 100, "answer": 4096, "student": 100, "variant": 40, "code": 100}
+MOST = {"quantity": 100, "answer": 4096, "student": 100, "variant": 40, "code": 100, "working": SIZE}
 REPEAT_SECONDS = 60
+WORKINGS = 256  # checked workings remembered
 CASE_ABOUT = "secant, tangent or miss: needs your variant, since the sheet's own ray has no numbers"
 TOO_MANY = {"checks_per_student": "checks from this student", "checks_per_address": "checks from this address",
             "previews_per_student": "previews from this student", "previews_per_address": "previews from this address",
@@ -73,6 +77,7 @@ def create_app(db, token, *, workers=None, queue=64, remembered=4096, roster=Non
     gate = Gate(workers, queue, busy=lambda n: Rejected(503, f"the checker is busy ({n} answers in line); try "
                                                              "again in a moment", {"Retry-After": "2"}))
     verdicts, repeats = Remembered(remembered), Repeats(REPEAT_SECONDS, remembered, clock)
+    worked = Remembered(min(remembered, WORKINGS), settled=workings.settled)  # a working's JSON is up to 40 lines
     limits = _Limits(rates, clock)
     questions = Questions(gate, _question, remembered, fresh=lambda address: limits.allow("variants_per_address",
                                                                                            address))
@@ -122,27 +127,55 @@ def create_app(db, token, *, workers=None, queue=64, remembered=4096, roster=Non
             return JSONResponse({"interpreted": None, "message": str(error)})
         return JSONResponse({"interpreted": shown.to_json(), "notes": list(notes)})
 
+    async def preview_working(request):  # as preview: the same rates, the variant built off the loop
+        limits.allow("previews_per_address", _address(request))
+        body = await _body(request)
+        quantity, text = _field(body, "quantity", quantities), _working(body, required=True)
+        variant, student = _field(body, "variant", required=False), _field(body, "student", required=False)
+        _field(body, "code", required=False)
+        if student:
+            limits.allow("previews_per_student", student)
+        reason = await questions.ready(quantity, variant or None, _address(request))
+        if reason is not None:
+            return JSONResponse({"lines": [], "message": reason})
+        try:
+            shown = await run_in_threadpool(workings.read, quantity, text, variant or None)
+        except (ValueError, LimitError) as error:
+            return JSONResponse({"lines": [], "message": str(error)})
+        return JSONResponse({"lines": shown})
+
     async def check_answer(request):
         address = _address(request)
         limits.allow("checks_per_address", address)
         body = await _body(request)
         quantity, answer = _field(body, "quantity", quantities), _field(body, "answer")
+        text = _working(body)
         student, variant, verified = student_of(request, body)
+        extra = workings.cost(text)
+        if extra:
+            limits.allow("checks_per_address", address, extra)
         if student:
-            limits.allow("checks_per_student", student)
+            limits.allow("checks_per_student", student, 1 + extra)
         reason = await questions.ready(quantity, variant or None, address)
         if reason is not None:  # a mistyped variant is the form's error, not an attempt
             raise Rejected(422, reason)
         options = {"variant": variant or None}
         verdict = await verdicts.get((quantity, answer, variant), lambda: _checked(gate, quantity, answer, options))
+        lines, summary = None, None
+        if text:
+            lines, summary = await worked.get((quantity, text, variant), lambda: _checked_working(
+                gate, quantity, text, variant or None))
         score = getattr(verdict, "score", None)  # Verdict.score, where the checker gives one
         result = {**verdict.to_json(), **({"score": score} if score is not None else {})}
-        attempt = await repeats.get((student, variant, quantity, answer, verified), lambda: run_in_threadpool(
+        feedback = verdict.feedback + (" " + summary if summary else "")  # as grade writes it
+        attempt = await repeats.get((student, variant, quantity, answer, verified, text), lambda: run_in_threadpool(
             _stored, attempts, student=student, variant=variant, quantity=quantity, answer=answer,
-            verdict=verdict.verdict, code=verdict.code, score=score, feedback=verdict.feedback, verified=verified))
+            verdict=verdict.verdict, code=verdict.code, score=score, feedback=feedback, verified=verified,
+            working=text or None))
         interpreted = verdict.interpreted.to_json() if verdict.interpreted is not None else None
         who = {"student": student, "variant": variant} if roster is not None else {}
-        return JSONResponse({**result, "interpreted": interpreted, "attempt": attempt, **who})
+        return JSONResponse({**result, "interpreted": interpreted, "attempt": attempt, **who,
+                             **({"working": lines} if text else {})})
 
     def authorised(request):
         address = _address(request)
@@ -194,6 +227,7 @@ def create_app(db, token, *, workers=None, queue=64, remembered=4096, roster=Non
 
     routes = [Route("/", index), *(Route(path, static) for path in STATIC),
               Route("/api/preview", preview, methods=["POST"]), Route("/api/check", check_answer, methods=["POST"]),
+              Route("/api/preview-working", preview_working, methods=["POST"]),
               Route("/api/attempts", list_attempts), Route("/api/attempts.csv", attempts_csv),
               Route("/teacher", teacher_page)]
 
@@ -215,8 +249,8 @@ class _Limits:
     def __init__(self, rates, clock):
         self.buckets = {f.name: Buckets(getattr(rates, f.name), clock=clock) for f in fields(Rates)}
 
-    def allow(self, name, key):
-        wait = self.buckets[name].take(key)
+    def allow(self, name, key, cost=1):
+        wait = self.buckets[name].take(key, cost)
         if wait:
             raise Rejected(429, f"too many {TOO_MANY[name]}; try again in {wait} s", {"Retry-After": str(wait)})
 
@@ -236,6 +270,15 @@ async def _checked(gate, quantity, answer, options):
     async with gate:
         try:
             return await run_in_threadpool(check, quantity, answer, **options)
+        except ValueError as error:
+            raise Rejected(422, str(error)) from None
+
+
+async def _checked_working(gate, quantity, text, variant):
+    """(JSON, summary) of a working from the guarded workers, one line after another in one of the gate's places."""
+    async with gate:
+        try:
+            return await run_in_threadpool(workings.checked, quantity, text, variant)
         except ValueError as error:
             raise Rejected(422, str(error)) from None
 
@@ -324,6 +367,15 @@ def _field(body, name, choices=None, *, required=True):
     if choices is not None and value not in choices:
         raise Rejected(422, f"{name}: unknown quantity {value[:60]!r}; one of {', '.join(choices)}")
     return value
+
+
+def _working(body, *, required=False):
+    """The body's ``working`` ("" when absent or blank): a string field within the checker's bounds, else 422."""
+    text = _field(body, "working", required=required)
+    reason = workings.bad(text)
+    if reason is not None:
+        raise Rejected(422, reason)
+    return text if text.strip() else ""
 
 
 def _bearer_matches(request, token):

@@ -1,6 +1,9 @@
 """The practice page: an HTML document with its script and style served beside it (no CDN, no script library;
 browsers render MathML), so that a Content-Security-Policy of 'self' holds with no inline code.
 
+Beside the answer, a working box takes the student's steps, one a line: each line is previewed as it is read,
+and after a check each line shows its verdict (a line whose text has changed since loses its verdict).
+
 Without a roster the page asks for a name and is practice only; with one it asks for the student's code
 once and keeps it in the browser (localStorage), and the server stores the attempt under the roster's name.
 """
@@ -34,12 +37,32 @@ select:focus, input:focus, button:focus { outline: 3px solid color-mix(in srgb, 
 .row { display: grid; grid-template-columns: 1fr 1fr; gap: .75rem; margin: .9rem 0; }
 .field { margin: .9rem 0; }
 #symbols { margin: .35rem 0 0; font-size: .85rem; color: var(--muted); }
-#answer { font-size: 1.15rem; font-family: ui-monospace, "SFMono-Regular", Menlo, Consolas, monospace; }
+#answer, #working { font-size: 1.15rem; font-family: ui-monospace, "SFMono-Regular", Menlo, Consolas, monospace; }
+textarea { width: 100%; color: inherit; background: transparent; border: 1px solid var(--line); border-radius: 8px;
+           padding: .55rem .7rem; resize: vertical; line-height: 1.45; }
+textarea:focus { outline: 3px solid color-mix(in srgb, var(--accent) 35%, transparent); outline-offset: 1px;
+                 border-color: var(--accent); }
+#working { font-size: 1rem; }
+#working-lines { margin: 0; padding: 0; list-style: none; counter-reset: step; }
+#working-lines li { display: grid; grid-template-columns: 1.8rem 1fr auto; gap: 0 .6rem; align-items: baseline;
+                    padding: .3rem 0; border-top: 1px solid var(--line); counter-increment: step; }
+#working-lines li:first-child { border-top: 0; }
+#working-lines li::before { content: counter(step); color: var(--muted); font-size: .85rem; text-align: right; }
+#working-lines .read { overflow-x: auto; min-width: 0; }
+#working-lines .read math { font-size: 1.1rem; }
+#working-lines .message { color: var(--unread); margin: 0; }
+#working-lines .mark { font-weight: 700; white-space: nowrap; }
+#working-lines .why { grid-column: 2 / 4; margin: .15rem 0 0; font-size: .9rem; }
+#working-lines li.correct .mark { color: var(--right); }
+#working-lines li.incorrect .mark { color: var(--wrong); }
+#working-lines li.invalid .mark, #working-lines li.undecided .mark { color: var(--unread); }
+#working-summary { margin: .3rem 0 0; font-size: .9rem; }
+#working-summary.correct { color: var(--right); } #working-summary.incorrect { color: var(--wrong); }
 .box { margin: .9rem 0; border: 1px dashed var(--line); border-radius: 8px; padding: .7rem .9rem; min-height: 3.2rem; }
 .box h2 { margin: 0 0 .2rem; font-size: .75rem; text-transform: uppercase; letter-spacing: .06em; color: var(--muted); }
 #preview math { font-size: 1.35rem; }
 #preview .message { color: var(--unread); }
-#preview .notes, #verdict .notes { color: var(--muted); font-size: .85rem; margin: .3rem 0 0; }
+#preview .notes, #verdict .notes, #working-preview .notes { color: var(--muted); font-size: .85rem; margin: .3rem 0 0; }
 button { font: inherit; font-weight: 600; color: var(--on-accent); background: var(--accent); border: 0;
          border-radius: 8px; padding: .6rem 1.2rem; cursor: pointer; }
 #verdict { border-style: solid; }
@@ -57,16 +80,18 @@ kbd { border: 1px solid var(--line); border-bottom-width: 2px; border-radius: 4p
 SCRIPT = """
 const $ = (id) => document.getElementById(id);
 const quantity = $("quantity"), answer = $("answer"), preview = $("preview-body"), verdict = $("verdict");
-let pending = null, sent = 0;
+const working = $("working"), steps = $("working-lines"), stepsSummary = $("working-summary");
+let pending = null, sent = 0, workingPending = null, workingSent = 0, shownLines = [], judged = new Map();
 function symbols() { $("symbols").textContent = quantity.selectedOptions[0].dataset.about; }
 const codeField = $("code"), KEPT = "derivations-code", KEPT_VARIANT = "derivations-variant";
-function body() {
-  const fields = {quantity: quantity.value, answer: answer.value, variant: $("variant").value};
-  if (codeField) fields.code = codeField.value.trim(); else fields.student = $("student").value;
-  return JSON.stringify(fields);
+function fields(more) {
+  const body = {quantity: quantity.value, variant: $("variant").value, ...more};
+  if (codeField) body.code = codeField.value.trim(); else body.student = $("student").value;
+  return body;
 }
-async function post(path) {
-  const response = await fetch(path, {method: "POST", headers: {"Content-Type": "application/json"}, body: body()});
+async function post(path, fields) {
+  const response = await fetch(path, {method: "POST", headers: {"Content-Type": "application/json"},
+                                      body: JSON.stringify(fields)});
   const data = await response.json().catch(() => ({error: "the server's answer could not be read"}));
   if (!response.ok) throw new Error(data.error || response.statusText);
   return data;
@@ -78,7 +103,7 @@ async function showPreview() {
   if (!answer.value.trim()) { preview.replaceChildren(line("notes", "Type an answer: its reading appears here."));
                               return; }
   try {
-    const data = await post("/api/preview");
+    const data = await post("/api/preview", fields({answer: answer.value}));
     if (mine !== sent) return;
     if (data.interpreted) {
       preview.innerHTML = data.interpreted.mathml;
@@ -86,11 +111,61 @@ async function showPreview() {
     } else { preview.replaceChildren(line("message", data.message)); }
   } catch (error) { if (mine === sent) preview.replaceChildren(line("message", error.message)); }
 }
+const MARKS = {correct: "✓", incorrect: "✗ incorrect", invalid: "? not read", undecided: "~ undecided"};
+function showSteps() {  // each line as read; a verdict beside it while its text is the text that was checked
+  steps.replaceChildren(...shownLines.map((entry) => {
+    const item = document.createElement("li"), read = document.createElement("div");
+    read.className = "read";
+    if (entry.interpreted) read.innerHTML = entry.interpreted.mathml;
+    else read.append(line("message", entry.error));
+    const mark = document.createElement("span"); mark.className = "mark";
+    item.append(read, mark);
+    const found = judged.get(entry.line);
+    if (found && found.text === entry.text) {
+      item.className = found.verdict;
+      mark.textContent = MARKS[found.verdict] || found.verdict;
+      mark.title = found.method || "";
+      if (found.verdict !== "correct") item.append(line("why", found.feedback));
+    }
+    return item;
+  }));
+}
+async function showWorking() {
+  const mine = ++workingSent;
+  if (!working.value.trim()) {
+    shownLines = []; showSteps();
+    stepsSummary.className = "notes"; stepsSummary.textContent = "Optional: one step a line, read here as you type.";
+    return;
+  }
+  try {
+    const data = await post("/api/preview-working", fields({working: working.value}));
+    if (mine !== workingSent) return;
+    shownLines = data.lines; showSteps();
+    if (data.message) { stepsSummary.className = "message"; stepsSummary.textContent = data.message; }
+    else if (stepsSummary.className === "message") { stepsSummary.className = "notes"; stepsSummary.textContent = ""; }
+  } catch (error) {
+    if (mine === workingSent) { stepsSummary.className = "message"; stepsSummary.textContent = error.message; }
+  }
+}
+function showJudged(result) {  // the verdicts of a checked working, and what they add up to
+  judged = new Map(result.lines.map((entry) => [entry.line, entry]));
+  showSteps();
+  if (result.first_wrong !== null) {
+    stepsSummary.className = "incorrect";
+    stepsSummary.textContent = "Line " + result.first_wrong + " is the first line not shown correct.";
+  } else if (result.reaches === false) {
+    stepsSummary.className = "incorrect";
+    stepsSummary.textContent = "Every line follows, but the last line is not this result's value.";
+  } else {
+    stepsSummary.className = "correct";
+    stepsSummary.textContent = "✓ Every line follows from the one before" + (result.reaches ? ", to the result." : ".");
+  }
+}
 async function submit(event) {
   event.preventDefault();
   verdict.className = "box"; verdict.replaceChildren(line("notes", "Checking…"));
   try {
-    const data = await post("/api/check");
+    const data = await post("/api/check", fields({answer: answer.value, working: working.value}));
     verdict.className = "box " + data.verdict;
     const head = document.createElement("p");
     const mark = document.createElement("span"); mark.className = "mark";
@@ -101,6 +176,7 @@ async function submit(event) {
     const code = document.createElement("code"); code.textContent = more.length ? " · " + more.join(" · ") : "";
     head.append(mark, code);
     verdict.replaceChildren(head, line("feedback", data.feedback));
+    if (data.working) showJudged(data.working); else { judged = new Map(); showSteps(); }
     if (data.attempt) verdict.append(line("notes", "Attempt " + data.attempt + " saved"
                                           + (codeField && data.student ? " for " + data.student + "." : ".")));
     if (codeField && data.variant !== undefined) {  // the roster's variant, kept for the previews
@@ -108,7 +184,7 @@ async function submit(event) {
       if (data.variant !== $("variant").value) { $("variant").value = data.variant; needsVariant(); }
     }
   } catch (error) { verdict.className = "box invalid"; verdict.replaceChildren(line("message", error.message)); }
-  answer.focus();
+  if (document.activeElement !== working) answer.focus();
 }
 function needsVariant() {  // a result that depends on a variant's numbers is offered only when one is given
   const given = $("variant").value.trim() !== "";
@@ -116,16 +192,22 @@ function needsVariant() {  // a result that depends on a variant's numbers is of
   if (quantity.selectedOptions[0].disabled) { quantity.selectedIndex = 0; symbols(); }
 }
 const later = () => { clearTimeout(pending); pending = setTimeout(showPreview, 120); };
+const laterWorking = () => { clearTimeout(workingPending); workingPending = setTimeout(showWorking, 120); };
+const forget = () => { judged = new Map(); laterWorking(); };  // other names or numbers: the verdicts are stale
 answer.addEventListener("input", later);
-$("variant").addEventListener("input", () => { needsVariant(); later(); });
-quantity.addEventListener("change", () => { symbols(); showPreview(); });
+working.addEventListener("input", laterWorking);
+working.addEventListener("keydown", (event) => {  // Enter is a new line here; Ctrl+Enter (⌘+Enter) checks
+  if (event.key === "Enter" && (event.ctrlKey || event.metaKey)) $("practice").requestSubmit();
+});
+$("variant").addEventListener("input", () => { needsVariant(); later(); forget(); });
+quantity.addEventListener("change", () => { symbols(); showPreview(); forget(); });
 if (codeField) {
   codeField.value = localStorage.getItem(KEPT) || "";
   $("variant").value = $("variant").value || localStorage.getItem(KEPT_VARIANT) || "";
   codeField.addEventListener("change", () => { localStorage.setItem(KEPT, codeField.value.trim()); later(); });
 }
 $("practice").addEventListener("submit", submit);
-needsVariant(); symbols(); showPreview();
+needsVariant(); symbols(); showPreview(); showWorking();
 """
 
 
@@ -170,6 +252,15 @@ def html_page(catalog, *, roster=False):
            aria-describedby="preview" placeholder="e.g. (1+√2)/3">
   </div>
   <section class="box" id="preview" aria-live="polite"><h2>Read as</h2><div id="preview-body"></div></section>
+  <div class="field">
+    <label for="working">Your working <span class="hint">(optional: one step a line, <code>= …</code>,
+      <code>⇔ …</code>, <code>⇒ …</code> or <code>assume ‖d‖ = 1</code>; <kbd>Ctrl</kbd>+<kbd>Enter</kbd>
+      checks)</span></label>
+    <textarea id="working" name="working" rows="4" maxlength="60000" spellcheck="false" autocapitalize="off"
+              aria-describedby="working-preview" placeholder="⟨z, z⟩&#10;= 1 + 2 + (√2 − 1)²&#10;= 6 − 2√2"></textarea>
+  </div>
+  <section class="box" id="working-preview" aria-live="polite"><h2>Working, line by line</h2>
+    <ol id="working-lines"></ol><p id="working-summary" class="notes"></p></section>
   <button type="submit">Check</button> <span class="hint">or press <kbd>Enter</kbd></span>
   <section class="box" id="verdict" aria-live="polite"><p class="notes">Your verdict appears here.</p></section>
 </form>

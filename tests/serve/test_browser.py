@@ -110,10 +110,10 @@ def test_the_teacher_signs_in_with_the_token_and_sees_the_attempts(page):
 def test_the_page_is_keyboard_usable(page):
     page.focus("#quantity")
     order = []
-    for _ in range(4):  # bounded: the controls after the select, in order
+    for _ in range(5):  # bounded: the controls after the select, in order
         page.keyboard.press("Tab")
         order.append(page.evaluate("document.activeElement.id || document.activeElement.tagName"))
-    assert order == ["student", "variant", "answer", "BUTTON"]
+    assert order == ["student", "variant", "answer", "working", "BUTTON"]
 
 
 def test_the_case_needs_a_variant(page):

@@ -18,7 +18,8 @@ STYLE = """body { font: 15px/1.45 system-ui, sans-serif; margin: 0; color: #1d23
 main { max-width: 72rem; margin: 0 auto; padding: 1.5rem 1rem; } h1 { font-size: 1.35rem; }
 table { border-collapse: collapse; width: 100%; background: #fff; font-size: .9rem; }
 th, td { border-bottom: 1px solid #e3e6eb; padding: .35rem .5rem; text-align: left; vertical-align: top; }
-td.answer { font-family: ui-monospace, monospace; word-break: break-all; } .legend span { margin-right: 1rem; }
+td.answer, td.working { font-family: ui-monospace, monospace; word-break: break-all; }
+td.working { white-space: pre-wrap; min-width: 12rem; } .legend span { margin-right: 1rem; }
 .scroll { overflow-x: auto; }
 svg[role=img] { background: #fff; border: 1px solid #e3e6eb; border-radius: 8px; max-width: 100%; height: auto; }"""
 STYLE += """
@@ -96,7 +97,7 @@ for derivations grade)</a></p>
 <h2>{len(rows)} attempts, newest first</h2>
 <p class="pages">{pages}</p>
 <div class="scroll"><table><thead>
-<tr><th>#</th><th>when (UTC)</th><th>student</th><th>variant</th><th>quantity</th><th>answer</th>
+<tr><th>#</th><th>when (UTC)</th><th>student</th><th>variant</th><th>quantity</th><th>answer</th><th>working</th>
 <th>code</th><th>score</th><th>feedback</th><th>verified</th></tr></thead><tbody>{lines}</tbody></table></div>
 <p class="pages">{pages}</p>
 </main><script src="/teacher.js"></script></body></html>"""
@@ -129,10 +130,19 @@ def _row(row):
     when = time.strftime("%Y-%m-%d %H:%M:%S", time.gmtime(row["at"]))
     score = "" if row["score"] is None else f"{row['score']:g}"
     cells = [str(row["id"]), when, printable(row["student"]), printable(row["variant"]), row["quantity"],
-             printable(row["answer"][:200]), row["code"],
-             score, row["feedback"][:300], "✓" if row["verified"] else ""]
-    classes = ["", "", "", "", "", ' class="answer"', "", "", "", ""]
+             printable(row["answer"][:200]), _working(row["working"]), row["code"],
+             score, row["feedback"][:600], "✓" if row["verified"] else ""]
+    classes = ["", "", "", "", "", ' class="answer"', ' class="working"', "", "", "", ""]
     return "<tr>" + "".join(f"<td{c}>{html_escape(v)}</td>" for c, v in zip(classes, cells)) + "</tr>"
+
+
+def _working(text, lines=12, length=200):
+    """A working for its cell: its first ``lines`` non-blank lines, each printable and cut at ``length``."""
+    if not text:
+        return ""
+    rows = [row for row in text.splitlines() if row.strip()]
+    shown = [printable(row[:length]) + ("…" if len(row) > length else "") for row in rows[:lines]]
+    return "\n".join(shown + ([f"… ({len(rows)} lines)"] if len(rows) > lines else []))
 
 
 def _swatch(colour):

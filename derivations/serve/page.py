@@ -42,13 +42,13 @@ textarea { width: 100%; color: inherit; background: transparent; border: 1px sol
            padding: .55rem .7rem; resize: vertical; line-height: 1.45; }
 textarea:focus { outline: 3px solid color-mix(in srgb, var(--accent) 35%, transparent); outline-offset: 1px;
                  border-color: var(--accent); }
-#working { font-size: 1rem; }
+#working { font-size: 1rem; field-sizing: content; min-height: 6.5em; max-height: 24em; }
 #working-lines { margin: 0; padding: 0; list-style: none; counter-reset: step; }
 #working-lines li { display: grid; grid-template-columns: 1.8rem 1fr auto; gap: 0 .6rem; align-items: baseline;
                     padding: .3rem 0; border-top: 1px solid var(--line); counter-increment: step; }
 #working-lines li:first-child { border-top: 0; }
 #working-lines li::before { content: counter(step); color: var(--muted); font-size: .85rem; text-align: right; }
-#working-lines .read { overflow-x: auto; min-width: 0; }
+#working-lines .read { display: flex; overflow-x: auto; min-width: 0; }  /* flex: the math keeps to the left */
 #working-lines .read math { font-size: 1.1rem; }
 #working-lines .message { color: var(--unread); margin: 0; }
 #working-lines .mark { font-weight: 700; white-space: nowrap; }
@@ -125,7 +125,7 @@ function showSteps() {  // each line as read; a verdict beside it while its text
       item.className = found.verdict;
       mark.textContent = MARKS[found.verdict] || found.verdict;
       mark.title = found.method || "";
-      if (found.verdict !== "correct") item.append(line("why", found.feedback));
+      if (found.verdict !== "correct" && entry.interpreted) item.append(line("why", found.feedback));
     }
     return item;
   }));
@@ -253,9 +253,8 @@ def html_page(catalog, *, roster=False):
   </div>
   <section class="box" id="preview" aria-live="polite"><h2>Read as</h2><div id="preview-body"></div></section>
   <div class="field">
-    <label for="working">Your working <span class="hint">(optional: one step a line, <code>= …</code>,
-      <code>⇔ …</code>, <code>⇒ …</code> or <code>assume ‖d‖ = 1</code>; <kbd>Ctrl</kbd>+<kbd>Enter</kbd>
-      checks)</span></label>
+    <label for="working">Your working <span class="hint">(optional: one step a line, each starting = …, ⇔ … or
+      ⇒ … after the first; <kbd>Ctrl</kbd>+<kbd>Enter</kbd> checks)</span></label>
     <textarea id="working" name="working" rows="4" maxlength="60000" spellcheck="false" autocapitalize="off"
               aria-describedby="working-preview" placeholder="⟨z, z⟩&#10;= 1 + 2 + (√2 − 1)²&#10;= 6 − 2√2"></textarea>
   </div>

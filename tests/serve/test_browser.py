@@ -1,5 +1,6 @@
 """The practice page in real Chromium (Debian's chromium, driven by Playwright): live MathML preview, Enter checks,
-the teacher's download, a roster's code remembered, and no Content-Security-Policy violation anywhere."""
+a working judged line by line, the teacher's download, a roster's code remembered, and no Content-Security-Policy
+violation anywhere."""
 
 import shutil
 from pathlib import Path
@@ -152,6 +153,35 @@ def test_with_a_roster_the_code_is_asked_once_and_remembered(tmp_path, browser):
         page.close()
     finally:
         server.stop()
+
+
+def test_a_working_is_read_line_by_line_and_each_line_gets_its_verdict(page):
+    page.select_option("#quantity", "exercise1.norm_z")
+    _answer(page, "√(6 − 2√2)")
+    page.fill("#working", "")
+    page.type("#working", "‖z‖\n= √(⟨z, z⟩)\n\n= √(3 + 2√2)\n= 1/2x", delay=5)
+    page.wait_for_function("() => document.querySelectorAll('#working-lines li').length === 4 && "
+                           "document.querySelectorAll('#working-lines li math').length === 3", timeout=WAIT)
+    assert "write (1/2)*x or 1/(2*x)" in page.inner_text("#working-lines li:nth-child(4)")
+    page.press("#working", "Control+Enter")  # Enter is a new line in the working; Ctrl+Enter checks
+    page.wait_for_selector("#working-lines li.incorrect", timeout=WAIT)
+    assert page.locator("#verdict.correct").count() == 1  # the answer's verdict is the answer's
+    marks = [m.strip() for m in page.locator("#working-lines li .mark").all_inner_texts()]
+    assert marks == ["✓", "✓", "✗ incorrect", "? not read"]
+    assert "Not correct" in page.inner_text("#working-lines li:nth-child(3)")
+    assert "Line 3 is the first" in page.inner_text("#working-summary")
+    page.fill("#working", "‖z‖\n= √(⟨z, z⟩)\n= √(6 − 2√2)")  # an edited line loses its verdict, the rest keep theirs
+    page.wait_for_function("() => document.querySelectorAll('#working-lines li').length === 3 && "
+                           "document.querySelector('#working-lines li:nth-child(3) math') && "
+                           "document.querySelector('#working-lines li:nth-child(3) .mark').textContent === ''",
+                           timeout=WAIT)
+    assert page.inner_text("#working-lines li:nth-child(1) .mark").strip() == "✓"
+    page.click("button[type=submit]")
+    page.wait_for_selector("#working-summary.correct", timeout=WAIT)
+    assert "Every line follows from the one before, to the result." in page.inner_text("#working-summary")
+    assert page.locator("#working-lines li.correct").count() == 3
+    page.fill("#working", "")
+    page.wait_for_function("() => document.querySelectorAll('#working-lines li').length === 0", timeout=WAIT)
 
 
 def test_no_page_broke_the_content_security_policy():

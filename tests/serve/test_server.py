@@ -157,3 +157,57 @@ def test_a_restart_right_after_kill_9_mid_check_binds_at_once(tmp_path):
         assert not any(alive(pid) for pid in workers)
     finally:
         restarted.stop()
+
+
+WORKINGS = [("exercise1.norm_z", "√(6 − 2√2)", "‖z‖\n= √(⟨z, z⟩)\n= √(1 + 2 + (√2 − 1)²)\n= √(6 − 2√2)"),
+            ("exercise1.norm_z", "√(6 + 2√2)", "‖z‖\n= √(⟨z, z⟩)\n= √(3 + 2√2)"),
+            ("exercise2.t_far", "a + √(r² − D²)", "(t − a)² = r² − D²\n⇔ t = a ± √(r² − D²)\n⇒ t = a + √(r² − D²)"),
+            ("exercise1.z", "x × y", "__import__('os').system('true')\n= x × y")]
+
+
+def test_workings_on_a_real_server_over_an_old_database_survive_kill_9(tmp_path):
+    import sqlite3
+
+    db = tmp_path / "old.sqlite3"
+    with sqlite3.connect(db) as old:  # a file written before the working column
+        old.execute("CREATE TABLE attempts (id INTEGER PRIMARY KEY, at REAL NOT NULL, student TEXT NOT NULL, "
+                    "variant TEXT NOT NULL, quantity TEXT NOT NULL, answer TEXT NOT NULL, verdict TEXT NOT NULL, "
+                    "code TEXT NOT NULL, score REAL, feedback TEXT NOT NULL, verified INTEGER NOT NULL DEFAULT 0)")
+        old.execute("INSERT INTO attempts (at, student, variant, quantity, answer, verdict, code, score, feedback) "
+                    "VALUES (1.0, 'old', '', 'exercise1.norm_x', '2', 'incorrect', 'incorrect', 0, 'Not correct.')")
+    old.close()
+    server = Server(db).start()
+    results = []
+
+    def student(k):
+        with client(server.url, k, timeout=60.0) as session:
+            for quantity, answer, working in WORKINGS:  # bounded: four checks, each after its preview
+                shown = session.post("/api/preview-working", json={"quantity": quantity, "working": working})
+                checked = session.post("/api/check", json={"quantity": quantity, "answer": answer,
+                                                           "working": working, "student": f"w{k}"})
+                results.append((shown.status_code, checked.status_code, working, checked.json()))
+
+    threads = [threading.Thread(target=student, args=(k,)) for k in range(4)]
+    try:
+        for thread in threads:
+            thread.start()
+        for thread in threads:
+            thread.join(timeout=240)
+        assert not any(thread.is_alive() for thread in threads)
+        assert {(shown, checked) for shown, checked, _, _ in results} == {(200, 200)}
+        firsts = {(working.partition("\n")[0], data["working"]["first_wrong"]) for _, _, working, data in results}
+        assert firsts == {("(t − a)² = r² − D²", None), ("__import__('os').system('true')", 1), ("‖z‖", None),
+                          ("‖z‖", 3)}
+        assert server.workers() == []
+        server.kill()
+    finally:
+        server.stop()
+    restarted = Server(db, port=server.port).start()
+    try:
+        rows = httpx.get(restarted.url + "/api/attempts", params={"limit": 100},
+                         headers={"Authorization": f"Bearer {TOKEN}"}, timeout=30).json()["attempts"]
+        by_id = {row["id"]: row for row in rows}
+        assert all(by_id[data["attempt"]]["working"] == working for _, _, working, data in results)
+        assert by_id[1]["student"] == "old" and by_id[1]["working"] is None
+    finally:
+        restarted.stop()

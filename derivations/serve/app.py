@@ -161,14 +161,14 @@ def create_app(db, token, *, workers=None, queue=64, remembered=4096, roster=Non
             raise Rejected(422, reason)
         options = {"variant": variant or None}
         verdict = await verdicts.get((quantity, answer, variant), lambda: _checked(gate, quantity, answer, options))
-        lines, summary = None, None
+        lines, summary, digest = None, None, workings.digest(text)  # a digest keeps the memories' keys short
         if text:
-            lines, summary = await worked.get((quantity, text, variant), lambda: _checked_working(
+            lines, summary = await worked.get((quantity, digest, variant), lambda: _checked_working(
                 gate, quantity, text, variant or None))
         score = getattr(verdict, "score", None)  # Verdict.score, where the checker gives one
         result = {**verdict.to_json(), **({"score": score} if score is not None else {})}
         feedback = verdict.feedback + (" " + summary if summary else "")  # as grade writes it
-        attempt = await repeats.get((student, variant, quantity, answer, verified, text), lambda: run_in_threadpool(
+        attempt = await repeats.get((student, variant, quantity, answer, verified, digest), lambda: run_in_threadpool(
             _stored, attempts, student=student, variant=variant, quantity=quantity, answer=answer,
             verdict=verdict.verdict, code=verdict.code, score=score, feedback=feedback, verified=verified,
             working=text or None))

@@ -7,6 +7,7 @@ with a working costs the checks' rate limits one more request per started 10 lin
 guarded worker's job of up to ``LIMITS.seconds``.
 """
 
+import hashlib
 import math
 
 from ..answers.variant import CASE
@@ -35,6 +36,11 @@ def bad(text):
 def cost(text):
     """The checks a working adds to its answer's: one per started LINES_A_CHECK non-blank lines, 0 without one."""
     return math.ceil(len(rows(text)) / LINES_A_CHECK)
+
+
+def digest(text):
+    """A short key for a working (up to 64 KiB of text) in the server's bounded memories; "" without one."""
+    return hashlib.sha256(text.encode("utf-8")).hexdigest() if text else ""
 
 
 def exercise(quantity):

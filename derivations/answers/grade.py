@@ -3,8 +3,11 @@
 Columns in: ``student, variant, quantity, answer`` (variant empty = the sheet), separated by commas,
 semicolons or tabs as spreadsheets write them, a byte-order mark and CRLF line ends accepted; a quantity may be
 its short name (``cos_angle``) where that names one. Out: the same rows, in order, with ``verdict, code, score,
-feedback``, every cell written through ``safe_cell``. The CSV's text is untrusted: answers go only through the
-package's own parser, each row within the per-answer time limit of ``check``.
+feedback``, every cell written through ``safe_cell``. An optional ``working`` column holds a student's working,
+checked line by line as ``derivations working`` checks it (in the row's quantity's names and variant, its last line
+to reach the quantity's value); its per-line summary follows the answer's feedback, and the score stays the
+answer's. The CSV's text is untrusted: answers go only through the package's own parser, each row within the
+per-answer time limit of ``check``, each working's line within the checker's.
 """
 
 import csv
@@ -22,10 +25,12 @@ from .printable import printable
 from .spreadsheet import safe_cell, typed
 from .variant import CASE
 from .verdict import SCORES, Verdict
+from .working import check_working, working_for
 
 COLUMNS = ("student", "variant", "quantity", "answer")
 DELIMITERS = (",", ";", "\t")
 ADDED = ("verdict", "code", "score", "feedback")
+WORKING = "working"  # the optional column of a student's working
 MOST_FIELD = 1_000_000  # characters of one CSV field; a longer answer is one row's problem (Limits.length)
 
 
@@ -182,7 +187,8 @@ def _map(function, tasks, workers, progress):
 
 
 def grade(header, rows, *, workers=None, scores=None, limits=DEFAULT, progress=None):
-    """A Verdict per row, in order: invalid rows with the reason, then error carried forward within each student.
+    """A Verdict per row, in order: invalid rows with the reason, then error carried forward within each student,
+    then (with a ``working`` column) each working's summary after its row's feedback.
 
     Each distinct (quantity, answer, variant) is judged once, on ``workers`` processes (default: every core),
     a variant's rows in the same chunk so that each worker builds only the variants it judges.
@@ -203,7 +209,8 @@ def grade(header, rows, *, workers=None, scores=None, limits=DEFAULT, progress=N
     for i, found in zip(carry, _map(_carry, list(carry.values()), workers, lambda n: None)):
         if found is not None:
             verdicts[i] = found
-    return [_scored(v, f[0][2].strip(), scores) for v, f in zip(verdicts, fields)]
+    scored = [_scored(v, f[0][2].strip(), scores) for v, f in zip(verdicts, fields)]
+    return _with_workings(header, rows, fields, scored, workers)
 
 
 def _carry_tasks(fields, verdicts, limits):
@@ -221,6 +228,36 @@ def _carry_tasks(fields, verdicts, limits):
         elif verdict.verdict == "correct":
             latest_wrong[key].pop(quantity, None)
     return tasks
+
+
+def _work(task):
+    """One working's per-line summary (runs in a worker): checked in its quantity's names, never raising."""
+    quantity, text, variant = task
+    try:
+        if quantity == CASE:  # a word, with no value for the last line to reach
+            found = check_working(text, exercise="exercise2", variant=variant or None)
+        else:
+            found = working_for(quantity, text, variant=variant or None)
+        return found.summary()
+    except ValueError as error:
+        return f"working: not checked ({str(error)[:200]})"
+    except Exception as error:  # noqa: BLE001 - one row must never stop a class's grading
+        return f"working: not checked (internal error: {type(error).__name__})"
+
+
+def _with_workings(header, rows, fields, verdicts, workers):
+    """The verdicts, each row's working summary after its feedback where the row has a working and a quantity."""
+    if WORKING not in header:
+        return verdicts
+    tasks = {}
+    for i, (row, ((_, variant, quantity, _), reason), verdict) in enumerate(zip(rows, fields, verdicts)):
+        text = typed(_cell(header, row, WORKING))
+        if reason is None and verdict.method != "quantity" and text.strip():
+            tasks[i] = (quantity, text, variant)
+    distinct = sorted(dict.fromkeys(tasks.values()), key=lambda task: task[2])  # a variant's workings together
+    summaries = dict(zip(distinct, _map(_work, distinct, workers, lambda n: None)))
+    return [replace(v, feedback=f"{v.feedback} {summaries[tasks[i]]}") if i in tasks else v
+            for i, v in enumerate(verdicts)]
 
 
 def results_csv(header, rows, verdicts):

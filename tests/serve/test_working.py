@@ -220,3 +220,23 @@ def test_random_workings_never_get_a_5xx(client, path, body):
     response = client.post(path, content=json.dumps(body), headers={"Content-Type": "application/json"})
     assert response.status_code in (200, 422), (body, response.text)
     assert isinstance(response.json(), dict)
+
+
+def test_grade_reads_the_exports_working_back_to_the_feedback_the_page_stored(tmp_path):
+    from derivations.answers.grade import grade, parse_submissions
+
+    app = create_app(str(tmp_path / "a.sqlite3"), TOKEN, rates=OPEN)
+    bodies = [{"quantity": "exercise1.norm_z", "answer": "sqrt(6 - 2*sqrt(2))", "working": NORM_Z, "student": "a"},
+              {"quantity": "exercise2.t_far", "answer": "a + √(r² − D²)", "working": ROOTS, "student": "b"},
+              {"quantity": "exercise1.z", "answer": "x × y", "working": "-x × y\n= y × x", "student": "c",
+               "variant": "2026-0"},
+              {"quantity": "exercise1.cos_angle", "answer": "(1+√2)/3", "student": "d"}]
+    with TestClient(app, base_url="http://127.0.0.1") as client:
+        for body in bodies:
+            assert client.post("/api/check", json=body).status_code == 200
+        stored = client.get("/api/attempts", headers=TEACHER).json()["attempts"][::-1]
+        text = client.get("/api/attempts.csv", headers=TEACHER).content.decode("utf-8-sig")
+    header, rows = parse_submissions(text)
+    verdicts = grade(header, rows, workers=1)
+    assert [v.feedback for v in verdicts] == [row["feedback"] for row in stored]
+    assert "working: 1–3 correct; 4 incorrect; 5 correct" in verdicts[0].feedback and verdicts[3].feedback == "Correct."

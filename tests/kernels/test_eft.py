@@ -3,6 +3,7 @@ rounded result and its error sum to the exact sum or product."""
 
 from fractions import Fraction
 
+import numba
 import numpy as np
 import pytest
 from hypothesis import given
@@ -18,6 +19,16 @@ ranged = st.floats(-2.0**500, 2.0**500, allow_subnormal=False).filter(lambda x: 
 NAMES = ("two_sum", "fast_two_sum", "two_prod")
 
 
+@numba.njit
+def _calls(a, b):
+    """Each EFT of a and b as compiled code runs it (they are intrinsics: usable only there), in NAMES order."""
+    return eft_numba.two_sum(a, b), eft_numba.fast_two_sum(a, b), eft_numba.two_prod(a, b)
+
+
+def _numba(name, a, b):
+    return _calls(a, b)[NAMES.index(name)]
+
+
 def _exact(name, a, b):
     return Fraction(a) * Fraction(b) if name == "two_prod" else Fraction(a) + Fraction(b)
 
@@ -27,7 +38,7 @@ def _exact(name, a, b):
 def test_the_result_and_its_error_are_the_exact_value(name, a, b):
     if name == "fast_two_sum":  # Dekker's condition
         a, b = (a, b) if abs(a) >= abs(b) else (b, a)
-    s, e = getattr(eft_numba, name)(a, b)
+    s, e = _numba(name, a, b)
     assert s == (a * b if name == "two_prod" else a + b)  # the rounded result
     assert Fraction(s) + Fraction(e) == _exact(name, a, b)
     assert abs(e) <= abs(s) * 2.0**-53  # the error is below half an ulp of the result
@@ -40,5 +51,5 @@ def test_the_numpy_arrays_give_the_numba_scalars(name, pairs):
     if name == "fast_two_sum":
         a, b = np.where(np.abs(a) >= np.abs(b), a, b), np.where(np.abs(a) >= np.abs(b), b, a)
     s, e = getattr(eft_numpy, name)(a, b)
-    assert [(x, y) for x, y in zip(s.tolist(), e.tolist())] == [getattr(eft_numba, name)(x, y)
+    assert [(x, y) for x, y in zip(s.tolist(), e.tolist())] == [_numba(name, x, y)
                                                                   for x, y in zip(a.tolist(), b.tolist())]

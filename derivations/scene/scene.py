@@ -3,15 +3,16 @@
 The query's inputs are checked as ``roots()`` checks its own (kernels/inputs.py); route.py picks how the query
 runs (brute force, BVH, camera grid) and closest.py runs it through the scene's generated kernel."""
 
-from math import inf, isfinite
+from math import inf
 from typing import NamedTuple
 
 import numpy as np
 
 from ..kernels.inputs import common_dtype, finite_vectors, float_array, known_method, nonzero_directions, positive_radii
 from . import route as routes
+from .ray_bounds import checked_bounds, per_ray
 
-FIELDS = ("hit", "t", "index", "point", "normal")
+FIELDS = ("hit", "t", "index", "point", "normal", "point_error")
 
 
 class Hits(NamedTuple):
@@ -22,6 +23,7 @@ class Hits(NamedTuple):
     index: object
     point: object
     normal: object
+    point_error: object = None
 
 
 class Scene:
@@ -63,13 +65,18 @@ class Scene:
         if o.ndim != 2 or len(o) not in (1, len(d)):
             raise ValueError(f"origins: expected shape (3,) or ({len(d)}, 3) to match directions, "
                              f"got {np.shape(origins)}")
-        if not (isfinite(t_min) and t_max >= t_min and t_max == t_max):
-            raise ValueError(f"t_min, t_max: expected finite t_min ≤ t_max, got {t_min!r}, {t_max!r}")
+        t_min, t_max = checked_bounds(t_min, t_max, len(d))
         method = known_method(method)
         if routes.builds_tree(len(self.radii), route) and self.tree is None:
             self._build_tree()
         dtype = common_dtype(o, d, self.centers, self.radii)
         o, d, centers, radii = (a if a.dtype == dtype else a.astype(dtype) for a in (o, d, self.centers, self.radii))
+        if np.ndim(t_min) or np.ndim(t_max):
+            def query(rows, rays, lo, hi):
+                return self.intersect(rows, rays, t_min=lo, t_max=hi, method=method, route=route)[1:3]
+
+            t, index = per_ray(query, o, d, t_min, t_max)
+            return self._fields(need, o, d, centers, radii, t, index, None, dtype)
         hit_only = set(need) <= {"hit"}
         run = scene_kernel(method, dtype)
         camera = None
@@ -84,15 +91,66 @@ class Scene:
             nonzero_directions(d)
         t, index, hit = closest(run, o, d, centers, radii, float(t_min), float(t_max), hit_only, self.tree, camera,
                                 route)
+        return self._fields(need, o, d, centers, radii, t, index, hit, dtype)
+
+    def spawn(self, hits, directions):
+        """Origins (N, 3) for rays leaving each hit along ``directions``: the point moved along its normal, to the
+        side the direction leaves by, by a proven bound (spawn.py), so that an outward ray never meets the sphere it
+        leaves and an inward one starts strictly inside it; NaN where the ray hit nothing."""
+        from . import spawn
+
+        point, index, error = self._spawn_fields(hits)
+        d = finite_vectors("directions", directions)
+        if d.shape != point.shape:
+            raise ValueError(f"directions: expected shape {point.shape} to match hits, got {d.shape}")
+        dtype, hit = point.dtype, index >= 0
+        n, delta = spawn.hit_offsets(point, index, error, self.centers, self.radii)
+        if np.any(hit & np.isnan(delta)):
+            k = int(np.flatnonzero(hit & np.isnan(delta))[0])
+            raise ValueError(f"hits: ray {k}'s point is not finite or its sphere is too small for its error bound")
+        with np.errstate(invalid="ignore"):
+            origins = spawn.moved(point, n, np.where(hit, delta, 0.0), spawn.sides(d, n), dtype)
+        return np.where(hit[:, None], origins, np.nan).astype(dtype)
+
+    def spawn_to(self, hits, targets):
+        """(origins, directions, t_max) of shadow rays from each hit toward ``targets`` ((3,) or (N, 3)): spawned
+        origins, directions target − origin, and a t_max (N,) that stops each just short of its target."""
+        from .spawn import unit_roundoff
+
+        point, _, _ = self._spawn_fields(hits)
+        targets = finite_vectors("targets", targets)
+        if targets.shape not in ((3,), point.shape):
+            raise ValueError(f"targets: expected shape (3,) or {point.shape} to match hits, got {targets.shape}")
+        dtype = point.dtype
+        toward = np.where(np.isfinite(point), targets - point, 0.0).astype(dtype)
+        origins = self.spawn(hits, toward)
+        with np.errstate(invalid="ignore"):
+            directions = (targets.astype(dtype) - origins).astype(dtype)
+        t_max = np.full(len(point), 1.0 - 4.0 * unit_roundoff(dtype))
+        return origins, directions, t_max
+
+    @staticmethod
+    def _spawn_fields(hits):
+        """(point, index, point_error) of hits, a ValueError naming hits when a query did not ask for them."""
+        if not isinstance(hits, Hits) or any(f is None for f in (hits.point, hits.index, hits.point_error)):
+            raise ValueError("hits: expected the Hits of a query with need including index, point and point_error")
+        if not (hits.point.shape == hits.point_error.shape and hits.point.shape == (len(hits.index), 3)):
+            raise ValueError(f"hits: expected point, point_error (N, 3) and index (N,), got {hits.point.shape}, "
+                             f"{hits.point_error.shape} and {hits.index.shape}")
+        return hits.point, hits.index, hits.point_error
+
+    @staticmethod
+    def _fields(need, o, d, centers, radii, t, index, hit, dtype):
+        """The Hits of a query's (t, index, hit), with the fields ``need`` names."""
         if need == ("t", "index"):
             return Hits(None, t, index, None, None)
         fields = {"t": t, "index": index}
-        if hit is None and {"hit", "point", "normal"} & set(need):
+        if hit is None and {"hit", "point", "normal", "point_error"} & set(need):
             from .hit_flags import hit_flags
 
             hit = hit_flags(index)
         fields["hit"] = hit
-        if {"point", "normal"} & set(need):
+        if {"point", "normal", "point_error"} & set(need):
             with np.errstate(invalid="ignore", over="ignore"):
                 point = np.where(hit[:, None], o + np.where(hit, t, 0)[:, None] * d, np.nan)
             fields["point"] = point.astype(dtype)
@@ -100,4 +158,8 @@ class Scene:
                 safe = np.maximum(index, 0)
                 normal = np.where(hit[:, None], (point - centers[safe]) / radii[safe, None], np.nan)
                 fields["normal"] = normal.astype(dtype)
+            if "point_error" in need:
+                from .spawn import point_error
+
+                fields["point_error"] = np.where(hit[:, None], point_error(o, d, t, point, dtype), np.nan)
         return Hits(*(fields[name] if name in need else None for name in FIELDS))

@@ -1,0 +1,54 @@
+"""Per-ray bounds t_min, t_max (a scalar or one per ray) of a closest-hit query, answered by scalar queries exactly.
+
+A per-ray t_max is exact by filtering: the closest root in [t_min, max t_max] is the closest in [t_min, t_max_i]
+when it is ≤ t_max_i, else there is none. A per-ray t_min is exact by rounds: a query from lo = the least t_min of
+the rays still open gives each its closest root ≥ lo, the answer wherever that root is ≥ its own t_min; the rest
+go on from the least t_min among them, which is larger, so every round settles at least the rays of its lo.
+"""
+
+import numpy as np
+
+
+def ray_bound(name, value, rays):
+    """value as a float (a scalar) or a float64 (rays,) array; a ValueError naming ``name`` for another shape or
+    NaN."""
+    array = np.asarray(value, dtype=np.float64) if np.ndim(value) else None
+    if array is None:
+        scalar = float(value)
+        if scalar != scalar:
+            raise ValueError(f"{name}: expected a number, got NaN")
+        return scalar
+    if array.shape != (rays,):
+        raise ValueError(f"{name}: expected a scalar or shape ({rays},) to match directions, got {array.shape}")
+    if np.isnan(array).any():
+        raise ValueError(f"{name}: expected numbers, got NaN at ray {int(np.flatnonzero(np.isnan(array))[0])}")
+    return float(array[0]) if rays and (array == array[0]).all() else array
+
+
+def checked_bounds(t_min, t_max, rays):
+    """(t_min, t_max), each a float or an (N,) array: t_min finite, t_min ≤ t_max per ray, else a ValueError."""
+    t_min, t_max = ray_bound("t_min", t_min, rays), ray_bound("t_max", t_max, rays)
+    if not np.all(np.isfinite(t_min)) or not np.all(np.less_equal(t_min, t_max)):
+        raise ValueError(f"t_min, t_max: expected finite t_min ≤ t_max, got {t_min!r}, {t_max!r}")
+    return t_min, t_max
+
+
+def per_ray(query, origins, directions, t_min, t_max):
+    """(t, index) of the closest hit within each ray's [t_min_i, t_max_i]; ``query(origins, directions, lo, hi)``
+    answers scalar bounds with (t, index), origins (1, 3) or one row per ray."""
+    n = len(directions)
+    lo_i, hi_i = np.broadcast_to(t_min, n), np.broadcast_to(t_max, n)
+    hi = float(np.max(hi_i)) if n else 0.0
+    t, index = np.full(n, np.inf, directions.dtype), np.full(n, -1, np.int64)
+    open_ = np.arange(n)
+    while len(open_):
+        lo = float(np.min(lo_i[open_]))
+        rows = origins if len(origins) == 1 else origins[open_]
+        t_round, index_round = query(rows, directions[open_], lo, hi)
+        short = (index_round >= 0) & (t_round < lo_i[open_])
+        done = open_[~short]
+        t[done], index[done] = t_round[~short], index_round[~short]
+        open_ = open_[short]
+    beyond = t > hi_i
+    t[beyond], index[beyond] = np.inf, -1
+    return t, index

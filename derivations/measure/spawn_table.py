@@ -38,7 +38,8 @@ def regime_hits(name, n, dtype, seed=0):
     """(scene, hits, camera origins, refused) of a regime's rays: the hits on the ray's own sphere within spawn's
     domain kept; refused counts those outside it (a point not finite, or a sphere not wider than its error)."""
     rays = generate(name, n, dtype, seed)
-    scene = Scene(rays.centers, rays.radii)
+    with np.errstate(over="ignore", invalid="ignore"):  # the range regimes' boxes pass float32's range
+        scene = Scene(rays.centers, rays.radii)
     hits = scene.intersect(rays.origins, rays.directions, need=("t", "index", "point", "normal", "point_error"),
                            route="brute force")
     own = hits.index == np.arange(n)

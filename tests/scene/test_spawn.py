@@ -9,6 +9,7 @@ from hypothesis import strategies as st
 from derivations import Scene
 from derivations.measure.exact import exact_roots
 from derivations.measure.spawn_table import failures, leaving, offset_ulps
+from derivations.scene.spawn import hit_offsets, sides
 
 pytestmark = pytest.mark.numba
 
@@ -47,15 +48,18 @@ def test_spawned_rays_never_self_hit_and_always_find_the_far_side(case):
     scene, hits, camera, _ = _scene_and_hits(dtype, center, radius, distance, seed)
     if not len(hits.index):
         return
+    _, delta = hit_offsets(hits.point, hits.index, hits.point_error, scene.centers, scene.radii)
+    if np.isnan(delta).any():  # outside the proof's domain: a sphere not many ULPs across
+        assert ratio < 2.0**-12 if dtype == "float32" else ratio < 2.0**-40
+        with pytest.raises(ValueError, match="too small for its error bound"):
+            scene.spawn(hits, hits.normal)
+        return
     out = leaving(hits.normal.astype(np.float64), np.random.default_rng(seed)).astype(dtype)
     c, r = scene.centers[hits.index], scene.radii[hits.index]
-    for outward, d in ((True, out), (False, -out)):
-        try:
-            origins = scene.spawn(hits, d)
-        except ValueError as error:  # outside the proof's domain: a sphere not many ULPs across
-            assert "too small" in str(error) and ratio < 1e-5
-            return
-        assert not failures(origins, d, c, r, outward).any()
+    for d in (out, -out):
+        origins = scene.spawn(hits, d)
+        self_hits, lost = failures(origins, d, c, r, sides(d, hits.normal) > 0)
+        assert not self_hits.any() and not lost.any()
         assert offset_ulps(origins, hits.point, camera, c, r).max() <= 16
 
 

@@ -15,10 +15,11 @@ from types import SimpleNamespace
 import numpy as np
 
 from ..kernels.generate import BACKENDS
-from . import baselines, contenders, machine, mitsuba_peer, weekend
+from . import baselines, contenders, machine, mitsuba_peer, secondary, weekend
 from .exact import exact_roots
 from .metrics import compare_first_hit, first_hit, max_ulp
 from .regimes import REGIMES, generate
+from .spawn_table import spawn_rows
 from .stress_table import DTYPES, Progress, measure, measure_closest
 from .timing import block_rounds, medians, paired_ratio
 
@@ -34,10 +35,12 @@ class Config:
     spheres: tuple = (1, 16, 256, 4096, 65536)
     weekend_width: int = 600  # pixels across the One-Weekend-like scene's image (3:2)
     rounds: int = 4  # rounds of blocks (closest hit, front door): a ratio between blocks is their rounds' median
+    spawn_rays: int = 500  # rays per regime and dtype for the spawn table (decided in exact arithmetic)
 
 
 FULL = Config(rays=2_000_000, repeats=7, stress_rays=5_000, camera_rays=1_000_000)
-QUICK = Config(rays=200_000, repeats=3, stress_rays=500, camera_rays=100_000, weekend_width=300, rounds=2)
+QUICK = Config(rays=200_000, repeats=3, stress_rays=500, camera_rays=100_000, weekend_width=300, rounds=2,
+               spawn_rays=100)
 GROWTH = (256, 65536)  # the sphere counts whose ns/ray the growth target compares
 BRUTE_WORK = 2e8  # ray-sphere pairs at most per brute-force query: its rays are cut to this over M
 BASELINE_NUMPY = "numpy textbook (hand-written)"
@@ -62,6 +65,7 @@ TARGETS = (
     ("closest hit, One Weekend: ours / mitsuba 3 (throughput)", ">=", 1.0),
     ("closest hit: ns/ray at M=65536 / at M=256 (growth)", "<=", 4.0),
     ("Scene construction of 65536 spheres (seconds)", "<=", 2.0),
+    *((name, ">=", 1.0) for name in secondary.RATIOS.values()),
 )
 # A ratio shown beside a target, and what it is: what this machine allowed in the same run (a bare stream of the
 # same memory traffic scales as far as the memory lets it; roots() computes too, so it may scale further), or the
@@ -416,15 +420,19 @@ def measure_all(config, quiet=False):
     growth = _growth(growth_queries, config, progress)
     del growth_queries
     weekend_row = _weekend(config, progress, missing)
+    progress("secondary rays: a diffuse bounce and a shadow ray from each hit of the One-Weekend camera")
+    secondary_row = secondary.bounce_and_shadow(config.weekend_width, config.repeats, config.rounds, progress, missing)
+    progress("spawned rays in every regime: self-hits and lost far sides, decided exactly")
+    spawn = spawn_rows(n=config.spawn_rays, mitsuba=missing is None)
     front = _front_door(config, progress)
     shown = {e.name: e.method for e in all_entries if e.backend in ("numba", "baseline")}
     stress = [{**row, "method": shown[row["method"]]} for row in stress_rows if row["method"] in shown]
     progress("robust's closest hit (Scene.intersect) in every regime")
     stress += measure_closest(rays=config.stress_rays, quiet=quiet)
-    ratios = _ratios(seconds, closest, front, weekend_row, growth)
+    ratios = {**_ratios(seconds, closest, front, weekend_row, growth), **secondary.ratios(secondary_row)}
     result = {"machine": machine.describe(), "config": config.__dict__, "throughput": table,
               "ratios": ratios, "targets": _targets(ratios), "closest_hit": closest, "growth": growth,
-              "weekend": weekend_row,
+              "weekend": weekend_row, "secondary": secondary_row, "spawn": spawn,
               "front_door": front, "stress": stress, "regime_costs": regime_costs}
     if missing is None:
         progress("Mitsuba 3 first-hit accuracy, one sphere per ray")

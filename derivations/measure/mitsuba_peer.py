@@ -61,3 +61,37 @@ def closest_hit_timer(origin, directions, centers, radii):
         return np.asarray(t)
 
     return query
+
+
+def shadow_timer(origins, directions, t_max, centers, radii):
+    """A function that runs one hit-only query (``Scene.ray_test``) of rays with their own maxt on the spheres."""
+    import drjit as dr
+    import mitsuba as mi
+
+    mi.set_variant(SPEED_VARIANT)
+    scene = mi.load_dict({"type": "scene", **{f"s{j}": {"type": "sphere", "center": c, "radius": r}
+                                             for j, (c, r) in enumerate(zip(centers.tolist(), radii.tolist()))}})
+    o, d = origins.astype(np.float32), directions.astype(np.float32)
+    ray = mi.Ray3f(mi.Point3f(*(np.ascontiguousarray(o[:, k]) for k in range(3))),
+                   mi.Vector3f(*(np.ascontiguousarray(d[:, k]) for k in range(3))))
+    ray.maxt = mi.Float(np.ascontiguousarray(t_max, dtype=np.float32))
+
+    def query():
+        hit = scene.ray_test(ray)
+        dr.eval(hit)
+        return np.asarray(hit)
+
+    return query
+
+
+def spawn_origins(points, normals, directions):
+    """Mitsuba's ``Interaction.spawn_ray(d).o`` for each float32 point, normal and direction (``llvm_ad_rgb``)."""
+    import drjit as dr
+    import mitsuba as mi
+
+    mi.set_variant(SPEED_VARIANT)
+    columns = [[np.ascontiguousarray(a[:, k], dtype=np.float32) for k in range(3)]
+               for a in (points, normals, directions)]
+    si = dr.zeros(mi.SurfaceInteraction3f, len(points))
+    si.p, si.n = mi.Point3f(*columns[0]), mi.Normal3f(*columns[1])
+    return np.array(si.spawn_ray(mi.Vector3f(*columns[2])).o).T.astype(np.float32)

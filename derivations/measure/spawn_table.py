@@ -19,6 +19,8 @@ from .regimes import STRESS_REGIMES, generate
 EPSILON = 1e-4  # the fixed offset along the normal a renderer might take (Ray Tracing in One Weekend: t_min 0.001)
 GRAZING = (0.0, 2.0**-30, 2.0**-12)  # normal components of the grazing directions drawn (the rest: a hemisphere)
 STRATEGIES = ("spawn", "bare point", "epsilon")
+MITSUBA = "mitsuba spawn_ray"  # a strategy where Mitsuba 3 is installed, float32 only (its pip wheel's type)
+UNCLEAR = 2.0**-18  # |d·n| below which a float32 dot product may give the other side: not counted for Mitsuba
 
 
 def leaving(normals, rng):
@@ -55,6 +57,10 @@ def _origins(strategy, scene, hits, directions):
         return scene.spawn(hits, directions)
     if strategy == "bare point":
         return hits.point
+    if strategy == MITSUBA:
+        from .mitsuba_peer import spawn_origins
+
+        return spawn_origins(hits.point, hits.normal, directions)
     side = np.where(np.sum(directions.astype(np.float64) * hits.normal, axis=1) > 0, 1.0, -1.0)
     return (hits.point + (EPSILON * side)[:, None] * hits.normal).astype(hits.point.dtype)
 
@@ -77,10 +83,10 @@ def offset_ulps(origins, points, camera_origins, centers, radii):
     return np.max(np.abs(origins.astype(np.float64) - points.astype(np.float64)), axis=1) / ulp
 
 
-def spawn_rows(n=200, dtypes=("float32", "float64"), regimes=tuple(STRESS_REGIMES), seed=0):
+def spawn_rows(n=200, dtypes=("float32", "float64"), regimes=tuple(STRESS_REGIMES), seed=0, mitsuba=False):
     """A row per regime × dtype × strategy: hits, hits refused (outside spawn's domain; the same for every
     strategy), self-hits, lost far sides and (spawn) the largest offset in ULPs where t is a normal float (a
-    subnormal t is itself off by more)."""
+    subnormal t is itself off by more); with ``mitsuba``, Mitsuba 3's spawn_ray on the float32 hits too."""
     rows = []
     for dtype in dtypes:
         for name in regimes:
@@ -90,12 +96,15 @@ def spawn_rows(n=200, dtypes=("float32", "float64"), regimes=tuple(STRESS_REGIME
             index = hits.index
             centers, radii = scene.centers[index], scene.radii[index]
             normal_t = np.abs(hits.t) >= np.finfo(dtype).tiny
-            for strategy in STRATEGIES:
+            for strategy in (*STRATEGIES, MITSUBA) if mitsuba and dtype == "float32" else STRATEGIES:
                 row = {"regime": name, "dtype": dtype, "strategy": strategy, "hits": int(len(index)),
                        "refused": refused, "self_hits": 0, "lost_far_sides": 0}
+                clear = np.abs(np.sum(out.astype(np.float64) * hits.normal, axis=1)) > UNCLEAR
                 for d in (out, -out) if len(index) else ():
                     o = _origins(strategy, scene, hits, d)
                     self_hits, lost = failures(o, d, centers, radii, sides(d, hits.normal) > 0)
+                    if strategy == MITSUBA:  # its side is its own float32 d·n's: count where that cannot differ
+                        self_hits, lost = self_hits & clear, lost & clear
                     row["self_hits"] += int(self_hits.sum())
                     row["lost_far_sides"] += int(lost.sum())
                     if strategy == "spawn" and normal_t.any():

@@ -70,6 +70,38 @@ def _weekend_rows(result):
              f"{row['build_seconds']:.4f}")]
 
 
+def _secondary_rows(result):
+    """Bounce and shadow rays from the One-Weekend camera's hits: ns/ray of each contender."""
+    row = result["secondary"]
+    return [("rays", *(f"{n} ns/ray" for n in row["ns_per_ray"])),
+            (str(row["rays"]), *(f"{v:.1f}" for v in row["ns_per_ray"].values()))]
+
+
+def _spawn_rows(result):
+    """Self-hits and lost far sides per regime, dtype and spawning strategy, and spawn's largest offset."""
+    strategies = list(dict.fromkeys(r["strategy"] for r in result["spawn"]))
+    lines = [("regime", "dtype", "hits", "refused", *(f"{s}: self-hits / lost" for s in strategies),
+              "spawn max offset (ULPs)")]
+    cells = {}
+    for r in result["spawn"]:
+        cells.setdefault((r["regime"], r["dtype"]), {})[r["strategy"]] = r
+    for (regime, dtype), by in cells.items():
+        spawn = by["spawn"]
+        lines.append((regime, dtype, str(spawn["hits"]), str(spawn["refused"]),
+                      *(f"{by[s]['self_hits']} / {by[s]['lost_far_sides']}" if s in by else "–" for s in strategies),
+                      f"{spawn.get('max_offset_ulps', 0):.1f}"))
+    return lines
+
+
+def _spawn_verdict(result):
+    """Whether spawned rays met their contract in every regime and dtype of the run."""
+    rows = [r for r in result["spawn"] if r["strategy"] == "spawn"]
+    bad = [f"{r['regime']} {r['dtype']}" for r in rows
+           if r["self_hits"] or r["lost_far_sides"] or r.get("max_offset_ulps", 0) > 16]
+    return ("spawned rays: 0 self-hits, 0 lost far sides, offsets ≤ 16 ULPs in every regime and dtype: "
+            + ("yes" if not bad else "NO in " + ", ".join(bad)))
+
+
 def _regime_cost_rows(result):
     """The cost-by-regime table: ns/ray of textbook, stable and robust (Numba) per regime and dtype."""
     names = list(result["regime_costs"][0]["ns_per_ray"])
@@ -115,6 +147,8 @@ def verdicts(result):
         beside = "" if t.get("beside") is None else f"; {t['beside_label']}: {t['beside']:.2f}"
         lines.append(f"{t['name']}: {t['value']:.2f} (target {t['comparison']} {t['bound']:g}: "
                      f"{'met' if t['met'] else 'NOT met'}{beside})")
+    if "spawn" in result:
+        lines.append(_spawn_verdict(result))
     if "accuracy" in result["mitsuba"]:
         worse = [row["regime"] for row in result["mitsuba"]["accuracy"] if not _ours_no_worse(row)]
         lines.append("robust's first-hit error ≤ Mitsuba 3's in every regime (float32): "
@@ -141,6 +175,10 @@ def text(result):
                    else []),
              *(["front door, roots() (float32):", plain(_front_door_rows(result)), ""] if "front_door" in result
                else []),
+             *(["bounce and shadow rays from the One-Weekend camera's hits (float32):",
+                plain(_secondary_rows(result)), ""] if "secondary" in result else []),
+             *(["spawned rays, decided exactly (self-hits / lost far sides):", plain(_spawn_rows(result)), ""]
+               if "spawn" in result else []),
              "max ULP per regime (Numba backend, baselines, robust closest hit):", format_matrix(result["stress"]), ""]
     if "skipped" in result["mitsuba"]:
         parts.append(result["mitsuba"]["skipped"])
@@ -211,6 +249,19 @@ def markdown(result, plot_path=None):
                 "", markdown_table(_weekend_rows(result)), ""]
         if plot_path:
             out += [f"![closest hit: ns per ray against M]({_growth_path(plot_path).name})", ""]
+    if "secondary" in result:
+        out += ["## Bounce and shadow rays (float32)", "",
+                "From each hit of the One-Weekend camera's rays: a diffuse bounce (closest hit) from the origin "
+                "`Scene.spawn` gives, and a shadow ray toward a point light from `Scene.spawn_to` (hit-only, its "
+                "t_max per ray); Mitsuba on the same rays (`ray_intersect_preliminary`, `ray_test`).",
+                "", markdown_table(_secondary_rows(result)), ""]
+    if "spawn" in result:
+        out += ["## Spawned rays in every regime", "",
+                "From each regime's hits, rays leave outward (a hemisphere about the normal, grazing ones included) "
+                "and inward (reversed), decided in exact arithmetic: a *self-hit* is an outward ray that meets the "
+                "sphere it leaves, a *lost far side* an inward ray whose origin is not strictly inside. *refused*: "
+                "hits outside spawn's proof (a point not finite, or a sphere not wider than its error).",
+                "", markdown_table(_spawn_rows(result)), ""]
     if "front_door" in result:
         out += ["## Front door: `roots()` as a user calls it (float32, unit directions)", "",
                 "One camera origin and one sphere (shapes (3,), (3,), ()), or an origin and sphere per ray, against "

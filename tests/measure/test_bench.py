@@ -67,7 +67,7 @@ def test_camera_rays_are_tilted_unit_and_see_the_spheres():
 
 
 TINY = bench.Config(rays=2_000, repeats=1, stress_rays=30, camera_rays=2_000, spheres=(1, 4, 500), weekend_width=60,
-                    rounds=1)
+                    rounds=1, spawn_rays=20)
 
 
 @pytest.fixture(scope="module")
@@ -114,6 +114,9 @@ def test_tiny_run_reports_the_issue_ratios_and_closest_hits(tiny_result):
     assert "front door, 1 thread: roots() shared origin and sphere / hand-written numba stable (throughput)" in ratios
     mitsuba = tiny_result["mitsuba"]
     assert "skipped" in mitsuba or len(mitsuba["accuracy"]) == 10
+    assert set(tiny_result["secondary"]["ns_per_ray"]) >= {"ours bounce", "ours shadow"}
+    spawned = [row for row in tiny_result["spawn"] if row["strategy"] == "spawn"]
+    assert len(spawned) == 36 and not any(row["self_hits"] or row["lost_far_sides"] for row in spawned)
 
 
 def test_report_json_markdown_and_plot(tiny_result, tmp_path):
@@ -129,7 +132,9 @@ def test_report_json_markdown_and_plot(tiny_result, tmp_path):
     for heading in ("## Verdicts of this run", "## Cost by regime", "- robust within 2 ULP",
                     "robust on the Pareto front, float32",
                     "## Roots: time per ray", "## Where each method fails", "## Ratios against their targets",
-                    "## Closest hit", "![ns per ray against max ULP error](bench.png)", bench_report.REGENERATE):
+                    "## Closest hit", "## Bounce and shadow rays", "## Spawned rays in every regime",
+                    "- spawned rays: 0 self-hits", "![ns per ray against max ULP error](bench.png)",
+                    bench_report.REGENERATE):
         assert heading in text
     machine = tiny_result["machine"]
     assert machine["cpu"] in text and machine["simd"] in text and "| robust | numba | float32 |" in text

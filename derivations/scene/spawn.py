@@ -8,7 +8,6 @@ Every bound is computed in float64 from the query's floats, then enlarged by SLA
 import numpy as np
 
 SLACK = 1.0 + 2.0**-40  # enlarges a float64 bound past the roundings of the few operations that computed it
-ZETA = 2.0**-1074  # float64's smallest subnormal: what an underflowing product or sum can lose, absolutely
 DOT_ERROR = 4.1 * 2.0**-53  # |fl(d·n) − d·n| / (‖d‖‖n‖): d scaled by its largest component, a float64 dot
 NORMAL_ERROR = 2.2  # angle between n = fl(fl(p − c)/r) and p − c, in units of u
 ROUNDING = 3.0  # |o′ₖ − (pₖ ± δ nₖ)| / (u |o′ₖ|): rounded to nearest, then one step away from the surface
@@ -29,14 +28,14 @@ def point_error(o, d, t, point, dtype):
     """e ≥ |point − (o + t* d)| per component, t* the exact root: rows of (N, 3), inf where the point is not finite.
 
     point = fl(o + fl(t d)) in dtype and robust's t = fl(t̃) with |t̃ − t*| ≤ τ|t*| (τ ≤ u/2), so that
-    |t − t*| ≤ 2u|t|; each rounding costs u of its result's magnitude, an underflow a subnormal (``ZETA``-scaled).
+    |t − t*| ≤ 2u|t|; each rounding costs u of its result's magnitude, an underflow the dtype's smallest subnormal.
     """
     u, zeta = unit_roundoff(dtype), tiny(dtype)
     d64, t64 = np.asarray(d, np.float64), np.asarray(t, np.float64)[:, None]
     subnormal_t = np.abs(t64) < np.finfo(dtype).tiny  # then t is off by up to a subnormal, absolutely
     with np.errstate(invalid="ignore", over="ignore"):
-        m = np.abs(t64 * d64)  # |t d_k|; fl(t d_k) differs from it by at most u of itself
-        e = (u * np.abs(np.asarray(point, np.float64)) + 3.0 * u * m * (1.0 + u) + 2.0 * u * m
+        m = np.abs(t64 * d64)  # |t d_k|: fl(t d_k) is within u(1 + u)|t d_k| of it, t d_k within 2u of t* d_k
+        e = (u * np.abs(np.asarray(point, np.float64)) + 3.0 * u * (1.0 + u) * m
              + zeta * (2.0 + np.where(subnormal_t, np.abs(d64), 0.0))) * SLACK
     return np.where(np.isfinite(e), e, np.inf)
 

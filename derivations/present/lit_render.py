@@ -5,8 +5,9 @@ from time import perf_counter
 
 import numpy as np
 
+from ..measure.secondary import LIGHT, diffuse
+
 NEED = ("index", "point", "normal", "point_error")
-LIGHT = np.array([4.0, 12.0, 8.0])  # the point light, above the scene
 POWER = 120.0  # the light's intensity: irradiance POWER·cos/distance² at a lit point
 SKY = 0.6  # the sky's weight in what a ray that escapes gathers
 
@@ -27,9 +28,8 @@ def _sky(directions):
 
 def lit_one_weekend(width=200, bounces=2, seed=0):
     """(image (H, W, 3) in [0, 1], seconds, rays traced) of the scene with ``bounces`` diffuse bounces, each hit
-    lit through a shadow ray toward LIGHT; float32, one sample per pixel."""
+    lit through a shadow ray toward the bench's point light (measure.secondary.LIGHT); float32, one sample per pixel."""
     from ..measure import weekend
-    from ..measure.secondary import diffuse
     from ..scene import Scene
 
     if not (isinstance(bounces, int) and bounces >= 0):

@@ -111,7 +111,7 @@ def pareto(points):
 
 def _throughput(all_entries, config, progress):
     """Median seconds per call of each entry on the same ordinary rays (one sphere per ray), by name."""
-    samples = {dtype: generate("ordinary", config.rays, dtype) for dtype in DTYPES}
+    samples = {dtype: generate("ordinary", config.rays, dtype) for dtype in {e.dtype for e in all_entries}}
     functions = {e.name: partial(e.function, *samples[e.dtype]) for e in all_entries}
     return medians(functions, config.repeats, progress)
 
@@ -136,7 +136,7 @@ def _regime_costs(config, progress):
 def _errors(all_entries, config, quiet):
     """Max ULP (both roots, every regime) and the summed counts of each entry by name, and all the stress rows."""
     rows = []
-    for dtype in DTYPES:
+    for dtype in dict.fromkeys(e.dtype for e in all_entries):
         chosen = {e.name: e.function for e in all_entries if e.dtype == dtype}
         rows += measure(chosen, dtypes=(dtype,), rays=config.stress_rays, quiet=quiet)
     out = {}
@@ -395,11 +395,10 @@ def _targets(ratios):
     return targets
 
 
-def measure_all(config, quiet=False):
-    """The whole benchmark as a JSON-ready dict; progress lines go to stderr unless ``quiet``."""
-    missing = mitsuba_peer.unavailable()
-    all_entries = entries()
-    progress = Progress("bench", quiet=quiet).step
+def throughput_table(all_entries, config, progress, quiet=False):
+    """Each entry timed on the same ordinary rays (config.rays, config.repeats) and its max ULP over every stress
+    regime (config.stress_rays a regime), as rows with the Pareto front of its dtype: (rows, seconds by name,
+    stress rows). The entries must include the NumPy textbook baseline of each dtype (the rows' yardstick)."""
     seconds = _throughput(all_entries, config, progress)
     progress("error of every entry in every regime")
     errors, stress_rows = _errors(all_entries, config, quiet)
@@ -411,6 +410,15 @@ def measure_all(config, quiet=False):
               "ns_per_ray": seconds[e.name] / config.rays * 1e9, "rays_per_s": config.rays / seconds[e.name],
               "vs_numpy_textbook": seconds[f"{BASELINE_NUMPY} [baseline] {e.dtype}"] / seconds[e.name],
               "pareto": e.name in front, **errors[e.name]} for e in all_entries]
+    return table, seconds, stress_rows
+
+
+def measure_all(config, quiet=False):
+    """The whole benchmark as a JSON-ready dict; progress lines go to stderr unless ``quiet``."""
+    missing = mitsuba_peer.unavailable()
+    all_entries = entries()
+    progress = Progress("bench", quiet=quiet).step
+    table, seconds, stress_rows = throughput_table(all_entries, config, progress, quiet)
     regime_costs = _regime_costs(config, progress)
     closest, growth_queries = _closest_hit(config, progress, missing)
     growth = _growth(growth_queries, config, progress)

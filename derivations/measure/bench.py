@@ -167,7 +167,7 @@ def _camera(rays, spheres, dtype, seed=0):
     return tuple(np.ascontiguousarray(a, dtype=dtype) for a in (origin, directions, centers, radii))
 
 
-def _by_brute_force(centers, radii):
+def by_brute_force(centers, radii):
     """The scene of these spheres answered by brute force (robust, every sphere): what ours must give."""
     from ..scene import Scene
     from ..scene.route import SWEEP
@@ -222,7 +222,7 @@ def _closest_hit(config, progress, mitsuba_missing):
         if spheres in GROWTH:
             growth[spheres] = functions["ours t+index"]
         ours = scene.intersect(origin, directions, need=("t", "index")).index[::step]
-        index_ref = _by_brute_force(centers, radii).intersect(origin, sample, need=("index",)).index
+        index_ref = by_brute_force(centers, radii).intersect(origin, sample, need=("index",)).index
         rows.append({"spheres": spheres, "rays": config.camera_rays, "brute_force_rays": len(sample),
                      "build_seconds": build, "tree": scene.tree is not None, "seconds": times, "rounds": rounds,
                      "ns_per_ray": {k: v / (len(sample) if "brute" in k else config.camera_rays) * 1e9
@@ -253,7 +253,7 @@ def _weekend(config, progress, mitsuba_missing):
     start = time.perf_counter()
     scene = Scene(centers, radii)
     build = time.perf_counter() - start
-    brute = _by_brute_force(centers, radii)
+    brute = by_brute_force(centers, radii)
     functions = {"ours t+index": partial(scene.intersect, origin, directions),
                  "ours hit only": partial(scene.intersect, origin, directions, need=("hit",)),
                  NEW_CAMERA: partial(_new_camera, scene, origin, directions),

@@ -80,14 +80,27 @@ def camera_rays(distance, pixels=96, dtype=np.float32, fill=0.8):
             np.array([1.0], dtype))
 
 
+def _rows(origin, directions, centers, radii):
+    """The camera's shared origin and its one sphere as a row per ray: ``roots`` then takes the per-row kernels
+    the notebook's race (measure/race.py) compiles too, not kernels of their own for a shared origin and sphere."""
+    rows = len(directions)
+    return np.tile(origin, (rows, 1)), directions, np.tile(centers, (rows, 1)), np.repeat(radii, rows)
+
+
 def shaded(method, distance, pixels=96, dtype=np.float32):
-    """One distant sphere as ``Scene.intersect`` sees it: Lambert shading of the normals, NaN for a miss."""
-    from ..scene import Scene
+    """One distant sphere as ``roots`` sees it: Lambert shading of the normal at the first root ≥ 0 (point and
+    normal rounded to ``dtype``, as a renderer storing them would), NaN for a miss."""
+    from ..kernels.roots import roots
+    from ..measure.metrics import first_hit
 
     origin, directions, centers, radii = camera_rays(distance, pixels, dtype)
-    hits = Scene(centers, radii).intersect(origin, directions, need=("hit", "normal"), method=method)
-    lambert = np.clip(hits.normal.astype(np.float64) @ LIGHT, 0.0, 1.0)
-    return np.where(hits.hit, 0.1 + 0.9 * lambert, np.nan).reshape(pixels, pixels)
+    t = first_hit(*roots(*_rows(origin, directions, centers, radii), method=method))
+    hit = np.isfinite(t)
+    with np.errstate(invalid="ignore"):
+        point = (origin + np.where(hit, t, 0).astype(dtype)[:, None] * directions).astype(dtype)
+        normal = ((point - centers[0]) / radii[0]).astype(dtype)
+    lambert = np.clip(normal.astype(np.float64) @ LIGHT, 0.0, 1.0)
+    return np.where(hit, 0.1 + 0.9 * lambert, np.nan).reshape(pixels, pixels)
 
 
 def _errors(methods, distance, pixels, dtype):
@@ -102,7 +115,7 @@ def _errors(methods, distance, pixels, dtype):
     exact = exact_roots(origin, directions, centers[0], radii[0])
     out = {}
     for method in methods:
-        t_near, t_far = roots(origin, directions, centers[0], radii[0], method=method)
+        t_near, t_far = roots(*_rows(origin, directions, centers, radii), method=method)
         error, _ = exact.ulp_error(t_near, t_far)
         wrong = exact.hit != ~np.isnan(t_near)
         out[method] = np.where(wrong, np.inf, error).reshape(pixels, pixels)
@@ -255,23 +268,27 @@ def closest_hit_growth(result):
     return _closed(fig)
 
 
-def one_weekend(width=300, shading="normals", dtype=np.float32):
+def one_weekend(width=300, shading="normals", dtype=np.float32, brute_force=False):
     """The One-Weekend-like scene rendered through ``Scene.intersect``: (image (H, W, 3) in [0, 1], seconds of the
     intersect call). ``shading``: "normals" (n/2 + 1/2) or "diffuse" (Lambert under a sky light); misses show the
-    sky's gradient."""
+    sky's gradient. ``brute_force``: every sphere for every ray (the route that compiles least), not the camera's
+    direction grid."""
     from time import perf_counter
 
     from ..measure import weekend
     from ..scene import Scene
+    from ..scene.route import SWEEP
 
     if shading not in ("normals", "diffuse"):
         raise ValueError(f"shading: expected 'normals' or 'diffuse', got {shading!r}")
     centers, radii = (x.astype(dtype) for x in weekend.spheres())
     origin, directions = weekend.camera(width, dtype=dtype)
-    scene = Scene(centers, radii)
-    scene.intersect(origin, directions[:1], need=("normal",))  # compiled (or loaded) before timing
+    scene, route = Scene(centers, radii), SWEEP if brute_force else None
+    # The query's loop compiled (or loaded) before timing: brute force takes the same loop for any number of rays,
+    # a camera's query through the grid only from enough of them.
+    scene.intersect(origin, directions[:1] if brute_force else directions, need=("hit", "normal"), route=route)
     start = perf_counter()
-    hits = scene.intersect(origin, directions, need=("hit", "normal"))
+    hits = scene.intersect(origin, directions, need=("hit", "normal"), route=route)
     seconds = perf_counter() - start
     up = 0.5 * (directions[:, 1:2].astype(np.float64) + 1)
     sky = (1 - up) * np.ones(3) + up * np.array([0.5, 0.7, 1.0])

@@ -17,6 +17,13 @@ def test_the_render_shows_ground_spheres_and_sky():
         one_weekend(width=30, shading="toon")
 
 
+def test_the_render_by_brute_force_is_the_same_image():
+    image, _ = one_weekend(width=90, shading="normals")
+    brute, seconds = one_weekend(width=90, shading="normals", brute_force=True)
+    assert seconds > 0
+    np.testing.assert_allclose(brute, image, atol=1e-6)
+
+
 def test_the_growth_plot_is_log_log_with_every_contender():
     rows = [{"spheres": m, "ns_per_ray": {"ours t+index": 10.0 * m**0.2, "numba brute force (hand-written)": 2.0 * m}}
             for m in (1, 16, 256)]

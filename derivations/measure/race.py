@@ -31,7 +31,7 @@ class Config:
     # thread, and the kernels compiled are only the one-thread loops, which the stress regimes need too
     repeats: int = 5
     stress_rays: int = 200  # rays per stress regime for the error
-    weekend_width: int = 300  # pixels across the One-Weekend-like scene's image (3:2) for the closest hit
+    weekend_width: int = 200  # pixels across the One-Weekend-like scene's image (3:2) for the closest hit
     rounds: int = 3  # rounds of blocks for the closest hit: its ratio is the median of the rounds' ratios
 
 

@@ -284,9 +284,9 @@ def one_weekend(width=300, shading="normals", dtype=np.float32, brute_force=Fals
     centers, radii = (x.astype(dtype) for x in weekend.spheres())
     origin, directions = weekend.camera(width, dtype=dtype)
     scene, route = Scene(centers, radii), SWEEP if brute_force else None
-    # The query's loop compiled (or loaded) before timing: brute force takes the same loop for any number of rays,
-    # a camera's query through the grid only from enough of them.
-    scene.intersect(origin, directions[:1] if brute_force else directions, need=("hit", "normal"), route=route)
+    # The very query once before timing, so that what it compiles (or loads) is not timed: a smaller one may take
+    # another route (a grid only from enough rays) or the one-thread loops.
+    scene.intersect(origin, directions, need=("hit", "normal"), route=route)
     start = perf_counter()
     hits = scene.intersect(origin, directions, need=("hit", "normal"), route=route)
     seconds = perf_counter() - start

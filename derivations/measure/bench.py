@@ -115,7 +115,7 @@ def pareto(points):
 
 def _throughput(all_entries, config, progress):
     """Median seconds per call of each entry on the same ordinary rays (one sphere per ray), by name."""
-    samples = {dtype: generate("ordinary", config.rays, dtype) for dtype in DTYPES}
+    samples = {dtype: generate("ordinary", config.rays, dtype) for dtype in {e.dtype for e in all_entries}}
     functions = {e.name: partial(e.function, *samples[e.dtype]) for e in all_entries}
     return medians(functions, config.repeats, progress)
 
@@ -140,7 +140,7 @@ def _regime_costs(config, progress):
 def _errors(all_entries, config, quiet):
     """Max ULP (both roots, every regime) and the summed counts of each entry by name, and all the stress rows."""
     rows = []
-    for dtype in DTYPES:
+    for dtype in dict.fromkeys(e.dtype for e in all_entries):
         chosen = {e.name: e.function for e in all_entries if e.dtype == dtype}
         rows += measure(chosen, dtypes=(dtype,), rays=config.stress_rays, quiet=quiet)
     out = {}
@@ -171,7 +171,7 @@ def _camera(rays, spheres, dtype, seed=0):
     return tuple(np.ascontiguousarray(a, dtype=dtype) for a in (origin, directions, centers, radii))
 
 
-def _by_brute_force(centers, radii):
+def by_brute_force(centers, radii):
     """The scene of these spheres answered by brute force (robust, every sphere): what ours must give."""
     from ..scene import Scene
     from ..scene.route import SWEEP
@@ -226,7 +226,7 @@ def _closest_hit(config, progress, mitsuba_missing):
         if spheres in GROWTH:
             growth[spheres] = functions["ours t+index"]
         ours = scene.intersect(origin, directions, need=("t", "index")).index[::step]
-        index_ref = _by_brute_force(centers, radii).intersect(origin, sample, need=("index",)).index
+        index_ref = by_brute_force(centers, radii).intersect(origin, sample, need=("index",)).index
         rows.append({"spheres": spheres, "rays": config.camera_rays, "brute_force_rays": len(sample),
                      "build_seconds": build, "tree": scene.tree is not None, "seconds": times, "rounds": rounds,
                      "ns_per_ray": {k: v / (len(sample) if "brute" in k else config.camera_rays) * 1e9
@@ -257,7 +257,7 @@ def _weekend(config, progress, mitsuba_missing):
     start = time.perf_counter()
     scene = Scene(centers, radii)
     build = time.perf_counter() - start
-    brute = _by_brute_force(centers, radii)
+    brute = by_brute_force(centers, radii)
     functions = {"ours t+index": partial(scene.intersect, origin, directions),
                  "ours hit only": partial(scene.intersect, origin, directions, need=("hit",)),
                  NEW_CAMERA: partial(_new_camera, scene, origin, directions),
@@ -399,11 +399,10 @@ def _targets(ratios):
     return targets
 
 
-def measure_all(config, quiet=False):
-    """The whole benchmark as a JSON-ready dict; progress lines go to stderr unless ``quiet``."""
-    missing = mitsuba_peer.unavailable()
-    all_entries = entries()
-    progress = Progress("bench", quiet=quiet).step
+def throughput_table(all_entries, config, progress, quiet=False):
+    """Each entry timed on the same ordinary rays (config.rays, config.repeats) and its max ULP over every stress
+    regime (config.stress_rays a regime), as rows with the Pareto front of its dtype: (rows, seconds by name,
+    stress rows). The entries must include the NumPy textbook baseline of each dtype (the rows' yardstick)."""
     seconds = _throughput(all_entries, config, progress)
     progress("error of every entry in every regime")
     errors, stress_rows = _errors(all_entries, config, quiet)
@@ -415,6 +414,15 @@ def measure_all(config, quiet=False):
               "ns_per_ray": seconds[e.name] / config.rays * 1e9, "rays_per_s": config.rays / seconds[e.name],
               "vs_numpy_textbook": seconds[f"{BASELINE_NUMPY} [baseline] {e.dtype}"] / seconds[e.name],
               "pareto": e.name in front, **errors[e.name]} for e in all_entries]
+    return table, seconds, stress_rows
+
+
+def measure_all(config, quiet=False):
+    """The whole benchmark as a JSON-ready dict; progress lines go to stderr unless ``quiet``."""
+    missing = mitsuba_peer.unavailable()
+    all_entries = entries()
+    progress = Progress("bench", quiet=quiet).step
+    table, seconds, stress_rows = throughput_table(all_entries, config, progress, quiet)
     regime_costs = _regime_costs(config, progress)
     closest, growth_queries = _closest_hit(config, progress, missing)
     growth = _growth(growth_queries, config, progress)

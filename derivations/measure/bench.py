@@ -78,31 +78,6 @@ BESIDE = {"front door: roots() shared, all threads / 1 thread (throughput)":
           ("closest hit, One Weekend: ours as a new camera / mitsuba 3 (throughput)", "each query as a new camera's")}
 
 
-@dataclass(frozen=True)
-class Entry:
-    """One contender on one dtype: a method on a backend, or a baseline (backend says which)."""
-
-    method: str
-    backend: str
-    dtype: str
-    function: object
-
-    @property
-    def name(self):
-        """The entry's label in tables and JSON: method [backend] dtype."""
-        return f"{self.method} [{self.backend}] {self.dtype}"
-
-
-def entries():
-    """Every contender × dtype: our methods on each backend, then the baselines."""
-    out = []
-    for dtype in DTYPES:
-        for backend in BACKENDS:
-            out += [Entry(method, backend, dtype, f) for method, f in contenders.ours(backend=backend).items()]
-        out += [Entry(name, "baseline", dtype, f) for name, f in contenders.baselines().items()]
-    return out
-
-
 def pareto(points):
     """Names of the points (name → (seconds, error)) that no other point beats on both without losing on either."""
     front = set()
@@ -420,7 +395,7 @@ def throughput_table(all_entries, config, progress, quiet=False):
 def measure_all(config, quiet=False):
     """The whole benchmark as a JSON-ready dict; progress lines go to stderr unless ``quiet``."""
     missing = mitsuba_peer.unavailable()
-    all_entries = entries()
+    all_entries = contenders.entries(DTYPES, BACKENDS)
     progress = Progress("bench", quiet=quiet).step
     table, seconds, stress_rows = throughput_table(all_entries, config, progress, quiet)
     regime_costs = _regime_costs(config, progress)

@@ -3,9 +3,25 @@
 Each contender is a callable (origins, directions, centers, radii) -> (t_near, t_far) on (N, 3) and (N,) arrays.
 """
 
+from dataclasses import dataclass
 from functools import partial
 
 from ..sheet.formulations import METHODS
+
+
+@dataclass(frozen=True)
+class Entry:
+    """One contender on one dtype: a method on a backend, or a baseline (backend says which)."""
+
+    method: str
+    backend: str
+    dtype: str
+    function: object
+
+    @property
+    def name(self):
+        """The entry's label in tables and JSON: method [backend] dtype."""
+        return f"{self.method} [{self.backend}] {self.dtype}"
 
 
 def _kernel_call(method, backend, origins, directions, centers, radii):
@@ -31,3 +47,13 @@ def baselines():
     return {"numpy textbook (hand-written)": b.numpy_textbook,
             "sympy.lambdify textbook": b.lambdify_textbook,
             "numba stable (hand-written)": b.numba_stable}
+
+
+def entries(dtypes, backends):
+    """Every contender × dtype: our methods on each backend, then the baselines."""
+    out = []
+    for dtype in dtypes:
+        for backend in backends:
+            out += [Entry(method, backend, dtype, f) for method, f in ours(backend=backend).items()]
+        out += [Entry(name, "baseline", dtype, f) for name, f in baselines().items()]
+    return out

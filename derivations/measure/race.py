@@ -11,7 +11,8 @@ from functools import partial
 import numpy as np
 
 from . import contenders, weekend
-from .bench import BASELINE_LAMBDIFY, BASELINE_NUMBA, BASELINE_NUMPY, Entry, by_brute_force, throughput_table
+from .bench import BASELINE_LAMBDIFY, BASELINE_NUMBA, BASELINE_NUMPY, by_brute_force, throughput_table
+from .contenders import Entry
 from .stress_table import Progress
 from .timing import block_rounds, paired_ratio
 

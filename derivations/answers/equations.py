@@ -17,7 +17,7 @@ from .prove import prove_equal
 
 POINTS = 8
 UNITS = ((1, 0, 0), (0, 1, 0), (sp.Rational(3, 5), sp.Rational(4, 5), 0), (0, 0, 1))
-VALUES = (1, 2, 3, -1, 5, -2, sp.Rational(1, 2), 4)
+VALUES = tuple(map(sp.Rational, (1, 2, 3, -1, 5, -2))) + (sp.Rational(1, 2), sp.Rational(4))
 
 
 def compare(before, after, relation, unknown, assumptions=(), unit=()):
@@ -161,7 +161,7 @@ def points(symbols, unit=()):
     for k in range(POINTS):
         point = {s: v for triple in unit for s, v in zip(triple, UNITS[k % len(UNITS)])}
         for j, symbol in enumerate(others):
-            v = sp.S(VALUES[(k + 3 * j) % len(VALUES)])
+            v = VALUES[(k + 3 * j) % len(VALUES)]
             point[symbol] = abs(v) if symbol.is_positive or symbol.is_nonnegative else v
         simple.append(point)
     return simple + sample.points(symbols, unit, count=POINTS)

@@ -22,7 +22,7 @@ from .carried import carried_forward, depends_on
 from .gradebook import gradebook as gradebook_of
 from .limits import DEFAULT
 from .printable import printable
-from .spreadsheet import safe_cell, typed
+from .spreadsheet import Unreadable, safe_cell, typed, utf8_text
 from .variant import CASE
 from .verdict import SCORES, Verdict
 from .working import check_working, working_for
@@ -43,15 +43,9 @@ def read_submissions(path, columns=COLUMNS):
     not CSV or lacks a column."""
     name = os.path.basename(str(path))
     try:
-        with open(path, "rb") as stream:
-            data = stream.read()
-    except OSError as error:
-        raise MalformedFile(f"{name}: cannot be read ({error.strerror or error})") from None
-    try:
-        text = data.decode("utf-8-sig")
-    except UnicodeDecodeError as error:
-        where = f"byte 0x{data[error.start]:02x} at offset {error.start}"
-        raise MalformedFile(f"{name}: not UTF-8 text ({where})") from None
+        text = utf8_text(path)
+    except Unreadable as error:
+        raise MalformedFile(f"{name}: {error}") from None
     return parse_submissions(text, name, columns)
 
 

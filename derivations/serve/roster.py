@@ -10,7 +10,7 @@ import io
 from dataclasses import dataclass
 
 from ..answers.printable import printable
-from ..answers.spreadsheet import typed
+from ..answers.spreadsheet import Unreadable, typed, utf8_text
 from ..sheet.variants import variant as variant_of
 
 DELIMITERS = (",", ";", "\t")
@@ -33,14 +33,9 @@ class Student:
 def read_roster(path):
     """{code: Student} from the roster file at ``path``; RosterError names what is wrong."""
     try:
-        with open(path, "rb") as stream:
-            data = stream.read()
-    except OSError as error:
-        raise RosterError(f"cannot read '{printable(path)}': {error.strerror or error}") from None
-    try:
-        text = data.decode("utf-8-sig")
-    except UnicodeDecodeError as error:
-        raise RosterError(f"not UTF-8 text (byte 0x{data[error.start]:02x} at offset {error.start})") from None
+        text = utf8_text(path)
+    except Unreadable as error:
+        raise RosterError(f"'{printable(path)}' {error}") from None
     return parse_roster(text)
 
 

@@ -1,9 +1,10 @@
 """CSV cells: formulas neutralised on the way out, read back as typed."""
 
+import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from derivations.answers.spreadsheet import FORMULA_STARTS, safe_cell, typed
+from derivations.answers.spreadsheet import FORMULA_STARTS, Unreadable, safe_cell, typed, utf8_text
 
 
 def test_formula_cells_are_quoted():
@@ -30,3 +31,14 @@ def test_typed_undoes_safe_cell(text):
     cell = safe_cell(text)
     assert typed(cell) == text
     assert not cell.startswith(FORMULA_STARTS)
+
+
+def test_a_file_is_read_as_spreadsheets_save_it(tmp_path):
+    path = tmp_path / "class.csv"
+    path.write_bytes("\ufeffstudent,answer\r\nann,−√2\r\n".encode())
+    assert utf8_text(path) == "student,answer\r\nann,−√2\r\n"
+    path.write_bytes(b"student\n\xff\n")
+    with pytest.raises(Unreadable, match="not UTF-8 text \\(byte 0xff at offset 8\\)"):
+        utf8_text(path)
+    with pytest.raises(Unreadable, match="cannot be read"):
+        utf8_text(tmp_path / "missing.csv")

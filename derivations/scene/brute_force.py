@@ -3,7 +3,8 @@
 Templates (kernels/template.py), bound per kernel; each takes (o, d, centers, radii, t_min, t_max, hit_only) with
 o of shape (1, 3) (one shared origin) or (N, 3) and returns (best_t, index). ``closest_ray_by_ray`` goes ray by
 ray; ``closest_sweep`` takes SWEEP rays at a time, sphere by sphere, the rejection tests vectorised across the
-rays; the same tests, roots and order as ray by ray, so the same answers (route.py picks one).
+rays; the same tests, roots and order as ray by ray, so the same answers (route.py picks one). A pair whose roots
+robust's first program leaves unsettled is deferred (settle.py).
 """
 
 import math
@@ -18,6 +19,7 @@ from .sphere_test import (
     F1,
     F2,
     F3,
+    UNSETTLED,
     C,
     E,
     K,
@@ -47,11 +49,11 @@ def closest_ray_by_ray(o, d, centers, radii, t_min, t_max, hit_only):
     """From the shared origin, ray by ray, sphere by sphere, rejection tests first (hit-only: stop at a hit)."""
     prefer_512()
     n, m = d.shape[0], centers.shape[0]
-    best_t, index, lo, hi, ranged = results(n, t_min, t_max)
+    best_t, index, deferred, lo, hi, ranged = results(n, t_min, t_max)
     F = sphere_table(o, centers, radii)
     for i in numba.prange(n):
         dx, dy, dz, a = direction(d, i)
-        best, chosen = hi, -1
+        best, chosen, spare = hi, -1, -1
         norm_d = math.sqrt(a) if hit_only else W(0.0)
         for j in range(m):
             C_margin = W(0.0) if ROBUST else F[j, K]
@@ -63,35 +65,41 @@ def closest_ray_by_ray(o, d, centers, radii, t_min, t_max, hit_only):
             if surely_hit(hit_only, ranged, disc, margin, F[j, C], C_margin, h, norm_d, F[j, E]):
                 chosen = j
                 break
-            near, far = roots_shared(o, dx, dy, dz, centers, radii, F, j, j, lo)
+            near, far, settled = roots_shared(o, dx, dy, dz, centers, radii, F, j, j, lo)
+            if not settled:
+                if spare >= 0:
+                    chosen = UNSETTLED
+                    break
+                spare = j
+                continue
             t = near if near >= lo else far
             if better(t, j, lo, best, chosen):
                 best, chosen = t, j
                 if hit_only:
                     break
-        index[i] = chosen
+        index[i], deferred[i] = chosen, spare
         if chosen >= 0 and not hit_only:
             best_t[i] = best
-    return best_t, index
+    return best_t, index, deferred
 
 
-@template()
-def sweep_task(o, d, centers, radii, F, best_t, index, lo, hi, ranged, hit_only, task, tasks):
+@template(inline="always")
+def sweep_blocks(o, d, centers, radii, F, best_t, index, deferred, lo, hi, ranged, hit_only, shared, task, tasks):
     """One parallel task of ``closest_sweep`` or ``closest_own_origins``: every tasks-th block of SWEEP rays from
-    block ``task``; from the shared origin o[0] through its sphere table F, else (o (N, 3), F empty) with each
-    sphere's quantities per ray."""
-    prefer_512()
-    n, m, shared = d.shape[0], centers.shape[0], o.shape[0] == 1
+    block ``task``; from the shared origin o[0] through its sphere table F (``shared``, a constant), else (o (N, 3),
+    F empty) with each sphere's quantities per ray."""
+    n, m = d.shape[0], centers.shape[0]
     blocks = (n + SWEEP - 1) // SWEEP
     DX, DY, DZ, A, NORM, BEST, OX, OY, OZ = [np.empty(SWEEP, W) for _ in range(9)]
-    CHOSEN, OPEN, KEEP = np.empty(SWEEP, np.int64), np.empty(SWEEP, np.bool_), np.empty(SWEEP, np.bool_)
+    CHOSEN, SPARE = np.empty(SWEEP, np.int64), np.empty(SWEEP, np.int64)
+    OPEN, KEEP = np.empty(SWEEP, np.bool_), np.empty(SWEEP, np.bool_)
     for block in range(task, blocks, tasks):
         start = block * SWEEP
         rays = min(SWEEP, n - start)
         for i in range(rays):
             DX[i], DY[i], DZ[i], A[i] = direction(d, start + i)
             NORM[i] = math.sqrt(A[i]) if hit_only else W(0.0)
-            BEST[i], CHOSEN[i], OPEN[i] = hi, -1, True
+            BEST[i], CHOSEN[i], SPARE[i], OPEN[i] = hi, -1, -1, True
             if not shared:
                 OX[i], OY[i], OZ[i] = W(o[start + i, 0]), W(o[start + i, 1]), W(o[start + i, 2])
         for j in range(m):
@@ -132,16 +140,36 @@ def sweep_task(o, d, centers, radii, F, best_t, index, lo, hi, ranged, hit_only,
                     CHOSEN[i], OPEN[i] = j, False
                     continue
                 if shared:
-                    near, far = roots_shared(o, dx, dy, dz, centers, radii, F, j, j, lo)
+                    near, far, settled = roots_shared(o, dx, dy, dz, centers, radii, F, j, j, lo)
                 else:
-                    near, far = roots_own(o, k, dx, dy, dz, centers, radii, j)
+                    near, far, settled = roots_own(o, k, dx, dy, dz, centers, radii, j)
+                if not settled:
+                    if SPARE[i] >= 0:
+                        CHOSEN[i], OPEN[i] = UNSETTLED, False
+                    else:
+                        SPARE[i] = j
+                    continue
                 t = near if near >= lo else far
                 if better(t, j, lo, best, CHOSEN[i]):
                     BEST[i], CHOSEN[i], OPEN[i] = t, j, not hit_only
         for i in range(rays):
-            index[start + i] = CHOSEN[i]
+            index[start + i], deferred[start + i] = CHOSEN[i], SPARE[i]
             if CHOSEN[i] >= 0 and not hit_only:
                 best_t[start + i] = BEST[i]
+
+
+@template()
+def sweep_shared_task(o, d, centers, radii, F, best_t, index, deferred, lo, hi, ranged, hit_only, task, tasks):
+    """``sweep_blocks`` from the shared origin: compiled on its own, without the other kind of origin's branches."""
+    prefer_512()
+    sweep_blocks(o, d, centers, radii, F, best_t, index, deferred, lo, hi, ranged, hit_only, True, task, tasks)
+
+
+@template()
+def sweep_own_task(o, d, centers, radii, F, best_t, index, deferred, lo, hi, ranged, hit_only, task, tasks):
+    """``sweep_blocks`` for rays with an origin each, as ``sweep_shared_task``."""
+    prefer_512()
+    sweep_blocks(o, d, centers, radii, F, best_t, index, deferred, lo, hi, ranged, hit_only, False, task, tasks)
 
 
 @template(parallel=True)
@@ -150,12 +178,13 @@ def closest_sweep(o, d, centers, radii, t_min, t_max, hit_only):
     block in one branch-free pass; only the rays they keep go through the roots, one by one."""
     prefer_512()
     n = d.shape[0]
-    best_t, index, lo, hi, ranged = results(n, t_min, t_max)
+    best_t, index, deferred, lo, hi, ranged = results(n, t_min, t_max)
     F = sphere_table(o, centers, radii)
     tasks = min((n + SWEEP - 1) // SWEEP, SWEEP_TASKS)
     for task in numba.prange(tasks):  # each task takes every tasks-th block, with its own buffers
-        sweep_task(o, d, centers, radii, F, best_t, index, lo, hi, ranged, hit_only, np.int64(task), tasks)
-    return best_t, index
+        sweep_shared_task(o, d, centers, radii, F, best_t, index, deferred, lo, hi, ranged, hit_only, np.int64(task),
+                          tasks)
+    return best_t, index, deferred
 
 
 @template(parallel=True)
@@ -163,9 +192,11 @@ def closest_own_origins(o, d, centers, radii, t_min, t_max, hit_only):
     """Rays with an origin each, SWEEP at a time as ``closest_sweep``, the sphere's quantities per ray."""
     prefer_512()
     n = d.shape[0]
-    best_t, index, lo, hi, ranged = results(n, t_min, t_max)
+    best_t, index, deferred, lo, hi, ranged = results(n, t_min, t_max)
     F = np.empty((0, COLUMNS), W)
     tasks = min((n + SWEEP - 1) // SWEEP, SWEEP_TASKS)
     for task in numba.prange(tasks):  # each task takes every tasks-th block, with its own buffers
-        sweep_task(o, d, centers, radii, F, best_t, index, lo, hi, ranged, hit_only, np.int64(task), tasks)
-    return best_t, index
+        sweep_own_task(o, d, centers, radii, F, best_t, index, deferred, lo, hi, ranged, hit_only, np.int64(task),
+                       tasks)
+    return best_t, index, deferred
+

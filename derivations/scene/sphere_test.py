@@ -5,7 +5,9 @@ Templates (kernels/template.py), bound per kernel. From a shared origin the per-
 once into a table (columns named below): f = o − c exact and c = ‖f‖² − r² precise (robust's ``sphere``
 program). A sphere costs no square root when it certainly misses, its near root certainly lies beyond the best t
 so far, or its far root certainly lies before t_min: tests on Δ with a margin a·MARGIN(‖f‖² + r²) ≥ its error.
-A root counts where ``better`` accepts it, the one rule every route takes. A hit-only query stops at the first
+A root counts where ``better`` accepts it, the one rule every route takes. Where robust's first program cannot
+settle a pair's roots, a loop defers it (a ray's first such sphere) or leaves the ray UNSETTLED (its second), and
+settle.py finishes them with the later tiers: the loops never compile those. A hit-only query stops at the first
 sphere whose root in [t_min, t_max] is confirmed, or over [0, ∞) whose hit is sure from signs alone (index is then
 some sphere hit).
 """
@@ -27,9 +29,10 @@ FLOOR = 2.0**-1000  # the margins' absolute part: what underflow can cost (nothi
 # The sphere table: robust's sphere program's outputs (robust.SPHERE_ARGS, in order), then three derived columns.
 F1, F1_LO, F2, F2_LO, F3, F3_LO, C_HI, C_LO, S_C, K, C, E = range(12)
 COLUMNS = 12
+UNSETTLED = -2  # the index a loop leaves for a ray with a second sphere whose roots its first program left unsettled
 
 # Bound per kernel (template.bind): the generated module's programs and types, and the kernel's constants.
-T = W = None
+W = None
 fast = middle = precise = scalar = sphere = sphere_lanes = hoisted = hoisted_near = None
 ROBUST = UNIT = None
 
@@ -132,21 +135,38 @@ def full_inputs(o, k, dx, dy, dz, centers, j, radii):
 
 @template(inline="always")
 def roots_shared(o, dx, dy, dz, centers, radii, F, row, j, lo):
-    """(t_near, t_far) of a ray from the shared origin on sphere j, from its row F[row] of the table (robust: the near
-    root alone when it is certain and ≥ lo; one division, no far root)."""
+    """(t_near, t_far, settled) of a ray from the shared origin on sphere j, from its row F[row] of the table
+    (robust: the near root alone when it is certain and ≥ lo; one division, no far root). Not settled where robust's
+    first program flags the pair: the caller defers it."""
     if ROBUST:
-        near = hoisted_near(dx, dy, dz, F[row, F1], F[row, F1_LO], F[row, F2], F[row, F2_LO], F[row, F3], F[row, F3_LO],
-                            F[row, C_HI], F[row, C_LO], F[row, S_C])
+        near = near_root(dx, dy, dz, F[row, F1], F[row, F1_LO], F[row, F2], F[row, F2_LO], F[row, F3], F[row, F3_LO],
+                         F[row, C_HI], F[row, C_LO], F[row, S_C])
         if near[1] and near[0] >= lo:
-            return near[0], near[0]
+            return near[0], near[0], True
         res = hoisted(dx, dy, dz, F[row, F1], F[row, F1_LO], F[row, F2], F[row, F2_LO], F[row, F3], F[row, F3_LO],
                       F[row, C_HI], F[row, C_LO], F[row, S_C])
-        if not res[2]:
-            return flagged_roots(full_inputs(o, 0, dx, dy, dz, centers, j, radii))
-        return res[0], res[1]
+        return res[0], res[1], res[2]
     x = full_inputs(o, 0, dx, dy, dz, centers, j, radii)
     res = scalar(x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8], x[9])
-    return res[0], res[1]
+    return res[0], res[1], True
+
+
+@template()
+def near_root(dx, dy, dz, f1, f1_lo, f2, f2_lo, f3, f3_lo, c_hi, c_lo, s_c):
+    """``hoisted_near`` (t_near, certain) called, not inlined: a ray-by-ray loop compiles it once, not once per
+    place it takes a root (the loops that take it across rays side by side inline it)."""
+    return hoisted_near(dx, dy, dz, f1, f1_lo, f2, f2_lo, f3, f3_lo, c_hi, c_lo, s_c)
+
+
+@template(inline="always")
+def roots_own(o, k, dx, dy, dz, centers, radii, j):
+    """(t_near, t_far, settled) of a ray from its own origin o[k] on sphere j, settled as in ``roots_shared``."""
+    x = full_inputs(o, k, dx, dy, dz, centers, j, radii)
+    if ROBUST:
+        res = fast(x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8], x[9])
+        return res[0], res[1], res[2]
+    res = scalar(x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8], x[9])
+    return res[0], res[1], True
 
 
 @template()
@@ -156,19 +176,6 @@ def flagged_roots(x):
     res = middle(x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8], x[9])
     if not res[2]:
         res = precise(x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8], x[9])
-    return res[0], res[1]
-
-
-@template(inline="always")
-def roots_own(o, k, dx, dy, dz, centers, radii, j):
-    """(t_near, t_far) of a ray from its own origin o[k] on sphere j."""
-    x = full_inputs(o, k, dx, dy, dz, centers, j, radii)
-    if ROBUST:
-        res = fast(x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8], x[9])
-        if not res[2]:
-            return flagged_roots(x)
-        return res[0], res[1]
-    res = scalar(x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8], x[9])
     return res[0], res[1]
 
 
@@ -217,6 +224,8 @@ def better(t, j, lo, best, chosen):
 
 @template(inline="always")
 def results(n, t_min, t_max):
-    """best_t (inf), index (every loop writes every ray's), lo, hi and whether [lo, hi] is [0, ∞)."""
+    """best_t (∞, in W: settle.py compares it exactly), index and deferred (every loop writes every ray's: the sphere
+    whose roots it deferred, else −1), lo, hi and whether [lo, hi] is [0, ∞)."""
     lo, hi = W(t_min), W(t_max)
-    return np.full(n, np.inf, T), np.empty(n, np.int64), lo, hi, lo == 0 and hi == np.inf
+    return (np.full(n, np.inf, W), np.empty(n, np.int64), np.empty(n, np.int64), lo, hi,
+            lo == 0 and hi == np.inf)

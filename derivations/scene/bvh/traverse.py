@@ -37,6 +37,7 @@ from ..sphere_test import (
     F3,
     F3_LO,
     S_C,
+    UNSETTLED,
     C,
     E,
     K,
@@ -104,7 +105,7 @@ def settled_shared(F, row, j, DX, DY, DZ, A, NORM, BEST, CHOSEN, OPEN, KEEP, lo,
 
 @template(inline="always")
 def sphere_for_packet(o, shared, F, ROW, lazy, centers, radii, j, start, DX, DY, DZ, A, NORM, OX, OY, OZ, BEST,
-                      CHOSEN, OPEN, KEEP, lo, ranged, hit_only):
+                      CHOSEN, SPARE, OPEN, KEEP, lo, ranged, hit_only):
     """Sphere j for the packet's searching rays: the rejection tests side by side, then the roots ray by ray for
     those they keep, as brute force takes them (a tie in t goes to the lower index). From a shared origin the
     sphere's row is F[j], or (lazy) computed here into ROW[0]."""
@@ -145,9 +146,15 @@ def sphere_for_packet(o, shared, F, ROW, lazy, centers, radii, j, start, DX, DY,
             CHOSEN[i], OPEN[i] = j, False
             continue
         if shared:
-            near, far = roots_shared(o, dx, dy, dz, centers, radii, F, row, j, lo)
+            near, far, settled = roots_shared(o, dx, dy, dz, centers, radii, F, row, j, lo)
         else:
-            near, far = roots_own(o, k, dx, dy, dz, centers, radii, j)
+            near, far, settled = roots_own(o, k, dx, dy, dz, centers, radii, j)
+        if not settled:
+            if SPARE[i] >= 0:
+                CHOSEN[i], OPEN[i] = UNSETTLED, False
+            else:
+                SPARE[i] = j
+            continue
         t = near if near >= lo else far
         if better(t, j, lo, best, CHOSEN[i]):
             BEST[i], CHOSEN[i], OPEN[i] = t, j, not hit_only
@@ -155,36 +162,36 @@ def sphere_for_packet(o, shared, F, ROW, lazy, centers, radii, j, start, DX, DY,
 
 @template(_nrt=False)
 def shared_sphere_for_packet(o, F, ROW, lazy, centers, radii, j, start, DX, DY, DZ, A, NORM, OX, OY, OZ, BEST, CHOSEN,
-                             OPEN, KEEP, lo, ranged, hit_only):
+                             SPARE, OPEN, KEEP, lo, ranged, hit_only):
     """``sphere_for_packet`` from the shared origin: called, not inlined, so that a trace compiles it once, not once
     per place it tests a sphere."""
     sphere_for_packet(o, True, F, ROW, lazy, centers, radii, j, start, DX, DY, DZ, A, NORM, OX, OY, OZ, BEST, CHOSEN,
-                      OPEN, KEEP, lo, ranged, hit_only)
+                      SPARE, OPEN, KEEP, lo, ranged, hit_only)
 
 
 @template(_nrt=False)
 def own_sphere_for_packet(o, F, ROW, lazy, centers, radii, j, start, DX, DY, DZ, A, NORM, OX, OY, OZ, BEST, CHOSEN,
-                          OPEN, KEEP, lo, ranged, hit_only):
+                          SPARE, OPEN, KEEP, lo, ranged, hit_only):
     """``sphere_for_packet`` for rays with an origin each, as ``shared_sphere_for_packet``."""
     sphere_for_packet(o, False, F, ROW, lazy, centers, radii, j, start, DX, DY, DZ, A, NORM, OX, OY, OZ, BEST, CHOSEN,
-                      OPEN, KEEP, lo, ranged, hit_only)
+                      SPARE, OPEN, KEEP, lo, ranged, hit_only)
 
 
 @template(inline="always")
 def packet_sphere(o, shared, F, ROW, lazy, centers, radii, j, start, DX, DY, DZ, A, NORM, OX, OY, OZ, BEST, CHOSEN,
-                  OPEN, KEEP, lo, ranged, hit_only):
+                  SPARE, OPEN, KEEP, lo, ranged, hit_only):
     """Sphere j for the packet, through the compiled test of its kind of origin."""
     if shared:
         shared_sphere_for_packet(o, F, ROW, lazy, centers, radii, j, start, DX, DY, DZ, A, NORM, OX, OY, OZ, BEST,
-                                 CHOSEN, OPEN, KEEP, lo, ranged, hit_only)
+                                 CHOSEN, SPARE, OPEN, KEEP, lo, ranged, hit_only)
     else:
         own_sphere_for_packet(o, F, ROW, lazy, centers, radii, j, start, DX, DY, DZ, A, NORM, OX, OY, OZ, BEST,
-                              CHOSEN, OPEN, KEEP, lo, ranged, hit_only)
+                              CHOSEN, SPARE, OPEN, KEEP, lo, ranged, hit_only)
 
 
 class TraceScratch(NamedTuple):
     """One task's arrays for ``trace``: the node stack (nodes and their spheres) and entries, the packet's lanes
-    (in W, float64 and float32), its chosen spheres and flags, a node's slot keys and a table row."""
+    (in W, float64 and float32), its chosen and deferred spheres and flags, a node's slot keys and a table row."""
 
     nodes: np.ndarray
     entry: np.ndarray
@@ -203,19 +210,19 @@ def trace_scratch(depth):
     size = depth * (WIDE - 1) + 2
     return TraceScratch(np.empty((2, size), np.int64), np.empty(size, np.float64), np.empty((9, PACKET), W),
                         np.empty((6, PACKET), np.float64), np.empty((4, PACKET), np.float32),
-                        np.empty(PACKET, np.int64), np.empty((3, PACKET), np.bool_), np.empty(WIDE, np.int32),
+                        np.empty((2, PACKET), np.int64), np.empty((3, PACKET), np.bool_), np.empty(WIDE, np.int32),
                         np.empty((1, COLUMNS), W))
 
 
 @template(inline="always")
 def trace(o, d, centers, radii, F, lazy, shared, lo, hi, ranged, hit_only, bounds, child, count, order, huge, work,
-          task, tasks, best_t, index):
+          task, tasks, best_t, index, deferred):
     """One parallel task of ``closest_bvh_shared`` or ``closest_bvh_own``: every tasks-th packet of rays from packet
     ``task``, in the arrays of ``work`` (a TraceScratch)."""
     n = d.shape[0]
     packets = (n + PACKET - 1) // PACKET
     nodes, entry, RAYS, RAYS64, RAYS32 = work.nodes, work.entry, work.rays, work.rays64, work.rays32
-    CHOSEN, FLAGS, KEYS, ROW = work.chosen, work.flags, work.keys, work.row
+    CHOSEN, SPARE, FLAGS, KEYS, ROW = work.chosen[0], work.chosen[1], work.flags, work.keys, work.row
     stack, held = nodes[0], nodes[1]
     DX, DY, DZ, A, NORM, BEST = RAYS[0], RAYS[1], RAYS[2], RAYS[3], RAYS[4], RAYS[5]
     OX, OY, OZ = RAYS[6], RAYS[7], RAYS[8]
@@ -231,7 +238,7 @@ def trace(o, d, centers, radii, F, lazy, shared, lo, hi, ranged, hit_only, bound
             ray = start + min(i, rays - 1)
             DX[i], DY[i], DZ[i], A[i] = direction(d, ray)
             NORM[i] = math.sqrt(A[i]) if hit_only else W(0.0)
-            BEST[i], CHOSEN[i], OPEN[i] = hi, -1, i < rays
+            BEST[i], CHOSEN[i], SPARE[i], OPEN[i] = hi, -1, -1, i < rays
             if shared:  # the origin is o[0]; only the float32 1/d is read
                 (JX[i], x), (JY[i], y), (JZ[i], z) = (inverse32(DX[i], inverse(DX[i])),
                                                       inverse32(DY[i], inverse(DY[i])),
@@ -246,7 +253,7 @@ def trace(o, d, centers, radii, F, lazy, shared, lo, hi, ranged, hit_only, bound
             alone |= SOLO[i]
         for q in range(huge.shape[0]):
             packet_sphere(o, shared, F, ROW, lazy, centers, radii, huge[q], start, DX, DY, DZ, A, NORM, OX, OY, OZ,
-                              BEST, CHOSEN, OPEN, KEEP, lo, ranged, hit_only)
+                              BEST, CHOSEN, SPARE, OPEN, KEEP, lo, ranged, hit_only)
         farthest = farthest_best(BEST, OPEN)
         if shared:
             signs = agreed(JX, JY, JZ, OPEN)
@@ -262,7 +269,7 @@ def trace(o, d, centers, radii, F, lazy, shared, lo, hi, ranged, hit_only, bound
             if spheres:  # a leaf
                 for p in range(node, node + spheres):
                     packet_sphere(o, shared, F, ROW, lazy, centers, radii, order[p], start, DX, DY, DZ, A, NORM,
-                                      OX, OY, OZ, BEST, CHOSEN, OPEN, KEEP, lo, ranged, hit_only)
+                                      OX, OY, OZ, BEST, CHOSEN, SPARE, OPEN, KEEP, lo, ranged, hit_only)
                 farthest = farthest_best(BEST, OPEN)
                 if shared:
                     limits(BEST, OPEN, LIMIT)
@@ -294,30 +301,30 @@ def trace(o, d, centers, radii, F, lazy, shared, lo, hi, ranged, hit_only, bound
                 OPEN[i] = SOLO[i]
             for j in range(centers.shape[0]):
                 packet_sphere(o, shared, F, ROW, lazy, centers, radii, j, start, DX, DY, DZ, A, NORM, OX, OY, OZ,
-                                  BEST, CHOSEN, OPEN, KEEP, lo, ranged, hit_only)
+                                  BEST, CHOSEN, SPARE, OPEN, KEEP, lo, ranged, hit_only)
         for i in range(rays):
-            index[start + i] = CHOSEN[i]
+            index[start + i], deferred[start + i] = CHOSEN[i], SPARE[i]
             if CHOSEN[i] >= 0 and not hit_only:
                 best_t[start + i] = BEST[i]
 
 
 @template(_nrt=False)
 def trace_shared(o, d, centers, radii, F, lazy, lo, hi, ranged, hit_only, bounds, child, count, order, huge, work,
-                 task, tasks, best_t, index):
+                 task, tasks, best_t, index, deferred):
     """``trace`` for rays from one shared origin (its branches on ``shared`` compiled away), without Numba's reference
     counting: its caller holds every array, and each inlined call would count each array twice, atomically."""
     prefer_512()
     trace(o, d, centers, radii, F, lazy, True, lo, hi, ranged, hit_only, bounds, child, count, order, huge, work,
-          task, tasks, best_t, index)
+          task, tasks, best_t, index, deferred)
 
 
 @template(_nrt=False)
 def trace_own(o, d, centers, radii, F, lo, hi, ranged, hit_only, bounds, child, count, order, huge, work, task,
-              tasks, best_t, index):
+              tasks, best_t, index, deferred):
     """``trace`` for rays with an origin each, as ``trace_shared`` is compiled."""
     prefer_512()
     trace(o, d, centers, radii, F, False, False, lo, hi, ranged, hit_only, bounds, child, count, order, huge, work,
-          task, tasks, best_t, index)
+          task, tasks, best_t, index, deferred)
 
 
 @template(parallel=True)
@@ -325,7 +332,7 @@ def closest_bvh_shared(o, d, centers, radii, t_min, t_max, hit_only, bounds, chi
     """(best_t, index) per ray from the shared origin o[0] through the tree (bvh.Tree's arrays), the huge spheres
     first; packets of rays dealt to TASKS tasks on Numba's threads."""
     n = d.shape[0]
-    best_t, index, lo, hi, ranged = results(n, t_min, t_max)
+    best_t, index, deferred, lo, hi, ranged = results(n, t_min, t_max)
     packets = (n + PACKET - 1) // PACKET
     lazy = centers.shape[0] > ROWS_PER_PACKET * packets
     F = np.empty((0, COLUMNS), W) if lazy else sphere_table(o, centers, radii)
@@ -333,19 +340,19 @@ def closest_bvh_shared(o, d, centers, radii, t_min, t_max, hit_only, bounds, chi
     tasks = min(packets, TASKS)
     for task in numba.prange(tasks):
         trace_shared(o, d, centers, radii, F, lazy, lo, hi, ranged, hit_only, planes_, child, count, order, huge,
-                     trace_scratch(depth), np.int64(task), tasks, best_t, index)
-    return best_t, index
+                     trace_scratch(depth), np.int64(task), tasks, best_t, index, deferred)
+    return best_t, index, deferred
 
 
 @template(parallel=True)
 def closest_bvh_own(o, d, centers, radii, t_min, t_max, hit_only, bounds, child, count, order, huge, depth):
     """``closest_bvh_shared`` for rays with an origin each (o of shape (N, 3))."""
     n = d.shape[0]
-    best_t, index, lo, hi, ranged = results(n, t_min, t_max)
+    best_t, index, deferred, lo, hi, ranged = results(n, t_min, t_max)
     packets = (n + PACKET - 1) // PACKET
     F = np.empty((0, COLUMNS), W)
     tasks = min(packets, TASKS)
     for task in numba.prange(tasks):
         trace_own(o, d, centers, radii, F, lo, hi, ranged, hit_only, bounds, child, count, order, huge,
-                  trace_scratch(depth), np.int64(task), tasks, best_t, index)
-    return best_t, index
+                  trace_scratch(depth), np.int64(task), tasks, best_t, index, deferred)
+    return best_t, index, deferred

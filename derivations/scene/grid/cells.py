@@ -28,6 +28,7 @@ from ..sphere_test import (
     F3,
     F3_LO,
     S_C,
+    UNSETTLED,
     C,
     K,
     better,
@@ -62,7 +63,7 @@ RUN = 16  # cells whose rays are gathered into the scratch lanes together
 AHEAD = 8  # entries of the next cell whose sphere-table rows are fetched ahead
 
 # Bound per kernel (template.bind).
-T = W = hoisted_near = FLOAT32 = None
+W = hoisted_near = FLOAT32 = None
 
 
 @template()
@@ -134,8 +135,8 @@ def by_cell(flat, frame, start, cell, run, count, cells, begin, order):
 
 
 @template(_nrt=False)
-def packet(o, centers, radii, F, held, sphere, near, e0, e1, dx, dy, dz, a, reach, best, chosen, flag, first, last,
-           lo, hit_only):
+def packet(o, centers, radii, F, held, sphere, near, e0, e1, dx, dy, dz, a, reach, best, chosen, spare, flag, first,
+           last, lo, hit_only):
     """The packet's lanes first..last through a cell's entries e0..e1 nearest first, until the next entry's
     distance bound lies beyond every lane's best·reach. Each entry's pass is branch-free across the lanes: a lane
     still open whose near root is certain and ≥ lo takes it as the brute force would; a lane still open whose
@@ -144,6 +145,7 @@ def packet(o, centers, radii, F, held, sphere, near, e0, e1, dx, dy, dz, a, reac
     prefer_512()
     dx, dy, dz, a, reach = dx[first:last], dy[first:last], dz[first:last], a[first:last], reach[first:last]
     best, chosen, flag = best[first:last], chosen[first:last], flag[first:last]  # lanes from 0: no wraparound
+    spare = spare[first:last]
     reach_most = np.inf
     for e in range(e0, e1):
         bound = np.float64(near[e])
@@ -171,8 +173,13 @@ def packet(o, centers, radii, F, held, sphere, near, e0, e1, dx, dy, dz, a, reac
         if flagged:
             for q in range(dx.shape[0]):
                 if flag[q]:
-                    t = entry_root(o, centers, radii, F, False, held, j, dx[q], dy[q], dz[q], lo)
-                    if better(t, j, lo, best[q], chosen[q]):
+                    t, settled = entry_root(o, centers, radii, F, False, held, j, dx[q], dy[q], dz[q], lo)
+                    if not settled:  # deferred (settle.py); at a second such sphere closed, left UNSETTLED
+                        if spare[q] >= 0:
+                            best[q], chosen[q] = -np.inf, UNSETTLED
+                        else:
+                            spare[q] = j
+                    elif better(t, j, lo, best[q], chosen[q]):
                         best[q], chosen[q] = t, j  # reach_most stays an upper bound
         if hit_only:  # a pass of its own: the closest-hit query's pass stays as it is
             most = key(-np.inf)
@@ -184,10 +191,10 @@ def packet(o, centers, radii, F, held, sphere, near, e0, e1, dx, dy, dz, a, reac
 
 
 @template(_nrt=False)
-def packet_gather(flat, order, begin, c0, c1, hi, at, dx, dy, dz, a, reach, best, chosen):
+def packet_gather(flat, order, begin, c0, c1, hi, at, dx, dy, dz, a, reach, best, chosen, spare):
     """The scratch lanes of cells c0..c1's sorted rays (flat rows): cell c's from at[c - c0], a multiple of REGISTER,
     padded to the next with lanes that are never open (best = -∞); then ‖d‖², ‖d‖·REACH, best = hi and
-    chosen = -1 in a loop of their own, which vectorises."""
+    chosen = spare = -1 in a loop of their own, which vectorises."""
     prefer_512()
     p = 0
     for c in range(c0, c1):
@@ -206,28 +213,29 @@ def packet_gather(flat, order, begin, c0, c1, hi, at, dx, dy, dz, a, reach, best
     for q in range(p):
         a[q] = dx[q] * dx[q] + dy[q] * dy[q] + dz[q] * dz[q]
         reach[q] = math.sqrt(np.float64(a[q])) * REACH
-        best[q], chosen[q] = hi, -1
+        best[q], chosen[q], spare[q] = hi, -1, -1
     for c in range(c0, c1):
         for q in range(at[c - c0] + begin[c + 1] - begin[c], at[c - c0 + 1]):
             best[q] = -np.inf
 
 
 @template(_nrt=False)
-def packet_scatter(order, begin, c0, c1, at, best, chosen, best_t, index, hit):
+def packet_scatter(order, begin, c0, c1, at, best, chosen, spare, best_t, index, deferred, hit):
     """The answers of cells c0..c1's scratch lanes back to their rays (a miss keeps best_t = ∞); a hit-only
-    query's (hit given, best_t and index empty) as hit flags alone."""
+    query's (hit given, best_t empty) as hit flags, with the indices and deferred spheres that settle.py reads."""
     prefer_512()
     for c in range(c0, c1):
         rays = order[begin[c]:begin[c + 1]]
-        b, k = best[at[c - c0]:], chosen[at[c - c0]:]
+        b, k, x = best[at[c - c0]:], chosen[at[c - c0]:], spare[at[c - c0]:]
         if hit.shape[0]:
             for q in range(rays.shape[0]):
-                hit[np.uint64(rays[q])] = k[q] >= 0
+                i = np.uint64(rays[q])
+                hit[i], index[i], deferred[i] = k[q] >= 0, k[q], x[q]
             continue
         for q in range(rays.shape[0]):
-            i, t = np.uint64(rays[q]), T(b[q])  # converted on both paths: a select, not a branch
-            index[i] = k[q]
-            best_t[i] = t if k[q] >= 0 else T(np.inf)
+            i = np.uint64(rays[q])
+            index[i], deferred[i] = k[q], x[q]
+            best_t[i] = b[q] if k[q] >= 0 else W(np.inf)
 
 
 class CellScratch(NamedTuple):
@@ -248,6 +256,7 @@ class CellScratch(NamedTuple):
     reach: np.ndarray
     best: np.ndarray
     chosen: np.ndarray
+    spare: np.ndarray
     flag: np.ndarray
     held: np.ndarray
 
@@ -262,12 +271,12 @@ def cell_scratch(k, all_cells):
                        np.empty(k, np.int32), np.empty(k + 1, np.int64), np.empty(k, np.int32),
                        np.empty(RUN + 1, np.int64), np.empty(most, W), np.empty(most, W), np.empty(most, W),
                        np.empty(most, W), np.empty(most), np.empty(most, W), np.empty(most, np.int64),
-                       np.empty(most, np.bool_), np.empty(0, np.int64))
+                       np.empty(most, np.int64), np.empty(most, np.bool_), np.empty(0, np.int64))
 
 
 @template(_nrt=False)
 def packet_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, task, tasks, size, work, best_t, index,
-                hit):
+                deferred, hit):
     """One parallel task of ``closest_packets``: its blocks of ``size`` rays, each sorted by cell, its cells in runs
     of RUN gathered into the scratch lanes of ``work`` (a CellScratch), each cell's lanes in packets of CELL_PACKET,
     each packet through its cell's entries nearest first until every lane's best t lies before the next bound
@@ -279,14 +288,17 @@ def packet_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, 
         r0, r1 = block * size, min(n, block * size + size)
         rays = flat[3 * r0:3 * r1]
         t_out, i_out, h_out = best_t[r0:r1], index[r0:r1], hit[r0:r1]  # the ones not asked for: empty
+        s_out = deferred[r0:r1]
         for q in range(t_out.shape[0]):  # in order first (a ray in a cell without spheres keeps its miss), so
-            t_out[q], i_out[q] = T(np.inf), -1  # that the scatter's stores find the lines in the cache
+            t_out[q] = W(np.inf)  # that the scatter's stores find the lines in the cache
+        for q in range(i_out.shape[0]):
+            i_out[q], s_out[q] = -1, -1
         for q in range(h_out.shape[0]):
             h_out[q] = False
         m = by_cell(rays, frame, start, work.cell, work.run, work.count, cells, begin, order)
         for c0 in range(0, m, RUN):
             c1 = min(m, c0 + RUN)
-            packet_gather(rays, order, begin, c0, c1, hi, at, dx, dy, dz, a, reach, best, chosen)
+            packet_gather(rays, order, begin, c0, c1, hi, at, dx, dy, dz, a, reach, best, chosen, work.spare)
             for g in range(c0, c1):
                 c = cells[g]
                 if g + 1 < m:  # the next cell's rows of the table, read at random: fetched while this one runs
@@ -295,19 +307,20 @@ def packet_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, 
                         prefetch_row(F, sphere[e])
                 for lane in range(at[g - c0], at[g - c0 + 1], CELL_PACKET):
                     packet(o, centers, radii, F, work.held, sphere, near, start[c], start[c + 1], dx, dy, dz, a,
-                           reach, best, chosen, work.flag, lane, min(lane + CELL_PACKET, at[g - c0 + 1]), lo, hit_only)
-            packet_scatter(order, begin, c0, c1, at, best, chosen, t_out, i_out, h_out)
+                           reach, best, chosen, work.spare, work.flag, lane, min(lane + CELL_PACKET, at[g - c0 + 1]),
+                           lo, hit_only)
+            packet_scatter(order, begin, c0, c1, at, best, chosen, work.spare, t_out, i_out, s_out, h_out)
 
 
 @template(parallel=True)
 def closest_packets(o, flat, centers, radii, F, t_min, t_max, hit_only, threads, frame, start, sphere, near):
-    """``closest_grid``'s (best_t, index, hit) for a query that goes cell by cell (route.CELLS), through the sphere
-    table F of the shared origin (``camera_table``), its rays given as flat rows (3n,): hit empty, or hit-only, hit
-    alone (best_t and index empty). Blocks of rays, as many per task and as many rays each as rounding allows, dealt
+    """``closest_grid``'s (best_t, index, deferred, hit) for a query that goes cell by cell (route.CELLS), through
+    the sphere table F of the shared origin (``camera_table``), its rays given as flat rows (3n,): hit empty, or
+    hit-only, hit too (best_t empty). Blocks of rays, as many per task and as many rays each as rounding allows, dealt
     in turn to a task per thread (neighbouring blocks, as an image's bands of sky and of spheres, to different
     threads), each block sorted by cell and its cells' rays tested together."""
     n, lo, hi = flat.shape[0] // 3, W(t_min), W(t_max)
-    best_t, index = np.empty(n * (1 - hit_only), T), np.empty(n * (1 - hit_only), np.int64)
+    best_t, index, deferred = np.empty(n * (1 - hit_only), W), np.empty(n, np.int64), np.empty(n, np.int32)
     hit = np.empty(n * hit_only, np.bool_)
     tasks = max(1, min((n + SORT_BLOCK - 1) // SORT_BLOCK, threads))
     # a multiple of the tasks, so that each task takes as many rays as another, give or take one
@@ -315,5 +328,5 @@ def closest_packets(o, flat, centers, radii, F, t_min, t_max, hit_only, threads,
     size = max(1, (n + blocks - 1) // blocks)
     for task in numba.prange(tasks):
         packet_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, np.int64(task), tasks, size,
-                    cell_scratch(size, start.shape[0] - 1), best_t, index, hit)
-    return best_t, index, hit
+                    cell_scratch(size, start.shape[0] - 1), best_t, index, deferred, hit)
+    return best_t, index, deferred, hit

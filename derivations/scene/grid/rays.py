@@ -20,6 +20,7 @@ from ..sphere_test import (
     F1,
     F2,
     F3,
+    UNSETTLED,
     C,
     E,
     K,
@@ -66,23 +67,25 @@ def entry_test(o, centers, radii, F, lazy, j, dx, dy, dz, a, best, lo, hit_only,
 
 @template(inline="always")
 def entry_root(o, centers, radii, F, lazy, held, j, dx, dy, dz, lo):
-    """The ray's root on sphere j that counts (the near one, else the far one where the near lies before lo); in a
-    lazy task its table row is computed into the cache first where another sphere holds the slot."""
+    """The ray's root on sphere j that counts (the near one, else the far one where the near lies before lo) and
+    whether it is settled (sphere_test.roots_shared); in a lazy task its table row is computed into the cache first
+    where another sphere holds the slot."""
     row = j % SLOTS if lazy else j
     if lazy and held[row] != j:
         table_row(o, centers, radii, j, F, row)
         held[row] = j
-    t_near, t_far = roots_shared(o, dx, dy, dz, centers, radii, F, row, j, lo)
-    return t_near if t_near >= lo else t_far
+    t_near, t_far, settled = roots_shared(o, dx, dy, dz, centers, radii, F, row, j, lo)
+    return (t_near if t_near >= lo else t_far), settled
 
 
 @template(_nrt=False)
 def grid_task(o, d, centers, radii, frame, start, sphere, near, lo, hi, ranged, hit_only, task, tasks, lazy, F, held,
-              slot, found, best_t, index):
-    """One parallel task of ``closest_grid``, without Numba's reference counting (its caller holds every array):
-    F is the sphere table, or (lazy) holds the rows of the spheres in ``held`` (−1: none); ``slot`` and ``found``
-    are scratch rows for a block's rays. A block runs in passes, so that its rays' latencies overlap: their cells,
-    each ray's list up to its first sphere whose roots decide, those roots, then the rest of each list."""
+              slot, found, best_t, index, deferred):
+    """One parallel task of ``closest_grid``, without Numba's reference counting (its caller holds every array): F is
+    the sphere table, or (lazy) holds the rows of the spheres in ``held`` (−1: none); ``slot`` (cell, entry,
+    settled) and ``found`` are scratch rows for a block's rays. A block runs in passes, so that its rays' latencies
+    overlap: their cells, each ray's list up to its first sphere whose roots decide, those roots, then the rest of
+    each list."""
     prefer_512()
     n = d.shape[0]
     for block in range(task, (n + GRID_BLOCK - 1) // GRID_BLOCK, tasks):
@@ -106,13 +109,16 @@ def grid_task(o, d, centers, radii, frame, start, sphere, near, lo, hi, ranged, 
         for q in range(k):
             if slot[1, q] >= 0:
                 dx, dy, dz, a = direction(d, first + q)
-                found[q] = entry_root(o, centers, radii, F, lazy, held, sphere[slot[1, q]], dx, dy, dz, lo)
+                found[q], settled = entry_root(o, centers, radii, F, lazy, held, sphere[slot[1, q]], dx, dy, dz, lo)
+                slot[2, q] = settled
         for q in range(k):
             i, e = first + q, slot[1, q]
-            best, chosen = hi, -1 if e >= -1 else -2 - e
+            best, chosen, spare = hi, -1 if e >= -1 else -2 - e, -1
             if e >= 0:
                 t = found[q]
-                if better(t, sphere[e], lo, best, chosen):
+                if not slot[2, q]:
+                    spare = sphere[e]
+                elif better(t, sphere[e], lo, best, chosen):
                     best, chosen = t, sphere[e]
             if e >= 0 and not (hit_only and chosen >= 0):
                 dx, dy, dz, a = direction(d, i)
@@ -129,12 +135,18 @@ def grid_task(o, d, centers, radii, frame, start, sphere, near, lo, hi, ranged, 
                     if verdict == SURE:
                         chosen = j
                         break
-                    t = entry_root(o, centers, radii, F, lazy, held, j, dx, dy, dz, lo)
+                    t, settled = entry_root(o, centers, radii, F, lazy, held, j, dx, dy, dz, lo)
+                    if not settled:
+                        if spare >= 0:
+                            chosen = UNSETTLED
+                            break
+                        spare = j
+                        continue
                     if better(t, j, lo, best, chosen):
                         best, chosen = t, j
                         if hit_only:
                             break
-            index[i] = chosen
+            index[i], deferred[i] = chosen, spare
             if chosen >= 0 and not hit_only:
                 best_t[i] = best
 
@@ -145,13 +157,13 @@ def closest_grid(o, d, centers, radii, table, t_min, t_max, hit_only, frame, sta
     (``camera_table``); blocks of rays dealt to GRID_TASKS tasks on Numba's threads. An empty table (a query
     with LAZY_FROM spheres per ray or more): each task computes a row where a ray of it first needs it."""
     n = d.shape[0]
-    best_t, index, lo, hi, ranged = results(n, t_min, t_max)
+    best_t, index, deferred, lo, hi, ranged = results(n, t_min, t_max)
     lazy = table.shape[0] == 0
     tasks = min((n + GRID_BLOCK - 1) // GRID_BLOCK, GRID_TASKS)
     for task in numba.prange(tasks):
         F = np.empty((SLOTS, COLUMNS), W) if lazy else table
         held = np.full(SLOTS if lazy else 0, -1, np.int64)
-        slot, found = np.empty((2, GRID_BLOCK), np.int64), np.empty(GRID_BLOCK, W)
+        slot, found = np.empty((3, GRID_BLOCK), np.int64), np.empty(GRID_BLOCK, W)
         grid_task(o, d, centers, radii, frame, start, sphere, near, lo, hi, ranged, hit_only, np.int64(task), tasks,
-                  lazy, F, held, slot, found, best_t, index)
-    return best_t, index
+                  lazy, F, held, slot, found, best_t, index, deferred)
+    return best_t, index, deferred

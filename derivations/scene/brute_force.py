@@ -35,6 +35,7 @@ from .sphere_test import (
     scaled,
     sphere_table,
     surely_hit,
+    unsettled,
 )
 
 SWEEP = 256  # camera rays per block of the sweep: its per-ray state stays in L1
@@ -67,10 +68,9 @@ def closest_ray_by_ray(o, d, centers, radii, t_min, t_max, hit_only):
                 break
             near, far, settled = roots_shared(o, dx, dy, dz, centers, radii, F, j, j, lo)
             if not settled:
-                if spare >= 0:
-                    chosen = UNSETTLED
+                chosen, spare = unsettled(chosen, spare, j)
+                if chosen == UNSETTLED:
                     break
-                spare = j
                 continue
             t = near if near >= lo else far
             if better(t, j, lo, best, chosen):
@@ -144,10 +144,8 @@ def sweep_blocks(o, d, centers, radii, F, best_t, index, deferred, lo, hi, range
                 else:
                     near, far, settled = roots_own(o, k, dx, dy, dz, centers, radii, j)
                 if not settled:
-                    if SPARE[i] >= 0:
-                        CHOSEN[i], OPEN[i] = UNSETTLED, False
-                    else:
-                        SPARE[i] = j
+                    CHOSEN[i], SPARE[i] = unsettled(CHOSEN[i], SPARE[i], j)
+                    OPEN[i] = CHOSEN[i] != UNSETTLED
                     continue
                 t = near if near >= lo else far
                 if better(t, j, lo, best, CHOSEN[i]):

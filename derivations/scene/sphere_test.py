@@ -169,6 +169,13 @@ def roots_own(o, k, dx, dy, dz, centers, radii, j):
     return res[0], res[1], True
 
 
+@template(inline="always")
+def unsettled(chosen, spare, j):
+    """A ray's (chosen, spare) once its roots on sphere j are left unsettled: j deferred as its spare sphere, or,
+    where it has one already, the ray UNSETTLED (its loop stops it; settle.py redoes it)."""
+    return (UNSETTLED, spare) if spare >= 0 else (chosen, j)
+
+
 @template()
 def flagged_roots(x):
     """(t_near, t_far) of program inputs x whose first program's bound flagged them: robust's middle program, and

@@ -53,6 +53,7 @@ from ..sphere_test import (
     sphere_table,
     surely_hit,
     table_row,
+    unsettled,
 )
 from .build import WIDE
 from .slabs import (
@@ -150,10 +151,8 @@ def sphere_for_packet(o, shared, F, ROW, lazy, centers, radii, j, start, DX, DY,
         else:
             near, far, settled = roots_own(o, k, dx, dy, dz, centers, radii, j)
         if not settled:
-            if SPARE[i] >= 0:
-                CHOSEN[i], OPEN[i] = UNSETTLED, False
-            else:
-                SPARE[i] = j
+            CHOSEN[i], SPARE[i] = unsettled(CHOSEN[i], SPARE[i], j)
+            OPEN[i] = CHOSEN[i] != UNSETTLED
             continue
         t = near if near >= lo else far
         if better(t, j, lo, best, CHOSEN[i]):

@@ -34,6 +34,7 @@ from ..sphere_test import (
     better,
     kept,
     margin_of,
+    unsettled,
 )
 from .frame import (
     CELLS_U,
@@ -174,11 +175,9 @@ def packet(o, centers, radii, F, held, sphere, near, e0, e1, dx, dy, dz, a, reac
             for q in range(dx.shape[0]):
                 if flag[q]:
                     t, settled = entry_root(o, centers, radii, F, False, held, j, dx[q], dy[q], dz[q], lo)
-                    if not settled:  # deferred (settle.py); at a second such sphere closed, left UNSETTLED
-                        if spare[q] >= 0:
-                            best[q], chosen[q] = -np.inf, UNSETTLED
-                        else:
-                            spare[q] = j
+                    if not settled:  # an UNSETTLED lane closes (best = −∞)
+                        chosen[q], spare[q] = unsettled(chosen[q], spare[q], j)
+                        best[q] = -np.inf if chosen[q] == UNSETTLED else best[q]
                     elif better(t, j, lo, best[q], chosen[q]):
                         best[q], chosen[q] = t, j  # reach_most stays an upper bound
         if hit_only:  # a pass of its own: the closest-hit query's pass stays as it is

@@ -33,6 +33,7 @@ from ..sphere_test import (
     roots_shared,
     surely_hit,
     table_row,
+    unsettled,
 )
 from .frame import cell_of
 
@@ -137,10 +138,9 @@ def grid_task(o, d, centers, radii, frame, start, sphere, near, lo, hi, ranged, 
                         break
                     t, settled = entry_root(o, centers, radii, F, lazy, held, j, dx, dy, dz, lo)
                     if not settled:
-                        if spare >= 0:
-                            chosen = UNSETTLED
+                        chosen, spare = unsettled(chosen, spare, j)
+                        if chosen == UNSETTLED:
                             break
-                        spare = j
                         continue
                     if better(t, j, lo, best, chosen):
                         best, chosen = t, j

@@ -8,8 +8,8 @@ from . import route as routes
 from .sphere_test import UNSETTLED
 
 LOOPS = ("derivations.scene.sphere_test", "derivations.scene.brute_force", "derivations.scene.settle",
-         "derivations.scene.bvh.slabs", "derivations.scene.bvh.traverse", "derivations.scene.grid.rays",
-         "derivations.scene.grid.cells")  # bound
+         "derivations.scene.bvh.slabs", "derivations.scene.bvh.traverse", "derivations.scene.bvh.walk",
+         "derivations.scene.grid.rays", "derivations.scene.grid.cells")  # bound
 
 
 def scene_kernel(method, dtype):
@@ -18,33 +18,36 @@ def scene_kernel(method, dtype):
 
 
 def closest(run, o, d, centers, radii, t_min, t_max, hit_only, tree=None, camera=None, route=None):
-    """Closest hit of each ray over all spheres through the scene kernel ``run``: (t, index, hit), hit None but
-    where a hit-only query went cell by cell (then t is empty); through the ``camera``'s grid and sphere table
-    (grid/camera.py) or ``tree`` (a bvh Tree of the spheres) where route.choose takes them, else by brute force,
-    then what the route's loop left to robust's later tiers settled (settle.py). A hit-only query's index is a
-    sphere hit, not the closest."""
+    """Closest hit of each ray over all spheres through the scene kernel ``run``: (t in its working type, index,
+    hit), hit None but where a hit-only query went cell by cell (then t is empty); through the ``camera``'s grid and
+    sphere table (grid/camera.py) or ``tree`` (a bvh Tree of the spheres) where route.choose takes them, else by
+    brute force, then what the route's loop left to robust's later tiers settled (settle.py). A hit-only query's
+    index is a sphere hit, not the closest. t_min, t_max: floats, or (N,) arrays where route.bounds_in_loop takes
+    them."""
     module = run.module
-    t, index, deferred, hit = _route(module, o, d, centers, radii, t_min, t_max, hit_only, tree, camera, route)
+    lo, hi = (np.atleast_1d(np.asarray(bound, module.W)) for bound in (t_min, t_max))
+    t, index, deferred, hit = _route(module, o, d, centers, radii, t_min, t_max, lo, hi, hit_only, tree, camera, route)
     if deferred.max(initial=-1) >= 0:  # one pass, rarely true (an UNSETTLED ray has deferred its first sphere too)
         lost = index == UNSETTLED
         pending = np.flatnonzero((deferred >= 0) & ~lost)
         if pending.size:
-            module.settle_pairs(o, d, centers, radii, pending, deferred[pending], t_min, t_max, hit_only, t, index)
+            module.settle_pairs(o, d, centers, radii, pending, deferred[pending], lo, hi, hit_only, t, index)
         lost = np.flatnonzero(lost)
         if lost.size:
-            best_t, chosen = module.settle_rays(o if o.shape[0] == 1 else o[lost], d[lost], centers, radii, t_min,
-                                                t_max, hit_only)
+            lo, hi = (bound if bound.shape[0] == 1 else bound[lost] for bound in (lo, hi))
+            best_t, chosen = module.settle_rays(o if o.shape[0] == 1 else o[lost], d[lost], centers, radii, lo, hi,
+                                                hit_only)
             index[lost] = chosen
             if t.size:
                 t[lost] = best_t
         if hit is not None:
             hit |= index >= 0
-    with np.errstate(over="ignore"):  # a t past the dtype's largest float rounds to inf, as the loops' stores did
-        return t.astype(d.dtype, copy=False), index, hit
+    return t, index, hit
 
 
-def _route(module, o, d, centers, radii, t_min, t_max, hit_only, tree, camera, route):
-    """(best_t in the kernel's working type, index, deferred, hit) by the route route.choose takes (``closest``)."""
+def _route(module, o, d, centers, radii, t_min, t_max, lo, hi, hit_only, tree, camera, route):
+    """(best_t in the kernel's working type, index, deferred, hit) by the route route.choose takes (``closest``);
+    lo, hi: t_min, t_max as W arrays, for the loop that reads a bound per ray."""
     grid = None if camera is None else camera.grid
     taken = routes.choose(d.shape[0], centers.shape[0], shared=o.shape[0] == 1, tree=tree is not None,
                           cells=None if grid is None else grid.start.shape[0] - 1, route=route)
@@ -55,6 +58,9 @@ def _route(module, o, d, centers, radii, t_min, t_max, hit_only, tree, camera, r
         return t, index, deferred, hit if hit_only else None
     if taken == routes.GRID:
         return (*module.closest_grid(o, d, centers, radii, camera.table, t_min, t_max, hit_only, *grid), None)
+    if taken == routes.BVH and routes.walks(shared=o.shape[0] == 1, per_ray=bool(np.ndim(t_min) or np.ndim(t_max))):
+        return (*module.closest_bvh_walk(o, d, centers, radii, lo, hi, hit_only, tree.bounds, tree.child, tree.count,
+                                         tree.order, tree.huge, tree.depth), None)
     if taken == routes.BVH:
         loop = module.closest_bvh_shared if o.shape[0] == 1 else module.closest_bvh_own
         return (*loop(o, d, centers, radii, t_min, t_max, hit_only, tree.bounds, tree.child, tree.count, tree.order,

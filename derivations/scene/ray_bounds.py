@@ -3,7 +3,11 @@
 A per-ray t_max is exact by filtering: the closest root in [t_min, max t_max] is the closest in [t_min, t_max_i]
 when it is ≤ t_max_i, else there is none. A per-ray t_min is exact by rounds: a query from lo = the least t_min of
 the rays still open gives each its closest root ≥ lo, the answer wherever that root is ≥ its own t_min; the rest
-go on from the least t_min among them, which is larger, so every round settles at least the rays of its lo.
+go on from the least t_min among them, which is larger, so every round settles at least the rays of its lo. Both
+filters compare in the query's working type, t unrounded and the bounds rounded to it as the loops round theirs, so
+each ray gets what a scalar query with its own bounds gives (a float32 t rounded past its ray's bound is kept, and a
+round never repeats). For the routes whose loops take scalar bounds: route.bounds_in_loop says which read them per
+ray.
 """
 
 import numpy as np
@@ -33,16 +37,18 @@ def checked_bounds(t_min, t_max, rays):
     return t_min, t_max
 
 
-def per_ray(query, origins, directions, t_min, t_max):
-    """(t, index) of the closest hit within each ray's [t_min_i, t_max_i]; ``query(origins, directions, lo, hi)``
-    answers scalar bounds with (t, index), origins (1, 3) or one row per ray."""
+def per_ray(query, origins, directions, t_min, t_max, working):
+    """(t in the ``working`` type, index) of the closest hit within each ray's [t_min_i, t_max_i], as a scalar query
+    with that ray's bounds gives it; ``query(origins, directions, lo, hi)`` answers scalar bounds with (t, index), t
+    in the working type, whose loops take the bounds rounded to it: the filters compare there, origins (1, 3) or
+    one row per ray."""
     n = len(directions)
-    lo_i, hi_i = np.broadcast_to(t_min, n), np.broadcast_to(t_max, n)
-    hi = float(np.max(hi_i)) if n else 0.0
-    t, index = np.full(n, np.inf, directions.dtype), np.full(n, -1, np.int64)
+    lo_i, hi_i = (np.broadcast_to(np.asarray(bound, working), n) for bound in (t_min, t_max))
+    hi = float(np.max(np.broadcast_to(t_max, n))) if n else 0.0
+    t, index = np.full(n, np.inf, working), np.full(n, -1, np.int64)
     open_ = np.arange(n)
     while len(open_):
-        lo = float(np.min(lo_i[open_]))
+        lo = float(np.min(np.broadcast_to(t_min, n)[open_]))
         rows = origins if len(origins) == 1 else origins[open_]
         t_round, index_round = query(rows, directions[open_], lo, hi)
         short = (index_round >= 0) & (t_round < lo_i[open_])

@@ -72,3 +72,16 @@ def choose(rays, spheres, *, shared, tree=False, cells=None, route=None):
     if forced:
         return BRUTE_FORCE if route == BRUTE_FORCE else SWEEP
     return BRUTE_FORCE if spheres < SWEEP_FROM else SWEEP
+
+
+def bounds_in_loop(rays, spheres, *, tree, route=None):
+    """Whether a query of rays with an origin each reads a t_min, t_max per ray in its loop: where ``choose`` takes
+    BVH for it (the tree walked ray by ray, ``walks``); else ray_bounds.per_ray answers them by scalar queries."""
+    return choose(rays, spheres, shared=False, tree=tree, route=route) == BVH
+
+
+def walks(*, shared, per_ray):
+    """Whether a BVH query walks the tree ray by ray (bvh/walk.py): rays with an origin each and bounds per ray
+    (``bounds_in_loop``). Else packets (bvh/traverse.py): with scalar bounds they were as fast on the One-Weekend
+    bounces and faster on its shadow rays, which all head for one light."""
+    return not shared and per_ray

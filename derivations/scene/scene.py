@@ -52,8 +52,6 @@ class Scene:
                   route=None):
         """The closest hit in [t_min, t_max] per ray; origins (3,) shared by all rays or (N, 3); ``route`` (one of
         route.ROUTES) forces a route where the query can take it, the same hits by any."""
-        from .closest import closest, scene_kernel
-
         need = (need,) if isinstance(need, str) else tuple(need)
         if not need or any(n not in FIELDS for n in need):
             raise ValueError(f"need: expected a non-empty subset of {', '.join(FIELDS)}, got {need!r}")
@@ -71,14 +69,33 @@ class Scene:
             self._build_tree()
         dtype = common_dtype(o, d, self.centers, self.radii)
         o, d, centers, radii = (a if a.dtype == dtype else a.astype(dtype) for a in (o, d, self.centers, self.radii))
-        if np.ndim(t_min) or np.ndim(t_max):
+        hit = None
+        if (np.ndim(t_min) or np.ndim(t_max)) and not (
+                len(o) != 1 and routes.bounds_in_loop(len(d), len(radii), tree=self.tree is not None, route=route)):
             def query(rows, rays, lo, hi):
-                return self.intersect(rows, rays, t_min=lo, t_max=hi, method=method, route=route)[1:3]
+                return self._closest(rows, rays, centers, radii, lo, hi, False, method, route)[:2]
 
-            t, index = per_ray(query, o, d, t_min, t_max)
-            return self._fields(need, o, d, centers, radii, t, index, None, dtype)
-        hit_only = set(need) <= {"hit"}
-        run = scene_kernel(method, dtype)
+            t, index = per_ray(query, o, d, t_min, t_max, self._kernel(method, dtype).module.W)
+        else:
+            t, index, hit = self._closest(o, d, centers, radii, t_min, t_max, set(need) <= {"hit"}, method, route)
+        with np.errstate(over="ignore"):  # a t past the dtype's largest float rounds to inf, as the loops' stores did
+            t = t.astype(dtype, copy=False)
+        return self._fields(need, o, d, centers, radii, t, index, hit, dtype)
+
+    @staticmethod
+    def _kernel(method, dtype):
+        """The scene kernel of ``method`` for ``dtype`` (closest.scene_kernel)."""
+        from .closest import scene_kernel
+
+        return scene_kernel(method, dtype)
+
+    def _closest(self, o, d, centers, radii, t_min, t_max, hit_only, method, route):
+        """(t in the kernel's working type, index, hit) of checked rays (o (1, 3) or (N, 3), d and the spheres in the
+        query's dtype) within t_min, t_max (floats, or arrays where route.bounds_in_loop takes them), through the
+        scene's tree or the camera's grid where route.py takes them (closest.closest)."""
+        from .closest import closest
+
+        run = self._kernel(method, d.dtype)
         camera = None
         if routes.tries_grid(len(d), len(radii), shared=len(o) == 1, robust=method == "robust", t_min=t_min,
                              tree=self.tree is not None, route=route):
@@ -89,9 +106,8 @@ class Scene:
                 self.camera = camera
         else:
             nonzero_directions(d)
-        t, index, hit = closest(run, o, d, centers, radii, float(t_min), float(t_max), hit_only, self.tree, camera,
-                                route)
-        return self._fields(need, o, d, centers, radii, t, index, hit, dtype)
+        t_min, t_max = (bound if np.ndim(bound) else float(bound) for bound in (t_min, t_max))
+        return closest(run, o, d, centers, radii, t_min, t_max, hit_only, self.tree, camera, route)
 
     def spawn(self, hits, directions):
         """Origins (N, 3) for rays leaving each hit along ``directions``: the point moved along its normal, to the

@@ -23,13 +23,13 @@ from .sphere_test import (
     E,
     K,
     better,
+    bound_of,
     direction,
     flagged_roots,
     full_inputs,
     margin_of,
     own_quantities,
     rejected,
-    results,
     roots_own,
     roots_shared,
     sphere_table,
@@ -42,12 +42,12 @@ W = ROBUST = None
 
 @template(parallel=True)
 def settle_pairs(o, d, centers, radii, rays, spheres, t_min, t_max, hit_only, best_t, index):
-    """Ray rays[q]'s deferred sphere spheres[q] (o shared or one per ray): its roots by ``flagged_roots``, its root
-    that counts taken over the loop's (best_t, index) where ``better`` accepts it, in place (a hit-only query's
-    index alone, and only for a ray without a hit)."""
-    lo, hi = W(t_min), W(t_max)
+    """Ray rays[q]'s deferred sphere spheres[q] (o shared or one per ray; t_min, t_max W arrays, ``bound_of``): its
+    roots by ``flagged_roots``, its root that counts taken over the loop's (best_t, index) where ``better`` accepts
+    it, in place (a hit-only query's index alone, and only for a ray without a hit)."""
     for q in numba.prange(rays.shape[0]):
         i, j = np.int64(rays[q]), np.int64(spheres[q])
+        lo, hi = bound_of(t_min, i), bound_of(t_max, i)
         chosen = index[i]
         if hit_only and chosen >= 0:
             continue
@@ -62,11 +62,12 @@ def settle_pairs(o, d, centers, radii, rays, spheres, t_min, t_max, hit_only, be
 
 @template(parallel=True)
 def settle_rays(o, d, centers, radii, t_min, t_max, hit_only):
-    """(best_t, index) of the rays d (o shared or one per ray) ray by ray, as ``closest_ray_by_ray`` takes them, a
-    pair robust's first program leaves unsettled through its later tiers (``flagged_roots``)."""
+    """(best_t, index) of the rays d (o shared or one per ray; t_min, t_max W arrays, ``bound_of``) ray by ray, as
+    ``closest_ray_by_ray`` takes them, a pair robust's first program leaves unsettled through its later tiers
+    (``flagged_roots``)."""
     prefer_512()
     n, m, shared = d.shape[0], centers.shape[0], o.shape[0] == 1
-    best_t, index, _, lo, hi, ranged = results(n, t_min, t_max)
+    best_t, index = np.full(n, np.inf, W), np.empty(n, np.int64)
     if shared:
         F = sphere_table(o, centers, radii)
     else:
@@ -74,6 +75,8 @@ def settle_rays(o, d, centers, radii, t_min, t_max, hit_only):
     for i in numba.prange(n):
         k = np.int64(0) if shared else np.int64(i)  # prange's index may be unsigned: no unsigned-signed union
         dx, dy, dz, a = direction(d, i)
+        lo, hi = bound_of(t_min, np.int64(i)), bound_of(t_max, np.int64(i))
+        ranged = lo == 0 and hi == np.inf
         best, chosen = hi, -1
         norm_d = math.sqrt(a) if hit_only else W(0.0)
         for j in range(m):

@@ -230,6 +230,12 @@ def better(t, j, lo, best, chosen):
 
 
 @template(inline="always")
+def bound_of(bounds, i):
+    """Ray i's bound from a per-ray bound array: bounds[i], or bounds[0] when one (shape (1,)) serves every ray."""
+    return bounds[min(i, bounds.shape[0] - 1)]
+
+
+@template(inline="always")
 def results(n, t_min, t_max):
     """best_t (∞, in W: settle.py compares it exactly), index and deferred (every loop writes every ray's: the sphere
     whose roots it deferred, else −1), lo, hi and whether [lo, hi] is [0, ∞)."""

@@ -1,9 +1,10 @@
 """The slab tests of a packet of rays against a node's boxes (bvh/build.py's layout): from a shared origin in
 float32 on planes offset once per query, from an origin each in float64, nearest entry first.
 
-Templates (kernels/template.py), bound per kernel with traverse.py, which walks the tree with them. PACKET rays
-side by side in SIMD lanes; every interval is widened past the test's roundings, so a box a ray enters before its
-best t is never missed (a box only grows).
+Templates (kernels/template.py), bound per kernel with traverse.py, which walks the tree with them (walk.py takes
+the stack's ``push``, ``inverse`` and the bounds' roundings too). PACKET rays side by side in SIMD lanes; every
+interval is widened past the test's roundings, so a box a ray enters before its best t is never missed (a box only
+grows).
 """
 
 import numba
@@ -157,6 +158,18 @@ def farthest_best(BEST, OPEN):
         k = key(np.float64(BEST[i])) if OPEN[i] else SMALLEST
         farthest = k if k > farthest else farthest
     return value(farthest)
+
+
+@template(inline="always")
+def push(stack, held, entry, base, top, node, spheres, t):
+    """(node, its spheres, its entry t) pushed on the stack above ``base``, entries kept farthest first so that the
+    nearest is taken next; the new top."""
+    p = top
+    while p > base and entry[p - 1] < t:
+        stack[p], held[p], entry[p] = stack[p - 1], held[p - 1], entry[p - 1]
+        p -= 1
+    stack[p], held[p], entry[p] = node, spheres, t
+    return top + 1
 
 
 @template(inline="always")

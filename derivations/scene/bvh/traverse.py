@@ -65,6 +65,7 @@ from .slabs import (
     inverse,
     inverse32,
     limits,
+    push,
     shared_planes,
 )
 
@@ -288,12 +289,7 @@ def trace(o, d, centers, radii, F, lazy, shared, lo, hi, ranged, hit_only, bound
                     if nearest == LARGEST:
                         continue
                     t = value(nearest)
-                p = top
-                while p > base and entry[p - 1] < t:
-                    stack[p], held[p], entry[p] = stack[p - 1], held[p - 1], entry[p - 1]
-                    p -= 1
-                stack[p], held[p], entry[p] = child[node, s], count[node, s], t
-                top += 1
+                top = push(stack, held, entry, base, top, child[node, s], count[node, s], t)
         if alone:  # rays whose 1/d overflowed (a float64 subnormal component), or from a shared origin is outside
             # INVERSE32: no slab test, every sphere
             for i in range(PACKET):

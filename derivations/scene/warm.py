@@ -2,7 +2,8 @@
 
 The README's and the notebooks' calls take these kernels: ``roots()`` for each method, from one origin and sphere
 and from one each, and ``Scene.intersect`` by every route (brute force and sweep of a small scene, its tree from
-one origin and from one each, a camera's grid ray by ray and cell by cell). A kernel is compiled on its first call
+one origin and from one each, and with a t_max per ray, a camera's grid ray by ray and cell by cell, and rays
+from surfaces, which take robust's later tiers after the loop). A kernel is compiled on its first call
 and kept in the kernel cache (``DERIVATIONS_CACHE``, default ``~/.cache/derivations``), so a JupyterHub image or a
 CI cache step that runs this once makes every later first call a load.
 """
@@ -38,6 +39,8 @@ def calls(dtype):
     radii = rng.uniform(0.2, 1, SCENE_SPHERES).astype(dtype)
     small = cache(lambda: Scene(np.array([[0, 0, 5], [0, 1, 8]], dtype), np.array([1, 0.5], dtype)))
     big = cache(lambda: Scene(centers, radii))
+    touching = cache(lambda: Scene(np.array([[0, 0, 9], [0, 0, 12]], dtype), np.array([1, 2], dtype)))
+    surface = np.array([[0, 0, 8], [0, 0, 10]], dtype)  # on one sphere; where the two touch
     origins, directions = _rays(CAMERA_RAYS, dtype, 1)
     camera = np.array([0, 0, -30], dtype)
     out = []
@@ -50,7 +53,11 @@ def calls(dtype):
              lambda: small().intersect(one[0], directions[:4], need=("hit", "point", "normal"))),
             ("scene, an origin per ray", lambda: small().intersect(origins[:4], directions[:4])),
             ("scene bvh, one origin", lambda: big().intersect(camera, directions[:64], route=routes.BVH)),
-            ("scene bvh, an origin per ray", lambda: big().intersect(origins, directions, route=routes.BVH))]
+            ("scene bvh, an origin per ray", lambda: big().intersect(origins, directions, route=routes.BVH)),
+            ("scene bvh, an origin and a t_max per ray",
+             lambda: big().intersect(origins, directions, t_max=np.linspace(40, 60, CAMERA_RAYS), route=routes.BVH)),
+            ("scene, rays from surfaces (robust's later tiers)",
+             lambda: touching().intersect(np.repeat(surface, 2, axis=0), directions[:4]))]
     for route in (routes.GRID, routes.CELLS):
         out.append((f"scene {route}", lambda r=route: big().intersect(camera, directions, route=r)))
     return [(f"{label} ({np.dtype(dtype).name})", call) for label, call in out]

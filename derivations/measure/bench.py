@@ -325,9 +325,9 @@ def _ratios(seconds, closest, front=(), weekend_row=None, growth=None):
             out[f"robust / textbook cost, {backend} {dtype}"] = at("robust", backend, dtype) / at("textbook", backend,
                                                                                                   dtype)
     for row in closest:
-        s = row["seconds"]
+        s, per_ray = row["seconds"], row["ns_per_ray"]  # the brute force takes a sample of the rays: per ray
         out[f"closest hit M={row['spheres']}: ours / numba brute force (throughput)"] = (
-            s["numba brute force (hand-written)"] / s["ours t+index"])
+            per_ray["numba brute force (hand-written)"] / per_ray["ours t+index"])
         out[f"closest hit M={row['spheres']}: hit-only / t query (cost)"] = paired_ratio(
             row["rounds"]["ours hit only"], row["rounds"]["ours t+index"])
         if "mitsuba 3 llvm" in s:

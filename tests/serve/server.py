@@ -10,7 +10,8 @@ from pathlib import Path
 
 import httpx
 
-TOKEN = "teacher-token-for-tests"
+from .credentials import TOKEN
+
 ROOT = Path(__file__).resolve().parents[2]
 
 

@@ -16,10 +16,8 @@ with warnings.catch_warnings():  # Starlette 1.x would rather drive its TestClie
 
 from derivations.serve.admission import Gate  # noqa: E402
 from derivations.serve.app import MAX_BODY, Rejected, create_app  # noqa: E402
-from derivations.serve.rates import Rate, Rates  # noqa: E402
 
-TOKEN = "teacher-token-for-tests"
-OPEN = Rates(**{name: Rate(10**6, 10**6) for name in Rates.__dataclass_fields__})  # these tests are not about rates
+from .credentials import OPEN, TOKEN  # noqa: E402
 
 
 @pytest.fixture(scope="module")

@@ -18,12 +18,11 @@ from derivations.answers.grade import grade, parse_submissions  # noqa: E402
 from derivations.serve import store  # noqa: E402
 from derivations.serve.app import create_app  # noqa: E402
 from derivations.serve.headers import CSP  # noqa: E402
-from derivations.serve.rates import CLASSROOM, Rate, Rates  # noqa: E402
+from derivations.serve.rates import CLASSROOM  # noqa: E402
 from derivations.serve.roster import Student  # noqa: E402
 
-TOKEN = "teacher-token-for-tests"
-TEACHER = {"Authorization": f"Bearer {TOKEN}"}
-OPEN = Rates(**{name: Rate(10**6, 10**6) for name in Rates.__dataclass_fields__})
+from .credentials import OPEN, TEACHER, TOKEN  # noqa: E402
+
 ROSTER = {"k3x9": Student("Ada", "2026-0"), "p7q2": Student("Bo", None), "z0z0": Student("Cy", "")}
 RIGHT = ("exercise1.cos_angle", "(1+√2)/3")
 

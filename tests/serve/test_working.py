@@ -18,11 +18,10 @@ with warnings.catch_warnings():
 
 from derivations.serve.app import MAX_BODY, create_app  # noqa: E402
 from derivations.serve.headers import CSP  # noqa: E402
-from derivations.serve.rates import CLASSROOM, Rate, Rates  # noqa: E402
+from derivations.serve.rates import CLASSROOM  # noqa: E402
 
-TOKEN = "teacher-token-for-tests"
-TEACHER = {"Authorization": f"Bearer {TOKEN}"}
-OPEN = Rates(**{name: Rate(10**6, 10**6) for name in Rates.__dataclass_fields__})
+from .credentials import OPEN, TEACHER, TOKEN  # noqa: E402
+
 NORM_Z = "‖z‖\n= √(⟨z, z⟩)\n\n= √(1 + 2 + (√2 − 1)²)\n= √(3 + 2 + 2√2 + 1)\n= √(6 + 2√2)"  # line 4 is the slip
 ROOTS = "(t − a)² = r² − D²\n⇔ t = a ± √(r² − D²)\n⇒ t = a + √(r² − D²)"
 

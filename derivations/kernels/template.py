@@ -5,6 +5,11 @@ A template is a plain function marked ``@template(**numba_options)``. Its free n
 placeholders in its own module and bound by ``bind`` to one generated module's values: Numba freezes globals as
 constants, so every branch on a constant is resolved at compile time and each kernel gets loops specialised to it.
 A bound template's code is filed under the generated module's path, so Numba caches it per kernel on disk.
+
+A template with ``variants`` is bound once per variant, each under its own name with its own constants: one body
+for both kinds of origin, say, compiled as two functions whose branches on the constant are pruned before Numba
+types anything. Inlining the body into two wrappers that pass the constant as an argument compiles the same code,
+but copies the whole body's IR, and inlines what its pruned branches call, per wrapper.
 """
 
 import ast
@@ -21,12 +26,13 @@ OPTIONS = {"cache": True, "error_model": "numpy"}
 PACKAGE = __package__.split(".")[0]
 
 
-def template(**options):
+def template(variants=None, **options):
     """Marks a function as a loop template, compiled by ``bind`` with Numba ``options`` (a callable value is
-    called with the bound scope, so an option may depend on the kernel's constants)."""
+    called with the bound scope, so an option may depend on the kernel's constants); ``variants``, {name:
+    {constant: value}}, binds it under each name with those constants instead of under its own."""
 
     def mark(function):
-        function.numba_options = options
+        function.numba_options, function.variants = options, variants
         return function
 
     return mark
@@ -105,13 +111,17 @@ def bind(namespace, modules):
     types and constants); the compiled functions are added to ``namespace`` under the templates' names."""
     scope = shared_scope(modules)
     scope.update(namespace)
-    compiled = {}
+    compiled, scopes = {}, [scope]
     for module in modules:
         for name, function in templates(module).items():
-            code = function.__code__.replace(co_filename=namespace["__file__"])
-            bound = types.FunctionType(code, scope, name, function.__defaults__)
-            bound.__qualname__ = function.__qualname__
-            options = {k: (v(scope) if callable(v) else v) for k, v in function.numba_options.items()}
-            compiled[name] = numba.njit(**{**OPTIONS, **options})(bound)
-    scope.update(compiled)
+            for bound_name, constants in (function.variants or {name: None}).items():
+                names = scope if constants is None else {**scope, **constants}
+                scopes += [] if names is scope else [names]
+                code = function.__code__.replace(co_filename=namespace["__file__"], co_name=bound_name)
+                bound = types.FunctionType(code, names, bound_name, function.__defaults__)
+                bound.__qualname__ = bound_name  # Numba's cache files are named by it
+                options = {k: (v(names) if callable(v) else v) for k, v in function.numba_options.items()}
+                compiled[bound_name] = numba.njit(**{**OPTIONS, **options})(bound)
+    for names in scopes:
+        names.update(compiled)
     namespace.update(compiled)

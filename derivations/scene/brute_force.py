@@ -41,8 +41,10 @@ from .sphere_test import (
 SWEEP = 256  # camera rays per block of the sweep: its per-ray state stays in L1
 SWEEP_TASKS = 64  # parallel tasks of a sweep, each taking every SWEEP_TASKS-th block: spread over the image
 
-# Bound per kernel (template.bind): the generated module's types and constants.
-W = ROBUST = None
+# Bound per kernel (template.bind): the generated module's types and constants; SHARED_ORIGIN and the functions per
+# variant.
+W = ROBUST = SHARED_ORIGIN = None
+sweep_shared_task = sweep_own_task = None
 
 
 @template(parallel=True)
@@ -78,16 +80,16 @@ def closest_ray_by_ray(o, d, centers, radii, t_min, t_max, hit_only):
                 if hit_only:
                     break
         index[i], deferred[i] = chosen, spare
-        if chosen >= 0 and not hit_only:
-            best_t[i] = best
+        best_t[i] = best if chosen >= 0 and not hit_only else W(np.inf)
     return best_t, index, deferred
 
 
-@template(inline="always")
-def sweep_blocks(o, d, centers, radii, F, best_t, index, deferred, lo, hi, ranged, hit_only, shared, task, tasks):
-    """One parallel task of ``closest_sweep`` or ``closest_own_origins``: every tasks-th block of SWEEP rays from
-    block ``task``; from the shared origin o[0] through its sphere table F (``shared``, a constant), else (o (N, 3),
-    F empty) with each sphere's quantities per ray."""
+@template(variants={"sweep_shared_task": {"SHARED_ORIGIN": True}, "sweep_own_task": {"SHARED_ORIGIN": False}})
+def sweep_task(o, d, centers, radii, F, best_t, index, deferred, lo, hi, ranged, hit_only, task, tasks):
+    """One parallel task of ``closest_sweep`` (sweep_shared_task) or ``closest_own_origins`` (sweep_own_task): every
+    tasks-th block of SWEEP rays from block ``task``; from the shared origin o[0] through its sphere table F
+    (``SHARED_ORIGIN``), else (o (N, 3), F empty) with each sphere's quantities per ray."""
+    prefer_512()
     n, m = d.shape[0], centers.shape[0]
     blocks = (n + SWEEP - 1) // SWEEP
     DX, DY, DZ, A, NORM, BEST, OX, OY, OZ = [np.empty(SWEEP, W) for _ in range(9)]
@@ -100,11 +102,11 @@ def sweep_blocks(o, d, centers, radii, F, best_t, index, deferred, lo, hi, range
             DX[i], DY[i], DZ[i], A[i] = direction(d, start + i)
             NORM[i] = math.sqrt(A[i]) if hit_only else W(0.0)
             BEST[i], CHOSEN[i], SPARE[i], OPEN[i] = hi, -1, -1, True
-            if not shared:
+            if not SHARED_ORIGIN:
                 OX[i], OY[i], OZ[i] = W(o[start + i, 0]), W(o[start + i, 1]), W(o[start + i, 2])
         for j in range(m):
             anyone = False
-            if shared:
+            if SHARED_ORIGIN:
                 fx, fy, fz, C_j, K_j, E_j = F[j, F1], F[j, F2], F[j, F3], F[j, C], F[j, K], F[j, E]
                 C_margin = W(0.0) if ROBUST else K_j
                 for i in range(rays):  # branch-free: vectorised across the block's rays
@@ -130,7 +132,7 @@ def sweep_blocks(o, d, centers, radii, F, best_t, index, deferred, lo, hi, range
                 if not KEEP[i]:
                     continue
                 k = start + i
-                if not shared:
+                if not SHARED_ORIGIN:
                     fx, fy, fz, C_j, K_j, E_j, C_margin = own_quantities(o, k, centers, radii, j)
                 dx, dy, dz, a, norm_d, best = DX[i], DY[i], DZ[i], A[i], NORM[i], BEST[i]
                 h = dx * fx + dy * fy + dz * fz
@@ -139,7 +141,7 @@ def sweep_blocks(o, d, centers, radii, F, best_t, index, deferred, lo, hi, range
                 if surely_hit(hit_only, ranged, disc, margin, C_j, C_margin, h, norm_d, E_j):
                     CHOSEN[i], OPEN[i] = j, False
                     continue
-                if shared:
+                if SHARED_ORIGIN:
                     near, far, settled = roots_shared(o, dx, dy, dz, centers, radii, F, j, j, lo)
                 else:
                     near, far, settled = roots_own(o, k, dx, dy, dz, centers, radii, j)
@@ -152,22 +154,7 @@ def sweep_blocks(o, d, centers, radii, F, best_t, index, deferred, lo, hi, range
                     BEST[i], CHOSEN[i], OPEN[i] = t, j, not hit_only
         for i in range(rays):
             index[start + i], deferred[start + i] = CHOSEN[i], SPARE[i]
-            if CHOSEN[i] >= 0 and not hit_only:
-                best_t[start + i] = BEST[i]
-
-
-@template()
-def sweep_shared_task(o, d, centers, radii, F, best_t, index, deferred, lo, hi, ranged, hit_only, task, tasks):
-    """``sweep_blocks`` from the shared origin: compiled on its own, without the other kind of origin's branches."""
-    prefer_512()
-    sweep_blocks(o, d, centers, radii, F, best_t, index, deferred, lo, hi, ranged, hit_only, True, task, tasks)
-
-
-@template()
-def sweep_own_task(o, d, centers, radii, F, best_t, index, deferred, lo, hi, ranged, hit_only, task, tasks):
-    """``sweep_blocks`` for rays with an origin each, as ``sweep_shared_task``."""
-    prefer_512()
-    sweep_blocks(o, d, centers, radii, F, best_t, index, deferred, lo, hi, ranged, hit_only, False, task, tasks)
+            best_t[start + i] = BEST[i] if CHOSEN[i] >= 0 and not hit_only else W(np.inf)
 
 
 @template(parallel=True)

@@ -6,7 +6,7 @@ import types
 import pytest
 
 from derivations.kernels import generate
-from derivations.kernels.template import loop_modules, shared_scope
+from derivations.kernels.template import bind, loop_modules, shared_scope
 
 
 def _module(name, **values):
@@ -29,3 +29,36 @@ def test_the_same_value_or_object_in_two_modules_is_one_name():
 def test_the_kernels_template_modules_share_no_name_with_two_values():
     scope = shared_scope(loop_modules(generate.ROW_LOOPS))
     assert "loop" in scope and "loop_parallel" in scope
+
+
+VARIANTS = '''
+from derivations.kernels.template import template
+
+ONE = None  # bound per variant
+twice_plus_one = twice_plus_two = None
+
+
+@template(variants={"twice_plus_one": {"ONE": True}, "twice_plus_two": {"ONE": False}})
+def twice_plus(x):
+    if ONE:
+        return 2 * x + 1
+    return "two"  # an int and a str do not unify: this compiles only where the branch on ONE is pruned first
+
+
+@template()
+def both(x):
+    return twice_plus_one(x), twice_plus_two(x)
+'''
+
+
+def test_a_template_with_variants_is_bound_once_per_name_its_branches_pruned(tmp_path):
+    module = types.ModuleType("variants_probe")
+    exec(compile(VARIANTS, "variants_probe.py", "exec"), vars(module))
+    generated = tmp_path / "generated.py"
+    generated.write_text("# the generated module's file: Numba caches the bound templates beside it\n")
+    namespace = {"__file__": str(generated), "__name__": "generated"}
+    bind(namespace, (module,))
+    assert "twice_plus" not in namespace
+    assert namespace["twice_plus_one"](3) == 7 and namespace["twice_plus_two"](3) == "two"
+    assert namespace["both"](5) == (11, "two")
+    assert namespace["twice_plus_one"].py_func.__qualname__ == "twice_plus_one"  # its own cache files

@@ -71,8 +71,10 @@ from .slabs import (
 
 TASKS = 256  # parallel tasks, each taking every TASKS-th packet
 
-# Bound per kernel (template.bind): the generated module's types, constants and programs.
-W = ROBUST = hoisted_near = None
+# Bound per kernel (template.bind): the generated module's types, constants and programs; SHARED_ORIGIN and the
+# functions per variant.
+W = ROBUST = SHARED_ORIGIN = hoisted_near = None
+shared_sphere_for_packet = own_sphere_for_packet = trace_shared = trace_own = None
 
 
 @template(_nrt=False)
@@ -105,14 +107,17 @@ def settled_shared(F, row, j, DX, DY, DZ, A, NORM, BEST, CHOSEN, OPEN, KEEP, lo,
     return anyone
 
 
-@template(inline="always")
-def sphere_for_packet(o, shared, F, ROW, lazy, centers, radii, j, start, DX, DY, DZ, A, NORM, OX, OY, OZ, BEST,
-                      CHOSEN, SPARE, OPEN, KEEP, lo, ranged, hit_only):
+@template(variants={"shared_sphere_for_packet": {"SHARED_ORIGIN": True},
+                    "own_sphere_for_packet": {"SHARED_ORIGIN": False}}, _nrt=False)
+def sphere_for_packet(o, F, ROW, lazy, centers, radii, j, start, DX, DY, DZ, A, NORM, OX, OY, OZ, BEST, CHOSEN, SPARE,
+                      OPEN, KEEP, lo, ranged, hit_only):
     """Sphere j for the packet's searching rays: the rejection tests side by side, then the roots ray by ray for
-    those they keep, as brute force takes them (a tie in t goes to the lower index). From a shared origin the
-    sphere's row is F[j], or (lazy) computed here into ROW[0]."""
+    those they keep, as brute force takes them (a tie in t goes to the lower index). From the shared origin
+    (shared_sphere_for_packet) the sphere's row is F[j], or (lazy) computed here into ROW[0]; own_sphere_for_packet
+    for rays with an origin each. Called, not inlined, so that a trace compiles it once, not once per place it
+    tests a sphere."""
     anyone = False
-    if shared:
+    if SHARED_ORIGIN:
         if lazy:
             table_row(o, centers, radii, j, ROW, 0)
             F, row = ROW, 0
@@ -134,8 +139,8 @@ def sphere_for_packet(o, shared, F, ROW, lazy, centers, radii, j, start, DX, DY,
     for i in range(PACKET):
         if not KEEP[i]:
             continue
-        k = 0 if shared else start + i
-        if shared:
+        k = 0 if SHARED_ORIGIN else start + i
+        if SHARED_ORIGIN:
             fx, fy, fz, C_j, K_j, E_j = F[row, F1], F[row, F2], F[row, F3], F[row, C], F[row, K], F[row, E]
             C_margin = W(0.0) if ROBUST else K_j
         else:
@@ -147,7 +152,7 @@ def sphere_for_packet(o, shared, F, ROW, lazy, centers, radii, j, start, DX, DY,
         if surely_hit(hit_only, ranged, disc, margin, C_j, C_margin, h, NORM[i], E_j):
             CHOSEN[i], OPEN[i] = j, False
             continue
-        if shared:
+        if SHARED_ORIGIN:
             near, far, settled = roots_shared(o, dx, dy, dz, centers, radii, F, row, j, lo)
         else:
             near, far, settled = roots_own(o, k, dx, dy, dz, centers, radii, j)
@@ -158,23 +163,6 @@ def sphere_for_packet(o, shared, F, ROW, lazy, centers, radii, j, start, DX, DY,
         t = near if near >= lo else far
         if better(t, j, lo, best, CHOSEN[i]):
             BEST[i], CHOSEN[i], OPEN[i] = t, j, not hit_only
-
-
-@template(_nrt=False)
-def shared_sphere_for_packet(o, F, ROW, lazy, centers, radii, j, start, DX, DY, DZ, A, NORM, OX, OY, OZ, BEST, CHOSEN,
-                             SPARE, OPEN, KEEP, lo, ranged, hit_only):
-    """``sphere_for_packet`` from the shared origin: called, not inlined, so that a trace compiles it once, not once
-    per place it tests a sphere."""
-    sphere_for_packet(o, True, F, ROW, lazy, centers, radii, j, start, DX, DY, DZ, A, NORM, OX, OY, OZ, BEST, CHOSEN,
-                      SPARE, OPEN, KEEP, lo, ranged, hit_only)
-
-
-@template(_nrt=False)
-def own_sphere_for_packet(o, F, ROW, lazy, centers, radii, j, start, DX, DY, DZ, A, NORM, OX, OY, OZ, BEST, CHOSEN,
-                          SPARE, OPEN, KEEP, lo, ranged, hit_only):
-    """``sphere_for_packet`` for rays with an origin each, as ``shared_sphere_for_packet``."""
-    sphere_for_packet(o, False, F, ROW, lazy, centers, radii, j, start, DX, DY, DZ, A, NORM, OX, OY, OZ, BEST, CHOSEN,
-                      SPARE, OPEN, KEEP, lo, ranged, hit_only)
 
 
 @template(inline="always")
@@ -214,11 +202,13 @@ def trace_scratch(depth):
                         np.empty((1, COLUMNS), W))
 
 
-@template(inline="always")
-def trace(o, d, centers, radii, F, lazy, shared, lo, hi, ranged, hit_only, bounds, child, count, order, huge, work,
-          task, tasks, best_t, index, deferred):
-    """One parallel task of ``closest_bvh_shared`` or ``closest_bvh_own``: every tasks-th packet of rays from packet
-    ``task``, in the arrays of ``work`` (a TraceScratch)."""
+@template(variants={"trace_shared": {"SHARED_ORIGIN": True}, "trace_own": {"SHARED_ORIGIN": False}}, _nrt=False)
+def trace(o, d, centers, radii, F, lazy, lo, hi, ranged, hit_only, bounds, child, count, order, huge, work, task,
+          tasks, best_t, index, deferred):
+    """One parallel task of ``closest_bvh_shared`` (trace_shared) or ``closest_bvh_own`` (trace_own): every tasks-th
+    packet of rays from packet ``task``, in the arrays of ``work`` (a TraceScratch). Without Numba's reference
+    counting: its caller holds every array, and each inlined call would count each array twice, atomically."""
+    prefer_512()
     n = d.shape[0]
     packets = (n + PACKET - 1) // PACKET
     nodes, entry, RAYS, RAYS64, RAYS32 = work.nodes, work.entry, work.rays, work.rays64, work.rays32
@@ -239,7 +229,7 @@ def trace(o, d, centers, radii, F, lazy, shared, lo, hi, ranged, hit_only, bound
             DX[i], DY[i], DZ[i], A[i] = direction(d, ray)
             NORM[i] = math.sqrt(A[i]) if hit_only else W(0.0)
             BEST[i], CHOSEN[i], SPARE[i], OPEN[i] = hi, -1, -1, i < rays
-            if shared:  # the origin is o[0]; only the float32 1/d is read
+            if SHARED_ORIGIN:  # the origin is o[0]; only the float32 1/d is read
                 (JX[i], x), (JY[i], y), (JZ[i], z) = (inverse32(DX[i], inverse(DX[i])),
                                                       inverse32(DY[i], inverse(DY[i])),
                                                       inverse32(DZ[i], inverse(DZ[i])))
@@ -252,10 +242,10 @@ def trace(o, d, centers, radii, F, lazy, shared, lo, hi, ranged, hit_only, bound
             OPEN[i] &= ~SOLO[i]
             alone |= SOLO[i]
         for q in range(huge.shape[0]):
-            packet_sphere(o, shared, F, ROW, lazy, centers, radii, huge[q], start, DX, DY, DZ, A, NORM, OX, OY, OZ,
-                              BEST, CHOSEN, SPARE, OPEN, KEEP, lo, ranged, hit_only)
+            packet_sphere(o, SHARED_ORIGIN, F, ROW, lazy, centers, radii, huge[q], start, DX, DY, DZ, A, NORM, OX, OY,
+                          OZ, BEST, CHOSEN, SPARE, OPEN, KEEP, lo, ranged, hit_only)
         farthest = farthest_best(BEST, OPEN)
-        if shared:
+        if SHARED_ORIGIN:
             signs = agreed(JX, JY, JZ, OPEN)
             limits(BEST, OPEN, LIMIT)
         top = 0
@@ -268,19 +258,19 @@ def trace(o, d, centers, radii, F, lazy, shared, lo, hi, ranged, hit_only, bound
             node, spheres = stack[top], held[top]
             if spheres:  # a leaf
                 for p in range(node, node + spheres):
-                    packet_sphere(o, shared, F, ROW, lazy, centers, radii, order[p], start, DX, DY, DZ, A, NORM,
-                                      OX, OY, OZ, BEST, CHOSEN, SPARE, OPEN, KEEP, lo, ranged, hit_only)
+                    packet_sphere(o, SHARED_ORIGIN, F, ROW, lazy, centers, radii, order[p], start, DX, DY, DZ, A, NORM,
+                                  OX, OY, OZ, BEST, CHOSEN, SPARE, OPEN, KEEP, lo, ranged, hit_only)
                 farthest = farthest_best(BEST, OPEN)
-                if shared:
+                if SHARED_ORIGIN:
                     limits(BEST, OPEN, LIMIT)
                 continue
-            if shared:  # every slot first, their tests overlapping
+            if SHARED_ORIGIN:  # every slot first, their tests overlapping
                 entering_shared(bounds, node, signs, JX, JY, JZ, LIMIT, lo32, KEYS)
             base = top
             for s in range(WIDE):  # the slots entered, pushed farthest first: the nearest is taken next
                 if child[node, s] < 0:
                     break
-                if shared:
+                if SHARED_ORIGIN:
                     if KEYS[s] == LARGEST32:
                         continue
                     t = np.float64(value32(KEYS[s]))
@@ -295,31 +285,11 @@ def trace(o, d, centers, radii, F, lazy, shared, lo, hi, ranged, hit_only, bound
             for i in range(PACKET):
                 OPEN[i] = SOLO[i]
             for j in range(centers.shape[0]):
-                packet_sphere(o, shared, F, ROW, lazy, centers, radii, j, start, DX, DY, DZ, A, NORM, OX, OY, OZ,
-                                  BEST, CHOSEN, SPARE, OPEN, KEEP, lo, ranged, hit_only)
+                packet_sphere(o, SHARED_ORIGIN, F, ROW, lazy, centers, radii, j, start, DX, DY, DZ, A, NORM, OX, OY,
+                              OZ, BEST, CHOSEN, SPARE, OPEN, KEEP, lo, ranged, hit_only)
         for i in range(rays):
             index[start + i], deferred[start + i] = CHOSEN[i], SPARE[i]
-            if CHOSEN[i] >= 0 and not hit_only:
-                best_t[start + i] = BEST[i]
-
-
-@template(_nrt=False)
-def trace_shared(o, d, centers, radii, F, lazy, lo, hi, ranged, hit_only, bounds, child, count, order, huge, work,
-                 task, tasks, best_t, index, deferred):
-    """``trace`` for rays from one shared origin (its branches on ``shared`` compiled away), without Numba's reference
-    counting: its caller holds every array, and each inlined call would count each array twice, atomically."""
-    prefer_512()
-    trace(o, d, centers, radii, F, lazy, True, lo, hi, ranged, hit_only, bounds, child, count, order, huge, work,
-          task, tasks, best_t, index, deferred)
-
-
-@template(_nrt=False)
-def trace_own(o, d, centers, radii, F, lo, hi, ranged, hit_only, bounds, child, count, order, huge, work, task,
-              tasks, best_t, index, deferred):
-    """``trace`` for rays with an origin each, as ``trace_shared`` is compiled."""
-    prefer_512()
-    trace(o, d, centers, radii, F, False, False, lo, hi, ranged, hit_only, bounds, child, count, order, huge, work,
-          task, tasks, best_t, index, deferred)
+            best_t[start + i] = BEST[i] if CHOSEN[i] >= 0 and not hit_only else W(np.inf)
 
 
 @template(parallel=True)
@@ -348,6 +318,6 @@ def closest_bvh_own(o, d, centers, radii, t_min, t_max, hit_only, bounds, child,
     F = np.empty((0, COLUMNS), W)
     tasks = min(packets, TASKS)
     for task in numba.prange(tasks):
-        trace_own(o, d, centers, radii, F, lo, hi, ranged, hit_only, bounds, child, count, order, huge,
+        trace_own(o, d, centers, radii, F, False, lo, hi, ranged, hit_only, bounds, child, count, order, huge,
                   trace_scratch(depth), np.int64(task), tasks, best_t, index, deferred)
     return best_t, index, deferred

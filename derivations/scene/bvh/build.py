@@ -68,16 +68,15 @@ def _area(lo, hi):
 
 
 @numba.njit(cache=True)
-def _bounds(lo, hi, order, start, end):
-    """The box around the boxes order[start:end]."""
-    out = np.empty(6)
-    out[:3], out[3:] = np.inf, -np.inf
+def _bounds(lo, hi, order, start, end, out):
+    """The box around the boxes order[start:end], written into out (lo xyz, hi xyz)."""
+    for k in range(3):
+        out[k], out[3 + k] = np.inf, -np.inf
     for p in range(start, end):
         s = order[p]
         for k in range(3):
             out[k] = min(out[k], lo[s, k])
             out[3 + k] = max(out[3 + k], hi[s, k])
-    return out
 
 
 @numba.njit(cache=True)
@@ -139,7 +138,7 @@ def _build(lo, hi, mid):
     first, count = np.zeros(nodes, np.int64), np.zeros(nodes, np.int64)
     order = np.arange(m)
     stack = np.empty((nodes + 1, 3), np.int64)
-    stack[0] = (0, m, -1)
+    stack[0, 0], stack[0, 1], stack[0, 2] = 0, m, -1
     top, used = 1, 0
     while top:
         top -= 1
@@ -148,7 +147,7 @@ def _build(lo, hi, mid):
         used += 1
         if parent >= 0 and parent + 1 != node:
             right[parent] = node
-        box[node] = _bounds(lo, hi, order, start, end)
+        _bounds(lo, hi, order, start, end, box[node])
         n = end - start
         axis, plane, cost = (-1, 0.0, np.inf) if n <= LEAF else _split(lo, hi, mid, order, start, end,
                                                                         max(_area(box[node, :3], box[node, 3:]),
@@ -164,8 +163,8 @@ def _build(lo, hi, mid):
                     split += 1
         if split == start or split == end:  # coincident centres: halve by position in order
             split = start + n // 2
-        stack[top] = (split, end, node)
-        stack[top + 1] = (start, split, node)
+        stack[top, 0], stack[top, 1], stack[top, 2] = split, end, node
+        stack[top + 1, 0], stack[top + 1, 1], stack[top + 1, 2] = start, split, node
         top += 2
     return box[:used], right[:used], first[:used], count[:used], order
 
@@ -198,7 +197,8 @@ def _collapse(box, right, first, count):
             filled += 1
         for s in range(filled):
             x = slots[s]
-            boxes[w, s] = box[x]
+            for k in range(6):  # element by element: a row assigned an array compiles Numba's shape check, seconds
+                boxes[w, s, k] = box[x, k]
             if right[x] < 0:
                 child[w, s], held[w, s] = first[x], count[x]
             else:

@@ -71,12 +71,17 @@ def mean_frame(d):
     frame = np.zeros(FRAME)
     if not length > 0.0:
         return frame, 0.0
-    w = np.array([sx, sy, sz]) / length
-    helper = np.zeros(3)
-    helper[np.argmin(np.abs(w))] = 1.0
-    e1 = np.cross(w, helper)
-    e1 /= math.sqrt(e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2])
-    frame[WX:WZ + 1], frame[E1X:E1Z + 1], frame[E2X:E2Z + 1] = w, e1, np.cross(w, e1)
+    wx, wy, wz = sx / length, sy / length, sz / length
+    # e₁ = w × the axis of w's least component (the first of equals), unit; e₂ = w × e₁. Scalars throughout: Numba
+    # compiles np.cross and a slice assigned an array (its shape check) in seconds each.
+    ax, ay, az = abs(wx), abs(wy), abs(wz)
+    hx, hy, hz = (1.0, 0.0, 0.0) if ax <= ay and ax <= az else ((0.0, 1.0, 0.0) if ay <= az else (0.0, 0.0, 1.0))
+    x, y, z = wy * hz - wz * hy, wz * hx - wx * hz, wx * hy - wy * hx
+    n = math.sqrt(x * x + y * y + z * z)
+    x, y, z = x / n, y / n, z / n
+    frame[WX], frame[WY], frame[WZ] = wx, wy, wz
+    frame[E1X], frame[E1Y], frame[E1Z] = x, y, z
+    frame[E2X], frame[E2Y], frame[E2Z] = wy * z - wz * y, wz * x - wx * z, wx * y - wy * x
     return frame, length / len(range(0, d.shape[0], step))
 
 
@@ -97,7 +102,7 @@ def view_pass(d, frame):
             v = (x * frame[E2X] + y * frame[E2Y] + z * frame[E2Z]) * inverse
             lo_u, hi_u, lo_v, hi_v = min(lo_u, u), max(hi_u, u), min(lo_v, v), max(hi_v, v)
             wide |= not depth >= SPREAD * math.sqrt(x * x + y * y + z * z)
-        out[b] = lo_u, lo_v, hi_u, hi_v, 1.0 if wide else 0.0
+        out[b, 0], out[b, 1], out[b, 2], out[b, 3], out[b, 4] = lo_u, lo_v, hi_u, hi_v, 1.0 if wide else 0.0
     return _widened(out)
 
 

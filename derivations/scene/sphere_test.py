@@ -237,8 +237,9 @@ def bound_of(bounds, i):
 
 @template(inline="always")
 def results(n, t_min, t_max):
-    """best_t (∞, in W: settle.py compares it exactly), index and deferred (every loop writes every ray's: the sphere
-    whose roots it deferred, else −1), lo, hi and whether [lo, hi] is [0, ∞)."""
+    """best_t (in W: settle.py compares it exactly), index and deferred, which every loop writes for every ray (∞ where
+    it has no hit or a hit-only query; the sphere whose roots it deferred, else −1), lo, hi and whether [lo, hi] is
+    [0, ∞). Allocated, not filled: a fill in a parallel loop is a parallel region of its own to compile."""
     lo, hi = W(t_min), W(t_max)
-    return (np.full(n, np.inf, W), np.empty(n, np.int64), np.empty(n, np.int64), lo, hi,
+    return (np.empty(n, W), np.empty(n, np.int64), np.empty(n, np.int64), lo, hi,
             lo == 0 and hi == np.inf)

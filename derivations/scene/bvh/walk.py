@@ -143,8 +143,7 @@ def walk_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, child, count
                     t = entry_of(bounds, node, s, near, origin, inverse_d)[0]
                     top = push(stack, held, entry, base, top, child[node, s], count[node, s], t)
             index[i], deferred[i] = chosen, spare
-            if chosen >= 0 and not hit_only:
-                best_t[i] = best
+            best_t[i] = best if chosen >= 0 and not hit_only else W(np.inf)
 
 
 @template(parallel=True)
@@ -153,7 +152,7 @@ def closest_bvh_walk(o, d, centers, radii, t_min, t_max, hit_only, bounds, child
     arrays), within its [t_min, t_max] (W arrays of shape (N,), or (1,) shared by all, ``bound_of``), ray by ray
     on Numba's threads."""
     n = d.shape[0]
-    best_t, index, deferred = np.full(n, np.inf, W), np.empty(n, np.int64), np.empty(n, np.int64)
+    best_t, index, deferred = np.empty(n, W), np.empty(n, np.int64), np.empty(n, np.int64)
     tasks = min((n + WALK_BLOCK - 1) // WALK_BLOCK, WALK_TASKS)
     size = depth * (WIDE - 1) + 2
     for task in numba.prange(tasks):

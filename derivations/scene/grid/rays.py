@@ -147,8 +147,7 @@ def grid_task(o, d, centers, radii, frame, start, sphere, near, lo, hi, ranged, 
                         if hit_only:
                             break
             index[i], deferred[i] = chosen, spare
-            if chosen >= 0 and not hit_only:
-                best_t[i] = best
+            best_t[i] = best if chosen >= 0 and not hit_only else W(np.inf)
 
 
 @template(parallel=True)

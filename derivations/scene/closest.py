@@ -1,5 +1,7 @@
 """The scene's generated kernel and the closest-hit query through it, by the route that route.choose gives."""
 
+from functools import cache
+
 import numba
 import numpy as np
 
@@ -12,6 +14,7 @@ LOOPS = ("derivations.scene.sphere_test", "derivations.scene.brute_force", "deri
          "derivations.scene.grid.rays", "derivations.scene.grid.cells")  # bound
 
 
+@cache
 def scene_kernel(method, dtype):
     """The Numba kernel of a scene's queries (t_near and t_far, the scene's loops bound): kernels/generate.py."""
     return kernel(method, "numba", dtype, ("t_near", "t_far"), loops=LOOPS)
@@ -25,9 +28,9 @@ def closest(run, o, d, centers, radii, t_min, t_max, hit_only, tree=None, camera
     index is a sphere hit, not the closest. t_min, t_max: floats, or (N,) arrays where route.bounds_in_loop takes
     them."""
     module = run.module
-    lo, hi = (np.atleast_1d(np.asarray(bound, module.W)) for bound in (t_min, t_max))
-    t, index, deferred, hit = _route(module, o, d, centers, radii, t_min, t_max, lo, hi, hit_only, tree, camera, route)
+    t, index, deferred, hit = _route(module, o, d, centers, radii, t_min, t_max, hit_only, tree, camera, route)
     if deferred.max(initial=-1) >= 0:  # one pass, rarely true (an UNSETTLED ray has deferred its first sphere too)
+        lo, hi = _working(module, t_min, t_max)
         lost = index == UNSETTLED
         pending = np.flatnonzero((deferred >= 0) & ~lost)
         if pending.size:
@@ -45,9 +48,14 @@ def closest(run, o, d, centers, radii, t_min, t_max, hit_only, tree=None, camera
     return t, index, hit
 
 
-def _route(module, o, d, centers, radii, t_min, t_max, lo, hi, hit_only, tree, camera, route):
-    """(best_t in the kernel's working type, index, deferred, hit) by the route route.choose takes (``closest``);
-    lo, hi: t_min, t_max as W arrays, for the loop that reads a bound per ray."""
+def _working(module, t_min, t_max):
+    """t_min, t_max as arrays of the kernel's working type, (N,) or (1,) for all rays: as the loops and settle.py
+    that read a bound per ray take them."""
+    return tuple(np.atleast_1d(np.asarray(bound, module.W)) for bound in (t_min, t_max))
+
+
+def _route(module, o, d, centers, radii, t_min, t_max, hit_only, tree, camera, route):
+    """(best_t in the kernel's working type, index, deferred, hit) by the route route.choose takes (``closest``)."""
     grid = None if camera is None else camera.grid
     taken = routes.choose(d.shape[0], centers.shape[0], shared=o.shape[0] == 1, tree=tree is not None,
                           cells=None if grid is None else grid.start.shape[0] - 1, route=route)
@@ -58,9 +66,10 @@ def _route(module, o, d, centers, radii, t_min, t_max, lo, hi, hit_only, tree, c
         return t, index, deferred, hit if hit_only else None
     if taken == routes.GRID:
         return (*module.closest_grid(o, d, centers, radii, camera.table, t_min, t_max, hit_only, *grid), None)
-    if taken == routes.BVH and routes.walks(shared=o.shape[0] == 1, per_ray=bool(np.ndim(t_min) or np.ndim(t_max))):
-        return (*module.closest_bvh_walk(o, d, centers, radii, lo, hi, hit_only, tree.bounds, tree.child, tree.count,
-                                         tree.order, tree.huge, tree.depth), None)
+    per_ray = isinstance(t_min, np.ndarray) or isinstance(t_max, np.ndarray)
+    if taken == routes.BVH and routes.walks(shared=o.shape[0] == 1, per_ray=per_ray):
+        return (*module.closest_bvh_walk(o, d, centers, radii, *_working(module, t_min, t_max), hit_only, tree.bounds,
+                                         tree.child, tree.count, tree.order, tree.huge, tree.depth), None)
     if taken == routes.BVH:
         loop = module.closest_bvh_shared if o.shape[0] == 1 else module.closest_bvh_own
         return (*loop(o, d, centers, radii, t_min, t_max, hit_only, tree.bounds, tree.child, tree.count, tree.order,

@@ -10,13 +10,15 @@ round never repeats). For the routes whose loops take scalar bounds: route.bound
 ray.
 """
 
+import math
+
 import numpy as np
 
 
 def ray_bound(name, value, rays):
     """value as a float (a scalar) or a float64 (rays,) array; a ValueError naming ``name`` for another shape or
     NaN."""
-    array = np.asarray(value, dtype=np.float64) if np.ndim(value) else None
+    array = None if isinstance(value, (int, float)) or not np.ndim(value) else np.asarray(value, dtype=np.float64)
     if array is None:
         scalar = float(value)
         if scalar != scalar:
@@ -32,7 +34,9 @@ def ray_bound(name, value, rays):
 def checked_bounds(t_min, t_max, rays):
     """(t_min, t_max), each a float or an (N,) array: t_min finite, t_min ≤ t_max per ray, else a ValueError."""
     t_min, t_max = ray_bound("t_min", t_min, rays), ray_bound("t_max", t_max, rays)
-    if not np.all(np.isfinite(t_min)) or not np.all(np.less_equal(t_min, t_max)):
+    scalars = isinstance(t_min, float) and isinstance(t_max, float)  # NumPy's checks cost a query of a few rays more
+    if not (math.isfinite(t_min) and t_min <= t_max if scalars else
+            np.all(np.isfinite(t_min)) and np.all(np.less_equal(t_min, t_max))):
         raise ValueError(f"t_min, t_max: expected finite t_min ≤ t_max, got {t_min!r}, {t_max!r}")
     return t_min, t_max
 

@@ -70,7 +70,7 @@ class Scene:
         dtype = common_dtype(o, d, self.centers, self.radii)
         o, d, centers, radii = (a if a.dtype == dtype else a.astype(dtype) for a in (o, d, self.centers, self.radii))
         hit = None
-        if (np.ndim(t_min) or np.ndim(t_max)) and not (
+        if (isinstance(t_min, np.ndarray) or isinstance(t_max, np.ndarray)) and not (
                 len(o) != 1 and routes.bounds_in_loop(len(d), len(radii), tree=self.tree is not None, route=route)):
             def query(rows, rays, lo, hi):
                 return self._closest(rows, rays, centers, radii, lo, hi, False, method, route)[:2]
@@ -78,8 +78,9 @@ class Scene:
             t, index = per_ray(query, o, d, t_min, t_max, self._kernel(method, dtype).module.W)
         else:
             t, index, hit = self._closest(o, d, centers, radii, t_min, t_max, set(need) <= {"hit"}, method, route)
-        with np.errstate(over="ignore"):  # a t past the dtype's largest float rounds to inf, as the loops' stores did
-            t = t.astype(dtype, copy=False)
+        if t.dtype != dtype:
+            with np.errstate(over="ignore"):  # a t past the dtype's largest float rounds to inf, as a store would
+                t = t.astype(dtype)
         return self._fields(need, o, d, centers, radii, t, index, hit, dtype)
 
     @staticmethod
@@ -106,7 +107,6 @@ class Scene:
                 self.camera = camera
         else:
             nonzero_directions(d)
-        t_min, t_max = (bound if np.ndim(bound) else float(bound) for bound in (t_min, t_max))
         return closest(run, o, d, centers, radii, t_min, t_max, hit_only, self.tree, camera, route)
 
     def spawn(self, hits, directions):

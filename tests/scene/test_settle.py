@@ -66,8 +66,7 @@ def test_the_loops_defer_a_surface_rays_sphere_and_leave_a_touching_points_rays_
     scene = Scene(centers, radii)
     module = scene_kernel("robust", "float64").module
     tree = scene.tree if route == routes.BVH else None
-    _, index, deferred, _ = _route(module, o, d, centers, radii, 0.0, np.inf, np.zeros(1), np.full(1, np.inf), False,
-                                   tree, None, route)
+    _, index, deferred, _ = _route(module, o, d, centers, radii, 0.0, np.inf, False, tree, None, route)
     assert np.sum(index[100:] == UNSETTLED) > 50  # from the touching point: two spheres' roots near 0
     assert np.sum((deferred[:100] >= 0) & (index[:100] != UNSETTLED)) > 50  # from a surface: its own sphere
 

@@ -1,5 +1,6 @@
 """A real ``derivations serve`` on loopback for the tests: started as a process, waited for, stopped by its pid."""
 
+import json
 import os
 import signal
 import socket
@@ -13,6 +14,17 @@ import httpx
 from .credentials import TOKEN
 
 ROOT = Path(__file__).resolve().parents[2]
+# The command line, once the serve modules' bounds in argv[1] are set (JSON: {"connections.REQUEST_SECONDS": 1}).
+BOUNDED = """import json, sys
+from derivations.cli import main
+from derivations.serve import app, connections
+modules = {"app": app, "connections": connections}
+for name, value in json.loads(sys.argv[1]).items():
+    module, bound = name.split(".")
+    getattr(modules[module], bound)  # a bound the server has: a misspelt one stops the start
+    setattr(modules[module], bound, value)
+sys.exit(main(sys.argv[2:]))
+"""
 
 
 def free_port():
@@ -22,15 +34,17 @@ def free_port():
 
 
 class Server:
-    """``derivations serve`` on 127.0.0.1 with the SQLite file ``db``; ``url`` once it answers."""
+    """``derivations serve`` on 127.0.0.1 with the SQLite file ``db``, its ``bounds`` ({"module.NAME": value} of
+    derivations.serve's app and connections) set first; ``url`` once it answers."""
 
-    def __init__(self, db, port=None, options=()):
-        self.db, self.port, self.options = str(db), port or free_port(), list(options)
+    def __init__(self, db, port=None, options=(), bounds=None):
+        self.db, self.port, self.options, self.bounds = str(db), port or free_port(), list(options), bounds
         self.url = f"http://127.0.0.1:{self.port}"
         self.process = None
 
     def start(self, wait=60.0):
-        command = [sys.executable, "-m", "derivations", "serve", "--port", str(self.port), "--db", self.db,
+        launch = ["-m", "derivations"] if self.bounds is None else ["-c", BOUNDED, json.dumps(self.bounds)]
+        command = [sys.executable, *launch, "serve", "--port", str(self.port), "--db", self.db,
                    "--teacher-token", TOKEN, *self.options]
         self.process = subprocess.Popen(command, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
                                         env={**os.environ, "PYTHONPATH": str(ROOT)})

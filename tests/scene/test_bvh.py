@@ -10,6 +10,9 @@ from derivations.scene.bvh.slabs import INVERSE32, NEAR32, PACKET
 from derivations.scene.route import ROWS_PER_PACKET
 
 pytestmark = pytest.mark.numba
+# The dtypes of the tests run for each: float32 by default, as only its queries take the float32 programs, cells,
+# view pass and grid build; float64 with -m slow, its routes being run by the unparametrised tests (NumPy's dtype).
+DTYPES = [np.float32, pytest.param(np.float64, marks=pytest.mark.slow)]
 
 
 class Routed:
@@ -73,7 +76,7 @@ def _same(a, b, need):
 
 
 @pytest.mark.parametrize("name", SCENES)
-@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+@pytest.mark.parametrize("dtype", DTYPES)
 def test_the_tree_gives_brute_forces_hits(name, dtype):
     centers, radii = (x.astype(dtype) for x in SCENES[name]())
     tree_scene, brute = _tree(centers, radii), _brute(centers, radii)
@@ -90,7 +93,7 @@ def test_the_tree_gives_brute_forces_hits(name, dtype):
                     assert 0.01 < np.mean(a.index >= 0)  # the scene is in view
 
 
-@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+@pytest.mark.parametrize("dtype", DTYPES)
 def test_rows_computed_where_tested_give_the_tables_hits(dtype):
     """A query with fewer rays than the scene has spheres (per packet, ROWS_PER_PACKET) computes the sphere rows
     it uses where it uses them, instead of the whole table first: the same hits either way."""

@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 from derivations.scene import Scene
 from derivations.scene.grid.camera import covers
 
-from .test_bvh import _brute, _cloud, _same, _weekend
+from .test_bvh import DTYPES, _brute, _cloud, _same, _weekend
 from .test_direction_grid import _camera, _grid
 
 pytestmark = pytest.mark.numba
@@ -22,7 +22,7 @@ def _answers_as_brute_force(scene, brute, o, d):
 
 
 @pytest.mark.parametrize("cell_by_cell", [True, False])
-@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+@pytest.mark.parametrize("dtype", DTYPES)
 def test_a_query_inside_the_last_view_takes_its_grid_and_table(dtype, cell_by_cell):
     centers, radii = (x.astype(dtype) for x in _weekend(seed=4))
     scene, brute = _grid(centers, radii, cell_by_cell), _brute(centers, radii)
@@ -35,7 +35,7 @@ def test_a_query_inside_the_last_view_takes_its_grid_and_table(dtype, cell_by_ce
     assert scene.camera.grid is camera.grid and scene.camera.table is camera.table
 
 
-@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+@pytest.mark.parametrize("dtype", DTYPES)
 def test_rays_past_the_last_view_another_origin_or_dtype_get_their_own(dtype):
     centers, radii = (x.astype(dtype) for x in _weekend(seed=5))
     scene, brute = Scene(centers, radii), _brute(centers, radii)

@@ -12,7 +12,7 @@ from derivations.scene.grid import build as direction_grid
 from derivations.scene.grid import cells as grid_packets
 from derivations.scene.grid import frame as F
 
-from .test_bvh import SCENES, Routed, _brute, _cloud, _same, _weekend
+from .test_bvh import DTYPES, SCENES, Routed, _brute, _cloud, _same, _weekend
 
 pytestmark = pytest.mark.numba
 
@@ -57,7 +57,7 @@ GRID_SCENES = {**SCENES, "around the origin": _around}
 
 
 @pytest.mark.parametrize("name", GRID_SCENES)
-@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+@pytest.mark.parametrize("dtype", DTYPES)
 @pytest.mark.parametrize("cell_by_cell", [False, True])
 def test_the_grid_gives_brute_forces_hits(name, dtype, cell_by_cell):
     centers, radii = (x.astype(dtype) for x in GRID_SCENES[name]())
@@ -101,7 +101,7 @@ def _edge_and_centre_rays(o, centers, radii, per_sphere=24, seed=0):
     return np.vstack([edge.reshape(-1, 3), f])
 
 
-@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+@pytest.mark.parametrize("dtype", DTYPES)
 def test_every_sphere_a_ray_hits_is_listed_in_its_cell_below_its_distance(dtype):
     """The grid's promise, pair by pair: a sphere a ray meets at t ≥ 0 is in that ray's cell (as the kernel takes
     it: in float32 for float32 rays), with a distance bound ≤ t·‖d‖, for rays grazing every silhouette and rays at
@@ -161,7 +161,7 @@ def test_a_sphere_in_every_cell_is_bounded_cell_by_cell():
         assert grid.near[ground[cell]] <= t_near[i] * np.linalg.norm(rays[i]), i
 
 
-@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+@pytest.mark.parametrize("dtype", DTYPES)
 def test_a_cameras_rays_over_several_blocks_get_brute_forces_hits(dtype):
     """A camera's rays row by row over more than two blocks, the last one partial: cell by cell, each block sorted
     on its own (block boundaries split cells across blocks), gives brute force's hits."""
@@ -181,7 +181,7 @@ def test_a_cameras_rays_over_several_blocks_get_brute_forces_hits(dtype):
     assert 0.2 < np.mean(a.index == 0) < 0.9 and np.mean(a.index > 0) > 0.05  # the ground and spheres in view
 
 
-@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+@pytest.mark.parametrize("dtype", DTYPES)
 def test_a_block_sorted_by_cell_lists_the_cells_it_meets_each_with_its_rays_in_order(dtype):
     """by_cell lists the cells a block of rays meets, ascending and each once, each holding exactly its rays in
     their order: for a band of a tilted camera's image rows, which crosses the grid's rows (the band's range of
@@ -221,8 +221,8 @@ def test_a_block_sorted_by_cell_lists_the_cells_it_meets_each_with_its_rays_in_o
     assert min(spans) > 4  # the bands cross the grid's rows
 
 
-@pytest.mark.parametrize("dtype", [np.float32, np.float64])
-@pytest.mark.parametrize("scale", [1.0, 1e-20, 1e18])
+@pytest.mark.parametrize("dtype, scale", [*((np.float32, scale) for scale in (1.0, 1e-20, 1e18)), (np.float64, 1e-20),
+                                          (np.float64, 1e18), pytest.param(np.float64, 1.0, marks=pytest.mark.slow)])
 def test_the_view_holds_every_rays_cell_coordinates(dtype, scale):
     """The grid's rectangle of directions holds every ray's (u, v) as the traversal computes them (in float64, and
     for float32 rays in float32 too), for float32 rays (measured in float32, widened) of lengths in [2⁻⁴⁸, 2⁴⁸]
@@ -270,7 +270,7 @@ def test_ties_go_to_the_lowest_index():
 
 
 @pytest.mark.parametrize("cell_by_cell", [False, True])
-@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+@pytest.mark.parametrize("dtype", DTYPES)
 def test_a_tie_behind_a_nearer_bound_goes_to_the_lower_index(cell_by_cell, dtype):
     """Sphere 1 lists first (its bound ‖f‖ − r = √153 − 5 < 8) but the ray along z meets both at t = 8 exactly:
     sphere 0's, as brute force gives it."""

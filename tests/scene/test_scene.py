@@ -103,7 +103,7 @@ def test_each_bad_input_gets_its_error(call, error, message):
 
 
 @pytest.mark.parametrize("spheres", [6, 12])  # 12: the branch-free pass over the spheres, 6: the loop alone
-@pytest.mark.parametrize("dtype", ["float32", "float64"])
+@pytest.mark.parametrize("dtype", ["float32", pytest.param("float64", marks=pytest.mark.slow)])
 @pytest.mark.parametrize("t_range", [(0.0, np.inf), (0.0, 1.0), (0.5, np.inf)])
 def test_hit_only_agrees_with_the_t_query_from_surfaces_and_inside(dtype, t_range, spheres):
     # hit-only decides t_far > 0 by signs when t is in [0, inf) and by roots otherwise; both must match the t query.

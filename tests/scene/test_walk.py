@@ -13,7 +13,7 @@ from derivations.scene.bvh import walk
 from derivations.scene.closest import closest, scene_kernel
 from derivations.scene.scene import Hits
 
-from .test_bvh import _cloud, _same, _weekend
+from .test_bvh import DTYPES, _cloud, _same, _weekend
 
 pytestmark = pytest.mark.numba
 
@@ -32,7 +32,7 @@ def _both(scene, o, d, need, **bounds):
     return _walked(scene, o, d, need, **bounds), scene.intersect(o, d, need=need, route=routes.SWEEP, **bounds)
 
 
-@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+@pytest.mark.parametrize("dtype", DTYPES)
 def test_rays_from_inside_and_around_a_cloud_get_brute_forces_hits(dtype):
     centers, radii = (x.astype(dtype) for x in _cloud(300, 1))
     scene = Scene(centers, radii)
@@ -59,7 +59,7 @@ def _bounces_and_shadows(scene, n, seed):
     return (scene.spawn(hits, bounce), bounce), scene.spawn_to(hits, np.array([4.0, 12.0, 8.0]))
 
 
-@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+@pytest.mark.parametrize("dtype", DTYPES)
 def test_bounce_and_shadow_rays_of_a_weekend_scene_get_brute_forces_hits(dtype):
     scene = Scene(*(x.astype(dtype) for x in _weekend()))
     assert list(scene.tree.huge) == [0]
@@ -81,7 +81,7 @@ def _scalar(scene, o, d, t_min, t_max):
     return np.array([h.t[0] for h in one]), np.array([h.index[0] for h in one])
 
 
-@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+@pytest.mark.parametrize("dtype", DTYPES)
 def test_per_ray_bounds_in_the_loop_are_each_rays_scalar_query(dtype, monkeypatch):
     centers, radii = (x.astype(dtype) for x in _cloud(200, 4))
     scene = Scene(centers, radii)

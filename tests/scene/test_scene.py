@@ -41,7 +41,13 @@ def camera():
     return np.zeros(3), directions, Scene(centers, radii)
 
 
-@pytest.mark.parametrize("method", ["textbook", "stable", "robust"])
+def _slow(*methods):
+    """Methods as parameters run with -m slow: a plain method's scene loops differ from stable's only in the
+    program, which test_generate.py checks in roots(), so stable stands for them by default."""
+    return [pytest.param(method, marks=pytest.mark.slow) for method in methods]
+
+
+@pytest.mark.parametrize("method", [*_slow("textbook"), "stable", "robust"])
 def test_closest_hit_matches_brute_force(camera, method):
     origin, directions, scene = camera
     hits = scene.intersect(origin, directions, need=("hit", "t", "index"), method=method)
@@ -123,7 +129,7 @@ def test_hit_only_agrees_with_the_t_query_from_surfaces_and_inside(dtype, t_rang
         np.testing.assert_allclose(rays.t, t_query.t, rtol=4 * np.finfo(dtype).eps)
 
 
-@pytest.mark.parametrize("method", ["textbook", "half_b", "seed", "stable", "robust"])
+@pytest.mark.parametrize("method", [*_slow("textbook", "half_b", "seed"), "stable", "robust"])
 def test_an_origin_per_ray_gives_the_shared_origins_answers(camera, method):
     # The two sweeps (per-sphere work shared, or done per ray) run different code for the same rays.
     origin, directions, scene = camera

@@ -1,9 +1,11 @@
 """The benchmark's instruments: Pareto front, interleaved medians, the camera scene, a tiny full run."""
 
+from functools import partial
+
 import numpy as np
 import pytest
 
-from derivations.measure import bench
+from derivations.measure import bench, secondary
 from derivations.measure.timing import block_rounds, medians, paired_ratio
 
 pytestmark = pytest.mark.numba
@@ -70,9 +72,17 @@ TINY = bench.Config(rays=2_000, repeats=1, stress_rays=30, camera_rays=2_000, sp
                     rounds=1, spawn_rays=20)
 
 
+def _without_pauses(patch):
+    """Time the blocks without the pause before each: a tiny run judges no time."""
+    for module in (bench, secondary):
+        patch.setattr(module, "block_rounds", partial(block_rounds, pause=0))
+
+
 @pytest.fixture(scope="module")
 def tiny_result():
-    return bench.measure_all(TINY, quiet=True)
+    with pytest.MonkeyPatch.context() as patch:
+        _without_pauses(patch)
+        return bench.measure_all(TINY, quiet=True)
 
 
 def test_tiny_run_measures_every_entry_on_every_dtype(tiny_result):
@@ -144,6 +154,7 @@ def test_bench_command_writes_what_it_is_asked(monkeypatch, tmp_path, capsys):
     from derivations.cli import main
 
     monkeypatch.setattr(bench, "QUICK", TINY)
+    _without_pauses(monkeypatch)
     monkeypatch.setattr(bench.mitsuba_peer, "unavailable", lambda: "mitsuba is not installed: peer skipped")
     assert main(["bench", "--quick", "--plot", str(tmp_path / "p.png"), "--markdown", str(tmp_path / "b.md")]) == 0
     out = capsys.readouterr().out

@@ -341,6 +341,35 @@ def test_a_camera_query_on_a_scene_without_a_tree_takes_the_grid_when_it_pays(sp
         assert _same(hits, _brute(centers, radii).intersect(o, d), ("t", "index"))
 
 
+@pytest.mark.parametrize("rays, by_bound", [(20000, True), (1100, False)])
+def test_a_grid_is_the_same_on_any_thread_count_and_lists_each_cell_nearest_first(rays, by_bound):
+    """A grid of more spheres than a parallel block (a ground in the cells it reaches, spheres behind the camera)
+    has the same arrays whichever tasks count and write its entries, each cell's nearest first, ties by index; with
+    more entries than SORTED_UPTO per ray, each by index, every bound 0."""
+    import numba
+
+    rng = np.random.default_rng(5)
+    depth = rng.uniform(-3, 40, 2 * F.PASS_BLOCK + 800)
+    centers = np.column_stack([rng.uniform(-0.4, 0.4, (len(depth), 2)) * np.abs(depth)[:, None], depth])
+    centers = np.vstack([_weekend()[0][:1], centers + [0.0, 1.5, -12.0]])
+    radii = np.concatenate([[1000.0], rng.uniform(0.001, 0.05, len(depth))])
+    o, d = _camera(rays, seed=1, origin=(0.0, 1.5, -12.0), towards=(0.0, -0.3, 1.0))
+    before = numba.get_num_threads()
+    try:
+        grids = []
+        for threads in sorted({1, min(2, numba.config.NUMBA_NUM_THREADS), numba.config.NUMBA_NUM_THREADS}):
+            numba.set_num_threads(threads)
+            grids.append(direction_grid.build(o, d, centers, radii))
+    finally:
+        numba.set_num_threads(before)
+    for other in grids[1:]:
+        assert all(np.array_equal(a, b) for a, b in zip(grids[0], other))
+    grid = grids[0]
+    assert grid.near.any() == by_bound and 0 < np.sum(grid.sphere == 0) < len(grid.start)  # the ground, once a cell
+    cell = np.searchsorted(grid.start, np.arange(len(grid.sphere)), side="right") - 1
+    assert np.array_equal(np.lexsort((grid.sphere, grid.near, cell)), np.arange(len(grid.sphere)))
+
+
 def test_every_thread_count_gives_the_same_hits():
     import numba
 

@@ -19,6 +19,7 @@ from typing import NamedTuple
 import numba
 import numpy as np
 
+from ...kernels.simd import prefer_512
 from ..float_keys import FLOAT32_MAX
 from .cells import REGISTER
 from .frame import (
@@ -91,41 +92,55 @@ def _interval(X, Z, r, q, inverse_q, pad):
 
 
 @numba.njit(cache=True, parallel=True)
-def _boxes(o, centers, radii, frame):
+def _boxes(o, centers, radii, frame, view):
     """Per sphere: its kind (0 listed nowhere, 1 in every cell, 2 in its box), its box (u lo, u hi, v lo, v hi)
-    and the float32 lower bound of its distance from o. Branch-free, so that it vectorises."""
+    and the float32 lower bound of its distance from o; and ``_statistics`` of them in the view, block by block."""
     m = centers.shape[0]
     kind, box, near = np.empty(m, np.int8), np.empty((4, m)), np.empty(m, np.float32)
+    flat, blocks = np.ascontiguousarray(centers).reshape(-1), (m + PASS_BLOCK - 1) // PASS_BLOCK
+    sums = np.empty((blocks, 5))
+    for b in numba.prange(blocks):  # each block's loops in functions of their own: a prange body's do not vectorise
+        lo, hi = b * PASS_BLOCK, min(m, b * PASS_BLOCK + PASS_BLOCK)
+        _box_block(o, flat[3 * lo:3 * hi], radii[lo:hi], frame, kind[lo:hi], box[0, lo:hi], box[1, lo:hi],
+                   box[2, lo:hi], box[3, lo:hi], near[lo:hi])
+        sums[b, 0], sums[b, 1], sums[b, 2], sums[b, 3], sums[b, 4] = _statistics(
+            kind[lo:hi], box[0, lo:hi], box[1, lo:hi], box[2, lo:hi], box[3, lo:hi], view)
+    return kind, box, near, sums[:, 0].sum(), sums[:, 1].sum(), sums[:, 2].sum(), sums[:, 3].sum(), sums[:, 4].sum()
+
+
+@numba.njit(cache=True)
+def _box_block(o, flat, radii, frame, kind, u_lo, u_hi, v_lo, v_hi, near):
+    """``_boxes`` of a block of spheres (centres as flat rows (3k,)), branch-free and every stride a constant, so
+    that it vectorises."""
+    prefer_512()
     ox, oy, oz = np.float64(o[0]), np.float64(o[1]), np.float64(o[2])
     w0, w1, w2 = frame[WX], frame[WY], frame[WZ]  # locals: the stores below cannot alias them
     a0, a1, a2, b0, b1, b2 = frame[E1X], frame[E1Y], frame[E1Z], frame[E2X], frame[E2Y], frame[E2Z]
-    for b in numba.prange((m + PASS_BLOCK - 1) // PASS_BLOCK):
-        for j in range(b * PASS_BLOCK, min(m, b * PASS_BLOCK + PASS_BLOCK)):
-            fx, fy, fz = np.float64(centers[j, 0]) - ox, np.float64(centers[j, 1]) - oy, np.float64(centers[j, 2]) - oz
-            r = np.float64(radii[j])
-            norm = math.sqrt(fx * fx + fy * fy + fz * fz)
-            bound = norm - r - KEY_SLACK * (norm + r)
-            near[j] = _below32(bound)
-            Z, X, Y = fx * w0 + fy * w1 + fz * w2, fx * a0 + fy * a1 + fz * a2, fx * b0 + fy * b1 + fz * b2
-            everywhere = norm <= r * (1.0 + PROJECTION_PAD) or r >= GLOBAL * Z
-            kind[j] = 0 if Z < -r * (1.0 + PROJECTION_PAD) - PROJECTION_PAD * norm else 1 if everywhere else 2
-            q = max(Z * Z - r * r, TINY)
-            inverse_q = 1.0 / q
-            pad = PROJECTION_PAD * (abs(X) + abs(Y) + abs(Z) + r) * Z * inverse_q  # ≥ that over Z
-            box[0, j], box[1, j] = _interval(X, Z, r, q, inverse_q, pad)
-            box[2, j], box[3, j] = _interval(Y, Z, r, q, inverse_q, pad)
-    return kind, box, near
+    for j in range(radii.shape[0]):
+        fx, fy, fz = np.float64(flat[3 * j]) - ox, np.float64(flat[3 * j + 1]) - oy, np.float64(flat[3 * j + 2]) - oz
+        r = np.float64(radii[j])
+        norm = math.sqrt(fx * fx + fy * fy + fz * fz)
+        bound = norm - r - KEY_SLACK * (norm + r)
+        near[j] = _below32(bound)
+        Z, X, Y = fx * w0 + fy * w1 + fz * w2, fx * a0 + fy * a1 + fz * a2, fx * b0 + fy * b1 + fz * b2
+        everywhere = norm <= r * (1.0 + PROJECTION_PAD) or r >= GLOBAL * Z
+        kind[j] = 0 if Z < -r * (1.0 + PROJECTION_PAD) - PROJECTION_PAD * norm else 1 if everywhere else 2
+        q = max(Z * Z - r * r, TINY)
+        inverse_q = 1.0 / q
+        pad = PROJECTION_PAD * (abs(X) + abs(Y) + abs(Z) + r) * Z * inverse_q  # ≥ that over Z
+        u_lo[j], u_hi[j] = _interval(X, Z, r, q, inverse_q, pad)
+        v_lo[j], v_hi[j] = _interval(Y, Z, r, q, inverse_q, pad)
 
 
-@numba.njit(cache=True, parallel=True)
-def _statistics(kind, box, view):
-    """Spheres listed everywhere, boxed spheres in view, and their clipped widths summed along u, along v and as
-    products: what the entries of any cell size follow from."""
+@numba.njit(cache=True)
+def _statistics(kind, u_lo, u_hi, v_lo, v_hi, view):
+    """Of a block of spheres: those listed everywhere, those boxed in view, and their clipped widths summed along
+    u, along v and as products: what the entries of any cell size follow from."""
     listed = boxed = 0
     width = height = area = 0.0
-    for j in numba.prange(kind.shape[0]):
-        w = min(box[1, j], view[2]) - max(box[0, j], view[0])
-        h = min(box[3, j], view[3]) - max(box[2, j], view[1])
+    for j in range(kind.shape[0]):
+        w = min(u_hi[j], view[2]) - max(u_lo[j], view[0])
+        h = min(v_hi[j], view[3]) - max(v_lo[j], view[1])
         seen = kind[j] == 2 and w >= 0.0 and h >= 0.0
         listed += kind[j] == 1
         boxed += seen
@@ -157,41 +172,30 @@ def _cells(rays, listed, boxed, width, height, area, extent):
 
 
 @numba.njit(cache=True, parallel=True)
-def _spans(o, centers, radii, kind, box, frame, view):
-    """Per sphere its cells' columns [u₀, u₁) and rows [v₀, v₁) (all 0 where it is listed nowhere or everywhere),
-    and each cell's entries, from a 2-D difference array; a sphere listed everywhere counts in each cell that
-    ``_reaches``."""
-    gu, gv, m = int(frame[CELLS_U]), int(frame[CELLS_V]), kind.shape[0]
+def _spans(kind, box, frame, view):
+    """Per sphere its cells' columns [u₀, u₁) and rows [v₀, v₁) (all 0 where it is listed nowhere or everywhere,
+    or lies out of the view)."""
+    m = kind.shape[0]
     span = np.empty((4, m), np.int32)
-    for b in numba.prange((m + PASS_BLOCK - 1) // PASS_BLOCK):
-        for j in range(b * PASS_BLOCK, min(m, b * PASS_BLOCK + PASS_BLOCK)):
-            seen = kind[j] == 2 and box[0, j] <= view[2] and box[1, j] >= view[0] and box[2, j] <= view[3] and \
-                box[3, j] >= view[1]
-            span[0, j] = column(box[0, j], frame[U0], frame[PER_U], gu) if seen else 0
-            span[1, j] = column(box[1, j], frame[U0], frame[PER_U], gu) + 1 if seen else 0
-            span[2, j] = column(box[2, j], frame[V0], frame[PER_V], gv) if seen else 0
-            span[3, j] = column(box[3, j], frame[V0], frame[PER_V], gv) + 1 if seen else 0
-    cover, everywhere = np.zeros((gv + 1, gu + 1), np.int64), np.zeros(gu * gv, np.int64)
-    for j in range(m):
-        if kind[j] == 1:
-            seen = _sphere_in_frame(o, centers, radii, frame, j)
-            for c in range(gu * gv):
-                everywhere[c] += _reaches(frame, c % gu, c // gu, seen)
-        if span[1, j]:
-            cover[span[2, j], span[0, j]] += 1
-            cover[span[2, j], span[1, j]] -= 1
-            cover[span[3, j], span[0, j]] -= 1
-            cover[span[3, j], span[1, j]] += 1
-    start = np.empty(gu * gv + 1, np.int64)
-    start[0] = 0
-    for v in range(gv):
-        row = 0
-        for u in range(gu):
-            if v:
-                cover[v, u] += cover[v - 1, u]
-            row += cover[v, u]
-            start[v * gu + u + 1] = start[v * gu + u] + row + everywhere[v * gu + u]
-    return span, start
+    for b in numba.prange((m + PASS_BLOCK - 1) // PASS_BLOCK):  # each block's loop in a function of its own: a
+        lo, hi = b * PASS_BLOCK, min(m, b * PASS_BLOCK + PASS_BLOCK)  # prange body's does not vectorise
+        _span_block(kind[lo:hi], box[0, lo:hi], box[1, lo:hi], box[2, lo:hi], box[3, lo:hi], frame, view,
+                    span[0, lo:hi], span[1, lo:hi], span[2, lo:hi], span[3, lo:hi])
+    return span
+
+
+@numba.njit(cache=True)
+def _span_block(kind, u_lo, u_hi, v_lo, v_hi, frame, view, u0, u1, v0, v1):
+    """``_spans`` of a block of spheres, branch-free, so that it vectorises."""
+    prefer_512()
+    gu, gv, ou, ov, su, sv = int(frame[CELLS_U]), int(frame[CELLS_V]), frame[U0], frame[V0], frame[PER_U], frame[PER_V]
+    least_u, least_v, most_u, most_v = view[0], view[1], view[2], view[3]  # locals: the stores cannot alias them
+    for j in range(kind.shape[0]):
+        seen = (kind[j] == 2) & (u_lo[j] <= most_u) & (u_hi[j] >= least_u) & (v_lo[j] <= most_v) & \
+            (v_hi[j] >= least_v)
+        a, b = column(u_lo[j], ou, su, gu), column(u_hi[j], ou, su, gu) + 1
+        c, d = column(v_lo[j], ov, sv, gv), column(v_hi[j], ov, sv, gv) + 1
+        u0[j], u1[j], v0[j], v1[j] = a if seen else 0, b if seen else 0, c if seen else 0, d if seen else 0
 
 
 @numba.njit(cache=True, inline="always")
@@ -236,37 +240,94 @@ def _cell_bound(frame, cu, cv, X, Y, Z, norm, r):
 
 
 @numba.njit(cache=True, parallel=True)
-def _entries(o, centers, radii, kind, span, near, start, frame, bands):
-    """The entries cell by cell, in sphere order: (sphere, float32 distance bound); ``bands`` parallel
-    tasks, each writing the cells of its band of rows. A sphere listed in every cell carries each cell's own bound
-    (``_cell_bound``) where the bounds are kept (some is > 0) and its surface lies clear of o, and is left out of
-    the cells that it does not ``_reaches``, as ``_spans`` counted them."""
-    cells, gu = start.shape[0] - 1, int(frame[CELLS_U])
-    gv = cells // gu
+def _entries(o, centers, radii, kind, span, near, frame, chunks):
+    """(each cell's first entry (cells + 1), then the entries cell by cell in sphere order: sphere, float32 distance
+    bound); ``chunks`` parallel tasks, each counting, then writing, the entries of its run of spheres. A sphere
+    listed in every cell carries each cell's own bound (``_cell_bound``) where the bounds are kept (some is > 0) and
+    its surface lies clear of o, and is left out of the cells that it does not ``_reaches``."""
+    m, cells = kind.shape[0], int(frame[CELLS_U]) * int(frame[CELLS_V])
+    count = np.zeros((chunks, cells), np.int64)
+    for t in numba.prange(chunks):
+        _count(o, centers, radii, kind, span, t * m // chunks, (t + 1) * m // chunks, frame, count[t])
+    start = np.empty(cells + 1, np.int64)  # and each chunk's count of a cell becomes its first entry there
+    start[0] = 0
+    for c in range(cells):
+        at = start[c]
+        for t in range(chunks):
+            at, count[t, c] = at + count[t, c], at
+        start[c + 1] = at
     sphere, bound = np.empty(start[cells], np.int32), np.empty(start[cells], np.float32)
     per_cell = near.any()
-    for band in numba.prange(bands):
-        top, bottom = band * gv // bands, (band + 1) * gv // bands
-        at = start[top * gu:bottom * gu].copy()
-        for j in range(kind.shape[0]):
-            if kind[j] == 1:
-                seen = _sphere_in_frame(o, centers, radii, frame, j)
-                X, Y, Z, norm, r, clear = seen
-                for v in range(top, bottom):
-                    for u in range(gu):
-                        if not _reaches(frame, u, v, seen):
-                            continue
-                        c = (v - top) * gu + u
-                        sphere[at[c]] = j
-                        bound[at[c]] = _below32(max(_cell_bound(frame, u, v, X, Y, Z, norm, r), near[j])) \
-                            if per_cell and clear else near[j]
-                        at[c] += 1
-                continue
-            for v in range(max(span[2, j], top), min(span[3, j], bottom)):
-                for c in range((v - top) * gu + span[0, j], (v - top) * gu + span[1, j]):
-                    sphere[at[c]], bound[at[c]] = j, near[j]
-                    at[c] += 1
-    return sphere, bound
+    for t in numba.prange(chunks):
+        _fill(o, centers, radii, kind, span, near, t * m // chunks, (t + 1) * m // chunks, frame, count[t], sphere,
+              bound, per_cell)
+    return start, sphere, bound
+
+
+@numba.njit(cache=True)
+def _count(o, centers, radii, kind, span, first, last, frame, count):
+    """count[c] += the entries in cell c of spheres first..last: a span of up to 2 × 2 cells (as the cost model's
+    cells make most) without a branch."""
+    gu = int(frame[CELLS_U])
+    for j in range(first, last):
+        if kind[j] == 1:
+            seen = _sphere_in_frame(o, centers, radii, frame, j)
+            for c in range(count.shape[0]):
+                count[c] += _reaches(frame, c % gu, c // gu, seen)
+            continue
+        u0, u1, v0, v1 = span[0, j], span[1, j], span[2, j], span[3, j]
+        if not u1:
+            continue  # listed nowhere
+        if u1 - u0 <= 2 and v1 - v0 <= 2:
+            c, right, down = v0 * gu + u0, u1 - u0 > 1, v1 - v0 > 1
+            count[c] += 1
+            count[c + right] += right
+            count[c + gu * down] += down
+            count[c + right + gu * down] += right & down
+            continue
+        for v in range(v0, v1):
+            for c in range(v * gu + u0, v * gu + u1):
+                count[c] += 1
+
+
+@numba.njit(cache=True)
+def _fill(o, centers, radii, kind, span, near, first, last, frame, at, sphere, bound, per_cell):
+    """The entries of spheres first..last, cell c's from at[c] on, as ``_count`` counted them."""
+    gu, cells = int(frame[CELLS_U]), at.shape[0]
+    for j in range(first, last):
+        if kind[j] == 1:
+            seen = _sphere_in_frame(o, centers, radii, frame, j)
+            X, Y, Z, norm, r, clear = seen
+            for c in range(cells):
+                u, v = c % gu, c // gu
+                if not _reaches(frame, u, v, seen):
+                    continue
+                _put(j, _below32(max(_cell_bound(frame, u, v, X, Y, Z, norm, r), near[j])) if per_cell and clear
+                     else near[j], c, at, sphere, bound)
+            continue
+        u0, u1, v0, v1, b = span[0, j], span[1, j], span[2, j], span[3, j], near[j]
+        if not u1:
+            continue
+        if u1 - u0 <= 2 and v1 - v0 <= 2:
+            c, right, down = v0 * gu + u0, u1 - u0 > 1, v1 - v0 > 1
+            _put(j, b, c, at, sphere, bound)
+            if right:
+                _put(j, b, c + 1, at, sphere, bound)
+            if down:
+                _put(j, b, c + gu, at, sphere, bound)
+            if right and down:
+                _put(j, b, c + gu + 1, at, sphere, bound)
+            continue
+        for v in range(v0, v1):
+            for c in range(v * gu + u0, v * gu + u1):
+                _put(j, b, c, at, sphere, bound)
+
+
+@numba.njit(cache=True, inline="always")
+def _put(j, b, c, at, sphere, bound):
+    """Sphere j's entry in cell c, with bound b, at at[c], the cell's next."""
+    sphere[at[c]], bound[at[c]] = j, b
+    at[c] += 1
 
 
 @numba.njit(cache=True, parallel=True)
@@ -338,18 +399,18 @@ def _lists(o, centers, radii, frame, view, rays, threads):
     view (least u, v, most u, v), the frame's cells filled in: every pass in one call, so that Python runs no
     code between them."""
     extent = np.maximum(view[2:] - view[:2], PROJECTION_PAD * (1.0 + np.abs(view[:2]) + np.abs(view[2:])))
-    kind, box, near = _boxes(o, centers, radii, frame)
-    listed, boxed, width, height, area = _statistics(kind, box, view)
+    kind, box, near, listed, boxed, width, height, area = _boxes(o, centers, radii, frame, view)
     gu, gv, reads = _cells(rays, listed, boxed, width, height, area, extent)
     if reads >= READS or reads * gu * gv > ENTRIES * (rays + radii.shape[0]):
         return False, np.empty(0, np.int64), np.empty(0, np.int32), np.empty(0, np.float32)
     frame[U0], frame[V0], frame[PER_U], frame[PER_V] = view[0], view[1], gu / extent[0], gv / extent[1]
     frame[CELLS_U], frame[CELLS_V] = gu, gv
     frame[LEAST_U:MOST_V + 1] = view
-    span, start = _spans(o, centers, radii, kind, box, frame, view)
+    span = _spans(kind, box, frame, view)
+    start, sphere, bound = _entries(o, centers, radii, kind, span, near, frame,
+                                    max(1, min(threads, radii.shape[0] // PASS_BLOCK)))
     if start[-1] > SORTED_UPTO * rays:
-        near = np.zeros_like(near)  # unsorted, every bound 0: a ray reads its whole list
-    sphere, bound = _entries(o, centers, radii, kind, span, near, start, frame, min(gv, 2 * threads))
-    if near.any():
+        bound[:] = 0.0  # unsorted, every bound 0: a ray reads its whole list
+    elif near.any():
         _nearest_first(start, sphere, bound.view(np.int32))
     return True, start, sphere, bound

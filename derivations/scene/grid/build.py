@@ -20,7 +20,7 @@ import numba
 import numpy as np
 
 from ...kernels.simd import prefer_512
-from ..float_keys import FLOAT32_MAX
+from ..float_keys import FLOAT32_MAX, key32, value32
 from .cells import REGISTER
 from .frame import (
     CELLS_U,
@@ -54,7 +54,7 @@ KEY_SLACK = 2.0**-40  # relative lowering of a sphere's distance bound ‖f‖ �
 READS = 256  # entries a ray may read on average (a list ends where its spheres lie beyond the hit) before the
 # grid is judged worse than the tree
 MAX_CELLS = 1 << 22
-SHORT = 32  # entries of a cell sorted by insertion; a longer list by merge sort
+SHORT = 32  # entries of a cell sorted by insertion; a longer list by NumPy's sort
 SORTED_UPTO = 4  # entries per ray up to which the lists are sorted; past it sorting costs more than it saves
 TINY = 2.0**-100  # a distance bound below it is 0 (so that rounding it to float32 stays below it)
 BUILD, READ, CELL = 1.0, 2.0, 4.0  # the cost model's weights: an entry built, an entry read by a register of
@@ -241,10 +241,11 @@ def _cell_bound(frame, cu, cv, X, Y, Z, norm, r):
 
 @numba.njit(cache=True, parallel=True)
 def _entries(o, centers, radii, kind, span, near, frame, chunks):
-    """(each cell's first entry (cells + 1), then the entries cell by cell in sphere order: sphere, float32 distance
-    bound); ``chunks`` parallel tasks, each counting, then writing, the entries of its run of spheres. A sphere
-    listed in every cell carries each cell's own bound (``_cell_bound``) where the bounds are kept (some is > 0) and
-    its surface lies clear of o, and is left out of the cells that it does not ``_reaches``."""
+    """(each cell's first entry (cells + 1), then the entries cell by cell in sphere order, each a key: its float32
+    distance bound's, then its sphere, which order as (bound, sphere) do); ``chunks`` parallel tasks, each counting,
+    then writing, the entries of its run of spheres. A sphere listed in every cell carries each cell's own bound
+    (``_cell_bound``) where the bounds are kept (some is > 0) and its surface lies clear of o, and is left out of
+    the cells that it does not ``_reaches``."""
     m, cells = kind.shape[0], int(frame[CELLS_U]) * int(frame[CELLS_V])
     count = np.zeros((chunks, cells), np.int64)
     for t in numba.prange(chunks):
@@ -256,12 +257,11 @@ def _entries(o, centers, radii, kind, span, near, frame, chunks):
         for t in range(chunks):
             at, count[t, c] = at + count[t, c], at
         start[c + 1] = at
-    sphere, bound = np.empty(start[cells], np.int32), np.empty(start[cells], np.float32)
-    per_cell = near.any()
+    keys, per_cell = np.empty(start[cells], np.int64), near.any()
     for t in numba.prange(chunks):
-        _fill(o, centers, radii, kind, span, near, t * m // chunks, (t + 1) * m // chunks, frame, count[t], sphere,
-              bound, per_cell)
-    return start, sphere, bound
+        _fill(o, centers, radii, kind, span, near, t * m // chunks, (t + 1) * m // chunks, frame, count[t], keys,
+              per_cell)
+    return start, keys
 
 
 @numba.njit(cache=True)
@@ -291,7 +291,7 @@ def _count(o, centers, radii, kind, span, first, last, frame, count):
 
 
 @numba.njit(cache=True)
-def _fill(o, centers, radii, kind, span, near, first, last, frame, at, sphere, bound, per_cell):
+def _fill(o, centers, radii, kind, span, near, first, last, frame, at, keys, per_cell):
     """The entries of spheres first..last, cell c's from at[c] on, as ``_count`` counted them."""
     gu, cells = int(frame[CELLS_U]), at.shape[0]
     for j in range(first, last):
@@ -303,50 +303,58 @@ def _fill(o, centers, radii, kind, span, near, first, last, frame, at, sphere, b
                 if not _reaches(frame, u, v, seen):
                     continue
                 _put(j, _below32(max(_cell_bound(frame, u, v, X, Y, Z, norm, r), near[j])) if per_cell and clear
-                     else near[j], c, at, sphere, bound)
+                     else near[j], c, at, keys)
             continue
         u0, u1, v0, v1, b = span[0, j], span[1, j], span[2, j], span[3, j], near[j]
         if not u1:
             continue
         if u1 - u0 <= 2 and v1 - v0 <= 2:
             c, right, down = v0 * gu + u0, u1 - u0 > 1, v1 - v0 > 1
-            _put(j, b, c, at, sphere, bound)
+            _put(j, b, c, at, keys)
             if right:
-                _put(j, b, c + 1, at, sphere, bound)
+                _put(j, b, c + 1, at, keys)
             if down:
-                _put(j, b, c + gu, at, sphere, bound)
+                _put(j, b, c + gu, at, keys)
             if right and down:
-                _put(j, b, c + gu + 1, at, sphere, bound)
+                _put(j, b, c + gu + 1, at, keys)
             continue
         for v in range(v0, v1):
             for c in range(v * gu + u0, v * gu + u1):
-                _put(j, b, c, at, sphere, bound)
+                _put(j, b, c, at, keys)
 
 
 @numba.njit(cache=True, inline="always")
-def _put(j, b, c, at, sphere, bound):
-    """Sphere j's entry in cell c, with bound b, at at[c], the cell's next."""
-    sphere[at[c]], bound[at[c]] = j, b
+def _put(j, b, c, at, keys):
+    """Sphere j's entry in cell c, with float32 bound b ≥ 0, at at[c], the cell's next."""
+    keys[at[c]] = np.int64(key32(b)) << 32 | j
     at[c] += 1
 
 
 @numba.njit(cache=True, parallel=True)
-def _nearest_first(start, sphere, bits):
-    """Each cell's entries ordered by distance bound (the bits of a float ≥ 0 order as its value), in place:
-    insertion sort for a short list, a stable merge sort for a long one."""
+def _nearest_first(start, keys):
+    """Each cell's entry keys in order, in place: insertion sort for a short list, NumPy's sort for a long one."""
     for c in numba.prange(start.shape[0] - 1):
         a, b = start[c], start[c + 1]
         if b - a > SHORT:
-            order = np.argsort(bits[a:b], kind="mergesort")
-            sphere[a:b], bits[a:b] = sphere[a:b][order], bits[a:b][order]
+            keys[a:b].sort()
             continue
         for e in range(a + 1, b):
-            j, k = sphere[e], bits[e]
+            k = keys[e]
             f = e
-            while f > a and bits[f - 1] > k:
-                sphere[f], bits[f] = sphere[f - 1], bits[f - 1]
+            while f > a and keys[f - 1] > k:
+                keys[f] = keys[f - 1]
                 f -= 1
-            sphere[f], bits[f] = j, k
+            keys[f] = k
+
+
+@numba.njit(cache=True)
+def _split(keys, by_bound):
+    """The spheres and bounds of the entry keys (every bound 0 unless ``by_bound``)."""
+    sphere, bound = np.empty(keys.shape[0], np.int32), np.empty(keys.shape[0], np.float32)
+    for e in range(keys.shape[0]):
+        sphere[e] = np.int32(keys[e] & 0x7FFFFFFF)
+        bound[e] = value32(np.int32(keys[e] >> 32)) if by_bound else np.float32(0.0)
+    return sphere, bound
 
 
 def _checked(check, d):
@@ -407,10 +415,10 @@ def _lists(o, centers, radii, frame, view, rays, threads):
     frame[CELLS_U], frame[CELLS_V] = gu, gv
     frame[LEAST_U:MOST_V + 1] = view
     span = _spans(kind, box, frame, view)
-    start, sphere, bound = _entries(o, centers, radii, kind, span, near, frame,
-                                    max(1, min(threads, radii.shape[0] // PASS_BLOCK)))
-    if start[-1] > SORTED_UPTO * rays:
-        bound[:] = 0.0  # unsorted, every bound 0: a ray reads its whole list
-    elif near.any():
-        _nearest_first(start, sphere, bound.view(np.int32))
+    start, keys = _entries(o, centers, radii, kind, span, near, frame,
+                           max(1, min(threads, radii.shape[0] // PASS_BLOCK)))
+    by_bound = start[-1] <= SORTED_UPTO * rays  # else unsorted, every bound 0: a ray reads its whole list
+    if by_bound and near.any():
+        _nearest_first(start, keys)
+    sphere, bound = _split(keys, by_bound)
     return True, start, sphere, bound

@@ -48,13 +48,13 @@ from .frame import (
     view_pass,
     view_pass32,
 )
+from .network import FIRST, HIGH, LOW, UPTO
 
 GLOBAL = 0.9  # a sphere with r ≥ GLOBAL·Z is listed in every cell
 KEY_SLACK = 2.0**-40  # relative lowering of a sphere's distance bound ‖f‖ − r, past its rounding
 READS = 256  # entries a ray may read on average (a list ends where its spheres lie beyond the hit) before the
 # grid is judged worse than the tree
 MAX_CELLS = 1 << 22
-SHORT = 32  # entries of a cell sorted by insertion; a longer list by NumPy's sort
 SORTED_UPTO = 4  # entries per ray up to which the lists are sorted; past it sorting costs more than it saves
 TINY = 2.0**-100  # a distance bound below it is 0 (so that rounding it to float32 stays below it)
 BUILD, READ, CELL = 1.0, 2.0, 4.0  # the cost model's weights: an entry built, an entry read by a register of
@@ -332,19 +332,17 @@ def _put(j, b, c, at, keys):
 
 @numba.njit(cache=True, parallel=True)
 def _nearest_first(start, keys):
-    """Each cell's entry keys in order, in place: insertion sort for a short list, NumPy's sort for a long one."""
+    """Each cell's entry keys in order, in place: a sorting network for a list of up to network.UPTO, NumPy's sort
+    for a longer one."""
     for c in numba.prange(start.shape[0] - 1):
-        a, b = start[c], start[c + 1]
-        if b - a > SHORT:
-            keys[a:b].sort()
+        a, n = start[c], start[c + 1] - start[c]
+        if n > UPTO:
+            keys[a:a + n].sort()
             continue
-        for e in range(a + 1, b):
-            k = keys[e]
-            f = e
-            while f > a and keys[f - 1] > k:
-                keys[f] = keys[f - 1]
-                f -= 1
-            keys[f] = k
+        for q in range(FIRST[n], FIRST[n + 1]):
+            i, j = a + LOW[q], a + HIGH[q]
+            x, y = keys[i], keys[j]
+            keys[i], keys[j] = min(x, y), max(x, y)
 
 
 @numba.njit(cache=True)

@@ -46,6 +46,15 @@ def test_a_paired_ratio_is_the_median_of_the_rounds_ratios():
         paired_ratio([], [])
 
 
+def test_robust_cost_targets_are_the_issues_and_judge_each_ratio():
+    """≤ 1.5× textbook on Numba (both dtypes) and NumPy float32; ≤ 2.5× on NumPy float64 (no FMA there)."""
+    bounds = {name: (comparison, bound) for name, comparison, bound in bench.TARGETS if "textbook cost" in name}
+    assert bounds == {f"robust / textbook cost, {b} {d}": ("<=", 2.5 if (b, d) == ("numpy", "float64") else 1.5)
+                      for b in bench.BACKENDS for d in bench.DTYPES}
+    judged = {t["name"]: t["met"] for t in bench._targets({name: 2.0 for name in bounds})}
+    assert judged == {name: name.endswith("numpy float64") for name in bounds}
+
+
 def test_growth_times_its_two_queries_in_turn():
     calls = []
     queries = {m: (lambda m=m: calls.append(m)) for m in bench.GROWTH}

@@ -66,13 +66,14 @@ def _route(module, o, d, centers, radii, t_min, t_max, hit_only, tree, camera, r
         return t, index, deferred, hit if hit_only else None
     if taken == routes.GRID:
         return (*module.closest_grid(o, d, centers, radii, camera.table, t_min, t_max, hit_only, *grid), None)
-    per_ray = isinstance(t_min, np.ndarray) or isinstance(t_max, np.ndarray)
-    if taken == routes.BVH and routes.walks(shared=o.shape[0] == 1, per_ray=per_ray):
+    if taken == routes.BVH and routes.walks(shared=o.shape[0] == 1, per_ray=isinstance(t_min, np.ndarray)):
         return (*module.closest_bvh_walk(o, d, centers, radii, *_working(module, t_min, t_max), hit_only, tree.bounds,
                                          tree.child, tree.count, tree.order, tree.huge, tree.depth), None)
     if taken == routes.BVH:
-        loop = module.closest_bvh_shared if o.shape[0] == 1 else module.closest_bvh_own
-        return (*loop(o, d, centers, radii, t_min, t_max, hit_only, tree.bounds, tree.child, tree.count, tree.order,
+        shared = o.shape[0] == 1
+        loop, hi = (module.closest_bvh_shared, t_max) if shared else (module.closest_bvh_own,
+                                                                       _working(module, t_min, t_max)[1])
+        return (*loop(o, d, centers, radii, t_min, hi, hit_only, tree.bounds, tree.child, tree.count, tree.order,
                       tree.huge, tree.depth), None)
     if o.shape[0] != 1:
         loop = module.closest_own_origins

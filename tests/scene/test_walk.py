@@ -1,6 +1,7 @@
 """Rays with an origin each walk the tree alone (bvh/walk.py): brute force's hits (same index, same t) on random
 clouds and a One-Weekend scene's bounce and shadow rays, per-ray bounds read in the loop as scalar queries give them
-(queries with scalar bounds take packets: walked here through closest.closest with bounds as arrays)."""
+(queries with a scalar t_min take packets, which read a t_max per ray: walked here through closest.closest with
+bounds as arrays)."""
 
 import numpy as np
 import pytest
@@ -97,6 +98,35 @@ def test_per_ray_bounds_in_the_loop_are_each_rays_scalar_query(dtype, monkeypatc
     assert 0.1 < np.mean(index >= 0) < 0.9
     monkeypatch.setattr(scene_module, "per_ray", None)  # the loop reads them: no scalar queries
     assert np.array_equal(scene.intersect(o, d, t_min=t_min, t_max=t_max).index, index)
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+def test_packets_read_a_t_max_per_ray_as_each_rays_scalar_query(dtype, monkeypatch):
+    """A scalar t_min and a t_max per ray take packets (no walk, no scalar queries): each ray gets its scalar
+    query's hit, a float32 t rounded past its own t_max included."""
+    centers, radii = (x.astype(dtype) for x in _cloud(200, 4))
+    scene = Scene(centers, radii)
+    rng = np.random.default_rng(6)
+    n = 80
+    o, d = rng.uniform(-6, 6, (n, 3)).astype(dtype), rng.normal(size=(n, 3)).astype(dtype)
+    first = scene.intersect(o, d)
+    just_below = np.where(first.index >= 0, np.nextafter(first.t.astype(np.float64), -np.inf), np.inf)
+    wanted = {}
+    for t_min, t_max in ((0.0, np.where(rng.uniform(size=n) < 0.3, np.inf, rng.uniform(0, 6, n))),
+                         (0.5, np.where(rng.uniform(size=n) < 0.3, np.inf, 0.5 + rng.uniform(0, 6, n))),
+                         (0.0, just_below)):
+        wanted[t_min, t_max.tobytes()] = _scalar(scene, o, d, np.full(n, t_min), t_max)
+    monkeypatch.setattr(scene_module, "per_ray", None)
+    monkeypatch.setattr(scene_kernel("robust", np.dtype(dtype).name).module, "closest_bvh_walk", None)
+    for (t_min, key), (t, index) in wanted.items():
+        t_max = np.frombuffer(key)
+        hits = scene.intersect(o, d, t_min=t_min, t_max=t_max, route=routes.BVH)
+        assert np.array_equal(hits.index, index) and np.array_equal(hits.t, t)
+        assert np.array_equal(scene.intersect(o, d, need="hit", t_min=t_min, t_max=t_max).hit, index >= 0)
+    assert all(0.05 < np.mean(index >= 0) < 0.95 for _, index in list(wanted.values())[:2])
+    kept = wanted[0.0, just_below.tobytes()][1] >= 0  # hits whose unrounded root lies below t_max
+    assert np.all(first.index[kept] >= 0) and np.sum(kept) < np.sum(first.index >= 0)
+    assert (np.sum(kept) > 0) == (dtype == np.float32)  # float32: the float64 root below its rounded t
 
 
 def test_a_float32_t_rounded_past_its_rays_bound_is_kept_as_by_a_scalar_query():

@@ -42,6 +42,7 @@ from ..sphere_test import (
     E,
     K,
     better,
+    bound_of,
     direction,
     kept,
     margin_of,
@@ -206,8 +207,9 @@ def trace_scratch(depth):
 def trace(o, d, centers, radii, F, lazy, lo, hi, ranged, hit_only, bounds, child, count, order, huge, work, task,
           tasks, best_t, index, deferred):
     """One parallel task of ``closest_bvh_shared`` (trace_shared) or ``closest_bvh_own`` (trace_own): every tasks-th
-    packet of rays from packet ``task``, in the arrays of ``work`` (a TraceScratch). Without Numba's reference
-    counting: its caller holds every array, and each inlined call would count each array twice, atomically."""
+    packet of rays from packet ``task``, in the arrays of ``work`` (a TraceScratch), each ray's best t starting at hi
+    (trace_own: hi[ray], or hi[0] for every ray). Without Numba's reference counting: its caller holds every array,
+    and each inlined call would count each array twice, atomically."""
     prefer_512()
     n = d.shape[0]
     packets = (n + PACKET - 1) // PACKET
@@ -228,7 +230,7 @@ def trace(o, d, centers, radii, F, lazy, lo, hi, ranged, hit_only, bounds, child
             ray = start + min(i, rays - 1)
             DX[i], DY[i], DZ[i], A[i] = direction(d, ray)
             NORM[i] = math.sqrt(A[i]) if hit_only else W(0.0)
-            BEST[i], CHOSEN[i], SPARE[i], OPEN[i] = hi, -1, -1, i < rays
+            BEST[i], CHOSEN[i], SPARE[i], OPEN[i] = (hi if SHARED_ORIGIN else bound_of(hi, ray)), -1, -1, i < rays
             if SHARED_ORIGIN:  # the origin is o[0]; only the float32 1/d is read
                 (JX[i], x), (JY[i], y), (JZ[i], z) = (inverse32(DX[i], inverse(DX[i])),
                                                       inverse32(DY[i], inverse(DY[i])),
@@ -311,13 +313,15 @@ def closest_bvh_shared(o, d, centers, radii, t_min, t_max, hit_only, bounds, chi
 
 @template(parallel=True)
 def closest_bvh_own(o, d, centers, radii, t_min, t_max, hit_only, bounds, child, count, order, huge, depth):
-    """``closest_bvh_shared`` for rays with an origin each (o of shape (N, 3))."""
+    """``closest_bvh_shared`` for rays with an origin each (o of shape (N, 3)) and a t_max each (an (N,) array of the
+    working type, or (1,) for every ray): a shadow ray stops at its light."""
     n = d.shape[0]
-    best_t, index, deferred, lo, hi, ranged = results(n, t_min, t_max)
+    best_t, index, deferred, lo, _, _ = results(n, t_min, np.inf)  # hi per ray: t_max itself
+    ranged = lo == 0 and t_max.shape[0] == 1 and t_max[0] == np.inf
     packets = (n + PACKET - 1) // PACKET
     F = np.empty((0, COLUMNS), W)
     tasks = min(packets, TASKS)
     for task in numba.prange(tasks):
-        trace_own(o, d, centers, radii, F, False, lo, hi, ranged, hit_only, bounds, child, count, order, huge,
+        trace_own(o, d, centers, radii, F, False, lo, t_max, ranged, hit_only, bounds, child, count, order, huge,
                   trace_scratch(depth), np.int64(task), tasks, best_t, index, deferred)
     return best_t, index, deferred

@@ -1,4 +1,4 @@
-"""The closest hit through a bvh Tree (build.py) for rays with an origin each and bounds per ray (route.walks), ray
+"""The closest hit through a bvh Tree (build.py) for rays with an origin each and a t_min per ray (route.walks), ray
 by ray: each ray walks the tree alone, front to back, its best t shrinking as it hits, within its own [t_min, t_max].
 
 A template (kernels/template.py), bound per kernel beside traverse.py's packets (which take scalar bounds), whose

@@ -11,7 +11,7 @@ SLACK = 1.0 + 2.0**-40  # enlarges a float64 bound past the roundings of the few
 DOT_ERROR = 4.1 * 2.0**-53  # |fl(d·n) − d·n| / (‖d‖‖n‖): d scaled by its largest component, a float64 dot
 NORMAL_ERROR = 2.2  # angle between n = fl(fl(p − c)/r) and p − c, in units of u
 ROUNDING = 3.0  # |o′ₖ − (pₖ ± δ nₖ)| / (u |o′ₖ|): rounded to nearest, then one step away from the surface
-DOMAIN = 0.25  # spawn is proved where the radial bound ρ ≤ DOMAIN · r (a sphere many ULPs across)
+DOMAIN = 0.25  # spawn is proved where ρ, δ and Q ≤ DOMAIN·r: a sphere many ULPs across, an inward move short of c
 
 
 def unit_roundoff(dtype):
@@ -61,7 +61,8 @@ def radial_bound(e, n, r, u):
 
 def offsets(points, e, n, r, dtype):
     """δ per ray: the distance along n that puts the origin outside (inside) the exact sphere with room for any
-    outward (inward) direction, or NaN where ρ > DOMAIN·r (the proof needs the sphere wider than its error)."""
+    outward (inward) direction, or NaN where ρ, δ or the origin's rounding Q passes DOMAIN·r (the proof needs the
+    sphere wider than its error, and an inward move shorter than the sphere is deep)."""
     u, zeta = unit_roundoff(dtype), tiny(dtype)
     rho = radial_bound(e, n, r, u)
     shrink = (1.0 - rho / r) * (1.0 - 2.1 * u)
@@ -75,7 +76,7 @@ def offsets(points, e, n, r, dtype):
         delta = (rho + mu) / shrink * SLACK
         settled = delta <= bound
         bound = np.where(settled, bound, 2.0 * delta)
-    return np.where(settled & (rho <= DOMAIN * r), delta, np.nan)
+    return np.where(settled & (rho <= DOMAIN * r) & (delta <= DOMAIN * r) & (q <= DOMAIN * r), delta, np.nan)
 
 
 def moved(points, n, delta, side, dtype):

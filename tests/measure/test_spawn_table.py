@@ -30,3 +30,12 @@ def test_a_bare_point_self_hits_in_every_regime_with_hits(rows):
     for row in rows:
         if row["strategy"] == "bare point" and row["hits"] >= 20:
             assert row["self_hits"] + row["lost_far_sides"] > 0, row
+
+
+def test_spheres_a_few_ulps_wide_far_out_are_refused_not_lost():
+    """float32 spheres of radius ~0.5 at coordinates ~10⁶ (ULPs of 0.125): where the offset or the origin's rounding
+    passes a quarter of the radius an inward move could leave through the far side; such hits are refused."""
+    rows = spawn_rows(n=3000, dtypes=("float32",), regimes=("large_coordinates",), seed=0)
+    row = next(r for r in rows if r["strategy"] == "spawn")
+    assert row["refused"] > 0 and row["hits"] > 1500
+    assert (row["self_hits"], row["lost_far_sides"]) == (0, 0)

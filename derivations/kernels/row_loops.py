@@ -19,7 +19,6 @@ from .template import template
 
 LANES = 2048  # rows per block of robust's first pass: its verdicts stay in L1, the scan of them is short
 CHUNK = 8 * LANES  # rows per parallel task
-ALL_TRUE = np.uint64(0x0101010101010101)  # eight True verdicts read as one word
 
 # Bound per kernel (template.bind): the generated module's programs and types, and the kernel's constants.
 T = W = None
@@ -148,19 +147,17 @@ def robust_rows(o, d, c, r, hit, near, far, first, last, flagged):
     s = shared_sphere(o, c, r)
     valid = True
     verdict = np.empty(LANES, np.bool_)  # one block's verdicts: they stay in cache
-    words = verdict.view(np.uint64)
     m = first
     for start in range(first, last, LANES):
         stop = min(start + LANES, last)
-        verdict[stop - start:] = True  # a short last block: lanes past its end flag nothing
         valid &= fast_block(rows_of(o, OS, 3, start, stop), rows_of(d, 3, 3, start, stop),
                             rows_of(c, CS, 3, start, stop), rows_of(r, RS, 1, start, stop),
                             hit[start * NEED_HIT:stop * NEED_HIT], near[start * NEED_NEAR:stop * NEED_NEAR],
                             far[start * NEED_FAR:stop * NEED_FAR], verdict, s)
-        every = words[0]
-        for w in range(1, words.shape[0]):  # eight verdicts per AND: the scan costs next to nothing
-            every &= words[w]
-        if every == ALL_TRUE:
+        every = True
+        for i in range(stop - start):  # a vectorised AND of the block's verdicts
+            every &= verdict[i]
+        if every:
             continue
         for i in range(start, stop):
             if not verdict[i - start]:
@@ -214,7 +211,9 @@ def loop(o, d, c, r):
     hit, near, far = outputs(n)
     flagged = np.empty(n if ROBUST else 0, np.int64)
     valid, count = rows_range(o, d, c, r, hit, near, far, 0, n, flagged)
-    return hit, near, far, valid, flagged, np.full(1, count, np.int64)
+    counts = np.empty(1, np.int64)
+    counts[0] = count
+    return hit, near, far, valid, flagged, counts
 
 
 @template(parallel=True)

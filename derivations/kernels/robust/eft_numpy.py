@@ -21,7 +21,8 @@ def fast_two_sum(a, b):
     return s, b - (s - a)
 
 
-def _split(a):
+def split(a):
+    """(hi, lo) with a = hi + lo exactly, each of 26 bits (Veltkamp; no overflow in SPLITTER·a)."""
     t = SPLITTER * a
     hi = t - (t - a)
     return hi, a - hi
@@ -29,10 +30,20 @@ def _split(a):
 
 def two_prod(a, b):
     """(p, e) with p = fl(a·b) and a·b = p + e exactly (no overflow in the splitting)."""
+    return two_prod_split(a, *split(a), b, *split(b))
+
+
+def two_prod_split(a, ah, al, b, bh, bl):
+    """two_prod(a, b) from the splits of a and b (a program splits each operand once)."""
     p = a * b
-    ah, al = _split(a)
-    bh, bl = _split(b)
     return p, ((ah * bh - p) + ah * bl + al * bh) + al * bl
 
 
-NUMPY = {"two_sum": two_sum, "fast_two_sum": fast_two_sum, "two_prod": two_prod}
+def two_square(a, ah, al):
+    """two_prod(a, a) from a's split: a·a = p + e exactly, 2·ah·al one product fewer (Dekker's squaring)."""
+    p = a * a
+    return p, ((ah * ah - p) + 2.0 * ah * al) + al * al
+
+
+NUMPY = {"two_sum": two_sum, "fast_two_sum": fast_two_sum, "two_prod": two_prod, "split": split,
+         "two_prod_split": two_prod_split, "two_square": two_square}

@@ -305,9 +305,30 @@ class NumbaPrinter(Printer):
 
 
 class NumpyPrinter(Printer):
-    """Code over float64 arrays (``pick`` is np.where)."""
+    """Code over float64 arrays (``pick`` is np.where); TwoProduct by Veltkamp's split, each operand split once."""
 
     divides_before_choosing = True
+
+    def __init__(self, mode, tolerance=None):
+        super().__init__(mode, tolerance)
+        self.splits = {}  # operand text -> the names of its split (hi, lo)
+
+    def _split(self, x):
+        if x not in self.splits:
+            hi, lo = self.name("h"), self.name("l")
+            self.emit(f"{hi}, {lo}", f"split({x})")
+            self.splits[x] = hi, lo
+        return self.splits[x]
+
+    def _two_prod(self, x, y):
+        p, e = self.name("p"), self.name("e")
+        (xh, xl), (yh, yl) = self._split(x), self._split(y)
+        if x == y:
+            self.emit(f"{p}, {e}", f"two_square({x}, {xh}, {xl})")
+        else:
+            self.emit(f"{p}, {e}", f"two_prod_split({x}, {xh}, {xl}, {y}, {yh}, {yl})")
+        self.exact.add((p, e))
+        return [Term((p,), True), Term((e,), False)]
 
     def choice(self, test, x, y):
         return f"pick({test}, {x}, {y})"

@@ -53,3 +53,11 @@ def test_the_numpy_arrays_give_the_numba_scalars(name, pairs):
     s, e = getattr(eft_numpy, name)(a, b)
     assert [(x, y) for x, y in zip(s.tolist(), e.tolist())] == [_numba(name, x, y)
                                                                   for x, y in zip(a.tolist(), b.tolist())]
+
+
+@given(values=st.lists(ranged, min_size=1, max_size=20))
+def test_numpys_square_from_one_split_is_twoproduct_of_a_and_a(values):
+    """two_square (the NumPy programs' a·a, one split and 2·ah·al) gives TwoProduct's exact (p, e)."""
+    a = np.array(values)
+    p, e = eft_numpy.two_square(a, *eft_numpy.split(a))
+    assert [(x, y) for x, y in zip(p.tolist(), e.tolist())] == [_numba("two_prod", x, x) for x in values]

@@ -1,7 +1,7 @@
 """The closest hit through a bvh Tree (build.py) for rays with an origin each and a t_min per ray (route.walks), ray
 by ray: each ray walks the tree alone, front to back, its best t shrinking as it hits, within its own [t_min, t_max].
 
-A template (kernels/template.py), bound per kernel beside traverse.py's packets (which take scalar bounds), whose
+A template (kernels/template.py), bound per kernel beside traverse.py's packets (which take a scalar t_min), whose
 sphere test (sphere_test.py) it shares, so a ray's closest hit is brute force's. At a node the ray's slab test of
 all WIDE boxes runs in one loop across SIMD lanes, in float64 from its own origin, each [enter, leave] widened by
 SLACK past the test's roundings (a box is skipped only where the ray certainly misses it within [t_min, best]); its

@@ -66,15 +66,13 @@ def _route(module, o, d, centers, radii, t_min, t_max, hit_only, tree, camera, r
         return t, index, deferred, hit if hit_only else None
     if taken == routes.GRID:
         return (*module.closest_grid(o, d, centers, radii, camera.table, t_min, t_max, hit_only, *grid), None)
-    if taken == routes.BVH and routes.walks(shared=o.shape[0] == 1, per_ray=isinstance(t_min, np.ndarray)):
+    if taken == routes.BVH and o.shape[0] != 1:
         return (*module.closest_bvh_walk(o, d, centers, radii, *_working(module, t_min, t_max), hit_only, tree.bounds,
-                                         tree.child, tree.count, tree.order, tree.huge, tree.depth), None)
+                                         tree.child, tree.order, tree.huge, tree.slots, tree.ref, tree.reach,
+                                         tree.depth), None)
     if taken == routes.BVH:
-        shared = o.shape[0] == 1
-        loop, hi = (module.closest_bvh_shared, t_max) if shared else (module.closest_bvh_own,
-                                                                       _working(module, t_min, t_max)[1])
-        return (*loop(o, d, centers, radii, t_min, hi, hit_only, tree.bounds, tree.child, tree.count, tree.order,
-                      tree.huge, tree.depth), None)
+        return (*module.closest_bvh_shared(o, d, centers, radii, t_min, t_max, hit_only, tree.bounds, tree.child,
+                                           tree.count, tree.order, tree.huge, tree.depth), None)
     if o.shape[0] != 1:
         loop = module.closest_own_origins
     else:

@@ -76,13 +76,5 @@ def choose(rays, spheres, *, shared, tree=False, cells=None, route=None):
 
 def bounds_in_loop(rays, spheres, *, tree, route=None):
     """Whether a query of rays with an origin each reads a t_min, t_max per ray in its loop: where ``choose`` takes
-    BVH for it (packets read a t_max each; a t_min each, the tree walked ray by ray: ``walks``); else
-    ray_bounds.per_ray answers them by scalar queries."""
+    BVH for it (the tree walked ray by ray, bvh/walk.py); else ray_bounds.per_ray answers them by scalar queries."""
     return choose(rays, spheres, shared=False, tree=tree, route=route) == BVH
-
-
-def walks(*, shared, per_ray):
-    """Whether a BVH query walks the tree ray by ray (bvh/walk.py): rays with an origin each and a t_min per ray
-    (``per_ray``). Else packets (bvh/traverse.py), which take a t_max per ray: as fast on the One-Weekend bounces,
-    and faster on its shadow rays (70 against 98 ns/ray), which all head for one light."""
-    return not shared and per_ray

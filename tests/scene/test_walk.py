@@ -1,7 +1,7 @@
 """Rays with an origin each walk the tree alone (bvh/walk.py): brute force's hits (same index, same t) on random
-clouds and a One-Weekend scene's bounce and shadow rays, per-ray bounds read in the loop as scalar queries give them
-(queries with a scalar t_min take packets, which read a t_max per ray: walked here through closest.closest with
-bounds as arrays)."""
+clouds and a One-Weekend scene's bounce and shadow rays, per-ray bounds read in the loop as scalar queries give them,
+and rays the float32 node step does not take (a zero direction component, a negative t_min, an origin past its
+range) walked in float64 to the same hits."""
 
 import numpy as np
 import pytest
@@ -101,9 +101,9 @@ def test_per_ray_bounds_in_the_loop_are_each_rays_scalar_query(dtype, monkeypatc
 
 
 @pytest.mark.parametrize("dtype", DTYPES)
-def test_packets_read_a_t_max_per_ray_as_each_rays_scalar_query(dtype, monkeypatch):
-    """A scalar t_min and a t_max per ray take packets (no walk, no scalar queries): each ray gets its scalar
-    query's hit, a float32 t rounded past its own t_max included."""
+def test_a_t_max_per_ray_is_read_in_the_walk_as_each_rays_scalar_query(dtype, monkeypatch):
+    """A scalar t_min and a t_max per ray walk (no scalar queries): each ray gets its scalar query's hit, a float32
+    t rounded past its own t_max included."""
     centers, radii = (x.astype(dtype) for x in _cloud(200, 4))
     scene = Scene(centers, radii)
     rng = np.random.default_rng(6)
@@ -117,7 +117,6 @@ def test_packets_read_a_t_max_per_ray_as_each_rays_scalar_query(dtype, monkeypat
                          (0.0, just_below)):
         wanted[t_min, t_max.tobytes()] = _scalar(scene, o, d, np.full(n, t_min), t_max)
     monkeypatch.setattr(scene_module, "per_ray", None)
-    monkeypatch.setattr(scene_kernel("robust", np.dtype(dtype).name).module, "closest_bvh_walk", None)
     for (t_min, key), (t, index) in wanted.items():
         t_max = np.frombuffer(key)
         hits = scene.intersect(o, d, t_min=t_min, t_max=t_max, route=routes.BVH)
@@ -199,3 +198,26 @@ def test_every_task_takes_its_blocks():
     o, d = rng.uniform(-6, 6, (n, 3)), rng.normal(size=(n, 3))
     a, b = _both(scene, o, d, ("t", "index"))
     assert _same(a, b, ("t", "index"))
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+def test_rays_the_float32_step_does_not_take_are_walked_in_float64(dtype):
+    """Axis-aligned directions (a zero component: no float32 1/d), a negative t_min and a scene scaled past 2⁶² (beyond
+    the float32 step's range) walk by float64 slabs, to brute force's hits."""
+    centers, radii = (x.astype(dtype) for x in _cloud(300, 12))
+    scene = Scene(centers, radii)
+    rng = np.random.default_rng(13)
+    n = 600
+    o = rng.uniform(-6, 6, (n, 3))
+    d = np.zeros((n, 3))
+    d[np.arange(n), rng.integers(0, 3, n)] = rng.choice([-1.0, 1.0], n)
+    d[n // 2:] += rng.normal(size=(n - n // 2, 3)) * (rng.uniform(size=(n - n // 2, 1)) < 0.5)
+    o, d = o.astype(dtype), d.astype(dtype)
+    for window in ({}, {"t_min": -3.0, "t_max": 5.0}):
+        for need in (("t", "index"), ("hit",)):
+            a, b = _both(scene, o, d, need, **window)
+            assert _same(a, b, need), (need, window)
+    assert 0.1 < np.mean(scene.intersect(o, d).index >= 0) < 0.9
+    far = Scene(centers * dtype(2.0**70), radii * dtype(2.0**70))
+    a, b = _both(far, o * dtype(2.0**70), d, ("t", "index"))
+    assert _same(a, b, ("t", "index")) and far.tree.reach > 2.0**62

@@ -27,7 +27,9 @@ BOX_PAD = 2.0**-40  # relative widening of a sphere's box
 @dataclass(frozen=True)
 class Tree:
     """The collapsed hierarchy: bounds (nodes, 6, WIDE), child and count (nodes, WIDE) per slot; order (spheres
-    in leaf order); huge (spheres outside the tree); depth (nodes on the longest root-to-leaf path)."""
+    in leaf order); huge (spheres outside the tree); depth (nodes on the longest root-to-leaf path); slots (nodes,),
+    bit s set where slot s holds a child; ref (nodes, WIDE), each slot's inner node (≥ 0) or leaf as ~(first << 3 |
+    count) (< 0); reach, the largest |bound| of a slot that holds a child (0 for no node)."""
 
     bounds: np.ndarray
     child: np.ndarray
@@ -35,6 +37,9 @@ class Tree:
     order: np.ndarray
     huge: np.ndarray
     depth: int
+    slots: np.ndarray
+    ref: np.ndarray
+    reach: float
 
     @classmethod
     def build(cls, centers, radii):
@@ -48,7 +53,11 @@ class Tree:
         box, right, first, count, order = _build(lo, hi, centers[inside])
         boxes, child, count, depth = _collapse(box, right, first, count)
         bounds = _outwards(boxes.reshape(-1, 6)).reshape(boxes.shape).transpose(0, 2, 1).copy()
-        return cls(bounds, child, count, inside[order], np.flatnonzero(huge), int(depth))
+        filled = child >= 0
+        slots = (filled << np.arange(WIDE)).sum(axis=1)
+        reach = float(np.abs(bounds.transpose(0, 2, 1)[filled]).max(initial=0.0))
+        ref = np.where(count > 0, ~((child << 3) | count), child)
+        return cls(bounds, child, count, inside[order], np.flatnonzero(huge), int(depth), slots, ref, reach)
 
 
 def _outwards(box):

@@ -15,9 +15,11 @@ import math
 
 import numba
 import numpy as np
+from numba.cpython.unsafe.numbers import trailing_zeros
 
-from ...kernels.simd import prefer_512
+from ...kernels.simd import no_inline, prefer_512
 from ...kernels.template import template
+from ..float_keys import down32, up32
 from ..sphere_test import (
     UNSETTLED,
     better,
@@ -31,7 +33,8 @@ from ..sphere_test import (
     unsettled,
 )
 from .build import WIDE
-from .slabs import SLACK, inverse, lower, push, upper
+from .slab_lanes import ELIGIBLE, entered_lanes, lane_widening, takes_lanes
+from .slabs import SLACK, inverse, lower, upper
 
 WALK_BLOCK = 64  # rays per block: neighbours in a batch (a bounce from each pixel) share the nodes they read
 WALK_TASKS = 256  # parallel tasks, each taking every WALK_TASKS-th block
@@ -95,59 +98,138 @@ def sphere_for_ray(o, i, centers, radii, j, dx, dy, dz, a, norm_d, lo, best, cho
     return best, chosen, spare, True
 
 
+@template(inline="always")
+def leaf(o, i, centers, radii, order, first, last, dx, dy, dz, a, norm_d, lo, best, chosen, spare, ranged, hit_only):
+    """Spheres order[first:last] for ray i (``sphere_for_ray`` each, until the ray stops searching)."""
+    searching = True
+    for p in range(first, last):
+        best, chosen, spare, searching = sphere_for_ray(o, i, centers, radii, order[p], dx, dy, dz, a, norm_d, lo,
+                                                        best, chosen, spare, ranged, hit_only)
+        if not searching:
+            break
+    return best, chosen, spare, searching
+
+
 @template(_nrt=False)
-def walk_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, child, count, order, huge, nodes, entry, task,
-               tasks, best_t, index, deferred):
+def walk_wide(o, i, centers, radii, bounds, child, ref, order, dx, dy, dz, a, norm_d, lo, best, chosen, spare,
+              ranged, hit_only, stack, entry):
+    """Ray i from (best, chosen, spare) through the tree by float64 slab tests (``entered``): for a ray whose
+    float32 origin or 1/d ``entered_lanes`` does not take. A ray whose 1/d overflows tests every sphere. Called,
+    not inlined: the float32 walk's loop keeps its registers."""
+    no_inline()
+    origin = np.float64(o[i, 0]), np.float64(o[i, 1]), np.float64(o[i, 2])
+    inverse_d = inverse(dx), inverse(dy), inverse(dz)
+    if (abs(inverse_d[0]) == np.inf) | (abs(inverse_d[1]) == np.inf) | (abs(inverse_d[2]) == np.inf):
+        return leaf(o, i, centers, radii, order, 0, order.shape[0], dx, dy, dz, a, norm_d, lo, best, chosen, spare,
+                    ranged, hit_only)[:3]
+    near = (0 if inverse_d[0] >= 0 else 3, 1 if inverse_d[1] >= 0 else 4, 2 if inverse_d[2] >= 0 else 5)
+    stack[0], entry[0], top, searching = 0, -np.inf, 1, True
+    while top > 0 and searching:
+        top -= 1
+        if entry[top] > best:
+            continue
+        r = stack[top]
+        if r < 0:
+            best, chosen, spare, searching = leaf(o, i, centers, radii, order, (~r) >> 3, ((~r) >> 3) + ((~r) & 7),
+                                                  dx, dy, dz, a, norm_d, lo, best, chosen, spare, ranged, hit_only)
+            continue
+        mask = entered(bounds, child, r, near, origin, inverse_d, lo, best)
+        base = top
+        for s in range(WIDE):  # the slots entered, pushed farthest first: the nearest is taken next
+            if (mask >> s) & 1:
+                top = pushed(stack, entry, base, top, ref[r, s], down32(entry_of(bounds, r, s, near, origin,
+                                                                                 inverse_d)[0]))
+    return best, chosen, spare
+
+
+@template(inline="always")
+def pushed(stack, entry, base, top, r, t):
+    """r with entry t pushed on the stack above ``base``, entries kept farthest first so that the nearest is taken
+    next; the new top."""
+    k = top
+    while k > base and entry[k - 1] < t:
+        stack[k], entry[k] = stack[k - 1], entry[k - 1]
+        k -= 1
+    stack[k], entry[k] = r, t
+    return top + 1
+
+
+@template(_nrt=False)
+def walk_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, child, order, huge, slots, ref, reach, stack,
+              entry, lanes, task, tasks, best_t, index, deferred):
     """One parallel task of ``closest_bvh_walk``: every tasks-th block of rays from block ``task``, each ray alone
-    on the node stack ``nodes`` (node or first sphere, spheres: > 0 of ``order``, < 0 of ``huge``, 0 an inner
-    node) with ``entry`` its entry t. Without Numba's reference counting (its caller holds every array)."""
+    from the root by ``entered_lanes``, its nearest entered child taken next and the others on ``stack`` (Tree.ref's
+    slots) with ``entry`` their entry t (float32, rounded down; ``lanes`` the step's); a ray the step does not take
+    by ``walk_wide``. Without Numba's reference counting (its caller holds every array)."""
     prefer_512()
     n = d.shape[0]
-    stack, held = nodes[0], nodes[1]
+    reach_ok = reach <= ELIGIBLE[2]
     for block in range(task, (n + WALK_BLOCK - 1) // WALK_BLOCK, tasks):
         for i in range(block * WALK_BLOCK, min(n, block * WALK_BLOCK + WALK_BLOCK)):
             dx, dy, dz, a = direction(d, i)
             lo, hi = bound_of(t_min, i), bound_of(t_max, i)
             ranged = lo == 0 and hi == np.inf
             norm_d = math.sqrt(a) if hit_only and ranged else W(0.0)  # what surely_hit reads
-            best, chosen, spare, searching = hi, -1, -1, True
+            best, chosen, spare, searching = leaf(o, i, centers, radii, huge, 0, huge.shape[0], dx, dy, dz, a,
+                                                  norm_d, lo, hi, -1, -1, ranged, hit_only)  # outside the tree, first
             origin = np.float64(o[i, 0]), np.float64(o[i, 1]), np.float64(o[i, 2])
-            inverse_d = inverse(dx), inverse(dy), inverse(dz)
-            near = (0 if inverse_d[0] >= 0 else 3, 1 if inverse_d[1] >= 0 else 4, 2 if inverse_d[2] >= 0 else 5)
-            solo = (abs(inverse_d[0]) == np.inf) | (abs(inverse_d[1]) == np.inf) | (abs(inverse_d[2]) == np.inf)
-            top = 0
-            if order.shape[0]:  # the root, or (solo) every sphere of the tree as one leaf
-                stack[0], held[0], entry[0], top = 0, order.shape[0] if solo else 0, -np.inf, 1
-            if huge.shape[0]:  # taken first
-                stack[top], held[top], entry[top] = 0, -huge.shape[0], -np.inf
-                top += 1
-            while top > 0 and searching:
-                top -= 1
-                if entry[top] > best:
-                    continue
-                node, spheres = stack[top], held[top]
-                if spheres:
-                    listed = order if spheres > 0 else huge
-                    for p in range(node, node + abs(spheres)):
-                        best, chosen, spare, searching = sphere_for_ray(o, i, centers, radii, listed[p], dx, dy, dz,
-                                                                        a, norm_d, lo, best, chosen, spare, ranged,
-                                                                        hit_only)
-                        if not searching:
-                            break
-                    continue
-                mask = entered(bounds, child, node, near, origin, inverse_d, lo, best)
-                base = top
-                for s in range(WIDE):  # the slots entered, pushed farthest first: the nearest is taken next
-                    if not (mask >> s) & 1:
+            single = np.float32(origin[0]), np.float32(origin[1]), np.float32(origin[2])
+            inverse_single = (np.float32(1.0) / np.float32(dx), np.float32(1.0) / np.float32(dy),
+                              np.float32(1.0) / np.float32(dz))
+            if searching and order.shape[0] and not (reach_ok and lo >= 0 and takes_lanes(single, inverse_single)):
+                best, chosen, spare = walk_wide(o, i, centers, radii, bounds, child, ref, order, dx, dy, dz, a,
+                                                norm_d, lo, best, chosen, spare, ranged, hit_only, stack, entry)
+                searching = False
+            near = (0 if inverse_single[0] >= 0 else 3, 1 if inverse_single[1] >= 0 else 4,
+                    2 if inverse_single[2] >= 0 else 5)
+            offset = single[0] * inverse_single[0], single[1] * inverse_single[1], single[2] * inverse_single[2]
+            widen, lo32, limit = lane_widening(origin, single, inverse_single, offset), down32(lo), up32(best)
+            r, top = 0, 0  # the root
+            while searching and order.shape[0]:
+                if r < 0:
+                    best, chosen, spare, searching = leaf(o, i, centers, radii, order, (~r) >> 3,
+                                                          ((~r) >> 3) + ((~r) & 7), dx, dy, dz, a, norm_d, lo, best,
+                                                          chosen, spare, ranged, hit_only)
+                    limit = up32(best)
+                else:
+                    mask = entered_lanes(bounds, r, near, inverse_single, offset, lo32, limit, widen, lanes) & slots[r]
+                    if mask:
+                        s = trailing_zeros(mask)
+                        mask &= mask - 1
+                        if not mask:  # one child entered: taken next, not pushed
+                            r = ref[r, s]
+                            continue
+                        s2 = trailing_zeros(mask)
+                        mask &= mask - 1
+                        if not mask:  # two: the farther pushed
+                            near_s, far_s = (s, s2) if lanes[s] <= lanes[s2] else (s2, s)
+                            stack[top], entry[top] = ref[r, far_s], lanes[far_s]
+                            top += 1
+                            r = ref[r, near_s]
+                            continue
+                        base = top
+                        mask |= (1 << s) | (1 << s2)
+                        while mask:  # more: pushed farthest first, the nearest taken next
+                            s = trailing_zeros(mask)
+                            mask &= mask - 1
+                            top = pushed(stack, entry, base, top, ref[r, s], lanes[s])
+                        top -= 1
+                        r = stack[top]
                         continue
-                    t = entry_of(bounds, node, s, near, origin, inverse_d)[0]
-                    top = push(stack, held, entry, base, top, child[node, s], count[node, s], t)
+                searching &= top > 0
+                while searching:  # the nearest pushed node the ray may still enter before its best t
+                    top -= 1
+                    if entry[top] <= best:
+                        r = stack[top]
+                        break
+                    searching = top > 0
             index[i], deferred[i] = chosen, spare
             best_t[i] = best if chosen >= 0 and not hit_only else W(np.inf)
 
 
 @template(parallel=True)
-def closest_bvh_walk(o, d, centers, radii, t_min, t_max, hit_only, bounds, child, count, order, huge, depth):
+def closest_bvh_walk(o, d, centers, radii, t_min, t_max, hit_only, bounds, child, order, huge, slots, ref, reach,
+                     depth):
     """(best_t in W, index, deferred) per ray with its own origin (o of shape (N, 3)) through the tree (bvh.Tree's
     arrays), within its [t_min, t_max] (W arrays of shape (N,), or (1,) shared by all, ``bound_of``), ray by ray
     on Numba's threads."""
@@ -156,7 +238,7 @@ def closest_bvh_walk(o, d, centers, radii, t_min, t_max, hit_only, bounds, child
     tasks = min((n + WALK_BLOCK - 1) // WALK_BLOCK, WALK_TASKS)
     size = depth * (WIDE - 1) + 2
     for task in numba.prange(tasks):
-        walk_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, child, count, order, huge,
-                  np.empty((2, size), np.int64), np.empty(size, np.float64), np.int64(task), tasks, best_t, index,
-                  deferred)
+        walk_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, child, order, huge, slots, ref, reach,
+                  np.empty(size, np.int64), np.empty(size, np.float32), np.empty(WIDE, np.float32), np.int64(task),
+                  tasks, best_t, index, deferred)
     return best_t, index, deferred

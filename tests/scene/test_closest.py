@@ -11,7 +11,7 @@ from derivations.scene.closest import LOOPS, scene_kernel
 @pytest.mark.parametrize("dtype", ["float32", "float64"])
 def test_the_scene_kernel_runs_the_roots_kernels_programs(method, dtype):
     scene, roots = scene_kernel(method, dtype).module, kernel(method, "numba", dtype, ("t_near", "t_far")).module
-    assert scene is not roots and "closest_bvh_own" in vars(scene) and "closest_bvh_own" not in vars(roots)
+    assert scene is not roots and "closest_bvh_walk" in vars(scene) and "closest_bvh_walk" not in vars(roots)
     names = [text.split("(", 1)[0].removeprefix("def ") for _, text in programs(method, ("t_near", "t_far"), False,
                                                                                   dtype)]
     assert names and all(getattr(scene, name) is getattr(roots, name) for name in names)

@@ -1,8 +1,8 @@
-"""The slab tests of a packet of rays against a node's boxes (bvh/build.py's layout): from a shared origin in
-float32 on planes offset once per query, from an origin each in float64, nearest entry first.
+"""The slab tests of a packet of rays from a shared origin against a node's boxes (bvh/build.py's layout), in float32
+on planes offset once per query, nearest entry first.
 
 Templates (kernels/template.py), bound per kernel with traverse.py, which walks the tree with them (walk.py takes
-the stack's ``push``, ``inverse`` and the bounds' roundings too). PACKET rays side by side in SIMD lanes; every
+``inverse``, SLACK and the selects too). PACKET rays side by side in SIMD lanes; every
 interval is widened past the test's roundings, so a box a ray enters before its best t is never missed (a box only
 grows).
 """
@@ -11,7 +11,7 @@ import numba
 import numpy as np
 
 from ...kernels.template import template
-from ..float_keys import LARGEST, LARGEST32, SMALLEST, down32, key, key32, up32, value
+from ..float_keys import LARGEST32, SMALLEST, down32, key, key32, up32, value
 from ..sphere_test import TABLE_BLOCK
 from .build import WIDE
 
@@ -34,13 +34,6 @@ def lower(x, y):
 def upper(x, y):
     """max(x, y) as one select."""
     return x if x > y else y
-
-
-@template(inline="always")
-def slab(low, high, origin, inverse_d):
-    """[enter, leave] of a ray on one axis's slab [low, high] (float64; either sign of d)."""
-    t1, t2 = (low - origin) * inverse_d, (high - origin) * inverse_d
-    return lower(t1, t2), upper(t1, t2)
 
 
 @template(inline="always")
@@ -128,26 +121,6 @@ def limits(BEST, OPEN, LIMIT):
     """LIMIT[i]: ray i's best t rounded up to float32 while it searches, −inf once it stops."""
     for i in range(PACKET):
         LIMIT[i] = up32(np.float64(BEST[i])) if OPEN[i] else np.float32(-np.inf)
-
-
-@template(inline="always")
-def entering_own(bounds, node, s, OX, OY, OZ, IX, IY, IZ, BEST, OPEN, lo):
-    """The nearest entry into slot s's box of ``node`` of the rays (an origin each) still searching that enter it
-    within [lo, their best t], as a float_keys key: LARGEST when none does. A slab test in float64 widened by
-    SLACK, branch-free across the packet's lanes."""
-    ax, ay, az = np.float64(bounds[node, 0, s]), np.float64(bounds[node, 1, s]), np.float64(bounds[node, 2, s])
-    bx, by, bz = np.float64(bounds[node, 3, s]), np.float64(bounds[node, 4, s]), np.float64(bounds[node, 5, s])
-    nearest = LARGEST
-    for i in range(PACKET):
-        e1, l1 = slab(ax, bx, OX[i], IX[i])
-        e2, l2 = slab(ay, by, OY[i], IY[i])
-        e3, l3 = slab(az, bz, OZ[i], IZ[i])
-        enter, leave = upper(upper(e1, e2), e3), lower(lower(l1, l2), l3)
-        enter, leave = enter - abs(enter) * SLACK, leave + abs(leave) * SLACK
-        inside = OPEN[i] & (enter <= leave) & (enter <= np.float64(BEST[i])) & (leave >= lo)
-        k = key(enter) if inside else LARGEST
-        nearest = k if k < nearest else nearest
-    return nearest
 
 
 @template(inline="always")

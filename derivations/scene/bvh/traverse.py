@@ -1,19 +1,18 @@
-"""The closest hit through a bvh Tree (build.py), rays traced in packets: front to back, each ray's best t shrinking as
-it hits.
+"""The closest hit through a bvh Tree (build.py) of rays from a shared origin, traced in packets: front to back, each
+ray's best t shrinking as it hits (rays with an origin each walk it alone: walk.py).
 
 A template (kernels/template.py), bound per kernel beside the brute force's loops, whose sphere test
 (sphere_test.py) it shares: the same rejection tests, roots and programs, so a ray's closest hit is the brute
 force's (ties between spheres at the same t go to the lower index, as brute force gives them). PACKET rays walk the
 tree together: a node's boxes are tested slot by slot, each against every ray of the packet side by side in SIMD
 lanes; a box is entered when one of the rays still searching enters it before its own best t, and the boxes are
-taken nearest entry first (slabs.py). From a shared origin every box's plane offsets are computed once per query
+taken nearest entry first (slabs.py). Every box's plane offsets from the origin are computed once per query
 (``shared_planes``), in float32 and widened past the test's roundings, so a slab costs a ray two float32 multiplies
 and a node's slots are tested before any is pushed; the sphere table too, unless the scene has more spheres than the
 query's packets can use (ROWS_PER_PACKET each): then a row is computed where a packet tests its sphere. A leaf's
 spheres (and first the huge spheres outside the tree) get the rejection tests for all the packet's rays at once, the
-roots only for the rays they keep (a ray whose 1/d overflows, from a float64 subnormal component, would meet 0 · inf
-on a box's plane, and from a shared origin one whose 1/d lies outside INVERSE32 could leave the float32 range: such
-a ray tests every sphere instead). Packets are dealt to TASKS parallel tasks in turn (a thread's share of an image
+roots only for the rays they keep (a ray whose 1/d lies outside INVERSE32 could leave the float32 range: it tests
+every sphere instead). Packets are dealt to TASKS parallel tasks in turn (a thread's share of an image
 is spread over all of it, so sky and ground even out); each ray's answer depends on that ray alone."""
 
 import math
@@ -24,7 +23,7 @@ import numpy as np
 
 from ...kernels.simd import prefer_512
 from ...kernels.template import template
-from ..float_keys import FLOAT32_MAX, LARGEST, LARGEST32, down32, value, value32
+from ..float_keys import FLOAT32_MAX, LARGEST32, down32, value32
 from ..route import ROWS_PER_PACKET
 from ..sphere_test import (
     C_HI,
@@ -42,15 +41,11 @@ from ..sphere_test import (
     E,
     K,
     better,
-    bound_of,
     direction,
     kept,
     margin_of,
-    own_quantities,
     results,
-    roots_own,
     roots_shared,
-    scaled,
     sphere_table,
     surely_hit,
     table_row,
@@ -60,7 +55,6 @@ from .build import WIDE
 from .slabs import (
     PACKET,
     agreed,
-    entering_own,
     entering_shared,
     farthest_best,
     inverse,
@@ -72,10 +66,8 @@ from .slabs import (
 
 TASKS = 256  # parallel tasks, each taking every TASKS-th packet
 
-# Bound per kernel (template.bind): the generated module's types, constants and programs; SHARED_ORIGIN and the
-# functions per variant.
-W = ROBUST = SHARED_ORIGIN = hoisted_near = None
-shared_sphere_for_packet = own_sphere_for_packet = trace_shared = trace_own = None
+# Bound per kernel (template.bind): the generated module's types, constants and programs.
+W = ROBUST = hoisted_near = None
 
 
 @template(_nrt=False)
@@ -108,44 +100,25 @@ def settled_shared(F, row, j, DX, DY, DZ, A, NORM, BEST, CHOSEN, OPEN, KEEP, lo,
     return anyone
 
 
-@template(variants={"shared_sphere_for_packet": {"SHARED_ORIGIN": True},
-                    "own_sphere_for_packet": {"SHARED_ORIGIN": False}}, _nrt=False)
-def sphere_for_packet(o, F, ROW, lazy, centers, radii, j, start, DX, DY, DZ, A, NORM, OX, OY, OZ, BEST, CHOSEN, SPARE,
-                      OPEN, KEEP, lo, ranged, hit_only):
+@template(_nrt=False)
+def sphere_for_packet(o, F, ROW, lazy, centers, radii, j, DX, DY, DZ, A, NORM, BEST, CHOSEN, SPARE, OPEN, KEEP, lo,
+                      ranged, hit_only):
     """Sphere j for the packet's searching rays: the rejection tests side by side, then the roots ray by ray for
-    those they keep, as brute force takes them (a tie in t goes to the lower index). From the shared origin
-    (shared_sphere_for_packet) the sphere's row is F[j], or (lazy) computed here into ROW[0]; own_sphere_for_packet
-    for rays with an origin each. Called, not inlined, so that a trace compiles it once, not once per place it
+    those they keep, as brute force takes them (a tie in t goes to the lower index). The sphere's row is F[j], or
+    (lazy) computed here into ROW[0]. Called, not inlined, so that a trace compiles it once, not once per place it
     tests a sphere."""
-    anyone = False
-    if SHARED_ORIGIN:
-        if lazy:
-            table_row(o, centers, radii, j, ROW, 0)
-            F, row = ROW, 0
-        else:
-            row = j
-        anyone = settled_shared(F, row, j, DX, DY, DZ, A, NORM, BEST, CHOSEN, OPEN, KEEP, lo, ranged, hit_only)
+    if lazy:
+        table_row(o, centers, radii, j, ROW, 0)
+        F, row = ROW, 0
     else:
-        cx, cy, cz = W(centers[j, 0]), W(centers[j, 1]), W(centers[j, 2])
-        rr = W(radii[j]) * W(radii[j])
-        for i in range(PACKET):
-            fx, fy, fz = OX[i] - cx, OY[i] - cy, OZ[i] - cz
-            ff = fx * fx + fy * fy + fz * fz
-            h = DX[i] * fx + DY[i] * fy + DZ[i] * fz
-            keep = kept(OPEN[i], h, h * h - A[i] * (ff - rr), A[i], margin_of(A[i], scaled(ff + rr)), BEST[i], lo)
-            KEEP[i] = keep
-            anyone |= keep
-    if not anyone:
+        row = j
+    if not settled_shared(F, row, j, DX, DY, DZ, A, NORM, BEST, CHOSEN, OPEN, KEEP, lo, ranged, hit_only):
         return
+    fx, fy, fz, C_j, K_j, E_j = F[row, F1], F[row, F2], F[row, F3], F[row, C], F[row, K], F[row, E]
+    C_margin = W(0.0) if ROBUST else K_j
     for i in range(PACKET):
         if not KEEP[i]:
             continue
-        k = 0 if SHARED_ORIGIN else start + i
-        if SHARED_ORIGIN:
-            fx, fy, fz, C_j, K_j, E_j = F[row, F1], F[row, F2], F[row, F3], F[row, C], F[row, K], F[row, E]
-            C_margin = W(0.0) if ROBUST else K_j
-        else:
-            fx, fy, fz, C_j, K_j, E_j, C_margin = own_quantities(o, k, centers, radii, j)
         dx, dy, dz, a, best = DX[i], DY[i], DZ[i], A[i], BEST[i]
         h = dx * fx + dy * fy + dz * fz
         disc = h * h - a * C_j
@@ -153,10 +126,7 @@ def sphere_for_packet(o, F, ROW, lazy, centers, radii, j, start, DX, DY, DZ, A, 
         if surely_hit(hit_only, ranged, disc, margin, C_j, C_margin, h, NORM[i], E_j):
             CHOSEN[i], OPEN[i] = j, False
             continue
-        if SHARED_ORIGIN:
-            near, far, settled = roots_shared(o, dx, dy, dz, centers, radii, F, row, j, lo)
-        else:
-            near, far, settled = roots_own(o, k, dx, dy, dz, centers, radii, j)
+        near, far, settled = roots_shared(o, dx, dy, dz, centers, radii, F, row, j, lo)
         if not settled:
             CHOSEN[i], SPARE[i] = unsettled(CHOSEN[i], SPARE[i], j)
             OPEN[i] = CHOSEN[i] != UNSETTLED
@@ -166,26 +136,13 @@ def sphere_for_packet(o, F, ROW, lazy, centers, radii, j, start, DX, DY, DZ, A, 
             BEST[i], CHOSEN[i], OPEN[i] = t, j, not hit_only
 
 
-@template(inline="always")
-def packet_sphere(o, shared, F, ROW, lazy, centers, radii, j, start, DX, DY, DZ, A, NORM, OX, OY, OZ, BEST, CHOSEN,
-                  SPARE, OPEN, KEEP, lo, ranged, hit_only):
-    """Sphere j for the packet, through the compiled test of its kind of origin."""
-    if shared:
-        shared_sphere_for_packet(o, F, ROW, lazy, centers, radii, j, start, DX, DY, DZ, A, NORM, OX, OY, OZ, BEST,
-                                 CHOSEN, SPARE, OPEN, KEEP, lo, ranged, hit_only)
-    else:
-        own_sphere_for_packet(o, F, ROW, lazy, centers, radii, j, start, DX, DY, DZ, A, NORM, OX, OY, OZ, BEST,
-                              CHOSEN, SPARE, OPEN, KEEP, lo, ranged, hit_only)
-
-
 class TraceScratch(NamedTuple):
     """One task's arrays for ``trace``: the node stack (nodes and their spheres) and entries, the packet's lanes
-    (in W, float64 and float32), its chosen and deferred spheres and flags, a node's slot keys and a table row."""
+    (in W and float32), its chosen and deferred spheres and flags, a node's slot keys and a table row."""
 
     nodes: np.ndarray
     entry: np.ndarray
     rays: np.ndarray
-    rays64: np.ndarray
     rays32: np.ndarray
     chosen: np.ndarray
     flags: np.ndarray
@@ -197,28 +154,25 @@ class TraceScratch(NamedTuple):
 def trace_scratch(depth):
     """A TraceScratch for a tree of ``depth``, allocated where Numba counts references (``trace`` runs without)."""
     size = depth * (WIDE - 1) + 2
-    return TraceScratch(np.empty((2, size), np.int64), np.empty(size, np.float64), np.empty((9, PACKET), W),
-                        np.empty((6, PACKET), np.float64), np.empty((4, PACKET), np.float32),
+    return TraceScratch(np.empty((2, size), np.int64), np.empty(size, np.float64), np.empty((6, PACKET), W),
+                        np.empty((4, PACKET), np.float32),
                         np.empty((2, PACKET), np.int64), np.empty((3, PACKET), np.bool_), np.empty(WIDE, np.int32),
                         np.empty((1, COLUMNS), W))
 
 
-@template(variants={"trace_shared": {"SHARED_ORIGIN": True}, "trace_own": {"SHARED_ORIGIN": False}}, _nrt=False)
-def trace(o, d, centers, radii, F, lazy, lo, hi, ranged, hit_only, bounds, child, count, order, huge, work, task,
+@template(_nrt=False)
+def trace(o, d, centers, radii, F, lazy, lo, hi, ranged, hit_only, planes_, child, count, order, huge, work, task,
           tasks, best_t, index, deferred):
-    """One parallel task of ``closest_bvh_shared`` (trace_shared) or ``closest_bvh_own`` (trace_own): every tasks-th
-    packet of rays from packet ``task``, in the arrays of ``work`` (a TraceScratch), each ray's best t starting at hi
-    (trace_own: hi[ray], or hi[0] for every ray). Without Numba's reference counting: its caller holds every array,
-    and each inlined call would count each array twice, atomically."""
+    """One parallel task of ``closest_bvh_shared``: every tasks-th packet of rays from packet ``task``, in the arrays
+    of ``work`` (a TraceScratch), each ray's best t starting at hi. Without Numba's reference counting: its caller
+    holds every array, and each inlined call would count each array twice, atomically."""
     prefer_512()
     n = d.shape[0]
     packets = (n + PACKET - 1) // PACKET
-    nodes, entry, RAYS, RAYS64, RAYS32 = work.nodes, work.entry, work.rays, work.rays64, work.rays32
+    nodes, entry, RAYS, RAYS32 = work.nodes, work.entry, work.rays, work.rays32
     CHOSEN, SPARE, FLAGS, KEYS, ROW = work.chosen[0], work.chosen[1], work.flags, work.keys, work.row
     stack, held = nodes[0], nodes[1]
     DX, DY, DZ, A, NORM, BEST = RAYS[0], RAYS[1], RAYS[2], RAYS[3], RAYS[4], RAYS[5]
-    OX, OY, OZ = RAYS[6], RAYS[7], RAYS[8]
-    IX, IY, IZ, PX, PY, PZ = RAYS64[0], RAYS64[1], RAYS64[2], RAYS64[3], RAYS64[4], RAYS64[5]
     JX, JY, JZ, LIMIT = RAYS32[0], RAYS32[1], RAYS32[2], RAYS32[3]
     OPEN, KEEP, SOLO = FLAGS[0], FLAGS[1], FLAGS[2]
     lo32 = max(down32(np.float64(lo)), np.float32(-FLOAT32_MAX))
@@ -230,26 +184,18 @@ def trace(o, d, centers, radii, F, lazy, lo, hi, ranged, hit_only, bounds, child
             ray = start + min(i, rays - 1)
             DX[i], DY[i], DZ[i], A[i] = direction(d, ray)
             NORM[i] = math.sqrt(A[i]) if hit_only else W(0.0)
-            BEST[i], CHOSEN[i], SPARE[i], OPEN[i] = (hi if SHARED_ORIGIN else bound_of(hi, ray)), -1, -1, i < rays
-            if SHARED_ORIGIN:  # the origin is o[0]; only the float32 1/d is read
-                (JX[i], x), (JY[i], y), (JZ[i], z) = (inverse32(DX[i], inverse(DX[i])),
-                                                      inverse32(DY[i], inverse(DY[i])),
-                                                      inverse32(DZ[i], inverse(DZ[i])))
-                SOLO[i] = OPEN[i] & ~(x & y & z)
-            else:
-                OX[i], OY[i], OZ[i] = W(o[ray, 0]), W(o[ray, 1]), W(o[ray, 2])
-                PX[i], PY[i], PZ[i] = np.float64(o[ray, 0]), np.float64(o[ray, 1]), np.float64(o[ray, 2])
-                IX[i], IY[i], IZ[i] = inverse(DX[i]), inverse(DY[i]), inverse(DZ[i])
-                SOLO[i] = OPEN[i] & ((abs(IX[i]) == np.inf) | (abs(IY[i]) == np.inf) | (abs(IZ[i]) == np.inf))
+            BEST[i], CHOSEN[i], SPARE[i], OPEN[i] = hi, -1, -1, i < rays
+            (JX[i], x), (JY[i], y), (JZ[i], z) = (inverse32(DX[i], inverse(DX[i])), inverse32(DY[i], inverse(DY[i])),
+                                                  inverse32(DZ[i], inverse(DZ[i])))  # only the float32 1/d is read
+            SOLO[i] = OPEN[i] & ~(x & y & z)
             OPEN[i] &= ~SOLO[i]
             alone |= SOLO[i]
         for q in range(huge.shape[0]):
-            packet_sphere(o, SHARED_ORIGIN, F, ROW, lazy, centers, radii, huge[q], start, DX, DY, DZ, A, NORM, OX, OY,
-                          OZ, BEST, CHOSEN, SPARE, OPEN, KEEP, lo, ranged, hit_only)
+            sphere_for_packet(o, F, ROW, lazy, centers, radii, huge[q], DX, DY, DZ, A, NORM, BEST, CHOSEN, SPARE, OPEN,
+                              KEEP, lo, ranged, hit_only)
         farthest = farthest_best(BEST, OPEN)
-        if SHARED_ORIGIN:
-            signs = agreed(JX, JY, JZ, OPEN)
-            limits(BEST, OPEN, LIMIT)
+        signs = agreed(JX, JY, JZ, OPEN)
+        limits(BEST, OPEN, LIMIT)
         top = 0
         if farthest >= lo and order.shape[0]:
             stack[0], held[0], entry[0], top = 0, 0, -np.inf, 1
@@ -260,35 +206,25 @@ def trace(o, d, centers, radii, F, lazy, lo, hi, ranged, hit_only, bounds, child
             node, spheres = stack[top], held[top]
             if spheres:  # a leaf
                 for p in range(node, node + spheres):
-                    packet_sphere(o, SHARED_ORIGIN, F, ROW, lazy, centers, radii, order[p], start, DX, DY, DZ, A, NORM,
-                                  OX, OY, OZ, BEST, CHOSEN, SPARE, OPEN, KEEP, lo, ranged, hit_only)
+                    sphere_for_packet(o, F, ROW, lazy, centers, radii, order[p], DX, DY, DZ, A, NORM, BEST, CHOSEN,
+                                      SPARE, OPEN, KEEP, lo, ranged, hit_only)
                 farthest = farthest_best(BEST, OPEN)
-                if SHARED_ORIGIN:
-                    limits(BEST, OPEN, LIMIT)
+                limits(BEST, OPEN, LIMIT)
                 continue
-            if SHARED_ORIGIN:  # every slot first, their tests overlapping
-                entering_shared(bounds, node, signs, JX, JY, JZ, LIMIT, lo32, KEYS)
+            entering_shared(planes_, node, signs, JX, JY, JZ, LIMIT, lo32, KEYS)  # every slot first, overlapping
             base = top
             for s in range(WIDE):  # the slots entered, pushed farthest first: the nearest is taken next
                 if child[node, s] < 0:
                     break
-                if SHARED_ORIGIN:
-                    if KEYS[s] == LARGEST32:
-                        continue
-                    t = np.float64(value32(KEYS[s]))
-                else:
-                    nearest = entering_own(bounds, node, s, PX, PY, PZ, IX, IY, IZ, BEST, OPEN, lo)
-                    if nearest == LARGEST:
-                        continue
-                    t = value(nearest)
-                top = push(stack, held, entry, base, top, child[node, s], count[node, s], t)
-        if alone:  # rays whose 1/d overflowed (a float64 subnormal component), or from a shared origin is outside
-            # INVERSE32: no slab test, every sphere
+                if KEYS[s] != LARGEST32:
+                    top = push(stack, held, entry, base, top, child[node, s], count[node, s],
+                               np.float64(value32(KEYS[s])))
+        if alone:  # rays whose 1/d lies outside INVERSE32: no slab test, every sphere
             for i in range(PACKET):
                 OPEN[i] = SOLO[i]
             for j in range(centers.shape[0]):
-                packet_sphere(o, SHARED_ORIGIN, F, ROW, lazy, centers, radii, j, start, DX, DY, DZ, A, NORM, OX, OY,
-                              OZ, BEST, CHOSEN, SPARE, OPEN, KEEP, lo, ranged, hit_only)
+                sphere_for_packet(o, F, ROW, lazy, centers, radii, j, DX, DY, DZ, A, NORM, BEST, CHOSEN, SPARE, OPEN,
+                                  KEEP, lo, ranged, hit_only)
         for i in range(rays):
             index[start + i], deferred[start + i] = CHOSEN[i], SPARE[i]
             best_t[start + i] = BEST[i] if CHOSEN[i] >= 0 and not hit_only else W(np.inf)
@@ -306,22 +242,6 @@ def closest_bvh_shared(o, d, centers, radii, t_min, t_max, hit_only, bounds, chi
     planes_ = shared_planes(o, bounds)
     tasks = min(packets, TASKS)
     for task in numba.prange(tasks):
-        trace_shared(o, d, centers, radii, F, lazy, lo, hi, ranged, hit_only, planes_, child, count, order, huge,
+        trace(o, d, centers, radii, F, lazy, lo, hi, ranged, hit_only, planes_, child, count, order, huge,
                      trace_scratch(depth), np.int64(task), tasks, best_t, index, deferred)
-    return best_t, index, deferred
-
-
-@template(parallel=True)
-def closest_bvh_own(o, d, centers, radii, t_min, t_max, hit_only, bounds, child, count, order, huge, depth):
-    """``closest_bvh_shared`` for rays with an origin each (o of shape (N, 3)) and a t_max each (an (N,) array of the
-    working type, or (1,) for every ray): a shadow ray stops at its light."""
-    n = d.shape[0]
-    best_t, index, deferred, lo, _, _ = results(n, t_min, np.inf)  # hi per ray: t_max itself
-    ranged = lo == 0 and t_max.shape[0] == 1 and t_max[0] == np.inf
-    packets = (n + PACKET - 1) // PACKET
-    F = np.empty((0, COLUMNS), W)
-    tasks = min(packets, TASKS)
-    for task in numba.prange(tasks):
-        trace_own(o, d, centers, radii, F, False, lo, t_max, ranged, hit_only, bounds, child, count, order, huge,
-                  trace_scratch(depth), np.int64(task), tasks, best_t, index, deferred)
     return best_t, index, deferred

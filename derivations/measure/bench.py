@@ -15,7 +15,7 @@ from types import SimpleNamespace
 import numpy as np
 
 from ..kernels.generate import BACKENDS
-from . import baselines, contenders, machine, mitsuba_peer, secondary, weekend
+from . import baselines, contenders, frustum, machine, mitsuba_peer, secondary, weekend
 from .exact import exact_roots
 from .metrics import compare_first_hit, first_hit, max_ulp
 from .regimes import REGIMES, generate
@@ -37,11 +37,13 @@ class Config:
     rounds: int = 4  # rounds of blocks (closest hit, front door): a ratio between blocks is their rounds' median
     spawn_rays: int = 500  # rays per regime and dtype for the spawn table (decided in exact arithmetic)
     brute_rays: int = 10_000  # the fewest rays of the brute force's sample at any M (else BRUTE_WORK pairs)
+    secondary_spheres: tuple = (4096, 65536)  # spheres on a frustum whose camera's hits spawn secondary rays too
+    secondary_rays: int = 200_000  # camera rays of those scenes
 
 
 FULL = Config(rays=2_000_000, repeats=7, stress_rays=5_000, camera_rays=1_000_000)
 QUICK = Config(rays=200_000, repeats=3, stress_rays=500, camera_rays=100_000, weekend_width=300, rounds=2,
-               spawn_rays=100, brute_rays=1_000)
+               spawn_rays=100, brute_rays=1_000, secondary_rays=30_000)
 GROWTH = (256, 65536)  # the sphere counts whose ns/ray the growth target compares
 BRUTE_WORK = 2e8  # ray-sphere pairs at most per brute-force query: its rays are cut to this over M
 BASELINE_NUMPY = "numpy textbook (hand-written)"
@@ -66,7 +68,7 @@ TARGETS = (
     ("closest hit, One Weekend: ours / mitsuba 3 (throughput)", ">=", 1.0),
     ("closest hit: ns/ray at M=65536 / at M=256 (growth)", "<=", 4.0),
     ("Scene construction of 65536 spheres (seconds)", "<=", 2.0),
-    *((name, ">=", 1.0) for name in secondary.RATIOS.values()),
+    *((name, ">=", 1.0) for name in secondary.RATIOS),
 )
 # A ratio shown beside a target, and what it is: what this machine allowed in the same run (a bare stream of the
 # same memory traffic scales as far as the memory lets it; roots() computes too, so it may scale further), or the
@@ -130,23 +132,6 @@ def _errors(all_entries, config, quiet):
     return out, rows
 
 
-def _camera(rays, spheres, dtype, seed=0):
-    """A pinhole camera at a tilted origin looking at a cloud of spheres: (origin (3,), directions, centers, radii)."""
-    rng = np.random.default_rng([seed, spheres])
-    side = int(np.ceil(np.sqrt(rays)))
-    u, v = np.meshgrid(np.linspace(-0.5, 0.5, side), np.linspace(-0.5, 0.5, side))
-    local = np.column_stack([u.ravel(), v.ravel(), np.ones(side * side)])[:rays]
-    rotation, _ = np.linalg.qr(rng.normal(size=(3, 3)))  # tilt the whole camera: nothing axis-aligned
-    directions = local @ rotation.T
-    directions /= np.linalg.norm(directions, axis=1, keepdims=True)
-    origin = rng.uniform(-1, 1, 3)
-    depth = rng.uniform(5, 50, spheres)
-    spread = np.column_stack([rng.uniform(-0.45, 0.45, (spheres, 2)) * depth[:, None], depth])
-    centers = origin + spread @ rotation.T
-    radii = depth * rng.uniform(0.5, 1.0, spheres) * 0.3 / np.sqrt(spheres)  # a fair share of the view each
-    return tuple(np.ascontiguousarray(a, dtype=dtype) for a in (origin, directions, centers, radii))
-
-
 def by_brute_force(centers, radii):
     """The scene of these spheres answered by brute force (robust, every sphere): what ours must give."""
     from ..scene import Scene
@@ -178,7 +163,7 @@ def _closest_hit(config, progress, mitsuba_missing):
 
     rows, growth = [], {}
     for spheres in config.spheres:
-        origin, directions, centers, radii = _camera(config.camera_rays, spheres, np.float32)
+        origin, directions, centers, radii = frustum.camera(config.camera_rays, spheres, np.float32)
         own = _jittered(origin, len(directions))
         step = int(np.ceil(config.camera_rays / max(config.brute_rays, BRUTE_WORK / spheres)))
         sample, own_sample = directions[::step].copy(), own[::step].copy()  # the brute force's rays
@@ -404,8 +389,8 @@ def measure_all(config, quiet=False):
     growth = _growth(growth_queries, config, progress)
     del growth_queries
     weekend_row = _weekend(config, progress, missing)
-    progress("secondary rays: a diffuse bounce and a shadow ray from each hit of the One-Weekend camera")
-    secondary_row = secondary.bounce_and_shadow(config.weekend_width, config.repeats, config.rounds, progress, missing)
+    progress("secondary rays: a diffuse bounce and a shadow ray from each hit of the One-Weekend camera and others")
+    secondary_rows = secondary.rows(config, progress, missing)
     progress("spawned rays in every regime: self-hits and lost far sides, decided exactly")
     spawn = spawn_rows(n=config.spawn_rays, mitsuba=missing is None)
     front = _front_door(config, progress)
@@ -413,10 +398,10 @@ def measure_all(config, quiet=False):
     stress = [{**row, "method": shown[row["method"]]} for row in stress_rows if row["method"] in shown]
     progress("robust's closest hit (Scene.intersect) in every regime")
     stress += measure_closest(rays=config.stress_rays, quiet=quiet)
-    ratios = {**_ratios(seconds, closest, front, weekend_row, growth), **secondary.ratios(secondary_row)}
+    ratios = {**_ratios(seconds, closest, front, weekend_row, growth), **secondary.ratios(secondary_rows)}
     result = {"machine": machine.describe(), "config": config.__dict__, "throughput": table,
               "ratios": ratios, "targets": _targets(ratios), "closest_hit": closest, "growth": growth,
-              "weekend": weekend_row, "secondary": secondary_row, "spawn": spawn,
+              "weekend": weekend_row, "secondary": secondary_rows, "spawn": spawn,
               "front_door": front, "stress": stress, "regime_costs": regime_costs}
     if missing is None:
         progress("Mitsuba 3 first-hit accuracy, one sphere per ray")

@@ -71,10 +71,11 @@ def _weekend_rows(result):
 
 
 def _secondary_rows(result):
-    """Bounce and shadow rays from the One-Weekend camera's hits: ns/ray of each contender."""
-    row = result["secondary"]
-    return [("rays", *(f"{n} ns/ray" for n in row["ns_per_ray"])),
-            (str(row["rays"]), *(f"{v:.1f}" for v in row["ns_per_ray"].values()))]
+    """Bounce and shadow rays from each scene's camera hits: ns/ray of each contender."""
+    rows = result["secondary"]
+    return [("scene", "spheres", "rays", *(f"{n} ns/ray" for n in rows[0]["ns_per_ray"])),
+            *((row["scene"], str(row["spheres"]), str(row["rays"]), *(f"{v:.1f}" for v in row["ns_per_ray"].values()))
+              for row in rows)]
 
 
 def _spawn_rows(result):
@@ -251,9 +252,10 @@ def markdown(result, plot_path=None):
             out += [f"![closest hit: ns per ray against M]({_growth_path(plot_path).name})", ""]
     if "secondary" in result:
         out += ["## Bounce and shadow rays (float32)", "",
-                "From each hit of the One-Weekend camera's rays: a diffuse bounce (closest hit) from the origin "
-                "`Scene.spawn` gives, and a shadow ray toward a point light from `Scene.spawn_to` (hit-only, its "
-                "t_max per ray); Mitsuba on the same rays (`ray_intersect_preliminary`, `ray_test`).",
+                "From each hit of a camera's rays (the One-Weekend scene's, and M spheres on a frustum as above): a "
+                "diffuse bounce (closest hit) from the origin `Scene.spawn` gives, and a shadow ray toward a point "
+                "light from `Scene.spawn_to` (hit-only, its t_max per ray); Mitsuba on the same rays "
+                "(`ray_intersect_preliminary`, `ray_test`).",
                 "", markdown_table(_secondary_rows(result)), ""]
     if "spawn" in result:
         out += ["## Spawned rays in every regime", "",

@@ -5,7 +5,7 @@ from functools import partial
 import numpy as np
 import pytest
 
-from derivations.measure import bench, secondary
+from derivations.measure import bench, frustum, secondary
 from derivations.measure.timing import block_rounds, medians, paired_ratio
 
 pytestmark = pytest.mark.numba
@@ -67,7 +67,7 @@ def test_growth_times_its_two_queries_in_turn():
 
 
 def test_camera_rays_are_tilted_unit_and_see_the_spheres():
-    origin, directions, centers, radii = bench._camera(10_000, 16, np.float32)
+    origin, directions, centers, radii = frustum.camera(10_000, 16, np.float32)
     assert origin.shape == (3,) and directions.shape == (10_000, 3) and centers.shape == (16, 3)
     assert directions.dtype == np.float32 and np.count_nonzero(directions == 0) == 0
     np.testing.assert_allclose(np.linalg.norm(directions, axis=1), 1, rtol=1e-6)
@@ -75,10 +75,12 @@ def test_camera_rays_are_tilted_unit_and_see_the_spheres():
 
     _, index = numba_closest_hit(origin, directions, centers, radii)
     assert 0.05 < np.mean(index >= 0) < 0.95 and len(set(index[index >= 0])) > 8
+    light = frustum.light(origin, directions, centers)  # the shadow rays' light: outside every sphere, off the axis
+    assert np.all(np.linalg.norm(centers - light, axis=1) > radii) and np.linalg.norm(light - origin) > 1
 
 
 TINY = bench.Config(rays=2_000, repeats=1, stress_rays=30, camera_rays=2_000, spheres=(1, 4, 500), weekend_width=60,
-                    rounds=1, spawn_rays=20)
+                    rounds=1, spawn_rays=20, secondary_spheres=(500,), secondary_rays=2_000)
 
 
 def _without_pauses(patch):
@@ -133,7 +135,9 @@ def test_tiny_run_reports_the_issue_ratios_and_closest_hits(tiny_result):
     assert "front door, 1 thread: roots() shared origin and sphere / hand-written numba stable (throughput)" in ratios
     mitsuba = tiny_result["mitsuba"]
     assert "skipped" in mitsuba or len(mitsuba["accuracy"]) == 10
-    assert set(tiny_result["secondary"]["ns_per_ray"]) >= {"ours bounce", "ours shadow"}
+    assert [row["scene"] for row in tiny_result["secondary"]] == ["One Weekend", "M=500"]
+    assert all(set(row["ns_per_ray"]) >= {"ours bounce", "ours shadow"} and row["rays"] > 100
+               for row in tiny_result["secondary"])
     spawned = [row for row in tiny_result["spawn"] if row["strategy"] == "spawn"]
     assert len(spawned) == 36 and not any(row["self_hits"] or row["lost_far_sides"] for row in spawned)
 

@@ -1,15 +1,15 @@
-"""The closest hit through a bvh Tree (build.py) for rays with an origin each and a t_min per ray (route.walks), ray
-by ray: each ray walks the tree alone, front to back, its best t shrinking as it hits, within its own [t_min, t_max].
+"""The closest hit through a bvh Tree (build.py) for rays with an origin each, ray by ray: each ray walks the tree
+alone, front to back, its best t shrinking as it hits, within its own [t_min, t_max] (scalars, or one per ray).
 
-A template (kernels/template.py), bound per kernel beside traverse.py's packets (which take a scalar t_min), whose
-sphere test (sphere_test.py) it shares, so a ray's closest hit is brute force's. At a node the ray's slab test of
-all WIDE boxes runs in one loop across SIMD lanes, in float64 from its own origin, each [enter, leave] widened by
-SLACK past the test's roundings (a box is skipped only where the ray certainly misses it within [t_min, best]); its
-near plane per axis is known from the sign of its 1/d, and the boxes it enters are pushed so the nearest is taken
-next. The huge spheres outside the tree are tested first, a leaf's spheres one by one; a hit-only ray stops at its
-first confirmed hit. A ray whose 1/d overflows (a float64 subnormal component) would meet 0 · inf on a box's plane:
-it tests every sphere instead. Rays go in blocks of WALK_BLOCK dealt to WALK_TASKS parallel tasks in turn; each
-ray's answer depends on that ray alone."""
+A template (kernels/template.py), bound per kernel beside traverse.py's packets (rays from a shared origin), whose
+sphere test (sphere_test.py) it shares, so a ray's closest hit is brute force's. At a node the ray's slab tests of
+all WIDE boxes are one float32 vector step (slab_lanes.py), widened so that a box is skipped only where the ray
+certainly misses it within [t_min, best]; its near plane per axis is known from the sign of its 1/d; a single
+entered child is taken next, two are ordered by one compare, more are pushed so the nearest is taken next. The huge
+spheres outside the tree are tested first, a leaf's spheres one by one; a hit-only ray stops at its first confirmed
+hit. A ray the float32 step does not take walks by float64 slab tests (``walk_wide``); one whose 1/d overflows there
+(a float64 subnormal component) would meet 0 · inf on a box's plane: it tests every sphere instead. Rays go in
+blocks of WALK_BLOCK dealt to WALK_TASKS parallel tasks in turn; each ray's answer depends on that ray alone."""
 
 import math
 
@@ -38,6 +38,7 @@ from .slabs import SLACK, inverse, lower, upper
 
 WALK_BLOCK = 64  # rays per block: neighbours in a batch (a bounce from each pixel) share the nodes they read
 WALK_TASKS = 256  # parallel tasks, each taking every WALK_TASKS-th block
+HUGE_LIST, EVERY_SPHERE = ~0, ~(1 << 3)  # leaf refs of no count (a tree leaf has 1-7): the huge spheres, or all
 
 # Bound per kernel (template.bind): the generated module's types.
 W = None
@@ -99,11 +100,16 @@ def sphere_for_ray(o, i, centers, radii, j, dx, dy, dz, a, norm_d, lo, best, cho
 
 
 @template(inline="always")
-def leaf(o, i, centers, radii, order, first, last, dx, dy, dz, a, norm_d, lo, best, chosen, spare, ranged, hit_only):
-    """Spheres order[first:last] for ray i (``sphere_for_ray`` each, until the ray stops searching)."""
+def leaf(o, i, centers, radii, order, huge, r, dx, dy, dz, a, norm_d, lo, best, chosen, spare, ranged, hit_only):
+    """The spheres of leaf r for ray i (``sphere_for_ray`` each, until the ray stops searching): Tree.ref's
+    ~(first << 3 | count) of ``order``, or HUGE_LIST (every sphere of ``huge``) or EVERY_SPHERE (of ``order``)."""
+    q = ~r
+    listed = huge if r == HUGE_LIST else order
+    first = q >> 3 if q & 7 else 0
+    last = first + (q & 7) if q & 7 else listed.shape[0]
     searching = True
     for p in range(first, last):
-        best, chosen, spare, searching = sphere_for_ray(o, i, centers, radii, order[p], dx, dy, dz, a, norm_d, lo,
+        best, chosen, spare, searching = sphere_for_ray(o, i, centers, radii, listed[p], dx, dy, dz, a, norm_d, lo,
                                                         best, chosen, spare, ranged, hit_only)
         if not searching:
             break
@@ -111,27 +117,27 @@ def leaf(o, i, centers, radii, order, first, last, dx, dy, dz, a, norm_d, lo, be
 
 
 @template(_nrt=False)
-def walk_wide(o, i, centers, radii, bounds, child, ref, order, dx, dy, dz, a, norm_d, lo, best, chosen, spare,
-              ranged, hit_only, stack, entry):
-    """Ray i from (best, chosen, spare) through the tree by float64 slab tests (``entered``): for a ray whose
-    float32 origin or 1/d ``entered_lanes`` does not take. A ray whose 1/d overflows tests every sphere. Called,
-    not inlined: the float32 walk's loop keeps its registers."""
+def walk_wide(o, i, centers, radii, bounds, child, ref, order, huge, dx, dy, dz, a, norm_d, lo, hi, ranged, hit_only,
+              stack, entry):
+    """(best, chosen, spare) of ray i through the huge spheres and the tree by float64 slab tests (``entered``): for
+    a ray whose float32 origin or 1/d ``entered_lanes`` does not take. A ray whose 1/d overflows tests every sphere.
+    Called, not inlined: the float32 walk's loop keeps its registers."""
     no_inline()
     origin = np.float64(o[i, 0]), np.float64(o[i, 1]), np.float64(o[i, 2])
     inverse_d = inverse(dx), inverse(dy), inverse(dz)
-    if (abs(inverse_d[0]) == np.inf) | (abs(inverse_d[1]) == np.inf) | (abs(inverse_d[2]) == np.inf):
-        return leaf(o, i, centers, radii, order, 0, order.shape[0], dx, dy, dz, a, norm_d, lo, best, chosen, spare,
-                    ranged, hit_only)[:3]
+    solo = (abs(inverse_d[0]) == np.inf) | (abs(inverse_d[1]) == np.inf) | (abs(inverse_d[2]) == np.inf)
     near = (0 if inverse_d[0] >= 0 else 3, 1 if inverse_d[1] >= 0 else 4, 2 if inverse_d[2] >= 0 else 5)
-    stack[0], entry[0], top, searching = 0, -np.inf, 1, True
+    stack[0], entry[0] = EVERY_SPHERE if solo else 0, -np.inf
+    stack[1], entry[1] = HUGE_LIST, -np.inf
+    best, chosen, spare, top, searching = hi, -1, -1, 2, True
     while top > 0 and searching:
         top -= 1
         if entry[top] > best:
             continue
         r = stack[top]
         if r < 0:
-            best, chosen, spare, searching = leaf(o, i, centers, radii, order, (~r) >> 3, ((~r) >> 3) + ((~r) & 7),
-                                                  dx, dy, dz, a, norm_d, lo, best, chosen, spare, ranged, hit_only)
+            best, chosen, spare, searching = leaf(o, i, centers, radii, order, huge, r, dx, dy, dz, a, norm_d, lo,
+                                                  best, chosen, spare, ranged, hit_only)
             continue
         mask = entered(bounds, child, r, near, origin, inverse_d, lo, best)
         base = top
@@ -158,9 +164,10 @@ def pushed(stack, entry, base, top, r, t):
 def walk_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, child, order, huge, slots, ref, reach, stack,
               entry, lanes, task, tasks, best_t, index, deferred):
     """One parallel task of ``closest_bvh_walk``: every tasks-th block of rays from block ``task``, each ray alone
-    from the root by ``entered_lanes``, its nearest entered child taken next and the others on ``stack`` (Tree.ref's
-    slots) with ``entry`` their entry t (float32, rounded down; ``lanes`` the step's); a ray the step does not take
-    by ``walk_wide``. Without Numba's reference counting (its caller holds every array)."""
+    through the huge spheres, then from the root by ``entered_lanes``, its nearest entered child taken next and the
+    others on ``stack`` (Tree.ref's slots) with ``entry`` their entry t (float32, rounded down; ``lanes`` the
+    step's); a ray the step does not take by ``walk_wide``. Without Numba's reference counting (its caller holds
+    every array)."""
     prefer_512()
     n = d.shape[0]
     reach_ok = reach <= ELIGIBLE[2]
@@ -170,59 +177,60 @@ def walk_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, child, order
             lo, hi = bound_of(t_min, i), bound_of(t_max, i)
             ranged = lo == 0 and hi == np.inf
             norm_d = math.sqrt(a) if hit_only and ranged else W(0.0)  # what surely_hit reads
-            best, chosen, spare, searching = leaf(o, i, centers, radii, huge, 0, huge.shape[0], dx, dy, dz, a,
-                                                  norm_d, lo, hi, -1, -1, ranged, hit_only)  # outside the tree, first
             origin = np.float64(o[i, 0]), np.float64(o[i, 1]), np.float64(o[i, 2])
             single = np.float32(origin[0]), np.float32(origin[1]), np.float32(origin[2])
             inverse_single = (np.float32(1.0) / np.float32(dx), np.float32(1.0) / np.float32(dy),
                               np.float32(1.0) / np.float32(dz))
-            if searching and order.shape[0] and not (reach_ok and lo >= 0 and takes_lanes(single, inverse_single)):
-                best, chosen, spare = walk_wide(o, i, centers, radii, bounds, child, ref, order, dx, dy, dz, a,
-                                                norm_d, lo, best, chosen, spare, ranged, hit_only, stack, entry)
-                searching = False
-            near = (0 if inverse_single[0] >= 0 else 3, 1 if inverse_single[1] >= 0 else 4,
-                    2 if inverse_single[2] >= 0 else 5)
-            offset = single[0] * inverse_single[0], single[1] * inverse_single[1], single[2] * inverse_single[2]
-            widen, lo32, limit = lane_widening(origin, single, inverse_single, offset), down32(lo), up32(best)
-            r, top = 0, 0  # the root
-            while searching and order.shape[0]:
-                if r < 0:
-                    best, chosen, spare, searching = leaf(o, i, centers, radii, order, (~r) >> 3,
-                                                          ((~r) >> 3) + ((~r) & 7), dx, dy, dz, a, norm_d, lo, best,
-                                                          chosen, spare, ranged, hit_only)
-                    limit = up32(best)
-                else:
-                    mask = entered_lanes(bounds, r, near, inverse_single, offset, lo32, limit, widen, lanes) & slots[r]
-                    if mask:
-                        s = trailing_zeros(mask)
-                        mask &= mask - 1
-                        if not mask:  # one child entered: taken next, not pushed
-                            r = ref[r, s]
-                            continue
-                        s2 = trailing_zeros(mask)
-                        mask &= mask - 1
-                        if not mask:  # two: the farther pushed
-                            near_s, far_s = (s, s2) if lanes[s] <= lanes[s2] else (s2, s)
-                            stack[top], entry[top] = ref[r, far_s], lanes[far_s]
-                            top += 1
-                            r = ref[r, near_s]
-                            continue
-                        base = top
-                        mask |= (1 << s) | (1 << s2)
-                        while mask:  # more: pushed farthest first, the nearest taken next
+            if order.shape[0] and not (reach_ok and lo >= 0 and takes_lanes(single, inverse_single)):
+                best, chosen, spare = walk_wide(o, i, centers, radii, bounds, child, ref, order, huge, dx, dy, dz, a,
+                                                norm_d, lo, hi, ranged, hit_only, stack, entry)
+            else:
+                near = (0 if inverse_single[0] >= 0 else 3, 1 if inverse_single[1] >= 0 else 4,
+                        2 if inverse_single[2] >= 0 else 5)
+                offset = single[0] * inverse_single[0], single[1] * inverse_single[1], single[2] * inverse_single[2]
+                widen, lo32 = lane_widening(origin, single, inverse_single, offset), down32(lo)
+                best, chosen, spare, searching = leaf(o, i, centers, radii, order, huge, HUGE_LIST, dx, dy, dz, a,
+                                                      norm_d, lo, hi, -1, -1, ranged, hit_only)  # outside the tree
+                r, top, limit = 0, 0, up32(best)  # then the root
+                searching &= order.shape[0] > 0
+                while searching:
+                    if r < 0:
+                        best, chosen, spare, searching = leaf(o, i, centers, radii, order, huge, r, dx, dy, dz, a,
+                                                              norm_d, lo, best, chosen, spare, ranged, hit_only)
+                        limit = up32(best)
+                    else:
+                        mask = entered_lanes(bounds, r, near, inverse_single, offset, lo32, limit, widen, lanes)
+                        mask &= slots[r]
+                        if mask:
                             s = trailing_zeros(mask)
                             mask &= mask - 1
-                            top = pushed(stack, entry, base, top, ref[r, s], lanes[s])
+                            if not mask:  # one child entered: taken next, not pushed
+                                r = ref[r, s]
+                                continue
+                            s2 = trailing_zeros(mask)
+                            mask &= mask - 1
+                            if not mask:  # two: the farther pushed
+                                near_s, far_s = (s, s2) if lanes[s] <= lanes[s2] else (s2, s)
+                                stack[top], entry[top] = ref[r, far_s], lanes[far_s]
+                                top += 1
+                                r = ref[r, near_s]
+                                continue
+                            base = top
+                            mask |= (1 << s) | (1 << s2)
+                            while mask:  # more: pushed farthest first, the nearest taken next
+                                s = trailing_zeros(mask)
+                                mask &= mask - 1
+                                top = pushed(stack, entry, base, top, ref[r, s], lanes[s])
+                            top -= 1
+                            r = stack[top]
+                            continue
+                    searching &= top > 0
+                    while searching:  # the nearest pushed node the ray may still enter before its best t
                         top -= 1
-                        r = stack[top]
-                        continue
-                searching &= top > 0
-                while searching:  # the nearest pushed node the ray may still enter before its best t
-                    top -= 1
-                    if entry[top] <= best:
-                        r = stack[top]
-                        break
-                    searching = top > 0
+                        if entry[top] <= best:
+                            r = stack[top]
+                            break
+                        searching = top > 0
             index[i], deferred[i] = chosen, spare
             best_t[i] = best if chosen >= 0 and not hit_only else W(np.inf)
 

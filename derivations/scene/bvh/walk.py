@@ -7,9 +7,11 @@ all WIDE boxes are one float32 vector step (slab_lanes.py), widened so that a bo
 certainly misses it within [t_min, best]; its near plane per axis is known from the sign of its 1/d; a single
 entered child is taken next, two are ordered by one compare, more are pushed so the nearest is taken next. The huge
 spheres outside the tree are tested first, a leaf's spheres one by one; a hit-only ray stops at its first confirmed
-hit. A ray the float32 step does not take walks by float64 slab tests (``walk_wide``); one whose 1/d overflows there
-(a float64 subnormal component) would meet 0 · inf on a box's plane: it tests every sphere instead. Rays go in
-blocks of WALK_BLOCK dealt to WALK_TASKS parallel tasks in turn; each ray's answer depends on that ray alone."""
+hit, and tests first the sphere its task's last hit-only ray hit (neighbouring shadow rays share occluders). A ray
+the float32 step does not take walks by float64 slab tests (``walk_wide``); one whose 1/d overflows there (a float64
+subnormal component) would meet 0 · inf on a box's plane: it tests every sphere instead. Rays go in blocks of
+WALK_BLOCK dealt to WALK_TASKS parallel tasks in turn; a ray's hit depends on that ray alone (a hit-only ray's index,
+some sphere it hits, on its task's rays before it: the same for any thread count)."""
 
 import math
 
@@ -162,15 +164,18 @@ def pushed(stack, entry, base, top, r, t):
 
 @template(_nrt=False)
 def walk_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, child, order, huge, slots, ref, reach, stack,
-              entry, lanes, task, tasks, best_t, index, deferred):
+              entry, lanes, first, task, tasks, best_t, index, deferred):
     """One parallel task of ``closest_bvh_walk``: every tasks-th block of rays from block ``task``, each ray alone
     through the huge spheres, then from the root by ``entered_lanes``, its nearest entered child taken next and the
     others on ``stack`` (Tree.ref's slots) with ``entry`` their entry t (float32, rounded down; ``lanes`` the
-    step's); a ray the step does not take by ``walk_wide``. Without Numba's reference counting (its caller holds
-    every array)."""
+    step's); a ray the step does not take by ``walk_wide``. ``first`` holds a hit-only ray's first spheres: the
+    last such ray's hit (or −1), then the huge ones. Without Numba's reference counting (its caller holds every
+    array)."""
     prefer_512()
     n = d.shape[0]
     reach_ok = reach <= ELIGIBLE[2]
+    for p in range(huge.shape[0]):
+        first[p + 1] = huge[p]
     for block in range(task, (n + WALK_BLOCK - 1) // WALK_BLOCK, tasks):
         for i in range(block * WALK_BLOCK, min(n, block * WALK_BLOCK + WALK_BLOCK)):
             dx, dy, dz, a = direction(d, i)
@@ -189,8 +194,9 @@ def walk_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, child, order
                         2 if inverse_single[2] >= 0 else 5)
                 offset = single[0] * inverse_single[0], single[1] * inverse_single[1], single[2] * inverse_single[2]
                 widen, lo32 = lane_widening(origin, single, inverse_single, offset), down32(lo)
-                best, chosen, spare, searching = leaf(o, i, centers, radii, order, huge, HUGE_LIST, dx, dy, dz, a,
-                                                      norm_d, lo, hi, -1, -1, ranged, hit_only)  # outside the tree
+                best, chosen, spare, searching = leaf(o, i, centers, radii, order, first if hit_only and first[0] >= 0
+                                                      else huge, HUGE_LIST, dx, dy, dz, a, norm_d, lo, hi, -1, -1,
+                                                      ranged, hit_only)  # outside the tree
                 r, top, limit = 0, 0, up32(best)  # then the root
                 searching &= order.shape[0] > 0
                 while searching:
@@ -233,6 +239,8 @@ def walk_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, child, order
                         searching = top > 0
             index[i], deferred[i] = chosen, spare
             best_t[i] = best if chosen >= 0 and not hit_only else W(np.inf)
+            if hit_only and chosen >= 0:  # a shadow ray's occluder: its neighbours test it first
+                first[0] = chosen
 
 
 @template(parallel=True)
@@ -247,6 +255,6 @@ def closest_bvh_walk(o, d, centers, radii, t_min, t_max, hit_only, bounds, child
     size = depth * (WIDE - 1) + 2
     for task in numba.prange(tasks):
         walk_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, child, order, huge, slots, ref, reach,
-                  np.empty(size, np.int64), np.empty(size, np.float32), np.empty(WIDE, np.float32), np.int64(task),
-                  tasks, best_t, index, deferred)
+                  np.empty(size, np.int64), np.empty(size, np.float32), np.empty(WIDE, np.float32),
+                  np.full(huge.shape[0] + 1, -1, np.int64), np.int64(task), tasks, best_t, index, deferred)
     return best_t, index, deferred

@@ -18,13 +18,3 @@ def prefer_512(typingctx):
 
     return types.none(), codegen
 
-
-@intrinsic
-def no_inline(typingctx):
-    """Marks the LLVM function being compiled noinline."""
-
-    def codegen(context, builder, signature, args):
-        builder.function.attributes.add("noinline")
-        return context.get_dummy_value()
-
-    return types.none(), codegen

@@ -7,6 +7,7 @@ import numpy as np
 
 from ..kernels.generate import kernel
 from . import route as routes
+from .bvh.walk import WIDE_PENDING
 from .sphere_test import UNSETTLED
 
 LOOPS = ("derivations.scene.sphere_test", "derivations.scene.brute_force", "derivations.scene.settle",
@@ -67,9 +68,15 @@ def _route(module, o, d, centers, radii, t_min, t_max, hit_only, tree, camera, r
     if taken == routes.GRID:
         return (*module.closest_grid(o, d, centers, radii, camera.table, t_min, t_max, hit_only, *grid), None)
     if taken == routes.BVH and o.shape[0] != 1:
-        return (*module.closest_bvh_walk(o, d, centers, radii, *_working(module, t_min, t_max), hit_only, tree.bounds,
-                                         tree.child, tree.order, tree.huge, tree.slots, tree.ref, tree.reach,
-                                         tree.depth), None)
+        lo, hi = _working(module, t_min, t_max)
+        t, index, deferred = module.closest_bvh_walk(o, d, centers, radii, lo, hi, hit_only, tree.bounds, tree.order,
+                                                     tree.huge, tree.slots, tree.ref, tree.reach, tree.depth)
+        wide = np.flatnonzero(index == WIDE_PENDING)
+        if wide.size:  # rays the float32 step does not take: by float64 slabs
+            t[wide], index[wide], deferred[wide] = module.closest_bvh_wide(
+                o, d, centers, radii, lo, hi, hit_only, tree.bounds, tree.child, tree.ref, tree.order, tree.huge,
+                tree.depth, wide)
+        return t, index, deferred, None
     if taken == routes.BVH:
         return (*module.closest_bvh_shared(o, d, centers, radii, t_min, t_max, hit_only, tree.bounds, tree.child,
                                            tree.count, tree.order, tree.huge, tree.depth), None)

@@ -8,8 +8,9 @@ certainly misses it within [t_min, best]; its near plane per axis is known from 
 entered child is taken next, two are ordered by one compare, more are pushed so the nearest is taken next. The huge
 spheres outside the tree are tested first, a leaf's spheres one by one; a hit-only ray stops at its first confirmed
 hit, and tests first the sphere its task's last hit-only ray hit (neighbouring shadow rays share occluders). A ray
-the float32 step does not take walks by float64 slab tests (``walk_wide``); one whose 1/d overflows there (a float64
-subnormal component) would meet 0 · inf on a box's plane: it tests every sphere instead. Rays go in blocks of
+the float32 step does not take is left to ``closest_bvh_wide``, compiled where a query has one, which walks by
+float64 slab tests; one whose 1/d overflows there (a float64 subnormal component) would meet 0 · inf on a box's
+plane: it tests every sphere instead. Rays go in blocks of
 WALK_BLOCK dealt to WALK_TASKS parallel tasks in turn; a ray's hit depends on that ray alone (a hit-only ray's index,
 some sphere it hits, on its task's rays before it: the same for any thread count)."""
 
@@ -19,7 +20,7 @@ import numba
 import numpy as np
 from numba.cpython.unsafe.numbers import trailing_zeros
 
-from ...kernels.simd import no_inline, prefer_512
+from ...kernels.simd import prefer_512
 from ...kernels.template import template
 from ..float_keys import down32, up32
 from ..sphere_test import (
@@ -41,6 +42,7 @@ from .slabs import SLACK, inverse, lower, upper
 WALK_BLOCK = 64  # rays per block: neighbours in a batch (a bounce from each pixel) share the nodes they read
 WALK_TASKS = 256  # parallel tasks, each taking every WALK_TASKS-th block
 HUGE_LIST, EVERY_SPHERE = ~0, ~(1 << 3)  # leaf refs of no count (a tree leaf has 1-7): the huge spheres, or all
+WIDE_PENDING = -3  # the index closest_bvh_walk leaves for a ray the float32 step does not take
 
 # Bound per kernel (template.bind): the generated module's types.
 W = None
@@ -122,9 +124,7 @@ def leaf(o, i, centers, radii, order, huge, r, dx, dy, dz, a, norm_d, lo, best, 
 def walk_wide(o, i, centers, radii, bounds, child, ref, order, huge, dx, dy, dz, a, norm_d, lo, hi, ranged, hit_only,
               stack, entry):
     """(best, chosen, spare) of ray i through the huge spheres and the tree by float64 slab tests (``entered``): for
-    a ray whose float32 origin or 1/d ``entered_lanes`` does not take. A ray whose 1/d overflows tests every sphere.
-    Called, not inlined: the float32 walk's loop keeps its registers."""
-    no_inline()
+    a ray whose float32 origin or 1/d ``entered_lanes`` does not take. A ray whose 1/d overflows tests every sphere."""
     origin = np.float64(o[i, 0]), np.float64(o[i, 1]), np.float64(o[i, 2])
     inverse_d = inverse(dx), inverse(dy), inverse(dz)
     solo = (abs(inverse_d[0]) == np.inf) | (abs(inverse_d[1]) == np.inf) | (abs(inverse_d[2]) == np.inf)
@@ -163,12 +163,12 @@ def pushed(stack, entry, base, top, r, t):
 
 
 @template(_nrt=False)
-def walk_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, child, order, huge, slots, ref, reach, stack,
-              entry, lanes, first, task, tasks, best_t, index, deferred):
+def walk_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge, slots, ref, reach, stack, entry,
+              lanes, first, task, tasks, best_t, index, deferred):
     """One parallel task of ``closest_bvh_walk``: every tasks-th block of rays from block ``task``, each ray alone
     through the huge spheres, then from the root by ``entered_lanes``, its nearest entered child taken next and the
     others on ``stack`` (Tree.ref's slots) with ``entry`` their entry t (float32, rounded down; ``lanes`` the
-    step's); a ray the step does not take by ``walk_wide``. ``first`` holds a hit-only ray's first spheres: the
+    step's); a ray the step does not take is left WIDE_PENDING. ``first`` holds a hit-only ray's first spheres: the
     last such ray's hit (or −1), then the huge ones. Without Numba's reference counting (its caller holds every
     array)."""
     prefer_512()
@@ -187,8 +187,7 @@ def walk_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, child, order
             inverse_single = (np.float32(1.0) / np.float32(dx), np.float32(1.0) / np.float32(dy),
                               np.float32(1.0) / np.float32(dz))
             if order.shape[0] and not (reach_ok and lo >= 0 and takes_lanes(single, inverse_single)):
-                best, chosen, spare = walk_wide(o, i, centers, radii, bounds, child, ref, order, huge, dx, dy, dz, a,
-                                                norm_d, lo, hi, ranged, hit_only, stack, entry)
+                best, chosen, spare = hi, WIDE_PENDING, -1  # for closest_bvh_wide
             else:
                 near = (0 if inverse_single[0] >= 0 else 3, 1 if inverse_single[1] >= 0 else 4,
                         2 if inverse_single[2] >= 0 else 5)
@@ -244,17 +243,48 @@ def walk_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, child, order
 
 
 @template(parallel=True)
-def closest_bvh_walk(o, d, centers, radii, t_min, t_max, hit_only, bounds, child, order, huge, slots, ref, reach,
-                     depth):
+def closest_bvh_walk(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge, slots, ref, reach, depth):
     """(best_t in W, index, deferred) per ray with its own origin (o of shape (N, 3)) through the tree (bvh.Tree's
     arrays), within its [t_min, t_max] (W arrays of shape (N,), or (1,) shared by all, ``bound_of``), ray by ray
-    on Numba's threads."""
+    on Numba's threads; index WIDE_PENDING for a ray the float32 step does not take (``closest_bvh_wide``)."""
     n = d.shape[0]
     best_t, index, deferred = np.empty(n, W), np.empty(n, np.int64), np.empty(n, np.int64)
     tasks = min((n + WALK_BLOCK - 1) // WALK_BLOCK, WALK_TASKS)
     size = depth * (WIDE - 1) + 2
     for task in numba.prange(tasks):
-        walk_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, child, order, huge, slots, ref, reach,
+        walk_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge, slots, ref, reach,
                   np.empty(size, np.int64), np.empty(size, np.float32), np.empty(WIDE, np.float32),
                   np.full(huge.shape[0] + 1, -1, np.int64), np.int64(task), tasks, best_t, index, deferred)
+    return best_t, index, deferred
+
+
+@template(_nrt=False)
+def wide_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, child, ref, order, huge, rays, stack, entry, task,
+              tasks, best_t, index, deferred):
+    """One parallel task of ``closest_bvh_wide``: ray rays[k] for every tasks-th k from ``task``, by ``walk_wide``,
+    its answer at k. Without Numba's reference counting (its caller holds every array)."""
+    for k in range(task, rays.shape[0], tasks):
+        i = rays[k]
+        dx, dy, dz, a = direction(d, i)
+        lo, hi = bound_of(t_min, i), bound_of(t_max, i)
+        ranged = lo == 0 and hi == np.inf
+        norm_d = math.sqrt(a) if hit_only and ranged else W(0.0)  # what surely_hit reads
+        best, chosen, spare = walk_wide(o, i, centers, radii, bounds, child, ref, order, huge, dx, dy, dz, a, norm_d,
+                                        lo, hi, ranged, hit_only, stack, entry)
+        index[k], deferred[k] = chosen, spare
+        best_t[k] = best if chosen >= 0 and not hit_only else W(np.inf)
+
+
+@template(parallel=True)
+def closest_bvh_wide(o, d, centers, radii, t_min, t_max, hit_only, bounds, child, ref, order, huge, depth, rays):
+    """``closest_bvh_walk``'s (best_t, index, deferred) for the rays it left WIDE_PENDING (indices ``rays``), by
+    float64 slab tests: a kernel of its own, compiled the first time a query has such a ray."""
+    m = rays.shape[0]
+    best_t, index, deferred = np.empty(m, W), np.empty(m, np.int64), np.empty(m, np.int64)
+    tasks = min(m, WALK_TASKS)
+    size = depth * (WIDE - 1) + 2
+    for task in numba.prange(tasks):
+        wide_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, child, ref, order, huge, rays,
+                  np.empty(size, np.int64), np.empty(size, np.float32), np.int64(task), tasks, best_t, index,
+                  deferred)
     return best_t, index, deferred

@@ -3,9 +3,10 @@
 The README's and the notebooks' calls take these kernels: ``roots()`` for each method, from one origin and sphere
 and from one each, and ``Scene.intersect`` by every route (brute force and sweep of a small scene, its tree from
 one origin in packets and walked by rays with an origin each, which per-ray bounds take too, by float64 slabs for
-axis-aligned ones, a camera's grid ray by ray and cell by cell, and rays from surfaces, which take robust's later tiers after the loop). A kernel is
-compiled on its first call and kept in the kernel cache (``DERIVATIONS_CACHE``, default ``~/.cache/derivations``),
-so a JupyterHub image or a CI cache step that runs this once makes every later first call a load.
+axis-aligned ones, a camera's grid ray by ray and cell by cell, and rays from surfaces, which take robust's later
+tiers after the loop). A kernel is compiled on its first call and kept in the kernel cache (``DERIVATIONS_CACHE``,
+default ``~/.cache/derivations``), so a JupyterHub image or a CI cache step that runs this once makes every later
+first call a load.
 """
 
 from functools import cache

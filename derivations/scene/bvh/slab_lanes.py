@@ -1,12 +1,12 @@
 """The slab test of one ray against all WIDE boxes of a node in float32, the WIDE lanes in one register, as LLVM IR.
 
-``entered_lanes`` loads the node's six planes rows (bvh/build.py's layout: bounds[node] is (6, WIDE) float32) as
-vectors, takes (plane − o)·(1/d) per lane, the largest entry and least exit, widens them by
-``|t|·SLACK_LANES + widen`` and compares: one bit per slot the ray may enter within [lo, best], and each slot's
-widened entry t written out. LLVM's loop vectoriser does not turn a loop over a node's slots into this (its
-stores and bit packing keep it scalar), so the step is written as vector IR, which Numba inlines where it is
-called. docs/design.md proves the widening: with origin, 1/d and planes within ELIGIBLE, no product overflows and
-a box the ray enters in exact arithmetic is never reported missed.
+``entered_lanes`` loads the node's six plane rows (bvh/build.py's layout: bounds[node] is (6, WIDE) float32) as
+vectors, takes t = plane·(1/d) − o·(1/d) per lane by multiply-adds, the largest entry e and least exit l, widens
+them to e(1 − SLACK_LANES) − widen and l(1 + SLACK_LANES) + LEAVE_WIDENING·widen and compares: one bit per slot the
+ray may enter within [lo, best] (lo ≥ 0), and each slot's widened entry written out. LLVM's loop vectoriser does
+not turn a loop over a node's slots into this (its stores and bit packing keep it scalar), so the step is written
+as vector IR, which Numba inlines where it is called. docs/design.md proves the widening: with origin, 1/d and
+planes within ELIGIBLE, no product overflows and a box the ray enters in exact arithmetic is never reported missed.
 """
 
 import numba

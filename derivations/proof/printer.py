@@ -14,6 +14,7 @@ import re
 import unicodedata
 
 import sympy as sp
+from sympy.core.facts import InconsistentAssumptions
 from sympy.printing.latex import LatexPrinter
 from sympy.printing.pretty.pretty_symbology import pretty_symbol
 from sympy.printing.str import StrPrinter
@@ -23,8 +24,12 @@ _PLAIN_NAME = re.compile(r"^[A-Za-z](_?[0-9A-Za-z]|'*)?$")
 
 
 def _canonical(expr):
-    """True when SymPy would build ``expr`` itself from its arguments (so their order is SymPy's, not the sheet's)."""
-    return type(expr)(*expr.args).args == expr.args
+    """True when SymPy would build ``expr`` itself from its arguments (so their order is SymPy's, not the sheet's);
+    False where it cannot: rebuilding an unevaluated product of zeros may meet facts SymPy cached inconsistently."""
+    try:
+        return type(expr)(*expr.args).args == expr.args
+    except InconsistentAssumptions:
+        return False
 
 
 def split_sign(term):

@@ -6,6 +6,7 @@ import pytest
 import sympy as sp
 from hypothesis import given
 from hypothesis import strategies as st
+from sympy.core.facts import InconsistentAssumptions
 
 from derivations.proof.notation import Inner, Norm, sheet_product, sheet_quotient, sheet_sum, vector
 from derivations.proof.printer import chain_latex, latex, split_sign, text
@@ -98,3 +99,19 @@ def test_no_noise_in_any_written_sum_or_product(expr):
 def test_split_sign_keeps_the_value(expr):
     negative, magnitude = split_sign(expr)
     assert sp.simplify((-magnitude if negative else magnitude).doit() - expr.doit()) == 0
+
+
+class _Stubborn(sp.Mul):
+    """A product SymPy cannot rebuild: its evaluating constructor meets inconsistent cached facts."""
+
+    def __new__(cls, *args, evaluate=True):
+        if evaluate:
+            raise InconsistentAssumptions({"zero": False}, "even", True)
+        return sp.Mul.__new__(cls, *args, evaluate=False)
+
+
+def test_a_product_sympy_cannot_rebuild_prints_as_written():
+    """SymPy's cache can hold inconsistent facts about an unevaluated product of zeros (seen once in a full run):
+    rebuilding it then raises, and the printer writes it in its own order instead of failing."""
+    expr = _Stubborn(sp.Integer(0), sp.Symbol("a"), evaluate=False)
+    assert text(expr) == "0a" and latex(expr) == "0 a"

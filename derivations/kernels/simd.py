@@ -17,4 +17,3 @@ def prefer_512(typingctx):
         return context.get_dummy_value()
 
     return types.none(), codegen
-

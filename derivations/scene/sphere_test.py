@@ -163,10 +163,16 @@ def roots_own(o, k, dx, dy, dz, centers, radii, j):
     """(t_near, t_far, settled) of a ray from its own origin o[k] on sphere j, settled as in ``roots_shared``."""
     x = full_inputs(o, k, dx, dy, dz, centers, j, radii)
     if ROBUST:
-        res = fast(x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8], x[9])
-        return res[0], res[1], res[2]
+        return first_roots(x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8], x[9])
     res = scalar(x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8], x[9])
     return res[0], res[1], True
+
+
+@template()
+def first_roots(ox, oy, oz, dx, dy, dz, cx, cy, cz, r):
+    """Robust's first program's (t_near, t_far, settled) called, not inlined: a ray-by-ray loop compiles it once."""
+    res = fast(ox, oy, oz, dx, dy, dz, cx, cy, cz, r)
+    return res[0], res[1], res[2]
 
 
 @template(inline="always")

@@ -193,16 +193,17 @@ def walk_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge,
                         2 if inverse_single[2] >= 0 else 5)
                 offset = single[0] * inverse_single[0], single[1] * inverse_single[1], single[2] * inverse_single[2]
                 widen, lo32 = lane_widening(origin, single, inverse_single, offset), down32(lo)
-                best, chosen, spare, searching = leaf(o, i, centers, radii, order, first if hit_only and first[0] >= 0
-                                                      else huge, HUGE_LIST, dx, dy, dz, a, norm_d, lo, hi, -1, -1,
-                                                      ranged, hit_only)  # outside the tree
-                r, top, limit = 0, 0, up32(best)  # then the root
-                searching &= order.shape[0] > 0
+                listed = first if hit_only and first[0] >= 0 else huge  # outside the tree, then the root
+                best, chosen, spare, r, top, limit, searching = hi, -1, -1, HUGE_LIST, 0, up32(hi), True
                 while searching:
                     if r < 0:
-                        best, chosen, spare, searching = leaf(o, i, centers, radii, order, huge, r, dx, dy, dz, a,
+                        best, chosen, spare, searching = leaf(o, i, centers, radii, order, listed, r, dx, dy, dz, a,
                                                               norm_d, lo, best, chosen, spare, ranged, hit_only)
                         limit = up32(best)
+                        if r == HUGE_LIST:
+                            r = 0
+                            searching &= order.shape[0] > 0
+                            continue
                     else:
                         mask = entered_lanes(bounds, r, near, inverse_single, offset, lo32, limit, widen, lanes)
                         mask &= slots[r]

@@ -70,68 +70,66 @@ def _outwards(box):
 
 
 @numba.njit(cache=True)
-def _area(lo, hi):
-    """Half the surface area of a box (SAH compares ratios)."""
-    x, y, z = max(hi[0] - lo[0], 0.0), max(hi[1] - lo[1], 0.0), max(hi[2] - lo[2], 0.0)
+def _area(b):
+    """Half the surface area of a box b (lo xyz, hi xyz; SAH compares ratios)."""
+    x, y, z = max(b[3] - b[0], 0.0), max(b[4] - b[1], 0.0), max(b[5] - b[2], 0.0)
     return x * y + y * z + z * x
 
 
 @numba.njit(cache=True)
-def _bounds(lo, hi, order, start, end, out):
-    """The box around the boxes order[start:end], written into out (lo xyz, hi xyz)."""
+def _empty_box(b):
+    """b (lo xyz, hi xyz) set to the inside-out box that any box's union replaces."""
     for k in range(3):
-        out[k], out[3 + k] = np.inf, -np.inf
-    for p in range(start, end):
-        s = order[p]
-        for k in range(3):
-            out[k] = min(out[k], lo[s, k])
-            out[3 + k] = max(out[3 + k], hi[s, k])
+        b[k], b[3 + k] = np.inf, -np.inf
+
+
+@numba.njit(cache=True)
+def _grow(b, lo, hi, s):
+    """b widened to hold sphere s's box (lo[s], hi[s])."""
+    for k in range(3):
+        b[k], b[3 + k] = min(b[k], lo[s, k]), max(b[3 + k], hi[s, k])
 
 
 @numba.njit(cache=True)
 def _split(lo, hi, mid, order, start, end, parent_area):
     """Binned SAH over the centres of order[start:end]: (axis, plane, cost) of the cheapest split; axis −1 if the
-    centres coincide."""
-    low, high = np.full(3, np.inf), np.full(3, -np.inf)
+    centres coincide. Scalar loops and np.empty alone: Numba compiles them in a fraction of array expressions' time."""
+    low, high = np.empty(3), np.empty(3)
+    for k in range(3):
+        low[k], high[k] = np.inf, -np.inf
     for p in range(start, end):
         for k in range(3):
-            low[k] = min(low[k], mid[order[p], k])
-            high[k] = max(high[k], mid[order[p], k])
+            low[k], high[k] = min(low[k], mid[order[p], k]), max(high[k], mid[order[p], k])
     best_axis, best_plane, best_cost = -1, 0.0, np.inf
+    counts, boxes, left = np.empty(BINS, np.int64), np.empty((BINS, 6)), np.empty(BINS)
+    acc = np.empty(6)
     for axis in range(3):
         extent = high[axis] - low[axis]
         if not extent > 0:
             continue
-        counts = np.zeros(BINS, np.int64)
-        boxes = np.empty((BINS, 6))
-        boxes[:, :3], boxes[:, 3:] = np.inf, -np.inf
+        for b in range(BINS):
+            counts[b] = 0
+            _empty_box(boxes[b])
         for p in range(start, end):
             s = order[p]
             b = min(int((mid[s, axis] - low[axis]) / extent * BINS), BINS - 1)
             counts[b] += 1
-            for k in range(3):
-                boxes[b, k] = min(boxes[b, k], lo[s, k])
-                boxes[b, 3 + k] = max(boxes[b, 3 + k], hi[s, k])
-        left_area, left_count = np.empty(BINS), np.zeros(BINS, np.int64)
-        acc = np.empty(6)
-        acc[:3], acc[3:] = np.inf, -np.inf
-        running = 0
-        for b in range(BINS - 1):
-            for k in range(3):
-                acc[k] = min(acc[k], boxes[b, k])
-                acc[3 + k] = max(acc[3 + k], boxes[b, 3 + k])
-            running += counts[b]
-            left_area[b], left_count[b] = _area(acc[:3], acc[3:]), running
-        acc[:3], acc[3:] = np.inf, -np.inf
-        running = 0
+            _grow(boxes[b], lo, hi, s)
+        _empty_box(acc)
+        for b in range(BINS - 1):  # left[b]: the area of bins 0..b times their count
+            for k in range(6):
+                acc[k] = min(acc[k], boxes[b, k]) if k < 3 else max(acc[k], boxes[b, k])
+            left[b] = _area(acc)
+        _empty_box(acc)
+        running, before = 0, end - start
         for b in range(BINS - 1, 0, -1):
-            for k in range(3):
-                acc[k] = min(acc[k], boxes[b, k])
-                acc[3 + k] = max(acc[3 + k], boxes[b, 3 + k])
+            for k in range(6):
+                acc[k] = min(acc[k], boxes[b, k]) if k < 3 else max(acc[k], boxes[b, k])
             running += counts[b]
-            if left_count[b - 1] == 0 or running == 0:
+            before -= counts[b]
+            if before == 0 or running == 0:
                 continue
-            cost = TRAVERSAL + (left_area[b - 1] * left_count[b - 1] + _area(acc[:3], acc[3:]) * running) / parent_area
+            cost = TRAVERSAL + (left[b - 1] * before + _area(acc) * running) / parent_area
             if cost < best_cost:
                 best_axis, best_plane, best_cost = axis, low[axis] + extent * b / BINS, cost
     return best_axis, best_plane, best_cost
@@ -143,24 +141,28 @@ def _build(lo, hi, mid):
     box (lo xyz, hi xyz), right child (the left one is the next node; −1: a leaf), first and count of a leaf."""
     m = lo.shape[0]
     nodes = max(2 * m - 1, 1)
-    box, right = np.empty((nodes, 6)), np.full(nodes, -1, np.int64)
-    first, count = np.zeros(nodes, np.int64), np.zeros(nodes, np.int64)
-    order = np.arange(m)
+    box, right = np.empty((nodes, 6)), np.empty(nodes, np.int64)
+    first, count = np.empty(nodes, np.int64), np.empty(nodes, np.int64)
+    order = np.empty(m, np.int64)
+    for p in range(m):
+        order[p] = p
     stack = np.empty((nodes + 1, 3), np.int64)
     stack[0, 0], stack[0, 1], stack[0, 2] = 0, m, -1
     top, used = 1, 0
     while top:
         top -= 1
-        start, end, parent = stack[top]
+        start, end, parent = stack[top, 0], stack[top, 1], stack[top, 2]
         node = used
         used += 1
+        right[node], first[node], count[node] = -1, 0, 0
         if parent >= 0 and parent + 1 != node:
             right[parent] = node
-        _bounds(lo, hi, order, start, end, box[node])
+        _empty_box(box[node])
+        for p in range(start, end):
+            _grow(box[node], lo, hi, order[p])
         n = end - start
         axis, plane, cost = (-1, 0.0, np.inf) if n <= LEAF else _split(lo, hi, mid, order, start, end,
-                                                                        max(_area(box[node, :3], box[node, 3:]),
-                                                                            1e-300))
+                                                                        max(_area(box[node]), 1e-300))
         if n <= LEAF or (n <= MAX_LEAF and cost >= n):
             first[node], count[node] = start, n
             continue
@@ -183,10 +185,10 @@ def _collapse(box, right, first, count):
     """The binary tree's nodes gathered WIDE at a time, top-down: (boxes (nodes, WIDE, 6), child, count, depth)."""
     binary = box.shape[0]
     boxes = np.empty((binary, WIDE, 6))
-    boxes[:, :, :3], boxes[:, :, 3:] = np.inf, -np.inf
-    child, held = np.full((binary, WIDE), -1, np.int64), np.zeros((binary, WIDE), np.int64)
-    todo, level = np.zeros(binary, np.int64), np.ones(binary, np.int64)  # wide node w gathers binary node todo[w]
+    child, held = np.empty((binary, WIDE), np.int64), np.empty((binary, WIDE), np.int64)
+    todo, level = np.empty(binary, np.int64), np.empty(binary, np.int64)  # wide node w gathers binary node todo[w]
     slots = np.empty(WIDE, np.int64)
+    todo[0], level[0] = 0, 1
     made, depth = 1, 1
     for w in range(binary):
         if w == made:
@@ -197,14 +199,18 @@ def _collapse(box, right, first, count):
         while filled < WIDE:  # open the largest inner slot into its two children
             widest, area = -1, -1.0
             for s in range(filled):
-                if right[slots[s]] >= 0 and _area(box[slots[s], :3], box[slots[s], 3:]) > area:
-                    widest, area = s, _area(box[slots[s], :3], box[slots[s], 3:])
+                if right[slots[s]] >= 0 and _area(box[slots[s]]) > area:
+                    widest, area = s, _area(box[slots[s]])
             if widest < 0:
                 break
             x = slots[widest]
             slots[widest], slots[filled] = x + 1, right[x]
             filled += 1
-        for s in range(filled):
+        for s in range(WIDE):
+            child[w, s], held[w, s] = -1, 0
+            if s >= filled:
+                _empty_box(boxes[w, s])
+                continue
             x = slots[s]
             for k in range(6):  # element by element: a row assigned an array compiles Numba's shape check, seconds
                 boxes[w, s, k] = box[x, k]

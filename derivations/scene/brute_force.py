@@ -25,6 +25,7 @@ from .sphere_test import (
     K,
     better,
     direction,
+    extent,
     kept,
     margin_of,
     own_quantities,
@@ -133,7 +134,8 @@ def sweep_task(o, d, centers, radii, F, best_t, index, deferred, lo, hi, ranged,
                     continue
                 k = start + i
                 if not SHARED_ORIGIN:
-                    fx, fy, fz, C_j, K_j, E_j, C_margin = own_quantities(o, k, centers, radii, j)
+                    fx, fy, fz, C_j, K_j, S_j, C_margin = own_quantities(o, k, centers, radii, j)
+                    E_j = extent(S_j)
                 dx, dy, dz, a, norm_d, best = DX[i], DY[i], DZ[i], A[i], NORM[i], BEST[i]
                 h = dx * fx + dy * fy + dz * fz
                 disc = h * h - a * C_j

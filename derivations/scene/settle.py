@@ -25,6 +25,7 @@ from .sphere_test import (
     better,
     bound_of,
     direction,
+    extent,
     flagged_roots,
     full_inputs,
     margin_of,
@@ -84,7 +85,8 @@ def settle_rays(o, d, centers, radii, t_min, t_max, hit_only):
                 fx, fy, fz, C_j, K_j, E_j = F[j, F1], F[j, F2], F[j, F3], F[j, C], F[j, K], F[j, E]
                 C_margin = W(0.0) if ROBUST else K_j
             else:
-                fx, fy, fz, C_j, K_j, E_j, C_margin = own_quantities(o, k, centers, radii, j)
+                fx, fy, fz, C_j, K_j, S_j, C_margin = own_quantities(o, k, centers, radii, j)
+                E_j = extent(S_j)
             h = dx * fx + dy * fy + dz * fz
             disc = h * h - a * C_j
             margin = margin_of(a, K_j)

@@ -102,7 +102,7 @@ def row_values(out):
     K = scaled(S_c), C = c rounded, E = EXTENT·√S_c."""
     S = out[S_C]
     return (out[0], out[1], out[2], out[3], out[4], out[5], out[6], out[7], S, scaled(S), out[C_HI] + out[C_LO],
-            W(EXTENT) * math.sqrt(S))
+            extent(S))
 
 
 @template(inline="always")
@@ -194,11 +194,18 @@ def flagged_roots(x):
 
 @template(inline="always")
 def own_quantities(o, k, centers, radii, j):
-    """f = o[k] − c, c = ‖f‖² − r², K, E and the margin on c's sign, for a ray from its own origin."""
+    """f = o[k] − c, c = ‖f‖² − r², K, S = ‖f‖² + r² (``extent`` of it is E) and the margin on c's sign, for a ray
+    from its own origin."""
     fx, fy, fz = W(o[k, 0]) - W(centers[j, 0]), W(o[k, 1]) - W(centers[j, 1]), W(o[k, 2]) - W(centers[j, 2])
     ff, rr = fx * fx + fy * fy + fz * fz, W(radii[j]) * W(radii[j])
     K_j = scaled(ff + rr)
-    return fx, fy, fz, ff - rr, K_j, W(EXTENT) * math.sqrt(ff + rr), K_j
+    return fx, fy, fz, ff - rr, K_j, ff + rr, K_j
+
+
+@template(inline="always")
+def extent(S):
+    """E = EXTENT·√S: what ``surely_hit`` reads; a loop that tests it only sometimes takes the root only then."""
+    return W(EXTENT) * math.sqrt(S)
 
 
 @template(inline="always")

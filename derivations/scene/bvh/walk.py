@@ -28,6 +28,7 @@ from ..sphere_test import (
     better,
     bound_of,
     direction,
+    extent,
     margin_of,
     own_quantities,
     rejected,
@@ -85,13 +86,13 @@ def sphere_for_ray(o, i, centers, radii, j, dx, dy, dz, a, norm_d, lo, best, cho
     """Sphere j for ray i (its origin o[i]) with (best, chosen, spare) so far: the rejection tests, the roots, the
     deferral of a first unsettled sphere, ``better``. Returns the new (best, chosen, spare) and whether the ray
     still searches (not once UNSETTLED or, hit-only, hit)."""
-    fx, fy, fz, C_j, K_j, E_j, C_margin = own_quantities(o, i, centers, radii, j)
+    fx, fy, fz, C_j, K_j, S_j, C_margin = own_quantities(o, i, centers, radii, j)
     h = dx * fx + dy * fy + dz * fz
     disc = h * h - a * C_j
     margin = margin_of(a, K_j)
     if rejected(h, disc, a, margin, best, lo):
         return best, chosen, spare, True
-    if hit_only and ranged and surely_hit(hit_only, ranged, disc, margin, C_j, C_margin, h, norm_d, E_j):
+    if hit_only and ranged and surely_hit(hit_only, ranged, disc, margin, C_j, C_margin, h, norm_d, extent(S_j)):
         return best, j, spare, False
     near, far, settled = roots_own(o, i, dx, dy, dz, centers, radii, j)
     if not settled:

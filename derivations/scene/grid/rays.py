@@ -26,6 +26,7 @@ from ..sphere_test import (
     K,
     better,
     direction,
+    extent,
     margin_of,
     own_quantities,
     rejected,
@@ -52,7 +53,8 @@ def entry_test(o, centers, radii, F, lazy, j, dx, dy, dz, a, best, lo, hit_only,
     """What sphere j is to the ray: REJECTED (no root in [lo, best]), SURE (a hit-only query may stop) or ROOTS
     (its roots decide)."""
     if lazy:
-        fx, fy, fz, C_j, K_j, E_j, C_margin = own_quantities(o, 0, centers, radii, j)
+        fx, fy, fz, C_j, K_j, S_j, C_margin = own_quantities(o, 0, centers, radii, j)
+        E_j = extent(S_j)
     else:
         fx, fy, fz, C_j, K_j, E_j = F[j, F1], F[j, F2], F[j, F3], F[j, C], F[j, K], F[j, E]
         C_margin = W(0.0) if ROBUST else K_j

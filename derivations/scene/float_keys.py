@@ -73,11 +73,11 @@ def value32(k):
 def down32(x):
     """The largest float32 ≤ the float64 x (x not NaN)."""
     f = np.float32(x)
-    return value32(np.int32(key32(f) - 1)) if np.float64(f) > x else f
+    return value32(np.int32(key32(f) - np.int32(np.float64(f) > x)))
 
 
 @numba.njit(inline="always")
 def up32(x):
     """The smallest float32 ≥ the float64 x (x not NaN)."""
     f = np.float32(x)
-    return value32(np.int32(key32(f) + 1)) if np.float64(f) < x else f
+    return value32(np.int32(key32(f) + np.int32(np.float64(f) < x)))

@@ -32,7 +32,6 @@ from .frame import (
     E2Y,
     E2Z,
     LEAST_U,
-    MOST_V,
     PASS_BLOCK,
     PER_U,
     PER_V,
@@ -105,7 +104,28 @@ def _boxes(o, centers, radii, frame, view):
                    box[2, lo:hi], box[3, lo:hi], near[lo:hi])
         sums[b, 0], sums[b, 1], sums[b, 2], sums[b, 3], sums[b, 4] = _statistics(
             kind[lo:hi], box[0, lo:hi], box[1, lo:hi], box[2, lo:hi], box[3, lo:hi], view)
-    return kind, box, near, sums[:, 0].sum(), sums[:, 1].sum(), sums[:, 2].sum(), sums[:, 3].sum(), sums[:, 4].sum()
+    return (kind, box, near, *_totals(sums))
+
+
+@numba.njit(cache=True)
+def _totals(sums):
+    """The blocks' statistics (rows of ``_statistics``) summed column by column, block by block in order: a
+    reduction in a parallel function would be a parallel region of its own to compile, and its order the threads'."""
+    listed = boxed = width = height = area = 0.0
+    for b in range(sums.shape[0]):
+        listed, boxed, width = listed + sums[b, 0], boxed + sums[b, 1], width + sums[b, 2]
+        height, area = height + sums[b, 3], area + sums[b, 4]
+    return listed, boxed, width, height, area
+
+
+@numba.njit(cache=True)
+def _any(x):
+    """Whether some element of x is nonzero: outside the parallel functions (there a reduction compiles a parallel
+    region of its own)."""
+    for i in range(x.shape[0]):
+        if x[i] != 0:
+            return True
+    return False
 
 
 @numba.njit(cache=True)
@@ -247,7 +267,7 @@ def _entries(o, centers, radii, kind, span, near, frame, chunks):
     (``_cell_bound``) where the bounds are kept (some is > 0) and its surface lies clear of o, and is left out of
     the cells that it does not ``_reaches``."""
     m, cells = kind.shape[0], int(frame[CELLS_U]) * int(frame[CELLS_V])
-    count = np.zeros((chunks, cells), np.int64)
+    count = np.empty((chunks, cells), np.int64)  # each row zeroed by its task: a fill here is a parallel region
     for t in numba.prange(chunks):
         _count(o, centers, radii, kind, span, t * m // chunks, (t + 1) * m // chunks, frame, count[t])
     start = np.empty(cells + 1, np.int64)  # and each chunk's count of a cell becomes its first entry there
@@ -257,7 +277,7 @@ def _entries(o, centers, radii, kind, span, near, frame, chunks):
         for t in range(chunks):
             at, count[t, c] = at + count[t, c], at
         start[c + 1] = at
-    keys, per_cell = np.empty(start[cells], np.int64), near.any()
+    keys, per_cell = np.empty(start[cells], np.int64), _any(near)
     for t in numba.prange(chunks):
         _fill(o, centers, radii, kind, span, near, t * m // chunks, (t + 1) * m // chunks, frame, count[t], keys,
               per_cell)
@@ -266,9 +286,11 @@ def _entries(o, centers, radii, kind, span, near, frame, chunks):
 
 @numba.njit(cache=True)
 def _count(o, centers, radii, kind, span, first, last, frame, count):
-    """count[c] += the entries in cell c of spheres first..last: a span of up to 2 × 2 cells (as the cost model's
+    """count[c] = the entries in cell c of spheres first..last: a span of up to 2 × 2 cells (as the cost model's
     cells make most) without a branch."""
     gu = int(frame[CELLS_U])
+    for c in range(count.shape[0]):
+        count[c] = 0
     for j in range(first, last):
         if kind[j] == 1:
             seen = _sphere_in_frame(o, centers, radii, frame, j)
@@ -335,14 +357,37 @@ def _nearest_first(start, keys):
     """Each cell's entry keys in order, in place: a sorting network for a list of up to network.UPTO, NumPy's sort
     for a longer one."""
     for c in numba.prange(start.shape[0] - 1):
-        a, n = start[c], start[c + 1] - start[c]
-        if n > UPTO:
-            keys[a:a + n].sort()
-            continue
-        for q in range(FIRST[n], FIRST[n + 1]):
-            i, j = a + LOW[q], a + HIGH[q]
-            x, y = keys[i], keys[j]
-            keys[i], keys[j] = min(x, y), max(x, y)
+        _sort_list(keys, start[c], start[c + 1] - start[c])
+
+
+@numba.njit(cache=True)
+def _sort_list(keys, a, n):
+    """keys[a:a + n] in order, in place: a sorting network, or a heapsort past network.UPTO (NumPy's sort compiles
+    in seconds, this in a fraction; the keys are distinct, so any sort gives the same order)."""
+    if n > UPTO:
+        for root in range(n // 2 - 1, -1, -1):
+            _sift(keys, a, root, n)
+        for end in range(n - 1, 0, -1):
+            keys[a], keys[a + end] = keys[a + end], keys[a]
+            _sift(keys, a, 0, end)
+        return
+    for q in range(FIRST[n], FIRST[n + 1]):
+        i, j = a + LOW[q], a + HIGH[q]
+        x, y = keys[i], keys[j]
+        keys[i], keys[j] = min(x, y), max(x, y)
+
+
+@numba.njit(cache=True)
+def _sift(keys, a, root, n):
+    """The heap keys[a:a + n] (largest first) mended below ``root``."""
+    while 2 * root + 1 < n:
+        child = 2 * root + 1
+        if child + 1 < n and keys[a + child] < keys[a + child + 1]:
+            child += 1
+        if keys[a + root] >= keys[a + child]:
+            return
+        keys[a + root], keys[a + child] = keys[a + child], keys[a + root]
+        root = child
 
 
 @numba.njit(cache=True)
@@ -404,19 +449,22 @@ def _lists(o, centers, radii, frame, view, rays, threads):
     """(whether the grid pays, then its cells' first entries, the entries' spheres and bounds) for rays in the
     view (least u, v, most u, v), the frame's cells filled in: every pass in one call, so that Python runs no
     code between them."""
-    extent = np.maximum(view[2:] - view[:2], PROJECTION_PAD * (1.0 + np.abs(view[:2]) + np.abs(view[2:])))
+    extent = np.empty(2)  # scalars: each array expression compiles an implementation of its own
+    for q in range(2):
+        extent[q] = max(view[q + 2] - view[q], PROJECTION_PAD * (1.0 + abs(view[q]) + abs(view[q + 2])))
     kind, box, near, listed, boxed, width, height, area = _boxes(o, centers, radii, frame, view)
     gu, gv, reads = _cells(rays, listed, boxed, width, height, area, extent)
     if reads >= READS or reads * gu * gv > ENTRIES * (rays + radii.shape[0]):
         return False, np.empty(0, np.int64), np.empty(0, np.int32), np.empty(0, np.float32)
     frame[U0], frame[V0], frame[PER_U], frame[PER_V] = view[0], view[1], gu / extent[0], gv / extent[1]
     frame[CELLS_U], frame[CELLS_V] = gu, gv
-    frame[LEAST_U:MOST_V + 1] = view
+    for q in range(4):
+        frame[LEAST_U + q] = view[q]
     span = _spans(kind, box, frame, view)
     start, keys = _entries(o, centers, radii, kind, span, near, frame,
                            max(1, min(threads, radii.shape[0] // PASS_BLOCK)))
     by_bound = start[-1] <= SORTED_UPTO * rays  # else unsorted, every bound 0: a ray reads its whole list
-    if by_bound and near.any():
+    if by_bound and _any(near):
         _nearest_first(start, keys)
     sphere, bound = _split(keys, by_bound)
     return True, start, sphere, bound

@@ -110,11 +110,15 @@ def view_pass(d, frame):
 def _widened(out):
     """The view of the blocks' bounds, widened past their rounding (the projection here rounds differently from
     ``projected``), and whether every ray lies within SPREAD of w."""
-    view = np.empty(4)
-    for q in range(2):
-        lo, hi = out[:, q].min(), out[:, q + 2].max()
+    view, wide = np.empty(4), False
+    for q in range(2):  # scalar loops: a strided view's min and max each compile an implementation of their own
+        lo, hi = np.inf, -np.inf
+        for b in range(out.shape[0]):
+            lo, hi = min(lo, out[b, q]), max(hi, out[b, q + 2])
         view[q], view[q + 2] = lo - PROJECTION_PAD * (1.0 + abs(lo)), hi + PROJECTION_PAD * (1.0 + abs(hi))
-    return view, not out[:, 4].any()
+    for b in range(out.shape[0]):
+        wide |= out[b, 4] != 0.0
+    return view, not wide
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -145,12 +149,33 @@ def view_pass32(d, frame):
     n = d.shape[0] // 3
     blocks = (n + PASS_BLOCK - 1) // PASS_BLOCK
     out = np.empty((blocks, 5), np.int32)
-    f = frame[WX:E2Z + 1].astype(np.float32)
+    f = _single(frame)
     for b in numba.prange(blocks):  # each block's loop in its own function: a prange body's does not vectorise
         out[b, 0], out[b, 1], out[b, 2], out[b, 3], out[b, 4] = _view32_block(
             d[3 * b * PASS_BLOCK:3 * min(n, b * PASS_BLOCK + PASS_BLOCK)], f)
-    view = np.empty(4)
-    for q in range(2):
-        lo, hi = np.float64(value32(out[:, q].min())), np.float64(value32(out[:, q + 2].max()))
+    return _widened32(out)
+
+
+@numba.njit(cache=True)
+def _single(frame):
+    """The frame's w, e₁, e₂ in float32 (outside the parallel function: an array expression there is a parallel
+    region of its own)."""
+    f = np.empty(E2Z + 1 - WX, np.float32)
+    for q in range(f.shape[0]):
+        f[q] = np.float32(frame[WX + q])
+    return f
+
+
+@numba.njit(cache=True)
+def _widened32(out):
+    """``view_pass32``'s view of its blocks' keys, widened by VIEW32_PAD, and whether it vouches for every ray."""
+    view, odd = np.empty(4), False
+    for q in range(2):  # scalar loops, as in ``_widened``
+        least, most = np.int32(0x7FFFFFFF), np.int32(-0x7FFFFFFF - 1)
+        for b in range(out.shape[0]):
+            least, most = min(least, out[b, q]), max(most, out[b, q + 2])
+        lo, hi = np.float64(value32(least)), np.float64(value32(most))
         view[q], view[q + 2] = lo - VIEW32_PAD * (1.0 + abs(lo)), hi + VIEW32_PAD * (1.0 + abs(hi))
-    return view, not out[:, 4].any()
+    for b in range(out.shape[0]):
+        odd |= out[b, 4] != 0
+    return view, not odd

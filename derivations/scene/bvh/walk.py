@@ -240,7 +240,7 @@ def walk_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge,
                             break
                         searching = top > 0
             index[i], deferred[i] = chosen, spare
-            best_t[i] = best if chosen >= 0 and not hit_only else W(np.inf)
+            best_t[i] = best if (chosen >= 0) & (not hit_only) else W(np.inf)
             if hit_only and chosen >= 0:  # a shadow ray's occluder: its neighbours test it first
                 first[0] = chosen
 

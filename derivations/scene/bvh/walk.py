@@ -29,9 +29,9 @@ from ..sphere_test import (
     bound_of,
     direction,
     extent,
+    kept,
     margin_of,
     own_quantities,
-    rejected,
     roots_own,
     surely_hit,
     unsettled,
@@ -90,7 +90,7 @@ def sphere_for_ray(o, i, centers, radii, j, dx, dy, dz, a, norm_d, lo, best, cho
     h = dx * fx + dy * fy + dz * fz
     disc = h * h - a * C_j
     margin = margin_of(a, K_j)
-    if rejected(h, disc, a, margin, best, lo):
+    if not kept(True, h, disc, a, margin, best, lo):
         return best, chosen, spare, True
     if hit_only and ranged and surely_hit(hit_only, ranged, disc, margin, C_j, C_margin, h, norm_d, extent(S_j)):
         return best, j, spare, False

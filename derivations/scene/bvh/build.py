@@ -116,7 +116,7 @@ def _split(lo, hi, mid, order, start, end, parent_area):
             counts[b] += 1
             _grow(boxes[b], lo, hi, s)
         _empty_box(acc)
-        for b in range(BINS - 1):  # left[b]: the area of bins 0..b times their count
+        for b in range(BINS - 1):  # left[b]: the area of the box of bins 0..b
             for k in range(6):
                 acc[k] = min(acc[k], boxes[b, k]) if k < 3 else max(acc[k], boxes[b, k])
             left[b] = _area(acc)

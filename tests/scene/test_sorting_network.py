@@ -8,7 +8,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from derivations.scene.grid import build, network
+from derivations.scene.grid import list_sort, network
 
 
 @pytest.mark.parametrize("n", range(network.UPTO + 1))
@@ -30,5 +30,5 @@ def test_a_list_past_the_networks_is_heapsorted_in_place_and_nothing_beside_it_m
     row = np.concatenate([outside[:before], np.array(keys, np.int64), outside[before:]]).astype(np.int64)
     expected = row.copy()
     expected[before:before + len(keys)].sort()
-    build._sort_list(row, before, len(keys))
+    list_sort.sort_list(row, before, len(keys))
     assert np.array_equal(row, expected)

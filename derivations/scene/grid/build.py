@@ -47,7 +47,7 @@ from .frame import (
     view_pass,
     view_pass32,
 )
-from .network import FIRST, HIGH, LOW, UPTO
+from .list_sort import sort_list
 
 GLOBAL = 0.9  # a sphere with r ≥ GLOBAL·Z is listed in every cell
 KEY_SLACK = 2.0**-40  # relative lowering of a sphere's distance bound ‖f‖ − r, past its rounding
@@ -354,40 +354,9 @@ def _put(j, b, c, at, keys):
 
 @numba.njit(cache=True, parallel=True)
 def _nearest_first(start, keys):
-    """Each cell's entry keys in order, in place: a sorting network for a list of up to network.UPTO, NumPy's sort
-    for a longer one."""
+    """Each cell's entry keys in order, in place (list_sort.py), cells on Numba's threads."""
     for c in numba.prange(start.shape[0] - 1):
-        _sort_list(keys, start[c], start[c + 1] - start[c])
-
-
-@numba.njit(cache=True)
-def _sort_list(keys, a, n):
-    """keys[a:a + n] in order, in place: a sorting network, or a heapsort past network.UPTO (NumPy's sort compiles
-    in seconds, this in a fraction; the keys are distinct, so any sort gives the same order)."""
-    if n > UPTO:
-        for root in range(n // 2 - 1, -1, -1):
-            _sift(keys, a, root, n)
-        for end in range(n - 1, 0, -1):
-            keys[a], keys[a + end] = keys[a + end], keys[a]
-            _sift(keys, a, 0, end)
-        return
-    for q in range(FIRST[n], FIRST[n + 1]):
-        i, j = a + LOW[q], a + HIGH[q]
-        x, y = keys[i], keys[j]
-        keys[i], keys[j] = min(x, y), max(x, y)
-
-
-@numba.njit(cache=True)
-def _sift(keys, a, root, n):
-    """The heap keys[a:a + n] (largest first) mended below ``root``."""
-    while 2 * root + 1 < n:
-        child = 2 * root + 1
-        if child + 1 < n and keys[a + child] < keys[a + child + 1]:
-            child += 1
-        if keys[a + root] >= keys[a + child]:
-            return
-        keys[a + root], keys[a + child] = keys[a + child], keys[a + root]
-        root = child
+        sort_list(keys, start[c], start[c + 1] - start[c])
 
 
 @numba.njit(cache=True)

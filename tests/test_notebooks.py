@@ -8,14 +8,15 @@ import nbformat
 import pytest
 
 NOTEBOOKS = sorted((Path(__file__).resolve().parent.parent / "notebooks").glob("*.ipynb"))
-EXPECTED = ["01_vectors.ipynb", "02_ray_sphere.ipynb", "03_precision_and_speed.ipynb", "04_check_your_answers.ipynb"]
+EXPECTED = ["01_vectors.ipynb", "02_ray_sphere.ipynb", "03_precision_and_speed.ipynb", "04_check_your_answers.ipynb",
+            "05_bounces_and_shadows.ipynb"]
 
 
 def _code_cells(path):
     return [cell for cell in nbformat.read(path, as_version=4).cells if cell.cell_type == "code"]
 
 
-def test_the_four_notebooks_exist():
+def test_the_five_notebooks_exist():
     assert [p.name for p in NOTEBOOKS] == EXPECTED
 
 

@@ -273,6 +273,15 @@ def cell_scratch(k, all_cells):
                        np.empty(most, np.int64), np.empty(most, np.bool_), np.empty(0, np.int64))
 
 
+@template()
+def scratch_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, task, tasks, size, best_t, index,
+                 deferred, hit):
+    """``packet_task`` with its CellScratch allocated here (a function of its own: an allocation in a parallel
+    loop's body, and a tuple of arrays passed into it, make the loop compile seconds slower)."""
+    packet_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, task, tasks, size,
+                cell_scratch(size, start.shape[0] - 1), best_t, index, deferred, hit)
+
+
 @template(_nrt=False)
 def packet_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, task, tasks, size, work, best_t, index,
                 deferred, hit):
@@ -326,6 +335,6 @@ def closest_packets(o, flat, centers, radii, F, t_min, t_max, hit_only, threads,
     blocks = max(1, (n + SORT_BLOCK * tasks - 1) // (SORT_BLOCK * tasks)) * tasks
     size = max(1, (n + blocks - 1) // blocks)
     for task in numba.prange(tasks):
-        packet_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, np.int64(task), tasks, size,
-                    cell_scratch(size, start.shape[0] - 1), best_t, index, deferred, hit)
+        scratch_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, np.int64(task), tasks, size,
+                     best_t, index, deferred, hit)
     return best_t, index, deferred, hit

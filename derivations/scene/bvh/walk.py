@@ -249,7 +249,7 @@ def walk_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge,
 def closest_bvh_walk(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge, slots, ref, reach, depth):
     """(best_t in W, index, deferred) per ray with its own origin (o of shape (N, 3)) through the tree (bvh.Tree's
     arrays), within its [t_min, t_max] (W arrays of shape (N,), or (1,) shared by all, ``bound_of``), ray by ray
-    on Numba's threads, each task's buffers a row allocated before the loop (0.35 s less to compile than inside it);
+    on Numba's threads, each task's buffers a row allocated before the loop (an allocation in its body compiles slower);
     index WIDE_PENDING for a ray the float32 step does not take (``closest_bvh_wide``)."""
     n = d.shape[0]
     best_t, index, deferred = np.empty(n, W), np.empty(n, np.int64), np.empty(n, np.int64)

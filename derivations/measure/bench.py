@@ -36,16 +36,16 @@ class Config:
     weekend_width: int = 600  # pixels across the One-Weekend-like scene's image (3:2)
     rounds: int = 4  # rounds of blocks (closest hit, front door): a ratio between blocks is their rounds' median
     spawn_rays: int = 500  # rays per regime and dtype for the spawn table (decided in exact arithmetic)
-    brute_rays: int = 10_000  # the fewest rays of the brute force's sample at any M (else BRUTE_WORK pairs)
+    brute_rays: int = 10_000  # the fewest rays of the brute force's sample at any M (else brute_work pairs)
+    brute_work: float = 2e8  # ray-sphere pairs at most per brute-force query: its rays are cut to this over M
     secondary_spheres: tuple = (4096, 65536)  # spheres on a frustum whose camera's hits spawn secondary rays too
     secondary_rays: int = 200_000  # camera rays of those scenes
 
 
 FULL = Config(rays=2_000_000, repeats=7, stress_rays=5_000, camera_rays=1_000_000)
 QUICK = Config(rays=200_000, repeats=3, stress_rays=500, camera_rays=100_000, weekend_width=300, rounds=2,
-               spawn_rays=100, brute_rays=1_000, secondary_rays=30_000)
+               spawn_rays=100, brute_rays=1_000, brute_work=2e7, secondary_rays=30_000)
 GROWTH = (256, 65536)  # the sphere counts whose ns/ray the growth target compares
-BRUTE_WORK = 2e8  # ray-sphere pairs at most per brute-force query: its rays are cut to this over M
 BASELINE_NUMPY = "numpy textbook (hand-written)"
 BASELINE_LAMBDIFY = "sympy.lambdify textbook"
 BASELINE_NUMBA = "numba stable (hand-written)"
@@ -155,7 +155,7 @@ def _jittered(origin, rays, spread=0.05, seed=1):
 def _closest_hit(config, progress, mitsuba_missing):
     """Rows for M spheres on the camera frustum: ours (t+index, hit only, t+index as a new camera's first query; all
     threads) and Mitsuba on the same camera_rays rays at every M, the Numba brute force on an even sample of them
-    (BRUTE_WORK pairs, at least brute_rays rays), seconds per query (the least of the rounds' medians, and each
+    (brute_work pairs, at least brute_rays rays), seconds per query (the least of the rounds' medians, and each
     round's); ours and the brute force again with an origin per ray; the scene's build time; on the sample, how often
     ours names the sphere our own brute force names. And ours (t+index) at the GROWTH sphere counts, to be timed
     again side by side."""
@@ -165,7 +165,7 @@ def _closest_hit(config, progress, mitsuba_missing):
     for spheres in config.spheres:
         origin, directions, centers, radii = frustum.camera(config.camera_rays, spheres, np.float32)
         own = _jittered(origin, len(directions))
-        step = int(np.ceil(config.camera_rays / max(config.brute_rays, BRUTE_WORK / spheres)))
+        step = int(np.ceil(config.camera_rays / max(config.brute_rays, config.brute_work / spheres)))
         sample, own_sample = directions[::step].copy(), own[::step].copy()  # the brute force's rays
         start = time.perf_counter()
         scene = Scene(centers, radii)

@@ -5,6 +5,8 @@ The pip wheel carries float32 variants only: ``scalar_rgb`` (one ray at a time, 
 per ray) and ``llvm_ad_rgb`` (JIT-vectorised, used for throughput).
 """
 
+import functools
+
 import numpy as np
 
 ACCURACY_VARIANT = "scalar_rgb"
@@ -42,14 +44,33 @@ def first_hit_distances(origins, directions, centers, radii):
     return out
 
 
+def _scene(centers, radii):
+    """The ``llvm_ad_rgb`` scene of these spheres, built once per process for the same float32 centers and radii (a
+    scene of 65 536 spheres takes Mitsuba 5–8 s to load)."""
+    import mitsuba as mi
+
+    mi.set_variant(SPEED_VARIANT)
+    c, r = (np.ascontiguousarray(a, dtype=np.float32) for a in (centers, radii))
+    return _loaded(c.tobytes(), r.tobytes())
+
+
+@functools.lru_cache(maxsize=4)
+def _loaded(centers_bytes, radii_bytes):
+    """The Mitsuba scene of the spheres whose float32 centers and radii are these bytes."""
+    import mitsuba as mi
+
+    centers = np.frombuffer(centers_bytes, dtype=np.float32).reshape(-1, 3)
+    radii = np.frombuffer(radii_bytes, dtype=np.float32)
+    return mi.load_dict({"type": "scene", **{f"s{j}": {"type": "sphere", "center": c, "radius": r}
+                                             for j, (c, r) in enumerate(zip(centers.tolist(), radii.tolist()))}})
+
+
 def closest_hit_timer(origin, directions, centers, radii):
     """A function that runs one closest-hit query of all rays from ``origin`` on a Mitsuba scene of the spheres."""
     import drjit as dr
     import mitsuba as mi
 
-    mi.set_variant(SPEED_VARIANT)
-    scene = mi.load_dict({"type": "scene", **{f"s{j}": {"type": "sphere", "center": c, "radius": r}
-                                             for j, (c, r) in enumerate(zip(centers.tolist(), radii.tolist()))}})
+    scene = _scene(centers, radii)
     d = directions.astype(np.float32)
     o = np.broadcast_to(np.asarray(origin, dtype=np.float32), d.shape)
     ray = mi.Ray3f(mi.Point3f(*(np.ascontiguousarray(o[:, k]) for k in range(3))),
@@ -68,9 +89,7 @@ def shadow_timer(origins, directions, t_max, centers, radii):
     import drjit as dr
     import mitsuba as mi
 
-    mi.set_variant(SPEED_VARIANT)
-    scene = mi.load_dict({"type": "scene", **{f"s{j}": {"type": "sphere", "center": c, "radius": r}
-                                             for j, (c, r) in enumerate(zip(centers.tolist(), radii.tolist()))}})
+    scene = _scene(centers, radii)
     o, d = origins.astype(np.float32), directions.astype(np.float32)
     ray = mi.Ray3f(mi.Point3f(*(np.ascontiguousarray(o[:, k]) for k in range(3))),
                    mi.Vector3f(*(np.ascontiguousarray(d[:, k]) for k in range(3))))

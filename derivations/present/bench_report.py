@@ -28,6 +28,13 @@ def _rows(result):
     return lines
 
 
+def _pairs(result):
+    """The brute force's budget of ray–sphere pairs per query in this run, as 2·10⁸."""
+    work = result["config"]["brute_work"]
+    mantissa, exponent = f"{work:.0e}".split("e")
+    return f"{mantissa}·10{str(int(exponent)).translate(str.maketrans('0123456789-', '⁰¹²³⁴⁵⁶⁷⁸⁹⁻'))}"
+
+
 def _closest_rows(result):
     """The closest-hit table: ns/ray of each contender per sphere count."""
     names = list(dict.fromkeys(k for row in result["closest_hit"] for k in row["ns_per_ray"]))
@@ -234,8 +241,8 @@ def markdown(result, plot_path=None):
             "origin per ray from 64 spheres a tree walked ray by ray (a node's 8 boxes in one float32 vector "
             "step), else every "
             "sphere swept; the brute force tests every sphere for every ray of an even "
-            "sample of the rays (2·10⁸ ray–sphere pairs at most); the index agreement is ours against our own "
-            "brute force (robust, every sphere) on that sample; Mitsuba "
+            f"sample of the rays ({_pairs(result)} ray–sphere pairs at most); the index agreement is ours against "
+            "our own brute force (robust, every sphere) on that sample; Mitsuba "
             "traverses Embree's tree (`llvm_ad_rgb`). Each contender "
             "is timed in a block of its own after a pause (median of the repeats; the least of the rounds' medians "
             "here, and each ratio against Mitsuba the median of the round-by-round ratios): timed "

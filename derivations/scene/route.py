@@ -11,7 +11,8 @@ BRUTE_FORCE, SWEEP, BVH, GRID, CELLS = ROUTES = ("brute force", "sweep", "bvh", 
 
 BVH_FROM = 64  # spheres from which a scene builds a bounding-volume hierarchy (fewer: brute force is faster)
 GRID_FROM = 8  # spheres from which a camera's query may take a direction grid,
-GRID_PAIRS = 1 << 19  # without a tree from this many rays × spheres (fewer: the sweep costs less than the build)
+GRID_PAIRS = 1 << 22  # and from this many rays × spheres, as may its tree; fewer sweep (``small``): a few ms at
+# most, by a kernel that compiles in seconds on a fresh machine where a grid's or a tree's take tens
 GRID_RAYS_FROM = 1024  # rays from which a query may take a grid: its O(M) build is paid once per camera,
 SPHERES_PER_RAY = 8  # and at most this many spheres per ray
 SWEEP_FROM = 2  # spheres from which a shared origin's query sweeps (one sphere: ray by ray is faster)
@@ -39,14 +40,20 @@ def grid_declines(rays, spheres):
     return rays < max(GRID_RAYS_FROM, spheres / SPHERES_PER_RAY)
 
 
-def tries_grid(rays, spheres, *, shared, robust, t_min, tree, route=None):
-    """Whether a query tries a direction grid (one origin, robust, t_min ≥ 0): from GRID_FROM spheres, with a
-    tree or GRID_PAIRS rays × spheres, and not ``grid_declines``; forced to GRID or CELLS, whatever its size."""
+def small(rays, spheres, shared):
+    """Whether a query from one origin is small enough to sweep, tree or not: fewer than GRID_PAIRS rays ×
+    spheres."""
+    return shared and rays * spheres < GRID_PAIRS
+
+
+def tries_grid(rays, spheres, *, shared, robust, t_min, route=None):
+    """Whether a query tries a direction grid (one origin, robust, t_min ≥ 0): from GRID_FROM spheres, not
+    ``small`` and not ``grid_declines``; forced to GRID or CELLS, whatever its size."""
     if not (shared and robust and t_min >= 0):
         return False
     if _known(route) is not None:
         return route in (GRID, CELLS)
-    return spheres >= GRID_FROM and (tree or rays * spheres >= GRID_PAIRS) and not grid_declines(rays, spheres)
+    return spheres >= GRID_FROM and not small(rays, spheres, shared) and not grid_declines(rays, spheres)
 
 
 def lazy_table(rays, spheres):
@@ -57,15 +64,15 @@ def lazy_table(rays, spheres):
 def choose(rays, spheres, *, shared, tree=False, cells=None, route=None):
     """The route of a query of ``rays`` rays on ``spheres`` spheres, from one origin (``shared``) or one each,
     with a tree or not, through a grid of ``cells`` cells (None: none was built): CELLS from PACKET_FROM rays per
-    cell with a whole sphere table, else GRID; else BVH; else SWEEP, or BRUTE_FORCE on fewer than SWEEP_FROM
-    spheres from one origin. ``route`` forces one where the query can take it (see the module)."""
+    cell with a whole sphere table, else GRID; else BVH, unless ``small``; else SWEEP, or BRUTE_FORCE on fewer than
+    SWEEP_FROM spheres from one origin. ``route`` forces one where the query can take it (see the module)."""
     forced = _known(route) is not None
     if cells is not None and (not forced or route in (GRID, CELLS)):
         whole = not lazy_table(rays, spheres)
         if whole and (route == CELLS if forced else rays >= PACKET_FROM * cells):
             return CELLS
         return GRID
-    if tree and (not forced or route in (BVH, GRID, CELLS)):
+    if tree and (route in (BVH, GRID, CELLS) if forced else not small(rays, spheres, shared)):
         return BVH
     if not shared:
         return SWEEP

@@ -99,7 +99,7 @@ class Scene:
         run = self._kernel(method, d.dtype)
         camera = None
         if routes.tries_grid(len(d), len(radii), shared=len(o) == 1, robust=method == "robust", t_min=t_min,
-                             tree=self.tree is not None, route=route):
+                             route=route):
             from .grid.camera import camera_of
 
             camera = camera_of(self.camera, run, o, d, centers, radii, check=nonzero_directions)

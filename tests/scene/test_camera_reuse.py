@@ -6,7 +6,6 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from derivations.scene import Scene
 from derivations.scene.grid.camera import covers
 
 from .test_bvh import DTYPES, _brute, _cloud, _same, _weekend
@@ -38,7 +37,7 @@ def test_a_query_inside_the_last_view_takes_its_grid_and_table(dtype, cell_by_ce
 @pytest.mark.parametrize("dtype", DTYPES)
 def test_rays_past_the_last_view_another_origin_or_dtype_get_their_own(dtype):
     centers, radii = (x.astype(dtype) for x in _weekend(seed=5))
-    scene, brute = Scene(centers, radii), _brute(centers, radii)
+    scene, brute = _grid(centers, radii, False), _brute(centers, radii)
     o, narrow = (x.astype(dtype) for x in _camera(3000, seed=1, origin=(0.0, 1.5, -12.0), spread=0.2))
     _answers_as_brute_force(scene, brute, o, narrow)
     first = scene.camera
@@ -73,7 +72,7 @@ def test_a_lazy_camera_gets_its_table_when_a_query_needs_one():
 @pytest.mark.parametrize("dtype", [np.float32, np.float64])
 def test_a_query_that_would_take_the_last_grid_still_checks_its_directions(bad, message, dtype):
     centers, radii = (x.astype(dtype) for x in _weekend(seed=6))  # float64 spheres would make every query float64
-    scene = Scene(centers, radii)
+    scene = _grid(centers, radii, False)
     o, d = (x.astype(dtype) for x in _camera(3000, seed=1, origin=(0.0, 1.5, -12.0)))
     scene.intersect(o, d)
     d[17] = bad
@@ -90,7 +89,7 @@ def test_any_second_camera_from_the_origin_gets_brute_forces_hits(seed, spreads,
     centers, radii = _cloud(200, seed=seed)
     centers[:, 2] += 10.0
     centers, radii = centers.astype(np.float32), radii.astype(np.float32)  # a float32 query, as a camera's
-    scene, brute = Scene(centers, radii), _brute(centers, radii)
+    scene, brute = _grid(centers, radii, False), _brute(centers, radii)
     o, first = _camera(1500, seed=seed, origin=(0.0, 0.0, 0.0), spread=spreads[0])
     _, second = _camera(1500, seed=seed + 1, origin=(0.0, 0.0, 0.0), towards=(np.sin(turn), 0.0, np.cos(turn)),
                         spread=spreads[1])

@@ -322,16 +322,16 @@ def test_a_camera_query_checks_its_directions_as_it_builds_its_grid(dtype, bad, 
             scene.intersect(o, d)
 
 
-@pytest.mark.parametrize("spheres", [8, 16, 63])
-def test_a_camera_query_on_a_scene_without_a_tree_takes_the_grid_when_it_pays(spheres, monkeypatch):
-    """Below BVH_FROM spheres (no tree) a camera's query takes the grid from GRID_FROM spheres and GRID_PAIRS
-    rays × spheres, with brute force's hits; fewer rays sweep every sphere."""
+@pytest.mark.parametrize("spheres", [8, 16, 63, 200])
+def test_a_camera_query_takes_the_grid_from_grid_pairs_tree_or_not(spheres, monkeypatch):
+    """A camera's query takes the grid from GRID_FROM spheres and GRID_PAIRS rays × spheres, with brute force's
+    hits, whether the scene has a tree (from BVH_FROM spheres) or not; fewer rays sweep every sphere."""
     built = []
     build = direction_grid.build
     monkeypatch.setattr(direction_grid, "build", lambda *args, **kw: built.append(build(*args, **kw)) or built[-1])
     centers, radii = _cloud(spheres, seed=spheres)
     scene = Scene(centers, radii)
-    assert scene.tree is None
+    assert (scene.tree is not None) == (spheres >= scene_module.BVH_FROM)
     enough = -(-scene_module.GRID_PAIRS // spheres)
     for n, grid in ((enough - 1, False), (enough, True)):
         o, d = _camera(n, seed=3)

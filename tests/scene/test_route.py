@@ -21,8 +21,20 @@ def test_brute_force_takes_one_sphere_ray_by_ray_and_sweeps_more():
 def test_a_tree_is_built_from_bvh_from_spheres_and_taken_without_a_grid():
     assert not r.builds_tree(r.BVH_FROM - 1) and r.builds_tree(r.BVH_FROM)
     assert r.builds_tree(2, route=r.BVH) and not r.builds_tree(10**6, route=r.SWEEP)
-    for shared in (True, False):
-        assert r.choose(10, 1000, shared=shared, tree=True) == r.BVH
+    assert r.choose(10, 1000, shared=False, tree=True) == r.BVH
+    enough = -(-r.GRID_PAIRS // 1000)
+    assert r.choose(enough, 1000, shared=True, tree=True) == r.BVH
+
+
+def test_a_small_query_from_one_origin_sweeps_tree_or_not_and_tries_no_grid():
+    camera = {"shared": True, "robust": True, "t_min": 0.0}
+    enough = -(-r.GRID_PAIRS // 1000)
+    assert r.small(enough - 1, 1000, True) and not r.small(enough, 1000, True) and not r.small(1, 1, False)
+    for tree in (True, False):
+        assert r.choose(enough - 1, 1000, shared=True, tree=tree) == r.SWEEP
+    assert not r.tries_grid(enough - 1, 1000, **camera) and r.tries_grid(enough, 1000, **camera)
+    assert r.tries_grid(enough - 1, 1000, route=r.GRID, **camera)
+    assert r.choose(enough - 1, 1000, shared=True, tree=True, route=r.BVH) == r.BVH
 
 
 def test_a_grid_goes_cell_by_cell_from_packet_from_rays_per_cell_with_a_whole_table():
@@ -34,24 +46,23 @@ def test_a_grid_goes_cell_by_cell_from_packet_from_rays_per_cell_with_a_whole_ta
     assert r.choose(rays, r.LAZY_FROM * rays, shared=True, cells=1) == r.GRID
 
 
-def test_a_camera_tries_a_grid_from_grid_from_spheres_with_a_tree_or_grid_pairs():
+def test_a_camera_tries_a_grid_from_grid_from_spheres_and_grid_pairs():
     camera = {"shared": True, "robust": True, "t_min": 0.0}
-    rays = r.GRID_RAYS_FROM
-    assert r.tries_grid(rays, r.GRID_FROM, tree=True, **camera)
-    assert not r.tries_grid(rays, r.GRID_FROM - 1, tree=True, **camera)
     enough = -(-r.GRID_PAIRS // r.GRID_FROM)
-    assert r.tries_grid(enough, r.GRID_FROM, tree=False, **camera)
-    assert not r.tries_grid(enough - 1, r.GRID_FROM, tree=False, **camera)
-    assert r.grid_declines(rays - 1, r.GRID_FROM) and not r.tries_grid(rays - 1, 1000, tree=True, **camera)
+    assert r.tries_grid(enough, r.GRID_FROM, **camera)
+    assert not r.tries_grid(enough, r.GRID_FROM - 1, **camera)
+    assert not r.tries_grid(enough - 1, r.GRID_FROM, **camera)
+    rays = r.GRID_RAYS_FROM
+    assert r.grid_declines(rays - 1, r.GRID_FROM) and not r.tries_grid(rays - 1, 10**6, **camera)
     spheres = rays * r.SPHERES_PER_RAY + 1
-    assert r.grid_declines(rays, spheres) and not r.tries_grid(rays, spheres, tree=True, **camera)
+    assert r.grid_declines(rays, spheres) and not r.tries_grid(rays, spheres, **camera)
 
 
 @pytest.mark.parametrize("other", [{"shared": False}, {"robust": False}, {"t_min": -1.0}])
 @pytest.mark.parametrize("route", [None, r.GRID, r.CELLS])
 def test_no_grid_for_rays_with_an_origin_each_a_plain_method_or_a_negative_t_min(other, route):
     query = {"shared": True, "robust": True, "t_min": 0.0, **other}
-    assert not r.tries_grid(10**6, 1000, tree=True, route=route, **query)
+    assert not r.tries_grid(10**6, 1000, route=route, **query)
 
 
 @given(QUERIES, st.sampled_from(r.ROUTES))
@@ -67,7 +78,7 @@ def test_a_forced_route_is_taken_where_the_query_can_take_it_else_the_next(query
         assert taken == r.BVH
     else:
         assert taken == (r.BRUTE_FORCE if route == r.BRUTE_FORCE and query["shared"] else r.SWEEP)
-    assert r.tries_grid(query["rays"], query["spheres"], shared=True, robust=True, t_min=0.0, tree=tree,
+    assert r.tries_grid(query["rays"], query["spheres"], shared=True, robust=True, t_min=0.0,
                         route=route) == (route in (r.GRID, r.CELLS))
 
 
@@ -76,7 +87,7 @@ def test_unforced_the_route_follows_the_thresholds(query):
     taken = r.choose(**query)
     if query["cells"] is not None:
         assert taken in (r.GRID, r.CELLS)
-    elif query["tree"]:
+    elif query["tree"] and not r.small(query["rays"], query["spheres"], query["shared"]):
         assert taken == r.BVH
     else:
         assert taken in (r.BRUTE_FORCE, r.SWEEP) and (taken == r.SWEEP) == (

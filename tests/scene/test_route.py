@@ -50,7 +50,7 @@ def test_a_camera_tries_a_grid_from_grid_from_spheres_and_grid_pairs():
     camera = {"shared": True, "robust": True, "t_min": 0.0}
     enough = -(-r.GRID_PAIRS // r.GRID_FROM)
     assert r.tries_grid(enough, r.GRID_FROM, **camera)
-    assert not r.tries_grid(enough, r.GRID_FROM - 1, **camera)
+    assert not r.tries_grid(10**7, r.GRID_FROM - 1, **camera)
     assert not r.tries_grid(enough - 1, r.GRID_FROM, **camera)
     rays = r.GRID_RAYS_FROM
     assert r.grid_declines(rays - 1, r.GRID_FROM) and not r.tries_grid(rays - 1, 10**6, **camera)

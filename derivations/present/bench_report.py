@@ -3,6 +3,7 @@
 import os
 from pathlib import Path
 
+from ..answers.interpret import SUPERSCRIPTS
 from ..measure.metrics import ROBUST_BOUND_ULPS
 from ..measure.stress_table import cell, failures, format_matrix
 from ..measure.tables import markdown as markdown_table
@@ -32,7 +33,7 @@ def _pairs(result):
     """The brute force's budget of ray–sphere pairs per query in this run, as 2·10⁸."""
     work = result["config"]["brute_work"]
     mantissa, exponent = f"{work:.0e}".split("e")
-    return f"{mantissa}·10{str(int(exponent)).translate(str.maketrans('0123456789-', '⁰¹²³⁴⁵⁶⁷⁸⁹⁻'))}"
+    return f"{mantissa}·10{str(int(exponent)).translate(SUPERSCRIPTS)}"
 
 
 def _closest_rows(result):

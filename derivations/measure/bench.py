@@ -67,7 +67,7 @@ TARGETS = (
     ("closest hit M=65536: ours / mitsuba 3 (throughput)", ">=", 1.0),
     ("closest hit, One Weekend: ours / mitsuba 3 (throughput)", ">=", 1.0),
     ("closest hit: ns/ray at M=65536 / at M=256 (growth)", "<=", 4.0),
-    ("Scene construction of 65536 spheres (seconds)", "<=", 2.0),
+    ("Scene of 65536 spheres and its tree (seconds)", "<=", 2.0),
     *((name, ">=", 1.0) for name in secondary.RATIOS),
 )
 # A ratio shown beside a target, and what it is: what this machine allowed in the same run (a bare stream of the
@@ -140,6 +140,17 @@ def by_brute_force(centers, radii):
     return SimpleNamespace(intersect=partial(Scene(centers, radii).intersect, route=SWEEP))
 
 
+def _built(centers, radii):
+    """(a Scene of the spheres, whether it has a tree, the seconds it took with that tree): the tree built here, as
+    the first query that takes it would build it."""
+    from ..scene import Scene
+
+    start = time.perf_counter()
+    scene = Scene(centers, radii)
+    tree = scene.tree is not None
+    return scene, tree, time.perf_counter() - start
+
+
 def _new_camera(scene, origin, directions):
     """The query as its camera's first: the scene's grid and sphere table of the last camera dropped."""
     scene.camera = None
@@ -156,20 +167,16 @@ def _closest_hit(config, progress, mitsuba_missing):
     """Rows for M spheres on the camera frustum: ours (t+index, hit only, t+index as a new camera's first query; all
     threads) and Mitsuba on the same camera_rays rays at every M, the Numba brute force on an even sample of them
     (brute_work pairs, at least brute_rays rays), seconds per query (the least of the rounds' medians, and each
-    round's); ours and the brute force again with an origin per ray; the scene's build time; on the sample, how often
-    ours names the sphere our own brute force names. And ours (t+index) at the GROWTH sphere counts, to be timed
-    again side by side."""
-    from ..scene import Scene
-
+    round's); ours and the brute force again with an origin per ray; the scene's build time with its tree; on the
+    sample, how often ours names the sphere our own brute force names. And ours (t+index) at the GROWTH sphere
+    counts, to be timed again side by side."""
     rows, growth = [], {}
     for spheres in config.spheres:
         origin, directions, centers, radii = frustum.camera(config.camera_rays, spheres, np.float32)
         own = _jittered(origin, len(directions))
         step = int(np.ceil(config.camera_rays / max(config.brute_rays, config.brute_work / spheres)))
         sample, own_sample = directions[::step].copy(), own[::step].copy()  # the brute force's rays
-        start = time.perf_counter()
-        scene = Scene(centers, radii)
-        build = time.perf_counter() - start
+        scene, tree, build = _built(centers, radii)
         functions = {
             "ours t+index": partial(scene.intersect, origin, directions, need=("t", "index")),
             "ours hit only": partial(scene.intersect, origin, directions, need=("hit",)),
@@ -189,7 +196,7 @@ def _closest_hit(config, progress, mitsuba_missing):
         ours = scene.intersect(origin, directions, need=("t", "index")).index[::step]
         index_ref = by_brute_force(centers, radii).intersect(origin, sample, need=("index",)).index
         rows.append({"spheres": spheres, "rays": config.camera_rays, "brute_force_rays": len(sample),
-                     "build_seconds": build, "tree": scene.tree is not None, "seconds": times, "rounds": rounds,
+                     "build_seconds": build, "tree": tree, "seconds": times, "rounds": rounds,
                      "ns_per_ray": {k: v / (len(sample) if "brute" in k else config.camera_rays) * 1e9
                                     for k, v in times.items()},
                      "index_agreement": float(np.mean(ours == index_ref)),
@@ -211,13 +218,9 @@ def _growth(queries, config, progress):
 def _weekend(config, progress, mitsuba_missing):
     """The One-Weekend-like scene through its camera: ours (the camera's grid; and as a new camera's first
     query), ours by brute force, the hand-written brute force and Mitsuba, seconds per query, and the build time."""
-    from ..scene import Scene
-
     centers, radii = (x.astype(np.float32) for x in weekend.spheres())
     origin, directions = weekend.camera(config.weekend_width)
-    start = time.perf_counter()
-    scene = Scene(centers, radii)
-    build = time.perf_counter() - start
+    scene, _, build = _built(centers, radii)
     brute = by_brute_force(centers, radii)
     functions = {"ours t+index": partial(scene.intersect, origin, directions),
                  "ours hit only": partial(scene.intersect, origin, directions, need=("hit",)),
@@ -319,7 +322,7 @@ def _ratios(seconds, closest, front=(), weekend_row=None, growth=None):
             name = f"closest hit M={row['spheres']}: ours / mitsuba 3 (throughput)"
             out[name] = paired_ratio(row["rounds"]["mitsuba 3 llvm"], row["rounds"]["ours t+index"])
         if row["spheres"] == 65536:
-            out["Scene construction of 65536 spheres (seconds)"] = row["build_seconds"]
+            out["Scene of 65536 spheres and its tree (seconds)"] = row["build_seconds"]
     if growth is not None:
         out["closest hit: ns/ray at M=65536 / at M=256 (growth)"] = growth["ratio"]
     new = {row["spheres"]: row["seconds"][NEW_CAMERA] for row in closest if NEW_CAMERA in row["seconds"]}

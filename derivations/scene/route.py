@@ -30,8 +30,9 @@ def _known(route):
 
 
 def builds_tree(spheres, route=None):
-    """Whether a scene of ``spheres`` spheres builds its tree (from BVH_FROM), or a query forced to BVH needs it."""
-    return spheres >= BVH_FROM if _known(route) is None else route == BVH
+    """Whether a scene of ``spheres`` spheres has a tree for its queries to take (from BVH_FROM), or a query forced
+    to BVH needs one."""
+    return spheres >= BVH_FROM or _known(route) == BVH
 
 
 def grid_declines(rays, spheres):

@@ -28,10 +28,10 @@ class Hits(NamedTuple):
 
 class Scene:
     """Spheres (centers (M, 3), radii (M,)) to intersect rays with, closest hit first; from route.BVH_FROM spheres
-    through a bounding-volume hierarchy built here (bvh/), or for a camera's query (one origin, rays within about
-    80° of their mean) through a grid over its directions built for it (grid/), kept for the next query from that
-    origin whose rays it covers; else by brute force (route.py decides). The spheres are read at construction:
-    change them and make a new Scene."""
+    through a bounding-volume hierarchy (bvh/, ``tree``) built by the first query that takes it, or for a camera's
+    query (one origin, rays within about 80° of their mean) through a grid over its directions built for it
+    (grid/), kept for the next query from that origin whose rays it covers; else by brute force (route.py
+    decides). The spheres are read at construction: change them and make a new Scene."""
 
     def __init__(self, centers, radii):
         centers, radii = finite_vectors("centers", centers), positive_radii(radii)
@@ -39,14 +39,23 @@ class Scene:
             raise ValueError("centers, radii: expected shapes (M, 3) and (M,) with M ≥ 1, "
                              f"got {centers.shape} and {radii.shape}")
         self.centers, self.radii = centers, radii
-        self.tree, self.camera = None, None
-        if routes.builds_tree(len(radii)):
-            self._build_tree()
+        self._tree, self.camera = None, None
 
-    def _build_tree(self):
-        from .bvh.build import Tree
+    @property
+    def tree(self):
+        """The bvh Tree of the spheres from route.BVH_FROM spheres or once a query forced to route.BVH built it
+        (else None), built the first time it is read or a query takes it: a scene that only a camera's grid or the
+        sweep serves never builds one."""
+        return self._tree if self._tree is not None else self._tree_for(None)
 
-        self.tree = Tree.build(self.centers, self.radii)
+    def _tree_for(self, route):
+        """The scene's tree, built now if none is yet, where route.builds_tree says a scene of its spheres has one
+        or a query forced to ``route`` needs one; else None."""
+        if self._tree is None and routes.builds_tree(len(self.radii), route):
+            from .bvh.build import Tree
+
+            self._tree = Tree.build(self.centers, self.radii)
+        return self._tree if routes.builds_tree(len(self.radii), route) else None
 
     def intersect(self, origins, directions, *, need=("t", "index"), t_min=0.0, t_max=inf, method="robust",
                   route=None):
@@ -65,13 +74,12 @@ class Scene:
                              f"got {np.shape(origins)}")
         t_min, t_max = checked_bounds(t_min, t_max, len(d))
         method = known_method(method)
-        if routes.builds_tree(len(self.radii), route) and self.tree is None:
-            self._build_tree()
         dtype = common_dtype(o, d, self.centers, self.radii)
         o, d, centers, radii = (a if a.dtype == dtype else a.astype(dtype) for a in (o, d, self.centers, self.radii))
         hit = None
         if (isinstance(t_min, np.ndarray) or isinstance(t_max, np.ndarray)) and not (
-                len(o) != 1 and routes.bounds_in_loop(len(d), len(radii), tree=self.tree is not None, route=route)):
+                len(o) != 1 and routes.bounds_in_loop(len(d), len(radii), tree=routes.builds_tree(len(radii), route),
+                                                       route=route)):
             def query(rows, rays, lo, hi):
                 return self._closest(rows, rays, centers, radii, lo, hi, False, method, route)[:2]
 
@@ -93,7 +101,7 @@ class Scene:
     def _closest(self, o, d, centers, radii, t_min, t_max, hit_only, method, route):
         """(t in the kernel's working type, index, hit) of checked rays (o (1, 3) or (N, 3), d and the spheres in the
         query's dtype) within t_min, t_max (floats, or arrays where route.bounds_in_loop takes them), through the
-        scene's tree or the camera's grid where route.py takes them (closest.closest)."""
+        scene's tree (built here the first time) or the camera's grid where route.py takes them (closest.closest)."""
         from .closest import closest
 
         run = self._kernel(method, d.dtype)
@@ -107,7 +115,11 @@ class Scene:
                 self.camera = camera
         else:
             nonzero_directions(d)
-        return closest(run, o, d, centers, radii, t_min, t_max, hit_only, self.tree, camera, route)
+        cells = None if camera is None else camera.grid.start.shape[0] - 1
+        taken = routes.choose(len(d), len(radii), shared=len(o) == 1, tree=routes.builds_tree(len(radii), route),
+                              cells=cells, route=route)
+        tree = self._tree_for(route) if taken == routes.BVH else None  # built where a query first takes it
+        return closest(run, o, d, centers, radii, t_min, t_max, hit_only, tree, camera, route)
 
     def spawn(self, hits, directions):
         """Origins (N, 3) for rays leaving each hit along ``directions``: the point moved along its normal, to the

@@ -223,3 +223,24 @@ def test_every_thread_count_gives_the_same_hits(tree):
         numba.set_num_threads(before)
     for other in answers[1:]:
         assert all(np.array_equal(a, b) for a, b in zip(answers[0], other))
+
+
+def test_the_tree_is_built_by_the_first_query_that_takes_it(monkeypatch):
+    built = []
+    build = Tree.build
+    monkeypatch.setattr(Tree, "build", lambda centers, radii: built.append(len(radii)) or build(centers, radii))
+    centers, radii = _cloud(200, 3)
+    scene = Scene(centers, radii)
+    d = np.random.default_rng(4).normal(size=(500, 3))
+    scene.intersect(np.zeros(3), d)  # a small camera query sweeps
+    assert built == []
+    own = scene.intersect(np.zeros((500, 3)), d)  # rays with an origin each walk the tree
+    assert built == [200] and scene.tree is not None
+    assert np.array_equal(own.index, scene.intersect(np.zeros(3), d).index)
+    scene.intersect(np.ones((500, 3)), d)
+    assert built == [200]  # kept
+    small = Scene(centers[:10], radii[:10])
+    assert small.tree is None
+    small.intersect(np.zeros(3), d, route=scene_module.BVH)
+    assert built == [200, 10] and small.tree is not None
+    assert Scene(centers, radii).tree is not None and built == [200, 10, 200]  # read: built

@@ -20,7 +20,7 @@ def test_brute_force_takes_one_sphere_ray_by_ray_and_sweeps_more():
 
 def test_a_tree_is_built_from_bvh_from_spheres_and_taken_without_a_grid():
     assert not r.builds_tree(r.BVH_FROM - 1) and r.builds_tree(r.BVH_FROM)
-    assert r.builds_tree(2, route=r.BVH) and not r.builds_tree(10**6, route=r.SWEEP)
+    assert r.builds_tree(2, route=r.BVH) and not r.builds_tree(2, route=r.SWEEP) and r.builds_tree(10**6, route=r.SWEEP)
     assert r.choose(10, 1000, shared=False, tree=True) == r.BVH
     enough = -(-r.GRID_PAIRS // 1000)
     assert r.choose(enough, 1000, shared=True, tree=True) == r.BVH

@@ -57,6 +57,15 @@ def camera_table(o, centers, radii):
 
 
 @template()
+def camera_table_block(o, centers, radii):
+    """``camera_table`` of at most TABLE_BLOCK spheres: their one block on this thread, no parallel loop to
+    compile."""
+    F = np.empty((centers.shape[0], COLUMNS), W)
+    table_block(o, np.ascontiguousarray(centers).reshape(-1), radii, F.reshape(-1))
+    return F
+
+
+@template()
 def table_block(o, flat, radii, rows):
     """``table_row``'s row of each sphere j of the views given (from 0; centres as flat rows (3k,)) into
     rows[COLUMNS·j:COLUMNS·(j + 1)]: the sphere program inlined (``sphere_lanes``, the same as ``sphere``) and

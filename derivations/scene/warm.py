@@ -3,10 +3,10 @@
 The README's and the notebooks' calls take these kernels: ``roots()`` for each method, from one origin and sphere
 and from one each, and ``Scene.intersect`` by every route (brute force and sweep of a small scene, its tree from
 one origin in packets and walked by rays with an origin each, which per-ray bounds take too, by float64 slabs for
-axis-aligned ones, a camera's grid ray by ray and cell by cell, and rays from surfaces, which take robust's later
-tiers after the loop). A kernel is compiled on its first call and kept in the kernel cache (``DERIVATIONS_CACHE``,
-default ``~/.cache/derivations``), so a JupyterHub image or a CI cache step that runs this once makes every later
-first call a load.
+axis-aligned ones, a camera's grid ray by ray and cell by cell, on a small scene and on one whose grid's build
+runs on Numba's threads, and rays from surfaces, which take robust's later tiers after the loop). A kernel is
+compiled on its first call and kept in the kernel cache (``DERIVATIONS_CACHE``, default ``~/.cache/derivations``),
+so a JupyterHub image or a CI cache step that runs this once makes every later first call a load.
 """
 
 from functools import cache
@@ -16,11 +16,14 @@ import numpy as np
 from ..kernels.roots import roots
 from ..sheet.formulations import METHODS
 from . import route as routes
+from .grid.build import PARALLEL_FROM
 from .scene import Scene
 
 DTYPES = ("float32", "float64")
 SCENE_SPHERES = 100  # spheres of the scene whose tree and grid are warmed (a tree from route.BVH_FROM)
 CAMERA_RAYS = 1024  # rays of the warmed camera queries (a grid from route.GRID_RAYS_FROM)
+LARGE_SPHERES = PARALLEL_FROM  # spheres of the scene whose camera's grid is built and tabled on Numba's threads
+LARGE_RAYS = 4096  # rays of its camera's query: enough that the grid's lists are sorted
 
 
 def _rays(count, dtype, seed):
@@ -40,6 +43,8 @@ def calls(dtype):
     radii = rng.uniform(0.2, 1, SCENE_SPHERES).astype(dtype)
     small = cache(lambda: Scene(np.array([[0, 0, 5], [0, 1, 8]], dtype), np.array([1, 0.5], dtype)))
     big = cache(lambda: Scene(centers, radii))
+    large = cache(lambda: Scene((rng.uniform(-10, 10, (LARGE_SPHERES, 3)) + [0, 0, 20]).astype(dtype),
+                                rng.uniform(0.01, 0.05, LARGE_SPHERES).astype(dtype)))
     touching = cache(lambda: Scene(np.array([[0, 0, 9], [0, 0, 12]], dtype), np.array([1, 2], dtype)))
     surface = np.array([[0, 0, 8], [0, 0, 10]], dtype)  # on one sphere; where the two touch
     origins, directions = _rays(CAMERA_RAYS, dtype, 1)
@@ -62,6 +67,8 @@ def calls(dtype):
              lambda: touching().intersect(np.repeat(surface, 2, axis=0), directions[:4]))]
     for route in (routes.GRID, routes.CELLS):
         out.append((f"scene {route}", lambda r=route: big().intersect(camera, directions, route=r)))
+    out.append(("scene cells, a large scene (its grid's build and table on Numba's threads)",
+                lambda: large().intersect(camera, _rays(LARGE_RAYS, dtype, 2)[1], route=routes.CELLS)))
     return [(f"{label} ({np.dtype(dtype).name})", call) for label, call in out]
 
 

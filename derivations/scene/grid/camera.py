@@ -6,7 +6,7 @@ from typing import NamedTuple
 import numpy as np
 
 from .. import route as routes
-from ..sphere_test import COLUMNS
+from ..sphere_test import COLUMNS, TABLE_BLOCK
 from . import build as grid_build
 from .frame import LEAST_U, LEAST_V, MOST_U, MOST_V, view_pass, view_pass32
 
@@ -45,7 +45,10 @@ def camera_table(kernel, o, centers, radii, rays, table=None):
     query's rows are made where a ray needs them (route.lazy_table)."""
     if routes.lazy_table(rays, centers.shape[0]):
         return table if table is not None else np.empty((0, COLUMNS), kernel.module.W)
-    return table if table is not None and table.shape[0] else kernel.module.camera_table(o, centers, radii)
+    if table is not None and table.shape[0]:
+        return table
+    small = centers.shape[0] <= TABLE_BLOCK
+    return (kernel.module.camera_table_block if small else kernel.module.camera_table)(o, centers, radii)
 
 
 def camera_of(last, kernel, o, d, centers, radii, check=None):

@@ -43,8 +43,9 @@ def calls(dtype):
     radii = rng.uniform(0.2, 1, SCENE_SPHERES).astype(dtype)
     small = cache(lambda: Scene(np.array([[0, 0, 5], [0, 1, 8]], dtype), np.array([1, 0.5], dtype)))
     big = cache(lambda: Scene(centers, radii))
-    large = cache(lambda: Scene((rng.uniform(-10, 10, (LARGE_SPHERES, 3)) + [0, 0, 20]).astype(dtype),
-                                rng.uniform(0.01, 0.05, LARGE_SPHERES).astype(dtype)))
+    spread = np.random.default_rng(1)
+    large = cache(lambda: Scene((spread.uniform(-10, 10, (LARGE_SPHERES, 3)) + [0, 0, 20]).astype(dtype),
+                                spread.uniform(0.01, 0.05, LARGE_SPHERES).astype(dtype)))
     touching = cache(lambda: Scene(np.array([[0, 0, 9], [0, 0, 12]], dtype), np.array([1, 2], dtype)))
     surface = np.array([[0, 0, 8], [0, 0, 10]], dtype)  # on one sphere; where the two touch
     origins, directions = _rays(CAMERA_RAYS, dtype, 1)

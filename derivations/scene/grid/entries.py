@@ -110,7 +110,7 @@ def _fill_parallel(tasks, o, centers, radii, kind, span, near, frame, at, keys, 
 
 @numba.njit(cache=True)
 def _count_task(t, tasks, o, centers, radii, kind, span, frame, count):
-    """Task t of ``_entries``' count: spheres t·m/tasks .. (t + 1)·m/tasks into count[t]."""
+    """Task t of ``entries``' count: spheres t·m/tasks .. (t + 1)·m/tasks into count[t]."""
     m = kind.shape[0]
     _count(o, centers, radii, kind, span, t * m // tasks, (t + 1) * m // tasks, frame, count[t])
 
@@ -131,7 +131,7 @@ def _starts(count):
 
 @numba.njit(cache=True)
 def _fill_task(t, tasks, o, centers, radii, kind, span, near, frame, at, keys, per_cell):
-    """Task t of ``_entries``' fill: the entries of spheres t·m/tasks .. (t + 1)·m/tasks, from at[t]."""
+    """Task t of ``entries``' fill: the entries of spheres t·m/tasks .. (t + 1)·m/tasks, from at[t]."""
     m = kind.shape[0]
     _fill(o, centers, radii, kind, span, near, t * m // tasks, (t + 1) * m // tasks, frame, at[t], keys, per_cell)
 
@@ -222,7 +222,7 @@ def _sort_parallel(tasks, start, keys):
 
 @numba.njit(cache=True)
 def _sort_task(t, tasks, start, keys):
-    """Task t of ``_nearest_first``: its run of the cells, t·cells/tasks .. (t + 1)·cells/tasks."""
+    """Task t of ``nearest_first``: its run of the cells, t·cells/tasks .. (t + 1)·cells/tasks."""
     cells = start.shape[0] - 1
     for c in range(t * cells // tasks, (t + 1) * cells // tasks):
         sort_list(keys, start[c], start[c + 1] - start[c])

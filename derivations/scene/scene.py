@@ -51,11 +51,13 @@ class Scene:
     def _tree_for(self, route):
         """The scene's tree, built now if none is yet, where route.builds_tree says a scene of its spheres has one
         or a query forced to ``route`` needs one; else None."""
-        if self._tree is None and routes.builds_tree(len(self.radii), route):
+        if not routes.builds_tree(len(self.radii), route):
+            return None
+        if self._tree is None:
             from .bvh.build import Tree
 
             self._tree = Tree.build(self.centers, self.radii)
-        return self._tree if routes.builds_tree(len(self.radii), route) else None
+        return self._tree
 
     def intersect(self, origins, directions, *, need=("t", "index"), t_min=0.0, t_max=inf, method="robust",
                   route=None):

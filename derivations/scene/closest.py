@@ -11,7 +11,8 @@ from .bvh.walk import WIDE_PENDING
 from .sphere_test import UNSETTLED
 
 LOOPS = ("derivations.scene.sphere_test", "derivations.scene.brute_force", "derivations.scene.settle",
-         "derivations.scene.bvh.slabs", "derivations.scene.bvh.traverse", "derivations.scene.bvh.walk",
+         "derivations.scene.bvh.slabs", "derivations.scene.bvh.traverse", "derivations.scene.bvh.leaf_tests",
+         "derivations.scene.bvh.coherent", "derivations.scene.bvh.walk",
          "derivations.scene.grid.rays", "derivations.scene.grid.cells")  # bound
 
 

@@ -205,7 +205,13 @@ def flagged_roots(x):
 def own_quantities(o, k, centers, radii, j):
     """f = o[k] − c, c = ‖f‖² − r², K, S = ‖f‖² + r² (``extent`` of it is E) and the margin on c's sign, for a ray
     from its own origin."""
-    fx, fy, fz = W(o[k, 0]) - W(centers[j, 0]), W(o[k, 1]) - W(centers[j, 1]), W(o[k, 2]) - W(centers[j, 2])
+    return quantities_from(W(o[k, 0]), W(o[k, 1]), W(o[k, 2]), centers, radii, j)
+
+
+@template(inline="always")
+def quantities_from(ox, oy, oz, centers, radii, j):
+    """``own_quantities`` of sphere j for a ray from (ox, oy, oz), already in W."""
+    fx, fy, fz = ox - W(centers[j, 0]), oy - W(centers[j, 1]), oz - W(centers[j, 2])
     ff, rr = fx * fx + fy * fy + fz * fz, W(radii[j]) * W(radii[j])
     K_j = scaled(ff + rr)
     return fx, fy, fz, ff - rr, K_j, ff + rr, K_j

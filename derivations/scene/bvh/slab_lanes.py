@@ -1,12 +1,16 @@
-"""The slab test of one ray against all WIDE boxes of a node in float32, the WIDE lanes in one register, as LLVM IR.
+"""The slab tests of one ray, or of a packet of rays at once, against all WIDE boxes of a node in float32, the WIDE
+lanes in one register, as LLVM IR.
 
 ``entered_lanes`` loads the node's six plane rows (bvh/build.py's layout: bounds[node] is (6, WIDE) float32) as
 vectors, takes t = plane·(1/d) − o·(1/d) per lane by multiply-adds, the largest entry e and least exit l, widens
 them to e(1 − SLACK_LANES) − widen and l(1 + SLACK_LANES) + LEAVE_WIDENING·widen and compares: one bit per slot the
-ray may enter within [lo, best] (lo ≥ 0), and each slot's widened entry written out. LLVM's loop vectoriser does
-not turn a loop over a node's slots into this (its stores and bit packing keep it scalar), so the step is written
-as vector IR, which Numba inlines where it is called. docs/design.md proves the widening: with origin, 1/d and
-planes within ELIGIBLE, no product overflows and a box the ray enters in exact arithmetic is never reported missed.
+ray may enter within [lo, best] (lo ≥ 0), and each slot's widened entry written out. ``entered_interval`` does the
+same for a packet whose rays' 1/d and o·(1/d) lie in intervals: each plane's t at the corners of those intervals,
+the least for an entry and the largest for an exit, so its bits and entries bound every ray's own. LLVM's loop
+vectoriser does not turn a loop over a node's slots into this (its stores and bit packing keep it scalar), so the
+steps are written as vector IR, which Numba inlines where they are called. docs/design.md proves the widening: with
+origin, 1/d and planes within ELIGIBLE, no product overflows and a box the ray enters in exact arithmetic is never
+reported missed.
 """
 
 import numba
@@ -30,62 +34,119 @@ _LANES = ir.VectorType(ir.FloatType(), WIDE)
 _INDEX = ir.IntType(64)
 
 
+def _checked(name, array, ndim):
+    """Raises a TypingError unless ``array`` is a C-contiguous float32 array of ``ndim`` dimensions."""
+    if not (isinstance(array, types.Array) and array.dtype == types.float32 and array.ndim == ndim
+            and array.layout == "C"):
+        raise TypingError(f"slab lanes: {name} must be a C-contiguous float32 array of {ndim} dimensions, got {array}")
+
+
+def _step(context, builder, types_, args, plane_near, plane_far):
+    """The node step's IR on a node's plane rows: args (bounds, node, near, ..., lo, best, widen, entries) as both
+    steps take them, plane_near and plane_far (plane vector, axis) giving a near or far plane's t per lane (a
+    lower or an upper bound); returns the mask and writes each slot's widened entry."""
+    planes = context.make_array(types_[0])(context, builder, args[0]).data
+    out = context.make_array(types_[-1])(context, builder, args[-1]).data
+    node_ = context.cast(builder, args[1], types_[1], types.int64)
+    rows = [context.cast(builder, v, t, types.int64) for v, t in zip(cgutils.unpack_tuple(builder, args[2]), types_[2])]
+    first = builder.mul(node_, ir.Constant(_INDEX, 6 * WIDE))
+
+    def plane(row):
+        at = builder.gep(planes, [builder.add(first, builder.mul(row, ir.Constant(_INDEX, WIDE)))])
+        return builder.load(builder.bitcast(at, _LANES.as_pointer()), align=4)
+
+    lo, best, widen = (_splat(context, builder, v, t) for v, t in zip(args[-4:-1], types_[-4:-1]))
+    far_rows = [builder.sub(ir.Constant(_INDEX, 2 * axis + 3), rows[axis]) for axis in range(3)]
+    enter = _pick(builder, ">", _pick(builder, ">", plane_near(plane(rows[0]), 0), plane_near(plane(rows[1]), 1)),
+                  plane_near(plane(rows[2]), 2))
+    leave = _pick(builder, "<", _pick(builder, "<", plane_far(plane(far_rows[0]), 0), plane_far(plane(far_rows[1]), 1)),
+                  plane_far(plane(far_rows[2]), 2))
+    enter = builder.call(_fmuladd(builder), [enter, _constant(1.0 - SLACK_LANES), builder.fneg(widen)])
+    leave = builder.call(_fmuladd(builder), [leave, _constant(1.0 + SLACK_LANES),
+                                             builder.fmul(widen, _constant(LEAVE_WIDENING))])
+    enter, leave = _pick(builder, ">", enter, lo), _pick(builder, "<", leave, best)
+    builder.store(enter, builder.bitcast(out, _LANES.as_pointer()), align=4)
+    inside = builder.bitcast(builder.fcmp_ordered("<=", enter, leave), ir.IntType(WIDE))
+    return builder.zext(inside, _INDEX)
+
+
+def _splat(context, builder, value, type_):
+    """A float32 vector of WIDE copies of ``value``."""
+    value = context.cast(builder, value, type_, types.float32)
+    vector = builder.insert_element(ir.Constant(_LANES, ir.Undefined), value, ir.Constant(ir.IntType(32), 0))
+    return builder.shuffle_vector(vector, ir.Constant(_LANES, ir.Undefined),
+                                  ir.Constant(ir.VectorType(ir.IntType(32), WIDE), [0] * WIDE))
+
+
+def _splats(context, builder, value, type_):
+    """One ``_splat`` per element of the 3-tuple ``value``."""
+    return [_splat(context, builder, v, t) for v, t in zip(cgutils.unpack_tuple(builder, value), type_)]
+
+
+def _fmuladd(builder):
+    """llvm.fmuladd on float32 vectors: x·y + z, fused or not as the target lowers it (the same for every call)."""
+    return cgutils.get_or_insert_function(builder.module, ir.FunctionType(_LANES, [_LANES] * 3),
+                                          f"llvm.fmuladd.v{WIDE}f32")
+
+
+def _pick(builder, comparison, x, y):
+    """x where ``x comparison y`` holds (ordered), else y: one select per lane."""
+    return builder.select(builder.fcmp_ordered(comparison, x, y), x, y)
+
+
+def _constant(x):
+    """A float32 vector of WIDE copies of the constant x."""
+    return ir.Constant(_LANES, [x] * WIDE)
+
+
 @intrinsic
 def entered_lanes(typingctx, bounds, node, near, inverse_d, offset, lo, best, widen, entries):
     """(mask, with bit s for each slot s of ``node`` the ray may enter within [lo, best] (lo ≥ 0); entries[s] a
     lower bound of its entry t there, for every slot): near the rows of the planes it enters by per axis (0 or 3, 1
     or 4, 2 or 5), inverse_d and offset its float32 1/d and o·(1/d) per axis, widen the absolute widening. Empty
     slots' bits are not masked off."""
-    for name, array, ndim in (("bounds", bounds, 3), ("entries", entries, 1)):
-        if not (isinstance(array, types.Array) and array.dtype == types.float32 and array.ndim == ndim
-                and array.layout == "C"):
-            raise TypingError(f"entered_lanes: {name} must be a C-contiguous float32 array of {ndim} dimensions, "
-                              f"got {array}")
+    _checked("bounds", bounds, 3)
+    _checked("entries", entries, 1)
     signature = types.int64(bounds, node, near, inverse_d, offset, lo, best, widen, entries)
 
     def codegen(context, builder, signature_, args):
         types_ = signature_.args
-        planes = context.make_array(types_[0])(context, builder, args[0]).data
-        out = context.make_array(types_[8])(context, builder, args[8]).data
-        node_ = context.cast(builder, args[1], types_[1], types.int64)
-        rows = [context.cast(builder, v, t, types.int64)
-                for v, t in zip(cgutils.unpack_tuple(builder, args[2]), types_[2])]
+        inverse = _splats(context, builder, args[3], types_[3])
+        offset_ = [builder.fneg(v) for v in _splats(context, builder, args[4], types_[4])]
 
-        def splat(value, type_):
-            value = context.cast(builder, value, type_, types.float32)
-            vector = builder.insert_element(ir.Constant(_LANES, ir.Undefined), value, ir.Constant(ir.IntType(32), 0))
-            return builder.shuffle_vector(vector, ir.Constant(_LANES, ir.Undefined),
-                                          ir.Constant(ir.VectorType(ir.IntType(32), WIDE), [0] * WIDE))
+        def plane_t(plane, axis):
+            return builder.call(_fmuladd(builder), [plane, inverse[axis], offset_[axis]])
 
-        inv = [splat(v, t) for v, t in zip(cgutils.unpack_tuple(builder, args[3]), types_[3])]
-        off = [builder.fneg(splat(v, t)) for v, t in zip(cgutils.unpack_tuple(builder, args[4]), types_[4])]
-        fmuladd = cgutils.get_or_insert_function(builder.module, ir.FunctionType(_LANES, [_LANES] * 3),
-                                                 f"llvm.fmuladd.v{WIDE}f32")
-        first = builder.mul(node_, ir.Constant(_INDEX, 6 * WIDE))
+        return _step(context, builder, types_, args, plane_t, plane_t)
 
-        def plane_t(row, axis):
-            at = builder.gep(planes, [builder.add(first, builder.mul(row, ir.Constant(_INDEX, WIDE)))])
-            plane = builder.load(builder.bitcast(at, _LANES.as_pointer()), align=4)
-            return builder.call(fmuladd, [plane, inv[axis], off[axis]])
+    return signature, codegen
 
-        def pick(comparison, x, y):
-            return builder.select(builder.fcmp_ordered(comparison, x, y), x, y)
 
-        def constant(x):
-            return ir.Constant(_LANES, [x] * WIDE)
+@intrinsic
+def entered_interval(typingctx, bounds, node, near, inverse_lo, inverse_hi, offset_lo, offset_hi, lo, best, widen,
+                     entries):
+    """``entered_lanes`` for every ray of a packet at once: the rays' float32 1/d and o·(1/d) per axis within
+    [inverse_lo, inverse_hi] and [offset_lo, offset_hi], their 1/d of one sign per axis (so one ``near``), lo the
+    least of their lo, best the largest of their best, widen the largest of their widening. A near plane's t is
+    the least of the corners', a far plane's the largest, so that the bit of a slot any ray's own step sets is set
+    and each entry is at most that ray's (docs/design.md)."""
+    _checked("bounds", bounds, 3)
+    _checked("entries", entries, 1)
+    signature = types.int64(bounds, node, near, inverse_lo, inverse_hi, offset_lo, offset_hi, lo, best, widen,
+                            entries)
 
-        absolute = splat(args[7], types_[7])
-        enter = pick(">", pick(">", plane_t(rows[0], 0), plane_t(rows[1], 1)), plane_t(rows[2], 2))
-        leave = pick("<", pick("<", *(plane_t(builder.sub(ir.Constant(_INDEX, 2 * axis + 3), rows[axis]), axis)
-                                      for axis in (0, 1))), plane_t(builder.sub(ir.Constant(_INDEX, 7), rows[2]), 2))
-        enter = builder.call(fmuladd, [enter, constant(1.0 - SLACK_LANES), builder.fneg(absolute)])
-        leave = builder.call(fmuladd, [leave, constant(1.0 + SLACK_LANES),
-                                       builder.fmul(absolute, constant(LEAVE_WIDENING))])
-        enter = pick(">", enter, splat(args[5], types_[5]))
-        leave = pick("<", leave, splat(args[6], types_[6]))
-        builder.store(enter, builder.bitcast(out, _LANES.as_pointer()), align=4)
-        inside = builder.bitcast(builder.fcmp_ordered("<=", enter, leave), ir.IntType(WIDE))
-        return builder.zext(inside, _INDEX)
+    def codegen(context, builder, signature_, args):
+        types_ = signature_.args
+        low, high = (_splats(context, builder, args[k], types_[k]) for k in (3, 4))
+        minus_lo, minus_hi = ([builder.fneg(v) for v in _splats(context, builder, args[k], types_[k])] for k in (5, 6))
+
+        def corner(plane, axis, minus_offset, comparison):
+            """plane·(1/d) − o·(1/d) at both ends of 1/d's interval: the lesser or the greater."""
+            return _pick(builder, comparison, builder.call(_fmuladd(builder), [plane, low[axis], minus_offset[axis]]),
+                         builder.call(_fmuladd(builder), [plane, high[axis], minus_offset[axis]]))
+
+        return _step(context, builder, types_, args, lambda plane, axis: corner(plane, axis, minus_hi, "<"),
+                     lambda plane, axis: corner(plane, axis, minus_lo, ">"))
 
     return signature, codegen
 

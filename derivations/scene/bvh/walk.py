@@ -7,12 +7,13 @@ all WIDE boxes are one float32 vector step (slab_lanes.py), widened so that a bo
 certainly misses it within [t_min, best]; its near plane per axis is known from the sign of its 1/d; a single
 entered child is taken next, two are ordered by one compare, more are pushed so the nearest is taken next. The huge
 spheres outside the tree are tested first, a leaf's spheres one by one; a hit-only ray stops at its first confirmed
-hit, and tests first the sphere its task's last hit-only ray hit (neighbouring shadow rays share occluders). A ray
-the float32 step does not take is left to ``closest_bvh_wide``, compiled where a query has one, which walks by
-float64 slab tests; one whose 1/d overflows there (a float64 subnormal component) would meet 0 · inf on a box's
-plane: it tests every sphere instead. Rays go in blocks of WALK_BLOCK dealt to WALK_TASKS parallel tasks in turn; a
-ray's hit depends on that ray alone (a hit-only ray's index, some sphere it hits, on its task's rays before it: the
-same for any thread count)."""
+hit, and tests first the sphere its task's last hit-only ray hit (neighbouring shadow rays share occluders); hit-
+only rays that are coherent walk PACK at a time instead (coherent.py), and the rest alone. A ray the float32 step
+does not take is left to ``closest_bvh_wide``, compiled where a query has one, which walks by float64 slab tests;
+one whose 1/d overflows there (a float64 subnormal component) would meet 0 · inf on a box's plane: it tests every
+sphere instead. Rays go in blocks of WALK_BLOCK dealt to WALK_TASKS parallel tasks in turn; a ray's hit depends on
+that ray alone (a hit-only ray's index, some sphere it hits, on its task's rays before it: the same for any thread
+count)."""
 
 import math
 
@@ -23,26 +24,15 @@ from numba.cpython.unsafe.numbers import trailing_zeros
 from ...kernels.simd import prefer_512
 from ...kernels.template import template
 from ..float_keys import down32, up32
-from ..sphere_test import (
-    UNSETTLED,
-    better,
-    bound_of,
-    direction,
-    extent,
-    kept,
-    margin_of,
-    own_quantities,
-    roots_own,
-    surely_hit,
-    unsettled,
-)
+from ..sphere_test import bound_of, direction
 from .build import WIDE
+from .coherent import PACK, PACKET_ROWS, packet_spread, walk_packet
+from .leaf_tests import EVERY_SPHERE, HUGE_LIST, leaf, pushed
 from .slab_lanes import ELIGIBLE, entered_lanes, lane_widening, takes_lanes
 from .slabs import SLACK, inverse, lower, upper
 
 WALK_BLOCK = 64  # rays per block: neighbours in a batch (a bounce from each pixel) share the nodes they read
 WALK_TASKS = 256  # parallel tasks, each taking every WALK_TASKS-th block
-HUGE_LIST, EVERY_SPHERE = ~0, ~(1 << 3)  # leaf refs of no count (a tree leaf has 1-7): the huge spheres, or all
 WIDE_PENDING = -3  # the index closest_bvh_walk leaves for a ray the float32 step does not take
 
 # Bound per kernel (template.bind): the generated module's types.
@@ -81,46 +71,6 @@ def entered(bounds, child, node, near, origin, inverse_d, lo, best):
     return mask
 
 
-@template(inline="always")
-def sphere_for_ray(o, i, centers, radii, j, dx, dy, dz, a, norm_d, lo, best, chosen, spare, ranged, hit_only):
-    """Sphere j for ray i (its origin o[i]) with (best, chosen, spare) so far: the rejection tests, the roots, the
-    deferral of a first unsettled sphere, ``better``. Returns the new (best, chosen, spare) and whether the ray
-    still searches (not once UNSETTLED or, hit-only, hit)."""
-    fx, fy, fz, C_j, K_j, S_j, C_margin = own_quantities(o, i, centers, radii, j)
-    h = dx * fx + dy * fy + dz * fz
-    disc = h * h - a * C_j
-    margin = margin_of(a, K_j)
-    if not kept(True, h, disc, a, margin, best, lo):
-        return best, chosen, spare, True
-    if hit_only and ranged and surely_hit(hit_only, ranged, disc, margin, C_j, C_margin, h, norm_d, extent(S_j)):
-        return best, j, spare, False
-    near, far, settled = roots_own(o, i, dx, dy, dz, centers, radii, j)
-    if not settled:
-        chosen, spare = unsettled(chosen, spare, j)
-        return best, chosen, spare, chosen != UNSETTLED
-    t = near if near >= lo else far
-    if better(t, j, lo, best, chosen):
-        return t, j, spare, not hit_only
-    return best, chosen, spare, True
-
-
-@template(inline="always")
-def leaf(o, i, centers, radii, order, huge, r, dx, dy, dz, a, norm_d, lo, best, chosen, spare, ranged, hit_only):
-    """The spheres of leaf r for ray i (``sphere_for_ray`` each, until the ray stops searching): Tree.ref's
-    ~(first << 3 | count) of ``order``, or HUGE_LIST (every sphere of ``huge``) or EVERY_SPHERE (of ``order``)."""
-    q = ~r
-    listed = huge if r == HUGE_LIST else order
-    first = q >> 3 if q & 7 else 0
-    last = first + (q & 7) if q & 7 else listed.shape[0]
-    searching = True
-    for p in range(first, last):
-        best, chosen, spare, searching = sphere_for_ray(o, i, centers, radii, listed[p], dx, dy, dz, a, norm_d, lo,
-                                                        best, chosen, spare, ranged, hit_only)
-        if not searching:
-            break
-    return best, chosen, spare, searching
-
-
 @template(_nrt=False)
 def walk_wide(o, i, centers, radii, bounds, child, ref, order, huge, dx, dy, dz, a, norm_d, lo, hi, ranged, hit_only,
               stack, entry):
@@ -151,35 +101,35 @@ def walk_wide(o, i, centers, radii, bounds, child, ref, order, huge, dx, dy, dz,
     return best, chosen, spare
 
 
-@template(inline="always")
-def pushed(stack, entry, base, top, r, t):
-    """r with entry t pushed on the stack above ``base``, entries kept farthest first so that the nearest is taken
-    next; the new top."""
-    k = top
-    while k > base and entry[k - 1] < t:
-        stack[k], entry[k] = stack[k - 1], entry[k - 1]
-        k -= 1
-    stack[k], entry[k] = r, t
-    return top + 1
-
-
 @template(_nrt=False)
 def walk_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge, slots, ref, reach, stack, entry,
-              lanes, first, task, tasks, best_t, index, deferred):
+              lanes, first, wide, ints, task, tasks, best_t, index, deferred):
     """One parallel task of ``closest_bvh_walk``: every tasks-th block of rays from block ``task``, each ray alone
     through the huge spheres, then from the root by ``entered_lanes``, its nearest entered child taken next and the
     others on ``stack`` (Tree.ref's slots) with ``entry`` their entry t (float32, rounded down; ``lanes`` the
     step's); a ray the step does not take is left WIDE_PENDING. ``first`` holds a hit-only ray's first spheres: the
-    last such ray's hit (or −1), then the huge ones. Without Numba's reference counting (its caller holds every
-    array)."""
+    last such ray's hit (or −1), then the huge ones. A block's hit-only rays go first to ``walk_packet`` PACK at a
+    time (wide and ints its scratch), and walk alone where it leaves them. Without Numba's reference counting (its
+    caller holds every array)."""
     prefer_512()
     n = d.shape[0]
     reach_ok = reach <= ELIGIBLE[2]
     first[0] = -1
     for p in range(huge.shape[0]):
         first[p + 1] = huge[p]
+    spread = packet_spread(bounds, slots) if hit_only and reach_ok and order.shape[0] else 0.0
     for block in range(task, (n + WALK_BLOCK - 1) // WALK_BLOCK, tasks):
-        for i in range(block * WALK_BLOCK, min(n, block * WALK_BLOCK + WALK_BLOCK)):
+        start, end = block * WALK_BLOCK, min(n, block * WALK_BLOCK + WALK_BLOCK)
+        alone = -1  # bit i − start set where ray i walks alone: every ray but those a packet walked
+        if spread > 0:
+            alone = 0
+            for g in range(start, end, PACK):
+                alone |= (walk_packet(o, d, centers, radii, t_min, t_max, bounds, order, huge, slots, ref, spread,
+                                      stack, entry, lanes, first, g, wide, ints, best_t, index, deferred)
+                          if g + PACK <= n else (1 << PACK) - 1) << (g - start)
+        for i in range(start, end):
+            if not (alone >> (i - start)) & 1:
+                continue
             dx, dy, dz, a = direction(d, i)
             lo, hi = bound_of(t_min, i), bound_of(t_max, i)
             ranged = lo == 0 and hi == np.inf
@@ -257,9 +207,12 @@ def closest_bvh_walk(o, d, centers, radii, t_min, t_max, hit_only, bounds, order
     size = depth * (WIDE - 1) + 2
     stack, entry = np.empty((tasks, size), np.int64), np.empty((tasks, size), np.float32)
     lanes, first = np.empty((tasks, WIDE), np.float32), np.empty((tasks, huge.shape[0] + 1), np.int64)
+    wide = np.empty((tasks, PACKET_ROWS[0], PACK), W)
+    ints = np.empty((tasks, PACKET_ROWS[1], PACK), np.int64)
     for task in numba.prange(tasks):
         walk_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge, slots, ref, reach, stack[task],
-                  entry[task], lanes[task], first[task], np.int64(task), tasks, best_t, index, deferred)
+                  entry[task], lanes[task], first[task], wide[task], ints[task], np.int64(task), tasks, best_t, index,
+                  deferred)
     return best_t, index, deferred
 
 

@@ -1,0 +1,121 @@
+"""Hit-only rays walked eight at a time (bvh/coherent.py): shadow rays from a camera's neighbouring hits go as packets
+and get brute force's answers (a sphere each ray hits, none where it hits none); packets that are not coherent are
+declined, and a packet past its node steps leaves its open rays to walk alone, to the same answers."""
+
+import numpy as np
+import pytest
+
+from derivations.scene import Scene
+from derivations.scene import route as routes
+from derivations.scene.bvh.coherent import PACK, PACKET_ROWS
+from derivations.scene.closest import scene_kernel
+from derivations.scene.sphere_test import UNSETTLED
+
+from .test_bvh import DTYPES, _cloud, _weekend
+
+pytestmark = pytest.mark.numba
+
+LIGHT = np.array([4.0, 12.0, 8.0])
+
+
+def _camera(width, height, dtype):
+    """Rays of a pinhole camera at (13, 2, 3) toward the origin, row by row: neighbours are neighbouring pixels."""
+    eye, ahead = np.array([13.0, 2.0, 3.0]), -np.array([13.0, 2.0, 3.0]) / np.linalg.norm([13.0, 2.0, 3.0])
+    right = np.cross(ahead, [0.0, 1.0, 0.0])
+    right /= np.linalg.norm(right)
+    up = np.cross(right, ahead)
+    x, y = np.meshgrid(np.linspace(-0.15, 0.15, width), np.linspace(0.05, -0.15, height))
+    d = ahead + x.reshape(-1, 1) * right + y.reshape(-1, 1) * up
+    return np.tile(eye, (len(d), 1)).astype(dtype), d.astype(dtype)
+
+
+def _shadow_rays(scene, width=96, height=64):
+    """Shadow rays (origins, directions, t_max) toward LIGHT from the hits of a camera's rays, in pixel order."""
+    o, d = _camera(width, height, scene.centers.dtype)
+    hits = scene.intersect(o, d, need=("index", "point", "normal", "point_error"))
+    kept = hits.index >= 0
+    return scene.spawn_to(type(hits)(*(None if f is None else f[kept] for f in hits)), LIGHT)
+
+
+def _packets(scene, o, d, t_max):
+    """walk_packet on each PACK rays in turn, as one task of closest_bvh_walk calls it: (the bits it left to walk
+    alone per packet, index per ray (-9 where no packet answered), deferred per ray: a sphere left to settle.py)."""
+    module, tree = scene_kernel("robust", d.dtype).module, scene.tree
+    W = module.W
+    n = len(d) // PACK * PACK
+    index, deferred, best_t = np.full(n, -9, np.int64), np.empty(n, np.int64), np.empty(n, W)
+    stack, entry = np.empty(tree.depth * 8 + 2, np.int64), np.empty(tree.depth * 8 + 2, np.float32)
+    first = np.concatenate([[-1], tree.huge]).astype(np.int64)
+    wide, ints = np.empty((PACKET_ROWS[0], PACK), W), np.empty((PACKET_ROWS[1], PACK), np.int64)
+    spread = module.packet_spread(tree.bounds, tree.slots)
+    alone = [module.walk_packet(o, d, scene.centers, scene.radii, np.zeros(1, W), t_max.astype(W), tree.bounds,
+                                tree.order, tree.huge, tree.slots, tree.ref, spread, stack, entry,
+                                np.empty(8, np.float32), first, g, wide, ints, best_t, index, deferred)
+             for g in range(0, n, PACK)]
+    return np.array(alone), index, deferred
+
+
+def _hits_sphere(scene, o, d, t_max, index):
+    """Whether each ray hits its sphere ``index`` within [0, t_max], by brute force on that sphere alone."""
+    out = np.zeros(len(d), bool)
+    for j in np.unique(index):
+        rays = np.flatnonzero(index == j)
+        one = Scene(scene.centers[j:j + 1], scene.radii[j:j + 1])
+        out[rays] = one.intersect(o[rays], d[rays], need="hit", t_max=t_max[rays], route=routes.SWEEP).hit
+    return out
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+def test_shadow_rays_of_neighbouring_pixels_walk_as_packets_to_brute_forces_answers(dtype):
+    scene = Scene(*(x.astype(dtype) for x in _weekend()))
+    o, d, t_max = _shadow_rays(scene)
+    alone, index, deferred = _packets(scene, o, d, t_max)
+    assert np.mean(alone == 0) > 0.6  # most packets walked their rays together
+    walked = np.repeat(alone == 0, PACK)
+    o, d, t_max = o[:len(walked)][walked], d[:len(walked)][walked], t_max[:len(walked)][walked]
+    index, deferred = index[walked], deferred[walked]
+    truth = scene.intersect(o, d, need="hit", t_max=t_max, route=routes.SWEEP).hit
+    assert not (index >= 0)[~truth].any()  # no hit where brute force finds none
+    assert ((index >= 0) | (index == UNSETTLED) | (deferred >= 0))[truth].all()  # a hit, or one for settle.py
+    assert (index >= 0).any() and 0.05 < np.mean(truth) < 0.95
+    hit = index >= 0
+    assert _hits_sphere(scene, o[hit], d[hit], t_max[hit], index[hit]).all()
+
+
+def test_a_packet_whose_rays_part_ways_is_declined():
+    scene = Scene(*_weekend())
+    o, d, t_max = _shadow_rays(scene)
+    g = PACK * np.flatnonzero(_packets(scene, o, d, t_max)[0] == 0)[0]  # a packet walked together
+    o, d, t_max = o[g:g + PACK].copy(), d[g:g + PACK].copy(), t_max[g:g + PACK].copy()
+    assert _packets(scene, o, d, t_max)[0][0] == 0
+    d[3, 0] = -d[3, 0]  # one ray's x component of the other sign
+    assert _packets(scene, o, d, t_max)[0][0] == (1 << PACK) - 1
+    d[3, 0], o[5] = -d[3, 0], o[5] + 30.0  # one origin far from the others
+    alone, index, _ = _packets(scene, o, d, t_max)
+    assert alone[0] == (1 << PACK) - 1 and (index == -9).all()
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+def test_a_packet_past_its_node_steps_leaves_its_open_rays_to_walk_alone(dtype):
+    centers, radii = (x.astype(dtype) for x in _cloud(3000, 4))
+    scene = Scene(centers, radii * dtype(0.3))
+    rng = np.random.default_rng(5)
+    o = np.full((64, 3), -8.0) + rng.uniform(0, 0.05, (64, 3))
+    d = rng.uniform(0.05, 1.0, (64, 3))  # one sign per axis, directions far apart: a loose interval
+    o, d, t_max = o.astype(dtype), d.astype(dtype), np.full(64, 30.0)
+    alone = _packets(scene, o, d, t_max)[0]
+    assert (alone != 0).any()
+    a = scene.intersect(o, d, need="hit", t_max=t_max)
+    b = scene.intersect(o, d, need="hit", t_max=t_max, route=routes.SWEEP)
+    assert np.array_equal(a.hit, b.hit) and 0 < np.mean(a.hit) < 1
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+@pytest.mark.parametrize("window", [None, {}, {"t_min": 0.01}, {"t_max": 2.0}])
+def test_coherent_hit_only_queries_get_brute_forces_hits(dtype, window):
+    scene = Scene(*(x.astype(dtype) for x in _weekend()))
+    o, d, t_max = _shadow_rays(scene)
+    window = {"t_max": t_max} if window is None else window
+    a = scene.intersect(o, d, need="hit", **window)
+    b = scene.intersect(o, d, need="hit", route=routes.SWEEP, **window)
+    assert np.array_equal(a.hit, b.hit) and 0.02 < np.mean(a.hit) < 0.98

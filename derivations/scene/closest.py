@@ -56,6 +56,15 @@ def _working(module, t_min, t_max):
     return tuple(np.atleast_1d(np.asarray(bound, module.W)) for bound in (t_min, t_max))
 
 
+def _walked(module, o, d, centers, radii, lo, hi, hit_only, tree):
+    """closest_bvh_walk's (best_t, index, deferred) for rays with their own origins and bounds lo, hi (``_working``),
+    by closest_bvh_coherent where route.coherent takes packets (bvh/coherent.py)."""
+    tree_arrays = tree.bounds, tree.order, tree.huge, tree.slots, tree.ref, tree.reach, tree.depth
+    if routes.coherent(d.shape[0], hit_only):
+        return module.closest_bvh_coherent(o, d, centers, radii, lo, hi, *tree_arrays)
+    return module.closest_bvh_walk(o, d, centers, radii, lo, hi, hit_only, *tree_arrays)
+
+
 def _route(module, o, d, centers, radii, t_min, t_max, hit_only, tree, camera, route):
     """(best_t in the kernel's working type, index, deferred, hit) by the route route.choose takes (``closest``)."""
     grid = None if camera is None else camera.grid
@@ -70,8 +79,7 @@ def _route(module, o, d, centers, radii, t_min, t_max, hit_only, tree, camera, r
         return (*module.closest_grid(o, d, centers, radii, camera.table, t_min, t_max, hit_only, *grid), None)
     if taken == routes.BVH and o.shape[0] != 1:
         lo, hi = _working(module, t_min, t_max)
-        t, index, deferred = module.closest_bvh_walk(o, d, centers, radii, lo, hi, hit_only, tree.bounds, tree.order,
-                                                     tree.huge, tree.slots, tree.ref, tree.reach, tree.depth)
+        t, index, deferred = _walked(module, o, d, centers, radii, lo, hi, hit_only, tree)
         wide = np.flatnonzero(index == WIDE_PENDING)
         if wide.size:  # rays the float32 step does not take: by float64 slabs
             t[wide], index[wide], deferred[wide] = module.closest_bvh_wide(

@@ -20,6 +20,8 @@ PACKET_FROM = 8  # rays per cell on average from which a query through a grid go
 LAZY_FROM = 4  # spheres per ray of a grid query from which its table rows are made where a ray needs them
 ROWS_PER_PACKET = 4  # about the spheres a BVH packet tests: a scene with more per packet of a query makes the
 # rows of its sphere table where they are used, not all of them first
+COHERENT_FROM = 1 << 15  # rays from which a hit-only query through the tree walks its coherent rays in packets
+# first (bvh/coherent.py): a kernel of its own, whose compile (about 7 s on a fresh machine) a small query skips
 
 
 def _known(route):
@@ -86,3 +88,9 @@ def bounds_in_loop(rays, spheres, *, tree, route=None):
     """Whether a query of rays with an origin each reads a t_min, t_max per ray in its loop: where ``choose`` takes
     BVH for it (the tree walked ray by ray, bvh/walk.py); else ray_bounds.per_ray answers them by scalar queries."""
     return choose(rays, spheres, shared=False, tree=tree, route=route) == BVH
+
+
+def coherent(rays, hit_only):
+    """Whether a hit-only query of ``rays`` rays with an origin each, through the tree, walks its coherent rays as
+    packets first (bvh/coherent.py) and the rest alone: from COHERENT_FROM rays."""
+    return hit_only and rays >= COHERENT_FROM

@@ -1,6 +1,7 @@
 """Hit-only rays walked eight at a time (bvh/coherent.py): shadow rays from a camera's neighbouring hits go as packets
 and get brute force's answers (a sphere each ray hits, none where it hits none); packets that are not coherent are
-declined, and a packet past its node steps leaves its open rays to walk alone, to the same answers."""
+declined, and a packet past its node steps leaves its open rays to walk alone, to the same answers; a query takes
+packets from route.COHERENT_FROM rays."""
 
 import numpy as np
 import pytest
@@ -8,7 +9,7 @@ import pytest
 from derivations.scene import Scene
 from derivations.scene import route as routes
 from derivations.scene.bvh.coherent import PACK, PACKET_ROWS
-from derivations.scene.closest import scene_kernel
+from derivations.scene.closest import closest, scene_kernel
 from derivations.scene.sphere_test import UNSETTLED
 
 from .test_bvh import DTYPES, _cloud, _weekend
@@ -95,8 +96,14 @@ def test_a_packet_whose_rays_part_ways_is_declined():
     assert alone[0] == (1 << PACK) - 1 and (index == -9).all()
 
 
+@pytest.fixture
+def packets_first(monkeypatch):
+    """Every hit-only query through the tree walks its coherent rays as packets first, however few its rays."""
+    monkeypatch.setattr(routes, "COHERENT_FROM", 0)
+
+
 @pytest.mark.parametrize("dtype", DTYPES)
-def test_a_packet_past_its_node_steps_leaves_its_open_rays_to_walk_alone(dtype):
+def test_a_packet_past_its_node_steps_leaves_its_open_rays_to_walk_alone(dtype, packets_first):
     centers, radii = (x.astype(dtype) for x in _cloud(3000, 4))
     scene = Scene(centers, radii * dtype(0.3))
     rng = np.random.default_rng(5)
@@ -112,10 +119,48 @@ def test_a_packet_past_its_node_steps_leaves_its_open_rays_to_walk_alone(dtype):
 
 @pytest.mark.parametrize("dtype", DTYPES)
 @pytest.mark.parametrize("window", [None, {}, {"t_min": 0.01}, {"t_max": 2.0}])
-def test_coherent_hit_only_queries_get_brute_forces_hits(dtype, window):
+def test_coherent_hit_only_queries_get_brute_forces_hits(dtype, window, packets_first):
     scene = Scene(*(x.astype(dtype) for x in _weekend()))
     o, d, t_max = _shadow_rays(scene)
     window = {"t_max": t_max} if window is None else window
     a = scene.intersect(o, d, need="hit", **window)
     b = scene.intersect(o, d, need="hit", route=routes.SWEEP, **window)
     assert np.array_equal(a.hit, b.hit) and 0.02 < np.mean(a.hit) < 0.98
+
+
+def test_a_large_hit_only_query_takes_packets_and_a_small_one_walks_alone(monkeypatch):
+    scene = Scene(*_weekend())
+    o, d, t_max = _shadow_rays(scene)
+    module = scene_kernel("robust", d.dtype).module
+    calls = []
+    original = module.closest_bvh_coherent
+
+    def counted(*args):
+        calls.append(len(args[1]))
+        return original(*args)
+
+    monkeypatch.setattr(module, "closest_bvh_coherent", counted)
+    small = scene.intersect(o, d, need="hit", t_max=t_max)
+    assert calls == []
+    monkeypatch.setattr(routes, "COHERENT_FROM", len(d))
+    assert np.array_equal(scene.intersect(o, d, need="hit", t_max=t_max).hit, small.hit) and calls == [len(d)]
+    scene.intersect(o, d, t_max=t_max)  # a closest-hit query never
+    assert calls == [len(d)]
+
+
+def test_every_thread_count_gives_a_packets_rays_the_same_spheres(packets_first):
+    import numba
+
+    scene = Scene(*_weekend())
+    o, d, t_max = _shadow_rays(scene)
+    before, answers = numba.get_num_threads(), []
+    try:
+        for threads in sorted({1, min(2, numba.config.NUMBA_NUM_THREADS), numba.config.NUMBA_NUM_THREADS}):
+            numba.set_num_threads(threads)
+            answers.append(closest(scene_kernel("robust", d.dtype), o, d, scene.centers, scene.radii, 0.0, t_max,
+                                   True, scene.tree, route=routes.BVH)[1])
+    finally:
+        numba.set_num_threads(before)
+    assert (answers[0] >= 0).any()
+    for other in answers[1:]:
+        assert np.array_equal(answers[0], other)

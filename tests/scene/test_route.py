@@ -1,4 +1,5 @@
-"""route.choose: the one place a query's route is decided, by its thresholds, and forced where a query can take it."""
+"""route.choose: the one place a query's route is decided, by its thresholds, and forced where a query can take it;
+route.coherent: which hit-only queries walk packets first."""
 
 import pytest
 from hypothesis import given
@@ -100,3 +101,9 @@ def test_an_unknown_route_is_refused_by_name():
     with pytest.raises(ValueError, match="route: expected one of"):
         Scene([[0.0, 0.0, 5.0], [1.0, 0.0, 5.0]], [1.0, 1.0]).intersect([0.0, 0.0, 0.0], [[0.0, 0.0, 1.0]],
                                                                        route="bvh tree")
+
+
+def test_a_hit_only_query_takes_packets_from_coherent_from_rays():
+    assert r.coherent(r.COHERENT_FROM, hit_only=True)
+    assert not r.coherent(r.COHERENT_FROM - 1, hit_only=True)
+    assert not r.coherent(10 * r.COHERENT_FROM, hit_only=False)

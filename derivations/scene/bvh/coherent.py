@@ -2,25 +2,30 @@
 toward one light): the packet takes a node's WIDE boxes in one float32 step for all its rays (slab_lanes.py's
 ``entered_interval``), so it reads each node once where the rays alone would read it once each.
 
-A template (kernels/template.py), bound per kernel with walk.py, which hands it every PACK consecutive rays of a
-block. It walks them together only where each ray is one the float32 step takes, their 1/d agree in sign per axis
-and their float32 origins lie within COHERENT of the root's largest side per axis; otherwise it declines and the
-rays walk alone. The interval step sets the bit of every slot some ray's own step would set, so each ray meets every
-leaf it would meet alone; at a leaf, every open ray's rejection test runs side by side (the same arithmetic as
-``sphere_for_ray``'s), and ``sphere_for_ray`` then takes the rays it keeps. A ray stops at its first confirmed hit;
-the packet, once every ray has. So each ray's answer is one its own walk could give (a sphere it hits, or none
-where brute force finds none), and the same for any thread count."""
+Templates (kernels/template.py), bound per kernel with walk.py: ``closest_bvh_coherent`` is a kernel of its own, so
+that a query that has no use for packets never compiles them (route.coherent says which do), and the rays it leaves
+walk alone by closest_bvh_walk. It hands ``walk_packet`` every PACK consecutive rays of a block, which walks them
+together only where each ray is one the float32 step takes, their 1/d agree in sign per axis and their float32
+origins lie within COHERENT of the root's largest side per axis, and leaves them all otherwise; a packet past STEPS
+node steps leaves its open rays. The interval step sets the bit of every slot some ray's own step would set, so
+each ray meets every leaf it would meet alone; at a leaf, every open ray's rejection test runs side by side (the
+same arithmetic as ``sphere_for_ray``'s), and ``sphere_for_ray`` then takes the rays it keeps. A ray stops at its
+first confirmed hit; the packet, once every ray has. So each ray's answer is one its own walk could give (a sphere
+it hits, or none where brute force finds none), and the same for any thread count."""
 
 import math
 
+import numba
 import numpy as np
 from numba.cpython.unsafe.numbers import trailing_zeros
 
 from ...kernels.template import template
 from ..float_keys import down32, key, key32, up32, value, value32
 from ..sphere_test import bound_of, direction, quantities_from
+from .build import WIDE
 from .leaf_tests import HUGE_LIST, pushed, rejection, sphere_for_ray
-from .slab_lanes import entered_interval, lane_widening, takes_lanes
+from .slab_lanes import ELIGIBLE, entered_interval, lane_widening, takes_lanes
+from .walk import ALONE, WALK_BLOCK, WALK_TASKS, walk_rays
 
 PACK = 8  # hit-only rays a packet walks together
 COHERENT = 2.0**-4  # a packet's origins span at most this fraction of the root box's largest side per axis
@@ -178,3 +183,46 @@ def walk_packet(o, d, centers, radii, t_min, t_max, bounds, order, huge, slots, 
         if ints[0, k] >= 0:  # the packet's occluder: the next rays test it first
             first[0] = ints[0, k]
     return live if steps > STEPS else 0
+
+
+@template(_nrt=False)
+def coherent_rays(o, d, centers, radii, t_min, t_max, bounds, order, huge, slots, ref, reach, spread, stack, entry,
+                  lanes, first, wide, ints, task, tasks, best_t, index, deferred):
+    """One parallel task of ``closest_bvh_coherent``: every tasks-th block of rays from block ``task``, PACK rays at
+    a time through ``walk_packet``, index ALONE for each ray it leaves (and for a block's last rays short of PACK),
+    then those alone by ``walk_rays``. ``first`` as walk_rays keeps it. Without Numba's reference counting (its
+    caller holds every array)."""
+    n = d.shape[0]
+    first[0] = -1
+    for p in range(huge.shape[0]):
+        first[p + 1] = huge[p]
+    for block in range(task, (n + WALK_BLOCK - 1) // WALK_BLOCK, tasks):
+        for g in range(block * WALK_BLOCK, min(n, block * WALK_BLOCK + WALK_BLOCK), PACK):
+            alone = (1 << PACK) - 1 if g + PACK > n or spread <= 0 else walk_packet(
+                o, d, centers, radii, t_min, t_max, bounds, order, huge, slots, ref, spread, stack, entry, lanes,
+                first, g, wide, ints, best_t, index, deferred)
+            for k in range(min(PACK, n - g)):
+                if (alone >> k) & 1:
+                    index[g + k] = ALONE
+    walk_rays(o, d, centers, radii, t_min, t_max, True, bounds, order, huge, slots, ref, reach, stack, entry, lanes,
+              first, task, tasks, True, best_t, index, deferred)
+
+
+@template(parallel=True)
+def closest_bvh_coherent(o, d, centers, radii, t_min, t_max, bounds, order, huge, slots, ref, reach, depth):
+    """``closest_bvh_walk``'s (best_t in W, index, deferred) for a hit-only query, its coherent rays walked as
+    packets (``walk_packet``) and the others alone, in each task: packets are tried where the tree's planes are
+    within the float32 step's range and it has a node."""
+    n = d.shape[0]
+    best_t, index, deferred = np.empty(n, W), np.empty(n, np.int64), np.empty(n, np.int64)
+    spread = packet_spread(bounds, slots) if reach <= ELIGIBLE[2] and order.shape[0] else 0.0
+    tasks = min((n + WALK_BLOCK - 1) // WALK_BLOCK, WALK_TASKS)
+    size = depth * (WIDE - 1) + 2
+    stack, entry = np.empty((tasks, size), np.int64), np.empty((tasks, size), np.float32)
+    lanes, first = np.empty((tasks, WIDE), np.float32), np.empty((tasks, huge.shape[0] + 1), np.int64)
+    wide, ints = np.empty((tasks, PACKET_ROWS[0], PACK), W), np.empty((tasks, PACKET_ROWS[1], PACK), np.int64)
+    for task in numba.prange(tasks):
+        coherent_rays(o, d, centers, radii, t_min, t_max, bounds, order, huge, slots, ref, reach, spread,
+                      stack[task], entry[task], lanes[task], first[task], wide[task], ints[task], np.int64(task),
+                      tasks, best_t, index, deferred)
+    return best_t, index, deferred

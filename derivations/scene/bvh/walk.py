@@ -7,8 +7,8 @@ all WIDE boxes are one float32 vector step (slab_lanes.py), widened so that a bo
 certainly misses it within [t_min, best]; its near plane per axis is known from the sign of its 1/d; a single
 entered child is taken next, two are ordered by one compare, more are pushed so the nearest is taken next. The huge
 spheres outside the tree are tested first, a leaf's spheres one by one; a hit-only ray stops at its first confirmed
-hit, and tests first the sphere its task's last hit-only ray hit (neighbouring shadow rays share occluders);
-hit-only rays that are coherent walk PACK at a time instead (coherent.py), and the rest alone. A ray the float32 step
+hit, and tests first the sphere its task's last hit-only ray hit (neighbouring shadow rays share occluders; a large
+hit-only query's coherent rays walk PACK at a time first, coherent.py). A ray the float32 step
 does not take is left to ``closest_bvh_wide``, compiled where a query has one, which walks by float64 slab tests;
 one whose 1/d overflows there (a float64 subnormal component) would meet 0 · inf on a box's plane: it tests every
 sphere instead. Rays go in blocks of WALK_BLOCK dealt to WALK_TASKS parallel tasks in turn; a ray's hit depends on
@@ -26,7 +26,6 @@ from ...kernels.template import template
 from ..float_keys import down32, up32
 from ..sphere_test import bound_of, direction
 from .build import WIDE
-from .coherent import PACK, PACKET_ROWS, packet_spread, walk_packet
 from .leaf_tests import EVERY_SPHERE, HUGE_LIST, leaf, pushed
 from .slab_lanes import ELIGIBLE, entered_lanes, lane_widening, takes_lanes
 from .slabs import SLACK, inverse, lower, upper
@@ -34,6 +33,7 @@ from .slabs import SLACK, inverse, lower, upper
 WALK_BLOCK = 64  # rays per block: neighbours in a batch (a bounce from each pixel) share the nodes they read
 WALK_TASKS = 256  # parallel tasks, each taking every WALK_TASKS-th block
 WIDE_PENDING = -3  # the index closest_bvh_walk leaves for a ray the float32 step does not take
+ALONE = -4  # the index of a ray a packet left to walk alone (bvh/coherent.py)
 
 # Bound per kernel (template.bind): the generated module's types.
 W = None
@@ -103,32 +103,22 @@ def walk_wide(o, i, centers, radii, bounds, child, ref, order, huge, dx, dy, dz,
 
 @template(_nrt=False)
 def walk_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge, slots, ref, reach, stack, entry,
-              lanes, first, wide, ints, task, tasks, best_t, index, deferred):
+              lanes, first, task, tasks, alone_only, best_t, index, deferred):
     """One parallel task of ``closest_bvh_walk``: every tasks-th block of rays from block ``task``, each ray alone
     through the huge spheres, then from the root by ``entered_lanes``, its nearest entered child taken next and the
     others on ``stack`` (Tree.ref's slots) with ``entry`` their entry t (float32, rounded down; ``lanes`` the
     step's); a ray the step does not take is left WIDE_PENDING. ``first`` holds a hit-only ray's first spheres: the
-    last such ray's hit (or −1), then the huge ones. A block's hit-only rays go first to ``walk_packet`` PACK at a
-    time (wide and ints its scratch), and walk alone where it leaves them. Without Numba's reference counting (its
-    caller holds every array)."""
+    last such ray's hit (or −1), then the huge ones; with ``alone_only``, only the rays whose index is ALONE.
+    Without Numba's reference counting (its caller holds every array)."""
     prefer_512()
     n = d.shape[0]
     reach_ok = reach <= ELIGIBLE[2]
     first[0] = -1
     for p in range(huge.shape[0]):
         first[p + 1] = huge[p]
-    spread = packet_spread(bounds, slots) if hit_only and reach_ok and order.shape[0] else 0.0
     for block in range(task, (n + WALK_BLOCK - 1) // WALK_BLOCK, tasks):
-        start, end = block * WALK_BLOCK, min(n, block * WALK_BLOCK + WALK_BLOCK)
-        alone = -1  # bit i − start set where ray i walks alone: every ray but those a packet walked
-        if spread > 0:
-            alone = 0
-            for g in range(start, end, PACK):
-                alone |= (walk_packet(o, d, centers, radii, t_min, t_max, bounds, order, huge, slots, ref, spread,
-                                      stack, entry, lanes, first, g, wide, ints, best_t, index, deferred)
-                          if g + PACK <= n else (1 << PACK) - 1) << (g - start)
-        for i in range(start, end):
-            if not (alone >> (i - start)) & 1:
+        for i in range(block * WALK_BLOCK, min(n, block * WALK_BLOCK + WALK_BLOCK)):
+            if alone_only and index[i] != ALONE:
                 continue
             dx, dy, dz, a = direction(d, i)
             lo, hi = bound_of(t_min, i), bound_of(t_max, i)
@@ -207,12 +197,9 @@ def closest_bvh_walk(o, d, centers, radii, t_min, t_max, hit_only, bounds, order
     size = depth * (WIDE - 1) + 2
     stack, entry = np.empty((tasks, size), np.int64), np.empty((tasks, size), np.float32)
     lanes, first = np.empty((tasks, WIDE), np.float32), np.empty((tasks, huge.shape[0] + 1), np.int64)
-    wide = np.empty((tasks, PACKET_ROWS[0], PACK), W)
-    ints = np.empty((tasks, PACKET_ROWS[1], PACK), np.int64)
     for task in numba.prange(tasks):
         walk_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge, slots, ref, reach, stack[task],
-                  entry[task], lanes[task], first[task], wide[task], ints[task], np.int64(task), tasks, best_t, index,
-                  deferred)
+                  entry[task], lanes[task], first[task], np.int64(task), tasks, False, best_t, index, deferred)
     return best_t, index, deferred
 
 

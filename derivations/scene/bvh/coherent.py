@@ -116,11 +116,12 @@ def packet_leaf(o, g, centers, radii, listed, r, wide, ints, live):
 @template(inline="always")
 def walk_packet(o, d, centers, radii, t_min, t_max, bounds, order, huge, slots, ref, spread, stack, entry, lanes,
                 first, g, wide, ints, best_t, index, deferred):
-    """Whether hit-only rays g .. g + PACK − 1 are coherent (the module's rule); if so, their (best_t, index,
-    deferred) walked together, from the huge spheres (``first``'s, as walk_rays keeps it) through the tree by
+    """Hit-only rays g .. g + PACK − 1 walked together where they are coherent (the module's rule): their (best_t,
+    index, deferred), from the huge spheres (``first``'s, as walk_rays keeps it) through the tree by
     ``entered_interval``, its nearest entered child taken next and the others on ``stack`` with their entry t in
-    ``entry``; ``first``[0] then the last ray's hit. wide and ints: (PACKET_ROWS[k], PACK) scratch per ray in W
-    and int64. Without Numba's reference counting (its caller holds every array)."""
+    ``entry``; ``first``[0] then the last ray's hit. Returns bit k set for each ray it leaves to walk alone: every
+    ray where they are not coherent, the rays still open past STEPS node steps, else none. wide and ints:
+    (PACKET_ROWS[k], PACK) scratch per ray in W and int64. Inlined where it is called: it takes two dozen arrays."""
     last, every = g + PACK - 1, (1 << PACK) - 1
     for axis in range(3):  # the first and last rays alone can show the packet is not coherent
         if abs(np.float64(o[last, axis]) - np.float64(o[g, axis])) > spread or (d[g, axis] < 0) != (d[last, axis] < 0):

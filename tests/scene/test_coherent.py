@@ -39,8 +39,9 @@ def _shadow_rays(scene, width=96, height=64):
 
 
 def _packets(scene, o, d, t_max):
-    """walk_packet on each PACK rays in turn, as one task of closest_bvh_walk calls it: (the bits it left to walk
-    alone per packet, index per ray (-9 where no packet answered), deferred per ray: a sphere left to settle.py)."""
+    """walk_packets on each PACK rays in turn (a task of closest_bvh_coherent hands it a block): (the bits it left
+    to walk alone per packet, index per ray (-9 where no packet answered), deferred per ray: a sphere left to
+    settle.py)."""
     module, tree = scene_kernel("robust", d.dtype).module, scene.tree
     W = module.W
     n = len(d) // PACK * PACK
@@ -49,9 +50,9 @@ def _packets(scene, o, d, t_max):
     first = np.concatenate([[-1], tree.huge]).astype(np.int64)
     wide, ints = np.empty((PACKET_ROWS[0], PACK), W), np.empty((PACKET_ROWS[1], PACK), np.int64)
     spread = module.packet_spread(tree.bounds, tree.slots)
-    alone = [module.walk_packet(o, d, scene.centers, scene.radii, np.zeros(1, W), t_max.astype(W), tree.bounds,
-                                tree.order, tree.huge, tree.slots, tree.ref, spread, stack, entry,
-                                np.empty(8, np.float32), first, g, wide, ints, best_t, index, deferred)
+    alone = [module.walk_packets(o, d, scene.centers, scene.radii, np.zeros(1, W), t_max.astype(W), tree.bounds,
+                                 tree.order, tree.huge, tree.slots, tree.ref, spread, stack, entry,
+                                 np.empty(8, np.float32), first, g, g + PACK, wide, ints, best_t, index, deferred)
              for g in range(0, n, PACK)]
     return np.array(alone), index, deferred
 

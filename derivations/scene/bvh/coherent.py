@@ -4,7 +4,7 @@ toward one light): the packet takes a node's WIDE boxes in one float32 step for 
 
 Templates (kernels/template.py), bound per kernel with walk.py: ``closest_bvh_coherent`` is a kernel of its own, so
 that a query that has no use for packets never compiles them (route.coherent says which do); each task walks the
-rays its packets leave alone, by walk.py's ``walk_rays``. It hands ``walk_packet`` every PACK consecutive rays of a
+rays its packets leave alone, by walk.py's ``walk_rays``. It hands ``walk_packets`` every PACK consecutive rays of a
 block, which walks them together only where each ray is one the float32 step takes, their 1/d agree in sign per axis
 and their float32 origins lie within COHERENT of the root's largest side per axis, and leaves them all otherwise; a
 packet past STEPS node steps leaves its open rays. The interval step sets the bit of every slot some ray's own step
@@ -30,7 +30,7 @@ from .walk import ALONE, WALK_BLOCK, WALK_TASKS, walk_rays
 PACK = 8  # hit-only rays a packet walks together
 COHERENT = 2.0**-4  # a packet's origins span at most this fraction of the root box's largest side per axis
 STEPS = 2 * PACK  # node steps a packet may take before its open rays walk alone instead
-PACKET_ROWS = 10, 3  # rows per ray of a packet's W and int64 scratch (``walk_packet``)
+PACKET_ROWS = 10, 3  # rows per ray of a packet's W and int64 scratch (``walk_packets``)
 
 # Bound per kernel (template.bind): the generated module's types.
 W = None
@@ -52,7 +52,7 @@ def packet_spread(bounds, slots):
 
 @template(inline="always")
 def packet_rays(wide):
-    """From the packet's rays as ``walk_packet`` lays them out in ``wide``: (bit k set where ray k is one the float32
+    """From the packet's rays as ``walk_packets`` lays them out in ``wide``: (bit k set where ray k is one the float32
     step takes, then per axis the least and largest float32 1/d, o·(1/d) and origin, the largest widening, the
     least lo and the largest t_max), by one pass over the rays that stores nothing, its extremes taken on float_keys'
     integer keys, so that it vectorises."""
@@ -113,98 +113,107 @@ def packet_leaf(o, g, centers, radii, listed, r, wide, ints, live):
     return live
 
 
-@template(inline="always")
-def walk_packet(o, d, centers, radii, t_min, t_max, bounds, order, huge, slots, ref, spread, stack, entry, lanes,
-                first, g, wide, ints, best_t, index, deferred):
-    """Hit-only rays g .. g + PACK − 1 walked together where they are coherent (the module's rule): their (best_t,
-    index, deferred), from the huge spheres (``first``'s, as walk_rays keeps it) through the tree by
-    ``entered_interval``, its nearest entered child taken next and the others on ``stack`` with their entry t in
-    ``entry``; ``first``[0] then the last ray's hit. Returns bit k set for each ray it leaves to walk alone: every
-    ray where they are not coherent, the rays still open past STEPS node steps, else none. wide and ints:
-    (PACKET_ROWS[k], PACK) scratch per ray in W and int64. Inlined where it is called: it takes two dozen arrays."""
-    last, every = g + PACK - 1, (1 << PACK) - 1
-    for axis in range(3):  # the first and last rays alone can show the packet is not coherent
-        if abs(np.float64(o[last, axis]) - np.float64(o[g, axis])) > spread or (d[g, axis] < 0) != (d[last, axis] < 0):
-            return every
-    for k in range(PACK):  # the rays as rows
-        i = g + k
-        dx, dy, dz, a = direction(d, i)
-        lo, hi = bound_of(t_min, i), bound_of(t_max, i)
-        wide[0, k], wide[1, k], wide[2, k], wide[3, k], wide[4, k], wide[5, k], wide[6, k] = dx, dy, dz, a, lo, hi, hi
-        wide[7, k], wide[8, k], wide[9, k] = W(o[i, 0]), W(o[i, 1]), W(o[i, 2])
-        ints[0, k], ints[1, k], ints[2, k] = -1, -1, 1 if lo == 0 and hi == np.inf else 0
-    fine, low_i, high_i, low_q, high_q, low_s, high_s, widen, lo, hi = packet_rays(wide)
-    if fine != every:
-        return every
-    for axis in range(3):  # origins near enough, 1/d of one sign
-        if high_s[axis] - low_s[axis] > spread or (low_i[axis] < 0 and high_i[axis] >= 0):
-            return every
-    near = (0 if low_i[0] >= 0 else 3, 1 if low_i[1] >= 0 else 4, 2 if low_i[2] >= 0 else 5)
-    lo32, limit, live = down32(lo), up32(hi), every
-    listed = first if first[0] >= 0 else huge  # outside the tree, then the root
-    r, top, searching, steps = HUGE_LIST, 0, True, 0
-    while searching:
-        if r < 0:
-            live = packet_leaf(o, g, centers, radii, order if r != HUGE_LIST else listed, r, wide, ints, live)
-            if not live:
-                break
-            if r == HUGE_LIST:
-                r = 0
-                continue
-        else:
-            steps += 1
-            if steps > STEPS:
-                break
-            mask = entered_interval(bounds, r, near, low_i, high_i, low_q, high_q, lo32, limit, widen, lanes)
-            mask &= slots[r]
-            if mask:
-                s = trailing_zeros(mask)
-                mask &= mask - 1
-                if not mask:  # one child entered: taken next, not pushed
-                    r = ref[r, s]
+@template(_nrt=False)
+def walk_packets(o, d, centers, radii, t_min, t_max, bounds, order, huge, slots, ref, spread, stack, entry, lanes,
+                 first, start, end, wide, ints, best_t, index, deferred):
+    """Hit-only rays start .. end − 1 (at most 64), PACK at a time, each PACK walked together where they are coherent
+    (the module's rule): their (best_t, index, deferred), from the huge spheres (``first``'s, as walk_rays keeps it)
+    through the tree by ``entered_interval``, its nearest entered child taken next and the others on ``stack`` with
+    their entry t in ``entry``; ``first``[0] then the last ray's hit. Returns bit i − start set for each ray i it
+    leaves to walk alone: every ray of a packet whose rays are not coherent, the rays still open past STEPS node
+    steps, and the last rays short of PACK. wide and ints: (PACKET_ROWS[k], PACK) scratch per ray in W and int64.
+    Without Numba's reference counting (its caller holds every array)."""
+    every, alone = (1 << PACK) - 1, 0
+    for g in range(start, end, PACK):
+        last = g + PACK - 1
+        ready = last < end
+        for axis in range(3 if ready else 0):  # the first and last rays alone can show the packet is not coherent
+            ready &= abs(np.float64(o[last, axis]) - np.float64(o[g, axis])) <= spread
+            ready &= (d[g, axis] < 0) == (d[last, axis] < 0)
+        if not ready:
+            alone |= every << (g - start)
+            continue
+        for k in range(PACK):  # the rays as rows
+            i = g + k
+            dx, dy, dz, a = direction(d, i)
+            lo, hi = bound_of(t_min, i), bound_of(t_max, i)
+            wide[0, k], wide[1, k], wide[2, k], wide[3, k] = dx, dy, dz, a
+            wide[4, k], wide[5, k], wide[6, k] = lo, hi, hi
+            wide[7, k], wide[8, k], wide[9, k] = W(o[i, 0]), W(o[i, 1]), W(o[i, 2])
+            ints[0, k], ints[1, k], ints[2, k] = -1, -1, 1 if lo == 0 and hi == np.inf else 0
+        fine, low_i, high_i, low_q, high_q, low_s, high_s, widen, lo, hi = packet_rays(wide)
+        ready = fine == every
+        for axis in range(3):  # origins near enough, 1/d of one sign
+            ready &= (high_s[axis] - low_s[axis] <= spread) & ((low_i[axis] >= 0) | (high_i[axis] < 0))
+        if not ready:
+            alone |= every << (g - start)
+            continue
+        near = (0 if low_i[0] >= 0 else 3, 1 if low_i[1] >= 0 else 4, 2 if low_i[2] >= 0 else 5)
+        lo32, limit, live = down32(lo), up32(hi), every
+        listed = first if first[0] >= 0 else huge  # outside the tree, then the root
+        r, top, searching, steps = HUGE_LIST, 0, True, 0
+        while searching:
+            if r < 0:
+                live = packet_leaf(o, g, centers, radii, order if r != HUGE_LIST else listed, r, wide, ints, live)
+                if not live:
+                    break
+                if r == HUGE_LIST:
+                    r = 0
                     continue
-                base = top
-                mask |= 1 << s
-                while mask:  # more: pushed farthest first, the nearest taken next
+            else:
+                steps += 1
+                if steps > STEPS:
+                    break
+                mask = entered_interval(bounds, r, near, low_i, high_i, low_q, high_q, lo32, limit, widen, lanes)
+                mask &= slots[r]
+                if mask:
                     s = trailing_zeros(mask)
                     mask &= mask - 1
-                    top = pushed(stack, entry, base, top, ref[r, s], lanes[s])
-                top -= 1
-                r = stack[top]
-                continue
-        searching = top > 0
-        while searching:  # the nearest pushed node some open ray may still enter
-            top -= 1
-            if entry[top] <= limit:
-                r = stack[top]
-                break
+                    if not mask:  # one child entered: taken next, not pushed
+                        r = ref[r, s]
+                        continue
+                    base = top
+                    mask |= 1 << s
+                    while mask:  # more: pushed farthest first, the nearest taken next
+                        s = trailing_zeros(mask)
+                        mask &= mask - 1
+                        top = pushed(stack, entry, base, top, ref[r, s], lanes[s])
+                    top -= 1
+                    r = stack[top]
+                    continue
             searching = top > 0
-    for k in range(PACK):
-        best_t[g + k], index[g + k], deferred[g + k] = W(np.inf), ints[0, k], ints[1, k]
-        if ints[0, k] >= 0:  # the packet's occluder: the next rays test it first
-            first[0] = ints[0, k]
-    return live if steps > STEPS else 0
+            while searching:  # the nearest pushed node some open ray may still enter
+                top -= 1
+                if entry[top] <= limit:
+                    r = stack[top]
+                    break
+                searching = top > 0
+        for k in range(PACK):
+            best_t[g + k], index[g + k], deferred[g + k] = W(np.inf), ints[0, k], ints[1, k]
+            if ints[0, k] >= 0:  # the packet's occluder: the next rays test it first
+                first[0] = ints[0, k]
+        alone |= (live if steps > STEPS else 0) << (g - start)
+    return alone
 
 
 @template(_nrt=False)
 def coherent_rays(o, d, centers, radii, t_min, t_max, bounds, order, huge, slots, ref, reach, spread, stack, entry,
                   lanes, first, wide, ints, task, tasks, best_t, index, deferred):
-    """One parallel task of ``closest_bvh_coherent``: every tasks-th block of rays from block ``task``, PACK rays at
-    a time through ``walk_packet``, index ALONE for each ray it leaves (and for a block's last rays short of PACK),
-    then those alone by ``walk_rays``. ``first`` as walk_rays keeps it. Without Numba's reference counting (its
-    caller holds every array)."""
+    """One parallel task of ``closest_bvh_coherent``: every tasks-th block of rays from block ``task`` through
+    ``walk_packets``, index ALONE for each ray it leaves, then those alone by ``walk_rays``. ``first`` as walk_rays
+    keeps it. Without Numba's reference counting (its caller holds every array)."""
     n = d.shape[0]
     first[0] = -1
     for p in range(huge.shape[0]):
         first[p + 1] = huge[p]
     for block in range(task, (n + WALK_BLOCK - 1) // WALK_BLOCK, tasks):
-        for g in range(block * WALK_BLOCK, min(n, block * WALK_BLOCK + WALK_BLOCK), PACK):
-            alone = (1 << PACK) - 1 if g + PACK > n or spread <= 0 else walk_packet(
-                o, d, centers, radii, t_min, t_max, bounds, order, huge, slots, ref, spread, stack, entry, lanes,
-                first, g, wide, ints, best_t, index, deferred)
-            for k in range(min(PACK, n - g)):
-                if (alone >> k) & 1:
-                    index[g + k] = ALONE
+        start, end = block * WALK_BLOCK, min(n, block * WALK_BLOCK + WALK_BLOCK)
+        alone = -1 if spread <= 0 else walk_packets(o, d, centers, radii, t_min, t_max, bounds, order, huge, slots,
+                                                    ref, spread, stack, entry, lanes, first, start, end, wide, ints,
+                                                    best_t, index, deferred)
+        for i in range(start, end):
+            if (alone >> (i - start)) & 1:
+                index[i] = ALONE
     walk_rays(o, d, centers, radii, t_min, t_max, True, bounds, order, huge, slots, ref, reach, stack, entry, lanes,
               first, task, tasks, True, best_t, index, deferred)
 
@@ -212,7 +221,7 @@ def coherent_rays(o, d, centers, radii, t_min, t_max, bounds, order, huge, slots
 @template(parallel=True)
 def closest_bvh_coherent(o, d, centers, radii, t_min, t_max, bounds, order, huge, slots, ref, reach, depth):
     """``closest_bvh_walk``'s (best_t in W, index, deferred) for a hit-only query, its coherent rays walked as
-    packets (``walk_packet``) and the others alone, in each task: packets are tried where the tree's planes are
+    packets (``walk_packets``) and the others alone, in each task: packets are tried where the tree's planes are
     within the float32 step's range and it has a node."""
     n = d.shape[0]
     best_t, index, deferred = np.empty(n, W), np.empty(n, np.int64), np.empty(n, np.int64)

@@ -50,7 +50,7 @@ def packet_spread(bounds, slots):
     return COHERENT * side
 
 
-@template(inline="always")
+@template()
 def packet_rays(wide):
     """From the packet's rays as ``walk_packets`` lays them out in ``wide``: (bit k set where ray k is one the float32
     step takes, then per axis the least and largest float32 1/d, o·(1/d) and origin, the largest widening, the
@@ -214,8 +214,9 @@ def coherent_rays(o, d, centers, radii, t_min, t_max, bounds, order, huge, slots
         for i in range(start, end):
             if (alone >> (i - start)) & 1:
                 index[i] = ALONE
-    walk_rays(o, d, centers, radii, t_min, t_max, True, bounds, order, huge, slots, ref, reach, stack, entry, lanes,
-              first, task, tasks, True, best_t, index, deferred)
+    yes = n >= 0  # True, typed as closest_bvh_walk's flags are (a literal True would compile walk_rays again)
+    walk_rays(o, d, centers, radii, t_min, t_max, yes, bounds, order, huge, slots, ref, reach, stack, entry, lanes,
+              first, task, tasks, yes, best_t, index, deferred)
 
 
 @template(parallel=True)

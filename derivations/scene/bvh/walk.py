@@ -197,9 +197,9 @@ def closest_bvh_walk(o, d, centers, radii, t_min, t_max, hit_only, bounds, order
     size = depth * (WIDE - 1) + 2
     stack, entry = np.empty((tasks, size), np.int64), np.empty((tasks, size), np.float32)
     lanes, first = np.empty((tasks, WIDE), np.float32), np.empty((tasks, huge.shape[0] + 1), np.int64)
-    for task in numba.prange(tasks):
+    for task in numba.prange(tasks):  # n < 0: False, typed as closest_bvh_coherent's True (one walk_rays for both)
         walk_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge, slots, ref, reach, stack[task],
-                  entry[task], lanes[task], first[task], np.int64(task), tasks, False, best_t, index, deferred)
+                  entry[task], lanes[task], first[task], np.int64(task), tasks, n < 0, best_t, index, deferred)
     return best_t, index, deferred
 
 

@@ -23,7 +23,7 @@ from ...kernels.template import template
 from ..float_keys import down32, key, key32, up32, value, value32
 from ..sphere_test import bound_of, direction, quantities_from
 from .build import WIDE
-from .leaf_tests import HUGE_LIST, pushed, rejection, sphere_for_ray
+from .leaf_tests import HUGE_LIST, descend, rejection, sphere_for_ray
 from .slab_lanes import ELIGIBLE, entered_interval, lane_widening, takes_lanes
 from .walk import ALONE, WALK_BLOCK, WALK_TASKS, walk_rays
 
@@ -167,19 +167,7 @@ def walk_packets(o, d, centers, radii, t_min, t_max, bounds, order, huge, slots,
                 mask = entered_interval(bounds, r, near, low_i, high_i, low_q, high_q, lo32, limit, widen, lanes)
                 mask &= slots[r]
                 if mask:
-                    s = trailing_zeros(mask)
-                    mask &= mask - 1
-                    if not mask:  # one child entered: taken next, not pushed
-                        r = ref[r, s]
-                        continue
-                    base = top
-                    mask |= 1 << s
-                    while mask:  # more: pushed farthest first, the nearest taken next
-                        s = trailing_zeros(mask)
-                        mask &= mask - 1
-                        top = pushed(stack, entry, base, top, ref[r, s], lanes[s])
-                    top -= 1
-                    r = stack[top]
+                    r, top = descend(mask, r, ref, stack, entry, lanes, top)
                     continue
             searching = top > 0
             while searching:  # the nearest pushed node some open ray may still enter

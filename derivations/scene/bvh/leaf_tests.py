@@ -1,8 +1,10 @@
-"""A ray's tests at a leaf of a bvh Tree, and the walk's stack: shared by the rays that walk alone (walk.py) and the
-packets that walk together (coherent.py).
+"""A ray's tests at a leaf of a bvh Tree, the walk's stack and its step down from a node: shared by the rays that
+walk alone (walk.py) and the packets that walk together (coherent.py).
 
 Templates (kernels/template.py), bound per kernel with sphere_test.py, whose sphere test they call, so a ray's hit
 is brute force's."""
+
+from numba.cpython.unsafe.numbers import trailing_zeros
 
 from ...kernels.template import template
 from ..sphere_test import (
@@ -78,3 +80,27 @@ def pushed(stack, entry, base, top, r, t):
         k -= 1
     stack[k], entry[k] = r, t
     return top + 1
+
+
+@template(inline="always")
+def descend(mask, r, ref, stack, entry, lanes, top):
+    """From inner node r, whose slots ``mask`` (not 0) a walk may enter, with ``lanes`` their entry t: (the node it
+    takes next, the new top of ``stack``). A single entered child is taken at once, of two the farther is pushed
+    (one compare), more are pushed farthest first and the nearest taken from the top."""
+    s = trailing_zeros(mask)
+    mask &= mask - 1
+    if not mask:
+        return ref[r, s], top
+    s2 = trailing_zeros(mask)
+    mask &= mask - 1
+    if not mask:
+        near, far = (s, s2) if lanes[s] <= lanes[s2] else (s2, s)
+        stack[top], entry[top] = ref[r, far], lanes[far]
+        return ref[r, near], top + 1
+    base = top
+    mask |= (1 << s) | (1 << s2)
+    while mask:
+        s = trailing_zeros(mask)
+        mask &= mask - 1
+        top = pushed(stack, entry, base, top, ref[r, s], lanes[s])
+    return stack[top - 1], top - 1

@@ -19,14 +19,13 @@ import math
 
 import numba
 import numpy as np
-from numba.cpython.unsafe.numbers import trailing_zeros
 
 from ...kernels.simd import prefer_512
 from ...kernels.template import template
 from ..float_keys import down32, up32
 from ..sphere_test import bound_of, direction
 from .build import WIDE
-from .leaf_tests import EVERY_SPHERE, HUGE_LIST, leaf, pushed
+from .leaf_tests import EVERY_SPHERE, HUGE_LIST, descend, leaf, pushed
 from .slab_lanes import ELIGIBLE, entered_lanes, lane_widening, takes_lanes
 from .slabs import SLACK, inverse, lower, upper
 
@@ -150,27 +149,7 @@ def walk_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge,
                         mask = entered_lanes(bounds, r, near, inverse_single, offset, lo32, limit, widen, lanes)
                         mask &= slots[r]
                         if mask:
-                            s = trailing_zeros(mask)
-                            mask &= mask - 1
-                            if not mask:  # one child entered: taken next, not pushed
-                                r = ref[r, s]
-                                continue
-                            s2 = trailing_zeros(mask)
-                            mask &= mask - 1
-                            if not mask:  # two: the farther pushed
-                                near_s, far_s = (s, s2) if lanes[s] <= lanes[s2] else (s2, s)
-                                stack[top], entry[top] = ref[r, far_s], lanes[far_s]
-                                top += 1
-                                r = ref[r, near_s]
-                                continue
-                            base = top
-                            mask |= (1 << s) | (1 << s2)
-                            while mask:  # more: pushed farthest first, the nearest taken next
-                                s = trailing_zeros(mask)
-                                mask &= mask - 1
-                                top = pushed(stack, entry, base, top, ref[r, s], lanes[s])
-                            top -= 1
-                            r = stack[top]
+                            r, top = descend(mask, r, ref, stack, entry, lanes, top)
                             continue
                     searching &= top > 0
                     while searching:  # the nearest pushed node the ray may still enter before its best t

@@ -111,8 +111,9 @@ def test_a_packet_past_its_node_steps_leaves_its_open_rays_to_walk_alone(dtype, 
     o = np.full((64, 3), -8.0) + rng.uniform(0, 0.05, (64, 3))
     d = rng.uniform(0.05, 1.0, (64, 3))  # one sign per axis, directions far apart: a loose interval
     o, d, t_max = o.astype(dtype), d.astype(dtype), np.full(64, 30.0)
-    alone = _packets(scene, o, d, t_max)[0]
-    assert (alone != 0).any()
+    alone, index, _ = _packets(scene, o, d, t_max)
+    stopped = np.flatnonzero(alone != 0)  # walked (their rays' answers written), then stopped: not declined
+    assert stopped.size and (index.reshape(-1, PACK)[stopped] != -9).all()
     a = scene.intersect(o, d, need="hit", t_max=t_max)
     b = scene.intersect(o, d, need="hit", t_max=t_max, route=routes.SWEEP)
     assert np.array_equal(a.hit, b.hit) and 0 < np.mean(a.hit) < 1

@@ -4,14 +4,14 @@ toward one light): the packet takes a node's WIDE boxes in one float32 step for 
 
 Templates (kernels/template.py), bound per kernel with walk.py: ``closest_bvh_coherent`` is a kernel of its own, so
 that a query that has no use for packets never compiles them (route.coherent says which do); each task walks the
-rays its packets leave alone, by walk.py's ``walk_rays``. It hands ``walk_packets`` every PACK consecutive rays of a
-block, which walks them together only where each ray is one the float32 step takes, their 1/d agree in sign per axis
-and their float32 origins lie within COHERENT of the root's largest side per axis, and leaves them all otherwise; a
-packet past STEPS node steps leaves its open rays. The interval step sets the bit of every slot some ray's own step
-would set, so each ray meets every leaf it would meet alone; at a leaf, every open ray's rejection test runs side by
-side (the same arithmetic as ``sphere_for_ray``'s), and ``sphere_for_ray`` then takes the rays it keeps. A ray stops
-at its first confirmed hit; the packet, once every ray has. So each ray's answer is one its own walk could give (a
-sphere it hits, or none where brute force finds none), and the same for any thread count."""
+rays its packets leave alone, by walk.py's ``walk_rays``. Each task hands ``walk_packets`` its blocks of rays, which
+walks each PACK consecutive rays together only where each ray is one the float32 step takes, their 1/d agree in sign
+per axis and their float32 origins lie within COHERENT of the root's largest side per axis, and leaves them all
+otherwise; a packet past STEPS node steps leaves its open rays. The interval step sets the bit of every slot some
+ray's own step would set, so each ray meets every leaf it would meet alone; at a leaf, every open ray's rejection
+test runs side by side (the same arithmetic as ``sphere_for_ray``'s), and ``sphere_for_ray`` then takes the rays it
+keeps. A ray stops at its first confirmed hit; the packet, once every ray has. So each ray's answer is one its own
+walk could give (a sphere it hits, or none where brute force finds none), and the same for any thread count."""
 
 import math
 

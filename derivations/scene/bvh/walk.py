@@ -8,12 +8,11 @@ certainly misses it within [t_min, best]; its near plane per axis is known from 
 entered child is taken next, two are ordered by one compare, more are pushed so the nearest is taken next. The huge
 spheres outside the tree are tested first, a leaf's spheres one by one; a hit-only ray stops at its first confirmed
 hit, and tests first the sphere its task's last hit-only ray hit (neighbouring shadow rays share occluders; a large
-hit-only query's coherent rays walk PACK at a time first, coherent.py). A ray the float32 step
-does not take is left to ``closest_bvh_wide``, compiled where a query has one, which walks by float64 slab tests;
-one whose 1/d overflows there (a float64 subnormal component) would meet 0 · inf on a box's plane: it tests every
-sphere instead. Rays go in blocks of WALK_BLOCK dealt to WALK_TASKS parallel tasks in turn; a ray's hit depends on
-that ray alone (a hit-only ray's index, some sphere it hits, on its task's rays before it: the same for any thread
-count)."""
+hit-only query's coherent rays walk eight at a time first, coherent.py). A ray the float32 step does not take is
+left to ``closest_bvh_wide``, compiled where a query has one, which walks by float64 slab tests; one whose 1/d
+overflows there (a float64 subnormal component) would meet 0 · inf on a box's plane: it tests every sphere instead.
+Rays go in blocks of WALK_BLOCK dealt to WALK_TASKS parallel tasks in turn; a ray's hit depends on that ray alone (a
+hit-only ray's index, some sphere it hits, on its task's rays before it: the same for any thread count)."""
 
 import math
 

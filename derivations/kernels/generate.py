@@ -24,7 +24,7 @@ import sympy as sp
 from sympy.printing.pycode import PythonCodePrinter
 
 from ..sheet import formulations as fm
-from . import compile_gc, compile_notice, row_loops, template
+from . import compile_flags, compile_gc, compile_notice, row_loops, template
 from .robust import programs as rc
 
 NEEDS = ("hit", "t_near", "t_far")
@@ -44,6 +44,7 @@ SHARED = ("o", "c", "r")  # inputs a kernel may take as one row for every ray
 CACHE = Path(os.environ.get("DERIVATIONS_CACHE", Path.home() / ".cache" / "derivations"))
 compile_notice.install(CACHE)
 compile_gc.install()
+compile_flags.install()
 
 
 def _need(need):

@@ -21,7 +21,7 @@ LAZY_FROM = 4  # spheres per ray of a grid query from which its table rows are m
 ROWS_PER_PACKET = 4  # about the spheres a BVH packet tests: a scene with more per packet of a query makes the
 # rows of its sphere table where they are used, not all of them first
 COHERENT_FROM = 1 << 15  # rays from which a hit-only query through the tree walks its coherent rays in packets
-# first (bvh/coherent.py): a kernel of its own, whose compile (25-30 s on a fresh machine) a small query skips
+# first (bvh/coherent.py): a kernel of its own, whose compile (about 20 s on a fresh machine) a small query skips
 
 
 def _known(route):

@@ -46,13 +46,13 @@ def _packets(scene, o, d, t_max):
     W = module.W
     n = len(d) // PACK * PACK
     index, deferred, best_t = np.full(n, -9, np.int64), np.empty(n, np.int64), np.empty(n, W)
-    stack, entry = np.empty(tree.depth * 8 + 2, np.int64), np.empty(tree.depth * 8 + 2, np.float32)
+    stack = np.empty(tree.depth * 8 + 2, np.int64)
     first = np.concatenate([[-1], tree.huge]).astype(np.int64)
     wide, ints = np.empty((PACKET_ROWS[0], PACK), W), np.empty((PACKET_ROWS[1], PACK), np.int64)
     spread = module.packet_spread(tree.bounds, tree.slots)
     alone = [module.walk_packets(o, d, scene.centers, scene.radii, np.zeros(1, W), t_max.astype(W), tree.bounds,
-                                 tree.order, tree.huge, tree.slots, tree.ref, spread, stack, entry,
-                                 np.empty(8, np.float32), first, g, g + PACK, wide, ints, best_t, index, deferred)
+                                 tree.order, tree.huge, tree.slots, tree.ref, spread, stack, np.empty(8, np.float32),
+                                 first, g, g + PACK, wide, ints, best_t, index, deferred)
              for g in range(0, n, PACK)]
     return np.array(alone), index, deferred
 

@@ -23,7 +23,7 @@ from ...kernels.template import template
 from ..float_keys import down32, key, key32, up32, value, value32
 from ..sphere_test import bound_of, direction, quantities_from
 from .build import WIDE
-from .leaf_tests import HUGE_LIST, descend, rejection, sphere_for_ray
+from .leaf_tests import HUGE_LIST, descend_any, rejection, sphere_for_ray
 from .slab_lanes import ELIGIBLE, entered_interval, lane_widening, takes_lanes
 from .walk import ALONE, WALK_BLOCK, WALK_TASKS, walk_rays
 
@@ -114,15 +114,15 @@ def packet_leaf(o, g, centers, radii, listed, r, wide, ints, live):
 
 
 @template(_nrt=False)
-def walk_packets(o, d, centers, radii, t_min, t_max, bounds, order, huge, slots, ref, spread, stack, entry, lanes,
+def walk_packets(o, d, centers, radii, t_min, t_max, bounds, order, huge, slots, ref, spread, stack, lanes,
                  first, start, end, wide, ints, best_t, index, deferred):
     """Hit-only rays start .. end − 1 (at most 64), PACK at a time, each PACK walked together where they are coherent
     (the module's rule): their (best_t, index, deferred), from the huge spheres (``first``'s, as walk_rays keeps it)
-    through the tree by ``entered_interval``, its nearest entered child taken next and the others on ``stack`` with
-    their entry t in ``entry``; ``first``[0] then the last ray's hit. Returns bit i − start set for each ray i it
-    leaves to walk alone: every ray of a packet whose rays are not coherent, the rays still open past STEPS node
-    steps, and the last rays short of PACK. wide and ints: (PACKET_ROWS[k], PACK) scratch per ray in W and int64.
-    Without Numba's reference counting (its caller holds every array)."""
+    through the tree by ``entered_interval``, one entered child taken next and the others on ``stack`` in any order
+    (a hit-only walk's bound never shrinks); ``first``[0] then the last ray's hit. Returns bit i − start set for each
+    ray i it leaves to walk alone: every ray of a packet whose rays are not coherent, the rays still open past STEPS
+    node steps, and the last rays short of PACK. wide and ints: (PACKET_ROWS[k], PACK) scratch per ray in W and
+    int64. Without Numba's reference counting (its caller holds every array)."""
     every, alone = (1 << PACK) - 1, 0
     for g in range(start, end, PACK):
         last = g + PACK - 1
@@ -167,15 +167,12 @@ def walk_packets(o, d, centers, radii, t_min, t_max, bounds, order, huge, slots,
                 mask = entered_interval(bounds, r, near, low_i, high_i, low_q, high_q, lo32, limit, widen, lanes)
                 mask &= slots[r]
                 if mask:
-                    r, top = descend(mask, r, ref, stack, entry, lanes, top)
+                    r, top = descend_any(mask, r, ref, stack, top)
                     continue
             searching = top > 0
-            while searching:  # the nearest pushed node some open ray may still enter
+            if searching:  # a pushed node: the packet's bound never shrinks, so every one stays open
                 top -= 1
-                if entry[top] <= limit:
-                    r = stack[top]
-                    break
-                searching = top > 0
+                r = stack[top]
         for k in range(PACK):
             best_t[g + k], index[g + k], deferred[g + k] = W(np.inf), ints[0, k], ints[1, k]
             if ints[0, k] >= 0:  # the packet's occluder: the next rays test it first
@@ -197,7 +194,7 @@ def coherent_rays(o, d, centers, radii, t_min, t_max, bounds, order, huge, slots
     for block in range(task, (n + WALK_BLOCK - 1) // WALK_BLOCK, tasks):
         start, end = block * WALK_BLOCK, min(n, block * WALK_BLOCK + WALK_BLOCK)
         alone = -1 if spread <= 0 else walk_packets(o, d, centers, radii, t_min, t_max, bounds, order, huge, slots,
-                                                    ref, spread, stack, entry, lanes, first, start, end, wide, ints,
+                                                    ref, spread, stack, lanes, first, start, end, wide, ints,
                                                     best_t, index, deferred)
         for i in range(start, end):
             if (alone >> (i - start)) & 1:

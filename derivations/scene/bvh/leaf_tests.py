@@ -104,3 +104,16 @@ def descend(mask, r, ref, stack, entry, lanes, top):
         mask &= mask - 1
         top = pushed(stack, entry, base, top, ref[r, s], lanes[s])
     return stack[top - 1], top - 1
+
+
+@template(inline="always")
+def descend_any(mask, r, ref, stack, top):
+    """``descend`` for a hit-only walk, whose bound never shrinks while it searches, so that no order pays: the
+    first entered child taken next, the others pushed as they come, no entry kept."""
+    s = trailing_zeros(mask)
+    mask &= mask - 1
+    while mask:
+        stack[top] = ref[r, trailing_zeros(mask)]
+        mask &= mask - 1
+        top += 1
+    return ref[r, s], top

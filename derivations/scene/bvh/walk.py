@@ -5,7 +5,8 @@ A template (kernels/template.py), bound per kernel beside traverse.py's packets 
 sphere test (sphere_test.py) it shares, so a ray's closest hit is brute force's. At a node the ray's slab tests of
 all WIDE boxes are one float32 vector step (slab_lanes.py), widened so that a box is skipped only where the ray
 certainly misses it within [t_min, best]; its near plane per axis is known from the sign of its 1/d; a single
-entered child is taken next, two are ordered by one compare, more are pushed so the nearest is taken next. The huge
+entered child is taken next, two are ordered by one compare, more are pushed so the nearest is taken next (a hit-only
+ray, whose bound never shrinks while it searches, takes its children in any order and pops every one). The huge
 spheres outside the tree are tested first, a leaf's spheres one by one; a hit-only ray stops at its first confirmed
 hit, and tests first the sphere its task's last hit-only ray hit (neighbouring shadow rays share occluders; a large
 hit-only query's coherent rays walk eight at a time first, coherent.py). A ray the float32 step does not take is
@@ -24,7 +25,7 @@ from ...kernels.template import template
 from ..float_keys import down32, up32
 from ..sphere_test import bound_of, direction
 from .build import WIDE
-from .leaf_tests import EVERY_SPHERE, HUGE_LIST, descend, leaf, pushed
+from .leaf_tests import EVERY_SPHERE, HUGE_LIST, descend, descend_any, leaf, pushed
 from .slab_lanes import ELIGIBLE, entered_lanes, lane_widening, takes_lanes
 from .slabs import SLACK, inverse, lower, upper
 
@@ -105,9 +106,10 @@ def walk_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge,
     """One parallel task of ``closest_bvh_walk``: every tasks-th block of rays from block ``task``, each ray alone
     through the huge spheres, then from the root by ``entered_lanes``, its nearest entered child taken next and the
     others on ``stack`` (Tree.ref's slots) with ``entry`` their entry t (float32, rounded down; ``lanes`` the
-    step's); a ray the step does not take is left WIDE_PENDING. ``first`` holds a hit-only ray's first spheres: the
-    last such ray's hit (or −1), then the huge ones; with ``alone_only``, only the rays whose index is ALONE.
-    Without Numba's reference counting (its caller holds every array)."""
+    step's; a hit-only ray's in any order, no entry kept: ``descend_any``); a ray the step does not take is left
+    WIDE_PENDING. ``first`` holds a hit-only ray's first spheres: the last such ray's hit (or −1), then the huge
+    ones; with ``alone_only``, only the rays whose index is ALONE. Without Numba's reference counting (its caller
+    holds every array)."""
     prefer_512()
     n = d.shape[0]
     reach_ok = reach <= ELIGIBLE[2]
@@ -147,13 +149,16 @@ def walk_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge,
                     else:
                         mask = entered_lanes(bounds, r, near, inverse_single, offset, lo32, limit, widen, lanes)
                         mask &= slots[r]
+                        if mask and hit_only:
+                            r, top = descend_any(mask, r, ref, stack, top)
+                            continue
                         if mask:
                             r, top = descend(mask, r, ref, stack, entry, lanes, top)
                             continue
                     searching &= top > 0
                     while searching:  # the nearest pushed node the ray may still enter before its best t
                         top -= 1
-                        if entry[top] <= best:
+                        if hit_only or entry[top] <= best:
                             r = stack[top]
                             break
                         searching = top > 0

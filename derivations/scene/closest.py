@@ -31,13 +31,13 @@ def closest(run, o, d, centers, radii, t_min, t_max, hit_only, tree=None, camera
     them."""
     module = run.module
     t, index, deferred, hit = _route(module, o, d, centers, radii, t_min, t_max, hit_only, tree, camera, route)
-    if deferred.max(initial=-1) >= 0:  # one pass, rarely true (an UNSETTLED ray has deferred its first sphere too)
+    if deferred.max(initial=-1) >= 0:  # one pass; every UNSETTLED ray has deferred its first sphere too
         lo, hi = _working(module, t_min, t_max)
-        lost = index == UNSETTLED
-        pending = np.flatnonzero((deferred >= 0) & ~lost)
+        pending = np.flatnonzero(deferred >= 0)
+        unsettled = index[pending] == UNSETTLED
+        lost, pending = pending[unsettled], pending[~unsettled]
         if pending.size:
             module.settle_pairs(o, d, centers, radii, pending, deferred[pending], lo, hi, hit_only, t, index)
-        lost = np.flatnonzero(lost)
         if lost.size:
             lo, hi = (bound if bound.shape[0] == 1 else bound[lost] for bound in (lo, hi))
             best_t, chosen = module.settle_rays(o if o.shape[0] == 1 else o[lost], d[lost], centers, radii, lo, hi,
@@ -80,8 +80,8 @@ def _route(module, o, d, centers, radii, t_min, t_max, hit_only, tree, camera, r
     if taken == routes.BVH and o.shape[0] != 1:
         lo, hi = _working(module, t_min, t_max)
         t, index, deferred = _walked(module, o, d, centers, radii, lo, hi, hit_only, tree)
-        wide = np.flatnonzero(index == WIDE_PENDING)
-        if wide.size:  # rays the float32 step does not take: by float64 slabs
+        if index.min(initial=0) <= WIDE_PENDING:  # one pass, rarely true (WIDE_PENDING is the least index left)
+            wide = np.flatnonzero(index == WIDE_PENDING)  # rays the float32 step does not take: by float64 slabs
             t[wide], index[wide], deferred[wide] = module.closest_bvh_wide(
                 o, d, centers, radii, lo, hi, hit_only, tree.bounds, tree.child, tree.ref, tree.order, tree.huge,
                 tree.depth, wide)

@@ -26,9 +26,12 @@ def ray_bound(name, value, rays):
         return scalar
     if array.shape != (rays,):
         raise ValueError(f"{name}: expected a scalar or shape ({rays},) to match directions, got {array.shape}")
-    if np.isnan(array).any():
+    if not rays:
+        return array
+    low, high = array.min(), array.max()  # NaN where any is NaN: min and max propagate it
+    if low != low or high != high:
         raise ValueError(f"{name}: expected numbers, got NaN at ray {int(np.flatnonzero(np.isnan(array))[0])}")
-    return float(array[0]) if rays and (array == array[0]).all() else array
+    return float(low) if low == high else array
 
 
 def checked_bounds(t_min, t_max, rays):

@@ -88,7 +88,7 @@ class Scene:
             t, index = per_ray(query, o, d, t_min, t_max, self._kernel(method, dtype).module.W)
         else:
             t, index, hit = self._closest(o, d, centers, radii, t_min, t_max, set(need) <= {"hit"}, method, route)
-        if t.dtype != dtype:
+        if t.dtype != dtype and {"t", "point", "normal", "point_error"} & set(need):
             with np.errstate(over="ignore"):  # a t past the dtype's largest float rounds to inf, as a store would
                 t = t.astype(dtype)
         return self._fields(need, o, d, centers, radii, t, index, hit, dtype)

@@ -12,7 +12,8 @@ from .sphere_test import UNSETTLED
 
 LOOPS = ("derivations.scene.sphere_test", "derivations.scene.brute_force", "derivations.scene.settle",
          "derivations.scene.bvh.slabs", "derivations.scene.bvh.traverse", "derivations.scene.bvh.leaf_tests",
-         "derivations.scene.bvh.coherent", "derivations.scene.bvh.walk",
+         "derivations.scene.bvh.coherent", "derivations.scene.bvh.ray_setup",
+         "derivations.scene.bvh.walk",
          "derivations.scene.grid.rays", "derivations.scene.grid.cells")  # bound
 
 

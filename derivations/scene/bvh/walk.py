@@ -6,8 +6,10 @@ sphere test (sphere_test.py) it shares, so a ray's closest hit is brute force's.
 all WIDE boxes are one float32 vector step (slab_lanes.py), widened so that a box is skipped only where the ray
 certainly misses it within [t_min, best]; its near plane per axis is known from the sign of its 1/d; a single
 entered child is taken next, two are ordered by one compare, more are pushed so the nearest is taken next (a hit-only
-ray, whose bound never shrinks while it searches, takes its children in any order and pops every one). The huge
-spheres outside the tree are tested first, a leaf's spheres one by one; a hit-only ray stops at its first confirmed
+ray, whose bound never shrinks while it searches, takes its children in any order and pops every one). A block's
+rays are set up side by side first (ray_setup.py: 1/d, widening, bounds, and which huge spheres each may hit, in
+loops that vectorise). The huge spheres outside the tree that a ray may hit are tested first, a leaf's spheres one by
+one; a hit-only ray stops at its first confirmed
 hit, and tests first the sphere its task's last hit-only ray hit (neighbouring shadow rays share occluders; a large
 hit-only query's coherent rays walk eight at a time first, coherent.py). A ray the float32 step does not take is
 left to ``closest_bvh_wide``, compiled where a query has one, which walks by float64 slab tests; one whose 1/d
@@ -26,10 +28,34 @@ from ..float_keys import down32, up32
 from ..sphere_test import bound_of, direction
 from .build import WIDE
 from .leaf_tests import EVERY_SPHERE, HUGE_LIST, descend, descend_any, leaf, pushed
-from .slab_lanes import ELIGIBLE, entered_lanes, lane_widening, takes_lanes
+from .ray_setup import (
+    CODE,
+    DX,
+    DY,
+    DZ,
+    HI,
+    IX,
+    IY,
+    IZ,
+    LO,
+    LO32,
+    MARKED,
+    NORM,
+    QX,
+    QY,
+    QZ,
+    RANGED,
+    SETUP_ROWS,
+    TAKEN,
+    WALK_BLOCK,
+    WIDEN,
+    A,
+    block_setup,
+    near_rows,
+)
+from .slab_lanes import ELIGIBLE, entered_lanes
 from .slabs import SLACK, inverse, lower, upper
 
-WALK_BLOCK = 64  # rays per block: neighbours in a batch (a bounce from each pixel) share the nodes they read
 WALK_TASKS = 256  # parallel tasks, each taking every WALK_TASKS-th block
 WIDE_PENDING = -3  # the index closest_bvh_walk leaves for a ray the float32 step does not take
 ALONE = -4  # the index of a ray a packet left to walk alone (bvh/coherent.py)
@@ -100,72 +126,96 @@ def walk_wide(o, i, centers, radii, bounds, child, ref, order, huge, dx, dy, dz,
     return best, chosen, spare
 
 
+@template(inline="always")
+def outside_tree(huge, last, marked, listed):
+    """How many spheres outside the tree a ray tests, written to the start of ``listed``: ``last`` where ≥ 0 (its
+    task's last hit-only ray's hit), then each huge sphere p that ``block_setup`` keeps (bit p of ``marked``) or
+    does not mark."""
+    count = 0
+    if last >= 0:
+        listed[0], count = last, 1
+    for p in range(huge.shape[0]):
+        if p >= MARKED or (marked >> p) & 1:
+            listed[count], count = huge[p], count + 1
+    return count
+
+
+@template(inline="always")
+def alone_in(index, start, end):
+    """Whether any of rays start .. end − 1 is ALONE (a packet left it to walk alone)."""
+    for i in range(start, end):
+        if index[i] == ALONE:
+            return True
+    return False
+
+
 @template(_nrt=False)
 def walk_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge, slots, ref, reach, stack, entry,
-              lanes, first, task, tasks, alone_only, best_t, index, deferred):
-    """One parallel task of ``closest_bvh_walk``: every tasks-th block of rays from block ``task``, each ray alone
-    through the huge spheres, then from the root by ``entered_lanes``, its nearest entered child taken next and the
-    others on ``stack`` (Tree.ref's slots) with ``entry`` their entry t (float32, rounded down; ``lanes`` the
-    step's; a hit-only ray's in any order, no entry kept: ``descend_any``); a ray the step does not take is left
-    WIDE_PENDING. ``first`` holds a hit-only ray's first spheres: the last such ray's hit (or −1), then the huge
-    ones; with ``alone_only``, only the rays whose index is ALONE. Without Numba's reference counting (its caller
-    holds every array)."""
+              lanes, rows, marks, outside, task, tasks, alone_only, best_t, index, deferred, last):
+    """One parallel task of ``closest_bvh_walk``: every tasks-th block of rays from block ``task``, its rays set up
+    side by side (``block_setup`` into ``rows`` and ``marks``), then each ray alone through the spheres outside the
+    tree (``outside_tree``'s, in ``outside``) and from the root by ``entered_lanes``, its nearest entered child taken
+    next and the others on ``stack`` (Tree.ref's slots) with ``entry`` their entry t (float32, rounded down;
+    ``lanes`` the step's; a hit-only ray's in any order, no entry kept: ``descend_any``); a ray the step does not
+    take is left WIDE_PENDING. ``last``[0] holds the last hit-only ray's hit (or −1), which its neighbours test
+    first; with ``alone_only``, only the rays whose index is ALONE, and only blocks holding one are set up. Without
+    Numba's reference counting (its caller holds every array)."""
     prefer_512()
     n = d.shape[0]
-    reach_ok = reach <= ELIGIBLE[2]
-    first[0] = -1
-    for p in range(huge.shape[0]):
-        first[p + 1] = huge[p]
+    planes_fit = reach <= ELIGIBLE[2]
+    tree = order.shape[0] > 0
+    flat_o, flat_d = o.reshape(-1), d.reshape(-1)
+    last[0] = -1
     for block in range(task, (n + WALK_BLOCK - 1) // WALK_BLOCK, tasks):
-        for i in range(block * WALK_BLOCK, min(n, block * WALK_BLOCK + WALK_BLOCK)):
+        start, end = block * WALK_BLOCK, min(n, block * WALK_BLOCK + WALK_BLOCK)
+        if alone_only and not alone_in(index, start, end):
+            continue
+        block_setup(flat_o, flat_d, t_min, t_max, hit_only, centers, radii, huge, planes_fit, start, end, rows, marks)
+        for k in range(end - start):
+            i = start + k
             if alone_only and index[i] != ALONE:
                 continue
-            dx, dy, dz, a = direction(d, i)
-            lo, hi = bound_of(t_min, i), bound_of(t_max, i)
-            ranged = lo == 0 and hi == np.inf
-            norm_d = math.sqrt(a) if hit_only and ranged else W(0.0)  # what surely_hit reads
-            origin = np.float64(o[i, 0]), np.float64(o[i, 1]), np.float64(o[i, 2])
-            single = np.float32(origin[0]), np.float32(origin[1]), np.float32(origin[2])
-            inverse_single = (np.float32(1.0) / np.float32(dx), np.float32(1.0) / np.float32(dy),
-                              np.float32(1.0) / np.float32(dz))
-            if order.shape[0] and not (reach_ok and lo >= 0 and takes_lanes(single, inverse_single)):
-                best, chosen, spare = hi, WIDE_PENDING, -1  # for closest_bvh_wide
-            else:
-                near = (0 if inverse_single[0] >= 0 else 3, 1 if inverse_single[1] >= 0 else 4,
-                        2 if inverse_single[2] >= 0 else 5)
-                offset = single[0] * inverse_single[0], single[1] * inverse_single[1], single[2] * inverse_single[2]
-                widen, lo32 = lane_widening(origin, single, inverse_single, offset), down32(lo)
-                listed = first if hit_only and first[0] >= 0 else huge  # outside the tree, then the root
-                best, chosen, spare, r, top, limit, searching = hi, -1, -1, HUGE_LIST, 0, up32(hi), True
-                while searching:
-                    if r < 0:
-                        best, chosen, spare, searching = leaf(o, i, centers, radii, order, listed, r, dx, dy, dz, a,
-                                                              norm_d, lo, best, chosen, spare, ranged, hit_only)
-                        limit = up32(best)
-                        if r == HUGE_LIST:
-                            r = 0
-                            searching &= order.shape[0] > 0
-                            continue
-                    else:
-                        mask = entered_lanes(bounds, r, near, inverse_single, offset, lo32, limit, widen, lanes)
-                        mask &= slots[r]
-                        if mask and hit_only:
-                            r, top = descend_any(mask, r, ref, stack, top)
-                            continue
-                        if mask:
-                            r, top = descend(mask, r, ref, stack, entry, lanes, top)
-                            continue
-                    searching &= top > 0
-                    while searching:  # the nearest pushed node the ray may still enter before its best t
-                        top -= 1
-                        if hit_only or entry[top] <= best:
-                            r = stack[top]
-                            break
-                        searching = top > 0
+            code = np.int64(rows[CODE + k])
+            if tree and not code & TAKEN:
+                index[i], deferred[i], best_t[i] = WIDE_PENDING, -1, W(np.inf)  # for closest_bvh_wide
+                continue
+            dx, dy, dz, a, lo = rows[DX + k], rows[DY + k], rows[DZ + k], rows[A + k], rows[LO + k]
+            norm_d, ranged = rows[NORM + k], (code & RANGED) != 0
+            listed = outside[:outside_tree(huge, last[0] if hit_only else -1, marks[k], outside)]
+            best, chosen, spare, searching, r, top = rows[HI + k], -1, -1, True, HUGE_LIST, 0
+            near = near_rows(code)
+            inverse_single = np.float32(rows[IX + k]), np.float32(rows[IY + k]), np.float32(rows[IZ + k])
+            offset = np.float32(rows[QX + k]), np.float32(rows[QY + k]), np.float32(rows[QZ + k])
+            widen, lo32, limit = np.float32(rows[WIDEN + k]), np.float32(rows[LO32 + k]), up32(best)
+            while searching:
+                if r < 0:
+                    best, chosen, spare, searching = leaf(o, i, centers, radii, order, listed, r, dx, dy, dz, a,
+                                                          norm_d, lo, best, chosen, spare, ranged, hit_only)
+                    limit = up32(best)
+                    if r == HUGE_LIST:
+                        r = 0
+                        searching &= tree
+                        continue
+                else:
+                    mask = entered_lanes(bounds, r, near, inverse_single, offset, lo32, limit, widen, lanes)
+                    mask &= slots[r]
+                    if mask and hit_only:
+                        r, top = descend_any(mask, r, ref, stack, top)
+                        continue
+                    if mask:
+                        r, top = descend(mask, r, ref, stack, entry, lanes, top)
+                        continue
+                searching &= top > 0
+                while searching:  # the nearest pushed node the ray may still enter before its best t
+                    top -= 1
+                    if hit_only or entry[top] <= best:
+                        r = stack[top]
+                        break
+                    searching = top > 0
             index[i], deferred[i] = chosen, spare
             best_t[i] = best if (chosen >= 0) & (not hit_only) else W(np.inf)
             if hit_only and chosen >= 0:  # a shadow ray's occluder: its neighbours test it first
-                first[0] = chosen
+                last[0] = chosen
 
 
 @template(parallel=True)
@@ -179,10 +229,13 @@ def closest_bvh_walk(o, d, centers, radii, t_min, t_max, hit_only, bounds, order
     tasks = min((n + WALK_BLOCK - 1) // WALK_BLOCK, WALK_TASKS)
     size = depth * (WIDE - 1) + 2
     stack, entry = np.empty((tasks, size), np.int64), np.empty((tasks, size), np.float32)
-    lanes, first = np.empty((tasks, WIDE), np.float32), np.empty((tasks, huge.shape[0] + 1), np.int64)
+    lanes, last = np.empty((tasks, WIDE), np.float32), np.empty((tasks, 1), np.int64)
+    rows, marks = np.empty((tasks, SETUP_ROWS * WALK_BLOCK), W), np.empty((tasks, WALK_BLOCK), np.int64)
+    outside = np.empty((tasks, huge.shape[0] + 1), np.int64)
     for task in numba.prange(tasks):  # n < 0: False, typed as closest_bvh_coherent's True (one walk_rays for both)
         walk_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge, slots, ref, reach, stack[task],
-                  entry[task], lanes[task], first[task], np.int64(task), tasks, n < 0, best_t, index, deferred)
+                  entry[task], lanes[task], rows[task], marks[task], outside[task], np.int64(task), tasks, n < 0,
+                  best_t, index, deferred, last[task])
     return best_t, index, deferred
 
 

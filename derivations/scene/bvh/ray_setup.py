@@ -1,0 +1,80 @@
+"""A block of rays' quantities for the walk through a bvh Tree (walk.py), computed side by side before any ray walks:
+its direction and bounds, the float32 step's 1/d, o·(1/d), widening and bounds (slab_lanes.py), whether the step
+takes the ray, and which spheres outside the tree (the huge ones) it may hit.
+
+Templates (kernels/template.py), bound per kernel with walk.py. Each loop stores rows of one array per quantity,
+branch-free, so that it vectorises across the block's rays: a ray alone would take the same arithmetic one lane at
+a time. A huge sphere is marked rejected only where ``kept`` rejects it within [t_min, t_max], which holds for
+any smaller best t too, so skipping it changes no ray's hit."""
+
+import math
+
+import numpy as np
+
+from ...kernels.template import template
+from ..float_keys import down32
+from ..sphere_test import bound_of, kept, margin_of, quantities_from
+from .slab_lanes import lane_widening, takes_lanes
+
+WALK_BLOCK = 64  # rays per block: neighbours in a batch (a bounce from each pixel) share the nodes they read
+SETUP_ROWS = 16  # rows of a block's setup (``block_setup``), WALK_BLOCK long each, in W
+DX, DY, DZ, A, LO, HI, NORM, IX, IY, IZ, QX, QY, QZ, WIDEN, LO32, CODE = (WALK_BLOCK * row for row in range(SETUP_ROWS))
+# where each row starts: d, a = ‖d‖², lo, hi, √a, the float32 1/d, o·(1/d), widening, lo, and the code
+TAKEN, RANGED = 1, 1 << 4  # the code's bits: the float32 step takes the ray, [lo, hi] is [0, ∞); bits 1-3: its
+# 1/d is negative in x, y, z
+MARKED = 63  # huge spheres whose rejection ``block_setup`` marks (a later one is always tested)
+
+# Bound per kernel (template.bind): the generated module's types and constants.
+W = UNIT = None
+
+
+@template(inline="always")
+def near_rows(code):
+    """The rows of the planes a ray enters a box by per axis (0 or 3, 1 or 4, 2 or 5), from ``block_setup``'s
+    code: the far one where its 1/d is negative."""
+    return 3 * ((code >> 1) & 1), 1 + 3 * ((code >> 2) & 1), 2 + 3 * ((code >> 3) & 1)
+
+
+@template(_nrt=False)
+def block_setup(flat_o, flat_d, t_min, t_max, hit_only, centers, radii, huge, planes_fit, start, end, rows, marks):
+    """Rays start .. end − 1 (at most WALK_BLOCK; origins and directions as flat rows (3N,)) as the walk reads
+    them, ray k − start at k of each WALK_BLOCK-long row of ``rows`` (flat, so that its rows lie a constant apart):
+    d, a = ‖d‖², lo, hi, √a where a hit-only ray's bound is [0, ∞) (NORM), the float32 step's 1/d, o·(1/d),
+    widening and lo rounded down, and the code (TAKEN where the tree's planes fit the step, ``planes_fit``, and it
+    takes the ray; RANGED; 1/d's signs), each exact in W; marks[k] bit p set for each huge sphere p < MARKED that
+    ``kept`` keeps. One array stored per loop, so that it vectorises; without Numba's reference counting (its
+    caller holds every array)."""
+    count = end - start
+    for k in range(count):  # a bound shared by every ray is one element: a load per ray, not a vector
+        rows[LO + k], rows[HI + k] = bound_of(t_min, start + k), bound_of(t_max, start + k)
+    for k in range(count):
+        at = np.uint64(3) * np.uint64(start + k)  # unsigned, constant strides: the loads vectorise
+        dx, dy, dz = W(flat_d[at]), W(flat_d[at + np.uint64(1)]), W(flat_d[at + np.uint64(2)])
+        a = W(1.0) if UNIT else dx * dx + dy * dy + dz * dz
+        lo, hi = rows[LO + k], rows[HI + k]
+        ranged = (lo == 0) & (hi == np.inf)
+        origin = np.float64(flat_o[at]), np.float64(flat_o[at + np.uint64(1)]), np.float64(flat_o[at + np.uint64(2)])
+        near = np.float32(origin[0]), np.float32(origin[1]), np.float32(origin[2])
+        inverse = np.float32(1.0) / np.float32(dx), np.float32(1.0) / np.float32(dy), np.float32(1.0) / np.float32(dz)
+        offset = near[0] * inverse[0], near[1] * inverse[1], near[2] * inverse[2]
+        taken = planes_fit & (lo >= 0) & takes_lanes(near, inverse)
+        rows[DX + k], rows[DY + k], rows[DZ + k], rows[A + k] = dx, dy, dz, a
+        rows[NORM + k] = math.sqrt(a) if hit_only & ranged else W(0.0)
+        rows[IX + k], rows[IY + k], rows[IZ + k] = W(inverse[0]), W(inverse[1]), W(inverse[2])
+        rows[QX + k], rows[QY + k], rows[QZ + k] = W(offset[0]), W(offset[1]), W(offset[2])
+        rows[WIDEN + k] = W(lane_widening(origin, near, inverse, offset))
+        rows[LO32 + k] = W(down32(lo))
+        rows[CODE + k] = W((TAKEN if taken else 0) | (RANGED if ranged else 0) | (2 if inverse[0] < 0 else 0)
+                          | (4 if inverse[1] < 0 else 0) | (8 if inverse[2] < 0 else 0))
+    for k in range(count):
+        marks[k] = 0
+    for p in range(min(huge.shape[0], MARKED)):
+        j, bit = huge[p], 1 << p
+        for k in range(count):
+            at = np.uint64(3) * np.uint64(start + k)
+            fx, fy, fz, C_j, K_j, _, _ = quantities_from(W(flat_o[at]), W(flat_o[at + np.uint64(1)]),
+                                                         W(flat_o[at + np.uint64(2)]), centers, radii, j)
+            a = rows[A + k]
+            h = rows[DX + k] * fx + rows[DY + k] * fy + rows[DZ + k] * fz
+            keep = kept(True, h, h * h - a * C_j, a, margin_of(a, K_j), rows[HI + k], rows[LO + k])
+            marks[k] |= bit if keep else 0

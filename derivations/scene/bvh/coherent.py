@@ -24,7 +24,7 @@ from ..float_keys import down32, key, key32, up32, value, value32
 from ..sphere_test import bound_of, direction, quantities_from
 from .build import WIDE
 from .leaf_tests import HUGE_LIST, descend_any, rejection, sphere_for_ray
-from .ray_setup import SETUP_ROWS
+from .ray_setup import SETUP_ROWS, SINGLE_ROWS
 from .slab_lanes import ELIGIBLE, entered_interval, lane_widening, takes_lanes
 from .walk import ALONE, WALK_BLOCK, WALK_TASKS, walk_rays
 
@@ -202,7 +202,7 @@ def coherent_rays(o, d, centers, radii, t_min, t_max, bounds, order, huge, slots
                 index[i] = ALONE
     yes = n >= 0  # True, typed as closest_bvh_walk's flags are (a literal True would compile walk_rays again)
     walk_rays(o, d, centers, radii, t_min, t_max, yes, bounds, order, huge, slots, ref, reach, stack, entry, lanes,
-              setup[0], setup[1], setup[2], task, tasks, yes, best_t, index, deferred, first)
+              setup[0], setup[1], setup[2], setup[3], task, tasks, yes, best_t, index, deferred, first)
 
 
 @template(parallel=True)
@@ -218,10 +218,12 @@ def closest_bvh_coherent(o, d, centers, radii, t_min, t_max, bounds, order, huge
     stack, entry = np.empty((tasks, size), np.int64), np.empty((tasks, size), np.float32)
     lanes, first = np.empty((tasks, WIDE), np.float32), np.empty((tasks, huge.shape[0] + 1), np.int64)
     wide, ints = np.empty((tasks, PACKET_ROWS[0], PACK), W), np.empty((tasks, PACKET_ROWS[1], PACK), np.int64)
-    rows, marks = np.empty((tasks, SETUP_ROWS * WALK_BLOCK), W), np.empty((tasks, WALK_BLOCK), np.int64)
-    outside = np.empty((tasks, huge.shape[0] + 1), np.int64)
+    rows, single = (np.empty((tasks, SETUP_ROWS * WALK_BLOCK), W),
+                    np.empty((tasks, SINGLE_ROWS * WALK_BLOCK), np.float32))
+    marks, outside = np.empty((tasks, WALK_BLOCK), np.int64), np.empty((tasks, huge.shape[0] + 1), np.int64)
     for task in numba.prange(tasks):
         coherent_rays(o, d, centers, radii, t_min, t_max, bounds, order, huge, slots, ref, reach, spread,
                       stack[task], entry[task], lanes[task], first[task], wide[task], ints[task],
-                      (rows[task], marks[task], outside[task]), np.int64(task), tasks, best_t, index, deferred)
+                      (rows[task], single[task], marks[task], outside[task]), np.int64(task), tasks, best_t, index,
+                      deferred)
     return best_t, index, deferred

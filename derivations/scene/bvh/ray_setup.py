@@ -17,9 +17,11 @@ from ..sphere_test import bound_of, kept, margin_of, quantities_from
 from .slab_lanes import lane_widening, takes_lanes
 
 WALK_BLOCK = 64  # rays per block: neighbours in a batch (a bounce from each pixel) share the nodes they read
-SETUP_ROWS = 16  # rows of a block's setup (``block_setup``), WALK_BLOCK long each, in W
-DX, DY, DZ, A, LO, HI, NORM, IX, IY, IZ, QX, QY, QZ, WIDEN, LO32, CODE = (WALK_BLOCK * row for row in range(SETUP_ROWS))
-# where each row starts: d, a = ‖d‖², lo, hi, √a, the float32 1/d, o·(1/d), widening, lo, and the code
+SETUP_ROWS, SINGLE_ROWS = 8, 8  # rows of a block's setup (``block_setup``) in W and in float32, WALK_BLOCK long each
+DX, DY, DZ, A, LO, HI, NORM, CODE = (WALK_BLOCK * row for row in range(SETUP_ROWS))  # where each W row starts: d,
+# a = ‖d‖², lo, hi, √a and the code
+IX, IY, IZ, QX, QY, QZ, WIDEN, LO32 = (WALK_BLOCK * row for row in range(SINGLE_ROWS))  # and each float32 row: the
+# float32 step's 1/d, o·(1/d), widening and lo
 TAKEN, RANGED = 1, 1 << 4  # the code's bits: the float32 step takes the ray, [lo, hi] is [0, ∞); bits 1-3: its
 # 1/d is negative in x, y, z
 MARKED = 63  # huge spheres whose rejection ``block_setup`` marks (a later one is always tested)
@@ -36,14 +38,15 @@ def near_rows(code):
 
 
 @template(_nrt=False)
-def block_setup(flat_o, flat_d, t_min, t_max, hit_only, centers, radii, huge, planes_fit, start, end, rows, marks):
+def block_setup(flat_o, flat_d, t_min, t_max, hit_only, centers, radii, huge, planes_fit, start, end, rows, single,
+                marks):
     """Rays start .. end − 1 (at most WALK_BLOCK; origins and directions as flat rows (3N,)) as the walk reads
-    them, ray k − start at k of each WALK_BLOCK-long row of ``rows`` (flat, so that its rows lie a constant apart):
-    d, a = ‖d‖², lo, hi, √a where a hit-only ray's bound is [0, ∞) (NORM), the float32 step's 1/d, o·(1/d),
-    widening and lo rounded down, and the code (TAKEN where the tree's planes fit the step, ``planes_fit``, and it
-    takes the ray; RANGED; 1/d's signs), each exact in W; marks[k] bit p set for each huge sphere p < MARKED that
-    ``kept`` keeps. One array stored per loop, so that it vectorises; without Numba's reference counting (its
-    caller holds every array)."""
+    them, ray k − start at k of each WALK_BLOCK-long row (flat arrays, so that rows lie a constant apart): in
+    ``rows``, d, a = ‖d‖², lo, hi, √a where a hit-only ray's bound is [0, ∞) (NORM) and the code (TAKEN where the
+    tree's planes fit the step, ``planes_fit``, and it takes the ray; RANGED; 1/d's signs), each exact in W; in
+    ``single``, the float32 step's 1/d, o·(1/d), widening and lo rounded down; marks[k] bit p set for each huge
+    sphere p < MARKED that ``kept`` keeps. Branch-free, so that the loops vectorise; without Numba's reference
+    counting (its caller holds every array)."""
     count = end - start
     for k in range(count):  # a bound shared by every ray is one element: a load per ray, not a vector
         rows[LO + k], rows[HI + k] = bound_of(t_min, start + k), bound_of(t_max, start + k)
@@ -60,10 +63,10 @@ def block_setup(flat_o, flat_d, t_min, t_max, hit_only, centers, radii, huge, pl
         taken = planes_fit & (lo >= 0) & takes_lanes(near, inverse)
         rows[DX + k], rows[DY + k], rows[DZ + k], rows[A + k] = dx, dy, dz, a
         rows[NORM + k] = math.sqrt(a) if hit_only & ranged else W(0.0)
-        rows[IX + k], rows[IY + k], rows[IZ + k] = W(inverse[0]), W(inverse[1]), W(inverse[2])
-        rows[QX + k], rows[QY + k], rows[QZ + k] = W(offset[0]), W(offset[1]), W(offset[2])
-        rows[WIDEN + k] = W(lane_widening(origin, near, inverse, offset))
-        rows[LO32 + k] = W(down32(lo))
+        single[IX + k], single[IY + k], single[IZ + k] = inverse
+        single[QX + k], single[QY + k], single[QZ + k] = offset
+        single[WIDEN + k] = lane_widening(origin, near, inverse, offset)
+        single[LO32 + k] = down32(lo)
         rows[CODE + k] = W((TAKEN if taken else 0) | (RANGED if ranged else 0) | (2 if inverse[0] < 0 else 0)
                           | (4 if inverse[1] < 0 else 0) | (8 if inverse[2] < 0 else 0))
     for k in range(count):

@@ -46,6 +46,7 @@ from .ray_setup import (
     QZ,
     RANGED,
     SETUP_ROWS,
+    SINGLE_ROWS,
     TAKEN,
     WALK_BLOCK,
     WIDEN,
@@ -151,7 +152,7 @@ def alone_in(index, start, end):
 
 @template(_nrt=False)
 def walk_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge, slots, ref, reach, stack, entry,
-              lanes, rows, marks, outside, task, tasks, alone_only, best_t, index, deferred, last):
+              lanes, rows, single, marks, outside, task, tasks, alone_only, best_t, index, deferred, last):
     """One parallel task of ``closest_bvh_walk``: every tasks-th block of rays from block ``task``, its rays set up
     side by side (``block_setup`` into ``rows`` and ``marks``), then each ray alone through the spheres outside the
     tree (``outside_tree``'s, in ``outside``) and from the root by ``entered_lanes``, its nearest entered child taken
@@ -170,7 +171,8 @@ def walk_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge,
         start, end = block * WALK_BLOCK, min(n, block * WALK_BLOCK + WALK_BLOCK)
         if alone_only and not alone_in(index, start, end):
             continue
-        block_setup(flat_o, flat_d, t_min, t_max, hit_only, centers, radii, huge, planes_fit, start, end, rows, marks)
+        block_setup(flat_o, flat_d, t_min, t_max, hit_only, centers, radii, huge, planes_fit, start, end, rows, single,
+                    marks)
         for k in range(end - start):
             i = start + k
             if alone_only and index[i] != ALONE:
@@ -182,11 +184,12 @@ def walk_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge,
             dx, dy, dz, a, lo = rows[DX + k], rows[DY + k], rows[DZ + k], rows[A + k], rows[LO + k]
             norm_d, ranged = rows[NORM + k], (code & RANGED) != 0
             listed = outside[:outside_tree(huge, last[0] if hit_only else -1, marks[k], outside)]
-            best, chosen, spare, searching, r, top = rows[HI + k], -1, -1, True, HUGE_LIST, 0
+            best, chosen, spare, searching, top = rows[HI + k], -1, -1, tree or listed.shape[0] > 0, 0
+            r = HUGE_LIST if listed.shape[0] else 0  # the spheres outside the tree first, if any
             near = near_rows(code)
-            inverse_single = np.float32(rows[IX + k]), np.float32(rows[IY + k]), np.float32(rows[IZ + k])
-            offset = np.float32(rows[QX + k]), np.float32(rows[QY + k]), np.float32(rows[QZ + k])
-            widen, lo32, limit = np.float32(rows[WIDEN + k]), np.float32(rows[LO32 + k]), up32(best)
+            inverse_single = single[IX + k], single[IY + k], single[IZ + k]
+            offset = single[QX + k], single[QY + k], single[QZ + k]
+            widen, lo32, limit = single[WIDEN + k], single[LO32 + k], up32(best)
             while searching:
                 if r < 0:
                     best, chosen, spare, searching = leaf(o, i, centers, radii, order, listed, r, dx, dy, dz, a,
@@ -230,11 +233,13 @@ def closest_bvh_walk(o, d, centers, radii, t_min, t_max, hit_only, bounds, order
     size = depth * (WIDE - 1) + 2
     stack, entry = np.empty((tasks, size), np.int64), np.empty((tasks, size), np.float32)
     lanes, last = np.empty((tasks, WIDE), np.float32), np.empty((tasks, 1), np.int64)
-    rows, marks = np.empty((tasks, SETUP_ROWS * WALK_BLOCK), W), np.empty((tasks, WALK_BLOCK), np.int64)
-    outside = np.empty((tasks, huge.shape[0] + 1), np.int64)
+    rows, single = (np.empty((tasks, SETUP_ROWS * WALK_BLOCK), W),
+                    np.empty((tasks, SINGLE_ROWS * WALK_BLOCK), np.float32))
+    marks, outside = np.empty((tasks, WALK_BLOCK), np.int64), np.empty((tasks, huge.shape[0] + 1), np.int64)
     for task in numba.prange(tasks):  # n < 0: False, typed as closest_bvh_coherent's True (one walk_rays for both)
         walk_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge, slots, ref, reach, stack[task],
-                  entry[task], lanes[task], rows[task], marks[task], outside[task], np.int64(task), tasks, n < 0,
+                  entry[task], lanes[task], rows[task], single[task], marks[task], outside[task],
+                  np.int64(task), tasks, n < 0,
                   best_t, index, deferred, last[task])
     return best_t, index, deferred
 

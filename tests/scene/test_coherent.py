@@ -8,7 +8,8 @@ import pytest
 
 from derivations.scene import Scene
 from derivations.scene import route as routes
-from derivations.scene.bvh.coherent import PACK, PACKET_ROWS
+from derivations.scene.bvh.coherent import PACK
+from derivations.scene.bvh.ray_setup import SETUP_ROWS, SINGLE_ROWS, WALK_BLOCK
 from derivations.scene.closest import closest, scene_kernel
 from derivations.scene.sphere_test import UNSETTLED
 
@@ -39,21 +40,27 @@ def _shadow_rays(scene, width=96, height=64):
 
 
 def _packets(scene, o, d, t_max):
-    """walk_packets on each PACK rays in turn (a task of closest_bvh_coherent hands it a block): (the bits it left
-    to walk alone per packet, index per ray (-9 where no packet answered), deferred per ray: a sphere left to
-    settle.py)."""
+    """walk_packets on each PACK rays in turn, set up by block_setup (a task of closest_bvh_coherent hands it a
+    block): (the bits it left to walk alone per packet, index per ray (-9 where no packet answered), deferred per
+    ray: a sphere left to settle.py)."""
     module, tree = scene_kernel("robust", d.dtype).module, scene.tree
     W = module.W
     n = len(d) // PACK * PACK
     index, deferred, best_t = np.full(n, -9, np.int64), np.empty(n, np.int64), np.empty(n, W)
     stack = np.empty(tree.depth * 8 + 2, np.int64)
     first = np.concatenate([[-1], tree.huge]).astype(np.int64)
-    wide, ints = np.empty((PACKET_ROWS[0], PACK), W), np.empty((PACKET_ROWS[1], PACK), np.int64)
+    best, ints = np.empty(PACK, W), np.empty((2, PACK), np.int64)
+    rows, single = np.empty(SETUP_ROWS * WALK_BLOCK, W), np.empty(SINGLE_ROWS * WALK_BLOCK, np.float32)
+    marks = np.empty(WALK_BLOCK, np.int64)
     spread = module.packet_spread(tree.bounds, tree.slots)
-    alone = [module.walk_packets(o, d, scene.centers, scene.radii, np.zeros(1, W), t_max.astype(W), tree.bounds,
-                                 tree.order, tree.huge, tree.slots, tree.ref, spread, stack, np.empty(8, np.float32),
-                                 first, g, g + PACK, wide, ints, best_t, index, deferred)
-             for g in range(0, n, PACK)]
+    lo, hi = np.zeros(1, W), t_max.astype(W)
+    alone = []
+    for g in range(0, n, PACK):
+        module.block_setup(o.reshape(-1), d.reshape(-1), lo, hi, True, scene.centers, scene.radii, tree.huge, True, g,
+                           g + PACK, rows, single, marks)
+        alone.append(module.walk_packets(o, d, scene.centers, scene.radii, tree.bounds, tree.order, tree.huge,
+                                         tree.slots, tree.ref, spread, stack, np.empty(8, np.float32), first, g,
+                                         g + PACK, rows, single, best, ints, best_t, index, deferred))
     return np.array(alone), index, deferred
 
 

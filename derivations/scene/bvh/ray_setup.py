@@ -17,9 +17,9 @@ from ..sphere_test import bound_of, kept, margin_of, quantities_from
 from .slab_lanes import lane_widening, takes_lanes
 
 WALK_BLOCK = 64  # rays per block: neighbours in a batch (a bounce from each pixel) share the nodes they read
-SETUP_ROWS, SINGLE_ROWS = 8, 8  # rows of a block's setup (``block_setup``) in W and in float32, WALK_BLOCK long each
-DX, DY, DZ, A, LO, HI, NORM, CODE = (WALK_BLOCK * row for row in range(SETUP_ROWS))  # where each W row starts: d,
-# a = ‖d‖², lo, hi, √a and the code
+SETUP_ROWS, SINGLE_ROWS = 11, 8  # rows of a block's setup (``block_setup``) in W and in float32, WALK_BLOCK long each
+DX, DY, DZ, A, LO, HI, NORM, CODE, OX, OY, OZ = (WALK_BLOCK * row for row in range(SETUP_ROWS))  # where each W row
+# starts: d, a = ‖d‖², lo, hi, √a, the code and o
 IX, IY, IZ, QX, QY, QZ, WIDEN, LO32 = (WALK_BLOCK * row for row in range(SINGLE_ROWS))  # and each float32 row: the
 # float32 step's 1/d, o·(1/d), widening and lo
 TAKEN, RANGED = 1, 1 << 4  # the code's bits: the float32 step takes the ray, [lo, hi] is [0, ∞); bits 1-3: its
@@ -43,7 +43,7 @@ def block_setup(flat_o, flat_d, t_min, t_max, hit_only, centers, radii, huge, pl
     """Rays start .. end − 1 (at most WALK_BLOCK; origins and directions as flat rows (3N,)) as the walk reads
     them, ray k − start at k of each WALK_BLOCK-long row (flat arrays, so that rows lie a constant apart): in
     ``rows``, d, a = ‖d‖², lo, hi, √a where a hit-only ray's bound is [0, ∞) (NORM) and the code (TAKEN where the
-    tree's planes fit the step, ``planes_fit``, and it takes the ray; RANGED; 1/d's signs), each exact in W; in
+    tree's planes fit the step, ``planes_fit``, and it takes the ray; RANGED; 1/d's signs) and o, each exact in W; in
     ``single``, the float32 step's 1/d, o·(1/d), widening and lo rounded down; marks[k] bit p set for each huge
     sphere p < MARKED that ``kept`` keeps. Branch-free, so that the loops vectorise; without Numba's reference
     counting (its caller holds every array)."""
@@ -62,6 +62,7 @@ def block_setup(flat_o, flat_d, t_min, t_max, hit_only, centers, radii, huge, pl
         offset = near[0] * inverse[0], near[1] * inverse[1], near[2] * inverse[2]
         taken = planes_fit & (lo >= 0) & takes_lanes(near, inverse)
         rows[DX + k], rows[DY + k], rows[DZ + k], rows[A + k] = dx, dy, dz, a
+        rows[OX + k], rows[OY + k], rows[OZ + k] = W(origin[0]), W(origin[1]), W(origin[2])
         rows[NORM + k] = math.sqrt(a) if hit_only & ranged else W(0.0)
         single[IX + k], single[IY + k], single[IZ + k] = inverse
         single[QX + k], single[QY + k], single[QZ + k] = offset
@@ -74,9 +75,7 @@ def block_setup(flat_o, flat_d, t_min, t_max, hit_only, centers, radii, huge, pl
     for p in range(min(huge.shape[0], MARKED)):
         j, bit = huge[p], 1 << p
         for k in range(count):
-            at = np.uint64(3) * np.uint64(start + k)
-            fx, fy, fz, C_j, K_j, _, _ = quantities_from(W(flat_o[at]), W(flat_o[at + np.uint64(1)]),
-                                                         W(flat_o[at + np.uint64(2)]), centers, radii, j)
+            fx, fy, fz, C_j, K_j, _, _ = quantities_from(rows[OX + k], rows[OY + k], rows[OZ + k], centers, radii, j)
             a = rows[A + k]
             h = rows[DX + k] * fx + rows[DY + k] * fy + rows[DZ + k] * fz
             keep = kept(True, h, h * h - a * C_j, a, margin_of(a, K_j), rows[HI + k], rows[LO + k])

@@ -141,84 +141,82 @@ def outside_tree(huge, last, marked, listed):
     return count
 
 
-@template(inline="always")
-def alone_in(index, start, end):
-    """Whether any of rays start .. end − 1 is ALONE (a packet left it to walk alone)."""
-    for i in range(start, end):
-        if index[i] == ALONE:
-            return True
-    return False
+@template(_nrt=False)
+def walk_block(o, centers, radii, hit_only, bounds, order, huge, slots, ref, stack, entry, lanes, rows, single, marks,
+               outside, start, end, alone_only, best_t, index, deferred, last):
+    """Rays start .. end − 1, set up by ``block_setup`` in ``rows``, ``single`` and ``marks``, each alone through the
+    spheres outside the tree (``outside_tree``'s, in ``outside``) and from the root by ``entered_lanes``, its
+    nearest entered child taken next and the others on ``stack`` (Tree.ref's slots) with ``entry`` their entry t
+    (float32, rounded down; ``lanes`` the step's; a hit-only ray's in any order, no entry kept: ``descend_any``); a
+    ray the step does not take is left WIDE_PENDING. ``last``[0] holds the last hit-only ray's hit (or −1), which
+    its neighbours test first; with ``alone_only``, only the rays whose index is ALONE. Without Numba's reference
+    counting (its caller holds every array)."""
+    prefer_512()
+    tree = order.shape[0] > 0
+    for k in range(end - start):
+        i = start + k
+        if alone_only and index[i] != ALONE:
+            continue
+        code = np.int64(rows[CODE + k])
+        if tree and not code & TAKEN:
+            index[i], deferred[i], best_t[i] = WIDE_PENDING, -1, W(np.inf)  # for closest_bvh_wide
+            continue
+        dx, dy, dz, a, lo = rows[DX + k], rows[DY + k], rows[DZ + k], rows[A + k], rows[LO + k]
+        norm_d, ranged = rows[NORM + k], (code & RANGED) != 0
+        listed = outside[:outside_tree(huge, last[0] if hit_only else -1, marks[k], outside)]
+        best, chosen, spare, searching, top = rows[HI + k], -1, -1, tree or listed.shape[0] > 0, 0
+        r = HUGE_LIST if listed.shape[0] else 0  # the spheres outside the tree first, if any
+        near = near_rows(code)
+        inverse_single = single[IX + k], single[IY + k], single[IZ + k]
+        offset = single[QX + k], single[QY + k], single[QZ + k]
+        widen, lo32, limit = single[WIDEN + k], single[LO32 + k], up32(best)
+        while searching:
+            if r < 0:
+                best, chosen, spare, searching = leaf(o, i, centers, radii, order, listed, r, dx, dy, dz, a,
+                                                      norm_d, lo, best, chosen, spare, ranged, hit_only)
+                limit = up32(best)
+                if r == HUGE_LIST:
+                    r = 0
+                    searching &= tree
+                    continue
+            else:
+                mask = entered_lanes(bounds, r, near, inverse_single, offset, lo32, limit, widen, lanes)
+                mask &= slots[r]
+                if mask and hit_only:
+                    r, top = descend_any(mask, r, ref, stack, top)
+                    continue
+                if mask:
+                    r, top = descend(mask, r, ref, stack, entry, lanes, top)
+                    continue
+            searching &= top > 0
+            while searching:  # the nearest pushed node the ray may still enter before its best t
+                top -= 1
+                if hit_only or entry[top] <= best:
+                    r = stack[top]
+                    break
+                searching = top > 0
+        index[i], deferred[i] = chosen, spare
+        best_t[i] = best if (chosen >= 0) & (not hit_only) else W(np.inf)
+        if hit_only and chosen >= 0:  # a shadow ray's occluder: its neighbours test it first
+            last[0] = chosen
 
 
 @template(_nrt=False)
 def walk_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge, slots, ref, reach, stack, entry,
-              lanes, rows, single, marks, outside, task, tasks, alone_only, best_t, index, deferred, last):
+              lanes, rows, single, marks, outside, task, tasks, best_t, index, deferred, last):
     """One parallel task of ``closest_bvh_walk``: every tasks-th block of rays from block ``task``, its rays set up
-    side by side (``block_setup`` into ``rows`` and ``marks``), then each ray alone through the spheres outside the
-    tree (``outside_tree``'s, in ``outside``) and from the root by ``entered_lanes``, its nearest entered child taken
-    next and the others on ``stack`` (Tree.ref's slots) with ``entry`` their entry t (float32, rounded down;
-    ``lanes`` the step's; a hit-only ray's in any order, no entry kept: ``descend_any``); a ray the step does not
-    take is left WIDE_PENDING. ``last``[0] holds the last hit-only ray's hit (or −1), which its neighbours test
-    first; with ``alone_only``, only the rays whose index is ALONE, and only blocks holding one are set up. Without
-    Numba's reference counting (its caller holds every array)."""
-    prefer_512()
+    side by side (``block_setup``), then walked (``walk_block``); ``last`` as walk_block keeps it. Without Numba's
+    reference counting (its caller holds every array)."""
     n = d.shape[0]
     planes_fit = reach <= ELIGIBLE[2]
-    tree = order.shape[0] > 0
     flat_o, flat_d = o.reshape(-1), d.reshape(-1)
     last[0] = -1
     for block in range(task, (n + WALK_BLOCK - 1) // WALK_BLOCK, tasks):
         start, end = block * WALK_BLOCK, min(n, block * WALK_BLOCK + WALK_BLOCK)
-        if alone_only and not alone_in(index, start, end):
-            continue
         block_setup(flat_o, flat_d, t_min, t_max, hit_only, centers, radii, huge, planes_fit, start, end, rows, single,
                     marks)
-        for k in range(end - start):
-            i = start + k
-            if alone_only and index[i] != ALONE:
-                continue
-            code = np.int64(rows[CODE + k])
-            if tree and not code & TAKEN:
-                index[i], deferred[i], best_t[i] = WIDE_PENDING, -1, W(np.inf)  # for closest_bvh_wide
-                continue
-            dx, dy, dz, a, lo = rows[DX + k], rows[DY + k], rows[DZ + k], rows[A + k], rows[LO + k]
-            norm_d, ranged = rows[NORM + k], (code & RANGED) != 0
-            listed = outside[:outside_tree(huge, last[0] if hit_only else -1, marks[k], outside)]
-            best, chosen, spare, searching, top = rows[HI + k], -1, -1, tree or listed.shape[0] > 0, 0
-            r = HUGE_LIST if listed.shape[0] else 0  # the spheres outside the tree first, if any
-            near = near_rows(code)
-            inverse_single = single[IX + k], single[IY + k], single[IZ + k]
-            offset = single[QX + k], single[QY + k], single[QZ + k]
-            widen, lo32, limit = single[WIDEN + k], single[LO32 + k], up32(best)
-            while searching:
-                if r < 0:
-                    best, chosen, spare, searching = leaf(o, i, centers, radii, order, listed, r, dx, dy, dz, a,
-                                                          norm_d, lo, best, chosen, spare, ranged, hit_only)
-                    limit = up32(best)
-                    if r == HUGE_LIST:
-                        r = 0
-                        searching &= tree
-                        continue
-                else:
-                    mask = entered_lanes(bounds, r, near, inverse_single, offset, lo32, limit, widen, lanes)
-                    mask &= slots[r]
-                    if mask and hit_only:
-                        r, top = descend_any(mask, r, ref, stack, top)
-                        continue
-                    if mask:
-                        r, top = descend(mask, r, ref, stack, entry, lanes, top)
-                        continue
-                searching &= top > 0
-                while searching:  # the nearest pushed node the ray may still enter before its best t
-                    top -= 1
-                    if hit_only or entry[top] <= best:
-                        r = stack[top]
-                        break
-                    searching = top > 0
-            index[i], deferred[i] = chosen, spare
-            best_t[i] = best if (chosen >= 0) & (not hit_only) else W(np.inf)
-            if hit_only and chosen >= 0:  # a shadow ray's occluder: its neighbours test it first
-                last[0] = chosen
+        walk_block(o, centers, radii, hit_only, bounds, order, huge, slots, ref, stack, entry, lanes, rows, single,
+                   marks, outside, start, end, n < 0, best_t, index, deferred, last)
 
 
 @template(parallel=True)
@@ -236,11 +234,10 @@ def closest_bvh_walk(o, d, centers, radii, t_min, t_max, hit_only, bounds, order
     rows, single = (np.empty((tasks, SETUP_ROWS * WALK_BLOCK), W),
                     np.empty((tasks, SINGLE_ROWS * WALK_BLOCK), np.float32))
     marks, outside = np.empty((tasks, WALK_BLOCK), np.int64), np.empty((tasks, huge.shape[0] + 1), np.int64)
-    for task in numba.prange(tasks):  # n < 0: False, typed as closest_bvh_coherent's True (one walk_rays for both)
+    for task in numba.prange(tasks):
         walk_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge, slots, ref, reach, stack[task],
-                  entry[task], lanes[task], rows[task], single[task], marks[task], outside[task],
-                  np.int64(task), tasks, n < 0,
-                  best_t, index, deferred, last[task])
+                  entry[task], lanes[task], rows[task], single[task], marks[task], outside[task], np.int64(task),
+                  tasks, best_t, index, deferred, last[task])
     return best_t, index, deferred
 
 

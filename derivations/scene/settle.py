@@ -5,11 +5,11 @@ first program alone; where that cannot settle a pair's roots, the loop defers th
 on, or, at a second, leaves the ray UNSETTLED. ``settle_pairs`` takes each deferred sphere's roots by the later
 tiers and keeps it where ``better`` accepts it over the loop's hit (best t in W, exact), ``settle_rays`` redoes an
 unsettled ray by brute force: the one rule over the same roots, so the hits are brute force's. Both are compiled
-on their first call, by the first query that needs them, and never inside a route's loop."""
+on their first call, by the first query that needs them, and never inside a route's loop; both run on one thread,
+since a query leaves them few (tens in 10⁵ rays: tens of µs) and a parallel loop would double their compile."""
 
 import math
 
-import numba
 import numpy as np
 
 from ..kernels.simd import prefer_512
@@ -41,12 +41,12 @@ from .sphere_test import (
 W = ROBUST = None
 
 
-@template(parallel=True)
+@template()
 def settle_pairs(o, d, centers, radii, rays, spheres, t_min, t_max, hit_only, best_t, index):
     """Ray rays[q]'s deferred sphere spheres[q] (o shared or one per ray; t_min, t_max W arrays, ``bound_of``): its
     roots by ``flagged_roots``, its root that counts taken over the loop's (best_t, index) where ``better`` accepts
     it, in place (a hit-only query's index alone, and only for a ray without a hit)."""
-    for q in numba.prange(rays.shape[0]):
+    for q in range(rays.shape[0]):
         i, j = np.int64(rays[q]), np.int64(spheres[q])
         lo, hi = bound_of(t_min, i), bound_of(t_max, i)
         chosen = index[i]
@@ -61,7 +61,7 @@ def settle_pairs(o, d, centers, radii, rays, spheres, t_min, t_max, hit_only, be
                 best_t[i] = t
 
 
-@template(parallel=True)
+@template()
 def settle_rays(o, d, centers, radii, t_min, t_max, hit_only):
     """(best_t, index) of the rays d (o shared or one per ray; t_min, t_max W arrays, ``bound_of``) ray by ray, as
     ``closest_ray_by_ray`` takes them, a pair robust's first program leaves unsettled through its later tiers
@@ -73,10 +73,10 @@ def settle_rays(o, d, centers, radii, t_min, t_max, hit_only):
         F = sphere_table(o, centers, radii)
     else:
         F = np.empty((0, COLUMNS), W)
-    for i in numba.prange(n):
-        k = np.int64(0) if shared else np.int64(i)  # prange's index may be unsigned: no unsigned-signed union
+    for i in range(n):
+        k = 0 if shared else i
         dx, dy, dz, a = direction(d, i)
-        lo, hi = bound_of(t_min, np.int64(i)), bound_of(t_max, np.int64(i))
+        lo, hi = bound_of(t_min, i), bound_of(t_max, i)
         ranged = lo == 0 and hi == np.inf
         best, chosen = hi, -1
         norm_d = math.sqrt(a) if hit_only else W(0.0)

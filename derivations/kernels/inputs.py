@@ -23,20 +23,21 @@ def float_array(name, value, vectors=False):
     return array
 
 
-def checked(name, array, nonzero_rows=False, positive=False):
-    """array, after a ValueError for NaN or infinity, (nonzero_rows) an all-zero 3-vector or (positive) a value ≤ 0."""
+def checked(name, array, nonzero_rows=False, positive=False, threads=True):
+    """array, after a ValueError for NaN or infinity, (nonzero_rows) an all-zero 3-vector or (positive) a value ≤ 0;
+    a large array scanned on Numba's threads where ``threads`` (validate.py)."""
     # Numba scans, imported with the kernels that need them
     from .validate import all_finite, has_zero_vector, plainly_valid_vectors
 
-    if nonzero_rows and array.size and plainly_valid_vectors(array):
+    if nonzero_rows and array.size and plainly_valid_vectors(array, threads):
         return array
     if array.size <= SMALL:  # a camera origin, one sphere: in Python, cheaper than a call into Numba
         finite = all(map(isfinite, array.ravel().tolist()))
     else:
-        finite = all_finite(array)
+        finite = all_finite(array, threads)
     if not finite:
         raise ValueError(f"{name}: expected finite values, got NaN or infinity")
-    if nonzero_rows and array.size and has_zero_vector(array):
+    if nonzero_rows and array.size and has_zero_vector(array, threads):
         raise ValueError(f"{name}: expected nonzero vectors, got a zero-length direction")
     if positive and np.any(array <= 0):
         raise ValueError(f"{name}: expected radii > 0, got {array[array <= 0].ravel()[0].item()!r}")
@@ -44,8 +45,9 @@ def checked(name, array, nonzero_rows=False, positive=False):
 
 
 def float_values(name, value, vectors=False, nonzero_rows=False, positive=False):
-    """``float_array`` then ``checked``: a float array whose values are valid."""
-    return checked(name, float_array(name, value, vectors), nonzero_rows, positive)
+    """``float_array`` then ``checked`` on this thread: a float array whose values are valid, for a scene, whose
+    queries spend tens of ns a ray, where the scans' threads would save µs and cost seconds of a fresh compile."""
+    return checked(name, float_array(name, value, vectors), nonzero_rows, positive, threads=False)
 
 
 def finite_vectors(name, value, nonzero_rows=False):

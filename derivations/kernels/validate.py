@@ -1,7 +1,7 @@
 """Validation scans over an input array's bits (all finite? an all-zero 3-vector?) and over its 3-vectors'
 squared lengths (all plainly finite and nonzero?): one vectorised pass each, in blocks on Numba's threads from
-SCAN_BLOCK values (a smaller array on this thread), integer or/min reductions instead of NumPy's boolean
-temporaries."""
+SCAN_BLOCK values (a smaller array, or a caller that asks, on this thread), integer or/min reductions instead of
+NumPy's boolean temporaries."""
 
 import numba
 import numpy as np
@@ -76,29 +76,32 @@ def _bits(array):
     return np.ascontiguousarray(array).view(exponent.dtype), exponent, magnitude, unit
 
 
-def all_finite(array):
-    """No NaN or infinity in a float32/float64 array (an exponent of all ones is one)."""
+def all_finite(array, threads=True):
+    """No NaN or infinity in a float32/float64 array (an exponent of all ones is one); on Numba's threads from
+    SCAN_BLOCK values where ``threads``, else on this thread."""
     bits, exponent, magnitude, unit = _bits(array)
     bits = bits.reshape(-1)
-    if bits.shape[0] <= SCAN_BLOCK:
+    if not threads or bits.shape[0] <= SCAN_BLOCK:
         return not _exponent_carry(bits, exponent, unit) > magnitude
     return not _any_exponent_full(bits, exponent, unit, magnitude)
 
 
-def has_zero_vector(array):
-    """Some 3-vector (last axis) of a float32/float64 array is ±0 in every component."""
+def has_zero_vector(array, threads=True):
+    """Some 3-vector (last axis) of a float32/float64 array is ±0 in every component (``threads`` as in
+    ``all_finite``)."""
     bits, _, magnitude, _ = _bits(array)
     bits = bits.reshape(-1)
-    if bits.shape[0] <= 3 * SCAN_BLOCK:
+    if not threads or bits.shape[0] <= 3 * SCAN_BLOCK:
         return bool(_lowest_row(bits, magnitude) == 0)
     return bool(_smallest_row(bits, magnitude) == 0)
 
 
-def plainly_valid_vectors(array):
+def plainly_valid_vectors(array, threads=True):
     """Every 3-vector (last axis) of a float32/float64 array has ‖v‖² within [LEAST, MOST], so is finite and
-    nonzero: both checks in one pass (False says only that the exact scans must decide)."""
+    nonzero: both checks in one pass (False says only that the exact scans must decide; ``threads`` as in
+    ``all_finite``)."""
     flat = np.ascontiguousarray(array).reshape(-1)
     least, most = flat.dtype.type(LEAST), flat.dtype.type(MOST)
-    if flat.shape[0] <= 3 * SCAN_BLOCK:
+    if not threads or flat.shape[0] <= 3 * SCAN_BLOCK:
         return not _odd_length(flat, least, most)
     return not _any_odd_length(flat, least, most)

@@ -33,17 +33,18 @@ def test_zero_vectors_are_rows_of_signed_zeros_only(dtype):
     assert has_zero_vector(values) and has_zero_vector(values[::2])
 
 
+@pytest.mark.parametrize("threads", [True, False])
 @pytest.mark.parametrize("dtype", [np.float32, np.float64])
-def test_every_block_of_the_scans_is_read_to_its_last_value(dtype):
+def test_every_block_of_the_scans_is_read_to_its_last_value(dtype, threads):
     rows = 2 * SCAN_BLOCK + 7  # three blocks of rows; the flat values span five blocks
     for row in (0, SCAN_BLOCK - 1, SCAN_BLOCK, 2 * SCAN_BLOCK - 1, rows - 1):
         values = np.ones((rows, 3), dtype)
         values[row] = 0.0
-        assert has_zero_vector(values) and all_finite(values)
+        assert has_zero_vector(values, threads) and all_finite(values, threads)
         for column in range(3):
             values[row] = 1.0
             values[row, column] = np.nan
-            assert not all_finite(values) and not has_zero_vector(values)
+            assert not all_finite(values, threads) and not has_zero_vector(values, threads)
 
 
 _SPECIAL = [0.0, -0.0, np.nan, np.inf, -np.inf, 1e-30, 1e-45, 1e-300, 1e19, 1e30, 1e300, 1.0, -3.5]
@@ -63,12 +64,13 @@ def test_plainly_valid_vectors_are_finite_and_nonzero(dtype, rows, changes):
         assert all_finite(values) and not has_zero_vector(values)
 
 
+@pytest.mark.parametrize("threads", [True, False])
 @pytest.mark.parametrize("dtype", [np.float32, np.float64])
-def test_the_one_pass_check_reads_every_block_to_its_last_vector(dtype):
+def test_the_one_pass_check_reads_every_block_to_its_last_vector(dtype, threads):
     rows = 2 * SCAN_BLOCK + 7
     for row in (0, SCAN_BLOCK - 1, SCAN_BLOCK, 2 * SCAN_BLOCK - 1, rows - 1):
         for bad in (0.0, np.nan, np.inf):
             values = np.ones((rows, 3), dtype)
             values[row] = bad
-            assert not plainly_valid_vectors(values) and not plainly_valid_vectors(values[::-1])
-    assert plainly_valid_vectors(np.ones((rows, 3), dtype)[::2])
+            assert not plainly_valid_vectors(values, threads) and not plainly_valid_vectors(values[::-1], threads)
+    assert plainly_valid_vectors(np.ones((rows, 3), dtype)[::2], threads)

@@ -47,7 +47,7 @@ def _run(source, namespace, arguments):
         return namespace["program"](*arguments)
 
 
-@pytest.mark.parametrize("mode", rc.TOLERANCE.keys() | {"precise"})
+@pytest.mark.parametrize("mode", sorted(rc.TOLERANCE.keys() | {"precise"}))
 @pytest.mark.parametrize("need", [("hit",), ("t_near",), ("t_near", "t_far")])
 def test_numba_and_numpy_programs_give_the_same_bits(mode, need):
     """The Numba target's program, run as Python on scalars, and the NumPy target's on arrays agree lane by lane

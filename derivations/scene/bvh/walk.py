@@ -216,7 +216,8 @@ def walk_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge,
         block_setup(flat_o, flat_d, t_min, t_max, hit_only, centers, radii, huge, planes_fit, start, end, rows, single,
                     marks)
         walk_block(o, centers, radii, hit_only, bounds, order, huge, slots, ref, stack, entry, lanes, rows, single,
-                   marks, outside, start, end, n < 0, best_t, index, deferred, last)
+                   marks, outside, start, end, n < 0, best_t, index, deferred, last)  # n < 0: False, typed as
+        # coherent.py's True (a literal would compile walk_block again)
 
 
 @template(parallel=True)

@@ -13,7 +13,7 @@ from .sphere_test import UNSETTLED
 LOOPS = ("derivations.scene.sphere_test", "derivations.scene.brute_force", "derivations.scene.settle",
          "derivations.scene.bvh.slabs", "derivations.scene.bvh.traverse", "derivations.scene.bvh.leaf_tests",
          "derivations.scene.bvh.coherent", "derivations.scene.bvh.ray_setup",
-         "derivations.scene.bvh.walk",
+         "derivations.scene.bvh.walk", "derivations.scene.bvh.hybrid",
          "derivations.scene.grid.rays", "derivations.scene.grid.cells")  # bound
 
 
@@ -59,10 +59,13 @@ def _working(module, t_min, t_max):
 
 def _walked(module, o, d, centers, radii, lo, hi, hit_only, tree):
     """closest_bvh_walk's (best_t, index, deferred) for rays with their own origins and bounds lo, hi (``_working``),
-    by closest_bvh_coherent where route.coherent takes packets (bvh/coherent.py)."""
+    in packets where route.coherent takes them: closest_bvh_coherent's for a hit-only query (bvh/coherent.py),
+    closest_bvh_hybrid's for a closest-hit one (bvh/hybrid.py)."""
     tree_arrays = tree.bounds, tree.order, tree.huge, tree.slots, tree.ref, tree.reach, tree.depth
-    if routes.coherent(d.shape[0], hit_only):
-        return module.closest_bvh_coherent(o, d, centers, radii, lo, hi, *tree_arrays)
+    if routes.coherent(d.shape[0]):
+        if hit_only:
+            return module.closest_bvh_coherent(o, d, centers, radii, lo, hi, *tree_arrays)
+        return module.closest_bvh_hybrid(o, d, centers, radii, lo, hi, False, *tree_arrays)
     return module.closest_bvh_walk(o, d, centers, radii, lo, hi, hit_only, *tree_arrays)
 
 

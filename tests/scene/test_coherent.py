@@ -8,7 +8,7 @@ import pytest
 
 from derivations.scene import Scene
 from derivations.scene import route as routes
-from derivations.scene.bvh.coherent import PACK
+from derivations.scene.bvh.coherent import COHERENT, PACK
 from derivations.scene.bvh.ray_setup import SETUP_ROWS, SINGLE_ROWS, WALK_BLOCK
 from derivations.scene.closest import closest, scene_kernel
 from derivations.scene.sphere_test import UNSETTLED
@@ -52,7 +52,7 @@ def _packets(scene, o, d, t_max):
     best, ints = np.empty(PACK, W), np.empty((2, PACK), np.int64)
     rows, single = np.empty(SETUP_ROWS * WALK_BLOCK, W), np.empty(SINGLE_ROWS * WALK_BLOCK, np.float32)
     marks = np.empty(WALK_BLOCK, np.int64)
-    spread = module.packet_spread(tree.bounds, tree.slots)
+    spread = module.packet_spread(tree.bounds, tree.slots, COHERENT)
     lo, hi = np.zeros(1, W), t_max.astype(W)
     alone = []
     for g in range(0, n, PACK):

@@ -103,7 +103,6 @@ def test_an_unknown_route_is_refused_by_name():
                                                                        route="bvh tree")
 
 
-def test_a_hit_only_query_takes_packets_from_coherent_from_rays():
-    assert r.coherent(r.COHERENT_FROM, hit_only=True)
-    assert not r.coherent(r.COHERENT_FROM - 1, hit_only=True)
-    assert not r.coherent(10 * r.COHERENT_FROM, hit_only=False)
+def test_a_query_takes_packets_from_coherent_from_rays():
+    assert r.coherent(r.COHERENT_FROM)
+    assert not r.coherent(r.COHERENT_FROM - 1)

@@ -60,8 +60,8 @@ W = None
 
 
 @template(inline="always")
-def packet_spread(bounds, slots):
-    """COHERENT times the largest side of the root's box (its slots' boxes together): how far apart a packet's
+def packet_spread(bounds, slots, share):
+    """``share`` times the largest side of the root's box (its slots' boxes together): how far apart a packet's
     origins may be per axis."""
     side = 0.0
     for axis in range(3):
@@ -70,7 +70,7 @@ def packet_spread(bounds, slots):
             if (slots[0] >> s) & 1:
                 low, high = min(low, np.float64(bounds[0, axis, s])), max(high, np.float64(bounds[0, axis + 3, s]))
         side = max(side, high - low)
-    return COHERENT * side
+    return share * side
 
 
 @template()
@@ -233,7 +233,7 @@ def closest_bvh_coherent(o, d, centers, radii, t_min, t_max, bounds, order, huge
     within the float32 step's range and it has a node."""
     n = d.shape[0]
     best_t, index, deferred = np.empty(n, W), np.empty(n, np.int64), np.empty(n, np.int64)
-    spread = packet_spread(bounds, slots) if reach <= ELIGIBLE[2] and order.shape[0] else 0.0
+    spread = packet_spread(bounds, slots, COHERENT) if reach <= ELIGIBLE[2] and order.shape[0] else 0.0
     tasks = min((n + WALK_BLOCK - 1) // WALK_BLOCK, WALK_TASKS)
     size = depth * (WIDE - 1) + 2
     stack, entry = np.empty((tasks, size), np.int64), np.empty((tasks, size), np.float32)

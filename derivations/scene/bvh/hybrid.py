@@ -1,0 +1,253 @@
+"""Rays with origins of their own walked through a bvh Tree LANES at a time, one ray per SIMD lane, where their
+origins lie near together (bounce rays from neighbouring hits): the packet reads each node once for all its rays
+where alone each ray would read it.
+
+Templates (kernels/template.py), bound per kernel with walk.py: ``closest_bvh_hybrid`` is a kernel of its own, so
+that a query that has no use for packets never compiles it (route.coherent says which do). Each task sets up its
+blocks of rays side by side (ray_setup.py) and takes each LANES consecutive rays of a block together where their
+origins lie within TOGETHER of the root's largest side per axis; the others walk alone (walk.py's ``walk_block``).
+A packet's rays go through the huge spheres each, then from the root together: at a node each ray's slab test of
+the WIDE boxes is its own (packet_lanes.py's ``node_lanes``), so a ray enters exactly the boxes it would enter
+alone; the child some ray enters first is taken next and the others are pushed with each ray's entry, and a ray
+takes a pushed node only while its entry there is within its best t. At a leaf every sphere's rejection test runs
+for all the packet's rays side by side, then ``sphere_for_ray`` for the rays it keeps. A ray's hit is thus the one
+``better`` picks among the spheres it meets, brute force's, whatever the order the packet takes the nodes in, and
+the same for any thread count."""
+
+import numba
+import numpy as np
+from numba.cpython.unsafe.numbers import trailing_zeros
+
+from ...kernels.simd import prefer_512
+from ...kernels.template import template
+from ..float_keys import up32
+from ..sphere_test import quantities_from
+from .build import WIDE
+from .coherent import packet_spread
+from .leaf_tests import rejection, sphere_for_ray
+from .packet_lanes import LANES, copy_lanes, lanes_within, node_lanes
+from .ray_setup import (
+    CODE,
+    DX,
+    DY,
+    DZ,
+    HI,
+    LO,
+    MARKED,
+    NORM,
+    OX,
+    OY,
+    OZ,
+    RANGED,
+    SETUP_ROWS,
+    SINGLE_ROWS,
+    TAKEN,
+    WALK_BLOCK,
+    A,
+    block_setup,
+)
+from .slab_lanes import ELIGIBLE
+from .walk import ALONE, WALK_TASKS, WIDE_PENDING, walk_block
+
+TOGETHER = 2.0**-2  # a packet's origins span at most this fraction of the root box's largest side per axis
+
+# Bound per kernel (template.bind): the generated module's types.
+W = None
+
+
+@template(inline="always")
+def lane_test(o, g, centers, radii, j, rows, k, hit_only, best, ints, limit):
+    """``sphere_for_ray`` of sphere j for the packet's ray g + k (``rows`` a view from ray g's) with best[k], ints[:,
+    k] (chosen, spare) so far; limit[k] its best t rounded up, −inf once it stops searching. Whether it still
+    searches."""
+    ranged = (np.int64(rows[CODE + k]) & RANGED) != 0
+    best[k], ints[0, k], ints[1, k], searching = sphere_for_ray(
+        o, g + k, centers, radii, j, rows[DX + k], rows[DY + k], rows[DZ + k], rows[A + k], rows[NORM + k],
+        rows[LO + k], best[k], ints[0, k], ints[1, k], ranged, hit_only)
+    limit[k] = up32(best[k]) if searching else np.float32(-np.inf)
+    return searching
+
+
+@template(inline="always")
+def packet_start(o, centers, radii, huge, rows, marks, g, count, tree, hit_only, best, ints, limit, index, deferred,
+                 best_t):
+    """The packet of rays g + k (k < LANES, within ``count`` of ``rows``, a view from ray g's, and ``marks``):
+    best[k], ints[:, k] (chosen, spare) and limit[k] (its best t rounded up, −inf for a ray that is not walking),
+    each ray through the huge spheres first, those ``block_setup`` keeps for it; a ray the float32 step does not
+    take is left WIDE_PENDING. Returns the bits of the rays that walk on."""
+    live = 0
+    for k in range(LANES):
+        limit[k], ints[0, k], ints[1, k] = np.float32(-np.inf), WIDE_PENDING, -1
+        if k >= count:
+            continue
+        if tree and not np.int64(rows[CODE + k]) & TAKEN:
+            index[g + k], deferred[g + k], best_t[g + k] = WIDE_PENDING, -1, W(np.inf)  # for closest_bvh_wide
+            continue
+        best[k], ints[0, k], limit[k] = rows[HI + k], -1, up32(rows[HI + k])
+        live |= 1 << k
+    for p in range(huge.shape[0]):
+        keep = 0
+        for k in range(LANES):
+            keep |= (1 << k) if p >= MARKED or (marks[k] >> p) & 1 else 0
+        keep &= live
+        while keep:
+            k = trailing_zeros(keep)
+            keep &= keep - 1
+            live &= ~0 if lane_test(o, g, centers, radii, huge[p], rows, k, hit_only, best, ints, limit) else ~(1 << k)
+    return live
+
+
+@template(inline="always")
+def lanes_leaf(o, g, centers, radii, order, r, rows, active, hit_only, best, ints, limit):
+    """The spheres of tree leaf r (Tree.ref's ~(first << 3 | count) of ``order``) for the packet's rays g + k
+    (``rows``: their setup rows, a view from ray g's) with bit k of ``active`` set: each sphere's rejection test
+    for every ray side by side, branch-free, then ``sphere_for_ray`` for the rays it keeps; best, ints (chosen,
+    spare) and limit per ray as ``walk_hybrid`` keeps them, a ray's limit −inf once it stops searching."""
+    q = ~r
+    first = q >> 3
+    for p in range(first, first + (q & 7)):
+        j = order[p]
+        keep = 0
+        for k in range(LANES):  # storing nothing, from rows: the rays' tests vectorise
+            fx, fy, fz, C_j, K_j, _, _ = quantities_from(rows[OX + k], rows[OY + k], rows[OZ + k], centers, radii, j)
+            open_ = ((active >> k) & 1) != 0
+            kept_k = rejection(fx, fy, fz, C_j, K_j, rows[DX + k], rows[DY + k], rows[DZ + k], rows[A + k], open_,
+                               rows[LO + k], best[k])[3]
+            keep |= (1 << k) if kept_k else 0
+        while keep:
+            k = trailing_zeros(keep)
+            keep &= keep - 1
+            active &= ~0 if lane_test(o, g, centers, radii, j, rows, k, hit_only, best, ints, limit) else ~(1 << k)
+
+
+@template(inline="always")
+def near_together(rows, count, spread):
+    """Whether the packet's first ``count`` rays (``rows``, a view from the first's) have origins within ``spread``
+    of each other per axis."""
+    together = True
+    for axis in (OX, OY, OZ):
+        low, high = np.inf, -np.inf
+        for k in range(LANES):
+            x = np.float64(rows[axis + k]) if k < count else np.float64(rows[axis])
+            low, high = min(low, x), max(high, x)
+        together &= high - low <= spread
+    return together
+
+
+@template(inline="always")
+def farthest_slot(rest, nearest):
+    """The slot of ``rest``'s bits whose nearest entry is the largest."""
+    far, far_t = -1, np.float32(-np.inf)
+    while rest:
+        s = trailing_zeros(rest)
+        rest &= rest - 1
+        if nearest[s] >= far_t:
+            far, far_t = s, nearest[s]
+    return far
+
+
+@template(_nrt=False)
+def walk_hybrid(o, centers, radii, hit_only, bounds, order, huge, slots, ref, spread, stack, entry, lanes, rows, single,
+                marks, outside, last, start, end, best_t, index, deferred, packet):
+    """Rays start .. end − 1, set up by ``block_setup``, LANES at a time where their origins lie near together (the
+    module's walk) and the others alone, index ALONE until ``walk_block`` walks them: their (best_t, index,
+    deferred). ``packet``: (node stack, its (size, LANES) entries, limit (LANES,), best (LANES,) in W, ints (2,
+    LANES), masks (WIDE,), nearest (WIDE,), scratch (WIDE, LANES)). Without Numba's reference counting (its
+    caller holds every array)."""
+    prefer_512()
+    nodes, entries, limit, best, ints, masks, nearest, scratch = packet
+    tree = order.shape[0] > 0
+    yes = end >= 0  # True, typed as closest_bvh_walk's flags are (a literal would compile walk_block again)
+    count = end - start
+    alone = False
+    for b in range(0, count, LANES):
+        if not near_together(rows[b:], count - b, spread):  # rays alone, as closest_bvh_walk walks them
+            for i in range(start + b, min(end, start + b + LANES)):
+                index[i] = ALONE
+            alone = True
+            continue
+        live = packet_start(o, centers, radii, huge, rows[b:], marks[b:], start + b, count - b, tree, hit_only, best,
+                            ints, limit, index, deferred, best_t)
+        r, active, top = 0, live if tree else 0, 0
+        while active:
+            if r < 0:
+                lanes_leaf(o, start + b, centers, radii, order, r, rows[b:], active, hit_only, best, ints, limit)
+                active = 0
+            else:
+                entered = node_lanes(bounds, r, single, b, limit, active, masks, nearest, scratch) & slots[r]
+                if entered:
+                    s = trailing_zeros(entered)
+                    rest = entered & (entered - 1)
+                    near = s
+                    while rest:  # the child of the nearest entry is taken next
+                        s = trailing_zeros(rest)
+                        rest &= rest - 1
+                        near = s if nearest[s] < nearest[near] else near
+                    rest = entered & ~(1 << near)
+                    while rest:  # the others pushed farthest first
+                        far = farthest_slot(rest, nearest)
+                        rest &= ~(1 << far)
+                        nodes[top] = ref[r, far]
+                        copy_lanes(scratch, far, entries, top)
+                        top += 1
+                    r, active = ref[r, near], masks[near]
+                    continue
+                active = 0
+            while top > 0 and not active:  # the nearest pushed node some ray may still enter before its best t
+                top -= 1
+                active, r = lanes_within(entries, top, limit), nodes[top]
+        for k in range(min(LANES, count - b)):
+            i = start + b + k
+            if ints[0, k] != WIDE_PENDING:
+                index[i], deferred[i] = ints[0, k], ints[1, k]
+                best_t[i] = best[k] if (ints[0, k] >= 0) & (not hit_only) else W(np.inf)
+    if alone:
+        walk_block(o, centers, radii, hit_only, bounds, order, huge, slots, ref, stack, entry, lanes, rows, single,
+                   marks, outside, start, end, yes, best_t, index, deferred, last)
+
+
+@template(_nrt=False)
+def hybrid_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge, slots, ref, reach, spread, stack,
+                entry, lanes, setup, packet, task, tasks, best_t, index, deferred):
+    """One parallel task of ``closest_bvh_hybrid``: every tasks-th block of rays from block ``task``, set up side
+    by side (``block_setup`` into ``setup``'s rows, single, marks; outside and last: walk_block's), then walked by
+    ``walk_hybrid``. Without Numba's reference counting (its caller holds every array)."""
+    n = d.shape[0]
+    rows, single, marks, outside, last = setup
+    planes_fit = reach <= ELIGIBLE[2]
+    flat_o, flat_d = o.reshape(-1), d.reshape(-1)
+    for block in range(task, (n + WALK_BLOCK - 1) // WALK_BLOCK, tasks):
+        start, end = block * WALK_BLOCK, min(n, block * WALK_BLOCK + WALK_BLOCK)
+        block_setup(flat_o, flat_d, t_min, t_max, hit_only, centers, radii, huge, planes_fit, start, end, rows,
+                    single, marks)
+        walk_hybrid(o, centers, radii, hit_only, bounds, order, huge, slots, ref, spread, stack, entry, lanes, rows,
+                    single, marks, outside, last, start, end, best_t, index, deferred, packet)
+
+
+@template(parallel=True)
+def closest_bvh_hybrid(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge, slots, ref, reach, depth):
+    """``closest_bvh_walk``'s (best_t in W, index, deferred), LANES rays at a time where their origins lie near
+    together (``walk_hybrid``), each task's buffers a row allocated before the loop."""
+    n = d.shape[0]
+    best_t, index, deferred = np.empty(n, W), np.empty(n, np.int64), np.empty(n, np.int64)
+    tasks = min((n + WALK_BLOCK - 1) // WALK_BLOCK, WALK_TASKS)
+    size = depth * (WIDE - 1) + 2
+    stack, entry = np.empty((tasks, size), np.int64), np.empty((tasks, size), np.float32)
+    lanes = np.empty((tasks, WIDE), np.float32)
+    rows, single = (np.empty((tasks, SETUP_ROWS * WALK_BLOCK), W),
+                    np.empty((tasks, SINGLE_ROWS * WALK_BLOCK), np.float32))
+    marks, outside = np.empty((tasks, WALK_BLOCK), np.int64), np.empty((tasks, huge.shape[0] + 1), np.int64)
+    last = np.full((tasks, 1), -1, np.int64)
+    spread = packet_spread(bounds, slots, TOGETHER) if order.shape[0] else 0.0
+    nodes, entries = np.empty((tasks, size), np.int64), np.empty((tasks, size, LANES), np.float32)
+    limit, best, ints = np.empty((tasks, LANES), np.float32), np.empty((tasks, LANES), W), np.empty((tasks, 2, LANES),
+                                                                                                    np.int64)
+    masks, nearest, scratch = (np.empty((tasks, WIDE), np.int64), np.empty((tasks, WIDE), np.float32),
+                               np.empty((tasks, WIDE, LANES), np.float32))
+    for task in numba.prange(tasks):
+        hybrid_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge, slots, ref, reach, spread,
+                    stack[task], entry[task], lanes[task],
+                    (rows[task], single[task], marks[task], outside[task], last[task]),
+                    (nodes[task], entries[task], limit[task], best[task], ints[task], masks[task], nearest[task],
+                     scratch[task]), np.int64(task), tasks, best_t, index, deferred)
+    return best_t, index, deferred

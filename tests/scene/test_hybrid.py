@@ -1,0 +1,210 @@
+"""Rays walked LANES at a time where their origins lie near together (bvh/hybrid.py): each lane's slab step is its own
+ray's (packet_lanes.py against slab_lanes.py's ``entered_lanes``, bit for bit), and bounce rays from a camera's
+neighbouring hits, rays fanning out of one point, packets with rays the float32 step does not take, packets cut short
+and rays far apart get brute force's hits (same index, same t; hit-only: the same hits) for any thread count; a
+closest-hit query takes packets from route.COHERENT_FROM rays."""
+
+import numba
+import numpy as np
+import pytest
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
+
+from derivations.scene import Scene
+from derivations.scene import route as routes
+from derivations.scene.bvh.build import WIDE
+from derivations.scene.bvh.hybrid import TOGETHER
+from derivations.scene.bvh.packet_lanes import LANES, lanes_within, node_lanes
+from derivations.scene.bvh.ray_setup import IX, IY, IZ, LO32, QX, QY, QZ, SINGLE_ROWS, WALK_BLOCK, WIDEN
+from derivations.scene.bvh.slab_lanes import entered_lanes, lane_widening, takes_lanes
+from derivations.scene.closest import scene_kernel
+from derivations.scene.float_keys import down32, up32
+
+from .test_bvh import DTYPES, _cloud, _same, _weekend
+from .test_coherent import _camera
+
+pytestmark = pytest.mark.numba
+
+
+@numba.njit
+def _lanes(bounds, single, at, limit, active):
+    """node_lanes on node 0 of ``bounds``: (entered, masks, nearest, entries)."""
+    masks, nearest = np.empty(WIDE, np.int64), np.empty(WIDE, np.float32)
+    entries = np.empty((WIDE, LANES), np.float32)
+    entered = node_lanes(bounds, 0, single, at, limit, active, masks, nearest, entries)
+    return entered, masks, nearest, entries
+
+
+@numba.njit
+def _own(bounds, near, inverse, offset, lo, best, widen):
+    """entered_lanes on node 0 of ``bounds``: (mask, entries)."""
+    entries = np.empty(WIDE, np.float32)
+    return entered_lanes(bounds, 0, near, inverse, offset, lo, best, widen, entries), entries
+
+
+@numba.njit
+def _within(entries, row, limit):
+    return lanes_within(entries, row, limit)
+
+
+@settings(max_examples=150, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), spread=st.sampled_from([0.0, 0.01, 1.0, 30.0]),
+       at=st.sampled_from([0, LANES, WALK_BLOCK - LANES]), active=st.integers(0, 2**LANES - 1),
+       lo=st.sampled_from([0.0, 2.0**-30, 0.5]), best=st.sampled_from([np.inf, 1.0, 10.0, 2.0**40]))
+def test_each_lane_of_the_packets_step_is_its_own_rays_step(seed, spread, at, active, lo, best):
+    rng = np.random.default_rng(seed)
+    origins = rng.normal(size=3) * 10 + rng.uniform(-spread, spread, (LANES, 3))
+    d = (rng.normal(size=(LANES, 3)) * rng.choice([1e-3, 1.0, 1e3], (LANES, 3))).astype(np.float32)
+    assume(np.all(d != 0))
+    singles, inverses = origins.astype(np.float32), np.float32(1.0) / d
+    assume(all(takes_lanes(tuple(singles[k]), tuple(inverses[k])) for k in range(LANES)))
+    offsets = singles * inverses
+    t = rng.choice([0.0, 1e-6, 0.3, 1.0, 5.0, 1e3], WIDE) * rng.uniform(0.5, 1.5, WIDE)
+    middle = origins[0] + t[:, None] * d[0] + rng.normal(size=(WIDE, 3)) * rng.choice([0.0, 0.1, 1.0, 10.0], (WIDE, 1))
+    half = np.abs(rng.normal(size=(WIDE, 3))) * rng.choice([0.0, 1e-7, 0.05, 2.0, 50.0], (WIDE, 1))
+    bounds = np.ascontiguousarray(np.concatenate([(middle - half).T, (middle + half).T])[None], np.float32)
+    widen = [lane_widening(tuple(origins[k]), tuple(singles[k]), tuple(inverses[k]), tuple(offsets[k]))
+             for k in range(LANES)]
+    los, bests = rng.choice([lo, 2 * lo + 0.1], LANES), rng.choice([best, best / 2], LANES)
+    single = np.full(SINGLE_ROWS * WALK_BLOCK, np.nan, np.float32)
+    for row, values in zip((IX, IY, IZ, QX, QY, QZ), (*inverses.T, *offsets.T)):
+        single[row + at:row + at + LANES] = values
+    single[WIDEN + at:WIDEN + at + LANES] = widen
+    single[LO32 + at:LO32 + at + LANES] = [down32(x) for x in los]
+    limit = np.array([up32(x) for x in bests], np.float32)
+    entered, masks, nearest, entries = _lanes(bounds, single, at, limit, active)
+    for k in range(LANES):
+        near = tuple(axis if inverses[k, axis] >= 0 else axis + 3 for axis in range(3))
+        own, own_entries = _own(bounds, near, tuple(inverses[k]), tuple(offsets[k]), down32(los[k]), limit[k],
+                                widen[k])
+        own = own if (active >> k) & 1 else 0
+        for s in range(WIDE):
+            assert (masks[s] >> k) & 1 == (own >> s) & 1, (k, s)
+            assert entries[s, k] == (own_entries[s] if (own >> s) & 1 else np.inf), (k, s)
+    for s in range(WIDE):
+        assert (entered >> s) & 1 == (masks[s] != 0)
+        assert nearest[s] == entries[s].min()
+        assert _within(entries, s, limit) == sum(1 << k for k in range(LANES) if entries[s, k] <= limit[k])
+
+
+@pytest.fixture
+def packets_first(monkeypatch):
+    """Every query through the tree walks its coherent rays as packets first, however few its rays."""
+    monkeypatch.setattr(routes, "COHERENT_FROM", 0)
+
+
+def _bounces(scene, width=96, height=64, seed=0):
+    """Diffuse bounce rays (origins, directions) from the hits of a camera's rays, in pixel order: neighbouring
+    rays leave neighbouring points."""
+    o, d = _camera(width, height, scene.centers.dtype)
+    hits = scene.intersect(o, d, need=("index", "point", "normal", "point_error"))
+    kept = hits.index >= 0
+    hits = type(hits)(*(None if f is None else f[kept] for f in hits))
+    v = np.random.default_rng(seed).normal(size=hits.normal.shape)
+    bounce = (hits.normal + v / np.linalg.norm(v, axis=1, keepdims=True)).astype(scene.centers.dtype)
+    return scene.spawn(hits, bounce), bounce
+
+
+def _together(scene, o):
+    """The share of a query's LANES-ray packets whose origins lie within TOGETHER of the root's side."""
+    tree = scene.tree
+    filled = (tree.slots[0] >> np.arange(WIDE)) & 1 == 1
+    side = max(tree.bounds[0, k + 3, filled].max() - tree.bounds[0, k, filled].min() for k in range(3))
+    n = len(o) // LANES * LANES
+    packets = o[:n].astype(np.float64).reshape(-1, LANES, 3)
+    return np.mean((packets.max(1) - packets.min(1)).max(1) <= TOGETHER * side)
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+@pytest.mark.parametrize("window", [{}, {"t_min": 0.01}, {"t_max": 2.0}, "per ray"])
+def test_bounce_rays_walked_in_packets_get_brute_forces_hits(dtype, window, packets_first):
+    scene = Scene(*(x.astype(dtype) for x in _weekend()))
+    o, d = _bounces(scene)
+    if window == "per ray":
+        window = {"t_max": np.random.default_rng(1).choice([0.5, 3.0, np.inf], len(d))}
+    assert _together(scene, o) > 0.8
+    a = scene.intersect(o, d, **window)
+    b = scene.intersect(o, d, route=routes.SWEEP, **window)
+    assert _same(a, b, ("t", "index"))
+    assert np.mean(a.index == 0) > 0.05 and np.mean(a.index > 0) > 0.05  # the ground and the spheres
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+def test_rays_fanning_out_of_one_point_get_brute_forces_hits(dtype, packets_first):
+    """Every packet together at the root, its rays parting on the way down: nodes few of its rays enter, pushed
+    nodes its rays' best t have passed."""
+    centers, radii = (x.astype(dtype) for x in _cloud(2000, 3))
+    scene = Scene(centers, radii * dtype(0.3))
+    rng = np.random.default_rng(4)
+    n = 40 * LANES + 7  # a last packet cut short
+    o = (rng.uniform(-1e-3, 1e-3, (n, 3)) + [0.5, -0.5, 0.25]).astype(dtype)
+    d = rng.normal(size=(n, 3)).astype(dtype)
+    assert _together(scene, o) == 1.0
+    a = scene.intersect(o, d)
+    b = scene.intersect(o, d, route=routes.SWEEP)
+    assert _same(a, b, ("t", "index")) and 0.5 < np.mean(a.index >= 0) <= 1
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+def test_packets_with_rays_the_float32_step_does_not_take_get_brute_forces_hits(dtype, packets_first):
+    """Axis-aligned rays and rays with a negative t_min inside packets: walked in float64, the others in lanes."""
+    scene = Scene(*(x.astype(dtype) for x in _weekend()))
+    o, d = _bounces(scene, 48, 32, seed=2)
+    rng = np.random.default_rng(3)
+    aligned = rng.uniform(size=len(d)) < 0.1
+    d[aligned] = np.eye(3, dtype=dtype)[rng.integers(0, 3, aligned.sum())] * rng.choice([-1, 1], (aligned.sum(), 1))
+    t_min = np.where(rng.uniform(size=len(d)) < 0.1, -0.5, 0.0)
+    a = scene.intersect(o, d, t_min=t_min)
+    b = scene.intersect(o, d, t_min=t_min, route=routes.SWEEP)
+    assert _same(a, b, ("t", "index"))
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+def test_hit_only_packets_and_rays_far_apart_get_brute_forces_hits(dtype, packets_first, monkeypatch):
+    """Shadow rays toward a light through closest_bvh_hybrid as a hit-only query (in place of bvh/coherent.py's
+    packets), and rays from random points (no packet near together: all alone): brute force's answers."""
+    scene = Scene(*(x.astype(dtype) for x in _weekend()))
+    module = scene_kernel("robust", np.dtype(dtype)).module
+    hybrid = module.closest_bvh_hybrid
+    monkeypatch.setattr(module, "closest_bvh_coherent", lambda *args: hybrid(*args[:6], True, *args[6:]))
+    o, d = _bounces(scene, 64, 32, seed=5)
+    shadow_d = (np.array([4.0, 12.0, 8.0]) - o.astype(np.float64)).astype(dtype)
+    a = scene.intersect(o, shadow_d, need="hit", t_max=1.0)
+    b = scene.intersect(o, shadow_d, need="hit", t_max=1.0, route=routes.SWEEP)
+    assert np.array_equal(a.hit, b.hit) and 0.05 < np.mean(b.hit) < 0.95
+    rng = np.random.default_rng(6)
+    far, d = rng.uniform(-6, 6, (500, 3)).astype(dtype), rng.normal(size=(500, 3)).astype(dtype)
+    assert _together(scene, far) == 0.0
+    assert _same(scene.intersect(far, d), scene.intersect(far, d, route=routes.SWEEP), ("t", "index"))
+
+
+def test_every_thread_count_gives_a_packets_rays_the_same_hits(packets_first):
+    scene = Scene(*_weekend())
+    o, d = _bounces(scene, 64, 48)
+    threads = numba.get_num_threads()
+    try:
+        numba.set_num_threads(1)
+        one = scene.intersect(o, d)
+    finally:
+        numba.set_num_threads(threads)
+    assert _same(one, scene.intersect(o, d), ("t", "index"))
+
+
+def test_a_large_closest_hit_query_takes_packets_and_a_small_one_walks_alone(monkeypatch):
+    scene = Scene(*_weekend())
+    o, d = _bounces(scene, 48, 32)
+    module = scene_kernel("robust", d.dtype).module
+    calls = []
+    original = module.closest_bvh_hybrid
+
+    def counted(*args):
+        calls.append(len(args[1]))
+        return original(*args)
+
+    monkeypatch.setattr(module, "closest_bvh_hybrid", counted)
+    small = scene.intersect(o, d)
+    assert calls == []
+    monkeypatch.setattr(routes, "COHERENT_FROM", len(d))
+    assert _same(scene.intersect(o, d), small, ("t", "index")) and calls == [len(d)]
+    scene.intersect(o, d, need="hit")  # a hit-only query takes bvh/coherent.py's packets
+    assert calls == [len(d)]

@@ -20,7 +20,7 @@ from numba.cpython.unsafe.numbers import trailing_zeros
 
 from ...kernels.simd import prefer_512
 from ...kernels.template import template
-from ..float_keys import up32
+from ..float_keys import LARGEST, SMALLEST, key, up32, value
 from ..sphere_test import quantities_from
 from .build import WIDE
 from .coherent import packet_spread
@@ -98,15 +98,13 @@ def packet_start(o, centers, radii, huge, rows, marks, g, count, tree, hit_only,
 
 
 @template(inline="always")
-def lanes_leaf(o, g, centers, radii, order, r, rows, active, hit_only, best, ints, limit):
-    """The spheres of tree leaf r (Tree.ref's ~(first << 3 | count) of ``order``) for the packet's rays g + k
-    (``rows``: their setup rows, a view from ray g's) with bit k of ``active`` set: each sphere's rejection test
-    for every ray side by side, branch-free, then ``sphere_for_ray`` for the rays it keeps; best, ints (chosen,
-    spare) and limit per ray as ``walk_hybrid`` keeps them, a ray's limit −inf once it stops searching."""
-    q = ~r
-    first = q >> 3
-    for p in range(first, first + (q & 7)):
-        j = order[p]
+def lanes_spheres(o, g, centers, radii, listed, first, end, rows, active, hit_only, best, ints, limit):
+    """Spheres listed[first:end] for the packet's rays g + k (``rows``: their setup rows, a view from ray g's) with
+    bit k of ``active`` set: each sphere's rejection test for every ray side by side, branch-free, then
+    ``sphere_for_ray`` for the rays it keeps; best, ints (chosen, spare) and limit per ray as ``walk_hybrid``
+    keeps them, a ray's limit −inf once it stops searching. Returns the bits of the rays still searching."""
+    for p in range(first, end):
+        j = listed[p]
         keep = 0
         for k in range(LANES):  # storing nothing, from rows: the rays' tests vectorise
             fx, fy, fz, C_j, K_j, _, _ = quantities_from(rows[OX + k], rows[OY + k], rows[OZ + k], centers, radii, j)
@@ -118,20 +116,21 @@ def lanes_leaf(o, g, centers, radii, order, r, rows, active, hit_only, best, int
             k = trailing_zeros(keep)
             keep &= keep - 1
             active &= ~0 if lane_test(o, g, centers, radii, j, rows, k, hit_only, best, ints, limit) else ~(1 << k)
+    return active
 
 
 @template(inline="always")
 def near_together(rows, count, spread):
     """Whether the packet's first ``count`` rays (``rows``, a view from the first's) have origins within ``spread``
-    of each other per axis."""
-    together = True
-    for axis in (OX, OY, OZ):
-        low, high = np.inf, -np.inf
-        for k in range(LANES):
-            x = np.float64(rows[axis + k]) if k < count else np.float64(rows[axis])
-            low, high = min(low, x), max(high, x)
-        together &= high - low <= spread
-    return together
+    of each other per axis: their extremes taken on float_keys' integer keys, one pass that vectorises."""
+    most, least = LARGEST, SMALLEST
+    x0, y0, z0, x1, y1, z1 = most, most, most, least, least, least
+    for k in range(LANES):
+        j = k if k < count else 0
+        x, y, z = key(np.float64(rows[OX + j])), key(np.float64(rows[OY + j])), key(np.float64(rows[OZ + j]))
+        x0, y0, z0, x1, y1, z1 = min(x0, x), min(y0, y), min(z0, z), max(x1, x), max(y1, y), max(z1, z)
+    return ((value(x1) - value(x0) <= spread) & (value(y1) - value(y0) <= spread)
+            & (value(z1) - value(z0) <= spread))
 
 
 @template(inline="always")
@@ -168,10 +167,14 @@ def walk_hybrid(o, centers, radii, hit_only, bounds, order, huge, slots, ref, sp
             continue
         live = packet_start(o, centers, radii, huge, rows[b:], marks[b:], start + b, count - b, tree, hit_only, best,
                             ints, limit, index, deferred, best_t)
+        if hit_only and last[0] >= 0:  # neighbouring shadow rays share occluders: the last one first
+            live = lanes_spheres(o, start + b, centers, radii, last, 0, 1, rows[b:], live, hit_only, best, ints,
+                                 limit)
         r, active, top = 0, live if tree else 0, 0
         while active:
-            if r < 0:
-                lanes_leaf(o, start + b, centers, radii, order, r, rows[b:], active, hit_only, best, ints, limit)
+            if r < 0:  # a leaf, Tree.ref's ~(first << 3 | count) of order
+                lanes_spheres(o, start + b, centers, radii, order, ~r >> 3, (~r >> 3) + (~r & 7), rows[b:], active,
+                              hit_only, best, ints, limit)
                 active = 0
             else:
                 entered = node_lanes(bounds, r, single, b, limit, active, masks, nearest, scratch) & slots[r]
@@ -201,6 +204,8 @@ def walk_hybrid(o, centers, radii, hit_only, bounds, order, huge, slots, ref, sp
             if ints[0, k] != WIDE_PENDING:
                 index[i], deferred[i] = ints[0, k], ints[1, k]
                 best_t[i] = best[k] if (ints[0, k] >= 0) & (not hit_only) else W(np.inf)
+                if hit_only and ints[0, k] >= 0:
+                    last[0] = ints[0, k]
     if alone:
         walk_block(o, centers, radii, hit_only, bounds, order, huge, slots, ref, stack, entry, lanes, rows, single,
                    marks, outside, start, end, yes, best_t, index, deferred, last)

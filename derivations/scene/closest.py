@@ -12,8 +12,7 @@ from .sphere_test import UNSETTLED
 
 LOOPS = ("derivations.scene.sphere_test", "derivations.scene.brute_force", "derivations.scene.settle",
          "derivations.scene.bvh.slabs", "derivations.scene.bvh.traverse", "derivations.scene.bvh.leaf_tests",
-         "derivations.scene.bvh.coherent", "derivations.scene.bvh.ray_setup",
-         "derivations.scene.bvh.walk", "derivations.scene.bvh.hybrid",
+         "derivations.scene.bvh.ray_setup", "derivations.scene.bvh.walk", "derivations.scene.bvh.hybrid",
          "derivations.scene.grid.rays", "derivations.scene.grid.cells")  # bound
 
 
@@ -59,14 +58,10 @@ def _working(module, t_min, t_max):
 
 def _walked(module, o, d, centers, radii, lo, hi, hit_only, tree):
     """closest_bvh_walk's (best_t, index, deferred) for rays with their own origins and bounds lo, hi (``_working``),
-    in packets where route.coherent takes them: closest_bvh_coherent's for a hit-only query (bvh/coherent.py),
-    closest_bvh_hybrid's for a closest-hit one (bvh/hybrid.py)."""
+    by closest_bvh_hybrid's packets of near rays where route.coherent takes them (bvh/hybrid.py)."""
     tree_arrays = tree.bounds, tree.order, tree.huge, tree.slots, tree.ref, tree.reach, tree.depth
-    if routes.coherent(d.shape[0]):
-        if hit_only:
-            return module.closest_bvh_coherent(o, d, centers, radii, lo, hi, *tree_arrays)
-        return module.closest_bvh_hybrid(o, d, centers, radii, lo, hi, False, *tree_arrays)
-    return module.closest_bvh_walk(o, d, centers, radii, lo, hi, hit_only, *tree_arrays)
+    walk = module.closest_bvh_hybrid if routes.coherent(d.shape[0]) else module.closest_bvh_walk
+    return walk(o, d, centers, radii, lo, hi, hit_only, *tree_arrays)
 
 
 def _route(module, o, d, centers, radii, t_min, t_max, hit_only, tree, camera, route):

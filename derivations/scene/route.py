@@ -20,9 +20,8 @@ PACKET_FROM = 8  # rays per cell on average from which a query through a grid go
 LAZY_FROM = 4  # spheres per ray of a grid query from which its table rows are made where a ray needs them
 ROWS_PER_PACKET = 4  # about the spheres a BVH packet tests: a scene with more per packet of a query makes the
 # rows of its sphere table where they are used, not all of them first
-COHERENT_FROM = 1 << 15  # rays from which a query through the tree walks its coherent rays in packets (hit-only:
-# bvh/coherent.py, closest: bvh/hybrid.py): kernels of their own, whose compile (10-20 s on a fresh machine) a small
-# query skips
+COHERENT_FROM = 1 << 15  # rays with an origin each from which a query through the tree walks its near rays in
+# packets (bvh/hybrid.py): a kernel of its own, whose compile (12-13 s on a fresh machine) a small query skips
 
 
 def _known(route):
@@ -92,7 +91,6 @@ def bounds_in_loop(rays, spheres, *, tree, route=None):
 
 
 def coherent(rays):
-    """Whether a query of ``rays`` rays with an origin each, through the tree, walks its coherent rays as packets
-    and the rest alone (a hit-only query by bvh/coherent.py, a closest-hit one by bvh/hybrid.py): from
-    COHERENT_FROM rays."""
+    """Whether a query of ``rays`` rays with an origin each, through the tree, walks its near rays as packets and
+    the rest alone (bvh/hybrid.py): from COHERENT_FROM rays."""
     return rays >= COHERENT_FROM

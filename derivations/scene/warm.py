@@ -2,8 +2,8 @@
 
 The README's and the notebooks' calls take these kernels: ``roots()`` for each method, from one origin and sphere
 and from one each, and ``Scene.intersect`` by every route (brute force and sweep of a small scene, its tree from one
-origin in packets and walked by rays with an origin each, which per-ray bounds take too, a large query's packets
-(hit-only and closest), by float64 slabs for axis-aligned ones, a camera's grid ray by ray and cell by cell, on a small
+origin in packets and walked by rays with an origin each, which per-ray bounds take too, a large query's packets of
+near rays, by float64 slabs for axis-aligned ones, a camera's grid ray by ray and cell by cell, on a small
 scene and on one whose grid's build runs on Numba's threads, and rays from surfaces, which take robust's later tiers
 after the loop). A kernel is compiled on its first call and kept in the kernel cache (``DERIVATIONS_CACHE``, default
 ``~/.cache/derivations``), so a JupyterHub image or a CI cache step that runs this once makes every later first call
@@ -63,9 +63,7 @@ def calls(dtype):
             ("scene bvh, one origin", lambda: big().intersect(camera, directions[:64], route=routes.BVH)),
             ("scene bvh, an origin per ray (the walk)",
              lambda: big().intersect(origins, directions, route=routes.BVH)),
-            ("scene bvh, a large hit-only query with an origin per ray (coherent packets)",
-             lambda: big().intersect(*_rays(routes.COHERENT_FROM, dtype, 3), need="hit", route=routes.BVH)),
-            ("scene bvh, a large query with an origin per ray (hybrid packets)",
+            ("scene bvh, a large query with an origin per ray (packets of near rays)",
              lambda: big().intersect(*_rays(routes.COHERENT_FROM, dtype, 3), route=routes.BVH)),
             ("scene bvh, axis-aligned rays with an origin each (float64 slabs)",
              lambda: big().intersect(origins[:4], np.tile(np.array([0, 0, 1], dtype), (4, 1)), route=routes.BVH)),

@@ -1,8 +1,8 @@
 """Rays walked LANES at a time where their origins lie near together (bvh/hybrid.py): each lane's slab step is its own
-ray's (packet_lanes.py against slab_lanes.py's ``entered_lanes``, bit for bit), and bounce rays from a camera's
-neighbouring hits, rays fanning out of one point, packets with rays the float32 step does not take, packets cut short
-and rays far apart get brute force's hits (same index, same t; hit-only: the same hits) for any thread count; a
-closest-hit query takes packets from route.COHERENT_FROM rays."""
+ray's (packet_lanes.py against slab_lanes.py's ``entered_lanes``, bit for bit), and bounce and shadow rays from a
+camera's neighbouring hits, rays fanning out of one point, packets with rays the float32 step does not take, packets
+cut short and rays far apart get brute force's hits (same index, same t; hit-only: the same hits, a sphere each ray
+hits), the same for any thread count; a query takes packets from route.COHERENT_FROM rays."""
 
 import numba
 import numpy as np
@@ -17,13 +17,14 @@ from derivations.scene.bvh.hybrid import TOGETHER
 from derivations.scene.bvh.packet_lanes import LANES, lanes_within, node_lanes
 from derivations.scene.bvh.ray_setup import IX, IY, IZ, LO32, QX, QY, QZ, SINGLE_ROWS, WALK_BLOCK, WIDEN
 from derivations.scene.bvh.slab_lanes import entered_lanes, lane_widening, takes_lanes
-from derivations.scene.closest import scene_kernel
+from derivations.scene.closest import closest, scene_kernel
 from derivations.scene.float_keys import down32, up32
 
 from .test_bvh import DTYPES, _cloud, _same, _weekend
-from .test_coherent import _camera
 
 pytestmark = pytest.mark.numba
+
+LIGHT = np.array([4.0, 12.0, 8.0])
 
 
 @numba.njit
@@ -93,13 +94,34 @@ def packets_first(monkeypatch):
     monkeypatch.setattr(routes, "COHERENT_FROM", 0)
 
 
-def _bounces(scene, width=96, height=64, seed=0):
-    """Diffuse bounce rays (origins, directions) from the hits of a camera's rays, in pixel order: neighbouring
-    rays leave neighbouring points."""
+def _camera(width, height, dtype):
+    """Rays of a pinhole camera at (13, 2, 3) toward the origin, row by row: neighbours are neighbouring pixels."""
+    eye, ahead = np.array([13.0, 2.0, 3.0]), -np.array([13.0, 2.0, 3.0]) / np.linalg.norm([13.0, 2.0, 3.0])
+    right = np.cross(ahead, [0.0, 1.0, 0.0])
+    right /= np.linalg.norm(right)
+    up = np.cross(right, ahead)
+    x, y = np.meshgrid(np.linspace(-0.15, 0.15, width), np.linspace(0.05, -0.15, height))
+    d = ahead + x.reshape(-1, 1) * right + y.reshape(-1, 1) * up
+    return np.tile(eye, (len(d), 1)).astype(dtype), d.astype(dtype)
+
+
+def _hits(scene, width, height):
+    """The hits of a camera's rays, in pixel order, with their points, normals and point errors."""
     o, d = _camera(width, height, scene.centers.dtype)
     hits = scene.intersect(o, d, need=("index", "point", "normal", "point_error"))
     kept = hits.index >= 0
-    hits = type(hits)(*(None if f is None else f[kept] for f in hits))
+    return type(hits)(*(None if f is None else f[kept] for f in hits))
+
+
+def _shadow_rays(scene, width=96, height=64):
+    """Shadow rays (origins, directions, t_max) toward LIGHT from the hits of a camera's rays, in pixel order."""
+    return scene.spawn_to(_hits(scene, width, height), LIGHT)
+
+
+def _bounces(scene, width=96, height=64, seed=0):
+    """Diffuse bounce rays (origins, directions) from the hits of a camera's rays, in pixel order: neighbouring
+    rays leave neighbouring points."""
+    hits = _hits(scene, width, height)
     v = np.random.default_rng(seed).normal(size=hits.normal.shape)
     bounce = (hits.normal + v / np.linalg.norm(v, axis=1, keepdims=True)).astype(scene.centers.dtype)
     return scene.spawn(hits, bounce), bounce
@@ -160,37 +182,49 @@ def test_packets_with_rays_the_float32_step_does_not_take_get_brute_forces_hits(
 
 
 @pytest.mark.parametrize("dtype", DTYPES)
-def test_hit_only_packets_and_rays_far_apart_get_brute_forces_hits(dtype, packets_first, monkeypatch):
-    """Shadow rays toward a light through closest_bvh_hybrid as a hit-only query (in place of bvh/coherent.py's
-    packets), and rays from random points (no packet near together: all alone): brute force's answers."""
+@pytest.mark.parametrize("window", [None, {}, {"t_min": 0.01}, {"t_max": 2.0}])
+def test_shadow_rays_walked_in_packets_get_brute_forces_hits(dtype, window, packets_first):
     scene = Scene(*(x.astype(dtype) for x in _weekend()))
-    module = scene_kernel("robust", np.dtype(dtype)).module
-    hybrid = module.closest_bvh_hybrid
-    monkeypatch.setattr(module, "closest_bvh_coherent", lambda *args: hybrid(*args[:6], True, *args[6:]))
-    o, d = _bounces(scene, 64, 32, seed=5)
-    shadow_d = (np.array([4.0, 12.0, 8.0]) - o.astype(np.float64)).astype(dtype)
-    a = scene.intersect(o, shadow_d, need="hit", t_max=1.0)
-    b = scene.intersect(o, shadow_d, need="hit", t_max=1.0, route=routes.SWEEP)
-    assert np.array_equal(a.hit, b.hit) and 0.05 < np.mean(b.hit) < 0.95
+    o, d, t_max = _shadow_rays(scene)
+    window = {"t_max": t_max} if window is None else window
+    assert _together(scene, o) > 0.8
+    a = scene.intersect(o, d, need="hit", **window)
+    b = scene.intersect(o, d, need="hit", route=routes.SWEEP, **window)
+    assert np.array_equal(a.hit, b.hit) and 0.02 < np.mean(a.hit) < 0.98
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+def test_rays_far_apart_walk_alone_to_brute_forces_hits(dtype, packets_first):
+    scene = Scene(*(x.astype(dtype) for x in _weekend()))
     rng = np.random.default_rng(6)
     far, d = rng.uniform(-6, 6, (500, 3)).astype(dtype), rng.normal(size=(500, 3)).astype(dtype)
     assert _together(scene, far) == 0.0
     assert _same(scene.intersect(far, d), scene.intersect(far, d, route=routes.SWEEP), ("t", "index"))
+    assert _same(scene.intersect(far, d, need="hit", t_max=3.0),
+                 scene.intersect(far, d, need="hit", t_max=3.0, route=routes.SWEEP), ("hit",))
 
 
 def test_every_thread_count_gives_a_packets_rays_the_same_hits(packets_first):
+    """Closest hits, and a hit-only query's spheres (which depend on its task's rays before each): the same for
+    one thread and for every one."""
     scene = Scene(*_weekend())
     o, d = _bounces(scene, 64, 48)
-    threads = numba.get_num_threads()
+    so, sd, t_max = _shadow_rays(scene)
+    kernel, before, answers = scene_kernel("robust", d.dtype), numba.get_num_threads(), []
     try:
-        numba.set_num_threads(1)
-        one = scene.intersect(o, d)
+        for threads in sorted({1, numba.config.NUMBA_NUM_THREADS}):
+            numba.set_num_threads(threads)
+            answers.append((scene.intersect(o, d), closest(kernel, so, sd, scene.centers, scene.radii, 0.0, t_max,
+                                                           True, scene.tree, route=routes.BVH)[1]))
     finally:
-        numba.set_num_threads(threads)
-    assert _same(one, scene.intersect(o, d), ("t", "index"))
+        numba.set_num_threads(before)
+    (bounces, spheres), *others = answers
+    assert (spheres >= 0).any()
+    for other_bounces, other_spheres in others:
+        assert _same(bounces, other_bounces, ("t", "index")) and np.array_equal(spheres, other_spheres)
 
 
-def test_a_large_closest_hit_query_takes_packets_and_a_small_one_walks_alone(monkeypatch):
+def test_a_large_query_takes_packets_and_a_small_one_walks_alone(monkeypatch):
     scene = Scene(*_weekend())
     o, d = _bounces(scene, 48, 32)
     module = scene_kernel("robust", d.dtype).module
@@ -206,5 +240,4 @@ def test_a_large_closest_hit_query_takes_packets_and_a_small_one_walks_alone(mon
     assert calls == []
     monkeypatch.setattr(routes, "COHERENT_FROM", len(d))
     assert _same(scene.intersect(o, d), small, ("t", "index")) and calls == [len(d)]
-    scene.intersect(o, d, need="hit")  # a hit-only query takes bvh/coherent.py's packets
-    assert calls == [len(d)]
+    assert np.array_equal(scene.intersect(o, d, need="hit").hit, small.index >= 0) and calls == [len(d)] * 2

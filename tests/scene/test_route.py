@@ -1,5 +1,5 @@
 """route.choose: the one place a query's route is decided, by its thresholds, and forced where a query can take it;
-route.coherent: which hit-only queries walk packets first."""
+route.coherent: which queries walk packets of near rays first."""
 
 import pytest
 from hypothesis import given

@@ -1,6 +1,5 @@
 """The float32 node step (bvh/slab_lanes.py) never misses a box: against exact rational slab tests, every box a ray
-enters within [lo, best] has its bit set, and each entry written is at most the exact entry (lo ≥ 0); the packet's
-interval step sets every bit any of its rays' own steps sets, with an entry at most theirs."""
+enters within [lo, best] has its bit set, and each entry written is at most the exact entry (lo ≥ 0)."""
 
 from fractions import Fraction
 
@@ -11,7 +10,7 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from derivations.scene.bvh.build import WIDE
-from derivations.scene.bvh.slab_lanes import entered_interval, entered_lanes, lane_widening, takes_lanes
+from derivations.scene.bvh.slab_lanes import entered_lanes, lane_widening, takes_lanes
 from derivations.scene.float_keys import down32, up32
 
 pytestmark = pytest.mark.numba
@@ -22,14 +21,6 @@ def _step(bounds, near, inverse_single, offset, lo, best, widen):
     """entered_lanes on node 0 of ``bounds``: (mask, entries)."""
     entries = np.empty(WIDE, np.float32)
     mask = entered_lanes(bounds, 0, near, inverse_single, offset, lo, best, widen, entries)
-    return mask, entries
-
-
-@numba.njit
-def _interval(bounds, near, inverse_lo, inverse_hi, offset_lo, offset_hi, lo, best, widen):
-    """entered_interval on node 0 of ``bounds``: (mask, entries)."""
-    entries = np.empty(WIDE, np.float32)
-    mask = entered_interval(bounds, 0, near, inverse_lo, inverse_hi, offset_lo, offset_hi, lo, best, widen, entries)
     return mask, entries
 
 
@@ -97,53 +88,3 @@ def test_a_box_the_ray_misses_clearly_is_not_entered():
     with pytest.raises(numba.TypingError, match="bounds must be a C-contiguous float32 array"):
         _step(bounds.transpose(0, 2, 1).copy().transpose(0, 2, 1), (0, 1, 2), inverse_single, offset,
               np.float32(0.0), np.float32(20.0), np.float32(0.0))
-
-
-@settings(max_examples=200, deadline=None)
-@given(origin=st.tuples(coordinate, coordinate, coordinate), d=st.tuples(component, component, component),
-       spread=st.sampled_from([0.0, 1e-6, 0.01, 1.0, 100.0]), turn=st.sampled_from([0.0, 1e-4, 0.1, 0.9]),
-       seed=st.integers(0, 2**32 - 1), lo=st.sampled_from([0.0, 2.0**-30, 0.5]),
-       best=st.sampled_from([np.inf, 1.0, 10.0, 2.0**40]))
-def test_the_packets_step_sets_every_bit_its_rays_set(origin, d, spread, turn, seed, lo, best):
-    rng = np.random.default_rng(seed)
-    d = np.array(d)
-    assume(np.all(d != 0))
-    origins = np.array(origin) + rng.uniform(-spread, spread, (8, 3))
-    directions = (d * (1 + rng.uniform(0, turn, (8, 3)))).astype(np.float32)  # each axis keeps its sign
-    assume(np.all(directions != 0))
-    singles = origins.astype(np.float32)
-    with np.errstate(over="ignore"):  # a subnormal component: 1/d overflows, and the step does not take the ray
-        inverses = np.float32(1.0) / directions
-    assume(all(takes_lanes(tuple(singles[k]), tuple(inverses[k])) for k in range(8)))
-    offsets = singles * inverses
-    t = rng.choice([0.0, 1e-6, 0.3, 1.0, 5.0, 1e3], WIDE) * rng.uniform(0.5, 1.5, WIDE)
-    middle = origins[0] + t[:, None] * d + rng.normal(size=(WIDE, 3)) * rng.choice([0.0, 0.1, 1.0, 10.0], (WIDE, 1))
-    half = np.abs(rng.normal(size=(WIDE, 3))) * rng.choice([0.0, 1e-7, 0.05, 2.0], (WIDE, 1))
-    bounds = np.ascontiguousarray(np.concatenate([(middle - half).T, (middle + half).T])[None], np.float32)
-    near = tuple(k if d[k] > 0 else k + 3 for k in range(3))
-    widen = [lane_widening(tuple(origins[k]), tuple(singles[k]), tuple(inverses[k]), tuple(offsets[k]))
-             for k in range(8)]
-    los, bests = rng.choice([lo, 2 * lo + 0.1], 8), rng.choice([best, best / 2], 8)
-    mask, entries = _interval(bounds, near, tuple(inverses.min(0)), tuple(inverses.max(0)), tuple(offsets.min(0)),
-                              tuple(offsets.max(0)), down32(los.min()), up32(bests.max()), max(widen))
-    for k in range(8):
-        own, own_entries = _step(bounds, near, tuple(inverses[k]), tuple(offsets[k]), down32(los[k]), up32(bests[k]),
-                                 widen[k])
-        assert own & ~mask == 0, (k, own, mask)
-        for s in range(WIDE):
-            if (own >> s) & 1:
-                assert entries[s] <= own_entries[s]
-
-
-def test_a_packet_far_from_a_box_does_not_enter_it():
-    """The interval step is as selective as its rays where they agree: boxes off every ray get no bit."""
-    origins = np.zeros((8, 3), np.float32) + np.linspace(0, 0.01, 8, dtype=np.float32)[:, None]
-    inverses = np.float32(1.0) / np.array([1.0, 0.5, 0.25], np.float32) * np.ones((8, 1), np.float32)
-    offsets = origins * inverses
-    centres = np.array([[4, 2, 1], [4, -2, 1], [-4, -2, -1], [8, 4, 2], [0, 0, 5], [40, 20, 10], [1, 9, 1], [2, 1, .5]])
-    bounds = np.ascontiguousarray(np.concatenate([(centres - 0.5).T, (centres + 0.5).T])[None], np.float32)
-    widen = max(lane_widening(tuple(np.float64(origins[k])), tuple(origins[k]), tuple(inverses[k]),
-                              tuple(offsets[k])) for k in range(8))
-    mask, _ = _interval(bounds, (0, 1, 2), tuple(inverses.min(0)), tuple(inverses.max(0)), tuple(offsets.min(0)),
-                        tuple(offsets.max(0)), np.float32(0.0), np.float32(20.0), widen)
-    assert [(mask >> s) & 1 for s in range(WIDE)] == [1, 0, 0, 1, 0, 0, 0, 1]

@@ -1,18 +1,19 @@
 """Rays with origins of their own walked through a bvh Tree LANES at a time, one ray per SIMD lane, where their
-origins lie near together (bounce rays from neighbouring hits): the packet reads each node once for all its rays
-where alone each ray would read it.
+origins lie near together (bounces and shadow rays from neighbouring hits): the packet reads each node once for all
+its rays where alone each ray would read it.
 
 Templates (kernels/template.py), bound per kernel with walk.py: ``closest_bvh_hybrid`` is a kernel of its own, so
 that a query that has no use for packets never compiles it (route.coherent says which do). Each task sets up its
 blocks of rays side by side (ray_setup.py) and takes each LANES consecutive rays of a block together where their
 origins lie within TOGETHER of the root's largest side per axis; the others walk alone (walk.py's ``walk_block``).
-A packet's rays go through the huge spheres each, then from the root together: at a node each ray's slab test of
-the WIDE boxes is its own (packet_lanes.py's ``node_lanes``), so a ray enters exactly the boxes it would enter
-alone; the child some ray enters first is taken next and the others are pushed with each ray's entry, and a ray
-takes a pushed node only while its entry there is within its best t. At a leaf every sphere's rejection test runs
-for all the packet's rays side by side, then ``sphere_for_ray`` for the rays it keeps. A ray's hit is thus the one
-``better`` picks among the spheres it meets, brute force's, whatever the order the packet takes the nodes in, and
-the same for any thread count."""
+A packet's rays go through the huge spheres each (and, hit-only, the sphere its task's last shadow ray hit), then
+from the root together: at a node each ray's slab test of the WIDE boxes is its own (packet_lanes.py's
+``node_lanes``), so a ray enters exactly the boxes it would enter alone; the child some ray enters first is taken
+next and the others are pushed with each ray's entry, and a ray takes a pushed node only while its entry there is
+within its best t. At a leaf every sphere's rejection test runs for all the packet's rays side by side, then
+``sphere_for_ray`` for the rays it keeps; a hit-only ray stops at its first confirmed hit. A ray's hit is thus the
+one ``better`` picks among the spheres it meets, brute force's, whatever the order the packet takes the nodes in (a
+hit-only ray's, some sphere it hits, on its task's rays before it), and the same for any thread count."""
 
 import numba
 import numpy as np
@@ -23,7 +24,6 @@ from ...kernels.template import template
 from ..float_keys import LARGEST, SMALLEST, key, up32, value
 from ..sphere_test import quantities_from
 from .build import WIDE
-from .coherent import packet_spread
 from .leaf_tests import rejection, sphere_for_ray
 from .packet_lanes import LANES, copy_lanes, lanes_within, node_lanes
 from .ray_setup import (
@@ -53,6 +53,20 @@ TOGETHER = 2.0**-2  # a packet's origins span at most this fraction of the root 
 
 # Bound per kernel (template.bind): the generated module's types.
 W = None
+
+
+@template(inline="always")
+def packet_spread(bounds, slots, share):
+    """``share`` times the largest side of the root's box (its slots' boxes together): how far apart a packet's
+    origins may be per axis."""
+    side = 0.0
+    for axis in range(3):
+        low, high = np.inf, -np.inf
+        for s in range(bounds.shape[2]):
+            if (slots[0] >> s) & 1:
+                low, high = min(low, np.float64(bounds[0, axis, s])), max(high, np.float64(bounds[0, axis + 3, s]))
+        side = max(side, high - low)
+    return share * side
 
 
 @template(inline="always")

@@ -1,5 +1,5 @@
 """A ray's tests at a leaf of a bvh Tree, the walk's stack and its step down from a node: shared by the rays that
-walk alone (walk.py) and the packets that walk together (coherent.py).
+walk alone (walk.py) and the packets that walk together (hybrid.py).
 
 Templates (kernels/template.py), bound per kernel with sphere_test.py, whose sphere test they call, so a ray's hit
 is brute force's."""

@@ -1,14 +1,12 @@
-"""The slab tests of one ray, or of a packet of rays at once, against all WIDE boxes of a node in float32, the WIDE
-lanes in one register, as LLVM IR.
+"""The slab tests of one ray against all WIDE boxes of a node in float32, the WIDE lanes in one register, as LLVM
+IR.
 
 ``entered_lanes`` loads the node's six plane rows (bvh/build.py's layout: bounds[node] is (6, WIDE) float32) as
 vectors, takes t = plane·(1/d) − o·(1/d) per lane by multiply-adds, the largest entry e and least exit l, widens
 them to e(1 − SLACK_LANES) − widen and l(1 + SLACK_LANES) + LEAVE_WIDENING·widen and compares: one bit per slot the
-ray may enter within [lo, best] (lo ≥ 0), and each slot's widened entry written out. ``entered_interval`` does the
-same for a packet whose rays' 1/d and o·(1/d) lie in intervals: each plane's t at the corners of those intervals,
-the least for an entry and the largest for an exit, so its bits and entries bound every ray's own. LLVM's loop
-vectoriser does not turn a loop over a node's slots into this (its stores and bit packing keep it scalar), so the
-steps are written as vector IR, which Numba inlines where they are called. docs/design.md proves the widening: with
+ray may enter within [lo, best] (lo ≥ 0), and each slot's widened entry written out. LLVM's loop vectoriser does
+not turn a loop over a node's slots into this (its stores and bit packing keep it scalar), so the step is written
+as vector IR, which Numba inlines where they are called. docs/design.md proves the widening: with
 origin, 1/d and planes within ELIGIBLE, no product overflows and a box the ray enters in exact arithmetic is never
 reported missed.
 """
@@ -41,10 +39,10 @@ def _checked(name, array, ndim):
         raise TypingError(f"slab lanes: {name} must be a C-contiguous float32 array of {ndim} dimensions, got {array}")
 
 
-def _step(context, builder, types_, args, plane_near, plane_far):
-    """The node step's IR on a node's plane rows: args (bounds, node, near, ..., lo, best, widen, entries) as both
-    steps take them, plane_near and plane_far (plane vector, axis) giving a near or far plane's t per lane (a
-    lower or an upper bound); returns the mask and writes each slot's widened entry."""
+def _step(context, builder, types_, args, plane_t):
+    """The node step's IR on a node's plane rows: args (bounds, node, near, ..., lo, best, widen, entries) as
+    ``entered_lanes`` takes them, plane_t(plane vector, axis) a plane's t per lane; returns the mask and writes each
+    slot's widened entry."""
     planes = context.make_array(types_[0])(context, builder, args[0]).data
     out = context.make_array(types_[-1])(context, builder, args[-1]).data
     node_ = context.cast(builder, args[1], types_[1], types.int64)
@@ -57,10 +55,10 @@ def _step(context, builder, types_, args, plane_near, plane_far):
 
     lo, best, widen = (_splat(context, builder, v, t) for v, t in zip(args[-4:-1], types_[-4:-1]))
     far_rows = [builder.sub(ir.Constant(_INDEX, 2 * axis + 3), rows[axis]) for axis in range(3)]
-    enter = _pick(builder, ">", _pick(builder, ">", plane_near(plane(rows[0]), 0), plane_near(plane(rows[1]), 1)),
-                  plane_near(plane(rows[2]), 2))
-    leave = _pick(builder, "<", _pick(builder, "<", plane_far(plane(far_rows[0]), 0), plane_far(plane(far_rows[1]), 1)),
-                  plane_far(plane(far_rows[2]), 2))
+    enter = _pick(builder, ">", _pick(builder, ">", plane_t(plane(rows[0]), 0), plane_t(plane(rows[1]), 1)),
+                  plane_t(plane(rows[2]), 2))
+    leave = _pick(builder, "<", _pick(builder, "<", plane_t(plane(far_rows[0]), 0), plane_t(plane(far_rows[1]), 1)),
+                  plane_t(plane(far_rows[2]), 2))
     enter = builder.call(_fmuladd(builder), [enter, _constant(1.0 - SLACK_LANES), builder.fneg(widen)])
     leave = builder.call(_fmuladd(builder), [leave, _constant(1.0 + SLACK_LANES),
                                              builder.fmul(widen, _constant(LEAVE_WIDENING))])
@@ -117,36 +115,7 @@ def entered_lanes(typingctx, bounds, node, near, inverse_d, offset, lo, best, wi
         def plane_t(plane, axis):
             return builder.call(_fmuladd(builder), [plane, inverse[axis], offset_[axis]])
 
-        return _step(context, builder, types_, args, plane_t, plane_t)
-
-    return signature, codegen
-
-
-@intrinsic
-def entered_interval(typingctx, bounds, node, near, inverse_lo, inverse_hi, offset_lo, offset_hi, lo, best, widen,
-                     entries):
-    """``entered_lanes`` for every ray of a packet at once: the rays' float32 1/d and o·(1/d) per axis within
-    [inverse_lo, inverse_hi] and [offset_lo, offset_hi], their 1/d of one sign per axis (so one ``near``), lo the
-    least of their lo, best the largest of their best, widen the largest of their widening. A near plane's t is
-    the least of the corners', a far plane's the largest, so that the bit of a slot any ray's own step sets is set
-    and each entry is at most that ray's (docs/design.md)."""
-    _checked("bounds", bounds, 3)
-    _checked("entries", entries, 1)
-    signature = types.int64(bounds, node, near, inverse_lo, inverse_hi, offset_lo, offset_hi, lo, best, widen,
-                            entries)
-
-    def codegen(context, builder, signature_, args):
-        types_ = signature_.args
-        low, high = (_splats(context, builder, args[k], types_[k]) for k in (3, 4))
-        minus_lo, minus_hi = ([builder.fneg(v) for v in _splats(context, builder, args[k], types_[k])] for k in (5, 6))
-
-        def corner(plane, axis, minus_offset, comparison):
-            """plane·(1/d) − o·(1/d) at both ends of 1/d's interval: the lesser or the greater."""
-            return _pick(builder, comparison, builder.call(_fmuladd(builder), [plane, low[axis], minus_offset[axis]]),
-                         builder.call(_fmuladd(builder), [plane, high[axis], minus_offset[axis]]))
-
-        return _step(context, builder, types_, args, lambda plane, axis: corner(plane, axis, minus_hi, "<"),
-                     lambda plane, axis: corner(plane, axis, minus_lo, ">"))
+        return _step(context, builder, types_, args, plane_t)
 
     return signature, codegen
 

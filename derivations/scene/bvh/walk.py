@@ -11,7 +11,7 @@ rays are set up side by side first (ray_setup.py: 1/d, widening, bounds, and whi
 loops that vectorise). The huge spheres outside the tree that a ray may hit are tested first, a leaf's spheres one by
 one; a hit-only ray stops at its first confirmed
 hit, and tests first the sphere its task's last hit-only ray hit (neighbouring shadow rays share occluders; a large
-hit-only query's coherent rays walk eight at a time first, coherent.py). A ray the float32 step does not take is
+large query's near rays walk sixteen at a time first, hybrid.py). A ray the float32 step does not take is
 left to ``closest_bvh_wide``, compiled where a query has one, which walks by float64 slab tests; one whose 1/d
 overflows there (a float64 subnormal component) would meet 0 · inf on a box's plane: it tests every sphere instead.
 Rays go in blocks of WALK_BLOCK dealt to WALK_TASKS parallel tasks in turn; a ray's hit depends on that ray alone (a
@@ -59,7 +59,7 @@ from .slabs import SLACK, inverse, lower, upper
 
 WALK_TASKS = 256  # parallel tasks, each taking every WALK_TASKS-th block
 WIDE_PENDING = -3  # the index closest_bvh_walk leaves for a ray the float32 step does not take
-ALONE = -4  # the index of a ray a packet left to walk alone (bvh/coherent.py)
+ALONE = -4  # the index of a ray hybrid.py leaves to walk alone
 
 # Bound per kernel (template.bind): the generated module's types.
 W = None
@@ -217,7 +217,7 @@ def walk_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge,
                     marks)
         walk_block(o, centers, radii, hit_only, bounds, order, huge, slots, ref, stack, entry, lanes, rows, single,
                    marks, outside, start, end, n < 0, best_t, index, deferred, last)  # n < 0: False, typed as
-        # coherent.py's True (a literal would compile walk_block again)
+        # hybrid.py's True (a literal would compile walk_block again)
 
 
 @template(parallel=True)

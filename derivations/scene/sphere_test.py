@@ -177,6 +177,18 @@ def roots_own(o, k, dx, dy, dz, centers, radii, j):
     return res[0], res[1], True
 
 
+@template(inline="always")
+def lane_roots(ox, oy, oz, dx, dy, dz, centers, radii, j):
+    """``roots_own``'s (t_near, t_far, settled) for a ray from (ox, oy, oz), already in W, inlined and branch-free
+    (robust's first program, or a plain method's roots): a loop over a packet's rays takes them side by side."""
+    cx, cy, cz, r = W(centers[j, 0]), W(centers[j, 1]), W(centers[j, 2]), W(radii[j])
+    if ROBUST:
+        res = fast(ox, oy, oz, dx, dy, dz, cx, cy, cz, r)
+        return res[0], res[1], res[2]
+    res = scalar(ox, oy, oz, dx, dy, dz, cx, cy, cz, r)
+    return res[0], res[1], True
+
+
 @template()
 def first_roots(ox, oy, oz, dx, dy, dz, cx, cy, cz, r):
     """Robust's first program's (t_near, t_far, settled) called, not inlined: a ray-by-ray loop compiles it once."""

@@ -10,10 +10,12 @@ A packet's rays go through the huge spheres each (and, hit-only, the sphere its 
 from the root together: at a node each ray's slab test of the WIDE boxes is its own (packet_lanes.py's
 ``node_lanes``), so a ray enters exactly the boxes it would enter alone; the child some ray enters first is taken
 next and the others are pushed with each ray's entry, and a ray takes a pushed node only while its entry there is
-within its best t. At a leaf every sphere's rejection test runs for all the packet's rays side by side, then
-``sphere_for_ray`` for the rays it keeps; a hit-only ray stops at its first confirmed hit. A ray's hit is thus the
-one ``better`` picks among the spheres it meets, brute force's, whatever the order the packet takes the nodes in (a
-hit-only ray's, some sphere it hits, on its task's rays before it), and the same for any thread count."""
+within its best t. At a leaf every sphere's rejection test runs for all the packet's rays side by side, then where
+it keeps SIDE_BY_SIDE rays or more robust's first program too, and each kept ray's ``verdict`` (as
+``sphere_for_ray`` gives it; fewer, ``sphere_for_ray`` itself); a hit-only ray stops at its first confirmed hit. A
+ray's hit is thus the one ``better`` picks among the spheres it meets, brute force's, whatever the order the packet
+takes the nodes in (a hit-only ray's, some sphere it hits, on its task's rays before it), and the same for any
+thread count."""
 
 import numba
 import numpy as np
@@ -22,10 +24,10 @@ from numba.cpython.unsafe.numbers import trailing_zeros
 from ...kernels.simd import prefer_512
 from ...kernels.template import template
 from ..float_keys import LARGEST, SMALLEST, key, up32, value
-from ..sphere_test import quantities_from
+from ..sphere_test import extent, lane_roots, quantities_from, surely_hit
 from .build import WIDE
-from .leaf_tests import rejection, sphere_for_ray
-from .packet_lanes import LANES, copy_lanes, lanes_within, node_lanes
+from .leaf_tests import rejection, sphere_for_ray, verdict
+from .packet_lanes import LANES, copy_lanes, lane_count, lanes_within, node_lanes
 from .ray_setup import (
     CODE,
     DX,
@@ -50,6 +52,7 @@ from .slab_lanes import ELIGIBLE
 from .walk import ALONE, WALK_TASKS, WIDE_PENDING, walk_block
 
 TOGETHER = 2.0**-2  # a packet's origins span at most this fraction of the root box's largest side per axis
+SIDE_BY_SIDE = 4  # rays a sphere's rejection test keeps from which the packet takes their roots side by side
 
 # Bound per kernel (template.bind): the generated module's types.
 W = None
@@ -78,6 +81,20 @@ def lane_test(o, g, centers, radii, j, rows, k, hit_only, best, ints, limit):
     best[k], ints[0, k], ints[1, k], searching = sphere_for_ray(
         o, g + k, centers, radii, j, rows[DX + k], rows[DY + k], rows[DZ + k], rows[A + k], rows[NORM + k],
         rows[LO + k], best[k], ints[0, k], ints[1, k], ranged, hit_only)
+    limit[k] = up32(best[k]) if searching else np.float32(-np.inf)
+    return searching
+
+
+@template(inline="always")
+def lane_hit(j, k, sure, settled, near, far, lo, hit_only, best, ints, limit):
+    """``sphere_for_ray``'s answer on sphere j for the packet's ray k, which its rejection test keeps, from the
+    tests and roots taken side by side (``lanes_spheres``): sure (``surely_hit``), settled and the roots. Updates
+    best[k], ints[:, k] and limit[k] as ``lane_test``; whether the ray still searches."""
+    if sure:
+        ints[0, k], searching = j, False
+    else:
+        best[k], ints[0, k], ints[1, k], searching = verdict(j, settled, near, far, lo, best[k], ints[0, k],
+                                                             ints[1, k], hit_only)
     limit[k] = up32(best[k]) if searching else np.float32(-np.inf)
     return searching
 
@@ -112,24 +129,45 @@ def packet_start(o, centers, radii, huge, rows, marks, g, count, tree, hit_only,
 
 
 @template(inline="always")
-def lanes_spheres(o, g, centers, radii, listed, first, end, rows, active, hit_only, best, ints, limit):
+def lanes_spheres(o, g, centers, radii, listed, first, end, rows, active, hit_only, best, ints, limit, roots):
     """Spheres listed[first:end] for the packet's rays g + k (``rows``: their setup rows, a view from ray g's) with
-    bit k of ``active`` set: each sphere's rejection test for every ray side by side, branch-free, then
-    ``sphere_for_ray`` for the rays it keeps; best, ints (chosen, spare) and limit per ray as ``walk_hybrid``
-    keeps them, a ray's limit −inf once it stops searching. Returns the bits of the rays still searching."""
+    bit k of ``active`` set: each sphere's rejection test and ``surely_hit`` for every ray side by side,
+    branch-free; where the test keeps SIDE_BY_SIDE rays or more, robust's first program for every ray side by side
+    too (``roots``: (2, LANES) scratch in W) and ``lane_hit`` for each kept ray, else ``lane_test`` for each; best,
+    ints (chosen, spare) and limit per ray as ``walk_hybrid`` keeps them. Returns the bits of the rays still
+    searching."""
     for p in range(first, end):
         j = listed[p]
-        keep = 0
+        keep, sure = 0, 0
         for k in range(LANES):  # storing nothing, from rows: the rays' tests vectorise
-            fx, fy, fz, C_j, K_j, _, _ = quantities_from(rows[OX + k], rows[OY + k], rows[OZ + k], centers, radii, j)
+            fx, fy, fz, C_j, K_j, S_j, C_margin = quantities_from(rows[OX + k], rows[OY + k], rows[OZ + k], centers,
+                                                                  radii, j)
             open_ = ((active >> k) & 1) != 0
-            kept_k = rejection(fx, fy, fz, C_j, K_j, rows[DX + k], rows[DY + k], rows[DZ + k], rows[A + k], open_,
-                               rows[LO + k], best[k])[3]
+            h, disc, margin, kept_k = rejection(fx, fy, fz, C_j, K_j, rows[DX + k], rows[DY + k], rows[DZ + k],
+                                                rows[A + k], open_, rows[LO + k], best[k])
+            ranged = (rows[LO + k] == 0) & (rows[HI + k] == np.inf)
             keep |= (1 << k) if kept_k else 0
+            sure |= (1 << k) if surely_hit(hit_only, ranged, disc, margin, C_j, C_margin, h, rows[NORM + k],
+                                           extent(S_j)) else 0
+        if not keep:
+            continue
+        if lane_count(keep) < SIDE_BY_SIDE:  # a few rays: each ray's own test, roots and verdict
+            while keep:
+                k = trailing_zeros(keep)
+                keep &= keep - 1
+                active &= ~0 if lane_test(o, g, centers, radii, j, rows, k, hit_only, best, ints, limit) else ~(1 << k)
+            continue
+        settled = 0
+        for k in range(LANES):  # the roots side by side: one pass for all the rays kept
+            roots[0, k], roots[1, k], settled_k = lane_roots(rows[OX + k], rows[OY + k], rows[OZ + k], rows[DX + k],
+                                                             rows[DY + k], rows[DZ + k], centers, radii, j)
+            settled |= (1 << k) if settled_k else 0
         while keep:
             k = trailing_zeros(keep)
             keep &= keep - 1
-            active &= ~0 if lane_test(o, g, centers, radii, j, rows, k, hit_only, best, ints, limit) else ~(1 << k)
+            if not lane_hit(j, k, (sure >> k) & 1, (settled >> k) & 1, roots[0, k], roots[1, k], rows[LO + k],
+                            hit_only, best, ints, limit):
+                active &= ~(1 << k)
     return active
 
 
@@ -165,10 +203,10 @@ def walk_hybrid(o, centers, radii, hit_only, bounds, order, huge, slots, ref, sp
     """Rays start .. end − 1, set up by ``block_setup``, LANES at a time where their origins lie near together (the
     module's walk) and the others alone, index ALONE until ``walk_block`` walks them: their (best_t, index,
     deferred). ``packet``: (node stack, its (size, LANES) entries, limit (LANES,), best (LANES,) in W, ints (2,
-    LANES), masks (WIDE,), nearest (WIDE,), scratch (WIDE, LANES)). Without Numba's reference counting (its
-    caller holds every array)."""
+    LANES), masks (WIDE,), nearest (WIDE,), scratch (WIDE, LANES), roots (2, LANES) in W). Without Numba's
+    reference counting (its caller holds every array)."""
     prefer_512()
-    nodes, entries, limit, best, ints, masks, nearest, scratch = packet
+    nodes, entries, limit, best, ints, masks, nearest, scratch, roots = packet
     tree = order.shape[0] > 0
     yes = end >= 0  # True, typed as closest_bvh_walk's flags are (a literal would compile walk_block again)
     count = end - start
@@ -182,13 +220,13 @@ def walk_hybrid(o, centers, radii, hit_only, bounds, order, huge, slots, ref, sp
         live = packet_start(o, centers, radii, huge, rows[b:], marks[b:], start + b, count - b, tree, hit_only, best,
                             ints, limit, index, deferred, best_t)
         if hit_only and last[0] >= 0:  # neighbouring shadow rays share occluders: the last one first
-            live = lanes_spheres(o, start + b, centers, radii, last, 0, 1, rows[b:], live, hit_only, best, ints,
-                                 limit)
+            live = lanes_spheres(o, start + b, centers, radii, last, 0, 1, rows[b:], live, hit_only, best, ints, limit,
+                                 roots)
         r, active, top = 0, live if tree else 0, 0
         while active:
             if r < 0:  # a leaf, Tree.ref's ~(first << 3 | count) of order
                 lanes_spheres(o, start + b, centers, radii, order, ~r >> 3, (~r >> 3) + (~r & 7), rows[b:], active,
-                              hit_only, best, ints, limit)
+                              hit_only, best, ints, limit, roots)
                 active = 0
             else:
                 entered = node_lanes(bounds, r, single, b, limit, active, masks, nearest, scratch) & slots[r]
@@ -263,10 +301,11 @@ def closest_bvh_hybrid(o, d, centers, radii, t_min, t_max, hit_only, bounds, ord
                                                                                                     np.int64)
     masks, nearest, scratch = (np.empty((tasks, WIDE), np.int64), np.empty((tasks, WIDE), np.float32),
                                np.empty((tasks, WIDE, LANES), np.float32))
+    roots = np.empty((tasks, 2, LANES), W)
     for task in numba.prange(tasks):
         hybrid_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge, slots, ref, reach, spread,
                     stack[task], entry[task], lanes[task],
                     (rows[task], single[task], marks[task], outside[task], last[task]),
                     (nodes[task], entries[task], limit[task], best[task], ints[task], masks[task], nearest[task],
-                     scratch[task]), np.int64(task), tasks, best_t, index, deferred)
+                     scratch[task], roots[task]), np.int64(task), tasks, best_t, index, deferred)
     return best_t, index, deferred

@@ -44,6 +44,13 @@ def sphere_for_ray(o, i, centers, radii, j, dx, dy, dz, a, norm_d, lo, best, cho
     if hit_only and ranged and surely_hit(hit_only, ranged, disc, margin, C_j, C_margin, h, norm_d, extent(S_j)):
         return best, j, spare, False
     near, far, settled = roots_own(o, i, dx, dy, dz, centers, radii, j)
+    return verdict(j, settled, near, far, lo, best, chosen, spare, hit_only)
+
+
+@template(inline="always")
+def verdict(j, settled, near, far, lo, best, chosen, spare, hit_only):
+    """(best, chosen, spare, searching) once a ray's rejection test keeps sphere j and robust's first program gives
+    its roots: the deferral of a first unsettled sphere (the ray stops at a second), else ``better``."""
     if not settled:
         chosen, spare = unsettled(chosen, spare, j)
         return best, chosen, spare, chosen != UNSETTLED

@@ -179,3 +179,14 @@ def copy_lanes(typingctx, source, row, target, target_row):
         return context.get_dummy_value()
 
     return signature, codegen
+
+
+@intrinsic
+def lane_count(typingctx, bits):
+    """How many bits of the int64 ``bits`` are set."""
+    signature = types.int64(bits)
+
+    def codegen(context, builder, signature_, args):
+        return builder.ctpop(context.cast(builder, args[0], signature_.args[0], types.int64))
+
+    return signature, codegen

@@ -35,7 +35,6 @@ from .ray_setup import (
     DZ,
     HI,
     LO,
-    MARKED,
     NORM,
     OX,
     OY,
@@ -100,12 +99,10 @@ def lane_hit(j, k, sure, settled, near, far, lo, hit_only, best, ints, limit):
 
 
 @template(inline="always")
-def packet_start(o, centers, radii, huge, rows, marks, g, count, tree, hit_only, best, ints, limit, index, deferred,
-                 best_t):
-    """The packet of rays g + k (k < LANES, within ``count`` of ``rows``, a view from ray g's, and ``marks``):
-    best[k], ints[:, k] (chosen, spare) and limit[k] (its best t rounded up, −inf for a ray that is not walking),
-    each ray through the huge spheres first, those ``block_setup`` keeps for it; a ray the float32 step does not
-    take is left WIDE_PENDING. Returns the bits of the rays that walk on."""
+def packet_start(rows, g, count, tree, best, ints, limit, index, deferred, best_t):
+    """The packet of rays g + k (k < LANES, within ``count`` of ``rows``, a view from ray g's): best[k], ints[:, k]
+    (chosen, spare) and limit[k] (its best t rounded up, −inf for a ray that is not walking) before any sphere; a
+    ray the float32 step does not take is left WIDE_PENDING. Returns the bits of the rays that walk."""
     live = 0
     for k in range(LANES):
         limit[k], ints[0, k], ints[1, k] = np.float32(-np.inf), WIDE_PENDING, -1
@@ -116,15 +113,6 @@ def packet_start(o, centers, radii, huge, rows, marks, g, count, tree, hit_only,
             continue
         best[k], ints[0, k], limit[k] = rows[HI + k], -1, up32(rows[HI + k])
         live |= 1 << k
-    for p in range(huge.shape[0]):
-        keep = 0
-        for k in range(LANES):
-            keep |= (1 << k) if p >= MARKED or (marks[k] >> p) & 1 else 0
-        keep &= live
-        while keep:
-            k = trailing_zeros(keep)
-            keep &= keep - 1
-            live &= ~0 if lane_test(o, g, centers, radii, huge[p], rows, k, hit_only, best, ints, limit) else ~(1 << k)
     return live
 
 
@@ -217,8 +205,9 @@ def walk_hybrid(o, centers, radii, hit_only, bounds, order, huge, slots, ref, sp
                 index[i] = ALONE
             alone = True
             continue
-        live = packet_start(o, centers, radii, huge, rows[b:], marks[b:], start + b, count - b, tree, hit_only, best,
-                            ints, limit, index, deferred, best_t)
+        live = packet_start(rows[b:], start + b, count - b, tree, best, ints, limit, index, deferred, best_t)
+        live = lanes_spheres(o, start + b, centers, radii, huge, 0, huge.shape[0], rows[b:], live, hit_only, best,
+                             ints, limit, roots)  # the spheres outside the tree first
         if hit_only and last[0] >= 0:  # neighbouring shadow rays share occluders: the last one first
             live = lanes_spheres(o, start + b, centers, radii, last, 0, 1, rows[b:], live, hit_only, best, ints, limit,
                                  roots)

@@ -26,7 +26,7 @@ from ...kernels.template import template
 from ..float_keys import LARGEST, SMALLEST, key, up32, value
 from ..sphere_test import extent, lane_roots, quantities_from, surely_hit
 from .build import WIDE
-from .leaf_tests import rejection, sphere_for_ray, verdict
+from .leaf_tests import HUGE_LIST, rejection, sphere_for_ray, verdict
 from .packet_lanes import LANES, copy_lanes, lane_count, lanes_within, node_lanes
 from .ray_setup import (
     CODE,
@@ -51,6 +51,7 @@ from .slab_lanes import ELIGIBLE
 from .walk import ALONE, WALK_TASKS, WIDE_PENDING, walk_block
 
 TOGETHER = 2.0**-2  # a packet's origins span at most this fraction of the root box's largest side per axis
+OCCLUDER = ~(2 << 3)  # the leaf ref (of no count) of a hit-only packet's last occluder, ``last``
 SIDE_BY_SIDE = 4  # rays a sphere's rejection test keeps from which the packet takes their roots side by side
 
 # Bound per kernel (template.bind): the generated module's types.
@@ -116,6 +117,19 @@ def packet_start(rows, g, count, tree, best, ints, limit, index, deferred, best_
     return live
 
 
+@template(_nrt=False)
+def packet_roots(rows, centers, radii, j, roots):
+    """roots[:, k] (t_near, t_far) of sphere j for each of the packet's rays k (``rows``: their setup rows, a view
+    from the first's) by ``lane_roots``, side by side; returns the bits of the rays whose roots are settled. A
+    function of its own, not inlined: it compiles once, and its call is one per sphere that many rays keep."""
+    settled = 0
+    for k in range(LANES):
+        roots[0, k], roots[1, k], settled_k = lane_roots(rows[OX + k], rows[OY + k], rows[OZ + k], rows[DX + k],
+                                                         rows[DY + k], rows[DZ + k], centers, radii, j)
+        settled |= (1 << k) if settled_k else 0
+    return settled
+
+
 @template(inline="always")
 def lanes_spheres(o, g, centers, radii, listed, first, end, rows, active, hit_only, best, ints, limit, roots):
     """Spheres listed[first:end] for the packet's rays g + k (``rows``: their setup rows, a view from ray g's) with
@@ -145,11 +159,7 @@ def lanes_spheres(o, g, centers, radii, listed, first, end, rows, active, hit_on
                 keep &= keep - 1
                 active &= ~0 if lane_test(o, g, centers, radii, j, rows, k, hit_only, best, ints, limit) else ~(1 << k)
             continue
-        settled = 0
-        for k in range(LANES):  # the roots side by side: one pass for all the rays kept
-            roots[0, k], roots[1, k], settled_k = lane_roots(rows[OX + k], rows[OY + k], rows[OZ + k], rows[DX + k],
-                                                             rows[DY + k], rows[DZ + k], centers, radii, j)
-            settled |= (1 << k) if settled_k else 0
+        settled = packet_roots(rows, centers, radii, j, roots)
         while keep:
             k = trailing_zeros(keep)
             keep &= keep - 1
@@ -205,17 +215,20 @@ def walk_hybrid(o, centers, radii, hit_only, bounds, order, huge, slots, ref, sp
                 index[i] = ALONE
             alone = True
             continue
-        live = packet_start(rows[b:], start + b, count - b, tree, best, ints, limit, index, deferred, best_t)
-        live = lanes_spheres(o, start + b, centers, radii, huge, 0, huge.shape[0], rows[b:], live, hit_only, best,
-                             ints, limit, roots)  # the spheres outside the tree first
-        if hit_only and last[0] >= 0:  # neighbouring shadow rays share occluders: the last one first
-            live = lanes_spheres(o, start + b, centers, radii, last, 0, 1, rows[b:], live, hit_only, best, ints, limit,
-                                 roots)
-        r, active, top = 0, live if tree else 0, 0
+        active = packet_start(rows[b:], start + b, count - b, tree, best, ints, limit, index, deferred, best_t)
+        r, top = HUGE_LIST, 0  # the spheres outside the tree first, then (hit-only) the last occluder, the root
         while active:
-            if r < 0:  # a leaf, Tree.ref's ~(first << 3 | count) of order
-                lanes_spheres(o, start + b, centers, radii, order, ~r >> 3, (~r >> 3) + (~r & 7), rows[b:], active,
-                              hit_only, best, ints, limit, roots)
+            if r < 0:  # a leaf (Tree.ref's ~(first << 3 | count) of order), the huge spheres or the last occluder
+                q = ~r
+                listed = huge if r == HUGE_LIST else (last if r == OCCLUDER else order)
+                first = q >> 3 if q & 7 else 0
+                active = lanes_spheres(o, start + b, centers, radii, listed, first,
+                                       first + (q & 7) if q & 7 else listed.shape[0], rows[b:], active, hit_only,
+                                       best, ints, limit, roots)
+                if r == HUGE_LIST or r == OCCLUDER:  # one lanes_spheres inlined for all three
+                    r = OCCLUDER if r == HUGE_LIST and hit_only and last[0] >= 0 else 0
+                    active = active if tree else 0
+                    continue
                 active = 0
             else:
                 entered = node_lanes(bounds, r, single, b, limit, active, masks, nearest, scratch) & slots[r]

@@ -10,7 +10,7 @@ ray, whose bound never shrinks while it searches, takes its children in any orde
 rays are set up side by side first (ray_setup.py: 1/d, widening, bounds, and which huge spheres each may hit, in
 loops that vectorise). The huge spheres outside the tree that a ray may hit are tested first, a leaf's spheres one by
 one; a hit-only ray stops at its first confirmed
-hit, and tests first the sphere its task's last hit-only ray hit (neighbouring shadow rays share occluders; a large
+hit, and tests first the sphere its task's last hit-only ray hit (neighbouring shadow rays share occluders; a
 large query's near rays walk sixteen at a time first, hybrid.py). A ray the float32 step does not take is
 left to ``closest_bvh_wide``, compiled where a query has one, which walks by float64 slab tests; one whose 1/d
 overflows there (a float64 subnormal component) would meet 0 · inf on a box's plane: it tests every sphere instead.

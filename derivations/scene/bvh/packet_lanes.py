@@ -12,24 +12,16 @@ is the packet's test of a pushed node's entries against its rays' bounds.
 from llvmlite import ir
 from numba import types
 from numba.core import cgutils
-from numba.core.errors import TypingError
 from numba.extending import intrinsic
 
 from .build import WIDE
 from .ray_setup import IX, IY, IZ, LO32, QX, QY, QZ, WIDEN
-from .slab_lanes import LEAVE_WIDENING, SLACK_LANES
+from .slab_lanes import LEAVE_WIDENING, SLACK_LANES, checked, pick
 
 LANES = 16  # rays of a packet: one float32 AVX-512 register
 
 _VECTOR = ir.VectorType(ir.FloatType(), LANES)
 _INDEX = ir.IntType(64)
-
-
-def _checked(name, array, ndim, dtype=types.float32):
-    """Raises a TypingError unless ``array`` is a C-contiguous array of ``dtype`` and ``ndim`` dimensions."""
-    if not (isinstance(array, types.Array) and array.dtype == dtype and array.ndim == ndim and array.layout == "C"):
-        raise TypingError(f"packet lanes: {name} must be a C-contiguous {dtype} array of {ndim} dimensions, "
-                          f"got {array}")
 
 
 def _data(context, builder, type_, value):
@@ -54,11 +46,6 @@ def _constant(x):
     return ir.Constant(_VECTOR, [x] * LANES)
 
 
-def _pick(builder, comparison, x, y):
-    """x where ``x comparison y`` holds (ordered), else y, per lane: slab_lanes' select, so the same values."""
-    return builder.select(builder.fcmp_ordered(comparison, x, y), x, y)
-
-
 def _fmuladd(builder):
     """llvm.fmuladd on the lanes, as slab_lanes takes it."""
     return cgutils.get_or_insert_function(builder.module, ir.FunctionType(_VECTOR, [_VECTOR] * 3),
@@ -77,7 +64,7 @@ def _least(builder, vector):
         width //= 2
         upper_half = builder.shuffle_vector(vector, ir.Constant(_VECTOR, ir.Undefined), ir.Constant(
             ir.VectorType(ir.IntType(32), LANES), [width + k if k < width else k for k in range(LANES)]))
-        vector = _pick(builder, "<", vector, upper_half)
+        vector = pick(builder, "<", vector, upper_half)
     return builder.extract_element(vector, ir.Constant(ir.IntType(32), 0))
 
 
@@ -88,12 +75,12 @@ def node_lanes(typingctx, bounds, node, single, at, limit, active, masks, neares
     entries[s, k] ray k's (+inf for the others). The packet's rays are at ``at`` of the setup rows ``single``
     (ray_setup.py's float32 rows); limit[k] is ray k's best t rounded up to float32. Empty slots are not masked
     off."""
-    _checked("bounds", bounds, 3)
-    _checked("single", single, 1)
-    _checked("limit", limit, 1)
-    _checked("masks", masks, 1, types.int64)
-    _checked("nearest", nearest, 1)
-    _checked("entries", entries, 2)
+    checked("packet lanes", "bounds", bounds, 3)
+    checked("packet lanes", "single", single, 1)
+    checked("packet lanes", "limit", limit, 1)
+    checked("packet lanes", "masks", masks, 1, types.int64)
+    checked("packet lanes", "nearest", nearest, 1)
+    checked("packet lanes", "entries", entries, 2)
     signature = types.int64(bounds, node, single, at, limit, active, masks, nearest, entries)
 
     def codegen(context, builder, signature_, args):
@@ -124,13 +111,13 @@ def node_lanes(typingctx, bounds, node, single, at, limit, active, masks, neares
                 t = [builder.call(fmuladd, [_splat(builder, builder.load(builder.gep(planes, [builder.add(
                         first, ir.Constant(_INDEX, (axis + 3 * side) * WIDE + s))]))), inverse[axis],
                         minus_offset[axis]]) for side in (0, 1)]
-                near.append(_pick(builder, "<", t[0], t[1]))
-                far.append(_pick(builder, ">", t[0], t[1]))
-            enter = _pick(builder, ">", _pick(builder, ">", near[0], near[1]), near[2])
-            leave = _pick(builder, "<", _pick(builder, "<", far[0], far[1]), far[2])
+                near.append(pick(builder, "<", t[0], t[1]))
+                far.append(pick(builder, ">", t[0], t[1]))
+            enter = pick(builder, ">", pick(builder, ">", near[0], near[1]), near[2])
+            leave = pick(builder, "<", pick(builder, "<", far[0], far[1]), far[2])
             enter = builder.call(fmuladd, [enter, _constant(1.0 - SLACK_LANES), minus_widen])
             leave = builder.call(fmuladd, [leave, _constant(1.0 + SLACK_LANES), leave_widen])
-            enter, leave = _pick(builder, ">", enter, lo), _pick(builder, "<", leave, best)
+            enter, leave = pick(builder, ">", enter, lo), pick(builder, "<", leave, best)
             inside = builder.and_(builder.fcmp_ordered("<=", enter, leave), lanes_on)
             out = builder.select(inside, enter, _constant(float("inf")))
             at_slot = builder.gep(entries_, [ir.Constant(_INDEX, s * LANES)])
@@ -148,8 +135,8 @@ def node_lanes(typingctx, bounds, node, single, at, limit, active, masks, neares
 @intrinsic
 def lanes_within(typingctx, entries, row, limit):
     """The bits k where entries[row, k] ≤ limit[k]: the rays of a packet that may still enter a pushed node."""
-    _checked("entries", entries, 2)
-    _checked("limit", limit, 1)
+    checked("packet lanes", "entries", entries, 2)
+    checked("packet lanes", "limit", limit, 1)
     signature = types.int64(entries, row, limit)
 
     def codegen(context, builder, signature_, args):
@@ -165,8 +152,8 @@ def lanes_within(typingctx, entries, row, limit):
 @intrinsic
 def copy_lanes(typingctx, source, row, target, target_row):
     """target[target_row] = source[row]: one packet's LANES float32 entries."""
-    _checked("source", source, 2)
-    _checked("target", target, 2)
+    checked("packet lanes", "source", source, 2)
+    checked("packet lanes", "target", target, 2)
     signature = types.none(source, row, target, target_row)
 
     def codegen(context, builder, signature_, args):

@@ -32,11 +32,11 @@ _LANES = ir.VectorType(ir.FloatType(), WIDE)
 _INDEX = ir.IntType(64)
 
 
-def _checked(name, array, ndim):
-    """Raises a TypingError unless ``array`` is a C-contiguous float32 array of ``ndim`` dimensions."""
-    if not (isinstance(array, types.Array) and array.dtype == types.float32 and array.ndim == ndim
-            and array.layout == "C"):
-        raise TypingError(f"slab lanes: {name} must be a C-contiguous float32 array of {ndim} dimensions, got {array}")
+def checked(step, name, array, ndim, dtype=types.float32):
+    """Raises a TypingError, naming the ``step`` and the argument, unless ``array`` is a C-contiguous array of
+    ``dtype`` and ``ndim`` dimensions: what a step's IR reads through its data pointer."""
+    if not (isinstance(array, types.Array) and array.dtype == dtype and array.ndim == ndim and array.layout == "C"):
+        raise TypingError(f"{step}: {name} must be a C-contiguous {dtype} array of {ndim} dimensions, got {array}")
 
 
 def _step(context, builder, types_, args, plane_t):
@@ -55,14 +55,14 @@ def _step(context, builder, types_, args, plane_t):
 
     lo, best, widen = (_splat(context, builder, v, t) for v, t in zip(args[-4:-1], types_[-4:-1]))
     far_rows = [builder.sub(ir.Constant(_INDEX, 2 * axis + 3), rows[axis]) for axis in range(3)]
-    enter = _pick(builder, ">", _pick(builder, ">", plane_t(plane(rows[0]), 0), plane_t(plane(rows[1]), 1)),
+    enter = pick(builder, ">", pick(builder, ">", plane_t(plane(rows[0]), 0), plane_t(plane(rows[1]), 1)),
                   plane_t(plane(rows[2]), 2))
-    leave = _pick(builder, "<", _pick(builder, "<", plane_t(plane(far_rows[0]), 0), plane_t(plane(far_rows[1]), 1)),
+    leave = pick(builder, "<", pick(builder, "<", plane_t(plane(far_rows[0]), 0), plane_t(plane(far_rows[1]), 1)),
                   plane_t(plane(far_rows[2]), 2))
     enter = builder.call(_fmuladd(builder), [enter, _constant(1.0 - SLACK_LANES), builder.fneg(widen)])
     leave = builder.call(_fmuladd(builder), [leave, _constant(1.0 + SLACK_LANES),
                                              builder.fmul(widen, _constant(LEAVE_WIDENING))])
-    enter, leave = _pick(builder, ">", enter, lo), _pick(builder, "<", leave, best)
+    enter, leave = pick(builder, ">", enter, lo), pick(builder, "<", leave, best)
     builder.store(enter, builder.bitcast(out, _LANES.as_pointer()), align=4)
     inside = builder.bitcast(builder.fcmp_ordered("<=", enter, leave), ir.IntType(WIDE))
     return builder.zext(inside, _INDEX)
@@ -87,7 +87,7 @@ def _fmuladd(builder):
                                           f"llvm.fmuladd.v{WIDE}f32")
 
 
-def _pick(builder, comparison, x, y):
+def pick(builder, comparison, x, y):
     """x where ``x comparison y`` holds (ordered), else y: one select per lane."""
     return builder.select(builder.fcmp_ordered(comparison, x, y), x, y)
 
@@ -103,8 +103,8 @@ def entered_lanes(typingctx, bounds, node, near, inverse_d, offset, lo, best, wi
     lower bound of its entry t there, for every slot): near the rows of the planes it enters by per axis (0 or 3, 1
     or 4, 2 or 5), inverse_d and offset its float32 1/d and o·(1/d) per axis, widen the absolute widening. Empty
     slots' bits are not masked off."""
-    _checked("bounds", bounds, 3)
-    _checked("entries", entries, 1)
+    checked("slab lanes", "bounds", bounds, 3)
+    checked("slab lanes", "entries", entries, 1)
     signature = types.int64(bounds, node, near, inverse_d, offset, lo, best, widen, entries)
 
     def codegen(context, builder, signature_, args):

@@ -14,7 +14,7 @@ from derivations.scene import Scene
 from derivations.scene import route as routes
 from derivations.scene.bvh.build import WIDE
 from derivations.scene.bvh.hybrid import TOGETHER
-from derivations.scene.bvh.packet_lanes import LANES, lanes_within, node_lanes
+from derivations.scene.bvh.packet_lanes import LANES, lanes_within, least_entry, node_lanes
 from derivations.scene.bvh.ray_setup import IX, IY, IZ, LO32, QX, QY, QZ, SINGLE_ROWS, WALK_BLOCK, WIDEN
 from derivations.scene.bvh.slab_lanes import entered_lanes, lane_widening, takes_lanes
 from derivations.scene.closest import closest, scene_kernel
@@ -29,10 +29,12 @@ LIGHT = np.array([4.0, 12.0, 8.0])
 
 @numba.njit
 def _lanes(bounds, single, at, limit, active):
-    """node_lanes on node 0 of ``bounds``: (entered, masks, nearest, entries)."""
+    """node_lanes on node 0 of ``bounds``: (entered, masks, each slot's least_entry, entries)."""
     masks, nearest = np.empty(WIDE, np.int64), np.empty(WIDE, np.float32)
     entries = np.empty((WIDE, LANES), np.float32)
-    entered = node_lanes(bounds, 0, single, at, limit, active, masks, nearest, entries)
+    entered = node_lanes(bounds, 0, single, at, limit, active, masks, entries)
+    for s in range(WIDE):
+        nearest[s] = least_entry(entries, s)
     return entered, masks, nearest, entries
 
 

@@ -27,7 +27,7 @@ from ..float_keys import LARGEST, SMALLEST, key, up32, value
 from ..sphere_test import extent, lane_roots, quantities_from, surely_hit
 from .build import WIDE
 from .leaf_tests import HUGE_LIST, rejection, sphere_for_ray, verdict
-from .packet_lanes import LANES, copy_lanes, lane_count, lanes_within, node_lanes
+from .packet_lanes import LANES, copy_lanes, lane_count, lanes_within, least_entry, node_lanes
 from .ray_setup import (
     CODE,
     DX,
@@ -46,6 +46,7 @@ from .ray_setup import (
     WALK_BLOCK,
     A,
     block_setup,
+    huge_marks,
 )
 from .slab_lanes import ELIGIBLE
 from .walk import ALONE, WALK_TASKS, WIDE_PENDING, walk_block
@@ -100,21 +101,35 @@ def lane_hit(j, k, sure, settled, near, far, lo, hit_only, best, ints, limit):
 
 
 @template(inline="always")
-def packet_start(rows, g, count, tree, best, ints, limit, index, deferred, best_t):
-    """The packet of rays g + k (k < LANES, within ``count`` of ``rows``, a view from ray g's): best[k], ints[:, k]
-    (chosen, spare) and limit[k] (its best t rounded up, −inf for a ray that is not walking) before any sphere; a
-    ray the float32 step does not take is left WIDE_PENDING. Returns the bits of the rays that walk."""
+def packet_start(rows, count, tree, best, ints, limit):
+    """The packet of the first min(count, LANES) rays of ``rows`` (a view from the first's): best[k], ints[:, k]
+    (chosen, spare) and limit[k] (its best t rounded up, −inf for a ray that is not walking) before any sphere,
+    branch-free; a ray the float32 step does not take (or past ``count``) is left WIDE_PENDING. Returns the bits of
+    the rays that walk."""
     live = 0
     for k in range(LANES):
-        limit[k], ints[0, k], ints[1, k] = np.float32(-np.inf), WIDE_PENDING, -1
-        if k >= count:
-            continue
-        if tree and not np.int64(rows[CODE + k]) & TAKEN:
-            index[g + k], deferred[g + k], best_t[g + k] = WIDE_PENDING, -1, W(np.inf)  # for closest_bvh_wide
-            continue
-        best[k], ints[0, k], limit[k] = rows[HI + k], -1, up32(rows[HI + k])
-        live |= 1 << k
+        there = k < count
+        code = np.int64(rows[CODE + k] if there else W(0.0))
+        walks = there & ((not tree) | ((code & TAKEN) != 0))
+        best[k], ints[0, k], ints[1, k] = rows[HI + k], -1 if walks else WIDE_PENDING, -1
+        limit[k] = up32(rows[HI + k]) if walks else np.float32(-np.inf)
+        live |= (1 << k) if walks else 0
     return live
+
+
+@template(inline="always")
+def packet_end(g, count, hit_only, best, ints, best_t, index, deferred, last):
+    """The answers of the packet's first ``count`` rays g + k (at most LANES): (best_t, index, deferred) as
+    ``walk_block`` writes them, last[0] the last one's hit of a hit-only packet that has one."""
+    for k in range(min(LANES, count)):
+        i, chosen = g + k, ints[0, k]
+        index[i], deferred[i] = chosen, ints[1, k]
+        best_t[i] = best[k] if (chosen >= 0) & (not hit_only) else W(np.inf)
+    if hit_only:
+        for k in range(min(LANES, count) - 1, -1, -1):
+            if ints[0, k] >= 0:
+                last[0] = ints[0, k]
+                break
 
 
 @template(_nrt=False)
@@ -175,10 +190,11 @@ def near_together(rows, count, spread):
     of each other per axis: their extremes taken on float_keys' integer keys, one pass that vectorises."""
     most, least = LARGEST, SMALLEST
     x0, y0, z0, x1, y1, z1 = most, most, most, least, least, least
-    for k in range(LANES):
-        j = k if k < count else 0
-        x, y, z = key(np.float64(rows[OX + j])), key(np.float64(rows[OY + j])), key(np.float64(rows[OZ + j]))
-        x0, y0, z0, x1, y1, z1 = min(x0, x), min(y0, y), min(z0, z), max(x1, x), max(y1, y), max(z1, z)
+    for k in range(LANES):  # past count, a row's stale value is read and left out: loads, not gathers
+        there = k < count
+        x, y, z = key(np.float64(rows[OX + k])), key(np.float64(rows[OY + k])), key(np.float64(rows[OZ + k]))
+        x0, y0, z0 = min(x0, x if there else most), min(y0, y if there else most), min(z0, z if there else most)
+        x1, y1, z1 = max(x1, x if there else least), max(y1, y if there else least), max(z1, z if there else least)
     return ((value(x1) - value(x0) <= spread) & (value(y1) - value(y0) <= spread)
             & (value(z1) - value(z0) <= spread))
 
@@ -195,18 +211,27 @@ def farthest_slot(rest, nearest):
     return far
 
 
-@template(_nrt=False)
-def walk_hybrid(o, centers, radii, hit_only, bounds, order, huge, slots, ref, spread, stack, entry, lanes, rows, single,
-                marks, outside, last, start, end, best_t, index, deferred, packet):
-    """Rays start .. end − 1, set up by ``block_setup``, LANES at a time where their origins lie near together (the
-    module's walk) and the others alone, index ALONE until ``walk_block`` walks them: their (best_t, index,
-    deferred). ``packet``: (node stack, its (size, LANES) entries, limit (LANES,), best (LANES,) in W, ints (2,
-    LANES), masks (WIDE,), nearest (WIDE,), scratch (WIDE, LANES), roots (2, LANES) in W). Without Numba's
-    reference counting (its caller holds every array)."""
-    prefer_512()
+@template(inline="always")
+def nearest_slot(entered, entries, nearest):
+    """The slot of ``entered``'s bits (two or more) whose nearest entry (``least_entry`` of entries, kept in
+    nearest[s] for each) is the least."""
+    rest, near = entered, -1
+    while rest:
+        s = trailing_zeros(rest)
+        rest &= rest - 1
+        nearest[s] = least_entry(entries, s)
+        near = s if near < 0 or nearest[s] < nearest[near] else near
+    return near
+
+
+@template(inline="always")
+def walk_packets(o, centers, radii, hit_only, bounds, order, huge, slots, ref, spread, rows, single, last, start, end,
+                 best_t, index, deferred, packet):
+    """Rays start .. end − 1 of a block (set up by ``block_setup`` in rows, single), LANES at a time where their
+    origins lie near together (the module's walk), their (best_t, index, deferred); the others' index ALONE, for
+    ``walk_block``. Whether any ray is left alone. ``packet`` as ``walk_hybrid`` holds it."""
     nodes, entries, limit, best, ints, masks, nearest, scratch, roots = packet
     tree = order.shape[0] > 0
-    yes = end >= 0  # True, typed as closest_bvh_walk's flags are (a literal would compile walk_block again)
     count = end - start
     alone = False
     for b in range(0, count, LANES):
@@ -215,7 +240,7 @@ def walk_hybrid(o, centers, radii, hit_only, bounds, order, huge, slots, ref, sp
                 index[i] = ALONE
             alone = True
             continue
-        active = packet_start(rows[b:], start + b, count - b, tree, best, ints, limit, index, deferred, best_t)
+        active = packet_start(rows[b:], count - b, tree, best, ints, limit)
         r, top = HUGE_LIST, 0  # the spheres outside the tree first, then (hit-only) the last occluder, the root
         while active:
             if r < 0:  # a leaf (Tree.ref's ~(first << 3 | count) of order), the huge spheres or the last occluder
@@ -231,17 +256,11 @@ def walk_hybrid(o, centers, radii, hit_only, bounds, order, huge, slots, ref, sp
                     continue
                 active = 0
             else:
-                entered = node_lanes(bounds, r, single, b, limit, active, masks, nearest, scratch) & slots[r]
-                if entered:
-                    s = trailing_zeros(entered)
-                    rest = entered & (entered - 1)
-                    near = s
-                    while rest:  # the child of the nearest entry is taken next
-                        s = trailing_zeros(rest)
-                        rest &= rest - 1
-                        near = s if nearest[s] < nearest[near] else near
+                entered = node_lanes(bounds, r, single, b, limit, active, masks, scratch) & slots[r]
+                if entered & (entered - 1):  # two or more: the nearest taken next, the others pushed farthest first
+                    near = nearest_slot(entered, scratch, nearest)
                     rest = entered & ~(1 << near)
-                    while rest:  # the others pushed farthest first
+                    while rest:
                         far = farthest_slot(rest, nearest)
                         rest &= ~(1 << far)
                         nodes[top] = ref[r, far]
@@ -249,38 +268,41 @@ def walk_hybrid(o, centers, radii, hit_only, bounds, order, huge, slots, ref, sp
                         top += 1
                     r, active = ref[r, near], masks[near]
                     continue
+                if entered:
+                    near = trailing_zeros(entered)
+                    r, active = ref[r, near], masks[near]
+                    continue
                 active = 0
             while top > 0 and not active:  # the nearest pushed node some ray may still enter before its best t
                 top -= 1
                 active, r = lanes_within(entries, top, limit), nodes[top]
-        for k in range(min(LANES, count - b)):
-            i = start + b + k
-            if ints[0, k] != WIDE_PENDING:
-                index[i], deferred[i] = ints[0, k], ints[1, k]
-                best_t[i] = best[k] if (ints[0, k] >= 0) & (not hit_only) else W(np.inf)
-                if hit_only and ints[0, k] >= 0:
-                    last[0] = ints[0, k]
-    if alone:
-        walk_block(o, centers, radii, hit_only, bounds, order, huge, slots, ref, stack, entry, lanes, rows, single,
-                   marks, outside, start, end, yes, best_t, index, deferred, last)
+        packet_end(start + b, count - b, hit_only, best, ints, best_t, index, deferred, last)
+    return alone
 
 
 @template(_nrt=False)
-def hybrid_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge, slots, ref, reach, spread, stack,
+def walk_hybrid(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge, slots, ref, reach, spread, stack,
                 entry, lanes, setup, packet, task, tasks, best_t, index, deferred):
     """One parallel task of ``closest_bvh_hybrid``: every tasks-th block of rays from block ``task``, set up side
-    by side (``block_setup`` into ``setup``'s rows, single, marks; outside and last: walk_block's), then walked by
-    ``walk_hybrid``. Without Numba's reference counting (its caller holds every array)."""
+    by side (``block_setup`` into ``setup``'s rows and single), walked by ``walk_packets`` and, where it leaves rays
+    alone, by ``walk_block`` (``huge_marks`` into marks; outside and last: walk_block's). ``packet``: (node stack,
+    its (size, LANES) entries, limit (LANES,), best (LANES,) in W, ints (2, LANES), masks (WIDE,), nearest (WIDE,),
+    scratch (WIDE, LANES), roots (2, LANES) in W). Without Numba's reference counting (its caller holds every
+    array)."""
+    prefer_512()
     n = d.shape[0]
     rows, single, marks, outside, last = setup
     planes_fit = reach <= ELIGIBLE[2]
     flat_o, flat_d = o.reshape(-1), d.reshape(-1)
+    yes = n >= 0  # True, typed as closest_bvh_walk's flags are (a literal would compile walk_block again)
     for block in range(task, (n + WALK_BLOCK - 1) // WALK_BLOCK, tasks):
         start, end = block * WALK_BLOCK, min(n, block * WALK_BLOCK + WALK_BLOCK)
-        block_setup(flat_o, flat_d, t_min, t_max, hit_only, centers, radii, huge, planes_fit, start, end, rows,
-                    single, marks)
-        walk_hybrid(o, centers, radii, hit_only, bounds, order, huge, slots, ref, spread, stack, entry, lanes, rows,
-                    single, marks, outside, last, start, end, best_t, index, deferred, packet)
+        block_setup(flat_o, flat_d, t_min, t_max, hit_only, planes_fit, start, end, rows, single)
+        if walk_packets(o, centers, radii, hit_only, bounds, order, huge, slots, ref, spread, rows, single, last,
+                        start, end, best_t, index, deferred, packet):
+            huge_marks(rows, centers, radii, huge, end - start, marks)
+            walk_block(o, centers, radii, hit_only, bounds, order, huge, slots, ref, stack, entry, lanes, rows,
+                       single, marks, outside, start, end, yes, best_t, index, deferred, last)
 
 
 @template(parallel=True)
@@ -305,7 +327,7 @@ def closest_bvh_hybrid(o, d, centers, radii, t_min, t_max, hit_only, bounds, ord
                                np.empty((tasks, WIDE, LANES), np.float32))
     roots = np.empty((tasks, 2, LANES), W)
     for task in numba.prange(tasks):
-        hybrid_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge, slots, ref, reach, spread,
+        walk_hybrid(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge, slots, ref, reach, spread,
                     stack[task], entry[task], lanes[task],
                     (rows[task], single[task], marks[task], outside[task], last[task]),
                     (nodes[task], entries[task], limit[task], best[task], ints[task], masks[task], nearest[task],

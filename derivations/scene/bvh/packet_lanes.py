@@ -69,19 +69,17 @@ def _least(builder, vector):
 
 
 @intrinsic
-def node_lanes(typingctx, bounds, node, single, at, limit, active, masks, nearest, entries):
+def node_lanes(typingctx, bounds, node, single, at, limit, active, masks, entries):
     """Bit s set for each slot s of ``node`` that a ray of the packet with bit k of ``active`` may enter within
-    its [lo, best]: masks[s] the bits k of those rays, nearest[s] the least of their widened entries and
-    entries[s, k] ray k's (+inf for the others). The packet's rays are at ``at`` of the setup rows ``single``
-    (ray_setup.py's float32 rows); limit[k] is ray k's best t rounded up to float32. Empty slots are not masked
-    off."""
+    its [lo, best]: masks[s] the bits k of those rays and entries[s, k] ray k's widened entry (+inf for the
+    others). The packet's rays are at ``at`` of the setup rows ``single`` (ray_setup.py's float32 rows); limit[k]
+    is ray k's best t rounded up to float32. Empty slots are not masked off."""
     checked("packet lanes", "bounds", bounds, 3)
     checked("packet lanes", "single", single, 1)
     checked("packet lanes", "limit", limit, 1)
     checked("packet lanes", "masks", masks, 1, types.int64)
-    checked("packet lanes", "nearest", nearest, 1)
     checked("packet lanes", "entries", entries, 2)
-    signature = types.int64(bounds, node, single, at, limit, active, masks, nearest, entries)
+    signature = types.int64(bounds, node, single, at, limit, active, masks, entries)
 
     def codegen(context, builder, signature_, args):
         types_ = signature_.args
@@ -90,7 +88,7 @@ def node_lanes(typingctx, bounds, node, single, at, limit, active, masks, neares
         node_ = context.cast(builder, args[1], types_[1], types.int64)
         at_ = context.cast(builder, args[3], types_[3], types.int64)
         active_ = context.cast(builder, args[5], types_[5], types.int64)
-        masks_, nearest_, entries_ = (_data(context, builder, types_[k], args[k]) for k in (6, 7, 8))
+        masks_, entries_ = (_data(context, builder, types_[k], args[k]) for k in (6, 7))
 
         def row(start):
             return _vector_at(builder, rows, builder.add(at_, ir.Constant(_INDEX, start)))
@@ -124,7 +122,6 @@ def node_lanes(typingctx, bounds, node, single, at, limit, active, masks, neares
             builder.store(out, builder.bitcast(at_slot, _VECTOR.as_pointer()), align=4)
             bits = _lane_bits(builder, inside)
             builder.store(bits, builder.gep(masks_, [ir.Constant(_INDEX, s)]))
-            builder.store(_least(builder, out), builder.gep(nearest_, [ir.Constant(_INDEX, s)]))
             some = builder.zext(builder.icmp_unsigned("!=", bits, ir.Constant(_INDEX, 0)), _INDEX)
             entered = builder.or_(entered, builder.shl(some, ir.Constant(_INDEX, s)))
         return entered
@@ -145,6 +142,20 @@ def lanes_within(typingctx, entries, row, limit):
         entry = _vector_at(builder, _data(context, builder, types_[0], args[0]), row_)
         best = _vector_at(builder, _data(context, builder, types_[2], args[2]), ir.Constant(_INDEX, 0))
         return _lane_bits(builder, builder.fcmp_ordered("<=", entry, best))
+
+    return signature, codegen
+
+
+@intrinsic
+def least_entry(typingctx, entries, row):
+    """The least of entries[row]: the nearest entry of a packet's rays into a slot (+inf where none enters)."""
+    checked("packet lanes", "entries", entries, 2)
+    signature = types.float32(entries, row)
+
+    def codegen(context, builder, signature_, args):
+        types_ = signature_.args
+        row_ = builder.mul(context.cast(builder, args[1], types_[1], types.int64), ir.Constant(_INDEX, LANES))
+        return _least(builder, _vector_at(builder, _data(context, builder, types_[0], args[0]), row_))
 
     return signature, codegen
 

@@ -4,8 +4,8 @@ takes the ray, and which spheres outside the tree (the huge ones) it may hit.
 
 Templates (kernels/template.py), bound per kernel with walk.py. Each loop stores rows of one array per quantity,
 branch-free, so that it vectorises across the block's rays: a ray alone would take the same arithmetic one lane at
-a time. A huge sphere is marked rejected only where ``kept`` rejects it within [t_min, t_max], which holds for
-any smaller best t too, so skipping it changes no ray's hit."""
+a time. A huge sphere is marked rejected (``huge_marks``, for the rays that walk alone) only where ``kept`` rejects it
+within [t_min, t_max], which holds for any smaller best t too, so skipping it changes no ray's hit."""
 
 import math
 
@@ -13,7 +13,7 @@ import numpy as np
 
 from ...kernels.template import template
 from ..float_keys import down32
-from ..sphere_test import bound_of, kept, margin_of, quantities_from
+from ..sphere_test import kept, margin_of, quantities_from
 from .slab_lanes import lane_widening, takes_lanes
 
 WALK_BLOCK = 64  # rays per block: neighbours in a batch (a bounce from each pixel) share the nodes they read
@@ -37,19 +37,28 @@ def near_rows(code):
     return 3 * ((code >> 1) & 1), 1 + 3 * ((code >> 2) & 1), 2 + 3 * ((code >> 3) & 1)
 
 
+@template(inline="always")
+def bound_rows(bounds, start, count, rows, row):
+    """rows[row + k] = ray start + k's bound for k < count (``bound_of``), in a loop per shape that vectorises."""
+    if bounds.shape[0] == 1:
+        for k in range(count):
+            rows[row + k] = bounds[0]
+    else:
+        for k in range(count):
+            rows[row + k] = bounds[start + k]
+
+
 @template(_nrt=False)
-def block_setup(flat_o, flat_d, t_min, t_max, hit_only, centers, radii, huge, planes_fit, start, end, rows, single,
-                marks):
+def block_setup(flat_o, flat_d, t_min, t_max, hit_only, planes_fit, start, end, rows, single):
     """Rays start .. end − 1 (at most WALK_BLOCK; origins and directions as flat rows (3N,)) as the walk reads
     them, ray k − start at k of each WALK_BLOCK-long row (flat arrays, so that rows lie a constant apart): in
     ``rows``, d, a = ‖d‖², lo, hi, √a where a hit-only ray's bound is [0, ∞) (NORM) and the code (TAKEN where the
     tree's planes fit the step, ``planes_fit``, and it takes the ray; RANGED; 1/d's signs) and o, each exact in W; in
-    ``single``, the float32 step's 1/d, o·(1/d), widening and lo rounded down; marks[k] bit p set for each huge
-    sphere p < MARKED that ``kept`` keeps. Branch-free, so that the loops vectorise; without Numba's reference
-    counting (its caller holds every array)."""
+    ``single``, the float32 step's 1/d, o·(1/d), widening and lo rounded down. Branch-free, so that the loops
+    vectorise; without Numba's reference counting (its caller holds every array)."""
     count = end - start
-    for k in range(count):  # a bound shared by every ray is one element: a load per ray, not a vector
-        rows[LO + k], rows[HI + k] = bound_of(t_min, start + k), bound_of(t_max, start + k)
+    bound_rows(t_min, start, count, rows, LO)
+    bound_rows(t_max, start, count, rows, HI)
     for k in range(count):
         at = np.uint64(3) * np.uint64(start + k)  # unsigned, constant strides: the loads vectorise
         dx, dy, dz = W(flat_d[at]), W(flat_d[at + np.uint64(1)]), W(flat_d[at + np.uint64(2)])
@@ -70,6 +79,13 @@ def block_setup(flat_o, flat_d, t_min, t_max, hit_only, centers, radii, huge, pl
         single[LO32 + k] = down32(lo)
         rows[CODE + k] = W((TAKEN if taken else 0) | (RANGED if ranged else 0) | (2 if inverse[0] < 0 else 0)
                           | (4 if inverse[1] < 0 else 0) | (8 if inverse[2] < 0 else 0))
+
+
+@template(_nrt=False)
+def huge_marks(rows, centers, radii, huge, count, marks):
+    """marks[k] for the block's first ``count`` rays (``block_setup``'s rows): bit p set for each huge sphere p <
+    MARKED that ``kept`` keeps. Branch-free, so that the loops vectorise; without Numba's reference counting (its
+    caller holds every array)."""
     for k in range(count):
         marks[k] = 0
     for p in range(min(huge.shape[0], MARKED)):

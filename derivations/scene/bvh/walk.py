@@ -52,6 +52,7 @@ from .ray_setup import (
     WIDEN,
     A,
     block_setup,
+    huge_marks,
     near_rows,
 )
 from .slab_lanes import ELIGIBLE, entered_lanes
@@ -130,7 +131,7 @@ def walk_wide(o, i, centers, radii, bounds, child, ref, order, huge, dx, dy, dz,
 @template(inline="always")
 def outside_tree(huge, last, marked, listed):
     """How many spheres outside the tree a ray tests, written to the start of ``listed``: ``last`` where ≥ 0 (its
-    task's last hit-only ray's hit), then each huge sphere p that ``block_setup`` keeps (bit p of ``marked``) or
+    task's last hit-only ray's hit), then each huge sphere p that ``huge_marks`` keeps (bit p of ``marked``) or
     does not mark."""
     count = 0
     if last >= 0:
@@ -144,13 +145,13 @@ def outside_tree(huge, last, marked, listed):
 @template(_nrt=False)
 def walk_block(o, centers, radii, hit_only, bounds, order, huge, slots, ref, stack, entry, lanes, rows, single, marks,
                outside, start, end, alone_only, best_t, index, deferred, last):
-    """Rays start .. end − 1, set up by ``block_setup`` in ``rows``, ``single`` and ``marks``, each alone through the
-    spheres outside the tree (``outside_tree``'s, in ``outside``) and from the root by ``entered_lanes``, its
-    nearest entered child taken next and the others on ``stack`` (Tree.ref's slots) with ``entry`` their entry t
-    (float32, rounded down; ``lanes`` the step's; a hit-only ray's in any order, no entry kept: ``descend_any``); a
-    ray the step does not take is left WIDE_PENDING. ``last``[0] holds the last hit-only ray's hit (or −1), which
-    its neighbours test first; with ``alone_only``, only the rays whose index is ALONE. Without Numba's reference
-    counting (its caller holds every array)."""
+    """Rays start .. end − 1, set up by ``block_setup`` in ``rows`` and ``single`` and by ``huge_marks`` in
+    ``marks``, each alone through the spheres outside the tree (``outside_tree``'s, in ``outside``) and from the
+    root by ``entered_lanes``, its nearest entered child taken next and the others on ``stack`` (Tree.ref's slots)
+    with ``entry`` their entry t (float32, rounded down; ``lanes`` the step's; a hit-only ray's in any order, no
+    entry kept: ``descend_any``); a ray the step does not take is left WIDE_PENDING. ``last``[0] holds the last
+    hit-only ray's hit (or −1), which its neighbours test first; with ``alone_only``, only the rays whose index is
+    ALONE. Without Numba's reference counting (its caller holds every array)."""
     prefer_512()
     tree = order.shape[0] > 0
     for k in range(end - start):
@@ -205,16 +206,16 @@ def walk_block(o, centers, radii, hit_only, bounds, order, huge, slots, ref, sta
 def walk_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge, slots, ref, reach, stack, entry,
               lanes, rows, single, marks, outside, task, tasks, best_t, index, deferred, last):
     """One parallel task of ``closest_bvh_walk``: every tasks-th block of rays from block ``task``, its rays set up
-    side by side (``block_setup``), then walked (``walk_block``); ``last`` as walk_block keeps it. Without Numba's
-    reference counting (its caller holds every array)."""
+    side by side (``block_setup``, ``huge_marks``), then walked (``walk_block``); ``last`` as walk_block keeps it.
+    Without Numba's reference counting (its caller holds every array)."""
     n = d.shape[0]
     planes_fit = reach <= ELIGIBLE[2]
     flat_o, flat_d = o.reshape(-1), d.reshape(-1)
     last[0] = -1
     for block in range(task, (n + WALK_BLOCK - 1) // WALK_BLOCK, tasks):
         start, end = block * WALK_BLOCK, min(n, block * WALK_BLOCK + WALK_BLOCK)
-        block_setup(flat_o, flat_d, t_min, t_max, hit_only, centers, radii, huge, planes_fit, start, end, rows, single,
-                    marks)
+        block_setup(flat_o, flat_d, t_min, t_max, hit_only, planes_fit, start, end, rows, single)
+        huge_marks(rows, centers, radii, huge, end - start, marks)
         walk_block(o, centers, radii, hit_only, bounds, order, huge, slots, ref, stack, entry, lanes, rows, single,
                    marks, outside, start, end, n < 0, best_t, index, deferred, last)  # n < 0: False, typed as
         # hybrid.py's True (a literal would compile walk_block again)

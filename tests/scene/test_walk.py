@@ -5,6 +5,8 @@ range) walked in float64 to the same hits."""
 
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from derivations import roots
 from derivations.scene import Scene
@@ -187,6 +189,20 @@ def test_subnormal_directions_with_bounds_per_ray_find_their_spheres():
         a, b = _both(scene, o, d, need, t_max=t_max)
         assert _same(a, b, need), need
     assert 0.2 < np.mean(a.hit) < 0.8
+
+
+@given(blocks=st.integers(1, 5000))
+def test_the_tasks_runs_of_blocks_cover_every_block_once_and_spread_over_each_thread(blocks):
+    tasks = walk.task_count(blocks)
+    assert tasks & (tasks - 1) == 0 and tasks <= min(blocks, walk.WALK_TASKS) < 2 * tasks
+    runs = [walk.task_blocks(task, tasks, blocks) for task in range(tasks)]
+    assert sorted(b for first, stop in runs for b in range(first, stop)) == list(range(blocks))
+    chunk = {run: c for c, run in enumerate(sorted(runs))}  # every run holds a block: tasks ≤ blocks
+    for threads in (2, 4, 8):  # Numba's threads each take a run of consecutive tasks: every threads-th chunk
+        if tasks >= threads:
+            for k in range(threads):
+                mine = {chunk[runs[task]] % threads for task in range(k * tasks // threads, (k + 1) * tasks // threads)}
+                assert len(mine) == 1, (threads, k)
 
 
 def test_every_task_takes_its_blocks():

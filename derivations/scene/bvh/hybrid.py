@@ -19,7 +19,7 @@ thread count."""
 
 import numba
 import numpy as np
-from numba.cpython.unsafe.numbers import trailing_zeros
+from numba.cpython.unsafe.numbers import leading_zeros, trailing_zeros
 
 from ...kernels.simd import prefer_512
 from ...kernels.template import template
@@ -49,7 +49,7 @@ from .ray_setup import (
     huge_marks,
 )
 from .slab_lanes import ELIGIBLE
-from .walk import ALONE, WALK_TASKS, WIDE_PENDING, walk_block
+from .walk import ALONE, WIDE_PENDING, task_blocks, task_count, walk_block
 
 TOGETHER = 2.0**-2  # a packet's origins span at most this fraction of the root box's largest side per axis
 OCCLUDER = ~(2 << 3)  # the leaf ref (of no count) of a hit-only packet's last occluder, ``last``
@@ -121,15 +121,14 @@ def packet_start(rows, count, tree, best, ints, limit):
 def packet_end(g, count, hit_only, best, ints, best_t, index, deferred, last):
     """The answers of the packet's first ``count`` rays g + k (at most LANES): (best_t, index, deferred) as
     ``walk_block`` writes them, last[0] the last one's hit of a hit-only packet that has one."""
-    for k in range(min(LANES, count)):
-        i, chosen = g + k, ints[0, k]
+    hits = 0
+    for k in range(min(LANES, count)):  # unsigned: no wraparound, so the stores vectorise, not scatter
+        i, chosen = np.uint64(g + k), ints[0, k]
         index[i], deferred[i] = chosen, ints[1, k]
         best_t[i] = best[k] if (chosen >= 0) & (not hit_only) else W(np.inf)
-    if hit_only:
-        for k in range(min(LANES, count) - 1, -1, -1):
-            if ints[0, k] >= 0:
-                last[0] = ints[0, k]
-                break
+        hits |= (1 << k) if chosen >= 0 else 0
+    if hit_only and hits:
+        last[0] = ints[0, 63 - leading_zeros(hits)]
 
 
 @template(_nrt=False)
@@ -236,8 +235,8 @@ def walk_packets(o, centers, radii, hit_only, bounds, order, huge, slots, ref, s
     alone = False
     for b in range(0, count, LANES):
         if not near_together(rows[b:], count - b, spread):  # rays alone, as closest_bvh_walk walks them
-            for i in range(start + b, min(end, start + b + LANES)):
-                index[i] = ALONE
+            for k in range(min(LANES, count - b)):
+                index[np.uint64(start + b + k)] = ALONE
             alone = True
             continue
         active = packet_start(rows[b:], count - b, tree, best, ints, limit)
@@ -283,10 +282,10 @@ def walk_packets(o, centers, radii, hit_only, bounds, order, huge, slots, ref, s
 @template(_nrt=False)
 def walk_hybrid(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge, slots, ref, reach, spread, stack,
                 entry, lanes, setup, packet, task, tasks, best_t, index, deferred):
-    """One parallel task of ``closest_bvh_hybrid``: every tasks-th block of rays from block ``task``, set up side
-    by side (``block_setup`` into ``setup``'s rows and single), walked by ``walk_packets`` and, where it leaves rays
-    alone, by ``walk_block`` (``huge_marks`` into marks; outside and last: walk_block's). ``packet``: (node stack,
-    its (size, LANES) entries, limit (LANES,), best (LANES,) in W, ints (2, LANES), masks (WIDE,), nearest (WIDE,),
+    """One parallel task of ``closest_bvh_hybrid``: its run of blocks (``task_blocks``), each set up side by side
+    (``block_setup`` into ``setup``'s rows and single), walked by ``walk_packets`` and, where it leaves rays alone,
+    by ``walk_block`` (``huge_marks`` into marks; outside and last: walk_block's). ``packet``: (node stack, its
+    (size, LANES) entries, limit (LANES,), best (LANES,) in W, ints (2, LANES), masks (WIDE,), nearest (WIDE,),
     scratch (WIDE, LANES), roots (2, LANES) in W). Without Numba's reference counting (its caller holds every
     array)."""
     prefer_512()
@@ -295,7 +294,8 @@ def walk_hybrid(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, hug
     planes_fit = reach <= ELIGIBLE[2]
     flat_o, flat_d = o.reshape(-1), d.reshape(-1)
     yes = n >= 0  # True, typed as closest_bvh_walk's flags are (a literal would compile walk_block again)
-    for block in range(task, (n + WALK_BLOCK - 1) // WALK_BLOCK, tasks):
+    first, stop = task_blocks(task, tasks, (n + WALK_BLOCK - 1) // WALK_BLOCK)
+    for block in range(first, stop):
         start, end = block * WALK_BLOCK, min(n, block * WALK_BLOCK + WALK_BLOCK)
         block_setup(flat_o, flat_d, t_min, t_max, hit_only, planes_fit, start, end, rows, single)
         if walk_packets(o, centers, radii, hit_only, bounds, order, huge, slots, ref, spread, rows, single, last,
@@ -311,7 +311,7 @@ def closest_bvh_hybrid(o, d, centers, radii, t_min, t_max, hit_only, bounds, ord
     together (``walk_hybrid``), each task's buffers a row allocated before the loop."""
     n = d.shape[0]
     best_t, index, deferred = np.empty(n, W), np.empty(n, np.int64), np.empty(n, np.int64)
-    tasks = min((n + WALK_BLOCK - 1) // WALK_BLOCK, WALK_TASKS)
+    tasks = task_count((n + WALK_BLOCK - 1) // WALK_BLOCK)
     size = depth * (WIDE - 1) + 2
     stack, entry = np.empty((tasks, size), np.int64), np.empty((tasks, size), np.float32)
     lanes = np.empty((tasks, WIDE), np.float32)

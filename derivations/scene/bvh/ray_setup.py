@@ -44,8 +44,8 @@ def bound_rows(bounds, start, count, rows, row):
         for k in range(count):
             rows[row + k] = bounds[0]
     else:
-        for k in range(count):
-            rows[row + k] = bounds[start + k]
+        for k in range(count):  # unsigned: no wraparound, so the loads vectorise, not gather
+            rows[row + k] = bounds[np.uint64(start + k)]
 
 
 @template(_nrt=False)

@@ -14,8 +14,9 @@ hit, and tests first the sphere its task's last hit-only ray hit (neighbouring s
 large query's near rays walk sixteen at a time first, hybrid.py). A ray the float32 step does not take is
 left to ``closest_bvh_wide``, compiled where a query has one, which walks by float64 slab tests; one whose 1/d
 overflows there (a float64 subnormal component) would meet 0 · inf on a box's plane: it tests every sphere instead.
-Rays go in blocks of WALK_BLOCK dealt to WALK_TASKS parallel tasks in turn; a ray's hit depends on that ray alone (a
-hit-only ray's index, some sphere it hits, on its task's rays before it: the same for any thread count)."""
+Rays go in blocks of WALK_BLOCK, each of at most WALK_TASKS parallel tasks taking a run of them (``task_blocks``); a
+ray's hit depends on that ray alone (a hit-only ray's index, some sphere it hits, on its task's rays before it: the
+same for any thread count)."""
 
 import math
 
@@ -58,7 +59,7 @@ from .ray_setup import (
 from .slab_lanes import ELIGIBLE, entered_lanes
 from .slabs import SLACK, inverse, lower, upper
 
-WALK_TASKS = 256  # parallel tasks, each taking every WALK_TASKS-th block
+WALK_TASKS = 256  # parallel tasks at most, each taking a run of blocks
 WIDE_PENDING = -3  # the index closest_bvh_walk leaves for a ray the float32 step does not take
 ALONE = -4  # the index of a ray hybrid.py leaves to walk alone
 
@@ -126,6 +127,27 @@ def walk_wide(o, i, centers, radii, bounds, child, ref, order, huge, dx, dy, dz,
                 top = pushed(stack, entry, base, top, ref[r, s], down32(entry_of(bounds, r, s, near, origin,
                                                                                  inverse_d)[0]))
     return best, chosen, spare
+
+
+@template(inline="always")
+def task_blocks(task, tasks, blocks):
+    """The blocks [first, stop) of parallel task ``task`` of ``tasks`` (a power of two): chunk c of ``tasks``
+    equal runs of ``blocks``, c the task's bits reversed. Numba hands each thread a run of consecutive tasks; their
+    chunks spread over the rays, as neighbouring rays cost alike, while each task reads its rays in order, as the
+    caches prefetch."""
+    chunk, rest, width = 0, task, tasks
+    while width > 1:
+        chunk, rest, width = (chunk << 1) | (rest & 1), rest >> 1, width >> 1
+    return chunk * blocks // tasks, (chunk + 1) * blocks // tasks
+
+
+@template(inline="always")
+def task_count(blocks):
+    """The parallel tasks of a query of ``blocks`` blocks: the largest power of two ≤ blocks, at most WALK_TASKS."""
+    tasks = 1
+    while tasks * 2 <= min(blocks, WALK_TASKS):
+        tasks *= 2
+    return tasks
 
 
 @template(inline="always")
@@ -205,14 +227,15 @@ def walk_block(o, centers, radii, hit_only, bounds, order, huge, slots, ref, sta
 @template(_nrt=False)
 def walk_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge, slots, ref, reach, stack, entry,
               lanes, rows, single, marks, outside, task, tasks, best_t, index, deferred, last):
-    """One parallel task of ``closest_bvh_walk``: every tasks-th block of rays from block ``task``, its rays set up
-    side by side (``block_setup``, ``huge_marks``), then walked (``walk_block``); ``last`` as walk_block keeps it.
+    """One parallel task of ``closest_bvh_walk``: its run of blocks (``task_blocks``), each block's rays set up side
+    by side (``block_setup``, ``huge_marks``), then walked (``walk_block``); ``last`` as walk_block keeps it.
     Without Numba's reference counting (its caller holds every array)."""
     n = d.shape[0]
     planes_fit = reach <= ELIGIBLE[2]
     flat_o, flat_d = o.reshape(-1), d.reshape(-1)
     last[0] = -1
-    for block in range(task, (n + WALK_BLOCK - 1) // WALK_BLOCK, tasks):
+    first, stop = task_blocks(task, tasks, (n + WALK_BLOCK - 1) // WALK_BLOCK)
+    for block in range(first, stop):
         start, end = block * WALK_BLOCK, min(n, block * WALK_BLOCK + WALK_BLOCK)
         block_setup(flat_o, flat_d, t_min, t_max, hit_only, planes_fit, start, end, rows, single)
         huge_marks(rows, centers, radii, huge, end - start, marks)
@@ -229,7 +252,7 @@ def closest_bvh_walk(o, d, centers, radii, t_min, t_max, hit_only, bounds, order
     index WIDE_PENDING for a ray the float32 step does not take (``closest_bvh_wide``)."""
     n = d.shape[0]
     best_t, index, deferred = np.empty(n, W), np.empty(n, np.int64), np.empty(n, np.int64)
-    tasks = min((n + WALK_BLOCK - 1) // WALK_BLOCK, WALK_TASKS)
+    tasks = task_count((n + WALK_BLOCK - 1) // WALK_BLOCK)
     size = depth * (WIDE - 1) + 2
     stack, entry = np.empty((tasks, size), np.int64), np.empty((tasks, size), np.float32)
     lanes, last = np.empty((tasks, WIDE), np.float32), np.empty((tasks, 1), np.int64)

@@ -47,6 +47,7 @@ from .ray_setup import (
     A,
     block_setup,
     huge_marks,
+    prefetch_block,
 )
 from .slab_lanes import ELIGIBLE
 from .walk import ALONE, WIDE_PENDING, task_blocks, task_count, walk_block
@@ -283,11 +284,11 @@ def walk_packets(o, centers, radii, hit_only, bounds, order, huge, slots, ref, s
 def walk_hybrid(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge, slots, ref, reach, spread, stack,
                 entry, lanes, setup, packet, task, tasks, best_t, index, deferred):
     """One parallel task of ``closest_bvh_hybrid``: its run of blocks (``task_blocks``), each set up side by side
-    (``block_setup`` into ``setup``'s rows and single), walked by ``walk_packets`` and, where it leaves rays alone,
-    by ``walk_block`` (``huge_marks`` into marks; outside and last: walk_block's). ``packet``: (node stack, its
-    (size, LANES) entries, limit (LANES,), best (LANES,) in W, ints (2, LANES), masks (WIDE,), nearest (WIDE,),
-    scratch (WIDE, LANES), roots (2, LANES) in W). Without Numba's reference counting (its caller holds every
-    array)."""
+    (``block_setup`` into ``setup``'s rows and single; the next block's asked for, ``prefetch_block``), walked by
+    ``walk_packets`` and, where it leaves rays alone, by ``walk_block`` (``huge_marks`` into marks; outside and
+    last: walk_block's). ``packet``: (node stack, its (size, LANES) entries, limit (LANES,), best (LANES,) in W,
+    ints (2, LANES), masks (WIDE,), nearest (WIDE,), scratch (WIDE, LANES), roots (2, LANES) in W). Without Numba's
+    reference counting (its caller holds every array)."""
     prefer_512()
     n = d.shape[0]
     rows, single, marks, outside, last = setup
@@ -298,6 +299,7 @@ def walk_hybrid(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, hug
     for block in range(first, stop):
         start, end = block * WALK_BLOCK, min(n, block * WALK_BLOCK + WALK_BLOCK)
         block_setup(flat_o, flat_d, t_min, t_max, hit_only, planes_fit, start, end, rows, single)
+        prefetch_block(flat_o, flat_d, t_min, t_max, end, min(n, end + WALK_BLOCK) if block + 1 < stop else end)
         if walk_packets(o, centers, radii, hit_only, bounds, order, huge, slots, ref, spread, rows, single, last,
                         start, end, best_t, index, deferred, packet):
             huge_marks(rows, centers, radii, huge, end - start, marks)

@@ -13,6 +13,7 @@ import numpy as np
 
 from ...kernels.template import template
 from ..float_keys import down32
+from ..prefetch import prefetch_span
 from ..sphere_test import kept, margin_of, quantities_from
 from .slab_lanes import lane_widening, takes_lanes
 
@@ -46,6 +47,19 @@ def bound_rows(bounds, start, count, rows, row):
     else:
         for k in range(count):  # unsigned: no wraparound, so the loads vectorise, not gather
             rows[row + k] = bounds[np.uint64(start + k)]
+
+
+@template(inline="always")
+def prefetch_block(flat_o, flat_d, t_min, t_max, start, end):
+    """Asks for the cache lines that ``block_setup`` reads for rays start .. end − 1 (none where start ≥ end): a
+    task's next block, while it walks this one."""
+    if start < end:
+        prefetch_span(flat_o, 3 * start, 3 * end)
+        prefetch_span(flat_d, 3 * start, 3 * end)
+        if t_min.shape[0] > 1:
+            prefetch_span(t_min, start, end)
+        if t_max.shape[0] > 1:
+            prefetch_span(t_max, start, end)
 
 
 @template(_nrt=False)

@@ -55,6 +55,7 @@ from .ray_setup import (
     block_setup,
     huge_marks,
     near_rows,
+    prefetch_block,
 )
 from .slab_lanes import ELIGIBLE, entered_lanes
 from .slabs import SLACK, inverse, lower, upper
@@ -228,8 +229,9 @@ def walk_block(o, centers, radii, hit_only, bounds, order, huge, slots, ref, sta
 def walk_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge, slots, ref, reach, stack, entry,
               lanes, rows, single, marks, outside, task, tasks, best_t, index, deferred, last):
     """One parallel task of ``closest_bvh_walk``: its run of blocks (``task_blocks``), each block's rays set up side
-    by side (``block_setup``, ``huge_marks``), then walked (``walk_block``); ``last`` as walk_block keeps it.
-    Without Numba's reference counting (its caller holds every array)."""
+    by side (``block_setup``, ``huge_marks``; the next block's asked for, ``prefetch_block``), then walked
+    (``walk_block``); ``last`` as walk_block keeps it. Without Numba's reference counting (its caller holds every
+    array)."""
     n = d.shape[0]
     planes_fit = reach <= ELIGIBLE[2]
     flat_o, flat_d = o.reshape(-1), d.reshape(-1)
@@ -238,6 +240,7 @@ def walk_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge,
     for block in range(first, stop):
         start, end = block * WALK_BLOCK, min(n, block * WALK_BLOCK + WALK_BLOCK)
         block_setup(flat_o, flat_d, t_min, t_max, hit_only, planes_fit, start, end, rows, single)
+        prefetch_block(flat_o, flat_d, t_min, t_max, end, min(n, end + WALK_BLOCK) if block + 1 < stop else end)
         huge_marks(rows, centers, radii, huge, end - start, marks)
         walk_block(o, centers, radii, hit_only, bounds, order, huge, slots, ref, stack, entry, lanes, rows, single,
                    marks, outside, start, end, n < 0, best_t, index, deferred, last)  # n < 0: False, typed as

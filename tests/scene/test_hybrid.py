@@ -28,11 +28,12 @@ LIGHT = np.array([4.0, 12.0, 8.0])
 
 
 @numba.njit
-def _lanes(bounds, single, at, limit, active):
-    """node_lanes on node 0 of ``bounds``: (entered, masks, each slot's least_entry, entries)."""
-    masks, nearest = np.empty(WIDE, np.int64), np.empty(WIDE, np.float32)
-    entries = np.empty((WIDE, LANES), np.float32)
-    entered = node_lanes(bounds, 0, single, at, limit, active, masks, entries)
+def _lanes(bounds, single, at, limit, active, filled):
+    """node_lanes on node 0 of ``bounds`` with slots ``filled``: (entered, masks, each slot's least_entry,
+    entries)."""
+    masks, nearest = np.zeros(WIDE, np.int64), np.empty(WIDE, np.float32)
+    entries = np.full((WIDE, LANES), np.inf, np.float32)
+    entered = node_lanes(bounds, 0, single, at, limit, active, filled, masks, entries)
     for s in range(WIDE):
         nearest[s] = least_entry(entries, s)
     return entered, masks, nearest, entries
@@ -53,8 +54,9 @@ def _within(entries, row, limit):
 @settings(max_examples=150, deadline=None)
 @given(seed=st.integers(0, 2**32 - 1), spread=st.sampled_from([0.0, 0.01, 1.0, 30.0]),
        at=st.sampled_from([0, LANES, WALK_BLOCK - LANES]), active=st.integers(0, 2**LANES - 1),
-       lo=st.sampled_from([0.0, 2.0**-30, 0.5]), best=st.sampled_from([np.inf, 1.0, 10.0, 2.0**40]))
-def test_each_lane_of_the_packets_step_is_its_own_rays_step(seed, spread, at, active, lo, best):
+       lo=st.sampled_from([0.0, 2.0**-30, 0.5]), best=st.sampled_from([np.inf, 1.0, 10.0, 2.0**40]),
+       slots=st.integers(1, WIDE))
+def test_each_lane_of_the_packets_step_is_its_own_rays_step(seed, spread, at, active, lo, best, slots):
     rng = np.random.default_rng(seed)
     origins = rng.normal(size=3) * 10 + rng.uniform(-spread, spread, (LANES, 3))
     d = (rng.normal(size=(LANES, 3)) * rng.choice([1e-3, 1.0, 1e3], (LANES, 3))).astype(np.float32)
@@ -75,15 +77,17 @@ def test_each_lane_of_the_packets_step_is_its_own_rays_step(seed, spread, at, ac
     single[WIDEN + at:WIDEN + at + LANES] = widen
     single[LO32 + at:LO32 + at + LANES] = [down32(x) for x in los]
     limit = np.array([up32(x) for x in bests], np.float32)
-    entered, masks, nearest, entries = _lanes(bounds, single, at, limit, active)
+    entered, masks, nearest, entries = _lanes(bounds, single, at, limit, active, (1 << slots) - 1)
+    tested = slots + slots % 2  # the pairs of slots the node fills
     for k in range(LANES):
         near = tuple(axis if inverses[k, axis] >= 0 else axis + 3 for axis in range(3))
         own, own_entries = _own(bounds, near, tuple(inverses[k]), tuple(offsets[k]), down32(los[k]), limit[k],
                                 widen[k])
-        own = own if (active >> k) & 1 else 0
+        own = own & ((1 << tested) - 1) if (active >> k) & 1 else 0  # a pair past the filled ones is skipped
         for s in range(WIDE):
             assert (masks[s] >> k) & 1 == (own >> s) & 1, (k, s)
             assert entries[s, k] == (own_entries[s] if (own >> s) & 1 else np.inf), (k, s)
+    assert entered >> tested == 0
     for s in range(WIDE):
         assert (entered >> s) & 1 == (masks[s] != 0)
         assert nearest[s] == entries[s].min()

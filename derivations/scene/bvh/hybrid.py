@@ -256,7 +256,7 @@ def walk_packets(o, centers, radii, hit_only, bounds, order, huge, slots, ref, s
                     continue
                 active = 0
             else:
-                entered = node_lanes(bounds, r, single, b, limit, active, masks, scratch) & slots[r]
+                entered = node_lanes(bounds, r, single, b, limit, active, slots[r], masks, scratch) & slots[r]
                 if entered & (entered - 1):  # two or more: the nearest taken next, the others pushed farthest first
                     near = nearest_slot(entered, scratch, nearest)
                     rest = entered & ~(1 << near)

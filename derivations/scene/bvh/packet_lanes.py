@@ -69,17 +69,19 @@ def _least(builder, vector):
 
 
 @intrinsic
-def node_lanes(typingctx, bounds, node, single, at, limit, active, masks, entries):
+def node_lanes(typingctx, bounds, node, single, at, limit, active, filled, masks, entries):
     """Bit s set for each slot s of ``node`` that a ray of the packet with bit k of ``active`` may enter within
     its [lo, best]: masks[s] the bits k of those rays and entries[s, k] ray k's widened entry (+inf for the
     others). The packet's rays are at ``at`` of the setup rows ``single`` (ray_setup.py's float32 rows); limit[k]
-    is ray k's best t rounded up to float32. Empty slots are not masked off."""
+    is ray k's best t rounded up to float32. ``filled``: the node's slots (Tree.slots): a pair of slots from which
+    on it fills none is skipped, its masks and entries left as they were, its bits 0; an empty slot of a pair tested
+    is not masked off."""
     checked("packet lanes", "bounds", bounds, 3)
     checked("packet lanes", "single", single, 1)
     checked("packet lanes", "limit", limit, 1)
     checked("packet lanes", "masks", masks, 1, types.int64)
     checked("packet lanes", "entries", entries, 2)
-    signature = types.int64(bounds, node, single, at, limit, active, masks, entries)
+    signature = types.int64(bounds, node, single, at, limit, active, filled, masks, entries)
 
     def codegen(context, builder, signature_, args):
         types_ = signature_.args
@@ -88,7 +90,8 @@ def node_lanes(typingctx, bounds, node, single, at, limit, active, masks, entrie
         node_ = context.cast(builder, args[1], types_[1], types.int64)
         at_ = context.cast(builder, args[3], types_[3], types.int64)
         active_ = context.cast(builder, args[5], types_[5], types.int64)
-        masks_, entries_ = (_data(context, builder, types_[k], args[k]) for k in (6, 7))
+        filled_ = context.cast(builder, args[6], types_[6], types.int64)
+        masks_, entries_ = (_data(context, builder, types_[k], args[k]) for k in (7, 8))
 
         def row(start):
             return _vector_at(builder, rows, builder.add(at_, ir.Constant(_INDEX, start)))
@@ -102,8 +105,14 @@ def node_lanes(typingctx, bounds, node, single, at, limit, active, masks, entrie
         lanes_on = builder.bitcast(builder.trunc(active_, ir.IntType(LANES)), ir.VectorType(ir.IntType(1), LANES))
         first = builder.mul(node_, ir.Constant(_INDEX, 6 * WIDE))
         fmuladd = _fmuladd(builder)
-        entered = ir.Constant(_INDEX, 0)
+        entered = cgutils.alloca_once_value(builder, ir.Constant(_INDEX, 0))
+        done = builder.append_basic_block("slots_done")
         for s in range(WIDE):
+            if s and s % 2 == 0:  # the next pair only where the node fills a slot from it on
+                pair = builder.append_basic_block(f"slots_{s}")
+                later = builder.lshr(filled_, ir.Constant(_INDEX, s))
+                builder.cbranch(builder.icmp_unsigned("!=", later, ir.Constant(_INDEX, 0)), pair, done)
+                builder.position_at_end(pair)
             near, far = [], []
             for axis in range(3):
                 t = [builder.call(fmuladd, [_splat(builder, builder.load(builder.gep(planes, [builder.add(
@@ -123,8 +132,10 @@ def node_lanes(typingctx, bounds, node, single, at, limit, active, masks, entrie
             bits = _lane_bits(builder, inside)
             builder.store(bits, builder.gep(masks_, [ir.Constant(_INDEX, s)]))
             some = builder.zext(builder.icmp_unsigned("!=", bits, ir.Constant(_INDEX, 0)), _INDEX)
-            entered = builder.or_(entered, builder.shl(some, ir.Constant(_INDEX, s)))
-        return entered
+            builder.store(builder.or_(builder.load(entered), builder.shl(some, ir.Constant(_INDEX, s))), entered)
+        builder.branch(done)
+        builder.position_at_end(done)
+        return builder.load(entered)
 
     return signature, codegen
 

@@ -21,7 +21,7 @@ LAZY_FROM = 4  # spheres per ray of a grid query from which its table rows are m
 ROWS_PER_PACKET = 4  # about the spheres a BVH packet tests: a scene with more per packet of a query makes the
 # rows of its sphere table where they are used, not all of them first
 COHERENT_FROM = 1 << 15  # rays with an origin each from which a query through the tree walks its near rays in
-# packets (bvh/hybrid.py): a kernel of its own, whose compile (12-15 s on a fresh machine) a small query skips
+# packets (bvh/hybrid.py): a kernel of its own, whose compile (15-19 s on a fresh machine) a small query skips
 
 
 def _known(route):

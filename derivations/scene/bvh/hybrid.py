@@ -151,7 +151,7 @@ def lanes_spheres(o, g, centers, radii, listed, first, end, rows, active, hit_on
     bit k of ``active`` set: each sphere's rejection test and ``surely_hit`` for every ray side by side,
     branch-free; where the test keeps SIDE_BY_SIDE rays or more, robust's first program for every ray side by side
     too (``roots``: (2, LANES) scratch in W) and ``lane_hit`` for each kept ray, else ``lane_test`` for each; best,
-    ints (chosen, spare) and limit per ray as ``walk_hybrid`` keeps them. Returns the bits of the rays still
+    ints (chosen, spare) and limit per ray as ``walk_packets`` keeps them. Returns the bits of the rays still
     searching."""
     for p in range(first, end):
         j = listed[p]

@@ -25,7 +25,7 @@ IX, IY, IZ, QX, QY, QZ, WIDEN, LO32 = (WALK_BLOCK * row for row in range(SINGLE_
 # float32 step's 1/d, o·(1/d), widening and lo
 TAKEN, RANGED = 1, 1 << 4  # the code's bits: the float32 step takes the ray, [lo, hi] is [0, ∞); bits 1-3: its
 # 1/d is negative in x, y, z
-MARKED = 63  # huge spheres whose rejection ``block_setup`` marks (a later one is always tested)
+MARKED = 63  # huge spheres whose rejection ``huge_marks`` marks (a later one is always tested)
 
 # Bound per kernel (template.bind): the generated module's types and constants.
 W = UNIT = None

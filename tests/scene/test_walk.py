@@ -192,17 +192,13 @@ def test_subnormal_directions_with_bounds_per_ray_find_their_spheres():
 
 
 @given(blocks=st.integers(1, 5000))
-def test_the_tasks_runs_of_blocks_cover_every_block_once_and_spread_over_each_thread(blocks):
+def test_the_tasks_runs_of_blocks_cover_every_block_once_in_order(blocks):
     tasks = walk.task_count(blocks)
-    assert tasks & (tasks - 1) == 0 and tasks <= min(blocks, walk.WALK_TASKS) < 2 * tasks
+    assert tasks == min(blocks, walk.WALK_TASKS)
     runs = [walk.task_blocks(task, tasks, blocks) for task in range(tasks)]
-    assert sorted(b for first, stop in runs for b in range(first, stop)) == list(range(blocks))
-    chunk = {run: c for c, run in enumerate(sorted(runs))}  # every run holds a block: tasks ≤ blocks
-    for threads in (2, 4, 8):  # Numba's threads each take a run of consecutive tasks: every threads-th chunk
-        if tasks >= threads:
-            for k in range(threads):
-                mine = {chunk[runs[task]] % threads for task in range(k * tasks // threads, (k + 1) * tasks // threads)}
-                assert len(mine) == 1, (threads, k)
+    assert all(first < stop for first, stop in runs)  # tasks ≤ blocks: every run holds a block
+    assert [b for first, stop in runs for b in range(first, stop)] == list(range(blocks))
+    assert max(stop - first for first, stop in runs) - min(stop - first for first, stop in runs) <= 1
 
 
 def test_every_task_takes_its_blocks():

@@ -23,6 +23,7 @@ from numba.cpython.unsafe.numbers import leading_zeros, trailing_zeros
 
 from ...kernels.simd import prefer_512
 from ...kernels.template import template
+from ..claim import claim
 from ..float_keys import LARGEST, SMALLEST, key, up32, value
 from ..sphere_test import extent, lane_roots, quantities_from, surely_hit
 from .build import WIDE
@@ -282,49 +283,56 @@ def walk_packets(o, centers, radii, hit_only, bounds, order, huge, slots, ref, s
 
 @template(_nrt=False)
 def walk_hybrid(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge, slots, ref, reach, spread, stack,
-                entry, lanes, setup, packet, task, tasks, best_t, index, deferred):
-    """One parallel task of ``closest_bvh_hybrid``: its run of blocks (``task_blocks``), each set up side by side
-    (``block_setup`` into ``setup``'s rows and single; the next block's asked for, ``prefetch_block``), walked by
-    ``walk_packets`` and, where it leaves rays alone, by ``walk_block`` (``huge_marks`` into marks; outside and
-    last: walk_block's). ``packet``: (node stack, its (size, LANES) entries, limit (LANES,), best (LANES,) in W,
-    ints (2, LANES), masks (WIDE,), nearest (WIDE,), scratch (WIDE, LANES), roots (2, LANES) in W). Without Numba's
-    reference counting (its caller holds every array)."""
+                entry, lanes, setup, packet, counter, tasks, best_t, index, deferred):
+    """One iteration of ``closest_bvh_hybrid``'s parallel loop: the tasks it claims from ``counter`` (``claim``)
+    until none of ``tasks`` is left, each its run of blocks (``task_blocks``), each set up side by side
+    (``block_setup`` into ``setup``'s rows and single; the run's next block's asked for, ``prefetch_block``), walked
+    by ``walk_packets`` and, where it leaves rays alone, by ``walk_block`` (``huge_marks`` into marks; outside and
+    last: walk_block's, last from −1 at each task's start). ``packet``: (node stack, its (size, LANES) entries, limit
+    (LANES,), best (LANES,) in W, ints (2, LANES), masks (WIDE,), nearest (WIDE,), scratch (WIDE, LANES), roots (2,
+    LANES) in W). Without Numba's reference counting (its caller holds every array)."""
     prefer_512()
     n = d.shape[0]
     rows, single, marks, outside, last = setup
     planes_fit = reach <= ELIGIBLE[2]
     flat_o, flat_d = o.reshape(-1), d.reshape(-1)
     yes = n >= 0  # True, typed as closest_bvh_walk's flags are (a literal would compile walk_block again)
-    first, stop = task_blocks(task, tasks, (n + WALK_BLOCK - 1) // WALK_BLOCK)
-    for block in range(first, stop):
-        start, end = block * WALK_BLOCK, min(n, block * WALK_BLOCK + WALK_BLOCK)
-        block_setup(flat_o, flat_d, t_min, t_max, hit_only, planes_fit, start, end, rows, single)
-        prefetch_block(flat_o, flat_d, t_min, t_max, end, min(n, end + WALK_BLOCK) if block + 1 < stop else end)
-        if walk_packets(o, centers, radii, hit_only, bounds, order, huge, slots, ref, spread, rows, single, last,
-                        start, end, best_t, index, deferred, packet):
-            huge_marks(rows, centers, radii, huge, end - start, marks)
-            walk_block(o, centers, radii, hit_only, bounds, order, huge, slots, ref, stack, entry, lanes, rows,
-                       single, marks, outside, start, end, yes, best_t, index, deferred, last)
+    task = claim(counter)
+    while task < tasks:
+        last[0] = -1
+        first, stop = task_blocks(task, tasks, (n + WALK_BLOCK - 1) // WALK_BLOCK)
+        for block in range(first, stop):
+            start, end = block * WALK_BLOCK, min(n, block * WALK_BLOCK + WALK_BLOCK)
+            block_setup(flat_o, flat_d, t_min, t_max, hit_only, planes_fit, start, end, rows, single)
+            prefetch_block(flat_o, flat_d, t_min, t_max, end, min(n, end + WALK_BLOCK) if block + 1 < stop else end)
+            if walk_packets(o, centers, radii, hit_only, bounds, order, huge, slots, ref, spread, rows, single, last,
+                            start, end, best_t, index, deferred, packet):
+                huge_marks(rows, centers, radii, huge, end - start, marks)
+                walk_block(o, centers, radii, hit_only, bounds, order, huge, slots, ref, stack, entry, lanes, rows,
+                           single, marks, outside, start, end, yes, best_t, index, deferred, last)
+        task = claim(counter)
 
 
 @template(parallel=True)
 def closest_bvh_hybrid(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge, slots, ref, reach, depth):
     """``closest_bvh_walk``'s (best_t in W, index, deferred), LANES rays at a time where their origins lie near
-    together (``walk_hybrid``), each task's buffers a row allocated before the loop."""
+    together (``walk_hybrid``), each iteration of the parallel loop claiming tasks until none is left, its buffers a
+    row allocated before the loop."""
     n = d.shape[0]
     best_t, index, deferred = np.empty(n, W), np.empty(n, np.int64), np.empty(n, np.int64)
     tasks = task_count((n + WALK_BLOCK - 1) // WALK_BLOCK)
+    counter = np.zeros(1, np.int64)
     size = depth * (WIDE - 1) + 2
     stack, entry = np.empty((tasks, size), np.int64), np.empty((tasks, size), np.float32)
     lanes = np.empty((tasks, WIDE), np.float32)
     rows, single = (np.empty((tasks, SETUP_ROWS * WALK_BLOCK), W),
                     np.empty((tasks, SINGLE_ROWS * WALK_BLOCK), np.float32))
     marks, outside = np.empty((tasks, WALK_BLOCK), np.int64), np.empty((tasks, huge.shape[0] + 1), np.int64)
-    last = np.full((tasks, 1), -1, np.int64)
+    last = np.empty((tasks, 1), np.int64)
     spread = packet_spread(bounds, slots, TOGETHER) if order.shape[0] else 0.0
     nodes, entries = np.empty((tasks, size), np.int64), np.empty((tasks, size, LANES), np.float32)
-    limit, best, ints = np.empty((tasks, LANES), np.float32), np.empty((tasks, LANES), W), np.empty((tasks, 2, LANES),
-                                                                                                    np.int64)
+    limit, best = np.empty((tasks, LANES), np.float32), np.empty((tasks, LANES), W)
+    ints = np.empty((tasks, 2, LANES), np.int64)
     masks, nearest, scratch = (np.empty((tasks, WIDE), np.int64), np.empty((tasks, WIDE), np.float32),
                                np.empty((tasks, WIDE, LANES), np.float32))
     roots = np.empty((tasks, 2, LANES), W)
@@ -332,6 +340,6 @@ def closest_bvh_hybrid(o, d, centers, radii, t_min, t_max, hit_only, bounds, ord
         walk_hybrid(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge, slots, ref, reach, spread,
                     stack[task], entry[task], lanes[task],
                     (rows[task], single[task], marks[task], outside[task], last[task]),
-                    (nodes[task], entries[task], limit[task], best[task], ints[task], masks[task], nearest[task],
-                     scratch[task], roots[task]), np.int64(task), tasks, best_t, index, deferred)
+                    (nodes[task], entries[task], limit[task], best[task], ints[task], masks[task],
+                     nearest[task], scratch[task], roots[task]), counter, tasks, best_t, index, deferred)
     return best_t, index, deferred

@@ -14,9 +14,9 @@ hit, and tests first the sphere its task's last hit-only ray hit (neighbouring s
 large query's near rays walk sixteen at a time first, hybrid.py). A ray the float32 step does not take is
 left to ``closest_bvh_wide``, compiled where a query has one, which walks by float64 slab tests; one whose 1/d
 overflows there (a float64 subnormal component) would meet 0 · inf on a box's plane: it tests every sphere instead.
-Rays go in blocks of WALK_BLOCK, each of at most WALK_TASKS parallel tasks taking a run of them (``task_blocks``); a
-ray's hit depends on that ray alone (a hit-only ray's index, some sphere it hits, on its task's rays before it: the
-same for any thread count)."""
+Rays go in blocks of WALK_BLOCK, each of at most WALK_TASKS tasks taking a run of them (``task_blocks``), which
+Numba's threads claim until none is left (claim.py); a ray's hit depends on that ray alone (a hit-only ray's index,
+some sphere it hits, on its task's rays before it: the same for any thread count)."""
 
 import math
 
@@ -25,6 +25,7 @@ import numpy as np
 
 from ...kernels.simd import prefer_512
 from ...kernels.template import template
+from ..claim import claim
 from ..float_keys import down32, up32
 from ..sphere_test import bound_of, direction
 from .build import WIDE
@@ -60,7 +61,7 @@ from .ray_setup import (
 from .slab_lanes import ELIGIBLE, entered_lanes
 from .slabs import SLACK, inverse, lower, upper
 
-WALK_TASKS = 256  # parallel tasks at most, each taking a run of blocks
+WALK_TASKS = 256  # tasks at most, each taking a run of blocks
 WIDE_PENDING = -3  # the index closest_bvh_walk leaves for a ray the float32 step does not take
 ALONE = -4  # the index of a ray hybrid.py leaves to walk alone
 
@@ -132,23 +133,15 @@ def walk_wide(o, i, centers, radii, bounds, child, ref, order, huge, dx, dy, dz,
 
 @template(inline="always")
 def task_blocks(task, tasks, blocks):
-    """The blocks [first, stop) of parallel task ``task`` of ``tasks`` (a power of two): chunk c of ``tasks``
-    equal runs of ``blocks``, c the task's bits reversed. Numba hands each thread a run of consecutive tasks; their
-    chunks spread over the rays, as neighbouring rays cost alike, while each task reads its rays in order, as the
-    caches prefetch."""
-    chunk, rest, width = 0, task, tasks
-    while width > 1:
-        chunk, rest, width = (chunk << 1) | (rest & 1), rest >> 1, width >> 1
-    return chunk * blocks // tasks, (chunk + 1) * blocks // tasks
+    """The blocks [first, stop) of task ``task`` of ``tasks``: the task-th of ``tasks`` equal runs of ``blocks``, so
+    that each task reads its rays in order, as the caches prefetch."""
+    return task * blocks // tasks, (task + 1) * blocks // tasks
 
 
 @template(inline="always")
 def task_count(blocks):
-    """The parallel tasks of a query of ``blocks`` blocks: the largest power of two ≤ blocks, at most WALK_TASKS."""
-    tasks = 1
-    while tasks * 2 <= min(blocks, WALK_TASKS):
-        tasks *= 2
-    return tasks
+    """The tasks of a query of ``blocks`` blocks: one per block, at most WALK_TASKS."""
+    return min(blocks, WALK_TASKS)
 
 
 @template(inline="always")
@@ -227,35 +220,42 @@ def walk_block(o, centers, radii, hit_only, bounds, order, huge, slots, ref, sta
 
 @template(_nrt=False)
 def walk_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge, slots, ref, reach, stack, entry,
-              lanes, rows, single, marks, outside, task, tasks, best_t, index, deferred, last):
-    """One parallel task of ``closest_bvh_walk``: its run of blocks (``task_blocks``), each block's rays set up side
-    by side (``block_setup``, ``huge_marks``; the next block's asked for, ``prefetch_block``), then walked
-    (``walk_block``); ``last`` as walk_block keeps it. Without Numba's reference counting (its caller holds every
-    array)."""
+              lanes, rows, single, marks, outside, counter, tasks, best_t, index, deferred, last):
+    """One iteration of ``closest_bvh_walk``'s parallel loop: the tasks it claims from ``counter`` (``claim``) until
+    none of ``tasks`` is left, each its run of blocks (``task_blocks``), each block's rays set up side by side
+    (``block_setup``, ``huge_marks``; the run's next block's asked for, ``prefetch_block``), then walked
+    (``walk_block``); ``last`` as walk_block keeps it, from −1 at each task's start. Without Numba's reference
+    counting (its caller holds every array)."""
     n = d.shape[0]
     planes_fit = reach <= ELIGIBLE[2]
     flat_o, flat_d = o.reshape(-1), d.reshape(-1)
-    last[0] = -1
-    first, stop = task_blocks(task, tasks, (n + WALK_BLOCK - 1) // WALK_BLOCK)
-    for block in range(first, stop):
-        start, end = block * WALK_BLOCK, min(n, block * WALK_BLOCK + WALK_BLOCK)
-        block_setup(flat_o, flat_d, t_min, t_max, hit_only, planes_fit, start, end, rows, single)
-        prefetch_block(flat_o, flat_d, t_min, t_max, end, min(n, end + WALK_BLOCK) if block + 1 < stop else end)
-        huge_marks(rows, centers, radii, huge, end - start, marks)
-        walk_block(o, centers, radii, hit_only, bounds, order, huge, slots, ref, stack, entry, lanes, rows, single,
-                   marks, outside, start, end, n < 0, best_t, index, deferred, last)  # n < 0: False, typed as
-        # hybrid.py's True (a literal would compile walk_block again)
+    task = claim(counter)
+    while task < tasks:
+        last[0] = -1
+        first, stop = task_blocks(task, tasks, (n + WALK_BLOCK - 1) // WALK_BLOCK)
+        for block in range(first, stop):
+            start, end = block * WALK_BLOCK, min(n, block * WALK_BLOCK + WALK_BLOCK)
+            block_setup(flat_o, flat_d, t_min, t_max, hit_only, planes_fit, start, end, rows, single)
+            prefetch_block(flat_o, flat_d, t_min, t_max, end, min(n, end + WALK_BLOCK) if block + 1 < stop else end)
+            huge_marks(rows, centers, radii, huge, end - start, marks)
+            walk_block(o, centers, radii, hit_only, bounds, order, huge, slots, ref, stack, entry, lanes, rows,
+                       single, marks, outside, start, end, n < 0, best_t, index, deferred, last)  # n < 0: False,
+            # typed as hybrid.py's True (a literal would compile walk_block again)
+        task = claim(counter)
 
 
 @template(parallel=True)
 def closest_bvh_walk(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge, slots, ref, reach, depth):
     """(best_t in W, index, deferred) per ray with its own origin (o of shape (N, 3)) through the tree (bvh.Tree's
     arrays), within its [t_min, t_max] (W arrays of shape (N,), or (1,) shared by all, ``bound_of``), ray by ray
-    on Numba's threads, each task's buffers a row allocated before the loop (an allocation in its body compiles slower);
-    index WIDE_PENDING for a ray the float32 step does not take (``closest_bvh_wide``)."""
+    on Numba's threads, each iteration of the parallel loop claiming tasks until none is left (``walk_rays``), its
+    buffers a row allocated before the loop (an allocation in its body compiles slower; each thread's rows lie
+    apart, as its iterations are consecutive); index WIDE_PENDING for a ray the float32 step does not take
+    (``closest_bvh_wide``)."""
     n = d.shape[0]
     best_t, index, deferred = np.empty(n, W), np.empty(n, np.int64), np.empty(n, np.int64)
     tasks = task_count((n + WALK_BLOCK - 1) // WALK_BLOCK)
+    counter = np.zeros(1, np.int64)
     size = depth * (WIDE - 1) + 2
     stack, entry = np.empty((tasks, size), np.int64), np.empty((tasks, size), np.float32)
     lanes, last = np.empty((tasks, WIDE), np.float32), np.empty((tasks, 1), np.int64)
@@ -264,7 +264,7 @@ def closest_bvh_walk(o, d, centers, radii, t_min, t_max, hit_only, bounds, order
     marks, outside = np.empty((tasks, WALK_BLOCK), np.int64), np.empty((tasks, huge.shape[0] + 1), np.int64)
     for task in numba.prange(tasks):
         walk_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge, slots, ref, reach, stack[task],
-                  entry[task], lanes[task], rows[task], single[task], marks[task], outside[task], np.int64(task),
+                  entry[task], lanes[task], rows[task], single[task], marks[task], outside[task], counter,
                   tasks, best_t, index, deferred, last[task])
     return best_t, index, deferred
 

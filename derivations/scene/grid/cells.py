@@ -16,6 +16,7 @@ import numpy as np
 
 from ...kernels.simd import prefer_512
 from ...kernels.template import template
+from ..claim import claim
 from ..float_keys import key, value
 from ..prefetch import prefetch_row
 from ..sphere_test import (
@@ -274,25 +275,26 @@ def cell_scratch(k, all_cells):
 
 
 @template()
-def scratch_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, task, tasks, size, best_t, index,
+def scratch_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, counter, size, best_t, index,
                  deferred, hit):
     """``packet_task`` with its CellScratch allocated here (a function of its own: an allocation in a parallel
     loop's body, and a tuple of arrays passed into it, make the loop compile seconds slower)."""
-    packet_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, task, tasks, size,
+    packet_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, counter, size,
                 cell_scratch(size, start.shape[0] - 1), best_t, index, deferred, hit)
 
 
 @template(_nrt=False)
-def packet_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, task, tasks, size, work, best_t, index,
+def packet_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, counter, size, work, best_t, index,
                 deferred, hit):
-    """One parallel task of ``closest_packets``: its blocks of ``size`` rays, each sorted by cell, its cells in runs
-    of RUN gathered into the scratch lanes of ``work`` (a CellScratch), each cell's lanes in packets of CELL_PACKET,
-    each packet through its cell's entries nearest first until every lane's best t lies before the next bound
-    (hit-only, hit given: until each lane's first hit)."""
+    """One parallel task of ``closest_packets``: the blocks of ``size`` rays it claims from ``counter`` (``claim``)
+    until none is left, each sorted by cell, its cells in runs of RUN gathered into the scratch lanes of ``work`` (a
+    CellScratch), each cell's lanes in packets of CELL_PACKET, each packet through its cell's entries nearest first
+    until every lane's best t lies before the next bound (hit-only, hit given: until each lane's first hit)."""
     n, hit_only = flat.shape[0] // 3, hit.shape[0] > 0
     cells, begin, order, at = work.cells, work.begin, work.order, work.at
     dx, dy, dz, a, reach, best, chosen = work.dx, work.dy, work.dz, work.a, work.reach, work.best, work.chosen
-    for block in range(task, (n + size - 1) // size, tasks):
+    block = claim(counter)
+    while block < (n + size - 1) // size:
         r0, r1 = block * size, min(n, block * size + size)
         rays = flat[3 * r0:3 * r1]
         t_out, i_out, h_out = best_t[r0:r1], index[r0:r1], hit[r0:r1]  # the ones not asked for: empty
@@ -318,15 +320,16 @@ def packet_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, 
                            reach, best, chosen, work.spare, work.flag, lane, min(lane + CELL_PACKET, at[g - c0 + 1]),
                            lo, hit_only)
             packet_scatter(order, begin, c0, c1, at, best, chosen, work.spare, t_out, i_out, s_out, h_out)
+        block = claim(counter)
 
 
 @template(parallel=True)
 def closest_packets(o, flat, centers, radii, F, t_min, t_max, hit_only, threads, frame, start, sphere, near):
     """``closest_grid``'s (best_t, index, deferred, hit) for a query that goes cell by cell (route.CELLS), through
     the sphere table F of the shared origin (``camera_table``), its rays given as flat rows (3n,): hit empty, or
-    hit-only, hit too (best_t empty). Blocks of rays, as many per task and as many rays each as rounding allows, dealt
-    in turn to a task per thread (neighbouring blocks, as an image's bands of sky and of spheres, to different
-    threads), each block sorted by cell and its cells' rays tested together."""
+    hit-only, hit too (best_t empty). Blocks of rays, as many per task and as many rays each as rounding allows,
+    which a task per thread claims until none is left (claim.py: a band of sky costs less than one of spheres), each
+    block sorted by cell and its cells' rays tested together."""
     n, lo, hi = flat.shape[0] // 3, W(t_min), W(t_max)
     best_t, index, deferred = np.empty(n * (1 - hit_only), W), np.empty(n, np.int64), np.empty(n, np.int32)
     hit = np.empty(n * hit_only, np.bool_)
@@ -334,7 +337,8 @@ def closest_packets(o, flat, centers, radii, F, t_min, t_max, hit_only, threads,
     # a multiple of the tasks, so that each task takes as many rays as another, give or take one
     blocks = max(1, (n + SORT_BLOCK * tasks - 1) // (SORT_BLOCK * tasks)) * tasks
     size = max(1, (n + blocks - 1) // blocks)
-    for task in numba.prange(tasks):
-        scratch_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, np.int64(task), tasks, size,
-                     best_t, index, deferred, hit)
+    counter = np.zeros(1, np.int64)
+    for _ in numba.prange(tasks):
+        scratch_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, counter, size, best_t, index,
+                     deferred, hit)
     return best_t, index, deferred, hit

@@ -23,7 +23,6 @@ from numba.cpython.unsafe.numbers import leading_zeros, trailing_zeros
 
 from ...kernels.simd import prefer_512
 from ...kernels.template import template
-from ..claim import claim
 from ..float_keys import LARGEST, SMALLEST, key, up32, value
 from ..sphere_test import extent, lane_roots, quantities_from, surely_hit
 from .build import WIDE
@@ -46,12 +45,11 @@ from .ray_setup import (
     TAKEN,
     WALK_BLOCK,
     A,
-    block_setup,
     huge_marks,
-    prefetch_block,
+    set_up_block,
 )
 from .slab_lanes import ELIGIBLE
-from .walk import ALONE, WIDE_PENDING, task_blocks, task_count, walk_block
+from .walk import ALONE, WIDE_PENDING, claimed_run, task_count, walk_block
 
 TOGETHER = 2.0**-2  # a packet's origins span at most this fraction of the root box's largest side per axis
 OCCLUDER = ~(2 << 3)  # the leaf ref (of no count) of a hit-only packet's last occluder, ``last``
@@ -284,33 +282,29 @@ def walk_packets(o, centers, radii, hit_only, bounds, order, huge, slots, ref, s
 @template(_nrt=False)
 def walk_hybrid(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge, slots, ref, reach, spread, stack,
                 entry, lanes, setup, packet, counter, tasks, best_t, index, deferred):
-    """One iteration of ``closest_bvh_hybrid``'s parallel loop: the tasks it claims from ``counter`` (``claim``)
-    until none of ``tasks`` is left, each its run of blocks (``task_blocks``), each set up side by side
-    (``block_setup`` into ``setup``'s rows and single; the run's next block's asked for, ``prefetch_block``), walked
-    by ``walk_packets`` and, where it leaves rays alone, by ``walk_block`` (``huge_marks`` into marks; outside and
-    last: walk_block's, last from −1 at each task's start). ``packet``: (node stack, its (size, LANES) entries, limit
-    (LANES,), best (LANES,) in W, ints (2, LANES), masks (WIDE,), nearest (WIDE,), scratch (WIDE, LANES), roots (2,
-    LANES) in W). Without Numba's reference counting (its caller holds every array)."""
+    """One iteration of ``closest_bvh_hybrid``'s parallel loop: the runs of blocks of the tasks it claims from
+    ``counter`` until none of ``tasks`` is left (``claimed_run``), each block set up side by side (``set_up_block``
+    into ``setup``'s rows and single), walked by ``walk_packets`` and, where it leaves rays alone, by ``walk_block``
+    (``huge_marks`` into marks; outside and last: walk_block's, last from −1 at each task's start). ``packet``: (node
+    stack, its (size, LANES) entries, limit (LANES,), best (LANES,) in W, ints (2, LANES), masks (WIDE,), nearest
+    (WIDE,), scratch (WIDE, LANES), roots (2, LANES) in W). Without Numba's reference counting (its caller holds
+    every array)."""
     prefer_512()
     n = d.shape[0]
     rows, single, marks, outside, last = setup
     planes_fit = reach <= ELIGIBLE[2]
     flat_o, flat_d = o.reshape(-1), d.reshape(-1)
     yes = n >= 0  # True, typed as closest_bvh_walk's flags are (a literal would compile walk_block again)
-    task = claim(counter)
-    while task < tasks:
-        last[0] = -1
-        first, stop = task_blocks(task, tasks, (n + WALK_BLOCK - 1) // WALK_BLOCK)
+    first, stop = claimed_run(counter, tasks, n, last)
+    while first < stop:
         for block in range(first, stop):
-            start, end = block * WALK_BLOCK, min(n, block * WALK_BLOCK + WALK_BLOCK)
-            block_setup(flat_o, flat_d, t_min, t_max, hit_only, planes_fit, start, end, rows, single)
-            prefetch_block(flat_o, flat_d, t_min, t_max, end, min(n, end + WALK_BLOCK) if block + 1 < stop else end)
+            start, end = set_up_block(flat_o, flat_d, t_min, t_max, hit_only, planes_fit, block, stop, rows, single)
             if walk_packets(o, centers, radii, hit_only, bounds, order, huge, slots, ref, spread, rows, single, last,
                             start, end, best_t, index, deferred, packet):
                 huge_marks(rows, centers, radii, huge, end - start, marks)
                 walk_block(o, centers, radii, hit_only, bounds, order, huge, slots, ref, stack, entry, lanes, rows,
                            single, marks, outside, start, end, yes, best_t, index, deferred, last)
-        task = claim(counter)
+        first, stop = claimed_run(counter, tasks, n, last)
 
 
 @template(parallel=True)

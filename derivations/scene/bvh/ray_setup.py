@@ -62,6 +62,17 @@ def prefetch_block(flat_o, flat_d, t_min, t_max, start, end):
             prefetch_span(t_max, start, end)
 
 
+@template(inline="always")
+def set_up_block(flat_o, flat_d, t_min, t_max, hit_only, planes_fit, block, stop, rows, single):
+    """Block ``block`` of a run of blocks that ends before ``stop``: (start, end) of its rays, set up by
+    ``block_setup``, with the run's next block's cache lines asked for (``prefetch_block``)."""
+    n = flat_d.shape[0] // 3
+    start, end = block * WALK_BLOCK, min(n, block * WALK_BLOCK + WALK_BLOCK)
+    block_setup(flat_o, flat_d, t_min, t_max, hit_only, planes_fit, start, end, rows, single)
+    prefetch_block(flat_o, flat_d, t_min, t_max, end, min(n, end + WALK_BLOCK) if block + 1 < stop else end)
+    return start, end
+
+
 @template(_nrt=False)
 def block_setup(flat_o, flat_d, t_min, t_max, hit_only, planes_fit, start, end, rows, single):
     """Rays start .. end − 1 (at most WALK_BLOCK; origins and directions as flat rows (3N,)) as the walk reads

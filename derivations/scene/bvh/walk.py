@@ -53,10 +53,9 @@ from .ray_setup import (
     WALK_BLOCK,
     WIDEN,
     A,
-    block_setup,
     huge_marks,
     near_rows,
-    prefetch_block,
+    set_up_block,
 )
 from .slab_lanes import ELIGIBLE, entered_lanes
 from .slabs import SLACK, inverse, lower, upper
@@ -145,6 +144,18 @@ def task_count(blocks):
 
 
 @template(inline="always")
+def claimed_run(counter, tasks, n, last):
+    """The blocks [first, stop) of the next task claimed from ``counter`` (``claim``): its run of the blocks of n
+    rays (``task_blocks``), or none once no task of ``tasks`` is left; last[0] −1, as a task starts with no
+    occluder."""
+    task = claim(counter)
+    last[0] = -1
+    if task >= tasks:
+        return 0, 0
+    return task_blocks(task, tasks, (n + WALK_BLOCK - 1) // WALK_BLOCK)
+
+
+@template(inline="always")
 def outside_tree(huge, last, marked, listed):
     """How many spheres outside the tree a ray tests, written to the start of ``listed``: ``last`` where ≥ 0 (its
     task's last hit-only ray's hit), then each huge sphere p that ``huge_marks`` keeps (bit p of ``marked``) or
@@ -221,27 +232,22 @@ def walk_block(o, centers, radii, hit_only, bounds, order, huge, slots, ref, sta
 @template(_nrt=False)
 def walk_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge, slots, ref, reach, stack, entry,
               lanes, rows, single, marks, outside, counter, tasks, best_t, index, deferred, last):
-    """One iteration of ``closest_bvh_walk``'s parallel loop: the tasks it claims from ``counter`` (``claim``) until
-    none of ``tasks`` is left, each its run of blocks (``task_blocks``), each block's rays set up side by side
-    (``block_setup``, ``huge_marks``; the run's next block's asked for, ``prefetch_block``), then walked
-    (``walk_block``); ``last`` as walk_block keeps it, from −1 at each task's start. Without Numba's reference
-    counting (its caller holds every array)."""
+    """One iteration of ``closest_bvh_walk``'s parallel loop: the runs of blocks of the tasks it claims from
+    ``counter`` until none of ``tasks`` is left (``claimed_run``), each block's rays set up side by side
+    (``set_up_block``, ``huge_marks``), then walked (``walk_block``); ``last`` as walk_block keeps it, from −1 at
+    each task's start. Without Numba's reference counting (its caller holds every array)."""
     n = d.shape[0]
     planes_fit = reach <= ELIGIBLE[2]
     flat_o, flat_d = o.reshape(-1), d.reshape(-1)
-    task = claim(counter)
-    while task < tasks:
-        last[0] = -1
-        first, stop = task_blocks(task, tasks, (n + WALK_BLOCK - 1) // WALK_BLOCK)
+    first, stop = claimed_run(counter, tasks, n, last)
+    while first < stop:
         for block in range(first, stop):
-            start, end = block * WALK_BLOCK, min(n, block * WALK_BLOCK + WALK_BLOCK)
-            block_setup(flat_o, flat_d, t_min, t_max, hit_only, planes_fit, start, end, rows, single)
-            prefetch_block(flat_o, flat_d, t_min, t_max, end, min(n, end + WALK_BLOCK) if block + 1 < stop else end)
+            start, end = set_up_block(flat_o, flat_d, t_min, t_max, hit_only, planes_fit, block, stop, rows, single)
             huge_marks(rows, centers, radii, huge, end - start, marks)
             walk_block(o, centers, radii, hit_only, bounds, order, huge, slots, ref, stack, entry, lanes, rows,
                        single, marks, outside, start, end, n < 0, best_t, index, deferred, last)  # n < 0: False,
             # typed as hybrid.py's True (a literal would compile walk_block again)
-        task = claim(counter)
+        first, stop = claimed_run(counter, tasks, n, last)
 
 
 @template(parallel=True)

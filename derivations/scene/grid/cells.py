@@ -327,14 +327,14 @@ def packet_task(o, flat, centers, radii, F, frame, start, sphere, near, lo, hi, 
 def closest_packets(o, flat, centers, radii, F, t_min, t_max, hit_only, threads, frame, start, sphere, near):
     """``closest_grid``'s (best_t, index, deferred, hit) for a query that goes cell by cell (route.CELLS), through
     the sphere table F of the shared origin (``camera_table``), its rays given as flat rows (3n,): hit empty, or
-    hit-only, hit too (best_t empty). Blocks of rays, as many per task and as many rays each as rounding allows,
-    which a task per thread claims until none is left (claim.py: a band of sky costs less than one of spheres), each
-    block sorted by cell and its cells' rays tested together."""
+    hit-only, hit too (best_t empty). Blocks of rays, a multiple of the tasks and as many rays each as rounding
+    allows, which a task per thread claims until none is left (claim.py: a band of sky costs less than one of
+    spheres), each block sorted by cell and its cells' rays tested together."""
     n, lo, hi = flat.shape[0] // 3, W(t_min), W(t_max)
     best_t, index, deferred = np.empty(n * (1 - hit_only), W), np.empty(n, np.int64), np.empty(n, np.int32)
     hit = np.empty(n * hit_only, np.bool_)
     tasks = max(1, min((n + SORT_BLOCK - 1) // SORT_BLOCK, threads))
-    # a multiple of the tasks, so that each task takes as many rays as another, give or take one
+    # a block or more per task, each of at most SORT_BLOCK rays and as many as another, give or take one
     blocks = max(1, (n + SORT_BLOCK * tasks - 1) // (SORT_BLOCK * tasks)) * tasks
     size = max(1, (n + blocks - 1) // blocks)
     counter = np.zeros(1, np.int64)

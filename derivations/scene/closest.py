@@ -7,6 +7,8 @@ import numpy as np
 
 from ..kernels.generate import kernel
 from . import route as routes
+from .bvh import ray_order
+from .bvh.hybrid import TOGETHER
 from .bvh.walk import WIDE_PENDING
 from .sphere_test import UNSETTLED
 
@@ -58,9 +60,18 @@ def _working(module, t_min, t_max):
 
 def _walked(module, o, d, centers, radii, lo, hi, hit_only, tree):
     """closest_bvh_walk's (best_t, index, deferred) for rays with their own origins and bounds lo, hi (``_working``),
-    by closest_bvh_hybrid's packets of near rays where route.coherent takes them (bvh/hybrid.py)."""
+    by closest_bvh_hybrid's packets of near rays where route.coherent takes them (bvh/hybrid.py): in the order of
+    their origins (bvh/ray_order.py) where that gains, for a hit-only query."""
     tree_arrays = tree.bounds, tree.order, tree.huge, tree.slots, tree.ref, tree.reach, tree.depth
-    walk = module.closest_bvh_hybrid if routes.coherent(d.shape[0]) else module.closest_bvh_walk
+    n = d.shape[0]
+    if hit_only and routes.coherent(n, ordered=True) and ray_order.apart(
+            o, ray_order.packet_spread(tree.bounds, tree.slots, TOGETHER)):
+        order = ray_order.origin_order(o)
+        if ray_order.agree(d, order):
+            o2, d2, lo2, hi2 = ray_order.in_order(o, d, lo, hi, order)
+            answers = module.closest_bvh_hybrid(o2, d2, centers, radii, lo2, hi2, hit_only, *tree_arrays)
+            return ray_order.put_back(*answers, order)
+    walk = module.closest_bvh_hybrid if routes.coherent(n) else module.closest_bvh_walk
     return walk(o, d, centers, radii, lo, hi, hit_only, *tree_arrays)
 
 

@@ -22,6 +22,8 @@ ROWS_PER_PACKET = 4  # about the spheres a BVH packet tests: a scene with more p
 # rows of its sphere table where they are used, not all of them first
 COHERENT_FROM = 1 << 15  # rays with an origin each from which a query through the tree walks its near rays in
 # packets (bvh/hybrid.py): a kernel of its own, whose compile (15-19 s on a fresh machine) a small query skips
+ORDERED_FROM = 1 << 14  # hit-only rays from which a query that bvh/ray_order.py reorders takes the packets too:
+# sorted by origin, shadow rays at 4096 spheres save about 50 ns each, so 2^14 save what 2^15 camera bounces do
 
 
 def _known(route):
@@ -90,7 +92,8 @@ def bounds_in_loop(rays, spheres, *, tree, route=None):
     return choose(rays, spheres, shared=False, tree=tree, route=route) == BVH
 
 
-def coherent(rays):
+def coherent(rays, ordered=False):
     """Whether a query of ``rays`` rays with an origin each, through the tree, walks its near rays as packets and
-    the rest alone (bvh/hybrid.py): from COHERENT_FROM rays."""
-    return rays >= COHERENT_FROM
+    the rest alone (bvh/hybrid.py): from COHERENT_FROM rays, or from ORDERED_FROM where (``ordered``) it is hit-only
+    and takes them in its origins' order (bvh/ray_order.py)."""
+    return rays >= (ORDERED_FROM if ordered else COHERENT_FROM)

@@ -3,11 +3,11 @@
 The README's and the notebooks' calls take these kernels: ``roots()`` for each method, from one origin and sphere
 and from one each, and ``Scene.intersect`` by every route (brute force and sweep of a small scene, its tree from one
 origin in packets and walked by rays with an origin each, which per-ray bounds take too, a large query's packets of
-near rays, by float64 slabs for axis-aligned ones, a camera's grid ray by ray and cell by cell, on a small
-scene and on one whose grid's build runs on Numba's threads, and rays from surfaces, which take robust's later tiers
-after the loop). A kernel is compiled on its first call and kept in the kernel cache (``DERIVATIONS_CACHE``, default
-``~/.cache/derivations``), so a JupyterHub image or a CI cache step that runs this once makes every later first call
-a load.
+near rays, scattered shadow rays in their origins' order, by float64 slabs for axis-aligned ones, a camera's grid
+ray by ray and cell by cell, on a small scene and on one whose grid's build runs on Numba's threads, and rays from
+surfaces, which take robust's later tiers after the loop). A kernel is compiled on its first call and kept in the
+kernel cache (``DERIVATIONS_CACHE``, default ``~/.cache/derivations``), so a JupyterHub image or a CI cache step
+that runs this once makes every later first call a load.
 """
 
 from functools import cache
@@ -32,6 +32,14 @@ def _rays(count, dtype, seed):
     rng = np.random.default_rng(seed)
     d = np.column_stack([rng.uniform(-0.7, 0.7, (count, 2)), np.ones(count)]).astype(dtype)
     return rng.normal(size=(count, 3)).astype(dtype) - [0, 0, 30], d
+
+
+def _scattered_shadow_rays(count, dtype, seed):
+    """count shadow rays (origins, directions, t_max) toward a light beyond the scene from origins scattered
+    through it, seeded: their own order keeps near origins apart, their origins' order brings them together."""
+    rng = np.random.default_rng(seed)
+    o = (rng.uniform(-20, 20, (count, 3)) + [0, 0, 20]).astype(dtype)
+    return o, (np.array([0, 0, 60], dtype) - o).astype(dtype), np.full(count, 0.99)
 
 
 def calls(dtype):
@@ -65,6 +73,10 @@ def calls(dtype):
              lambda: big().intersect(origins, directions, route=routes.BVH)),
             ("scene bvh, a large query with an origin per ray (packets of near rays)",
              lambda: big().intersect(*_rays(routes.COHERENT_FROM, dtype, 3), route=routes.BVH)),
+            ("scene bvh, scattered shadow rays (packets in their origins' order)",
+             lambda: big().intersect(*_scattered_shadow_rays(routes.ORDERED_FROM, dtype, 4)[:2], need="hit",
+                                     t_max=_scattered_shadow_rays(routes.ORDERED_FROM, dtype, 4)[2],
+                                     route=routes.BVH)),
             ("scene bvh, axis-aligned rays with an origin each (float64 slabs)",
              lambda: big().intersect(origins[:4], np.tile(np.array([0, 0, 1], dtype), (4, 1)), route=routes.BVH)),
             ("scene, rays from surfaces (robust's later tiers)",

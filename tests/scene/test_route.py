@@ -106,3 +106,6 @@ def test_an_unknown_route_is_refused_by_name():
 def test_a_query_takes_packets_from_coherent_from_rays():
     assert r.coherent(r.COHERENT_FROM)
     assert not r.coherent(r.COHERENT_FROM - 1)
+    assert r.ORDERED_FROM < r.COHERENT_FROM  # a query in its origins' order gains from fewer rays
+    assert r.coherent(r.ORDERED_FROM, ordered=True)
+    assert not r.coherent(r.ORDERED_FROM - 1, ordered=True)

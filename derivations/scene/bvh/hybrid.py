@@ -28,6 +28,7 @@ from ..sphere_test import extent, lane_roots, quantities_from, surely_hit
 from .build import WIDE
 from .leaf_tests import HUGE_LIST, rejection, sphere_for_ray, verdict
 from .packet_lanes import LANES, copy_lanes, lane_count, lanes_within, least_entry, node_lanes
+from .ray_order import packet_spread
 from .ray_setup import (
     CODE,
     DX,
@@ -57,20 +58,6 @@ SIDE_BY_SIDE = 4  # rays a sphere's rejection test keeps from which the packet t
 
 # Bound per kernel (template.bind): the generated module's types.
 W = None
-
-
-@template(inline="always")
-def packet_spread(bounds, slots, share):
-    """``share`` times the largest side of the root's box (its slots' boxes together): how far apart a packet's
-    origins may be per axis."""
-    side = 0.0
-    for axis in range(3):
-        low, high = np.inf, -np.inf
-        for s in range(bounds.shape[2]):
-            if (slots[0] >> s) & 1:
-                low, high = min(low, np.float64(bounds[0, axis, s])), max(high, np.float64(bounds[0, axis + 3, s]))
-        side = max(side, high - low)
-    return share * side
 
 
 @template(inline="always")

@@ -17,7 +17,7 @@ from .packet_lanes import LANES
 
 CELL_BITS = 4  # bits of a cell's index per axis of the origins' grid
 CELLS = 1 << CELL_BITS  # cells of the grid a side
-SAMPLE = 64  # packets of consecutive rays that ``gains`` looks at
+SAMPLE = 64  # packets of consecutive rays that ``apart`` and ``agree`` look at
 AGREE = 0.25  # the largest difference per axis of a sampled packet's unit directions for them to agree
 
 

@@ -34,12 +34,13 @@ def _rays(count, dtype, seed):
     return rng.normal(size=(count, 3)).astype(dtype) - [0, 0, 30], d
 
 
-def _scattered_shadow_rays(count, dtype, seed):
-    """count shadow rays (origins, directions, t_max) toward a light beyond the scene from origins scattered
+def _scattered_shadow_rays(scene, count, dtype, seed):
+    """The hit flags of count shadow rays through ``scene``'s tree toward a light beyond it from origins scattered
     through it, seeded: their own order keeps near origins apart, their origins' order brings them together."""
     rng = np.random.default_rng(seed)
     o = (rng.uniform(-20, 20, (count, 3)) + [0, 0, 20]).astype(dtype)
-    return o, (np.array([0, 0, 60], dtype) - o).astype(dtype), np.full(count, 0.99)
+    d = (np.array([0, 0, 60], dtype) - o).astype(dtype)
+    return scene.intersect(o, d, need="hit", t_max=np.full(count, 0.99), route=routes.BVH)
 
 
 def calls(dtype):
@@ -74,9 +75,7 @@ def calls(dtype):
             ("scene bvh, a large query with an origin per ray (packets of near rays)",
              lambda: big().intersect(*_rays(routes.COHERENT_FROM, dtype, 3), route=routes.BVH)),
             ("scene bvh, scattered shadow rays (packets in their origins' order)",
-             lambda: big().intersect(*_scattered_shadow_rays(routes.ORDERED_FROM, dtype, 4)[:2], need="hit",
-                                     t_max=_scattered_shadow_rays(routes.ORDERED_FROM, dtype, 4)[2],
-                                     route=routes.BVH)),
+             lambda: _scattered_shadow_rays(big(), routes.ORDERED_FROM, dtype, 4)),
             ("scene bvh, axis-aligned rays with an origin each (float64 slabs)",
              lambda: big().intersect(origins[:4], np.tile(np.array([0, 0, 1], dtype), (4, 1)), route=routes.BVH)),
             ("scene, rays from surfaces (robust's later tiers)",

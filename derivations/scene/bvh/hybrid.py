@@ -2,20 +2,20 @@
 origins lie near together (bounces and shadow rays from neighbouring hits): the packet reads each node once for all
 its rays where alone each ray would read it.
 
-Templates (kernels/template.py), bound per kernel with walk.py: ``closest_bvh_hybrid`` is a kernel of its own, so
-that a query that has no use for packets never compiles it (route.coherent says which do). Each task sets up its
-blocks of rays side by side (ray_setup.py) and takes each LANES consecutive rays of a block together where their
-origins lie within TOGETHER of the root's largest side per axis; the others walk alone (walk.py's ``walk_block``).
-A packet's rays go through the huge spheres each (and, hit-only, the sphere its task's last shadow ray hit), then
-from the root together: at a node each ray's slab test of the WIDE boxes is its own (packet_lanes.py's
-``node_lanes``), so a ray enters exactly the boxes it would enter alone; the child some ray enters first is taken
-next and the others are pushed with each ray's entry, and a ray takes a pushed node only while its entry there is
-within its best t. At a leaf every sphere's rejection test runs for all the packet's rays side by side, then where
-it keeps SIDE_BY_SIDE rays or more robust's first program too, and each kept ray's ``verdict`` (as
-``sphere_for_ray`` gives it; fewer, ``sphere_for_ray`` itself); a hit-only ray stops at its first confirmed hit. A
-ray's hit is thus the one ``better`` picks among the spheres it meets, brute force's, whatever the order the packet
-takes the nodes in (a hit-only ray's, some sphere it hits, on its task's rays before it), and the same for any
-thread count."""
+Templates (kernels/template.py), bound per kernel with walk.py: ``closest_bvh_hybrid`` is a kernel of its own, so that a
+query that has no use for packets never compiles it (route.coherent says which do). Each task sets up its blocks of rays
+side by side (ray_setup.py) and takes each LANES consecutive rays of a block together where their origins lie within
+TOGETHER of the root's largest side per axis; the others walk alone (walk.py's ``walk_block``). A packet's rays go
+through the huge spheres each (and, hit-only, the sphere its task's last shadow ray hit), then from the root together:
+at a node each ray's slab test of the WIDE boxes is its own (packet_lanes.py's ``node_lanes``), so a ray enters exactly
+the boxes it would enter alone; the child some ray enters first is taken next and the others are pushed with each ray's
+entry, and a ray takes a pushed node only while its entry there is within its best t (hit-only, whose bounds never
+shrink: the first child entered is taken, the others pushed with the bits of the rays that enter them, and a ray takes a
+pushed node while it still searches). At a leaf every sphere's rejection test runs for all the packet's rays side by
+side, then where it keeps SIDE_BY_SIDE rays or more robust's first program too, and each kept ray's ``verdict`` (as
+``sphere_for_ray`` gives it; fewer, ``sphere_for_ray`` itself); a hit-only ray stops at its first confirmed hit. A ray's
+hit is thus the one ``better`` picks among the spheres it meets, brute force's, whatever the order the packet takes the
+nodes in (a hit-only ray's, some sphere it hits, on its task's rays before it), and the same for any thread count."""
 
 import numba
 import numpy as np
@@ -216,7 +216,7 @@ def walk_packets(o, centers, radii, hit_only, bounds, order, huge, slots, ref, s
     """Rays start .. end − 1 of a block (set up by ``block_setup`` in rows, single), LANES at a time where their
     origins lie near together (the module's walk), their (best_t, index, deferred); the others' index ALONE, for
     ``walk_block``. Whether any ray is left alone. ``packet`` as ``walk_hybrid`` holds it."""
-    nodes, entries, limit, best, ints, masks, nearest, scratch, roots = packet
+    nodes, rays, entries, limit, best, ints, masks, nearest, scratch, roots = packet
     tree = order.shape[0] > 0
     count = end - start
     alone = False
@@ -227,15 +227,17 @@ def walk_packets(o, centers, radii, hit_only, bounds, order, huge, slots, ref, s
             alone = True
             continue
         active = packet_start(rows[b:], count - b, tree, best, ints, limit)
+        live = active
         r, top = HUGE_LIST, 0  # the spheres outside the tree first, then (hit-only) the last occluder, the root
         while active:
             if r < 0:  # a leaf (Tree.ref's ~(first << 3 | count) of order), the huge spheres or the last occluder
                 q = ~r
                 listed = huge if r == HUGE_LIST else (last if r == OCCLUDER else order)
                 first = q >> 3 if q & 7 else 0
-                active = lanes_spheres(o, start + b, centers, radii, listed, first,
-                                       first + (q & 7) if q & 7 else listed.shape[0], rows[b:], active, hit_only,
-                                       best, ints, limit, roots)
+                searching = lanes_spheres(o, start + b, centers, radii, listed, first,
+                                          first + (q & 7) if q & 7 else listed.shape[0], rows[b:], active, hit_only,
+                                          best, ints, limit, roots)
+                live, active = live & (searching | ~active), searching
                 if r == HUGE_LIST or r == OCCLUDER:  # one lanes_spheres inlined for all three
                     r = OCCLUDER if r == HUGE_LIST and hit_only and last[0] >= 0 else 0
                     active = active if tree else 0
@@ -243,6 +245,16 @@ def walk_packets(o, centers, radii, hit_only, bounds, order, huge, slots, ref, s
                 active = 0
             else:
                 entered = node_lanes(bounds, r, single, b, limit, active, slots[r], masks, scratch) & slots[r]
+                if hit_only and entered:  # no bound shrinks: the first slot taken, the others pushed with their rays
+                    near = trailing_zeros(entered)
+                    rest = entered & (entered - 1)
+                    while rest:
+                        s = trailing_zeros(rest)
+                        rest &= rest - 1
+                        nodes[top], rays[top] = ref[r, s], masks[s]
+                        top += 1
+                    r, active = ref[r, near], masks[near]
+                    continue
                 if entered & (entered - 1):  # two or more: the nearest taken next, the others pushed farthest first
                     near = nearest_slot(entered, scratch, nearest)
                     rest = entered & ~(1 << near)
@@ -259,9 +271,10 @@ def walk_packets(o, centers, radii, hit_only, bounds, order, huge, slots, ref, s
                     r, active = ref[r, near], masks[near]
                     continue
                 active = 0
-            while top > 0 and not active:  # the nearest pushed node some ray may still enter before its best t
+            while top > 0 and not active:  # the nearest pushed node some ray may still enter (hit-only: the top)
                 top -= 1
-                active, r = lanes_within(entries, top, limit), nodes[top]
+                active = rays[top] & live if hit_only else lanes_within(entries, top, limit)
+                r = nodes[top]
         packet_end(start + b, count - b, hit_only, best, ints, best_t, index, deferred, last)
     return alone
 
@@ -270,12 +283,12 @@ def walk_packets(o, centers, radii, hit_only, bounds, order, huge, slots, ref, s
 def walk_hybrid(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge, slots, ref, reach, spread, stack,
                 entry, lanes, setup, packet, counter, tasks, best_t, index, deferred):
     """One iteration of ``closest_bvh_hybrid``'s parallel loop: the runs of blocks of the tasks it claims from
-    ``counter`` until none of ``tasks`` is left (``claimed_run``), each block set up side by side (``set_up_block``
-    into ``setup``'s rows and single), walked by ``walk_packets`` and, where it leaves rays alone, by ``walk_block``
+    ``counter`` until none of ``tasks`` is left (``claimed_run``), each block set up side by side (``set_up_block`` into
+    ``setup``'s rows and single), walked by ``walk_packets`` and, where it leaves rays alone, by ``walk_block``
     (``huge_marks`` into marks; outside and last: walk_block's, last from −1 at each task's start). ``packet``: (node
-    stack, its (size, LANES) entries, limit (LANES,), best (LANES,) in W, ints (2, LANES), masks (WIDE,), nearest
-    (WIDE,), scratch (WIDE, LANES), roots (2, LANES) in W). Without Numba's reference counting (its caller holds
-    every array)."""
+    stack, its rays (size,) and (size, LANES) entries, limit (LANES,), best (LANES,) in W, ints (2, LANES), masks
+    (WIDE,), nearest (WIDE,), scratch (WIDE, LANES), roots (2, LANES) in W). Without Numba's reference counting (its
+    caller holds every array)."""
     prefer_512()
     n = d.shape[0]
     rows, single, marks, outside, last = setup
@@ -311,7 +324,8 @@ def closest_bvh_hybrid(o, d, centers, radii, t_min, t_max, hit_only, bounds, ord
     marks, outside = np.empty((tasks, WALK_BLOCK), np.int64), np.empty((tasks, huge.shape[0] + 1), np.int64)
     last = np.empty((tasks, 1), np.int64)
     spread = packet_spread(bounds, slots, TOGETHER) if order.shape[0] else 0.0
-    nodes, entries = np.empty((tasks, size), np.int64), np.empty((tasks, size, LANES), np.float32)
+    nodes, rays = np.empty((tasks, size), np.int64), np.empty((tasks, size), np.int64)
+    entries = np.empty((tasks, size, LANES), np.float32)
     limit, best = np.empty((tasks, LANES), np.float32), np.empty((tasks, LANES), W)
     ints = np.empty((tasks, 2, LANES), np.int64)
     masks, nearest, scratch = (np.empty((tasks, WIDE), np.int64), np.empty((tasks, WIDE), np.float32),
@@ -321,6 +335,6 @@ def closest_bvh_hybrid(o, d, centers, radii, t_min, t_max, hit_only, bounds, ord
         walk_hybrid(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge, slots, ref, reach, spread,
                     stack[task], entry[task], lanes[task],
                     (rows[task], single[task], marks[task], outside[task], last[task]),
-                    (nodes[task], entries[task], limit[task], best[task], ints[task], masks[task],
+                    (nodes[task], rays[task], entries[task], limit[task], best[task], ints[task], masks[task],
                      nearest[task], scratch[task], roots[task]), counter, tasks, best_t, index, deferred)
     return best_t, index, deferred

@@ -66,7 +66,8 @@ def closest_ray_by_ray(o, d, centers, radii, t_min, t_max, hit_only):
             margin = margin_of(a, F[j, K])
             if rejected(h, disc, a, margin, best, lo):
                 continue
-            if surely_hit(hit_only, ranged, disc, margin, F[j, C], C_margin, h, norm_d, F[j, E]):
+            if surely_hit(hit_only, ranged, disc, margin, F[j, C], C_margin, h, norm_d, F[j, E], a, lo,
+                          best):
                 chosen = j
                 break
             near, far, settled = roots_shared(o, dx, dy, dz, centers, radii, F, j, j, lo)
@@ -140,7 +141,7 @@ def sweep_task(o, d, centers, radii, F, best_t, index, deferred, lo, hi, ranged,
                 h = dx * fx + dy * fy + dz * fz
                 disc = h * h - a * C_j
                 margin = margin_of(a, K_j)
-                if surely_hit(hit_only, ranged, disc, margin, C_j, C_margin, h, norm_d, E_j):
+                if surely_hit(hit_only, ranged, disc, margin, C_j, C_margin, h, norm_d, E_j, a, lo, best):
                     CHOSEN[i], OPEN[i] = j, False
                     continue
                 if SHARED_ORIGIN:

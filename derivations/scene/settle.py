@@ -92,7 +92,7 @@ def settle_rays(o, d, centers, radii, t_min, t_max, hit_only):
             margin = margin_of(a, K_j)
             if rejected(h, disc, a, margin, best, lo):
                 continue
-            if surely_hit(hit_only, ranged, disc, margin, C_j, C_margin, h, norm_d, E_j):
+            if surely_hit(hit_only, ranged, disc, margin, C_j, C_margin, h, norm_d, E_j, a, lo, best):
                 chosen = j
                 break
             if shared:

@@ -8,8 +8,8 @@ so far, or its far root certainly lies before t_min: tests on Δ with a margin a
 A root counts where ``better`` accepts it, the one rule every route takes. Where robust's first program cannot
 settle a pair's roots, a loop defers it (a ray's first such sphere) or leaves the ray UNSETTLED (its second), and
 settle.py finishes them with the later tiers: the loops never compile those. A hit-only query stops at the first
-sphere whose root in [t_min, t_max] is confirmed, or over [0, ∞) whose hit is sure from signs alone (index is then
-some sphere hit).
+sphere whose root in [t_min, t_max] is confirmed, or certain without the root: over [0, ∞) from signs alone, or a
+root inside [t_min, t_max] by more than any tier's error, from Δ's tests mirrored (index is then some sphere hit).
 """
 
 import math
@@ -25,6 +25,7 @@ TABLE_BLOCK = 2048  # spheres per parallel block of the sphere table
 MARGIN = 2.0**-39  # relative error bound of Δ's rejection tests, times ‖f‖² + r²
 EXTENT = 2.0**-45  # of h's sign test, times √(‖f‖² + r²)
 FLOOR = 2.0**-1000  # the margins' absolute part: what underflow can cost (nothing in range: it rounds away)
+SURE_GAP, TINY_GAP = 2.0**-20, 2.0**-140  # how far inside [lo, hi] a sure near root lies: relative, absolute
 
 # The sphere table: robust's sphere program's outputs (robust.SPHERE_ARGS, in order), then three derived columns.
 F1, F1_LO, F2, F2_LO, F3, F3_LO, C_HI, C_LO, S_C, K, C, E = range(12)
@@ -255,10 +256,27 @@ def kept(open_, h, disc, a, margin, best, lo):
 
 
 @template(inline="always")
-def surely_hit(hit_only, ranged, disc, margin, C_j, C_margin, h, norm_d, E_j):
-    """A hit-only query over [0, ∞) may stop here: t_far > 0 certainly (the origin is inside, or the ray heads to
-    the centre). Branch-free, so that it vectorises across rays."""
-    return hit_only & ranged & (disc > margin) & ((C_j < -C_margin) | (h < -norm_d * E_j))
+def surely_hit(hit_only, ranged, disc, margin, C_j, C_margin, h, norm_d, E_j, a, lo, best):
+    """A hit-only query may stop here: t_far > 0 certainly (the origin is inside, or the ray heads to the centre)
+    over [0, ∞), or (robust) a root certainly inside [lo, best] (``root_inside``; a hit-only ray's best is its
+    t_max while it searches). Branch-free, so that it vectorises across rays."""
+    sure = ranged & (disc > margin) & ((C_j < -C_margin) | (h < -norm_d * E_j))
+    if ROBUST:
+        sure |= root_inside(disc, margin, h, a, lo, best)
+    return hit_only & sure
+
+
+@template(inline="always")
+def root_inside(disc, margin, h, a, lo, hi):
+    """t_near or t_far certainly lies in [lo, hi] shrunk at each end by SURE_GAP of it and TINY_GAP, so that the
+    root any tier of robust computes for it (within 2 ULP) lies in [lo, hi] too: the tests of ``kept`` mirrored,
+    on Δ with its margin. Branch-free."""
+    inner_lo = lo * (W(1.0 + SURE_GAP) if lo > 0 else W(1.0 - SURE_GAP)) + W(TINY_GAP)
+    inner_hi = hi * (W(1.0 - SURE_GAP) if hi > 0 else W(1.0 + SURE_GAP)) - W(TINY_GAP)
+    e, g = a * inner_lo + h, a * inner_hi + h  # t_near ≥ inner_lo: e < 0, e² > Δ; t_far ≤ inner_hi: g > 0, g² > Δ
+    near_after_lo, far_before_hi = (e < 0) & (e * e > disc + margin), (g > 0) & (g * g > disc + margin)
+    near_before_hi, far_after_lo = (g > 0) | (g * g < disc - margin), (e < 0) | (e * e < disc - margin)
+    return (disc > margin) & ((near_after_lo & near_before_hi) | (far_after_lo & far_before_hi))
 
 
 @template()

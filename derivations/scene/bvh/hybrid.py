@@ -74,15 +74,12 @@ def lane_test(o, g, centers, radii, j, rows, k, hit_only, best, ints, limit):
 
 
 @template(inline="always")
-def lane_hit(j, k, sure, settled, near, far, lo, hit_only, best, ints, limit):
-    """``sphere_for_ray``'s answer on sphere j for the packet's ray k, which its rejection test keeps, from the
-    tests and roots taken side by side (``lanes_spheres``): sure (``surely_hit``), settled and the roots. Updates
+def lane_hit(j, k, settled, near, far, lo, hit_only, best, ints, limit):
+    """``sphere_for_ray``'s answer on sphere j for the packet's ray k, which its rejection test keeps and
+    ``surely_hit`` does not, from the roots taken side by side (``lanes_spheres``): settled and the roots. Updates
     best[k], ints[:, k] and limit[k] as ``lane_test``; whether the ray still searches."""
-    if sure:
-        ints[0, k], searching = j, False
-    else:
-        best[k], ints[0, k], ints[1, k], searching = verdict(j, settled, near, far, lo, best[k], ints[0, k],
-                                                             ints[1, k], hit_only)
+    best[k], ints[0, k], ints[1, k], searching = verdict(j, settled, near, far, lo, best[k], ints[0, k], ints[1, k],
+                                                         hit_only)
     limit[k] = up32(best[k]) if searching else np.float32(-np.inf)
     return searching
 
@@ -132,26 +129,45 @@ def packet_roots(rows, centers, radii, j, roots):
 
 
 @template(inline="always")
+def kept_lanes(centers, radii, j, rows, active, hit_only, best):
+    """The bits of the packet's rays (``rows``, bit k of ``active`` set) whose rejection test keeps sphere j, and
+    of those ``surely_hit`` finds hit: every ray side by side, branch-free, storing nothing. hit_only a constant
+    at each call, so that a closest-hit packet's loop has no sure test."""
+    keep, sure = 0, 0
+    for k in range(LANES):
+        fx, fy, fz, C_j, K_j, S_j, C_margin = quantities_from(rows[OX + k], rows[OY + k], rows[OZ + k], centers,
+                                                              radii, j)
+        open_ = ((active >> k) & 1) != 0
+        h, disc, margin, kept_k = rejection(fx, fy, fz, C_j, K_j, rows[DX + k], rows[DY + k], rows[DZ + k],
+                                            rows[A + k], open_, rows[LO + k], best[k])
+        keep |= (1 << k) if kept_k else 0
+        if hit_only:
+            ranged = (rows[LO + k] == 0) & (rows[HI + k] == np.inf)
+            sure |= (1 << k) if kept_k & surely_hit(hit_only, ranged, disc, margin, C_j, C_margin, h,
+                                                    rows[NORM + k], extent(S_j), rows[A + k], rows[LO + k],
+                                                    best[k]) else 0
+    return keep, sure
+
+
+@template(inline="always")
 def lanes_spheres(o, g, centers, radii, listed, first, end, rows, active, hit_only, best, ints, limit, roots):
-    """Spheres listed[first:end] for the packet's rays g + k (``rows``: their setup rows, a view from ray g's) with
-    bit k of ``active`` set: each sphere's rejection test and ``surely_hit`` for every ray side by side,
-    branch-free; where the test keeps SIDE_BY_SIDE rays or more, robust's first program for every ray side by side
-    too (``roots``: (2, LANES) scratch in W) and ``lane_hit`` for each kept ray, else ``lane_test`` for each; best,
-    ints (chosen, spare) and limit per ray as ``walk_packets`` keeps them. Returns the bits of the rays still
-    searching."""
+    """Spheres listed[first:end] for the packet's rays g + k (``rows``: their setup rows, a view from ray g's) with bit
+    k of ``active`` set: each sphere's rejection test and (hit-only) ``surely_hit`` for every ray side by side,
+    branch-free (``kept_lanes``), the rays surely hit stopped there; where the test keeps SIDE_BY_SIDE others or more,
+    robust's first program for every ray side by side too (``roots``: (2, LANES) scratch in W) and ``lane_hit`` for each
+    kept ray, else ``lane_test`` for each; best, ints (chosen, spare) and limit per ray as ``walk_packets`` keeps them.
+    Returns the bits of the rays still searching."""
     for p in range(first, end):
         j = listed[p]
-        keep, sure = 0, 0
-        for k in range(LANES):  # storing nothing, from rows: the rays' tests vectorise
-            fx, fy, fz, C_j, K_j, S_j, C_margin = quantities_from(rows[OX + k], rows[OY + k], rows[OZ + k], centers,
-                                                                  radii, j)
-            open_ = ((active >> k) & 1) != 0
-            h, disc, margin, kept_k = rejection(fx, fy, fz, C_j, K_j, rows[DX + k], rows[DY + k], rows[DZ + k],
-                                                rows[A + k], open_, rows[LO + k], best[k])
-            ranged = (rows[LO + k] == 0) & (rows[HI + k] == np.inf)
-            keep |= (1 << k) if kept_k else 0
-            sure |= (1 << k) if surely_hit(hit_only, ranged, disc, margin, C_j, C_margin, h, rows[NORM + k],
-                                           extent(S_j)) else 0
+        keep, sure = (kept_lanes(centers, radii, j, rows, active, True, best) if hit_only else
+                      kept_lanes(centers, radii, j, rows, active, False, best))
+        keep &= ~sure
+        if sure:  # hit-only rays that certainly hit it stop here, no root taken
+            active &= ~sure
+            while sure:
+                k = trailing_zeros(sure)
+                sure &= sure - 1
+                ints[0, k], limit[k] = j, np.float32(-np.inf)
         if not keep:
             continue
         if lane_count(keep) < SIDE_BY_SIDE:  # a few rays: each ray's own test, roots and verdict
@@ -164,8 +180,8 @@ def lanes_spheres(o, g, centers, radii, listed, first, end, rows, active, hit_on
         while keep:
             k = trailing_zeros(keep)
             keep &= keep - 1
-            if not lane_hit(j, k, (sure >> k) & 1, (settled >> k) & 1, roots[0, k], roots[1, k], rows[LO + k],
-                            hit_only, best, ints, limit):
+            if not lane_hit(j, k, (settled >> k) & 1, roots[0, k], roots[1, k], rows[LO + k], hit_only, best, ints,
+                            limit):
                 active &= ~(1 << k)
     return active
 

@@ -41,7 +41,8 @@ def sphere_for_ray(o, i, centers, radii, j, dx, dy, dz, a, norm_d, lo, best, cho
     h, disc, margin, keep = rejection(fx, fy, fz, C_j, K_j, dx, dy, dz, a, True, lo, best)
     if not keep:
         return best, chosen, spare, True
-    if hit_only and ranged and surely_hit(hit_only, ranged, disc, margin, C_j, C_margin, h, norm_d, extent(S_j)):
+    if hit_only and surely_hit(hit_only, ranged, disc, margin, C_j, C_margin, h, norm_d, extent(S_j), a, lo,
+                                best):
         return best, j, spare, False
     near, far, settled = roots_own(o, i, dx, dy, dz, centers, radii, j)
     return verdict(j, settled, near, far, lo, best, chosen, spare, hit_only)

@@ -86,7 +86,8 @@ def settled_shared(F, row, j, DX, DY, DZ, A, NORM, BEST, CHOSEN, OPEN, KEEP, lo,
         margin = margin_of(A[i], K_j)
         keep = kept(OPEN[i], h, disc, A[i], margin, BEST[i], lo)
         if ROBUST:
-            sure = keep & surely_hit(hit_only, ranged, disc, margin, C_j, W(0.0), h, NORM[i], E_j)
+            sure = keep & surely_hit(hit_only, ranged, disc, margin, C_j, W(0.0), h, NORM[i], E_j, A[i], lo,
+                                     BEST[i])
             near, certain = hoisted_near(DX[i], DY[i], DZ[i], F[row, F1], F[row, F1_LO], F[row, F2], F[row, F2_LO],
                                          F[row, F3], F[row, F3_LO], F[row, C_HI], F[row, C_LO], F[row, S_C])
             found = keep & ~sure & certain & (near >= lo)
@@ -123,7 +124,7 @@ def sphere_for_packet(o, F, ROW, lazy, centers, radii, j, DX, DY, DZ, A, NORM, B
         h = dx * fx + dy * fy + dz * fz
         disc = h * h - a * C_j
         margin = margin_of(a, K_j)
-        if surely_hit(hit_only, ranged, disc, margin, C_j, C_margin, h, NORM[i], E_j):
+        if surely_hit(hit_only, ranged, disc, margin, C_j, C_margin, h, NORM[i], E_j, a, lo, best):
             CHOSEN[i], OPEN[i] = j, False
             continue
         near, far, settled = roots_shared(o, dx, dy, dz, centers, radii, F, row, j, lo)

@@ -63,7 +63,7 @@ def entry_test(o, centers, radii, F, lazy, j, dx, dy, dz, a, best, lo, hit_only,
     margin = margin_of(a, K_j)
     if rejected(h, disc, a, margin, best, lo):
         return REJECTED
-    if surely_hit(hit_only, ranged, disc, margin, C_j, C_margin, h, norm_d, E_j):
+    if surely_hit(hit_only, ranged, disc, margin, C_j, C_margin, h, norm_d, E_j, a, lo, best):
         return SURE
     return ROOTS
 

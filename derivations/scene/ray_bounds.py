@@ -10,36 +10,39 @@ round never repeats). For the routes whose loops take scalar bounds: route.bound
 ray.
 """
 
-import math
+from math import inf
 
 import numpy as np
 
 
 def ray_bound(name, value, rays):
-    """value as a float (a scalar) or a float64 (rays,) array; a ValueError naming ``name`` for another shape or
-    NaN."""
+    """(value as a float (a scalar) or a float64 (rays,) array, its least, its largest); a ValueError naming
+    ``name`` for another shape or NaN."""
     array = None if isinstance(value, (int, float)) or not np.ndim(value) else np.asarray(value, dtype=np.float64)
     if array is None:
         scalar = float(value)
         if scalar != scalar:
             raise ValueError(f"{name}: expected a number, got NaN")
-        return scalar
+        return scalar, scalar, scalar
     if array.shape != (rays,):
         raise ValueError(f"{name}: expected a scalar or shape ({rays},) to match directions, got {array.shape}")
     if not rays:
-        return array
+        return array, inf, -inf
     low, high = array.min(), array.max()  # NaN where any is NaN: min and max propagate it
     if low != low or high != high:
         raise ValueError(f"{name}: expected numbers, got NaN at ray {int(np.flatnonzero(np.isnan(array))[0])}")
-    return float(low) if low == high else array
+    return (float(low) if low == high else array), float(low), float(high)
 
 
 def checked_bounds(t_min, t_max, rays):
-    """(t_min, t_max), each a float or an (N,) array: t_min finite, t_min ≤ t_max per ray, else a ValueError."""
-    t_min, t_max = ray_bound("t_min", t_min, rays), ray_bound("t_max", t_max, rays)
-    scalars = isinstance(t_min, float) and isinstance(t_max, float)  # NumPy's checks cost a query of a few rays more
-    if not (math.isfinite(t_min) and t_min <= t_max if scalars else
-            np.all(np.isfinite(t_min)) and np.all(np.less_equal(t_min, t_max))):
+    """(t_min, t_max), each a float or an (N,) array: t_min finite, t_min ≤ t_max per ray, else a ValueError (a
+    scalar against the other's extremes, no pass of its own)."""
+    (t_min, least_min, most_min), (t_max, least_max, _) = ray_bound("t_min", t_min, rays), ray_bound("t_max", t_max,
+                                                                                                     rays)
+    finite = -inf < least_min and most_min < inf
+    ordered = most_min <= least_max if isinstance(t_min, float) or isinstance(t_max, float) else bool(
+        np.all(np.less_equal(t_min, t_max)))
+    if not (finite and ordered):
         raise ValueError(f"t_min, t_max: expected finite t_min ≤ t_max, got {t_min!r}, {t_max!r}")
     return t_min, t_max
 

@@ -6,6 +6,7 @@ import numba
 import numpy as np
 
 from ..kernels.generate import kernel
+from ..kernels.inputs import finite_vectors, nonzero_directions
 from . import route as routes
 from .bvh import ray_order
 from .bvh.hybrid import TOGETHER
@@ -92,6 +93,8 @@ def _route(module, o, d, centers, radii, t_min, t_max, hit_only, tree, camera, r
         t, index, deferred = _walked(module, o, d, centers, radii, lo, hi, hit_only, tree)
         if index.min(initial=0) <= WIDE_PENDING:  # one pass, rarely true (WIDE_PENDING is the least index left)
             wide = np.flatnonzero(index == WIDE_PENDING)  # rays the float32 step does not take: by float64 slabs
+            finite_vectors("origins", o[wide])  # every ray it takes is valid (Scene._checks_in_walk)
+            nonzero_directions(d[wide])
             t[wide], index[wide], deferred[wide] = module.closest_bvh_wide(
                 o, d, centers, radii, lo, hi, hit_only, tree.bounds, tree.child, tree.ref, tree.order, tree.huge,
                 tree.depth, wide)

@@ -1,7 +1,8 @@
 """The public scene API: ``Scene(centers, radii).intersect(...)``, the closest hit of each ray, as ``Hits``.
 
-The query's inputs are checked as ``roots()`` checks its own (kernels/inputs.py); route.py picks how the query
-runs (brute force, BVH, camera grid) and closest.py runs it through the scene's generated kernel."""
+The query's inputs are checked as ``roots()`` checks its own (kernels/inputs.py), but rays that walk the tree ray by
+ray, which the walk checks (``Scene._checks_in_walk``); route.py picks how the query runs (brute force, BVH, camera
+grid) and closest.py runs it through the scene's generated kernel."""
 
 from math import inf
 from typing import NamedTuple
@@ -66,7 +67,7 @@ class Scene:
         need = (need,) if isinstance(need, str) else tuple(need)
         if not need or any(n not in FIELDS for n in need):
             raise ValueError(f"need: expected a non-empty subset of {', '.join(FIELDS)}, got {need!r}")
-        o, d = finite_vectors("origins", origins), float_array("directions", directions, vectors=True)
+        o, d = float_array("origins", origins, vectors=True), float_array("directions", directions, vectors=True)
         if d.ndim != 2:
             raise ValueError(f"directions: expected shape (N, 3), got {d.shape}")
         if o.ndim == 1:
@@ -74,6 +75,8 @@ class Scene:
         if o.ndim != 2 or len(o) not in (1, len(d)):
             raise ValueError(f"origins: expected shape (3,) or ({len(d)}, 3) to match directions, "
                              f"got {np.shape(origins)}")
+        if not self._checks_in_walk(len(o), len(d), route):
+            o = finite_vectors("origins", o)
         t_min, t_max = checked_bounds(t_min, t_max, len(d))
         method = known_method(method)
         dtype = common_dtype(o, d, self.centers, self.radii)
@@ -115,13 +118,23 @@ class Scene:
             camera = camera_of(self.camera, run, o, d, centers, radii, check=nonzero_directions)
             if camera is not None:  # kept for the next query from its origin
                 self.camera = camera
-        else:
+        elif not self._checks_in_walk(len(o), len(d), route):
             nonzero_directions(d)
         cells = None if camera is None else camera.grid.start.shape[0] - 1
         taken = routes.choose(len(d), len(radii), shared=len(o) == 1, tree=routes.builds_tree(len(radii), route),
                               cells=cells, route=route)
         tree = self._tree_for(route) if taken == routes.BVH else None  # built where a query first takes it
         return closest(run, o, d, centers, radii, t_min, t_max, hit_only, tree, camera, route)
+
+    def _checks_in_walk(self, origins, rays, route):
+        """Whether a query of ``rays`` rays from ``origins`` origins walks the scene's tree, which has spheres in it,
+        ray by ray: then the walk's float32 step takes only finite origins and finite nonzero directions, and what
+        it leaves to closest_bvh_wide is checked there (closest.py), not every ray before."""
+        if origins == 1 or routes.choose(rays, len(self.radii), shared=False, tree=routes.builds_tree(
+                len(self.radii), route), route=route) != routes.BVH:
+            return False
+        tree = self._tree_for(route)
+        return tree is not None and tree.order.shape[0] > 0
 
     def spawn(self, hits, directions):
         """Origins (N, 3) for rays leaving each hit along ``directions``: the point moved along its normal, to the

@@ -247,3 +247,26 @@ def test_a_large_query_takes_packets_and_a_small_one_walks_alone(monkeypatch):
     monkeypatch.setattr(routes, "COHERENT_FROM", len(d))
     assert _same(scene.intersect(o, d), small, ("t", "index")) and calls == [len(d)]
     assert np.array_equal(scene.intersect(o, d, need="hit").hit, small.index >= 0) and calls == [len(d)] * 2
+
+
+@pytest.mark.parametrize("walk", ["packets", "alone", "in origins' order"])
+@pytest.mark.parametrize("bad, message", [((0, np.nan), "origins: expected finite"),
+                                          ((0, np.inf), "origins: expected finite"),
+                                          ((1, np.nan), "directions: expected finite"),
+                                          ((1, 0.0), "directions: expected nonzero")])
+def test_a_bad_ray_among_rays_walking_the_tree_gets_its_error(walk, bad, message, monkeypatch):
+    # The walk's float32 step takes only finite origins and finite nonzero directions; the rest are checked after.
+    scene = Scene(*_weekend())
+    o, d, t_max = _shadow_rays(scene)
+    if walk == "in origins' order":
+        monkeypatch.setattr(routes, "ORDERED_FROM", 0)
+        order = np.random.default_rng(2).permutation(len(o))
+        o, d, t_max = o[order], d[order], t_max[order]
+    monkeypatch.setattr(routes, "COHERENT_FROM", 1 << 62 if walk == "alone" else 0)
+    which, value = bad
+    rays = [o.copy(), d.copy()]
+    rays[which][len(o) // 2] = value if value != value or value == np.inf else (0.0, 0.0, 0.0)
+    with pytest.raises(ValueError, match=message):
+        scene.intersect(*rays, need="hit", t_max=t_max)
+    with pytest.raises(ValueError, match=message):
+        scene.intersect(*rays)

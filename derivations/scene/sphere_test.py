@@ -255,22 +255,23 @@ def kept(open_, h, disc, a, margin, best, lo):
     return open_ & ~(disc < -margin) & ~((g > 0) & (g * g > disc + margin)) & ~((e > 0) & (e * e > disc + margin))
 
 
-@template(inline="always")
+@template()
 def surely_hit(hit_only, ranged, disc, margin, C_j, C_margin, h, norm_d, E_j, a, lo, best):
     """A hit-only query may stop here: t_far > 0 certainly (the origin is inside, or the ray heads to the centre)
     over [0, ∞), or (robust) a root certainly inside [lo, best] (``root_inside``; a hit-only ray's best is its
-    t_max while it searches). Branch-free, so that it vectorises across rays."""
+    t_max while it searches). Branch-free, so that it vectorises across rays; a plain function that LLVM inlines, so
+    that Numba types it once, not at each of the loops that inline it."""
     sure = ranged & (disc > margin) & ((C_j < -C_margin) | (h < -norm_d * E_j))
     if ROBUST:
         sure |= root_inside(disc, margin, h, a, lo, best)
     return hit_only & sure
 
 
-@template(inline="always")
+@template()
 def root_inside(disc, margin, h, a, lo, hi):
     """t_near or t_far certainly lies in [lo, hi] shrunk at each end by SURE_GAP of it and TINY_GAP, so that the
     root any tier of robust computes for it (within 2 ULP) lies in [lo, hi] too: the tests of ``kept`` mirrored,
-    on Δ with its margin. Branch-free."""
+    on Δ with its margin. Branch-free; a plain function that LLVM inlines."""
     inner_lo = lo * (W(1.0 + SURE_GAP) if lo > 0 else W(1.0 - SURE_GAP)) + W(TINY_GAP)
     inner_hi = hi * (W(1.0 - SURE_GAP) if hi > 0 else W(1.0 + SURE_GAP)) - W(TINY_GAP)
     e, g = a * inner_lo + h, a * inner_hi + h  # t_near ≥ inner_lo: e < 0, e² > Δ; t_far ≤ inner_hi: g > 0, g² > Δ

@@ -25,7 +25,7 @@ TABLE_BLOCK = 2048  # spheres per parallel block of the sphere table
 MARGIN = 2.0**-39  # relative error bound of Δ's rejection tests, times ‖f‖² + r²
 EXTENT = 2.0**-45  # of h's sign test, times √(‖f‖² + r²)
 FLOOR = 2.0**-1000  # the margins' absolute part: what underflow can cost (nothing in range: it rounds away)
-SURE_GAP, TINY_GAP = 2.0**-20, 2.0**-140  # how far inside [lo, hi] a sure near root lies: relative, absolute
+SURE_GAP, TINY_GAP = 2.0**-20, 2.0**-140  # how far inside [lo, hi] a sure root lies: relative, absolute
 
 # The sphere table: robust's sphere program's outputs (robust.SPHERE_ARGS, in order), then three derived columns.
 F1, F1_LO, F2, F2_LO, F3, F3_LO, C_HI, C_LO, S_C, K, C, E = range(12)

@@ -89,3 +89,11 @@ def test_scattered_hit_only_queries_get_brute_forces_hits_in_either_order(dtype,
     assert ordered == [len(d)]  # apart: sorted, then taken in that order only where the directions agree
     expected = scene.intersect(o, d, need="hit", t_max=t_max, route=routes.SWEEP)
     assert np.array_equal(hits.hit, expected.hit) and 0.02 < np.mean(hits.hit) < 0.98
+
+
+def test_origins_that_are_not_finite_still_get_a_cell():
+    # The walk checks the rays it leaves only after the sort, so the sort must order any origins.
+    o = np.random.default_rng(3).normal(size=(200, 3))
+    o[[5, 17, 90]] = [[np.nan, 0, 0], [np.inf, -np.inf, 1], [np.nan, np.nan, np.nan]]
+    assert sorted(ray_order.origin_order(o)) == list(range(len(o)))
+    assert sorted(ray_order.origin_order(np.full((40, 3), np.nan))) == list(range(40))

@@ -32,14 +32,17 @@ def _interleaved(x, y, z):
 
 @numba.njit(cache=True)
 def _cell(x, low, scale):
-    """The cell of coordinate x along an axis of the grid from ``low``, ``scale`` cells per unit: 0 .. CELLS − 1."""
-    return min(int((np.float64(x) - low) * scale), CELLS - 1)
+    """The cell of coordinate x along an axis of the grid from ``low``, ``scale`` cells per unit: 0 .. CELLS − 1
+    (0 where that is NaN: no float that is not a number is turned into an integer)."""
+    at = (np.float64(x) - low) * scale
+    return int(at) if 0 <= at < CELLS else (CELLS - 1 if at >= CELLS else 0)
 
 
 @numba.njit(cache=True)
 def origin_order(o):
-    """The rays' indices (int64, shape (N,)) by the Morton code of their origin's cell (o (N, 3), finite) in the
-    CELLS³ grid over the origins' box; the rays of a cell in their own order."""
+    """The rays' indices (int64, shape (N,)) by the Morton code of their origin's cell (o (N, 3)) in the CELLS³ grid
+    over the origins' box; the rays of a cell in their own order. Origins are not checked before (the walk checks
+    the rays it leaves): one that is not finite still gets a cell."""
     n = o.shape[0]
     low, scale = np.empty(3), np.empty(3)
     for axis in range(3):
@@ -141,7 +144,6 @@ def put_back(t, index, deferred, order):
         i = order[p]
         t2[i], index2[i], deferred2[i] = t[p], index[p], deferred[p]
     return t2, index2, deferred2
-
 
 
 @numba.njit(cache=True)

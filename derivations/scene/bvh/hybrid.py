@@ -11,11 +11,12 @@ at a node each ray's slab test of the WIDE boxes is its own (packet_lanes.py's `
 the boxes it would enter alone; the child some ray enters first is taken next and the others are pushed with each ray's
 entry, and a ray takes a pushed node only while its entry there is within its best t (hit-only, whose bounds never
 shrink: the first child entered is taken, the others pushed with the bits of the rays that enter them, and a ray takes a
-pushed node while it still searches). At a leaf every sphere's rejection test runs for all the packet's rays side by
-side, then where it keeps SIDE_BY_SIDE rays or more robust's first program too, and each kept ray's ``verdict`` (as
-``sphere_for_ray`` gives it; fewer, ``sphere_for_ray`` itself); a hit-only ray stops at its first confirmed hit. A ray's
-hit is thus the one ``better`` picks among the spheres it meets, brute force's, whatever the order the packet takes the
-nodes in (a hit-only ray's, some sphere it hits, on its task's rays before it), and the same for any thread count."""
+pushed node while it still searches). At a leaf every sphere's rejection test (hit-only, where it keeps some ray, and
+the sure test) runs for all the packet's rays side by side, then where it keeps SIDE_BY_SIDE rays or more robust's first
+program too, else each kept ray's alone, and each kept ray's ``verdict`` (as ``sphere_for_ray`` gives it); a hit-only
+ray stops at its first sure or confirmed hit. A ray's hit is thus the one ``better`` picks among the spheres it meets,
+brute force's, whatever the order the packet takes the nodes in (a hit-only ray's, some sphere it hits, on its task's
+rays before it), and the same for any thread count."""
 
 import numba
 import numpy as np
@@ -24,9 +25,9 @@ from numba.cpython.unsafe.numbers import leading_zeros, trailing_zeros
 from ...kernels.simd import prefer_512
 from ...kernels.template import template
 from ..float_keys import LARGEST, SMALLEST, key, up32, value
-from ..sphere_test import extent, lane_roots, quantities_from, surely_hit
+from ..sphere_test import extent, lane_roots, quantities_from, roots_own, surely_hit
 from .build import WIDE
-from .leaf_tests import HUGE_LIST, rejection, sphere_for_ray, verdict
+from .leaf_tests import HUGE_LIST, rejection, verdict
 from .packet_lanes import LANES, copy_lanes, lane_count, lanes_within, least_entry, node_lanes
 from .ray_order import packet_spread
 from .ray_setup import (
@@ -40,7 +41,6 @@ from .ray_setup import (
     OX,
     OY,
     OZ,
-    RANGED,
     SETUP_ROWS,
     SINGLE_ROWS,
     TAKEN,
@@ -61,26 +61,22 @@ W = None
 
 
 @template(inline="always")
-def lane_test(o, g, centers, radii, j, rows, k, hit_only, best, ints, limit):
-    """``sphere_for_ray`` of sphere j for the packet's ray g + k (``rows`` a view from ray g's) with best[k], ints[:,
-    k] (chosen, spare) so far; limit[k] its best t rounded up, −inf once it stops searching. Whether it still
-    searches."""
-    ranged = (np.int64(rows[CODE + k]) & RANGED) != 0
-    best[k], ints[0, k], ints[1, k], searching = sphere_for_ray(
-        o, g + k, centers, radii, j, rows[DX + k], rows[DY + k], rows[DZ + k], rows[A + k], rows[NORM + k],
-        rows[LO + k], best[k], ints[0, k], ints[1, k], ranged, hit_only)
-    limit[k] = up32(best[k]) if searching else np.float32(-np.inf)
-    return searching
+def record_best(k, t, searching, hit_only, best, limit):
+    """best[k] = t and limit[k] (t rounded up, −inf once the ray stops searching) after a sphere, for a closest-hit
+    packet; a hit-only ray's bound never changes while it searches, and once it stops its bit is off wherever limit
+    is read, so nothing is stored: a vector load of best or limit just after a lane's store would wait for it."""
+    if not hit_only:
+        best[k], limit[k] = t, (up32(t) if searching else np.float32(-np.inf))
 
 
 @template(inline="always")
 def lane_hit(j, k, settled, near, far, lo, hit_only, best, ints, limit):
     """``sphere_for_ray``'s answer on sphere j for the packet's ray k, which its rejection test keeps and
-    ``surely_hit`` does not, from the roots taken side by side (``lanes_spheres``): settled and the roots. Updates
-    best[k], ints[:, k] and limit[k] as ``lane_test``; whether the ray still searches."""
-    best[k], ints[0, k], ints[1, k], searching = verdict(j, settled, near, far, lo, best[k], ints[0, k], ints[1, k],
-                                                         hit_only)
-    limit[k] = up32(best[k]) if searching else np.float32(-np.inf)
+    ``surely_hit`` does not (``lanes_spheres``), from robust's first program's settled and roots: best[k], ints[:, k]
+    (chosen, spare) and limit[k] by ``record_best``; whether the ray still searches."""
+    t, ints[0, k], ints[1, k], searching = verdict(j, settled, near, far, lo, best[k], ints[0, k], ints[1, k],
+                                                  hit_only)
+    record_best(k, t, searching, hit_only, best, limit)
     return searching
 
 
@@ -129,19 +125,29 @@ def packet_roots(rows, centers, radii, j, roots):
 
 
 @template(inline="always")
+def lane_rejection(centers, radii, j, rows, k, open_, best):
+    """Sphere j's ``quantities_from`` the packet's ray k (``rows``) and its ``rejection`` test: (C, the margin on
+    C's sign, S, h, Δ, Δ's margin, kept)."""
+    fx, fy, fz, C_j, K_j, S_j, C_margin = quantities_from(rows[OX + k], rows[OY + k], rows[OZ + k], centers, radii, j)
+    h, disc, margin, kept_k = rejection(fx, fy, fz, C_j, K_j, rows[DX + k], rows[DY + k], rows[DZ + k], rows[A + k],
+                                        open_, rows[LO + k], best[k])
+    return C_j, C_margin, S_j, h, disc, margin, kept_k
+
+
+@template(inline="always")
 def kept_lanes(centers, radii, j, rows, active, hit_only, best):
     """The bits of the packet's rays (``rows``, bit k of ``active`` set) whose rejection test keeps sphere j, and
-    of those ``surely_hit`` finds hit: every ray side by side, branch-free, storing nothing. hit_only a constant
-    at each call, so that a closest-hit packet's loop has no sure test."""
+    (hit-only, where it keeps some) of those ``surely_hit`` finds hit: every ray side by side, branch-free, storing
+    nothing; the sure test a second pass, as most spheres a shadow packet meets keep none of its rays. hit_only a
+    constant at each call, so that a closest-hit packet's loop has no sure test."""
     keep, sure = 0, 0
     for k in range(LANES):
-        fx, fy, fz, C_j, K_j, S_j, C_margin = quantities_from(rows[OX + k], rows[OY + k], rows[OZ + k], centers,
-                                                              radii, j)
-        open_ = ((active >> k) & 1) != 0
-        h, disc, margin, kept_k = rejection(fx, fy, fz, C_j, K_j, rows[DX + k], rows[DY + k], rows[DZ + k],
-                                            rows[A + k], open_, rows[LO + k], best[k])
+        kept_k = lane_rejection(centers, radii, j, rows, k, ((active >> k) & 1) != 0, best)[6]
         keep |= (1 << k) if kept_k else 0
-        if hit_only:
+    if hit_only and keep:
+        for k in range(LANES):
+            C_j, C_margin, S_j, h, disc, margin, kept_k = lane_rejection(centers, radii, j, rows, k,
+                                                                         ((keep >> k) & 1) != 0, best)
             ranged = (rows[LO + k] == 0) & (rows[HI + k] == np.inf)
             sure |= (1 << k) if kept_k & surely_hit(hit_only, ranged, disc, margin, C_j, C_margin, h,
                                                     rows[NORM + k], extent(S_j), rows[A + k], rows[LO + k],
@@ -154,9 +160,9 @@ def lanes_spheres(o, g, centers, radii, listed, first, end, rows, active, hit_on
     """Spheres listed[first:end] for the packet's rays g + k (``rows``: their setup rows, a view from ray g's) with bit
     k of ``active`` set: each sphere's rejection test and (hit-only) ``surely_hit`` for every ray side by side,
     branch-free (``kept_lanes``), the rays surely hit stopped there; where the test keeps SIDE_BY_SIDE others or more,
-    robust's first program for every ray side by side too (``roots``: (2, LANES) scratch in W) and ``lane_hit`` for each
-    kept ray, else ``lane_test`` for each; best, ints (chosen, spare) and limit per ray as ``walk_packets`` keeps them.
-    Returns the bits of the rays still searching."""
+    robust's first program for every ray side by side too (``roots``: (2, LANES) scratch in W), else for each kept ray
+    alone (``roots_own``: its rejection and sure tests are the packet's), and ``lane_hit`` for each kept ray; best, ints
+    (chosen, spare) and limit per ray as ``walk_packets`` keeps them. Returns the bits of the rays still searching."""
     for p in range(first, end):
         j = listed[p]
         keep, sure = (kept_lanes(centers, radii, j, rows, active, True, best) if hit_only else
@@ -167,14 +173,16 @@ def lanes_spheres(o, g, centers, radii, listed, first, end, rows, active, hit_on
             while sure:
                 k = trailing_zeros(sure)
                 sure &= sure - 1
-                ints[0, k], limit[k] = j, np.float32(-np.inf)
+                ints[0, k] = j
         if not keep:
             continue
-        if lane_count(keep) < SIDE_BY_SIDE:  # a few rays: each ray's own test, roots and verdict
+        if lane_count(keep) < SIDE_BY_SIDE:  # a few rays: each ray's own roots and verdict
             while keep:
                 k = trailing_zeros(keep)
                 keep &= keep - 1
-                active &= ~0 if lane_test(o, g, centers, radii, j, rows, k, hit_only, best, ints, limit) else ~(1 << k)
+                near, far, settled = roots_own(o, g + k, rows[DX + k], rows[DY + k], rows[DZ + k], centers, radii, j)
+                if not lane_hit(j, k, settled, near, far, rows[LO + k], hit_only, best, ints, limit):
+                    active &= ~(1 << k)
             continue
         settled = packet_roots(rows, centers, radii, j, roots)
         while keep:

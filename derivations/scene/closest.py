@@ -9,7 +9,6 @@ from ..kernels.generate import kernel
 from ..kernels.inputs import finite_vectors, nonzero_directions
 from . import route as routes
 from .bvh import ray_order
-from .bvh.hybrid import TOGETHER
 from .bvh.walk import WIDE_PENDING
 from .sphere_test import UNSETTLED
 
@@ -61,18 +60,22 @@ def _working(module, t_min, t_max):
 
 def _walked(module, o, d, centers, radii, lo, hi, hit_only, tree):
     """closest_bvh_walk's (best_t, index, deferred) for rays with their own origins and bounds lo, hi (``_working``),
-    by closest_bvh_hybrid's packets of near rays where route.coherent takes them (bvh/hybrid.py): in the order of
-    their origins (bvh/ray_order.py) where that gains, for a hit-only query."""
+    by closest_bvh_hybrid's packets where route.coherent takes them (bvh/hybrid.py), but for a closest-hit query most
+    of whose packets' origins lie apart (``ray_order.apart``: alone, each ray walks its own nodes, where their packet
+    would walk the nodes of all sixteen); in the order of their origins (bvh/ray_order.py) where that gains, for a
+    hit-only query."""
     tree_arrays = tree.bounds, tree.order, tree.huge, tree.slots, tree.ref, tree.reach, tree.depth
     n = d.shape[0]
-    if hit_only and routes.coherent(n, ordered=True) and ray_order.apart(
-            o, ray_order.packet_spread(tree.bounds, tree.slots, TOGETHER)):
+    apart = routes.coherent(n, ordered=hit_only) and ray_order.apart(
+        o, ray_order.packet_spread(tree.bounds, tree.slots, ray_order.APART))
+    if hit_only and apart:
         order = ray_order.origin_order(o)
         if ray_order.agree(d, order):
             o2, d2, lo2, hi2 = ray_order.in_order(o, d, lo, hi, order)
             answers = module.closest_bvh_hybrid(o2, d2, centers, radii, lo2, hi2, hit_only, *tree_arrays)
             return ray_order.put_back(*answers, order)
-    walk = module.closest_bvh_hybrid if routes.coherent(n) else module.closest_bvh_walk
+    packets = routes.coherent(n) and (hit_only or not apart)
+    walk = module.closest_bvh_hybrid if packets else module.closest_bvh_walk
     return walk(o, d, centers, radii, lo, hi, hit_only, *tree_arrays)
 
 

@@ -20,8 +20,8 @@ PACKET_FROM = 8  # rays per cell on average from which a query through a grid go
 LAZY_FROM = 4  # spheres per ray of a grid query from which its table rows are made where a ray needs them
 ROWS_PER_PACKET = 4  # about the spheres a BVH packet tests: a scene with more per packet of a query makes the
 # rows of its sphere table where they are used, not all of them first
-COHERENT_FROM = 1 << 15  # rays with an origin each from which a query through the tree walks its near rays in
-# packets (bvh/hybrid.py): a kernel of its own, whose compile (15-19 s on a fresh machine) a small query skips
+COHERENT_FROM = 1 << 15  # rays with an origin each from which a query through the tree walks its rays in
+# packets (bvh/hybrid.py): a kernel of its own, whose compile (16-20 s on a fresh machine) a small query skips
 ORDERED_FROM = 1 << 14  # hit-only rays from which a query that bvh/ray_order.py reorders takes the packets too:
 # sorted by origin, shadow rays at 4096 spheres save about 50 ns each, so 2^14 save what 2^15 camera bounces do
 
@@ -93,7 +93,7 @@ def bounds_in_loop(rays, spheres, *, tree, route=None):
 
 
 def coherent(rays, ordered=False):
-    """Whether a query of ``rays`` rays with an origin each, through the tree, walks its near rays as packets and
-    the rest alone (bvh/hybrid.py): from COHERENT_FROM rays, or from ORDERED_FROM where (``ordered``) it is hit-only
-    and takes them in its origins' order (bvh/ray_order.py)."""
+    """Whether a query of ``rays`` rays with an origin each, through the tree, walks them in packets (bvh/hybrid.py):
+    from COHERENT_FROM rays, or from ORDERED_FROM where (``ordered``) it is hit-only and takes them in its origins'
+    order (bvh/ray_order.py)."""
     return rays >= (ORDERED_FROM if ordered else COHERENT_FROM)

@@ -1,8 +1,8 @@
-"""Rays walked LANES at a time where their origins lie near together (bvh/hybrid.py): each lane's slab step is its own
-ray's (packet_lanes.py against slab_lanes.py's ``entered_lanes``, bit for bit), and bounce and shadow rays from a
-camera's neighbouring hits, rays fanning out of one point, packets with rays the float32 step does not take, packets
-cut short and rays far apart get brute force's hits (same index, same t; hit-only: the same hits, a sphere each ray
-hits), the same for any thread count; a query takes packets from route.COHERENT_FROM rays."""
+"""Rays walked LANES at a time (bvh/hybrid.py): each lane's slab step is its own ray's (packet_lanes.py against
+slab_lanes.py's ``entered_lanes``, bit for bit), and bounce and shadow rays from a camera's neighbouring hits, rays
+fanning out of one point, packets with rays the float32 step does not take, packets cut short and rays far apart get
+brute force's hits (same index, same t; hit-only: the same hits, a sphere each ray hits), the same for any thread count;
+a query takes packets from route.COHERENT_FROM rays, but for a closest-hit query whose packets' origins lie apart."""
 
 import numba
 import numpy as np
@@ -12,8 +12,8 @@ from hypothesis import strategies as st
 
 from derivations.scene import Scene
 from derivations.scene import route as routes
+from derivations.scene.bvh import ray_order
 from derivations.scene.bvh.build import WIDE
-from derivations.scene.bvh.hybrid import TOGETHER
 from derivations.scene.bvh.packet_lanes import LANES, lanes_within, least_entry, node_lanes
 from derivations.scene.bvh.ray_setup import IX, IY, IZ, LO32, QX, QY, QZ, SINGLE_ROWS, WALK_BLOCK, WIDEN
 from derivations.scene.bvh.slab_lanes import entered_lanes, lane_widening, takes_lanes
@@ -134,13 +134,13 @@ def _bounces(scene, width=96, height=64, seed=0):
 
 
 def _together(scene, o):
-    """The share of a query's LANES-ray packets whose origins lie within TOGETHER of the root's side."""
+    """The share of a query's LANES-ray packets whose origins lie within ray_order.APART of the root's side."""
     tree = scene.tree
     filled = (tree.slots[0] >> np.arange(WIDE)) & 1 == 1
     side = max(tree.bounds[0, k + 3, filled].max() - tree.bounds[0, k, filled].min() for k in range(3))
     n = len(o) // LANES * LANES
     packets = o[:n].astype(np.float64).reshape(-1, LANES, 3)
-    return np.mean((packets.max(1) - packets.min(1)).max(1) <= TOGETHER * side)
+    return np.mean((packets.max(1) - packets.min(1)).max(1) <= ray_order.APART * side)
 
 
 @pytest.mark.parametrize("dtype", DTYPES)
@@ -200,7 +200,8 @@ def test_shadow_rays_walked_in_packets_get_brute_forces_hits(dtype, window, pack
 
 
 @pytest.mark.parametrize("dtype", DTYPES)
-def test_rays_far_apart_walk_alone_to_brute_forces_hits(dtype, packets_first):
+def test_rays_far_apart_get_brute_forces_hits_alone_and_in_packets(dtype, packets_first):
+    """A closest-hit query of them walks its rays alone; a hit-only one takes its packets all the same."""
     scene = Scene(*(x.astype(dtype) for x in _weekend()))
     rng = np.random.default_rng(6)
     far, d = rng.uniform(-6, 6, (500, 3)).astype(dtype), rng.normal(size=(500, 3)).astype(dtype)
@@ -228,6 +229,30 @@ def test_every_thread_count_gives_a_packets_rays_the_same_hits(packets_first):
     assert (spheres >= 0).any()
     for other_bounces, other_spheres in others:
         assert _same(bounces, other_bounces, ("t", "index")) and np.array_equal(spheres, other_spheres)
+
+
+def test_a_closest_hit_query_whose_packets_lie_apart_walks_its_rays_alone(monkeypatch):
+    """Its packets would walk the nodes of all their rays; a hit-only query's take them all the same."""
+    scene = Scene(*_weekend())
+    o, d = _bounces(scene, 48, 32)
+    scattered = np.random.default_rng(3).permutation(len(d))
+    o, d = o[scattered], d[scattered]
+    assert _together(scene, o) < 0.5
+    module = scene_kernel("robust", d.dtype).module
+    calls = []
+    original = module.closest_bvh_hybrid
+
+    def counted(*args):
+        calls.append(len(args[1]))
+        return original(*args)
+
+    monkeypatch.setattr(module, "closest_bvh_hybrid", counted)
+    monkeypatch.setattr(routes, "COHERENT_FROM", 0)
+    assert _same(scene.intersect(o, d), scene.intersect(o, d, route=routes.SWEEP), ("t", "index")) and calls == []
+    monkeypatch.setattr(routes, "ORDERED_FROM", 1 << 62)  # no sort: the packets as the query orders them
+    hits = scene.intersect(o, d, need="hit", t_max=2.0)
+    assert np.array_equal(hits.hit, scene.intersect(o, d, need="hit", t_max=2.0, route=routes.SWEEP).hit)
+    assert calls == [len(d)]
 
 
 def test_a_large_query_takes_packets_and_a_small_one_walks_alone(monkeypatch):

@@ -10,7 +10,6 @@ from hypothesis import strategies as st
 from derivations.scene import Scene
 from derivations.scene import route as routes
 from derivations.scene.bvh import ray_order
-from derivations.scene.bvh.hybrid import TOGETHER
 from derivations.scene.bvh.packet_lanes import LANES
 
 from .test_bvh import DTYPES, _weekend
@@ -59,7 +58,7 @@ def test_the_rays_go_to_the_order_and_their_answers_come_back():
 
 def test_apart_and_agree_tell_scattered_shadow_rays_from_near_ones_and_from_bounces():
     scene = Scene(*_weekend())
-    spread = ray_order.packet_spread(scene.tree.bounds, scene.tree.slots, TOGETHER)
+    spread = ray_order.packet_spread(scene.tree.bounds, scene.tree.slots, ray_order.APART)
     o, d, _ = _shadow_rays(scene)
     assert not ray_order.apart(o, spread)  # a camera's neighbouring hits: near together already
     shuffled = np.random.default_rng(0).permutation(len(d))

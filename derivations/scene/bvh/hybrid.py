@@ -1,22 +1,23 @@
-"""Rays with origins of their own walked through a bvh Tree LANES at a time, one ray per SIMD lane, where their
-origins lie near together (bounces and shadow rays from neighbouring hits): the packet reads each node once for all
-its rays where alone each ray would read it.
+"""Rays with origins of their own walked through a bvh Tree LANES at a time, one ray per SIMD lane: the packet reads
+each node once for all its rays where alone each ray would read it.
 
 Templates (kernels/template.py), bound per kernel with walk.py: ``closest_bvh_hybrid`` is a kernel of its own, so that a
 query that has no use for packets never compiles it (route.coherent says which do). Each task sets up its blocks of rays
-side by side (ray_setup.py) and takes each LANES consecutive rays of a block together where their origins lie within
-TOGETHER of the root's largest side per axis; the others walk alone (walk.py's ``walk_block``). A packet's rays go
-through the huge spheres each (and, hit-only, the sphere its task's last shadow ray hit), then from the root together:
-at a node each ray's slab test of the WIDE boxes is its own (packet_lanes.py's ``node_lanes``), so a ray enters exactly
-the boxes it would enter alone; the child some ray enters first is taken next and the others are pushed with each ray's
-entry, and a ray takes a pushed node only while its entry there is within its best t (hit-only, whose bounds never
-shrink: the first child entered is taken, the others pushed with the bits of the rays that enter them, and a ray takes a
-pushed node while it still searches). At a leaf every sphere's rejection test (hit-only, where it keeps some ray, and
-the sure test) runs for all the packet's rays side by side, then where it keeps SIDE_BY_SIDE rays or more robust's first
-program too, else each kept ray's alone, and each kept ray's ``verdict`` (as ``sphere_for_ray`` gives it); a hit-only
-ray stops at its first sure or confirmed hit. A ray's hit is thus the one ``better`` picks among the spheres it meets,
-brute force's, whatever the order the packet takes the nodes in (a hit-only ray's, some sphere it hits, on its task's
-rays before it), and the same for any thread count."""
+side by side (ray_setup.py) and takes each LANES consecutive rays of a block together, wherever their origins lie: rays
+that part on the way down cost the packet a lane each, where alone each would cost its own walk (bounces and shadow rays
+from neighbouring hits share most of their nodes; a closest-hit query most of whose packets' origins lie apart walks
+alone, closest.py, and a hit-only one is sorted by origin, ray_order.py). A packet's rays go through the huge spheres
+each (and, hit-only, the sphere its task's last shadow ray hit), then from the root together: at a node each ray's slab
+test of the WIDE boxes is its own (packet_lanes.py's ``node_lanes``), so a ray enters exactly the boxes it would enter
+alone; the child some ray enters first is taken next and the others are pushed with each ray's entry, and a ray takes a
+pushed node only while its entry there is within its best t (hit-only, whose bounds never shrink: the first child
+entered is taken, the others pushed with the bits of the rays that enter them, and a ray takes a pushed node while it
+still searches). At a leaf every sphere's rejection test (hit-only, where it keeps some ray, and the sure test) runs for
+all the packet's rays side by side, then where it keeps SIDE_BY_SIDE rays or more robust's first program too, else each
+kept ray's alone, and each kept ray's ``verdict`` (as ``sphere_for_ray`` gives it); a hit-only ray stops at its first
+sure or confirmed hit. A ray's hit is thus the one ``better`` picks among the spheres it meets, brute force's, whatever
+the order the packet takes the nodes in (a hit-only ray's, some sphere it hits, on its task's rays before it), and the
+same for any thread count."""
 
 import numba
 import numpy as np
@@ -24,12 +25,11 @@ from numba.cpython.unsafe.numbers import leading_zeros, trailing_zeros
 
 from ...kernels.simd import prefer_512
 from ...kernels.template import template
-from ..float_keys import LARGEST, SMALLEST, key, up32, value
+from ..float_keys import up32
 from ..sphere_test import extent, lane_roots, quantities_from, roots_own, surely_hit
 from .build import WIDE
 from .leaf_tests import HUGE_LIST, rejection, verdict
 from .packet_lanes import LANES, copy_lanes, lane_count, lanes_within, least_entry, node_lanes
-from .ray_order import packet_spread
 from .ray_setup import (
     CODE,
     DX,
@@ -46,13 +46,11 @@ from .ray_setup import (
     TAKEN,
     WALK_BLOCK,
     A,
-    huge_marks,
     set_up_block,
 )
 from .slab_lanes import ELIGIBLE
-from .walk import ALONE, WIDE_PENDING, claimed_run, task_count, walk_block
+from .walk import WIDE_PENDING, claimed_run, task_count
 
-TOGETHER = 2.0**-2  # a packet's origins span at most this fraction of the root box's largest side per axis
 OCCLUDER = ~(2 << 3)  # the leaf ref (of no count) of a hit-only packet's last occluder, ``last``
 SIDE_BY_SIDE = 4  # rays a sphere's rejection test keeps from which the packet takes their roots side by side
 
@@ -195,21 +193,6 @@ def lanes_spheres(o, g, centers, radii, listed, first, end, rows, active, hit_on
 
 
 @template(inline="always")
-def near_together(rows, count, spread):
-    """Whether the packet's first ``count`` rays (``rows``, a view from the first's) have origins within ``spread``
-    of each other per axis: their extremes taken on float_keys' integer keys, one pass that vectorises."""
-    most, least = LARGEST, SMALLEST
-    x0, y0, z0, x1, y1, z1 = most, most, most, least, least, least
-    for k in range(LANES):  # past count, a row's stale value is read and left out: loads, not gathers
-        there = k < count
-        x, y, z = key(np.float64(rows[OX + k])), key(np.float64(rows[OY + k])), key(np.float64(rows[OZ + k]))
-        x0, y0, z0 = min(x0, x if there else most), min(y0, y if there else most), min(z0, z if there else most)
-        x1, y1, z1 = max(x1, x if there else least), max(y1, y if there else least), max(z1, z if there else least)
-    return ((value(x1) - value(x0) <= spread) & (value(y1) - value(y0) <= spread)
-            & (value(z1) - value(z0) <= spread))
-
-
-@template(inline="always")
 def farthest_slot(rest, nearest):
     """The slot of ``rest``'s bits whose nearest entry is the largest."""
     far, far_t = -1, np.float32(-np.inf)
@@ -235,21 +218,14 @@ def nearest_slot(entered, entries, nearest):
 
 
 @template(inline="always")
-def walk_packets(o, centers, radii, hit_only, bounds, order, huge, slots, ref, spread, rows, single, last, start, end,
-                 best_t, index, deferred, packet):
-    """Rays start .. end − 1 of a block (set up by ``block_setup`` in rows, single), LANES at a time where their
-    origins lie near together (the module's walk), their (best_t, index, deferred); the others' index ALONE, for
-    ``walk_block``. Whether any ray is left alone. ``packet`` as ``walk_hybrid`` holds it."""
+def walk_packets(o, centers, radii, hit_only, bounds, order, huge, slots, ref, rows, single, last, start, end, best_t,
+                 index, deferred, packet):
+    """Rays start .. end − 1 of a block (set up by ``block_setup`` in rows, single), LANES at a time (the module's
+    walk): their (best_t, index, deferred). ``packet`` as ``walk_hybrid`` holds it."""
     nodes, rays, entries, limit, best, ints, masks, nearest, scratch, roots = packet
     tree = order.shape[0] > 0
     count = end - start
-    alone = False
     for b in range(0, count, LANES):
-        if not near_together(rows[b:], count - b, spread):  # rays alone, as closest_bvh_walk walks them
-            for k in range(min(LANES, count - b)):
-                index[np.uint64(start + b + k)] = ALONE
-            alone = True
-            continue
         active = packet_start(rows[b:], count - b, tree, best, ints, limit)
         live = active
         r, top = HUGE_LIST, 0  # the spheres outside the tree first, then (hit-only) the last occluder, the root
@@ -300,54 +276,43 @@ def walk_packets(o, centers, radii, hit_only, bounds, order, huge, slots, ref, s
                 active = rays[top] & live if hit_only else lanes_within(entries, top, limit)
                 r = nodes[top]
         packet_end(start + b, count - b, hit_only, best, ints, best_t, index, deferred, last)
-    return alone
 
 
 @template(_nrt=False)
-def walk_hybrid(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge, slots, ref, reach, spread, stack,
-                entry, lanes, setup, packet, counter, tasks, best_t, index, deferred):
+def walk_hybrid(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge, slots, ref, reach, setup, packet,
+                counter, tasks, best_t, index, deferred):
     """One iteration of ``closest_bvh_hybrid``'s parallel loop: the runs of blocks of the tasks it claims from
     ``counter`` until none of ``tasks`` is left (``claimed_run``), each block set up side by side (``set_up_block`` into
-    ``setup``'s rows and single), walked by ``walk_packets`` and, where it leaves rays alone, by ``walk_block``
-    (``huge_marks`` into marks; outside and last: walk_block's, last from −1 at each task's start). ``packet``: (node
-    stack, its rays (size,) and (size, LANES) entries, limit (LANES,), best (LANES,) in W, ints (2, LANES), masks
-    (WIDE,), nearest (WIDE,), scratch (WIDE, LANES), roots (2, LANES) in W). Without Numba's reference counting (its
-    caller holds every array)."""
+    ``setup``'s rows and single) and walked by ``walk_packets`` (setup's last: the task's last hit-only ray's hit, from
+    −1 at each task's start). ``packet``: (node stack, its rays (size,) and (size, LANES) entries, limit (LANES,), best
+    (LANES,) in W, ints (2, LANES), masks (WIDE,), nearest (WIDE,), scratch (WIDE, LANES), roots (2, LANES) in W).
+    Without Numba's reference counting (its caller holds every array)."""
     prefer_512()
     n = d.shape[0]
-    rows, single, marks, outside, last = setup
+    rows, single, last = setup
     planes_fit = reach <= ELIGIBLE[2]
     flat_o, flat_d = o.reshape(-1), d.reshape(-1)
-    yes = n >= 0  # True, typed as closest_bvh_walk's flags are (a literal would compile walk_block again)
     first, stop = claimed_run(counter, tasks, n, last)
     while first < stop:
         for block in range(first, stop):
             start, end = set_up_block(flat_o, flat_d, t_min, t_max, hit_only, planes_fit, block, stop, rows, single)
-            if walk_packets(o, centers, radii, hit_only, bounds, order, huge, slots, ref, spread, rows, single, last,
-                            start, end, best_t, index, deferred, packet):
-                huge_marks(rows, centers, radii, huge, end - start, marks)
-                walk_block(o, centers, radii, hit_only, bounds, order, huge, slots, ref, stack, entry, lanes, rows,
-                           single, marks, outside, start, end, yes, best_t, index, deferred, last)
+            walk_packets(o, centers, radii, hit_only, bounds, order, huge, slots, ref, rows, single, last, start, end,
+                         best_t, index, deferred, packet)
         first, stop = claimed_run(counter, tasks, n, last)
 
 
 @template(parallel=True)
 def closest_bvh_hybrid(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge, slots, ref, reach, depth):
-    """``closest_bvh_walk``'s (best_t in W, index, deferred), LANES rays at a time where their origins lie near
-    together (``walk_hybrid``), each iteration of the parallel loop claiming tasks until none is left, its buffers a
-    row allocated before the loop."""
+    """``closest_bvh_walk``'s (best_t in W, index, deferred), LANES rays at a time (``walk_hybrid``), each iteration of
+    the parallel loop claiming tasks until none is left, its buffers a row allocated before the loop."""
     n = d.shape[0]
     best_t, index, deferred = np.empty(n, W), np.empty(n, np.int64), np.empty(n, np.int64)
     tasks = task_count((n + WALK_BLOCK - 1) // WALK_BLOCK)
     counter = np.zeros(1, np.int64)
     size = depth * (WIDE - 1) + 2
-    stack, entry = np.empty((tasks, size), np.int64), np.empty((tasks, size), np.float32)
-    lanes = np.empty((tasks, WIDE), np.float32)
     rows, single = (np.empty((tasks, SETUP_ROWS * WALK_BLOCK), W),
                     np.empty((tasks, SINGLE_ROWS * WALK_BLOCK), np.float32))
-    marks, outside = np.empty((tasks, WALK_BLOCK), np.int64), np.empty((tasks, huge.shape[0] + 1), np.int64)
     last = np.empty((tasks, 1), np.int64)
-    spread = packet_spread(bounds, slots, TOGETHER) if order.shape[0] else 0.0
     nodes, rays = np.empty((tasks, size), np.int64), np.empty((tasks, size), np.int64)
     entries = np.empty((tasks, size, LANES), np.float32)
     limit, best = np.empty((tasks, LANES), np.float32), np.empty((tasks, LANES), W)
@@ -356,9 +321,8 @@ def closest_bvh_hybrid(o, d, centers, radii, t_min, t_max, hit_only, bounds, ord
                                np.empty((tasks, WIDE, LANES), np.float32))
     roots = np.empty((tasks, 2, LANES), W)
     for task in numba.prange(tasks):
-        walk_hybrid(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge, slots, ref, reach, spread,
-                    stack[task], entry[task], lanes[task],
-                    (rows[task], single[task], marks[task], outside[task], last[task]),
+        walk_hybrid(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge, slots, ref, reach,
+                    (rows[task], single[task], last[task]),
                     (nodes[task], rays[task], entries[task], limit[task], best[task], ints[task], masks[task],
                      nearest[task], scratch[task], roots[task]), counter, tasks, best_t, index, deferred)
     return best_t, index, deferred

@@ -3,18 +3,19 @@ kernel (hybrid.py) where a query's own order keeps them apart (shadow rays towar
 deep scene).
 
 ``origin_order(o)`` sorts the rays by the cell of their origin in a grid of CELLS³ over the origins' box, in Morton
-order, by one stable counting pass: a cell is a sixteenth of the box a side, within the spread of a packet's
-origins that hybrid.py takes together, and within a cell the rays keep their own order. ``apart`` and
-``agree`` say whether a query gains: most of a sample of its packets of consecutive rays have origins apart in its
-own order, and directions that agree in the origins' (diffuse bounces from near origins still part, and their
-packets would visit the union of their rays' nodes). ``in_order`` and ``put_back`` take the rays' arrays to that
-order and the answers back."""
+order, by one stable counting pass: a cell is a sixteenth of the box a side, well within APART, and within a cell the
+rays keep their own order. ``apart`` and ``agree`` say whether a query gains: most of a sample of its packets of
+consecutive rays have origins apart in its own order, and directions that agree in the origins' (diffuse bounces
+from near origins still part, and their packets would visit the union of their rays' nodes: a closest-hit query
+whose packets lie apart walks its rays alone, closest.py). ``in_order`` and ``put_back`` take the rays' arrays to
+that order and the answers back."""
 
 import numba
 import numpy as np
 
 from .packet_lanes import LANES
 
+APART = 2.0**-2  # of the root box's largest side: a packet's origins farther apart than this on some axis lie apart
 CELL_BITS = 4  # bits of a cell's index per axis of the origins' grid
 CELLS = 1 << CELL_BITS  # cells of the grid a side
 SAMPLE = 64  # packets of consecutive rays that ``apart`` and ``agree`` look at
@@ -90,7 +91,7 @@ def _extent(values, rows, axis, unit):
 @numba.njit(cache=True)
 def apart(o, spread):
     """Whether most of SAMPLE packets of LANES consecutive rays have origins more than ``spread`` apart on some
-    axis: hybrid.py would walk their rays alone."""
+    axis: hybrid.py's packets of them would visit the nodes of rays far apart."""
     n = o.shape[0]
     if n < 2 * LANES:
         return False

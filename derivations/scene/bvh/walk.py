@@ -11,7 +11,7 @@ rays are set up side by side first (ray_setup.py: 1/d, widening, bounds, and whi
 loops that vectorise). The huge spheres outside the tree that a ray may hit are tested first, a leaf's spheres one by
 one; a hit-only ray stops at its first confirmed
 hit, and tests first the sphere its task's last hit-only ray hit (neighbouring shadow rays share occluders; a
-large query's near rays walk sixteen at a time first, hybrid.py). A ray the float32 step does not take is
+large query's rays walk sixteen at a time, hybrid.py). A ray the float32 step does not take is
 left to ``closest_bvh_wide``, compiled where a query has one, which walks by float64 slab tests; one whose 1/d
 overflows there (a float64 subnormal component) would meet 0 · inf on a box's plane: it tests every sphere instead.
 Rays go in blocks of WALK_BLOCK, each of at most WALK_TASKS tasks taking a run of them (``task_blocks``), which
@@ -62,7 +62,6 @@ from .slabs import SLACK, inverse, lower, upper
 
 WALK_TASKS = 256  # tasks at most, each taking a run of blocks
 WIDE_PENDING = -3  # the index closest_bvh_walk leaves for a ray the float32 step does not take
-ALONE = -4  # the index of a ray hybrid.py leaves to walk alone
 
 # Bound per kernel (template.bind): the generated module's types.
 W = None
@@ -171,20 +170,18 @@ def outside_tree(huge, last, marked, listed):
 
 @template(_nrt=False)
 def walk_block(o, centers, radii, hit_only, bounds, order, huge, slots, ref, stack, entry, lanes, rows, single, marks,
-               outside, start, end, alone_only, best_t, index, deferred, last):
+               outside, start, end, best_t, index, deferred, last):
     """Rays start .. end − 1, set up by ``block_setup`` in ``rows`` and ``single`` and by ``huge_marks`` in
     ``marks``, each alone through the spheres outside the tree (``outside_tree``'s, in ``outside``) and from the
     root by ``entered_lanes``, its nearest entered child taken next and the others on ``stack`` (Tree.ref's slots)
     with ``entry`` their entry t (float32, rounded down; ``lanes`` the step's; a hit-only ray's in any order, no
     entry kept: ``descend_any``); a ray the step does not take is left WIDE_PENDING. ``last``[0] holds the last
-    hit-only ray's hit (or −1), which its neighbours test first; with ``alone_only``, only the rays whose index is
-    ALONE. Without Numba's reference counting (its caller holds every array)."""
+    hit-only ray's hit (or −1), which its neighbours test first. Without Numba's reference counting (its caller holds
+    every array)."""
     prefer_512()
     tree = order.shape[0] > 0
     for k in range(end - start):
         i = start + k
-        if alone_only and index[i] != ALONE:
-            continue
         code = np.int64(rows[CODE + k])
         if tree and not code & TAKEN:
             index[i], deferred[i], best_t[i] = WIDE_PENDING, -1, W(np.inf)  # for closest_bvh_wide
@@ -245,8 +242,7 @@ def walk_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge,
             start, end = set_up_block(flat_o, flat_d, t_min, t_max, hit_only, planes_fit, block, stop, rows, single)
             huge_marks(rows, centers, radii, huge, end - start, marks)
             walk_block(o, centers, radii, hit_only, bounds, order, huge, slots, ref, stack, entry, lanes, rows,
-                       single, marks, outside, start, end, n < 0, best_t, index, deferred, last)  # n < 0: False,
-            # typed as hybrid.py's True (a literal would compile walk_block again)
+                       single, marks, outside, start, end, best_t, index, deferred, last)
         first, stop = claimed_run(counter, tasks, n, last)
 
 

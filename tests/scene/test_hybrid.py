@@ -231,15 +231,9 @@ def test_every_thread_count_gives_a_packets_rays_the_same_hits(packets_first):
         assert _same(bounces, other_bounces, ("t", "index")) and np.array_equal(spheres, other_spheres)
 
 
-def test_a_closest_hit_query_whose_packets_lie_apart_walks_its_rays_alone(monkeypatch):
-    """Its packets would walk the nodes of all their rays; a hit-only query's take them all the same."""
-    scene = Scene(*_weekend())
-    o, d = _bounces(scene, 48, 32)
-    scattered = np.random.default_rng(3).permutation(len(d))
-    o, d = o[scattered], d[scattered]
-    assert _together(scene, o) < 0.5
-    module = scene_kernel("robust", d.dtype).module
-    calls = []
+def _packet_calls(monkeypatch, dtype):
+    """The rays of each call of the packets' kernel (closest_bvh_hybrid) from here on, as they come."""
+    module, calls = scene_kernel("robust", dtype).module, []
     original = module.closest_bvh_hybrid
 
     def counted(*args):
@@ -247,6 +241,17 @@ def test_a_closest_hit_query_whose_packets_lie_apart_walks_its_rays_alone(monkey
         return original(*args)
 
     monkeypatch.setattr(module, "closest_bvh_hybrid", counted)
+    return calls
+
+
+def test_a_closest_hit_query_whose_packets_lie_apart_walks_its_rays_alone(monkeypatch):
+    """Its packets would walk the nodes of all their rays; a hit-only query's take them all the same."""
+    scene = Scene(*_weekend())
+    o, d = _bounces(scene, 48, 32)
+    scattered = np.random.default_rng(3).permutation(len(d))
+    o, d = o[scattered], d[scattered]
+    assert _together(scene, o) < 0.5
+    calls = _packet_calls(monkeypatch, d.dtype)
     monkeypatch.setattr(routes, "COHERENT_FROM", 0)
     assert _same(scene.intersect(o, d), scene.intersect(o, d, route=routes.SWEEP), ("t", "index")) and calls == []
     monkeypatch.setattr(routes, "ORDERED_FROM", 1 << 62)  # no sort: the packets as the query orders them
@@ -258,15 +263,7 @@ def test_a_closest_hit_query_whose_packets_lie_apart_walks_its_rays_alone(monkey
 def test_a_large_query_takes_packets_and_a_small_one_walks_alone(monkeypatch):
     scene = Scene(*_weekend())
     o, d = _bounces(scene, 48, 32)
-    module = scene_kernel("robust", d.dtype).module
-    calls = []
-    original = module.closest_bvh_hybrid
-
-    def counted(*args):
-        calls.append(len(args[1]))
-        return original(*args)
-
-    monkeypatch.setattr(module, "closest_bvh_hybrid", counted)
+    calls = _packet_calls(monkeypatch, d.dtype)
     small = scene.intersect(o, d)
     assert calls == []
     monkeypatch.setattr(routes, "COHERENT_FROM", len(d))

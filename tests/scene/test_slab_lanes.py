@@ -6,11 +6,11 @@ from fractions import Fraction
 import numba
 import numpy as np
 import pytest
-from hypothesis import assume, given, settings
+from hypothesis import assume, example, given, settings
 from hypothesis import strategies as st
 
 from derivations.scene.bvh.build import WIDE
-from derivations.scene.bvh.slab_lanes import entered_lanes, lane_widening, takes_lanes
+from derivations.scene.bvh.slab_lanes import OFFSET_ERROR, TINY_LANES, entered_lanes, lane_widening, takes_lanes
 from derivations.scene.float_keys import down32, up32
 
 pytestmark = pytest.mark.numba
@@ -71,6 +71,28 @@ def test_every_box_entered_in_exact_arithmetic_has_its_bit(origin, d, single_ori
         if inside:
             assert (mask >> s) & 1, (s, bounds[0, :, s], origin, d, lo, best)
             assert Fraction(float(entries[s])) <= enter
+
+
+magnitude = st.one_of(st.floats(-2.0**62, 2.0**62), st.floats(-2.0**-60, 2.0**-60), st.floats(-4.0, 4.0))
+eligible_inverse = st.one_of(st.floats(2.0**-64, 2.0**64), st.floats(-(2.0**64), -(2.0**-64)))
+
+
+@settings(max_examples=500, deadline=None)
+@given(origin=st.tuples(magnitude, magnitude, magnitude), inverse=st.tuples(*[eligible_inverse] * 3),
+       single_origin=st.booleans())
+@example(origin=(3e-46, 0.0, 0.0), inverse=(2.0**20, 1.0, 1.0), single_origin=False)  # o₃₂ = 0: |o − o₃₂| < 2⁻¹⁴⁹
+def test_the_widening_covers_what_the_roundings_move_a_plane_by(origin, inverse, single_origin):
+    """lane_widening is at least (A + TINY_LANES)(1 + 2⁻²⁰) in exact arithmetic, A the largest over
+    axes of |o − o₃₂|·|1/d| + 2⁻²³|q| (docs/design.md), for float64 and float32 origins from 2⁻⁶⁰ to 2⁶²."""
+    origin = np.array(origin, np.float32 if single_origin else np.float64).astype(np.float64)
+    single = tuple(np.float32(x) for x in origin)
+    inverse_single = tuple(np.float32(x) for x in inverse)
+    offset = tuple(single[k] * inverse_single[k] for k in range(3))
+    assume(takes_lanes(single, inverse_single) and all(np.isfinite(offset)))
+    largest = max(abs(Fraction(origin[k]) - Fraction(float(single[k]))) * abs(Fraction(float(inverse_single[k])))
+                  + Fraction(OFFSET_ERROR) * abs(Fraction(float(offset[k]))) for k in range(3))
+    widen = lane_widening(tuple(origin), single, inverse_single, offset)
+    assert Fraction(float(widen)) >= (largest + Fraction(TINY_LANES)) * (1 + Fraction(2) ** -20)
 
 
 def test_a_box_the_ray_misses_clearly_is_not_entered():

@@ -19,7 +19,6 @@ from numba.core import cgutils
 from numba.core.errors import TypingError
 from numba.extending import intrinsic
 
-from ..float_keys import up32
 from .build import WIDE
 
 SLACK_LANES = 2.0**-21  # relative widening of t: the roundings of 1/d and of the plane's t (4·2⁻²⁴) and its own
@@ -133,9 +132,11 @@ def takes_lanes(single, inverse_single):
 def lane_widening(origin, single, inverse_single, offset):
     """The absolute widening ``entered_lanes`` takes for a ray from ``origin`` (float64), given its float32 origin,
     1/d and o·(1/d) per axis: the largest over axes of what the origin's rounding to float32 and o·(1/d)'s rounding
-    move a plane's t by, plus TINY_LANES, rounded up to float32."""
+    move a plane's t by, plus TINY_LANES, in float64, then rounded to float32 and times 1 + 2⁻¹⁹ there: that factor
+    covers the roundings on the way, so the widening is at least (that largest + TINY_LANES)(1 + 2⁻²⁰)
+    (docs/design.md)."""
     moved = 0.0
     for k in range(3):
         moved = max(moved, abs(origin[k] - np.float64(single[k])) * abs(np.float64(inverse_single[k]))
                     + OFFSET_ERROR * abs(np.float64(offset[k])))
-    return up32((moved + TINY_LANES) * (1.0 + 2.0**-20))
+    return np.float32(moved + TINY_LANES) * np.float32(1.0 + 2.0**-19)

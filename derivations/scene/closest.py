@@ -26,7 +26,8 @@ def scene_kernel(method, dtype):
 
 def closest(run, o, d, centers, radii, t_min, t_max, hit_only, tree=None, camera=None, route=None):
     """Closest hit of each ray over all spheres through the scene kernel ``run``: (t in its working type, index,
-    hit), hit None but where a hit-only query went cell by cell (then t is empty); through the ``camera``'s grid and
+    hit), hit None but where a hit-only query went cell by cell; t empty for a hit-only query that went cell by cell
+    or walked the tree with origins of its own; through the ``camera``'s grid and
     sphere table (grid/camera.py) or ``tree`` (a bvh Tree of the spheres) where route.choose takes them, else by
     brute force, then what the route's loop left to robust's later tiers settled (settle.py). A hit-only query's
     index is a sphere hit, not the closest. t_min, t_max: floats, or (N,) arrays where route.bounds_in_loop takes
@@ -59,11 +60,11 @@ def _working(module, t_min, t_max):
 
 
 def _walked(module, o, d, centers, radii, lo, hi, hit_only, tree):
-    """closest_bvh_walk's (best_t, index, deferred) for rays with their own origins and bounds lo, hi (``_working``),
-    by closest_bvh_hybrid's packets where route.coherent takes them (bvh/hybrid.py), but for a closest-hit query most
-    of whose packets' origins lie apart (``ray_order.apart``: alone, each ray walks its own nodes, where their packet
-    would walk the nodes of all sixteen); in the order of their origins (bvh/ray_order.py) where that gains, for a
-    hit-only query."""
+    """closest_bvh_walk's (best_t, empty for a hit-only query; index, deferred) for rays with their own origins and
+    bounds lo, hi (``_working``), by closest_bvh_hybrid's packets where route.coherent takes them (bvh/hybrid.py), but
+    for a closest-hit query most of whose packets' origins lie apart (``ray_order.apart``: alone, each ray walks its own
+    nodes, where their packet would walk the nodes of all sixteen); in the order of their origins (bvh/ray_order.py)
+    where that gains, for a hit-only query."""
     tree_arrays = tree.bounds, tree.order, tree.huge, tree.slots, tree.ref, tree.reach, tree.depth
     n = d.shape[0]
     apart = routes.coherent(n, ordered=hit_only) and ray_order.apart(
@@ -98,9 +99,11 @@ def _route(module, o, d, centers, radii, t_min, t_max, hit_only, tree, camera, r
             wide = np.flatnonzero(index == WIDE_PENDING)  # rays the float32 step does not take: by float64 slabs
             finite_vectors("origins", o[wide])  # every ray it takes is valid (Scene._checks_in_walk)
             nonzero_directions(d[wide])
-            t[wide], index[wide], deferred[wide] = module.closest_bvh_wide(
+            wide_t, index[wide], deferred[wide] = module.closest_bvh_wide(
                 o, d, centers, radii, lo, hi, hit_only, tree.bounds, tree.child, tree.ref, tree.order, tree.huge,
                 tree.depth, wide)
+            if t.size:  # a hit-only query's t is empty
+                t[wide] = wide_t
         return t, index, deferred, None
     if taken == routes.BVH:
         return (*module.closest_bvh_shared(o, d, centers, radii, t_min, t_max, hit_only, tree.bounds, tree.child,

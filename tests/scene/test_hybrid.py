@@ -185,6 +185,8 @@ def test_packets_with_rays_the_float32_step_does_not_take_get_brute_forces_hits(
     a = scene.intersect(o, d, t_min=t_min)
     b = scene.intersect(o, d, t_min=t_min, route=routes.SWEEP)
     assert _same(a, b, ("t", "index"))
+    a, b = (scene.intersect(o, d, need="hit", t_min=t_min, route=route) for route in (None, routes.SWEEP))
+    assert np.array_equal(a.hit, b.hit)  # hit-only: its walks keep no t, the float64 slabs' rays none either
 
 
 @pytest.mark.parametrize("dtype", DTYPES)

@@ -54,6 +54,8 @@ def test_the_rays_go_to_the_order_and_their_answers_come_back():
     assert np.array_equal(lo2, lo)  # one bound for every ray stays one
     t, index, deferred = ray_order.put_back(hi2, np.arange(n)[order], -np.arange(n)[order], order)
     assert np.array_equal(t, hi) and np.array_equal(index, np.arange(n)) and np.array_equal(deferred, -np.arange(n))
+    t, index, deferred = ray_order.put_back(np.empty(0), np.arange(n)[order], -np.arange(n)[order], order)
+    assert t.shape == (0,) and np.array_equal(index, np.arange(n))  # a hit-only query's t: none to put back
 
 
 def test_apart_and_agree_tell_scattered_shadow_rays_from_near_ones_and_from_bounces():

@@ -103,7 +103,8 @@ def packet_end(g, count, hit_only, best, ints, best_t, index, deferred, last):
     for k in range(min(LANES, count)):  # unsigned: no wraparound, so the stores vectorise, not scatter
         i, chosen = np.uint64(g + k), ints[0, k]
         index[i], deferred[i] = chosen, ints[1, k]
-        best_t[i] = best[k] if (chosen >= 0) & (not hit_only) else W(np.inf)
+        if not hit_only:
+            best_t[i] = best[k] if chosen >= 0 else W(np.inf)
         hits |= (1 << k) if chosen >= 0 else 0
     if hit_only and hits:
         last[0] = ints[0, 63 - leading_zeros(hits)]
@@ -306,7 +307,7 @@ def closest_bvh_hybrid(o, d, centers, radii, t_min, t_max, hit_only, bounds, ord
     """``closest_bvh_walk``'s (best_t in W, index, deferred), LANES rays at a time (``walk_hybrid``), each iteration of
     the parallel loop claiming tasks until none is left, its buffers a row allocated before the loop."""
     n = d.shape[0]
-    best_t, index, deferred = np.empty(n, W), np.empty(n, np.int64), np.empty(n, np.int64)
+    best_t, index, deferred = np.empty(0 if hit_only else n, W), np.empty(n, np.int64), np.empty(n, np.int64)
     tasks = task_count((n + WALK_BLOCK - 1) // WALK_BLOCK)
     counter = np.zeros(1, np.int64)
     size = depth * (WIDE - 1) + 2

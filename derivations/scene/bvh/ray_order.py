@@ -139,11 +139,15 @@ def in_order(o, d, lo, hi, order):
 
 @numba.njit(cache=True, parallel=True)
 def put_back(t, index, deferred, order):
-    """The answers (t, index, deferred) of rays taken in ``order``, each back at its ray, on Numba's threads."""
+    """The answers (t, index, deferred) of rays taken in ``order``, each back at its ray, on Numba's threads; t
+    may be empty (a hit-only query's), and stays so."""
     t2, index2, deferred2 = np.empty_like(t), np.empty_like(index), np.empty_like(deferred)
+    timed = t.shape[0] > 0
     for p in numba.prange(order.shape[0]):
         i = order[p]
-        t2[i], index2[i], deferred2[i] = t[p], index[p], deferred[p]
+        index2[i], deferred2[i] = index[p], deferred[p]
+        if timed:
+            t2[i] = t[p]
     return t2, index2, deferred2
 
 

@@ -184,7 +184,9 @@ def walk_block(o, centers, radii, hit_only, bounds, order, huge, slots, ref, sta
         i = start + k
         code = np.int64(rows[CODE + k])
         if tree and not code & TAKEN:
-            index[i], deferred[i], best_t[i] = WIDE_PENDING, -1, W(np.inf)  # for closest_bvh_wide
+            index[i], deferred[i] = WIDE_PENDING, -1  # for closest_bvh_wide
+            if not hit_only:
+                best_t[i] = W(np.inf)
             continue
         dx, dy, dz, a, lo = rows[DX + k], rows[DY + k], rows[DZ + k], rows[A + k], rows[LO + k]
         norm_d, ranged = rows[NORM + k], (code & RANGED) != 0
@@ -221,7 +223,8 @@ def walk_block(o, centers, radii, hit_only, bounds, order, huge, slots, ref, sta
                     break
                 searching = top > 0
         index[i], deferred[i] = chosen, spare
-        best_t[i] = best if (chosen >= 0) & (not hit_only) else W(np.inf)
+        if not hit_only:
+            best_t[i] = best if chosen >= 0 else W(np.inf)
         if hit_only and chosen >= 0:  # a shadow ray's occluder: its neighbours test it first
             last[0] = chosen
 
@@ -248,14 +251,14 @@ def walk_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge,
 
 @template(parallel=True)
 def closest_bvh_walk(o, d, centers, radii, t_min, t_max, hit_only, bounds, order, huge, slots, ref, reach, depth):
-    """(best_t in W, index, deferred) per ray with its own origin (o of shape (N, 3)) through the tree (bvh.Tree's
-    arrays), within its [t_min, t_max] (W arrays of shape (N,), or (1,) shared by all, ``bound_of``), ray by ray
-    on Numba's threads, each iteration of the parallel loop claiming tasks until none is left (``walk_rays``), its
-    buffers a row allocated before the loop (an allocation in its body compiles slower; each thread's rows lie
-    apart, as its iterations are consecutive); index WIDE_PENDING for a ray the float32 step does not take
-    (``closest_bvh_wide``)."""
+    """(best_t in W (empty for a hit-only query, which has no use for it), index, deferred) per ray with its own origin
+    (o of shape (N, 3)) through the tree (bvh.Tree's arrays), within its [t_min, t_max] (W arrays of shape (N,), or (1,)
+    shared by all, ``bound_of``), ray by ray on Numba's threads, each iteration of the parallel loop claiming tasks
+    until none is left (``walk_rays``), its buffers a row allocated before the loop (an allocation in its body compiles
+    slower; each thread's rows lie apart, as its iterations are consecutive); index WIDE_PENDING for a ray the float32
+    step does not take (``closest_bvh_wide``)."""
     n = d.shape[0]
-    best_t, index, deferred = np.empty(n, W), np.empty(n, np.int64), np.empty(n, np.int64)
+    best_t, index, deferred = np.empty(0 if hit_only else n, W), np.empty(n, np.int64), np.empty(n, np.int64)
     tasks = task_count((n + WALK_BLOCK - 1) // WALK_BLOCK)
     counter = np.zeros(1, np.int64)
     size = depth * (WIDE - 1) + 2
@@ -285,7 +288,8 @@ def wide_rays(o, d, centers, radii, t_min, t_max, hit_only, bounds, child, ref, 
         best, chosen, spare = walk_wide(o, i, centers, radii, bounds, child, ref, order, huge, dx, dy, dz, a, norm_d,
                                         lo, hi, ranged, hit_only, stack, entry)
         index[k], deferred[k] = chosen, spare
-        best_t[k] = best if chosen >= 0 and not hit_only else W(np.inf)
+        if not hit_only:
+            best_t[k] = best if chosen >= 0 else W(np.inf)
 
 
 @template(parallel=True)
@@ -293,7 +297,7 @@ def closest_bvh_wide(o, d, centers, radii, t_min, t_max, hit_only, bounds, child
     """``closest_bvh_walk``'s (best_t, index, deferred) for the rays it left WIDE_PENDING (indices ``rays``), by
     float64 slab tests: a kernel of its own, compiled the first time a query has such a ray."""
     m = rays.shape[0]
-    best_t, index, deferred = np.empty(m, W), np.empty(m, np.int64), np.empty(m, np.int64)
+    best_t, index, deferred = np.empty(0 if hit_only else m, W), np.empty(m, np.int64), np.empty(m, np.int64)
     tasks = min(m, WALK_TASKS)
     size = depth * (WIDE - 1) + 2
     stack, entry = np.empty((tasks, size), np.int64), np.empty((tasks, size), np.float32)

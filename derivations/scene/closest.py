@@ -25,13 +25,12 @@ def scene_kernel(method, dtype):
 
 
 def closest(run, o, d, centers, radii, t_min, t_max, hit_only, tree=None, camera=None, route=None):
-    """Closest hit of each ray over all spheres through the scene kernel ``run``: (t in its working type, index,
-    hit), hit None but where a hit-only query went cell by cell; t empty for a hit-only query that went cell by cell
-    or walked the tree with origins of its own; through the ``camera``'s grid and
-    sphere table (grid/camera.py) or ``tree`` (a bvh Tree of the spheres) where route.choose takes them, else by
-    brute force, then what the route's loop left to robust's later tiers settled (settle.py). A hit-only query's
-    index is a sphere hit, not the closest. t_min, t_max: floats, or (N,) arrays where route.bounds_in_loop takes
-    them."""
+    """Closest hit of each ray over all spheres through the scene kernel ``run``: (t in its working type, index, hit),
+    hit None but where a hit-only query went cell by cell; t empty for a hit-only query that went cell by cell or walked
+    the tree with origins of its own; through the ``camera``'s grid and sphere table (grid/camera.py) or ``tree`` (a bvh
+    Tree of the spheres) where route.choose takes them, else by brute force, then what the route's loop left to robust's
+    later tiers settled (settle.py). A hit-only query's index is a sphere hit, not the closest. t_min, t_max: floats, or
+    (N,) arrays where route.bounds_in_loop takes them."""
     module = run.module
     t, index, deferred, hit = _route(module, o, d, centers, radii, t_min, t_max, hit_only, tree, camera, route)
     if deferred.max(initial=-1) >= 0:  # one pass; every UNSETTLED ray has deferred its first sphere too

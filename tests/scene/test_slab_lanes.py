@@ -82,8 +82,8 @@ eligible_inverse = st.one_of(st.floats(2.0**-64, 2.0**64), st.floats(-(2.0**64),
        single_origin=st.booleans())
 @example(origin=(3e-46, 0.0, 0.0), inverse=(2.0**20, 1.0, 1.0), single_origin=False)  # o₃₂ = 0: |o − o₃₂| < 2⁻¹⁴⁹
 def test_the_widening_covers_what_the_roundings_move_a_plane_by(origin, inverse, single_origin):
-    """lane_widening is at least (A + TINY_LANES)(1 + 2⁻²⁰) in exact arithmetic, A the largest over
-    axes of |o − o₃₂|·|1/d| + 2⁻²³|q| (docs/design.md), for float64 and float32 origins from 2⁻⁶⁰ to 2⁶²."""
+    """lane_widening is at least (A + TINY_LANES)(1 + 2⁻²⁰) in exact arithmetic, A the largest over axes of
+    |o − o₃₂|·|1/d| + 2⁻²³|q| (docs/design.md), for float64 and float32 origins from 2⁻⁶⁰ to 2⁶²."""
     origin = np.array(origin, np.float32 if single_origin else np.float64).astype(np.float64)
     single = tuple(np.float32(x) for x in origin)
     inverse_single = tuple(np.float32(x) for x in inverse)

@@ -174,6 +174,21 @@ def test_rays_fanning_out_of_one_point_get_brute_forces_hits(dtype, packets_firs
 
 
 @pytest.mark.parametrize("dtype", DTYPES)
+def test_rays_side_by_side_through_one_sphere_get_brute_forces_hits(dtype, packets_first):
+    """Nearly parallel rays down onto the One-Weekend scene from above: each packet's rays all keep the ground and
+    the same small spheres, so the packet takes their roots side by side (hybrid.SIDE_BY_SIDE and more)."""
+    scene = Scene(*(x.astype(dtype) for x in _weekend()))
+    rng = np.random.default_rng(5)
+    n = 24 * LANES
+    spots = np.repeat(rng.uniform(-8, 8, (n // LANES, 3)) * [1, 0, 1], LANES, axis=0)  # a packet's rays together
+    o = (spots + rng.uniform(-0.02, 0.02, (n, 3)) + [0.0, 30.0, 0.0]).astype(dtype)
+    d = (np.array([0.0, -1.0, 0.0]) + rng.normal(size=(n, 3)) * 1e-3).astype(dtype)
+    a = scene.intersect(o, d)
+    b = scene.intersect(o, d, route=routes.SWEEP)
+    assert _same(a, b, ("t", "index")) and np.all(a.index >= 0)
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
 def test_packets_with_rays_the_float32_step_does_not_take_get_brute_forces_hits(dtype, packets_first):
     """Axis-aligned rays and rays with a negative t_min inside packets: walked in float64, the others in lanes."""
     scene = Scene(*(x.astype(dtype) for x in _weekend()))

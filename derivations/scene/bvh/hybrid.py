@@ -52,7 +52,8 @@ from .slab_lanes import ELIGIBLE
 from .walk import WIDE_PENDING, claimed_run, task_count
 
 OCCLUDER = ~(2 << 3)  # the leaf ref (of no count) of a hit-only packet's last occluder, ``last``
-SIDE_BY_SIDE = 4  # rays a sphere's rejection test keeps from which the packet takes their roots side by side
+SIDE_BY_SIDE = 12  # rays a sphere's rejection test keeps from which the packet takes their roots side by side:
+# packet_roots runs every lane in turn (robust's program does not vectorise), which pays only where nearly all need it
 
 # Bound per kernel (template.bind): the generated module's types.
 W = None
